@@ -1,0 +1,3 @@
+add_library(st_core STATIC atomic_file.cpp parallel.cpp)
+target_include_directories(st_core PUBLIC ${PROJECT_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(st_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen)

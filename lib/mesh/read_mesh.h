@@ -1,0 +1,60 @@
+#pragma once
+// Mesh readers: OBJ, PLY (ascii, binary little/big endian; float or double), OFF, STL
+// (ascii and binary). All our own code: every problem is reported with the file, the line
+// (text) or element index (binary), what is wrong and what to do, and nothing is skipped
+// silently (OpenMesh's reader drops `v nan` lines and shifts every later index).
+//
+// Rules common to all formats (docs/input.md):
+// - vertex order of the file = vertex order of the mesh; no welding (STL, which has no
+//   vertex records, is welded on exactly equal coordinates, first appearance first);
+// - polygons with n > 3 corners are fan-triangulated from their first corner;
+// - errors (Code::kInvalidInput): non-finite coordinate, index out of range (or 0 in OBJ),
+//   face with fewer than 3 corners, no triangles at all, truncated binary data, a header
+//   that is wrong or lies about counts, counts above the ReadOptions budget.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/status.h"
+#include "mesh/mesh.h"
+
+namespace st {
+
+enum class MeshFormat { kUnknown, kObj, kPly, kOff, kStl };
+
+// From the extension (case-insensitive); kUnknown otherwise.
+MeshFormat MeshFormatFromPath(const std::filesystem::path& path);
+const char* MeshFormatName(MeshFormat f);
+
+struct ReadOptions {
+  // Declared counts above these are refused before anything is allocated.
+  std::uint64_t max_vertices = 100'000'000;
+  std::uint64_t max_faces = 200'000'000;
+};
+
+// What the reader did beyond copying, for the report and -v.
+struct ReadInfo {
+  MeshFormat format = MeshFormat::kUnknown;
+  std::size_t polygons_triangulated = 0;  // faces with > 3 corners
+  bool normals_from_file = false;
+  std::vector<std::string> notes;         // e.g. why file normals were not used
+};
+
+// `name` is used in messages only (usually the path).
+Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& options = {},
+                      ReadInfo* info = nullptr);
+Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const std::string& name,
+                                const ReadOptions& options = {}, ReadInfo* info = nullptr);
+
+// Per-format entry points (same contract as ReadMeshFromMemory).
+Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info);
+Result<Mesh> ReadPly(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info);
+Result<Mesh> ReadOff(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info);
+Result<Mesh> ReadStl(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info);
+
+}  // namespace st

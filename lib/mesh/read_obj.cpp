@@ -1,0 +1,307 @@
+// Wavefront OBJ reader (our own; see read_mesh.h for why not OpenMesh's).
+// Supported: `v x y z [w]`, `vn`, `vt`, `f` with v, v/vt, v//vn, v/vt/vn corners, negative
+// (relative) indices, polygons (fan-triangulated from the first corner), and `o`, `g`,
+// `usemtl`, `mtllib`, `s`, `l`, `p`, `vp` accepted and ignored. Line continuation with a
+// trailing backslash is honoured.
+// Normals: kept only when every corner of every face names a `vn` and each vertex is
+// always paired with the same `vn` (one normal per vertex); otherwise they are dropped
+// with a note and computed later.
+
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "mesh/read_mesh.h"
+
+namespace st {
+namespace {
+
+bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+struct Cursor {
+  const char* p;
+  const char* end;
+  void SkipSpace() {
+    while (p < end && IsSpace(*p)) ++p;
+  }
+  bool AtEnd() {
+    SkipSpace();
+    return p >= end;
+  }
+  std::string_view Token() {
+    SkipSpace();
+    const char* b = p;
+    while (p < end && !IsSpace(*p)) ++p;
+    return {b, static_cast<size_t>(p - b)};
+  }
+};
+
+bool ParseDouble(std::string_view tok, double* out) {
+  if (tok.empty()) return false;
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (*b == '+') ++b;  // from_chars does not accept a leading '+'
+  auto [ptr, ec] = std::from_chars(b, e, *out);
+  if (ec == std::errc::result_out_of_range) {
+    *out = HUGE_VAL;  // reported as non-finite by the caller
+    return true;
+  }
+  return ec == std::errc() && ptr == e;
+}
+
+bool ParseInt(std::string_view tok, long long* out) {
+  if (tok.empty()) return false;
+  const char* b = tok.data();
+  const char* e = b + tok.size();
+  if (*b == '+') ++b;
+  auto [ptr, ec] = std::from_chars(b, e, *out);
+  return ec == std::errc() && ptr == e;
+}
+
+std::string Where(const std::string& name, size_t line) {
+  return name + ":" + std::to_string(line) + ": ";
+}
+
+std::string Printable(std::string_view s) {
+  std::string r;
+  for (char c : s.substr(0, 40)) {
+    unsigned char u = static_cast<unsigned char>(c);
+    r += (u >= 32 && u < 127) ? c : '?';
+  }
+  return r;
+}
+
+}  // namespace
+
+Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info) {
+  Mesh mesh;
+  std::vector<Eigen::Vector3d> vn;
+  // Per-face-corner normal indices, checked at the end for one-normal-per-vertex.
+  std::vector<long long> corner_normal;  // parallel to corner list of triangles
+  bool all_corners_have_normals = true;
+  size_t vt_count = 0;
+
+  std::vector<long long> fv, fn;
+  size_t line_no = 0;
+  const char* p = bytes.data();
+  const char* end = p + bytes.size();
+  std::string joined;  // only used for backslash continuations
+
+  while (p < end) {
+    ++line_no;
+    const size_t this_line = line_no;
+    const char* eol = p;
+    while (eol < end && *eol != '\n') ++eol;
+    std::string_view line(p, static_cast<size_t>(eol - p));
+    p = eol < end ? eol + 1 : end;
+    // Continuation lines: "f 1 2 \" + "3".
+    if (!line.empty() && (line.back() == '\\' || (line.size() >= 2 && line.back() == '\r' &&
+                                                  line[line.size() - 2] == '\\'))) {
+      joined.assign(line.data(), line.size());
+      while (!joined.empty() && (joined.back() == '\r' || joined.back() == '\\')) joined.pop_back();
+      while (p < end) {
+        const char* e2 = p;
+        while (e2 < end && *e2 != '\n') ++e2;
+        std::string_view next(p, static_cast<size_t>(e2 - p));
+        p = e2 < end ? e2 + 1 : end;
+        ++line_no;
+        joined += ' ';
+        bool cont = !next.empty() && (next.back() == '\\' || (next.size() >= 2 && next.back() == '\r' &&
+                                                              next[next.size() - 2] == '\\'));
+        joined.append(next.data(), next.size());
+        if (!cont) break;
+        while (!joined.empty() && (joined.back() == '\r' || joined.back() == '\\')) joined.pop_back();
+      }
+      line = joined;
+    }
+    Cursor c{line.data(), line.data() + line.size()};
+    std::string_view key = c.Token();
+    if (key.empty() || key[0] == '#') continue;
+
+    if (key == "v") {
+      if (mesh.positions.size() >= options.max_vertices) {
+        return InvalidInput(Where(name, this_line) + "more than " +
+                            std::to_string(options.max_vertices) +
+                            " vertices: above the reader's budget (raise it with --max-vertices)");
+      }
+      double xyz[3];
+      for (int k = 0; k < 3; ++k) {
+        std::string_view t = c.Token();
+        if (t.empty()) {
+          return InvalidInput(Where(name, this_line) +
+                              "vertex has fewer than 3 coordinates: expected 'v x y z'");
+        }
+        if (!ParseDouble(t, &xyz[k])) {
+          return InvalidInput(Where(name, this_line) + "vertex coordinate '" + Printable(t) +
+                              "' is not a number");
+        }
+        if (!std::isfinite(xyz[k])) {
+          return InvalidInput(Where(name, this_line) + "vertex " +
+                              std::to_string(mesh.positions.size() + 1) +
+                              " has a non-finite coordinate '" + Printable(t) +
+                              "': fix or remove the vertex in the modelling tool");
+        }
+      }
+      // An optional w (rational curves) or vertex colour may follow: ignored, but it must be numeric.
+      mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+    } else if (key == "vn") {
+      double xyz[3];
+      for (int k = 0; k < 3; ++k) {
+        std::string_view t = c.Token();
+        if (!ParseDouble(t, &xyz[k])) {
+          return InvalidInput(Where(name, this_line) + "normal coordinate '" + Printable(t) +
+                              "' is not a number: expected 'vn x y z'");
+        }
+        if (!std::isfinite(xyz[k])) {
+          return InvalidInput(Where(name, this_line) + "normal has a non-finite coordinate '" +
+                              Printable(t) + "'");
+        }
+      }
+      vn.emplace_back(xyz[0], xyz[1], xyz[2]);
+    } else if (key == "vt") {
+      ++vt_count;
+    } else if (key == "f") {
+      fv.clear();
+      fn.clear();
+      while (!c.AtEnd()) {
+        std::string_view t = c.Token();
+        // v, v/vt, v//vn, v/vt/vn
+        size_t s1 = t.find('/');
+        std::string_view sv = t.substr(0, s1);
+        std::string_view st_, sn;
+        if (s1 != std::string_view::npos) {
+          size_t s2 = t.find('/', s1 + 1);
+          st_ = t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+          if (s2 != std::string_view::npos) sn = t.substr(s2 + 1);
+        }
+        long long vi;
+        if (!ParseInt(sv, &vi)) {
+          return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
+                              "' is not a vertex index");
+        }
+        const long long nv = static_cast<long long>(mesh.positions.size());
+        if (vi < 0) vi = nv + vi + 1;  // relative index: -1 is the last vertex so far
+        if (vi == 0) {
+          return InvalidInput(Where(name, this_line) +
+                              "face uses vertex index 0: OBJ indices start at 1");
+        }
+        if (vi < 1 || vi > nv) {
+          return InvalidInput(Where(name, this_line) + "face uses vertex " + Printable(sv) +
+                              " but only " + std::to_string(nv) +
+                              " vertices are defined before this line");
+        }
+        if (!st_.empty()) {
+          long long ti;
+          if (!ParseInt(st_, &ti)) {
+            return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
+                                "' has a texture index that is not a number");
+          }
+          long long nt = static_cast<long long>(vt_count);
+          if (ti < 0) ti = nt + ti + 1;
+          if (ti < 1 || ti > nt) {
+            return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
+                                "' uses texture coordinate out of range (" + std::to_string(nt) +
+                                " defined)");
+          }
+        }
+        long long ni = 0;
+        if (!sn.empty()) {
+          if (!ParseInt(sn, &ni)) {
+            return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
+                                "' has a normal index that is not a number");
+          }
+          long long nn = static_cast<long long>(vn.size());
+          if (ni < 0) ni = nn + ni + 1;
+          if (ni < 1 || ni > nn) {
+            return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
+                                "' uses normal out of range (" + std::to_string(nn) + " defined)");
+          }
+        }
+        fv.push_back(vi - 1);
+        fn.push_back(ni - 1);  // -1: none
+      }
+      if (fv.size() < 3) {
+        return InvalidInput(Where(name, this_line) + "face has " + std::to_string(fv.size()) +
+                            " corner(s): a face needs at least 3");
+      }
+      if (mesh.triangles.size() + (fv.size() - 2) > options.max_faces) {
+        return InvalidInput(Where(name, this_line) + "more than " +
+                            std::to_string(options.max_faces) +
+                            " triangles: above the reader's budget");
+      }
+      if (fv.size() > 3) ++info->polygons_triangulated;
+      for (size_t k = 1; k + 1 < fv.size(); ++k) {
+        mesh.triangles.push_back({static_cast<std::uint32_t>(fv[0]),
+                                  static_cast<std::uint32_t>(fv[k]),
+                                  static_cast<std::uint32_t>(fv[k + 1])});
+        mesh.triangle_source.push_back(static_cast<std::uint32_t>(this_line));
+        for (size_t q : {size_t{0}, k, k + 1}) {
+          corner_normal.push_back(fn[q]);
+          if (fn[q] < 0) all_corners_have_normals = false;
+        }
+      }
+    } else if (key == "o" || key == "g" || key == "s" || key == "usemtl" || key == "mtllib" ||
+               key == "l" || key == "p" || key == "vp" || key == "cstype" || key == "deg" ||
+               key == "curv" || key == "surf" || key == "parm" || key == "end" || key == "mg" ||
+               key == "lod" || key == "shadow_obj" || key == "trace_obj" || key == "bevel" ||
+               key == "c_interp" || key == "d_interp" || key == "usemap" || key == "maplib") {
+      // Grouping, materials and free-form geometry: accepted and ignored.
+    } else {
+      return InvalidInput(Where(name, this_line) + "unknown OBJ statement '" + Printable(key) +
+                          "': is this an OBJ file?");
+    }
+  }
+
+  if (mesh.positions.empty()) return InvalidInput(name + ": no vertices ('v' lines) found");
+  if (mesh.triangles.empty()) return InvalidInput(name + ": no faces ('f' lines) found");
+
+  // One normal per vertex?
+  if (!vn.empty()) {
+    if (!all_corners_have_normals) {
+      info->notes.push_back("file normals ignored: some face corners have no normal index");
+    } else {
+      std::vector<long long> vnorm(mesh.positions.size(), -1);
+      bool consistent = true;
+      for (size_t t = 0; t < mesh.triangles.size() && consistent; ++t) {
+        for (int k = 0; k < 3; ++k) {
+          long long& slot = vnorm[mesh.triangles[t][k]];
+          long long n = corner_normal[3 * t + k];
+          if (slot < 0) {
+            slot = n;
+          } else if (slot != n && vn[slot] != vn[n]) {
+            consistent = false;
+            break;
+          }
+        }
+      }
+      if (!consistent) {
+        info->notes.push_back(
+            "file normals ignored: a vertex is paired with different normals (hard edges); "
+            "normals are computed instead");
+      } else {
+        mesh.normals.resize(mesh.positions.size(), Eigen::Vector3d::Zero());
+        bool ok = true;
+        for (size_t i = 0; i < vnorm.size(); ++i) {
+          if (vnorm[i] < 0) continue;  // unreferenced vertex
+          double len = vn[vnorm[i]].norm();
+          if (!(len > 0)) {
+            ok = false;
+            break;
+          }
+          mesh.normals[i] = vn[vnorm[i]] / len;
+        }
+        if (ok) {
+          info->normals_from_file = true;
+        } else {
+          mesh.normals.clear();
+          info->notes.push_back("file normals ignored: a zero-length normal is used");
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+}  // namespace st

@@ -1,0 +1,10 @@
+// STL reader: to be written (see read_mesh.h for the contract).
+#include "mesh/read_mesh.h"
+
+namespace st {
+
+Result<Mesh> ReadStl(std::string_view, const std::string& name, const ReadOptions&, ReadInfo*) {
+  return InvalidInput(name + ": STL input is not implemented yet");
+}
+
+}  // namespace st

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package stereotoon needs to build and test, if it is missing.
+# Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
+# Usage: scripts/install-deps.sh [--with-npm]
+set -euo pipefail
+
+PKGS=(
+  build-essential cmake ninja-build pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libopenmesh-dev
+  libceres-dev libgoogle-glog-dev libgflags-dev
+  libosmesa6-dev
+  libdraco-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev zlib1g-dev
+)
+
+missing=()
+for p in "${PKGS[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PKGS[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
+retry() {
+  local n=0
+  until "$@"; do
+    n=$((n + 1))
+    if [ $n -ge 30 ]; then echo "install-deps: giving up after $n tries: $*" >&2; return 1; fi
+    echo "install-deps: apt busy or failed (try $n), retrying in 10 s" >&2
+    sleep 10
+  done
+}
+
+echo "install-deps: installing ${missing[*]}"
+retry $SUDO apt-get -o DPkg::Lock::Timeout=120 update -q
+retry $SUDO apt-get -o DPkg::Lock::Timeout=120 install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,85 @@
+#include "support/test_util.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "cli.h"
+
+namespace st::test {
+
+CliResult RunCli(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  CliResult r;
+  r.code = st::cli::Main(args, out, err);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+namespace {
+std::string Quote(const std::string& s) {
+  std::string r = "'";
+  for (char c : s) {
+    if (c == '\'')
+      r += "'\\''";
+    else
+      r += c;
+  }
+  return r + "'";
+}
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+CliResult RunBinary(const std::vector<std::string>& args) {
+  auto dir = MakeTempDir("run");
+  std::string cmd = Quote(STEREOTOON_BINARY);
+  for (const auto& a : args) cmd += " " + Quote(a);
+  cmd += " >" + Quote((dir / "out").string()) + " 2>" + Quote((dir / "err").string()) +
+         " </dev/null";
+  int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = Slurp(dir / "out");
+  r.err = Slurp(dir / "err");
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+std::filesystem::path DataPath(const std::string& name) {
+  return std::filesystem::path(STEREOTOON_TEST_DATA) / name;
+}
+
+std::filesystem::path SharedMeshPath(const std::string& name) {
+  if (const char* env = std::getenv("STEREOTOON_SHARED_MESHES")) {
+    return std::filesystem::path(env) / name;
+  }
+  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / "assets" / "meshes" /
+         name;
+}
+
+std::filesystem::path MakeTempDir(const std::string& tag) {
+  static std::mt19937_64 rng(std::random_device{}());
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string test = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
+  for (char& c : test)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  auto p = std::filesystem::temp_directory_path() /
+           ("stereotoon_" + tag + "_" + test + "_" + std::to_string(::getpid()) + "_" +
+            std::to_string(rng()));
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace st::test
