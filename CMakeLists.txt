@@ -36,7 +36,7 @@ find_package(OpenMesh CONFIG REQUIRED)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/stereotoon/version.h @ONLY)
 
 # Stages appear as their issues land; each folder defines its own target st_<stage>.
-foreach(stage core mesh curvature view gl gbuffer segment light shading lines depth bake render)
+foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth bake render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${stage}/CMakeLists.txt)
     add_subdirectory(lib/${stage})
   endif()

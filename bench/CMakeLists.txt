@@ -1,0 +1,19 @@
+# Benchmarks (Google Benchmark): every bench/bench_<name>.cpp becomes an executable
+# bench_<name> linked with all stage libraries. Run them with scripts/bench.sh; results go
+# to docs/benchmarks.md. Nothing here runs in the test suite.
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+set(BENCH_LIBS)
+foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth bake render)
+  if(TARGET st_${stage})
+    list(APPEND BENCH_LIBS st_${stage})
+  endif()
+endforeach()
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/support/shapes.cpp)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${BENCH_LIBS} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE
+    STEREOTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
