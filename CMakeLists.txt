@@ -36,7 +36,12 @@ find_package(OpenMesh CONFIG REQUIRED)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/stereotoon/version.h @ONLY)
 
 # Stages appear as their issues land; each folder defines its own target st_<stage>.
+# STEREOTOON_SKIP_STAGES (a ;-list) leaves stages out of a development build.
+set(STEREOTOON_SKIP_STAGES "" CACHE STRING "stages (lib/ and tests/ folders) to leave out")
 foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth bake render)
+  if(stage IN_LIST STEREOTOON_SKIP_STAGES)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${stage}/CMakeLists.txt)
     add_subdirectory(lib/${stage})
   endif()

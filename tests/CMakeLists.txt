@@ -2,9 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test code: analytic shapes, CLI runner, paths to test data.
-add_library(st_test_support STATIC support/shapes.cpp support/test_util.cpp)
-target_include_directories(st_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(st_test_support PUBLIC st_mesh st_cli GTest::gtest)
+add_library(st_test_support STATIC support/shapes.cpp support/test_util.cpp support/cpu_gbuffer.cpp)
+target_include_directories(st_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(st_test_support PUBLIC st_mesh CLI11::CLI11 GTest::gtest)
 target_compile_definitions(st_test_support PUBLIC
   STEREOTOON_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   STEREOTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -14,12 +14,16 @@ target_compile_definitions(st_test_support PUBLIC
 function(st_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE st_test_support ${ARG_LIBS} GTest::gtest_main)
+  # st_cli is an OBJECT library: linked directly so that every command's registrar is in.
+  target_link_libraries(${name} PRIVATE st_test_support st_cli ${ARG_LIBS} GTest::gtest_main)
   add_dependencies(${name} stereotoon)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth bake render cli e2e)
+  if(stage IN_LIST STEREOTOON_SKIP_STAGES)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt)
     add_subdirectory(${stage})
   endif()

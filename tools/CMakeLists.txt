@@ -1,6 +1,12 @@
 # Commands register themselves: every tools/cmd_*.cpp is part of the CLI. An OBJECT
 # library keeps their static registrars (a static archive would drop them).
 file(GLOB STEREOTOON_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# Development builds may leave commands out (names without cmd_ and .cpp), e.g. while the
+# stage a command needs is being written.
+set(STEREOTOON_SKIP_COMMANDS "" CACHE STRING "commands to leave out of a development build")
+foreach(cmd ${STEREOTOON_SKIP_COMMANDS})
+  list(REMOVE_ITEM STEREOTOON_COMMANDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
+endforeach()
 add_library(st_cli OBJECT cli.cpp ${STEREOTOON_COMMANDS})
 target_include_directories(st_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Every stage library that exists is available to the commands.

@@ -1,5 +1,9 @@
-// `stereotoon inspect FILE [--json]`: statistics of a mesh as read (interfaces.md).
+// `stereotoon inspect FILE [--json]`: statistics of a mesh as read, before any repair
+// (interfaces.md "inspect --json of a mesh"). Baked .glb/.drc files join when the bake
+// stage lands.
+#include <iomanip>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "cli.h"
 #include "mesh/mesh_stats.h"
@@ -13,11 +17,47 @@ struct InspectSettings {
   bool json = false;
 };
 
+nlohmann::ordered_json StatsJson(const MeshStats& s, const ReadInfo& info) {
+  nlohmann::ordered_json j;
+  j["format"] = MeshFormatName(info.format);
+  j["vertices"] = s.vertices;
+  j["vertices_used"] = s.vertices_used;
+  j["unreferenced_vertices"] = s.unreferenced_vertices;
+  j["triangles"] = s.triangles;
+  j["components"] = s.components;
+  j["boundary_edges"] = s.boundary_edges;
+  j["boundary_loops"] = s.boundary_loops;
+  j["nonmanifold_edges"] = s.nonmanifold_edges;
+  j["nonmanifold_vertices"] = s.nonmanifold_vertices;
+  j["degenerate_triangles"] = s.degenerate_triangles;
+  j["duplicate_triangles"] = s.duplicate_triangles;
+  j["closed"] = s.closed;
+  j["oriented"] = s.oriented;
+  j["genus"] = s.genus ? nlohmann::ordered_json(*s.genus) : nlohmann::ordered_json(nullptr);
+  j["bbox"] = {{s.bbox.min.x(), s.bbox.min.y(), s.bbox.min.z()},
+               {s.bbox.max.x(), s.bbox.max.y(), s.bbox.max.z()}};
+  j["polygons_triangulated"] = info.polygons_triangulated;
+  j["normals_from_file"] = info.normals_from_file;
+  j["notes"] = info.notes;
+  return j;
+}
+
 int RunInspect(const InspectSettings& s, const Io& io) {
-  Result<Mesh> mesh = ReadMesh(s.input);
+  ReadInfo info;
+  Result<Mesh> mesh = ReadMesh(s.input, {}, &info);
   if (!mesh.ok()) return io.Fail(mesh.status());
-  MeshStats st = ComputeMeshStats(*mesh);
-  io.out << "vertices: " << st.vertices << "\ntriangles: " << st.triangles << "\n";
+  const MeshStats st = ComputeMeshStats(*mesh);
+  const nlohmann::ordered_json j = StatsJson(st, info);
+  if (s.json) {
+    io.out << j.dump(2) << "\n";
+    return 0;
+  }
+  io.out << s.input << "\n";
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "notes") continue;
+    io.out << "  " << std::left << std::setw(24) << (it.key() + ":") << it.value().dump() << "\n";
+  }
+  for (const auto& n : info.notes) io.out << "  note: " << n << "\n";
   return 0;
 }
 

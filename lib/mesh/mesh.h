@@ -12,6 +12,7 @@
 // curvature on 1e-4-sized features (scans in metres) keeps its digits.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <string>

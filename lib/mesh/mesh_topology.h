@@ -1,0 +1,46 @@
+#pragma once
+// Shared topology helpers of the mesh stage (statistics and repair): undirected edges with
+// the triangles that use them, found by sorting half-edges (no hash maps: deterministic and
+// cache-friendly for millions of triangles).
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace st::detail {
+
+struct HalfEdge {
+  std::uint64_t key;     // (min << 32) | max of the two vertices
+  std::uint32_t tri;     // triangle index
+  std::uint8_t corner;   // edge from corner k to corner k+1
+  bool forward;          // traversed min -> max
+};
+
+// All half-edges of non-self edges (a != b), sorted by (key, tri, corner).
+std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh);
+
+inline std::uint32_t KeyLo(std::uint64_t k) { return static_cast<std::uint32_t>(k >> 32); }
+inline std::uint32_t KeyHi(std::uint64_t k) { return static_cast<std::uint32_t>(k); }
+
+bool IsDegenerate(const Mesh& mesh, const Tri& t);
+
+// Simple union-find with path halving; the root of a set is its lowest index.
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n);
+  std::uint32_t Find(std::uint32_t a);
+  void Union(std::uint32_t a, std::uint32_t b);
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+// Vertex -> incident triangles in CSR form (triangles in increasing order).
+struct VertexTriangles {
+  std::vector<std::uint32_t> offset;  // size V+1
+  std::vector<std::uint32_t> tri;
+};
+VertexTriangles BuildVertexTriangles(const Mesh& mesh);
+
+}  // namespace st::detail

@@ -1,0 +1,132 @@
+// `stereotoon curvature MESH --csv OUT.csv [--smooth-iterations N] [--subdivide N] [--strict]`:
+// the per-vertex curvature dump of interfaces.md ("Curvature CSV"); docs/curvature.md.
+#include <array>
+#include <charconv>
+#include <chrono>
+#include <string>
+
+#include "cli.h"
+#include "core/atomic_file.h"
+#include "curvature/curvature.h"
+#include "mesh/load_mesh.h"
+#include "mesh/subdivide_loop.h"
+
+namespace st::cli {
+namespace {
+
+struct CurvatureSettings {
+  std::string input;
+  std::string csv;
+  int smooth_iterations = 1;
+  int subdivide = 0;
+  bool strict = false;
+};
+
+// %.9g (interfaces.md asks for at least 9 significant digits) without printf's locale and
+// at a fraction of its cost; std::to_chars(general, 9) is specified "as if by printf %.9g".
+void AppendNumber(std::string& s, double x) {
+  if (x == 0) x = 0;  // no "-0"
+  std::array<char, 32> buf;
+  auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 9);
+  s.append(buf.data(), r.ptr);
+}
+
+// Rows: without --subdivide, one per vertex record of the input file (vertices appended by
+// the repair are not rows); with --subdivide N, one per vertex of the subdivided mesh, the
+// input's vertices first (docs/curvature.md).
+std::string CurvatureCsv(const CurvatureField& c, std::size_t rows) {
+  std::string s = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
+  s.reserve(s.size() + rows * 200);
+  for (std::size_t v = 0; v < rows; ++v) {
+    s += std::to_string(v);
+    auto num = [&](double x) {
+      s += ',';
+      AppendNumber(s, x);
+    };
+    for (int i = 0; i < 3; ++i) num(c.normal[v][i]);
+    num(c.k1[v]);
+    num(c.k2[v]);
+    for (int i = 0; i < 3; ++i) num(c.d1[v][i]);
+    for (int i = 0; i < 3; ++i) num(c.d2[v][i]);
+    for (int i = 0; i < 4; ++i) num(c.dcurv[v][i]);
+    num(c.area[v]);
+    num(c.K[v]);
+    num(c.K_smooth[v]);
+    s += '\n';
+  }
+  return s;
+}
+
+double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+int RunCurvature(const CurvatureSettings& s, const Io& io) {
+  using Clock = std::chrono::steady_clock;
+  if (s.smooth_iterations < 0)
+    return io.Fail({Code::kUsage, "--smooth-iterations must be >= 0, got " +
+                                      std::to_string(s.smooth_iterations)});
+  if (s.subdivide < 0 || s.subdivide > 6)
+    return io.Fail({Code::kUsage, "--subdivide must be in 0..6 (each step multiplies the "
+                                  "triangles by 4), got " +
+                                      std::to_string(s.subdivide)});
+  const auto t0 = Clock::now();
+  LoadOptions lo;
+  lo.repair.strict = s.strict;
+  Result<LoadedMesh> loaded = LoadMesh(s.input, lo);
+  if (!loaded.ok()) return io.Fail(loaded.status());
+  for (const auto& r : loaded->repair.repairs) io.Info(s.input + ": repaired: " + r);
+  const auto t1 = Clock::now();
+  Mesh subdivided;
+  const Mesh* mesh = &loaded->mesh;
+  if (s.subdivide > 0) {
+    subdivided = SubdivideLoop(loaded->mesh, s.subdivide);
+    mesh = &subdivided;
+  }
+  const auto t2 = Clock::now();
+  CurvatureOptions co;
+  co.smooth_iterations = s.smooth_iterations;
+  const CurvatureField c = ComputeCurvature(*mesh, co);
+  const auto t3 = Clock::now();
+  const std::size_t rows = s.subdivide > 0 ? mesh->vertex_count() : loaded->input_vertices;
+  Status w = WriteFileAtomic(s.csv, CurvatureCsv(c, rows));
+  if (!w.ok()) return io.Fail(w);
+  const auto t4 = Clock::now();
+  const auto& R = c.report;
+  io.Verbose(s.input + ": " + std::to_string(mesh->vertex_count()) + " vertices, " +
+             std::to_string(mesh->triangle_count()) + " triangles" +
+             (s.subdivide > 0 ? " after " + std::to_string(s.subdivide) + " Loop steps" : "") +
+             "; normals " + (R.normals_from_mesh ? "from the file" : "computed (Max weights)"));
+  io.Verbose("curvature: " + std::to_string(R.unreferenced_vertices) + " unreferenced, " +
+             std::to_string(R.boundary_vertices) + " boundary vertices, " +
+             std::to_string(R.faces_skipped) + " ill-conditioned faces skipped, " +
+             std::to_string(R.vertices_without_fit) + " vertices without a fit, " +
+             std::to_string(R.values_sanitized) + " non-finite values zeroed");
+  io.Verbose("timings_s: load " + std::to_string(Seconds(t0, t1)) + ", subdivide " +
+             std::to_string(Seconds(t1, t2)) + ", curvature " + std::to_string(Seconds(t2, t3)) +
+             ", write " + std::to_string(Seconds(t3, t4)));
+  if (R.values_sanitized > 0)
+    io.Warn(s.input + ": " + std::to_string(R.values_sanitized) +
+            " non-finite curvature values were replaced by 0");
+  io.Info("wrote " + s.csv + " (" + std::to_string(rows) + " rows)");
+  return 0;
+}
+
+Registrar reg("curvature", "per-vertex curvature dump (CSV)", 20,
+              [](CLI::App& sub, CommonOptions& common) -> Action {
+                auto s = std::make_shared<CurvatureSettings>();
+                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+                sub.add_option("--csv", s->csv, "output CSV (interfaces.md)")->required();
+                sub.add_option("--smooth-iterations", s->smooth_iterations,
+                               "passes of area-weighted one-ring smoothing of K (default 1)");
+                sub.add_option("--subdivide", s->subdivide,
+                               "Loop subdivision steps before processing (default 0); rows "
+                               "are then the subdivided mesh's vertices, input's first");
+                sub.add_flag("--strict", s->strict,
+                             "refuse meshes that need repair instead of repairing them");
+                AddCommonOptions(sub, common, true);
+                return [s](const Io& io) { return RunCurvature(*s, io); };
+              });
+
+}  // namespace
+}  // namespace st::cli
