@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# README command 1: installs what is missing, builds, and runs the main job on the
+# embedded default asset (assets/spot.obj). Outputs go to ${OUT_DIR:-out}.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+bash scripts/main-job.sh "$PWD/${BUILD_DIR:-build}/tools/stereotoon" "${OUT_DIR:-out}"

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# README command 2 (and what .ci/run calls): installs what is missing, builds, runs every
+# test through CTest. Needs ../shared/assets/meshes beside the checkout (or
+# STEREOTOON_SHARED_MESHES pointing at it) for the real-mesh tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh
+ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900

@@ -1,0 +1,44 @@
+// End to end: README command 1's steps (scripts/main-job.sh) on the default asset, with the
+// binary this build made.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/test_util.h"
+
+namespace st {
+namespace {
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(MainJob, RunsOnDefaultAsset) {
+  auto out = test::MakeTempDir("mainjob");
+  std::string cmd = "bash '" + std::string(STEREOTOON_SOURCE_DIR) + "/scripts/main-job.sh' '" +
+                    STEREOTOON_BINARY + "' '" + out.string() + "' > '" + (out / "log").string() +
+                    "' 2>&1";
+  int rc = std::system(cmd.c_str());
+  ASSERT_EQ(rc, 0) << Slurp(out / "log");
+  auto j = nlohmann::json::parse(Slurp(out / "inspect.json"));
+  EXPECT_EQ(j["vertices"], 11533);
+  EXPECT_EQ(j["triangles"], 23062);
+  EXPECT_EQ(j["genus"], 0);
+  EXPECT_NE(Slurp(out / "log").find("== done"), std::string::npos);
+  std::filesystem::remove_all(out);
+}
+
+TEST(MainJob, DefaultAssetIsTheSharedSpot) {
+  const std::string a = Slurp(std::filesystem::path(STEREOTOON_SOURCE_DIR) / "assets/spot.obj");
+  const std::string b = Slurp(test::SharedMeshPath("spot.obj"));
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace st
