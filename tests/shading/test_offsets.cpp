@@ -1,0 +1,159 @@
+// Local shading edits (thesis §4.3) on the case the thesis built them for: a sphere with
+// dents on several sides (Fig. 4.7), where no single light puts a shading line on every dent.
+#include <gtest/gtest.h>
+
+#include "core/parallel.h"
+#include "curvature/curvature.h"
+#include "gbuffer/render_gbuffer.h"
+#include "segment/segment_gbuffer.h"
+#include "shading/compute_offsets.h"
+#include "support/shapes.h"
+
+namespace st {
+namespace {
+
+struct Scene {
+  Mesh mesh;
+  CurvatureField curv;
+  StereoRig rig;
+  EyeView center;
+  GBuffer g;
+  Segmentation seg;
+};
+
+Scene MakeMultiDentScene(int size = 1024) {
+  Scene s;
+  s.mesh = test::DentedSphere(1.0, 5,
+                              {{Eigen::Vector3d(0.5, 0.45, 1), 0.42, 0.12},
+                               {Eigen::Vector3d(-0.6, -0.35, 1), 0.42, 0.12},
+                               {Eigen::Vector3d(0.75, -0.6, 0.6), 0.4, 0.12},
+                               {Eigen::Vector3d(0, 0, -1), 0.5, 0.12}});
+  s.curv = ComputeCurvature(s.mesh);
+  Keyframe kf;
+  kf.eye = {0, 0, 3.2};
+  s.rig.center = MakeCamera(kf, ComputeBounds(s.mesh));
+  s.rig.ipd = 0.06;
+  s.rig.convergence = 3.2;
+  s.center = s.rig.View(Eye::kCenter, 1.0);
+  auto g = RenderGBuffer(s.mesh, s.curv.normal, s.curv.K_smooth, s.center, size, size);
+  EXPECT_TRUE(g.ok()) << g.status().message();
+  s.g = std::move(*g);
+  s.seg = SegmentGBuffer(s.g);
+  return s;
+}
+
+const Scene& SharedScene() {
+  static const Scene s = MakeMultiDentScene();
+  return s;
+}
+
+TEST(Offsets, SceneHasSeveralSegments) {
+  const Scene& s = SharedScene();
+  // Body + per visible dent a bowl and a saddle ring.
+  EXPECT_GE(s.seg.count(), 5u);
+}
+
+TEST(Offsets, FrontLightFailsOffsetsFix) {
+  const Scene& s = SharedScene();
+  OffsetOptions o;
+  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+  // Front light: mostly bright, so some segment is out of range without offsets.
+  EXPECT_LT(r.in_range, 1.0);
+  // With offsets at full strength every segment that the mesh's vertices cover is in range
+  // (measured on the G-buffer, not assumed), within 0.01. Thin slivers along the silhouette
+  // with a handful of vertices cannot be reached by vertex offsets (thesis §4.3: "unless the
+  // segment is not covered by vertices"); they are counted, not asserted.
+  std::vector<int> covered_by(s.seg.count(), 0);
+  for (auto x : r.segment)
+    if (x >= 0) ++covered_by[x];
+  int checked = 0, out_before = 0;
+  for (std::size_t k = 0; k < r.ratio_offsets.size(); ++k) {
+    if (covered_by[k] < 30) continue;
+    ++checked;
+    if (r.ratio[k] < o.ratio_lo || r.ratio[k] > o.ratio_hi) ++out_before;
+    EXPECT_GE(r.ratio_offsets[k], o.ratio_lo - 0.01) << "segment " << k;
+    EXPECT_LE(r.ratio_offsets[k], o.ratio_hi + 0.01) << "segment " << k;
+  }
+  EXPECT_GE(checked, 5);     // body, and bowl + ring of the visible dents
+  EXPECT_GE(out_before, 4);  // front light fails most of them
+  EXPECT_GT(r.in_range_offsets, r.in_range);
+  EXPECT_GT(r.assigned_vertices, s.mesh.positions.size() / 4);
+}
+
+TEST(Offsets, FarSideVerticesAreNeverAssigned) {
+  const Scene& s = SharedScene();
+  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  std::size_t far = 0;
+  for (std::size_t v = 0; v < s.mesh.positions.size(); ++v) {
+    if (s.mesh.positions[v].z() < -0.05) {  // the hemisphere facing away from the eye
+      ++far;
+      EXPECT_EQ(r.segment[v], -1) << "vertex " << v;
+    }
+  }
+  EXPECT_GT(far, 1000u);
+}
+
+TEST(Offsets, SmoothingBoundsTheJumpsAcrossEdges) {
+  const Scene& s = SharedScene();
+  OffsetOptions sharp;
+  sharp.smoothing = 0;
+  sharp.refine_iterations = 0;
+  OffsetOptions smooth;
+  OffsetResult a = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, sharp);
+  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, smooth);
+  double max_abs = 0;
+  for (double x : b.offset) max_abs = std::max(max_abs, std::abs(x));
+  ASSERT_GT(a.max_edge_jump, 0.05);
+  EXPECT_LT(b.max_edge_jump, 0.5 * a.max_edge_jump);
+  EXPECT_LT(b.max_edge_jump, 0.35 * max_abs);
+  for (double x : b.offset) ASSERT_TRUE(std::isfinite(x));
+}
+
+TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
+  const Scene& s = SharedScene();
+  OffsetOptions bleed;
+  bleed.method = OffsetMethod::kBleed;
+  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, bleed);
+  OffsetResult p = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  EXPECT_GT(b.in_range_offsets, b.in_range);  // bleeding helps ...
+  EXPECT_GE(p.in_range_offsets, b.in_range_offsets);  // ... the solve at least as much
+}
+
+TEST(Offsets, SegmentsAlreadyInRangeKeepZeroTargetWhenUntouched) {
+  const Scene& s = SharedScene();
+  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetOptions o;
+  for (std::size_t k = 0; k < r.ratio.size(); ++k) {
+    const bool was_in = r.ratio[k] >= o.ratio_lo && r.ratio[k] <= o.ratio_hi;
+    const bool now_in = r.ratio_offsets[k] >= o.ratio_lo && r.ratio_offsets[k] <= o.ratio_hi;
+    if (was_in && now_in) {
+      EXPECT_NEAR(r.segment_target[k], 0.0, 0.25);
+    }
+  }
+}
+
+TEST(Offsets, DeterministicAcrossRunsAndThreads) {
+  const Scene& s = SharedScene();
+  SetThreadCount(1);
+  OffsetResult a = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  SetThreadCount(2);
+  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetResult c = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  SetThreadCount(0);
+  EXPECT_EQ(a.offset, b.offset);
+  EXPECT_EQ(b.offset, c.offset);
+  EXPECT_EQ(a.ratio_offsets, b.ratio_offsets);
+}
+
+TEST(Offsets, OptionValidation) {
+  OffsetOptions o;
+  EXPECT_TRUE(ValidateOffsetOptions(o).empty());
+  o.ratio_lo = 0.7;
+  EXPECT_FALSE(ValidateOffsetOptions(o).empty());
+  o = {};
+  o.smoothing = -1;
+  EXPECT_FALSE(ValidateOffsetOptions(o).empty());
+}
+
+}  // namespace
+}  // namespace st
