@@ -4,7 +4,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 set(BENCH_LIBS)
-foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth bake render)
+foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth pipeline bake render)
   if(TARGET st_${stage})
     list(APPEND BENCH_LIBS st_${stage})
   endif()

@@ -1,0 +1,135 @@
+#include "pipeline/analyze_mesh.h"
+
+#include <chrono>
+
+#include "gbuffer/render_gbuffer.h"
+#include "mesh/subdivide_loop.h"
+
+namespace st {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+}  // namespace
+
+std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
+  if (o.subdivide < 0 || o.subdivide > 6) return "--subdivide must be between 0 and 6";
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    return "--size must be between 16x16 and 8192x8192";
+  if (o.curvature.smooth_iterations < 0) return "--smooth-iterations must be >= 0";
+  if (std::string e = ValidateLightOptions(o.light); !e.empty()) return e;
+  if (std::string e = ValidateOffsetOptions(o.offset); !e.empty()) return e;
+  if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1)) return "--aggressiveness must be in [0, 1]";
+  if (!(o.coherent_weight >= 0)) return "--coherent must be >= 0";
+  if (o.last_stage != "segments" && o.last_stage != "light" && o.last_stage != "offsets")
+    return "internal: unknown last stage '" + o.last_stage + "'";
+  return {};
+}
+
+Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
+                                 const std::filesystem::path& views_path,
+                                 const AnalysisOptions& o, int only_keyframe,
+                                 const ProgressFn& progress) {
+  auto report = [&](const char* stage, int k) {
+    if (progress) progress(stage, k);
+  };
+  MeshAnalysis a;
+  auto t0 = std::chrono::steady_clock::now();
+  report("load", -1);
+  {
+    Result<LoadedMesh> lm = LoadMesh(mesh_path, o.load);
+    if (!lm.ok()) return lm.status();
+    a.loaded = std::move(*lm);
+  }
+  a.mesh = o.subdivide > 0 ? SubdivideLoop(a.loaded.mesh, o.subdivide) : a.loaded.mesh;
+  a.bounds = ComputeBounds(a.mesh);
+  a.timings.load = Seconds(t0);
+
+  // The views file is validated before the expensive stages, so a typo fails fast.
+  if (views_path.empty()) {
+    a.views = DefaultViews(a.bounds);
+  } else {
+    Result<Views> v = LoadViews(views_path, a.bounds);
+    if (!v.ok()) return v.status();
+    a.views = std::move(*v);
+  }
+  if (only_keyframe >= static_cast<int>(a.views.keyframes.size())) {
+    return InvalidInput((views_path.empty() ? std::string("default views") : views_path.string()) +
+                        ": keyframe " + std::to_string(only_keyframe) + " requested but there are " +
+                        std::to_string(a.views.keyframes.size()) + " (numbered from 0)");
+  }
+
+  t0 = std::chrono::steady_clock::now();
+  report("curvature", -1);
+  a.curvature = ComputeCurvature(a.mesh, o.curvature);
+  a.timings.curvature = Seconds(t0);
+
+  Result<std::unique_ptr<GBufferRenderer>> renderer =
+      GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
+  if (!renderer.ok()) return renderer.status();
+
+  const double aspect = static_cast<double>(o.width) / o.height;
+  for (std::size_t k = 0; k < a.views.keyframes.size(); ++k) {
+    if (only_keyframe >= 0 && static_cast<int>(k) != only_keyframe) continue;
+    KeyframeAnalysis ka;
+    ka.keyframe = a.views.keyframes[k];
+    ka.rig = MakeStereoRig(a.views, k, a.bounds);
+    ka.center = ka.rig.View(Eye::kCenter, aspect);
+    t0 = std::chrono::steady_clock::now();
+    report("gbuffer", static_cast<int>(k));
+    Result<GBuffer> g = (*renderer)->Render(ka.center, o.width, o.height);
+    if (!g.ok()) return g.status();
+    ka.gbuffer = std::move(*g);
+    a.timings.gbuffer += Seconds(t0);
+    t0 = std::chrono::steady_clock::now();
+    report("segments", static_cast<int>(k));
+    ka.segments = SegmentGBuffer(ka.gbuffer, o.segment);
+    a.timings.segments += Seconds(t0);
+    a.keyframes.push_back(std::move(ka));
+  }
+  if (o.last_stage == "segments") return a;
+
+  // Light: one problem per keyframe, solved alone or jointly (coherent).
+  t0 = std::chrono::steady_clock::now();
+  report("light", -1);
+  {
+    std::vector<LightProblem> problems;
+    problems.reserve(a.keyframes.size());
+    std::vector<const LightProblem*> ptrs;
+    std::vector<CameraFrame> frames;
+    std::vector<LightOptions> opts;
+    for (auto& ka : a.keyframes) {
+      problems.emplace_back(ka.gbuffer, ka.segments);
+      LightOptions lo = o.light;
+      lo.start_light = ka.keyframe.light;
+      lo.scene_radius = a.bounds.radius();
+      lo.scene_center = a.bounds.center();
+      opts.push_back(lo);
+      frames.push_back(CameraFrame::LookAt(ka.rig.center.eye, ka.keyframe.target, ka.rig.center.up));
+    }
+    for (auto& p : problems) ptrs.push_back(&p);
+    std::vector<LightSolution> sol = OptimizeLightKeyframes(ptrs, frames, opts, o.coherent_weight);
+    for (std::size_t k = 0; k < a.keyframes.size(); ++k) a.keyframes[k].light = std::move(sol[k]);
+  }
+  a.timings.light = Seconds(t0);
+  if (o.last_stage == "light" || !o.offsets) return a;
+
+  t0 = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+    report("offsets", static_cast<int>(k));
+    KeyframeAnalysis& ka = a.keyframes[k];
+    OffsetOptions oo = o.offset;
+    oo.threshold = o.light.threshold;
+    oo.ratio_lo = o.light.ratio_lo;
+    oo.ratio_hi = o.light.ratio_hi;
+    oo.report_aggressiveness = o.aggressiveness;
+    ka.offsets = ComputeOffsets(a.mesh, a.curvature.normal, ka.gbuffer, ka.segments, ka.center,
+                                ka.light.light, oo);
+  }
+  a.timings.offsets = Seconds(t0);
+  return a;
+}
+
+}  // namespace st
