@@ -1,0 +1,76 @@
+#pragma once
+// The reference renderer's GL part: draws a baked asset toon-shaded, with its lines, for
+// one eye (thesis §3.1 off-axis stereo, §3.3 toon shading, §4.2 thick lines with a depth
+// offset, §4.3 offsets × aggressiveness). Headless OSMesa (lib/gl). The only GL on the
+// consumer side; everything it is told comes in a FrameState (frame_state.h) and an EyeView
+// (lib/view), so interpolation, stereo and verification stay GL-free.
+//
+// One sample per pixel (no anti-aliasing): the analysis needs exact feature pixels.
+// Output: RGB image (row 0 = top), linear view-space depth per pixel (0 = background), and
+// a mask of line pixels. Byte-identical across runs and llvmpipe thread counts.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "bake/baked_asset.h"
+#include "core/status.h"
+#include "image/image.h"
+#include "render/frame_state.h"
+#include "view/camera.h"
+
+namespace st {
+
+struct RenderOptions {
+  int width = 1024;
+  int height = 1024;
+  bool lines = true;          // draw strokes, contours and borders of the frame
+  bool offsets = true;        // apply the shading offsets (× aggressiveness)
+  double aggressiveness = -1; // < 0: the frame's (baked) default
+  double line_width_px = 2.0;
+  Eigen::Vector3d line_color = Eigen::Vector3d::Zero();
+  Eigen::Vector3d background = Eigen::Vector3d::Ones();
+  // Depth bias of lines, in NDC z: pulls them toward the eye so the surface they lie on
+  // does not hide them (thesis §4.2).
+  double line_depth_bias = 2e-4;
+};
+
+struct RenderedEye {
+  Image8 image;                     // RGB
+  std::vector<float> depth;         // linear depth, 0 = background
+  std::vector<std::uint8_t> lines;  // 1 where a line was drawn
+  std::vector<std::uint8_t> object; // 1 where the mesh covers the pixel (before lines)
+};
+
+class ToonRenderer {
+ public:
+  // Creates a context, compiles the programs, uploads positions, normals and indices.
+  // Code::kProcessing when GL fails.
+  static Result<std::unique_ptr<ToonRenderer>> Create(const BakedAsset& asset);
+  ~ToonRenderer();
+
+  // Renders `frame` seen from `eye`. `light` overrides frame.light.
+  Result<RenderedEye> Render(const FrameState& frame, const EyeView& eye,
+                             const Eigen::Vector3d& light, const RenderOptions& options);
+
+ private:
+  ToonRenderer();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The stereo rig of a frame: the center camera from frame.camera (near/far from `bounds`),
+// ipd and convergence from the frame unless overridden (> 0).
+StereoRig FrameRig(const FrameState& frame, const Bounds& bounds, double ipd_override = -1,
+                   double convergence_override = -1);
+
+// Bounds of the asset's positions.
+Bounds AssetBounds(const BakedAsset& asset);
+
+// Red from the left eye, green and blue from the right (thesis §4.5.2: left × (1,0,0),
+// right × (0,1,1)). Both images RGB of the same size.
+Image8 ComposeAnaglyph(const Image8& left, const Image8& right);
+// Left image on the left.
+Image8 ComposeSideBySide(const Image8& left, const Image8& right);
+
+}  // namespace st
