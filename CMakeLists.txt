@@ -18,11 +18,25 @@ endif()
 option(STEREOTOON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEREOTOON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STEREOTOON_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(STEREOTOON_FUZZ "Build only the readers and the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STEREOTOON_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(STEREOTOON_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STEREOTOON_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+  # Only what the readers need.
+  set(STEREOTOON_SKIP_STAGES "image;gl;gbuffer;segment;light;shading;lines;depth;pipeline;render"
+      CACHE STRING "" FORCE)
+  set(STEREOTOON_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(STEREOTOON_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -47,7 +61,11 @@ foreach(stage core image mesh curvature view gl gbuffer segment light shading li
   endif()
 endforeach()
 
-add_subdirectory(tools)
+if(STEREOTOON_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(tools)
+endif()
 
 if(STEREOTOON_BUILD_TESTS)
   enable_testing()
@@ -55,4 +73,21 @@ if(STEREOTOON_BUILD_TESTS)
 endif()
 if(STEREOTOON_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+
+if(NOT STEREOTOON_FUZZ)
+# Installable package: the binary (shaders are embedded) and a CMake package config with
+# stereotoon_bake_assets() for game projects (docs/pipeline.md).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS stereotoon EXPORT stereotoonTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(STEREOTOON_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stereotoon)
+install(EXPORT stereotoonTargets NAMESPACE stereotoon:: DESTINATION ${STEREOTOON_CMAKE_DIR})
+configure_package_config_file(cmake/stereotoonConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/stereotoonConfig.cmake INSTALL_DESTINATION ${STEREOTOON_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/stereotoonConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/stereotoonConfig.cmake
+  ${CMAKE_BINARY_DIR}/stereotoonConfigVersion.cmake cmake/StereotoonBakeAssets.cmake
+  DESTINATION ${STEREOTOON_CMAKE_DIR})
 endif()

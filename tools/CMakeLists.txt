@@ -20,4 +20,3 @@ target_link_libraries(st_cli PUBLIC ${STEREOTOON_STAGE_LIBS} CLI11::CLI11 nlohma
 
 add_executable(stereotoon main.cpp)
 target_link_libraries(stereotoon PRIVATE st_cli)
-install(TARGETS stereotoon RUNTIME DESTINATION bin)
