@@ -8,6 +8,7 @@
 // with a note and computed later.
 
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -43,8 +44,11 @@ bool ParseDouble(std::string_view tok, double* out) {
   const char* e = b + tok.size();
   if (*b == '+') ++b;  // from_chars does not accept a leading '+'
   auto [ptr, ec] = std::from_chars(b, e, *out);
-  if (ec == std::errc::result_out_of_range) {
-    *out = HUGE_VAL;  // reported as non-finite by the caller
+  if (ec == std::errc::result_out_of_range && ptr == e) {
+    // from_chars says the same for overflow and underflow: strtod tells them apart
+    // (HUGE_VAL, reported as non-finite by the caller, or a tiny value / 0 for underflow).
+    const std::string copy(b, e);
+    *out = std::strtod(copy.c_str(), nullptr);
     return true;
   }
   return ec == std::errc() && ptr == e;
@@ -76,6 +80,8 @@ std::string Printable(std::string_view s) {
 
 Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
                      ReadInfo* info) {
+  ReadInfo local_info;
+  if (!info) info = &local_info;
   Mesh mesh;
   std::vector<Eigen::Vector3d> vn;
   // Per-face-corner normal indices, checked at the end for one-normal-per-vertex.
@@ -124,7 +130,7 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
       if (mesh.positions.size() >= options.max_vertices) {
         return InvalidInput(Where(name, this_line) + "more than " +
                             std::to_string(options.max_vertices) +
-                            " vertices: above the reader's budget (raise it with --max-vertices)");
+                            " vertices: above the reader's budget (ReadOptions::max_vertices)");
       }
       double xyz[3];
       for (int k = 0; k < 3; ++k) {

@@ -1,0 +1,142 @@
+// Mesh readers (lib/mesh/read_*.cpp): parse speed in bytes/s from memory (no disk), on an
+// icosphere of 20·4^7 = 327,680 triangles written in every format. The brief asks >= 10 MB/s.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <string>
+
+#include "mesh/read_mesh.h"
+#include "support/shapes.h"
+
+namespace {
+
+const st::Mesh& Sphere() {
+  static const st::Mesh m = st::test::Icosphere(1.0, 7);
+  return m;
+}
+
+void AppendG(std::string& s, double d) {
+  char b[32];
+  int n = std::snprintf(b, sizeof b, "%.9g", d);
+  s.append(b, static_cast<size_t>(n));
+}
+
+std::string Text(st::MeshFormat f) {
+  const st::Mesh& m = Sphere();
+  std::string s;
+  if (f == st::MeshFormat::kPly) {
+    s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.vertex_count()) +
+        "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+        std::to_string(m.triangle_count()) +
+        "\nproperty list uchar int vertex_indices\nend_header\n";
+  } else if (f == st::MeshFormat::kOff) {
+    s = "OFF\n" + std::to_string(m.vertex_count()) + " " + std::to_string(m.triangle_count()) +
+        " 0\n";
+  } else if (f == st::MeshFormat::kStl) {
+    s = "solid sphere\n";
+    for (const st::Tri& t : m.triangles) {
+      s += "facet normal 0 0 0\n outer loop\n";
+      for (auto v : t) {
+        s += "  vertex ";
+        for (int k = 0; k < 3; ++k) {
+          AppendG(s, m.positions[v][k]);
+          s += k < 2 ? ' ' : '\n';
+        }
+      }
+      s += " endloop\nendfacet\n";
+    }
+    return s + "endsolid sphere\n";
+  }
+  for (const auto& p : m.positions) {
+    if (f == st::MeshFormat::kObj) s += "v ";
+    for (int k = 0; k < 3; ++k) {
+      AppendG(s, p[k]);
+      s += k < 2 ? ' ' : '\n';
+    }
+  }
+  for (const st::Tri& t : m.triangles) {
+    const int base = f == st::MeshFormat::kObj ? 1 : 0;
+    s += f == st::MeshFormat::kObj ? "f " : "3 ";
+    s += std::to_string(t[0] + base) + " " + std::to_string(t[1] + base) + " " +
+         std::to_string(t[2] + base) + "\n";
+  }
+  return s;
+}
+
+std::string BinaryPly() {
+  const st::Mesh& m = Sphere();
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(m.vertex_count()) +
+      "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+      std::to_string(m.triangle_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& p : m.positions) {
+    float f[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+    s.append(reinterpret_cast<const char*>(f), 12);
+  }
+  for (const st::Tri& t : m.triangles) {
+    s += '\x03';
+    s.append(reinterpret_cast<const char*>(t.data()), 12);
+  }
+  return s;
+}
+
+std::string BinaryStl() {
+  const st::Mesh& m = Sphere();
+  std::string s(80, ' ');
+  auto n = static_cast<std::uint32_t>(m.triangle_count());
+  s.append(reinterpret_cast<const char*>(&n), 4);
+  for (const st::Tri& t : m.triangles) {
+    float r[12] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) r[3 + 3 * c + k] = static_cast<float>(m.positions[t[c]][k]);
+    s.append(reinterpret_cast<const char*>(r), 48);
+    s.append(2, '\0');
+  }
+  return s;
+}
+
+void Run(benchmark::State& state, const std::string& bytes, st::MeshFormat f) {
+  for (auto _ : state) {
+    st::Result<st::Mesh> r = st::ReadMeshFromMemory(bytes, f, "bench");
+    if (!r.ok()) state.SkipWithError(r.status().message().c_str());
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes.size()));
+  state.counters["MB"] = static_cast<double>(bytes.size()) / 1e6;
+}
+
+void BM_ReadObj(benchmark::State& s) {
+  static const std::string b = Text(st::MeshFormat::kObj);
+  Run(s, b, st::MeshFormat::kObj);
+}
+void BM_ReadPlyAscii(benchmark::State& s) {
+  static const std::string b = Text(st::MeshFormat::kPly);
+  Run(s, b, st::MeshFormat::kPly);
+}
+void BM_ReadPlyBinary(benchmark::State& s) {
+  static const std::string b = BinaryPly();
+  Run(s, b, st::MeshFormat::kPly);
+}
+void BM_ReadOff(benchmark::State& s) {
+  static const std::string b = Text(st::MeshFormat::kOff);
+  Run(s, b, st::MeshFormat::kOff);
+}
+void BM_ReadStlAscii(benchmark::State& s) {
+  static const std::string b = Text(st::MeshFormat::kStl);
+  Run(s, b, st::MeshFormat::kStl);
+}
+void BM_ReadStlBinary(benchmark::State& s) {
+  static const std::string b = BinaryStl();
+  Run(s, b, st::MeshFormat::kStl);
+}
+
+BENCHMARK(BM_ReadObj)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadPlyAscii)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadPlyBinary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadOff)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadStlAscii)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadStlBinary)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,257 @@
+// PLY reader: hand-written good files (tests/data/good, made by make_mesh_files.py), files
+// built here for every scalar type and byte order, and one bad file per failure mode.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+
+#include "mesh/read_mesh.h"
+#include "read_test_util.h"
+
+namespace st::test {
+namespace {
+
+TEST(ReadPly, AsciiCubeWithExtraElementsAndProperties) {
+  ReadInfo info;
+  Mesh m = ReadGood("cube.ply", &info);
+  ExpectReferenceCube(m);
+  EXPECT_EQ(info.format, MeshFormat::kPly);
+  EXPECT_EQ(info.polygons_triangulated, 6u);
+  EXPECT_FALSE(m.has_normals());
+  // Ascii: the source of a triangle is its line (header 20 lines, material 1, 8 vertices).
+  EXPECT_EQ(m.triangle_source[0], 30u);
+  EXPECT_EQ(m.triangle_source[1], 30u);
+  EXPECT_EQ(m.triangle_source[11], 35u);
+}
+
+TEST(ReadPly, BinaryLittleEndianCube) {
+  Mesh m = ReadGood("cube_le.ply");
+  ExpectReferenceCube(m);
+  // Binary: the source is the face element index.
+  EXPECT_EQ(m.triangle_source[0], 0u);
+  EXPECT_EQ(m.triangle_source[11], 5u);
+}
+
+TEST(ReadPly, BinaryBigEndianDoubleCubeWithVertexIndexName) {
+  ExpectReferenceCube(ReadGood("cube_be.ply"));
+}
+
+TEST(ReadPly, NormalsAreKeptAndNormalized) {
+  ReadInfo info;
+  Mesh m = ReadGood("cube_normals.ply", &info);
+  ExpectReferenceCube(m);
+  ASSERT_TRUE(m.has_normals());
+  EXPECT_TRUE(info.normals_from_file);
+  EXPECT_EQ(info.polygons_triangulated, 0u);
+  for (const auto& n : m.normals) EXPECT_EQ(n, Eigen::Vector3d(0, 0, 1));
+}
+
+// ---- Files built in memory.
+
+std::string Header(const std::string& format, const std::string& xyz_type,
+                   const std::string& count_type, const std::string& index_type, int nv = 3,
+                   int nf = 1) {
+  return "ply\r\nformat " + format + " 1.0\r\nelement vertex " + std::to_string(nv) +
+         "\r\nproperty " + xyz_type + " x\r\nproperty " + xyz_type + " y\r\nproperty " + xyz_type +
+         " z\r\nelement face " + std::to_string(nf) + "\r\nproperty list " + count_type + " " +
+         index_type + " vertex_indices\r\nend_header\r\n";
+}
+
+template <class T>
+void Put(std::string& s, T v, bool big) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big) std::reverse(b, b + sizeof(T));
+  s.append(b, sizeof(T));
+}
+
+// One triangle (0,0,0) (3,0,0) (0,5,0) - small integers, exact in every type - written with
+// coordinate type C, count type N and index type I.
+template <class C, class N, class I>
+std::string Triangle(const std::string& cn, const std::string& nn, const std::string& in,
+                     bool big) {
+  std::string s = Header(big ? "binary_big_endian" : "binary_little_endian", cn, nn, in);
+  const int xyz[9] = {0, 0, 0, 3, 0, 0, 0, 5, 0};
+  for (int v : xyz) Put<C>(s, static_cast<C>(v), big);
+  Put<N>(s, static_cast<N>(3), big);
+  for (int i : {0, 1, 2}) Put<I>(s, static_cast<I>(i), big);
+  return s;
+}
+
+void ExpectTriangle(const std::string& bytes, const std::string& what) {
+  Result<Mesh> r = ReadMeshFromMemory(bytes, MeshFormat::kPly, "mem.ply");
+  ASSERT_TRUE(r.ok()) << what << ": " << r.status().message();
+  ASSERT_EQ(r->vertex_count(), 3u) << what;
+  ASSERT_EQ(r->triangle_count(), 1u) << what;
+  EXPECT_EQ(r->positions[1], Eigen::Vector3d(3, 0, 0)) << what;
+  EXPECT_EQ(r->positions[2], Eigen::Vector3d(0, 5, 0)) << what;
+  EXPECT_EQ(r->triangles[0], (Tri{0, 1, 2})) << what;
+}
+
+TEST(ReadPly, EveryScalarTypeAndByteOrder) {
+  for (bool big : {false, true}) {
+    const std::string o = big ? " big" : " little";
+    ExpectTriangle(Triangle<std::int8_t, std::uint8_t, std::int32_t>("char", "uchar", "int", big),
+                   "char" + o);
+    ExpectTriangle(Triangle<std::uint8_t, std::int8_t, std::uint8_t>("uint8", "int8", "uint8", big),
+                   "uint8" + o);
+    ExpectTriangle(
+        Triangle<std::int16_t, std::uint16_t, std::int16_t>("short", "ushort", "short", big),
+        "short" + o);
+    ExpectTriangle(
+        Triangle<std::uint16_t, std::int16_t, std::uint16_t>("uint16", "int16", "uint16", big),
+        "uint16" + o);
+    ExpectTriangle(Triangle<std::int32_t, std::int32_t, std::uint32_t>("int32", "int", "uint", big),
+                   "int32" + o);
+    ExpectTriangle(
+        Triangle<std::uint32_t, std::uint32_t, std::int32_t>("uint", "uint32", "int32", big),
+        "uint" + o);
+    ExpectTriangle(Triangle<float, std::uint8_t, std::uint32_t>("float32", "uchar", "uint32", big),
+                   "float32" + o);
+    ExpectTriangle(Triangle<double, std::uint8_t, std::int32_t>("float64", "uint8", "int", big),
+                   "float64" + o);
+    ExpectTriangle(Triangle<double, std::uint8_t, std::int32_t>("double", "uint8", "int", big),
+                   "double" + o);
+  }
+  ExpectTriangle(Header("ascii", "short", "int", "ushort") + "0 0 0\n3 0 0\n0 5 0\n3 0 1 2\n",
+                 "ascii short");
+}
+
+TEST(ReadPly, DoubleKeepsAllDigits) {
+  std::string s = Header("binary_little_endian", "double", "uchar", "int");
+  const double v[9] = {0.1, 1e-300, -123456.78901234568, 1, 2, 3, 4, 5, 6.000000000000001};
+  for (double d : v) Put<double>(s, d, false);
+  Put<std::uint8_t>(s, 3, false);
+  for (int i : {0, 1, 2}) Put<std::int32_t>(s, i, false);
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->positions[0], Eigen::Vector3d(v[0], v[1], v[2]));
+  EXPECT_EQ(r->positions[2], Eigen::Vector3d(v[6], v[7], v[8]));
+  // Ascii, shortest round-trip digits.
+  Result<Mesh> a = ReadMeshFromMemory(
+      Header("ascii", "double", "uchar", "int") +
+          "0.1 1e-300 -123456.78901234568 1 2 3\n4 5 6.000000000000001\n3 0 1 2\n",
+      MeshFormat::kPly, "mem.ply");
+  ASSERT_FALSE(a.ok());  // first vertex line has 6 values: one element per line
+  EXPECT_NE(a.status().message().find("mem.ply:10: vertex 0 has more values"), std::string::npos)
+      << a.status().message();
+  a = ReadMeshFromMemory(Header("ascii", "double", "uchar", "int") +
+                             "0.1 1e-300 -123456.78901234568\n1 2 3\n4 5 6.000000000000001\n3 0 "
+                             "1 2\n",
+                         MeshFormat::kPly, "mem.ply");
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  EXPECT_EQ(a->positions[0], r->positions[0]);
+  EXPECT_EQ(a->positions[2], r->positions[2]);
+}
+
+TEST(ReadPly, PolygonsAreFanTriangulated) {
+  std::string s = Header("ascii", "float", "uchar", "int", 5, 2) +
+                  "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 2 0\n5 0 1 2 4 3\n3 0 1 2\n";
+  ReadInfo info;
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply", {}, &info);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->triangle_count(), 4u);
+  EXPECT_EQ(r->triangles[0], (Tri{0, 1, 2}));
+  EXPECT_EQ(r->triangles[1], (Tri{0, 2, 4}));
+  EXPECT_EQ(r->triangles[2], (Tri{0, 4, 3}));
+  EXPECT_EQ(r->triangles[3], (Tri{0, 1, 2}));
+  EXPECT_EQ(info.polygons_triangulated, 1u);
+}
+
+TEST(ReadPly, FacesBeforeVerticesAndListsEverywhere) {
+  // Element order is free; other lists (texture coordinates on faces) are skipped.
+  std::string s =
+      "ply\nformat ascii 1.0\ncomment faces first\nelement face 1\n"
+      "property list uchar float texcoord\nproperty list int int vertex_indices\n"
+      "property uchar flags\nelement vertex 3\nproperty list uchar uchar tags\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n"
+      "6 0 0 1 0 0 1 3 2 1 0 7\n0 0 0 0\n1 9 1 0 0\n2 9 9 0 1 0\n";
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(r->triangles[0], (Tri{2, 1, 0}));
+  EXPECT_EQ(r->positions[2], Eigen::Vector3d(0, 1, 0));
+}
+
+TEST(ReadPly, ZeroLengthNormalDropsNormalsWithNote) {
+  std::string s =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0 0 0 1\n1 0 0 0 0 0\n0 1 0 0 0 1\n3 0 1 2\n";
+  ReadInfo info;
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply", {}, &info);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->has_normals());
+  EXPECT_FALSE(info.normals_from_file);
+  ASSERT_EQ(info.notes.size(), 1u);
+  EXPECT_NE(info.notes[0].find("vertex 1"), std::string::npos) << info.notes[0];
+}
+
+TEST(ReadPly, PartialNormalsIgnoredWithNote) {
+  std::string s =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float nx\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n";
+  ReadInfo info;
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply", {}, &info);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->has_normals());
+  EXPECT_EQ(info.notes.size(), 1u);
+}
+
+TEST(ReadPly, BudgetRefusedBeforeReading) {
+  ReadOptions small;
+  small.max_vertices = 7;
+  Result<Mesh> r = ReadMesh(DataPath("good/cube_le.ply"), small);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("8 vertices, above the reader's budget of 7"),
+            std::string::npos)
+      << r.status().message();
+  small = {};
+  small.max_faces = 11;  // 6 faces pass the header check, the 12 triangles do not
+  r = ReadMesh(DataPath("good/cube_le.ply"), small);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("more than 11 triangles"), std::string::npos)
+      << r.status().message();
+}
+
+TEST(ReadPly, BinaryTrailingBytesAreNoted) {
+  std::string s = Triangle<float, std::uint8_t, std::int32_t>("float", "uchar", "int", false);
+  s += "\n";
+  ReadInfo info;
+  Result<Mesh> r = ReadMeshFromMemory(s, MeshFormat::kPly, "mem.ply", {}, &info);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(info.notes.size(), 1u);
+  EXPECT_NE(info.notes[0].find("1 byte(s)"), std::string::npos);
+}
+
+// ---- One bad file per failure mode.
+
+class ReadPlyBad : public ::testing::TestWithParam<BadFile> {};
+TEST_P(ReadPlyBad, RefusedWithLocation) {
+  ExpectBadFile(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, ReadPlyBad,
+    ::testing::Values(
+        BadFile{"bad_magic.ply", ":1: ", "not a PLY file"},
+        BadFile{"bad_format.ply", ":2: ", "unknown PLY format 'binary_middle_endian'"},
+        BadFile{"missing_end_header.ply", ":9: ", "'end_header' missing"},
+        BadFile{"unknown_property_type.ply", ":5: ", "unknown property type 'real'"},
+        BadFile{"vertex_count_lies.ply", ":13: ", "vertex 3 has more values than the header"},
+        BadFile{"face_index_out_of_range.ply", ":13: ", "face 0 uses vertex 3"},
+        BadFile{"two_corner_face.ply", ":13: ", "face 0 has 2 corner(s)"},
+        BadFile{"nan_coordinate.ply", ":11: ", "vertex 1 has a non-finite coordinate y = nan"},
+        BadFile{"trailing_garbage.ply", ":14: ", "after the last element"},
+        BadFile{"no_face_element.ply", ": ", "no 'face' element"},
+        BadFile{"huge_count.ply", ":3: ", "4000000000 vertices, above the reader's budget"},
+        BadFile{"count_exceeds_file.ply", ": vertex 3 of 50000000 (byte offset 36", "truncated"},
+        BadFile{"binary_truncated.ply", ": face 5 of 6 (byte offset 181", "truncated"},
+        BadFile{"binary_truncated_vertices.ply", ": vertex 5 of 8 (byte offset 60", "truncated"},
+        BadFile{"binary_index_out_of_range.ply", ": face 4 ", "uses vertex 8"},
+        BadFile{"binary_inf.ply", ": vertex 6 ", "non-finite coordinate x = inf"}),
+    [](const auto& p) { return BadFileTestName(p); });
+
+}  // namespace
+}  // namespace st::test

@@ -1,0 +1,125 @@
+// STL reader: ascii and binary cubes (tests/data/good, make_mesh_files.py), welding rules,
+// binary/ascii detection, and one bad file per failure mode.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "mesh/read_mesh.h"
+#include "read_test_util.h"
+
+namespace st::test {
+namespace {
+
+TEST(ReadStl, AsciiCubeIsWeldedInOrderOfFirstAppearance) {
+  ReadInfo info;
+  Mesh m = ReadGood("cube_ascii.stl", &info);
+  ExpectReferenceCube(m);
+  EXPECT_EQ(info.format, MeshFormat::kStl);
+  EXPECT_FALSE(m.has_normals());
+  // Source of a triangle: the line of its "facet" keyword (7 lines per facet after "solid").
+  EXPECT_EQ(m.triangle_source[0], 2u);
+  EXPECT_EQ(m.triangle_source[1], 9u);
+}
+
+TEST(ReadStl, BinaryCubeWhoseHeaderStartsWithSolid) {
+  Mesh m = ReadGood("cube_binary.stl");
+  ExpectReferenceCube(m);
+  EXPECT_EQ(m.triangle_source[0], 0u);
+  EXPECT_EQ(m.triangle_source[11], 11u);
+}
+
+struct Facet {
+  float n[3];
+  float v[9];
+};
+
+std::string Binary(const std::vector<Facet>& facets, const std::string& header = "x") {
+  std::string s = header;
+  s.resize(80, ' ');
+  std::uint32_t n = static_cast<std::uint32_t>(facets.size());
+  s.append(reinterpret_cast<const char*>(&n), 4);
+  for (const Facet& f : facets) {
+    s.append(reinterpret_cast<const char*>(f.n), 12);
+    s.append(reinterpret_cast<const char*>(f.v), 36);
+    s.append(2, '\0');
+  }
+  return s;
+}
+
+TEST(ReadStl, WeldsExactlyEqualCoordinatesOnlyAndMinusZeroIsZero) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Facet> f = {
+      // File normals are ignored (nan here) and never checked.
+      {{nan, nan, nan}, {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+      // -0.0 welds with 0.0; 1.0000001f is a different point from 1.
+      {{0, 0, 1}, {-0.0f, 1, -0.0f, 1, 0, 0, 1.0000001f, 1, 0}},
+  };
+  Result<Mesh> r = ReadMeshFromMemory(Binary(f), MeshFormat::kStl, "mem.stl");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->vertex_count(), 4u);
+  EXPECT_EQ(r->triangles[0], (Tri{0, 1, 2}));
+  EXPECT_EQ(r->triangles[1], (Tri{2, 1, 3}));
+  EXPECT_FALSE(std::signbit(r->positions[2][0]));
+  EXPECT_EQ(r->positions[3], Eigen::Vector3d(static_cast<double>(1.0000001f), 1, 0));
+  EXPECT_FALSE(r->has_normals());
+}
+
+TEST(ReadStl, AsciiDetailsMultipleSolidsCaseAndNanNormals) {
+  const std::string a =
+      "solid first part\n"
+      "facet normal nan nan nan\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+      "endloop\nendfacet\nendsolid first part\n"
+      "SOLID second\n  FACET NORMAL 0 0 1 OUTER LOOP VERTEX 1 0 0 VERTEX 1 1 0 VERTEX 0 1 0\n"
+      "  ENDLOOP ENDFACET\nENDSOLID";
+  Result<Mesh> r = ReadMeshFromMemory(a, MeshFormat::kStl, "mem.stl");
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->vertex_count(), 4u);
+  ASSERT_EQ(r->triangle_count(), 2u);
+  EXPECT_EQ(r->triangles[1], (Tri{1, 3, 2}));
+  EXPECT_EQ(r->triangle_source[1], 11u);
+}
+
+TEST(ReadStl, AsciiThatLooksLikeNothingElse) {
+  // Exactly 84 + 50 n bytes decides binary even for ascii-looking text; otherwise ascii wins
+  // only when "facet" or "endsolid" follows the solid line.
+  std::string a = "solid s\nendsolid s\n";
+  Result<Mesh> r = ReadMeshFromMemory(a, MeshFormat::kStl, "mem.stl");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("no facets"), std::string::npos) << r.status().message();
+}
+
+TEST(ReadStl, BudgetOnFacetCount) {
+  ReadOptions small;
+  small.max_faces = 11;
+  Result<Mesh> r = ReadMesh(DataPath("good/cube_binary.stl"), small);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("12 facets, above the reader's budget of 11"),
+            std::string::npos)
+      << r.status().message();
+  r = ReadMesh(DataPath("good/cube_ascii.stl"), small);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("more than 11 facets"), std::string::npos)
+      << r.status().message();
+}
+
+class ReadStlBad : public ::testing::TestWithParam<BadFile> {};
+TEST_P(ReadStlBad, RefusedWithLocation) {
+  ExpectBadFile(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, ReadStlBad,
+    ::testing::Values(
+        BadFile{"binary_truncated.stl", ": binary STL header",
+                "should be 84 + 50 x 12 = 684 bytes, but it is 664 bytes"},
+        BadFile{"huge_count.stl", ": binary STL header",
+                "declares 4000000000 facets, so the file should be 84 + 50 x 4000000000"},
+        BadFile{"binary_nan.stl", ": facet 5 (byte offset 334)", "non-finite coordinate y = nan"},
+        BadFile{"ascii_missing_endloop.stl", ":14: ", "expected 'endloop' after the third vertex"},
+        BadFile{"nan_coordinate.stl", ":6: ", "facet 0 corner 2 has a non-finite coordinate"},
+        BadFile{"ascii_no_endsolid.stl", ":16: ", "expected 'endsolid'"},
+        BadFile{"too_short.stl", ": 14 bytes", "too short for a binary STL"}),
+    [](const auto& p) { return BadFileTestName(p); });
+
+}  // namespace
+}  // namespace st::test
