@@ -67,9 +67,10 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
     return io.Fail({Code::kUsage, "--smooth-iterations must be >= 0, got " +
                                       std::to_string(s.smooth_iterations)});
   if (s.subdivide < 0 || s.subdivide > 6)
-    return io.Fail({Code::kUsage, "--subdivide must be in 0..6 (each step multiplies the "
-                                  "triangles by 4), got " +
-                                      std::to_string(s.subdivide)});
+    return io.Fail({Code::kUsage,
+                    "--subdivide must be in 0..6 (each step multiplies the "
+                    "triangles by 4), got " +
+                        std::to_string(s.subdivide)});
   const auto t0 = Clock::now();
   LoadOptions lo;
   lo.repair.strict = s.strict;

@@ -8,6 +8,12 @@
 // Preconditions: a repaired mesh (load_mesh.h): no degenerate or duplicate triangles,
 // edge- and vertex-manifold, consistently oriented. Open meshes are fine.
 // Results are bit-identical for any thread count.
+//
+// Normals: Mesh::normals when present (normalised); otherwise Max's weights (JGT 1999), and
+// at boundary vertices the normal of a local quadratic height-field fit (docs/curvature.md).
+// Areas: Meyer et al. 2003 mixed Voronoi areas. Never NaN/inf: unreferenced vertices are
+// all zeros; needle faces whose fit is ill-conditioned cast no vote; see `report`.
+// Cost: ~0.5 µs per face single-threaded, ~215 B per face of scratch (docs/benchmarks.md).
 
 #include <Eigen/Core>
 #include <vector>
@@ -28,6 +34,16 @@ struct CurvatureField {
   std::vector<double> area;             // Voronoi (mixed) area
   std::vector<double> K;                // k1 * k2
   std::vector<double> K_smooth;         // smoothed K
+  // What the stage had to work around (docs/curvature.md, "Degenerate input"). Additive
+  // to the lead's API: for -v and tests; the values above never hold NaN or inf.
+  struct Report {
+    std::size_t unreferenced_vertices = 0;  // in no triangle: every output zero
+    std::size_t boundary_vertices = 0;      // on an edge with one triangle: one-sided estimate
+    std::size_t faces_skipped = 0;          // ill-conditioned fit (needle): no curvature vote
+    std::size_t vertices_without_fit = 0;   // referenced, but every face skipped: k = 0
+    std::size_t values_sanitized = 0;       // non-finite results replaced by 0 (should be 0)
+    bool normals_from_mesh = false;         // Mesh::normals used instead of computed ones
+  } report;
 };
 
 CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& options = {});

@@ -1,0 +1,673 @@
+// Curvature stage: Rusinkiewicz, "Estimating Curvatures and Their Derivatives on Triangle
+// Meshes" (3DPVT 2004), as the thesis uses it (§3.4 for the sign of K that drives the
+// segmentation, §4.5.1 for the curvature and its derivative that drive apparent ridges).
+// docs/curvature.md is the long form of the decisions commented here.
+//
+// Structure: every pass is either per face (each face writes only its own slots) or per
+// vertex (each vertex gathers the contributions of its faces, listed in increasing face
+// index by a vertex->face adjacency built once). No scatter, no atomics, no floating-point
+// reduction across threads: results are bit-identical for any thread count (lib/core/parallel.h).
+
+#include "curvature/curvature.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace st {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Index = std::int64_t;  // OpenMP loop counters
+
+// Fixed-size symmetric positive definite solve by Cholesky. Only the upper triangle
+// (A[i][j], j >= i) is read, and every entry read is one the caller filled: this is where
+// trimesh2's ldltdc shortcut went wrong (it read the lower triangle before filling it,
+// biasing k1/k2 by ~7% on non-isosceles triangles), so we do not take shortcuts here.
+// Returns false when a pivot falls below `rel_tol` times the largest diagonal entry: the
+// least-squares system is rank-deficient for practical purposes (needle triangles).
+template <int N>
+bool SolveSpd(double (&A)[N][N], const double (&rhs)[N], double (&x)[N], double rel_tol) {
+  double max_diag = 0;
+  for (int i = 0; i < N; ++i) max_diag = std::max(max_diag, A[i][i]);
+  if (!(max_diag > 0) || !std::isfinite(max_diag)) return false;
+  const double tol = rel_tol * max_diag;
+  double L[N][N] = {};
+  for (int j = 0; j < N; ++j) {
+    double d = A[j][j];
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > tol)) return false;
+    L[j][j] = std::sqrt(d);
+    for (int i = j + 1; i < N; ++i) {
+      double s = A[j][i];  // symmetric: A[i][j] == A[j][i], upper triangle filled
+      for (int k = 0; k < j; ++k) s -= L[i][k] * L[j][k];
+      L[i][j] = s / L[j][j];
+    }
+  }
+  double y[N];
+  for (int i = 0; i < N; ++i) {
+    double s = rhs[i];
+    for (int k = 0; k < i; ++k) s -= L[i][k] * y[k];
+    y[i] = s / L[i][i];
+  }
+  for (int i = N - 1; i >= 0; --i) {
+    double s = y[i];
+    for (int k = i + 1; k < N; ++k) s -= L[k][i] * x[k];
+    x[i] = s / L[i][i];
+  }
+  return true;
+}
+
+// Both per-face normal-equation matrices below are tridiagonal and symmetric positive
+// definite: solved by LDLᵀ (Thomas' algorithm) with N divisions and no square roots; every
+// entry used is one the caller set. Same pivot test as SolveSpd.
+template <int N>
+bool SolveTridiagonalSpd(const double (&a)[N], const double (&b)[N - 1], const double (&rhs)[N],
+                         double (&x)[N], double rel_tol) {
+  double max_diag = 0;
+  for (int i = 0; i < N; ++i) max_diag = std::max(max_diag, a[i]);
+  if (!(max_diag > 0) || !std::isfinite(max_diag)) return false;
+  const double tol = rel_tol * max_diag;
+  double inv_d[N], l[N], y[N];
+  double d = a[0];
+  if (!(d > tol)) return false;
+  inv_d[0] = 1 / d;
+  y[0] = rhs[0];
+  for (int i = 1; i < N; ++i) {
+    l[i] = b[i - 1] * inv_d[i - 1];
+    d = a[i] - l[i] * b[i - 1];
+    if (!(d > tol)) return false;
+    inv_d[i] = 1 / d;
+    y[i] = rhs[i] - l[i] * y[i - 1];
+  }
+  x[N - 1] = y[N - 1] * inv_d[N - 1];
+  for (int i = N - 2; i >= 0; --i) x[i] = y[i] * inv_d[i] - l[i + 1] * x[i + 1];
+  return true;
+}
+
+// A unit vector perpendicular to unit `n` (used only when the preferred edge is parallel
+// to the normal, which a sane mesh never produces).
+Vec3 AnyPerpendicular(const Vec3& n) {
+  Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  return n.cross(a).normalized();
+}
+
+// The coefficients expressing the frame (tu, tv) (orthonormal, normal tn) in the frame
+// (fu, fv) (orthonormal, normal fn) after rotating the former into the latter's plane by
+// the smallest rotation taking tn to fn (Rusinkiewicz §3, "the coordinate systems must be
+// rotated to be coplanar"). For x ⊥ tn that rotation is x - (x·fn)/(1 + tn·fn) (tn + fn).
+// Output: rtu = u1 fu + v1 fv, rtv = u2 fu + v2 fv (in-plane components).
+struct FrameMap {
+  double u1, v1, u2, v2;
+};
+// Expanded with s·fu = (tn·fu)/(1 + d) (fn ⊥ fu): nine dot products, no temporaries; this
+// runs 3× per face in three passes and dominates the profile.
+[[gnu::always_inline]] inline FrameMap MapFrame(const Vec3& tu, const Vec3& tv, const Vec3& tn,
+                                                const Vec3& fu, const Vec3& fv, const Vec3& fn) {
+  const double d = tn.dot(fn);
+  if (!(d > -1 + 1e-12)) {
+    // Opposite normals (a fold): any half turn about an in-plane axis will do; keep tu.
+    return {tu.dot(fu), tu.dot(fv), -tv.dot(fu), -tv.dot(fv)};
+  }
+  const double q = 1 / (1 + d);
+  const double a = tu.dot(fn) * q, b = tv.dot(fn) * q;
+  const double nu = tn.dot(fu), nv = tn.dot(fv);
+  return {tu.dot(fu) - a * nu, tu.dot(fv) - a * nv, tv.dot(fu) - b * nu, tv.dot(fv) - b * nv};
+}
+
+// Second fundamental form (ku, kuv, kv) given in the "from" frame, expressed in the frame
+// whose vectors have coordinates m.(u1,v1), m.(u2,v2) there: II' = J II Jᵀ.
+void MapTensor(const FrameMap& m, double ku, double kuv, double kv, double& nu, double& nuv,
+               double& nv) {
+  nu = ku * m.u1 * m.u1 + 2 * kuv * m.u1 * m.v1 + kv * m.v1 * m.v1;
+  nuv = ku * m.u1 * m.u2 + kuv * (m.u1 * m.v2 + m.v1 * m.u2) + kv * m.v1 * m.v2;
+  nv = ku * m.u2 * m.u2 + 2 * kuv * m.u2 * m.v2 + kv * m.v2 * m.v2;
+}
+
+// The symmetric cubic form C (C_uuu, C_uuv, C_uvv, C_vvv) likewise: C'_ijk = C(e_i, e_j, e_k)
+// with e_1 = (u1, v1), e_2 = (u2, v2) (Rusinkiewicz §4).
+Eigen::Vector4d MapCubic(const FrameMap& m, const Eigen::Vector4d& c) {
+  const double a = c[0], b = c[1], cc = c[2], d = c[3];
+  const double u1 = m.u1, v1 = m.v1, u2 = m.u2, v2 = m.v2;
+  return {a * u1 * u1 * u1 + 3 * b * u1 * u1 * v1 + 3 * cc * u1 * v1 * v1 + d * v1 * v1 * v1,
+          a * u1 * u1 * u2 + b * (u1 * u1 * v2 + 2 * u1 * v1 * u2) +
+              cc * (v1 * v1 * u2 + 2 * u1 * v1 * v2) + d * v1 * v1 * v2,
+          a * u1 * u2 * u2 + b * (2 * u1 * u2 * v2 + v1 * u2 * u2) +
+              cc * (u1 * v2 * v2 + 2 * v1 * u2 * v2) + d * v1 * v2 * v2,
+          a * u2 * u2 * u2 + 3 * b * u2 * u2 * v2 + 3 * cc * u2 * v2 * v2 + d * v2 * v2 * v2};
+}
+
+struct FaceFrame {
+  Vec3 t, n;  // t along edge 0 (p2 - p1), n the unit face normal; b = n × t
+  Vec3 b() const { return n.cross(t); }
+};
+
+// Pivot threshold for the per-face fits, relative to the largest diagonal entry. The
+// systems scale with edge length²; a triangle whose height is ~1e-5 of its longest edge
+// reaches it (docs/curvature.md, "Degenerate input").
+constexpr double kPivotTol = 1e-10;
+
+// Boundary-normal fit: quadratic height field (5 unknowns); k-rings grow from the two-ring
+// up to kMaxRings until at least kMinFitPoints neighbours. Measured: larger neighbourhoods
+// or a cubic fit are worse on a cylinder rim (the height field over a tilted plane is not
+// polynomial); fewer points leave corners in a single triangle 40% off on a saddle.
+constexpr int kFit = 5;
+constexpr std::size_t kMinFitPoints = 9;
+constexpr int kMaxRings = 4;
+
+// Storage that is fully written by a parallel pass before it is read: no value
+// initialisation, so pages are first touched by the worker threads, not by a serial memset
+// (page faults cost ~10 µs each on the benchmark VM: a measurable share of the run time).
+// Large buffers also ask for transparent huge pages (the VM's THP mode is "madvise"): one
+// fault per 2 MB instead of 512. Advisory only; a no-op where unsupported. The measured
+// effect is in docs/benchmarks.md ("## Curvature").
+void AdviseHugePages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  if (bytes < 2 * kHuge) return;
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t b = (a + kHuge - 1) & ~(kHuge - 1), e = (a + bytes) & ~(kHuge - 1);
+  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+template <class T>
+std::unique_ptr<T[]> Uninit(std::size_t n) {
+  std::unique_ptr<T[]> p(new T[n]);
+  AdviseHugePages(p.get(), n * sizeof(T));
+  return p;
+}
+
+// Output vectors: reserve, advise, then size (Eigen types: no initialisation; doubles are
+// zeroed by resize, after the advice).
+template <class T>
+void Prepare(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+  AdviseHugePages(v.data(), n * sizeof(T));
+  v.resize(n);
+}
+
+// The one-ring of v (sorted, unique, without v) into buf (room for 2 × its face count);
+// returns its length. `boundary` is set when a neighbour is seen once: it lies across an edge
+// with a single triangle.
+std::uint32_t GatherRing(const std::uint32_t* vf_off, const std::uint32_t* vf,
+                         const std::vector<Tri>& T, std::size_t v, std::uint32_t* buf,
+                         bool* boundary) {
+  std::uint32_t len = 0;
+  for (std::uint32_t i = vf_off[v]; i < vf_off[v + 1]; ++i) {
+    const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
+    buf[len++] = T[f][(k + 1) % 3];
+    buf[len++] = T[f][(k + 2) % 3];
+  }
+  std::sort(buf, buf + len);
+  std::uint32_t w = 0;
+  bool bnd = false;
+  for (std::uint32_t i = 0; i < len;) {
+    std::uint32_t j = i;
+    while (j < len && buf[j] == buf[i]) ++j;
+    bnd = bnd || j - i == 1;
+    buf[w++] = buf[i];
+    i = j;
+  }
+  if (boundary) *boundary = bnd;
+  return w;
+}
+
+}  // namespace
+
+CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& options) {
+  const std::size_t nv = mesh.positions.size();
+  const std::size_t nf = mesh.triangles.size();
+  const auto& P = mesh.positions;
+  const auto& T = mesh.triangles;
+  CurvatureField out;
+  auto& R = out.report;
+
+  // ---- vertex -> corners (3f + k), in increasing face order (counting sort, serial O(F)).
+  std::vector<std::uint32_t> vf_off_v(nv + 1, 0);
+  std::uint32_t* vf_off = vf_off_v.data();
+  const auto vf_own = Uninit<std::uint32_t>(3 * nf);
+  std::uint32_t* vf = vf_own.get();
+  for (const Tri& t : T)
+    for (int k = 0; k < 3; ++k) {
+      assert(t[k] < nv);
+      ++vf_off[t[k] + 1];
+    }
+  std::uint32_t max_faces = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    max_faces = std::max(max_faces, vf_off[v + 1]);
+    vf_off[v + 1] += vf_off[v];
+  }
+  {
+    std::vector<std::uint32_t> fill(vf_off, vf_off + nv);
+    for (std::size_t f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) vf[fill[T[f][k]]++] = static_cast<std::uint32_t>(3 * f + k);
+  }
+  const std::size_t ring_cap = 2 * static_cast<std::size_t>(max_faces);
+
+  // ---- boundary flags (one-rings are gathered on the fly where needed, not stored).
+  const auto boundary = Uninit<std::uint8_t>(nv);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> buf(ring_cap);
+#pragma omp for schedule(static)
+    for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+      bool b = false;
+      GatherRing(vf_off, vf, T, vi, buf.data(), &b);
+      boundary[vi] = b;
+    }
+  }
+
+  // ---- per face: frame and Meyer et al. 2003 mixed ("Voronoi") corner areas (their §3.3,
+  // Fig. 4): non-obtuse triangle: the Voronoi region, (|PR|² cot Q + |PQ|² cot R) / 8;
+  // obtuse triangle: half the area at the obtuse corner, a quarter at the others. Each sums
+  // to the face area, so the vertex areas tile the surface. Zero-area faces get zeros.
+  const auto frame = Uninit<FaceFrame>(nf);
+  const auto corner_area = Uninit<std::array<double, 3>>(nf);
+#pragma omp parallel for schedule(static)
+  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
+    const Tri& t = T[fi];
+    const Vec3 e[3] = {P[t[2]] - P[t[1]], P[t[0]] - P[t[2]], P[t[1]] - P[t[0]]};
+    const Vec3 c = e[0].cross(e[1]);
+    const double c_norm = c.norm();
+    FaceFrame& fr = frame[fi];
+    const double e0n = e[0].norm();
+    if (c_norm > 0 && e0n > 0 && std::isfinite(c_norm)) {
+      fr.t = e[0] / e0n;
+      fr.n = c / c_norm;
+    } else {
+      fr.t = fr.n = Vec3::Zero();
+    }
+    const double area = 0.5 * c_norm;
+    auto& ca = corner_area[fi];
+    ca = {0, 0, 0};
+    if (!(area > 0) || !std::isfinite(area)) continue;
+    // e[j] runs from corner j+1 to j+2, so the edges leaving corner k are e[k+2] and
+    // -e[k+1]; dot[k] is their dot product (2 area · cot of the angle at k).
+    double dot[3], l2[3];
+    for (int k = 0; k < 3; ++k) {
+      dot[k] = -e[(k + 1) % 3].dot(e[(k + 2) % 3]);
+      l2[k] = e[k].squaredNorm();  // length² of the edge opposite corner k
+    }
+    int obtuse = -1;
+    for (int k = 0; k < 3; ++k)
+      if (dot[k] < 0) obtuse = k;
+    if (obtuse >= 0) {
+      for (int k = 0; k < 3; ++k) ca[k] = (k == obtuse ? 0.5 : 0.25) * area;
+    } else {
+      // cot(angle at k) = dot[k] / (2 area).
+      const double s = 1.0 / (8 * 2 * area);
+      for (int k = 0; k < 3; ++k) {
+        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        // Edge k–k1 is opposite k2, edge k–k2 opposite k1.
+        ca[k] = s * (l2[k2] * dot[k2] + l2[k1] * dot[k1]);
+      }
+    }
+  }
+
+  // ---- per vertex: normal and area.
+  // Normals (when the mesh has none): Max 1999 weights, as trimesh2: each face adds
+  // (a × b) / (|a|² |b|²) for the two edges a, b leaving the vertex, which is exact for
+  // vertices on a sphere. Fallback when that sum vanishes: area weights (plain a × b).
+  Prepare(out.normal, nv);  // Eigen vectors: no initialisation, written below
+  Prepare(out.area, nv);
+  const auto referenced = Uninit<std::uint8_t>(nv);
+  R.normals_from_mesh = mesh.has_normals();
+#pragma omp parallel for schedule(static)
+  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+    const std::uint32_t b = vf_off[vi], e = vf_off[vi + 1];
+    out.normal[vi].setZero();
+    out.area[vi] = 0;
+    referenced[vi] = 0;
+    if (b == e) continue;
+    double area = 0;
+    Vec3 nmax = Vec3::Zero(), narea = Vec3::Zero();
+    for (std::uint32_t i = b; i < e; ++i) {
+      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
+      area += corner_area[f][k];
+      const Vec3 a = P[T[f][(k + 1) % 3]] - P[vi], c = P[T[f][(k + 2) % 3]] - P[vi];
+      const Vec3 x = a.cross(c);
+      const double w = a.squaredNorm() * c.squaredNorm();
+      narea += x;
+      if (w > 0) nmax += x / w;
+    }
+    Vec3 n = Vec3::Zero();
+    if (R.normals_from_mesh) n = mesh.normals[vi];
+    double len = n.norm();
+    if (!(len > 0) || !std::isfinite(len)) {
+      n = nmax;
+      len = n.norm();
+    }
+    if (!(len > 0) || !std::isfinite(len)) {
+      n = narea;
+      len = n.norm();
+    }
+    out.area[vi] = area;
+    if (!(len > 0) || !std::isfinite(len)) continue;  // no usable normal: stays all zeros
+    n /= len;
+    out.normal[vi] = n;
+    referenced[vi] = 1;
+  }
+
+  // ---- boundary normals (computed normals only). A one-sided fan makes the Max normal
+  // O(h) wrong, and since the fit below divides normal differences by edge lengths, that
+  // is an O(1) curvature error at the boundary and in the next row (measured: K off by 50%
+  // and 25% on a saddle patch). Instead: least-squares height field z = d x + e y + a x² +
+  // b xy + c y² through the vertex over its two-ring (or more), in the tangent frame of the Max
+  // normal; the fitted gradient gives the normal with O(h²) error (docs/curvature.md).
+  if (!R.normals_from_mesh) {
+#pragma omp parallel
+    {
+      std::vector<std::uint32_t> two, buf(ring_cap);  // per thread, rebuilt per vertex
+#pragma omp for schedule(static)
+      for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+        if (!boundary[vi] || !referenced[vi]) continue;
+        // Grow k-rings from the vertex: at least the two-ring, more (up to the four-ring)
+        // until 12 points, so that corners in a single triangle still get a sound fit.
+        two.assign(1, static_cast<std::uint32_t>(vi));
+        for (int k = 0; k < kMaxRings && (k < 2 || two.size() < kMinFitPoints + 1); ++k) {
+          const std::size_t end = two.size();
+          for (std::size_t i = 0; i < end; ++i) {
+            const std::uint32_t len = GatherRing(vf_off, vf, T, two[i], buf.data(), nullptr);
+            two.insert(two.end(), buf.data(), buf.data() + len);
+          }
+          std::sort(two.begin(), two.end());
+          two.erase(std::unique(two.begin(), two.end()), two.end());
+        }
+        const Vec3 n0 = out.normal[vi];
+        const Vec3 u = AnyPerpendicular(n0), v = n0.cross(u);
+        double h = 0;
+        for (std::uint32_t q : two) h = std::max(h, (P[q] - P[vi]).norm());
+        if (!(h > 0) || two.size() < kMinFitPoints + 1) continue;  // keep the Max normal
+        double A[kFit][kFit] = {}, m[kFit] = {}, x[kFit];
+        for (std::uint32_t q : two) {
+          if (q == static_cast<std::uint32_t>(vi)) continue;
+          const Vec3 d = (P[q] - P[vi]) / h;
+          const double px = d.dot(u), py = d.dot(v), pz = d.dot(n0);
+          const double row[kFit] = {px, py, px * px, px * py, py * py};
+          for (int a = 0; a < kFit; ++a) {
+            for (int c = a; c < kFit; ++c) A[a][c] += row[a] * row[c];
+            m[a] += row[a] * pz;
+          }
+        }
+        if (!SolveSpd<kFit>(A, m, x, 1e-12)) continue;
+        Vec3 n = n0 - x[0] * u - x[1] * v;
+        const double len = n.norm();
+        if (!(len > 0) || !std::isfinite(len)) continue;
+        n /= len;
+        if (n.dot(n0) < 0.5) continue;  // implausible fit (sheet folds over): keep Max
+        out.normal[vi] = n;
+      }
+    }
+  }
+
+  // ---- per face: least-squares second fundamental form from the normal differences along
+  // the three edges (Rusinkiewicz §3, eq. 4): II · (e·t, e·b) = (Δn·t, Δn·b) for each edge
+  // e from corner next(j) to prev(j) with Δn = n_prev - n_next; unknowns (e, f, g) of
+  // II = [e f; f g]. With outward normals Δn points along e on a sphere, hence k > 0 where
+  // convex (interfaces.md). The 3×3 normal equations are solved in full (all entries set).
+  // Per-face tensor: II (first three entries) until the derivative pass overwrites it with
+  // the cubic C (which needs only the vertex tensors): one array instead of two.
+  const auto ften = Uninit<Eigen::Vector4d>(nf);
+  const auto face_ok = Uninit<std::uint8_t>(nf);
+#pragma omp parallel for schedule(static)
+  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
+    const Tri& t = T[fi];
+    const FaceFrame& fr = frame[fi];
+    ften[fi].setZero();
+    face_ok[fi] = 0;
+    if (fr.n.isZero(0) || !referenced[t[0]] || !referenced[t[1]] || !referenced[t[2]]) continue;
+    const Vec3 fb = fr.b();
+    double A[3][3] = {}, m[3] = {}, x[3];
+    for (int j = 0; j < 3; ++j) {
+      const int nx = (j + 1) % 3, pv = (j + 2) % 3;
+      const Vec3 e = P[t[pv]] - P[t[nx]];
+      const Vec3 dn = out.normal[t[pv]] - out.normal[t[nx]];
+      const double u = e.dot(fr.t), v = e.dot(fb);
+      const double dnu = dn.dot(fr.t), dnv = dn.dot(fb);
+      A[0][0] += u * u;
+      A[0][1] += u * v;
+      A[2][2] += v * v;
+      m[0] += dnu * u;
+      m[1] += dnu * v + dnv * u;
+      m[2] += dnv * v;
+    }
+    // A = [w00 w01 0; w01 w00+w22 w01; 0 w01 w22]: tridiagonal.
+    const double diag[3] = {A[0][0], A[0][0] + A[2][2], A[2][2]};
+    const double off[2] = {A[0][1], A[0][1]};
+    if (!SolveTridiagonalSpd<3>(diag, off, m, x, kPivotTol)) continue;
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) continue;
+    ften[fi] = {x[0], x[1], x[2], 0};
+    face_ok[fi] = 1;
+  }
+
+  // ---- per vertex: rotate each face's tensor into the vertex frame, average with the
+  // corner's Voronoi area as weight (Rusinkiewicz §3, "per-vertex curvature"), then
+  // diagonalize: k1, k2 with |k1| >= |k2|, d2 = n × d1 (interfaces.md).
+  Prepare(out.k1, nv);
+  Prepare(out.k2, nv);
+  Prepare(out.d1, nv);
+  Prepare(out.d2, nv);
+  const auto vertex_ok = Uninit<std::uint8_t>(nv);
+  // Per corner (3f + k): the frame map between its vertex and face f, computed once here and
+  // reused by both derivative passes. It first relates the initial vertex frame (u, v) to
+  // the face frame and is then turned into the principal frame (d1, d2) by the in-plane
+  // rotation from the diagonalisation: rows = R d1, R d2 in face coordinates (t, b), R the
+  // rotation taking the vertex normal to the face normal. (R maps n × d1 to n_f × R d1, so
+  // rotating the rows is exact.) Only corners of faces with a fit are written or read.
+  const auto cmap = Uninit<FrameMap>(3 * nf);
+#pragma omp parallel for schedule(static)
+  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+    out.k1[vi] = out.k2[vi] = 0;
+    out.d1[vi].setZero();
+    out.d2[vi].setZero();
+    vertex_ok[vi] = 0;
+    if (!referenced[vi]) continue;
+    const Vec3& n = out.normal[vi];
+    // Initial tangent frame from the first face's edge leaving the vertex (any tangent
+    // works; the choice only has to be deterministic).
+    Vec3 u;
+    {
+      const std::uint32_t f = vf[vf_off[vi]] / 3, k = vf[vf_off[vi]] % 3;
+      u = (P[T[f][(k + 1) % 3]] - P[vi]).cross(n);
+      const double ul = u.norm();
+      u = ul > 0 ? Vec3(u / ul) : AnyPerpendicular(n);
+    }
+    const Vec3 v = n.cross(u);
+    double su = 0, suv = 0, sv = 0, wsum = 0;
+    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
+      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
+      if (!face_ok[f]) continue;
+      const double w = corner_area[f][k];
+      const FaceFrame& fr = frame[f];
+      const FrameMap map = MapFrame(u, v, n, fr.t, fr.b(), fr.n);
+      cmap[vf[i]] = map;
+      double a, b, c;
+      MapTensor(map, ften[f][0], ften[f][1], ften[f][2], a, b, c);
+      su += w * a;
+      suv += w * b;
+      sv += w * c;
+      wsum += w;
+    }
+    if (!(wsum > 0)) {
+      // Every face skipped: no curvature evidence; k = 0 with the initial frame.
+      out.d1[vi] = u;
+      out.d2[vi] = n.cross(u);
+      continue;
+    }
+    su /= wsum;
+    suv /= wsum;
+    sv /= wsum;
+    // Jacobi rotation of the symmetric 2×2 [su suv; suv sv].
+    double cs = 1, sn = 0, tt = 0;
+    if (suv != 0) {
+      const double h = 0.5 * (sv - su) / suv;
+      tt = (h < 0 ? -1.0 : 1.0) / (std::abs(h) + std::sqrt(1 + h * h));
+      cs = 1 / std::sqrt(1 + tt * tt);
+      sn = tt * cs;
+    }
+    double k1 = su - tt * suv, k2 = sv + tt * suv;
+    double al = cs, be = -sn;  // d1 = al u + be v, hence d2 = n × d1 = -be u + al v
+    if (std::abs(k1) < std::abs(k2)) {
+      std::swap(k1, k2);
+      al = sn;
+      be = cs;
+    }
+    const Vec3 d1 = al * u + be * v;
+    out.k1[vi] = k1;
+    out.k2[vi] = k2;
+    out.d1[vi] = d1;
+    out.d2[vi] = n.cross(d1);
+    vertex_ok[vi] = 1;
+    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
+      if (!face_ok[vf[i] / 3]) continue;
+      FrameMap& m = cmap[vf[i]];
+      const FrameMap o = m;
+      m = {al * o.u1 + be * o.u2, al * o.v1 + be * o.v2, -be * o.u1 + al * o.u2,
+           -be * o.v1 + al * o.v2};
+    }
+  }
+
+  // ---- per face: the curvature derivative, one order up (Rusinkiewicz §4): the vertex
+  // tensors, rotated into the face frame, differ along each edge by dII(e); fit the cubic
+  // C = (a, b, c, d) with dII(u, v) = [a u + b v, b u + c v; b u + c v, c u + d v].
+  // The off-diagonal equation is weighted 2 (it appears twice in the tensor: Frobenius
+  // norm of the residual), giving the 4×4 normal equations below.
+  const auto face_c_ok = Uninit<std::uint8_t>(nf);
+#pragma omp parallel for schedule(static)
+  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
+    face_c_ok[fi] = 0;
+    if (!face_ok[fi]) continue;
+    const Tri& t = T[fi];
+    if (!vertex_ok[t[0]] || !vertex_ok[t[1]] || !vertex_ok[t[2]]) continue;
+    const FaceFrame& fr = frame[fi];
+    const Vec3 fb = fr.b();
+    double vt[3][3];  // each corner's vertex tensor in the face frame
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = t[k];
+      // The vertex tensor k1 d1⊗d1 + k2 d2⊗d2 seen from the face: the transpose of the
+      // corner's map (face frame rotated into the vertex plane, in (d1, d2) coordinates).
+      const FrameMap& c = cmap[3 * fi + k];
+      const FrameMap map = {c.u1, c.u2, c.v1, c.v2};
+      MapTensor(map, out.k1[v], 0, out.k2[v], vt[k][0], vt[k][1], vt[k][2]);
+    }
+    double A[4][4] = {}, m[4] = {}, x[4];
+    for (int j = 0; j < 3; ++j) {
+      const int nx = (j + 1) % 3, pv = (j + 2) % 3;
+      const Vec3 e = P[t[pv]] - P[t[nx]];
+      const double u = e.dot(fr.t), v = e.dot(fb);
+      const double dk0 = vt[pv][0] - vt[nx][0], dk1 = vt[pv][1] - vt[nx][1],
+                   dk2 = vt[pv][2] - vt[nx][2];
+      A[0][0] += u * u;
+      A[0][1] += u * v;
+      A[3][3] += v * v;
+      m[0] += u * dk0;
+      m[1] += v * dk0 + 2 * u * dk1;
+      m[2] += 2 * v * dk1 + u * dk2;
+      m[3] += v * dk2;
+    }
+    // A = [w00 w01 0 0; w01 2w00+w33 2w01 0; 0 2w01 w00+2w33 w01; 0 0 w01 w33].
+    const double diag[4] = {A[0][0], 2 * A[0][0] + A[3][3], A[0][0] + 2 * A[3][3], A[3][3]};
+    const double off[3] = {A[0][1], 2 * A[0][1], A[0][1]};
+    if (!SolveTridiagonalSpd<4>(diag, off, m, x, kPivotTol)) continue;
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) ||
+        !std::isfinite(x[3]))
+      continue;
+    ften[fi] = {x[0], x[1], x[2], x[3]};
+    face_c_ok[fi] = 1;
+  }
+
+  // ---- per vertex: cubic into the (d1, d2) frame, Voronoi-weighted average.
+  Prepare(out.dcurv, nv);
+#pragma omp parallel for schedule(static)
+  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+    out.dcurv[vi].setZero();
+    if (!vertex_ok[vi]) continue;
+    Eigen::Vector4d s = Eigen::Vector4d::Zero();
+    double wsum = 0;
+    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
+      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
+      if (!face_c_ok[f]) continue;
+      const double w = corner_area[f][k];
+      s += w * MapCubic(cmap[vf[i]], ften[f]);
+      wsum += w;
+    }
+    if (wsum > 0) out.dcurv[vi] = s / wsum;
+  }
+
+  // ---- K and its smoothing (thesis §3.4, Fig. 4.18): K_smooth(v) = Σ A_u K_u / Σ A_u over
+  // u in {v} ∪ one-ring(v), `smooth_iterations` times (Jacobi style: each pass reads the
+  // previous pass only).
+  Prepare(out.K, nv);
+#pragma omp parallel for schedule(static)
+  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) out.K[vi] = out.k1[vi] * out.k2[vi];
+  Prepare(out.K_smooth, nv);
+  std::copy(out.K.begin(), out.K.end(), out.K_smooth.begin());
+  std::vector<double> next;
+  if (options.smooth_iterations > 0) Prepare(next, nv);
+  for (int it = 0; it < options.smooth_iterations; ++it) {
+#pragma omp parallel
+    {
+      std::vector<std::uint32_t> buf(ring_cap);
+#pragma omp for schedule(static)
+      for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+        double s = out.area[vi] * out.K_smooth[vi], w = out.area[vi];
+        const std::uint32_t len = GatherRing(vf_off, vf, T, vi, buf.data(), nullptr);
+        for (std::uint32_t i = 0; i < len; ++i) {
+          s += out.area[buf[i]] * out.K_smooth[buf[i]];
+          w += out.area[buf[i]];
+        }
+        next[vi] = w > 0 ? s / w : out.K_smooth[vi];
+      }
+    }
+    out.K_smooth.swap(next);
+  }
+
+  // ---- guarantee: nothing non-finite leaves the stage. The passes above are written not
+  // to produce NaN/inf; this catches what slips through (counted, should stay 0).
+  // (Integer counts: the OpenMP reduction is exact, hence deterministic.)
+  std::size_t sanitized = 0, unref = 0, nbound = 0, no_fit = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sanitized, unref, nbound, no_fit)
+  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+    const auto v = static_cast<std::size_t>(vi);
+    auto fix = [&](double& x) {
+      if (!std::isfinite(x)) {
+        x = 0;
+        ++sanitized;
+      }
+    };
+    fix(out.k1[v]);
+    fix(out.k2[v]);
+    fix(out.K[v]);
+    fix(out.K_smooth[v]);
+    fix(out.area[v]);
+    for (int i = 0; i < 4; ++i) fix(out.dcurv[v][i]);
+    for (int i = 0; i < 3; ++i) {
+      fix(out.normal[v][i]);
+      fix(out.d1[v][i]);
+      fix(out.d2[v][i]);
+    }
+    if (vf_off[v] == vf_off[v + 1]) ++unref;
+    if (boundary[v]) ++nbound;
+    if (referenced[v] && !vertex_ok[v]) ++no_fit;
+  }
+  std::size_t skipped = 0;
+  for (std::size_t f = 0; f < nf; ++f) skipped += face_ok[f] ? 0 : 1;
+  R.unreferenced_vertices = unref;
+  R.boundary_vertices = nbound;
+  R.faces_skipped = skipped;
+  R.vertices_without_fit = no_fit;
+  R.values_sanitized = sanitized;
+  return out;
+}
+
+}  // namespace st
