@@ -17,11 +17,17 @@ struct GBuffer {
   int width = 0;
   int height = 0;
   Eigen::Vector3d eye = Eigen::Vector3d::Zero();  // center eye, world space
-  std::vector<Eigen::Vector3f> position;  // world-space surface point
-  std::vector<Eigen::Vector3f> normal;    // world-space unit normal (interpolated vertex normal)
-  std::vector<float> k_smooth;            // K_smooth interpolated from the vertices
-  std::vector<float> depth;               // linear view-space depth along the view axis (> 0)
-  std::vector<std::int32_t> triangle;     // triangle index into the mesh, -1 = background
+  std::vector<Eigen::Vector3f> position;          // world-space surface point
+  std::vector<Eigen::Vector3f> normal;  // world-space unit normal (interpolated vertex normal)
+  std::vector<float> k_smooth;          // K_smooth interpolated from the vertices
+  std::vector<float> depth;             // linear view-space depth along the view axis (> 0)
+  std::vector<std::int32_t> triangle;   // triangle index into the mesh, -1 = background
+  // 1 where the visible surface is a back face (inside of an open shell seen through an
+  // opening); its normal is flipped to face the eye (render_gbuffer.h).
+  std::vector<std::uint8_t> back_facing;
+  // The matrices it was rendered with (camera.h conventions), to project vertices onto it.
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
 
   std::size_t pixel_count() const { return static_cast<std::size_t>(width) * height; }
   bool covered(std::size_t i) const { return triangle[i] >= 0; }
@@ -34,6 +40,7 @@ struct GBuffer {
     k_smooth.assign(n, 0.f);
     depth.assign(n, 0.f);
     triangle.assign(n, -1);
+    back_facing.assign(n, 0);
   }
 };
 

@@ -42,8 +42,12 @@ Program& Program::operator=(Program&& o) noexcept {
   return *this;
 }
 
-void Program::Use() const { glUseProgram(id_); }
-int Program::Uniform(const char* name) const { return glGetUniformLocation(id_, name); }
+void Program::Use() const {
+  glUseProgram(id_);
+}
+int Program::Uniform(const char* name) const {
+  return glGetUniformLocation(id_, name);
+}
 
 namespace {
 
@@ -111,8 +115,7 @@ Result<Program> LinkEmbeddedProgram(std::string_view vfile, std::string_view gfi
                                     std::string_view ffile) {
   const std::string_view vs = EmbeddedShader(vfile), gs = EmbeddedShader(gfile),
                          fs = EmbeddedShader(ffile);
-  const std::string name =
-      std::string(vfile) + "+" + std::string(gfile) + "+" + std::string(ffile);
+  const std::string name = std::string(vfile) + "+" + std::string(gfile) + "+" + std::string(ffile);
   if (vs.empty() || gs.empty() || fs.empty()) return Missing(name);
   return LinkProgram(vs, gs, fs, name);
 }

@@ -14,6 +14,7 @@ struct Segmentation {
   int height = 0;
   std::vector<std::int32_t> label;
   std::vector<std::int64_t> sizes;
+  double depth_threshold = 0.0;  // the depth-jump threshold used, world units
   std::size_t count() const { return sizes.size(); }
 };
 

@@ -1,0 +1,182 @@
+#include "gbuffer/render_gbuffer.h"
+
+#include <Eigen/Geometry>
+#include <cassert>
+
+#include "gl/context.h"
+#include "gl/framebuffer.h"
+#include "gl/gl.h"
+#include "gl/program.h"
+
+namespace st {
+
+struct GBufferRenderer::Impl {
+  std::unique_ptr<gl::Context> context;
+  gl::Program program;
+  GLuint vao = 0, vbo = 0, ibo = 0;
+  GLsizei index_count = 0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  int fb_width = 0, fb_height = 0;
+  gl::Framebuffer fb;
+  // Readback buffers, kept across renders (fresh 16 MB buffers cost page faults each time).
+  std::vector<float> pos, nrm, kd;
+  std::vector<std::int32_t> tri;
+
+  ~Impl() {
+    if (!context) return;
+    context->MakeCurrent();
+    fb = gl::Framebuffer();
+    program = gl::Program();
+    if (ibo) glDeleteBuffers(1, &ibo);
+    if (vbo) glDeleteBuffers(1, &vbo);
+    if (vao) glDeleteVertexArrays(1, &vao);
+  }
+};
+
+GBufferRenderer::GBufferRenderer() : impl_(std::make_unique<Impl>()) {}
+GBufferRenderer::~GBufferRenderer() = default;
+
+Result<std::unique_ptr<GBufferRenderer>> GBufferRenderer::Create(
+    const Mesh& mesh, std::span<const Eigen::Vector3d> normals, std::span<const double> k_smooth) {
+  assert(normals.size() == mesh.vertex_count() && k_smooth.size() == mesh.vertex_count());
+  std::unique_ptr<GBufferRenderer> r(new GBufferRenderer);
+  Impl& m = *r->impl_;
+  Result<std::unique_ptr<gl::Context>> ctx = gl::Context::Create();
+  if (!ctx.ok()) return ctx.status();
+  m.context = std::move(*ctx);
+  Result<gl::Program> prog = gl::LinkEmbeddedProgram("gbuffer.vert", "gbuffer.frag");
+  if (!prog.ok()) return prog.status();
+  m.program = std::move(*prog);
+
+  // Float vertex data relative to the bounds center: meshes in metres far from the origin
+  // keep their sub-millimetre digits (mesh.h keeps double for the same reason).
+  m.origin = ComputeBounds(mesh).center();
+  const std::size_t nv = mesh.vertex_count();
+  std::vector<float> vertex(nv * 7);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const Eigen::Vector3d p = mesh.positions[v] - m.origin;
+    float* o = &vertex[v * 7];
+    for (int c = 0; c < 3; ++c) {
+      o[c] = float(p[c]);
+      o[3 + c] = float(normals[v][c]);
+    }
+    o[6] = float(k_smooth[v]);
+  }
+  std::vector<std::uint32_t> index(mesh.triangle_count() * 3);
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+    for (int c = 0; c < 3; ++c) index[t * 3 + c] = mesh.triangles[t][c];
+  m.index_count = GLsizei(index.size());
+
+  glGenVertexArrays(1, &m.vao);
+  glBindVertexArray(m.vao);
+  glGenBuffers(1, &m.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(vertex.size() * sizeof(float)), vertex.data(),
+               GL_STATIC_DRAW);
+  glGenBuffers(1, &m.ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(index.size() * sizeof(std::uint32_t)),
+               index.data(), GL_STATIC_DRAW);
+  const GLsizei stride = 7 * sizeof(float);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(6 * sizeof(float)));
+  if (Status s = gl::CheckGl("uploading the mesh"); !s.ok()) return s;
+  return r;
+}
+
+Result<GBuffer> GBufferRenderer::Render(const EyeView& eye, int width, int height) {
+  GBuffer g;
+  if (Status s = Render(eye, width, height, &g); !s.ok()) return s;
+  return g;
+}
+
+Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffer* out) {
+  Impl& m = *impl_;
+  if (Status s = m.context->MakeCurrent(); !s.ok()) return s;
+  if (m.fb_width != width || m.fb_height != height) {
+    using gl::Target;
+    Result<gl::Framebuffer> fb = gl::Framebuffer::Create(
+        width, height, {Target::kRgba32f, Target::kRgba32f, Target::kRg32f, Target::kR32i});
+    if (!fb.ok()) return fb.status();
+    m.fb = std::move(*fb);
+    m.fb_width = width;
+    m.fb_height = height;
+    const std::size_t n = std::size_t(width) * height;
+    m.pos.resize(4 * n);
+    m.nrm.resize(4 * n);
+    m.kd.resize(2 * n);
+    m.tri.resize(n);
+  }
+  m.fb.Bind();
+  m.fb.Clear(-1);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_MULTISAMPLE);
+
+  // Fold the origin shift into the view matrix in double, then round once.
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift.block<3, 1>(0, 3) = m.origin;
+  const Eigen::Matrix4f view = (eye.view * shift).cast<float>();
+  const Eigen::Matrix4f proj = eye.projection.cast<float>();
+  m.program.Use();
+  glUniformMatrix4fv(m.program.Uniform("u_view"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(m.program.Uniform("u_projection"), 1, GL_FALSE, proj.data());
+  glBindVertexArray(m.vao);
+  glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+  if (Status s = gl::CheckGl("drawing the G-buffer"); !s.ok()) return s;
+
+  m.fb.ReadRaw(0, m.pos.data());
+  m.fb.ReadRaw(1, m.nrm.data());
+  m.fb.ReadRaw(2, m.kd.data());
+  m.fb.ReadRaw(3, m.tri.data());
+  if (Status s = gl::CheckGl("reading the G-buffer back"); !s.ok()) return s;
+
+  GBuffer& g = *out;
+  if (g.width != width || g.height != height || g.triangle.size() != g.pixel_count() ||
+      g.back_facing.size() != g.pixel_count())
+    g.Resize(width, height);
+  g.eye = eye.position;
+  g.view = eye.view;
+  g.projection = eye.projection;
+  // GL rows are bottom-up; gbuffer.h wants row 0 = top.
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = std::size_t(y) * width + x;
+      const std::size_t j = std::size_t(height - 1 - y) * width + x;
+      g.triangle[i] = m.tri[j];
+      if (m.tri[j] < 0) {  // background: zeros
+        g.position[i].setZero();
+        g.normal[i].setZero();
+        g.back_facing[i] = 0;
+        g.k_smooth[i] = g.depth[i] = 0.f;
+        continue;
+      }
+      const float* p = &m.pos[4 * j];
+      const float* nn = &m.nrm[4 * j];
+      g.position[i] = (Eigen::Vector3d(p[0], p[1], p[2]) + m.origin).cast<float>();
+      g.normal[i] = Eigen::Vector3f(nn[0], nn[1], nn[2]);
+      g.back_facing[i] = nn[3] > 0.5f ? 1 : 0;
+      g.k_smooth[i] = m.kd[2 * j];
+      g.depth[i] = m.kd[2 * j + 1];
+    }
+  }
+  return Status::Ok();
+}
+
+Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
+                              std::span<const double> k_smooth, const EyeView& eye, int width,
+                              int height) {
+  Result<std::unique_ptr<GBufferRenderer>> r = GBufferRenderer::Create(mesh, normals, k_smooth);
+  if (!r.ok()) return r.status();
+  return (*r)->Render(eye, width, height);
+}
+
+}  // namespace st

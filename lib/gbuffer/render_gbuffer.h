@@ -1,0 +1,53 @@
+#pragma once
+// Renders the center-eye G-buffer (gbuffer.h; thesis §4.5.2) headlessly with OSMesa.
+//
+// Per pixel: world position, the interpolated per-vertex normal (renormalized), K_smooth
+// interpolated from the vertices, linear view-space depth, and the triangle index (-1 for
+// background). One sample per pixel, no MSAA, depth test LESS: the nearest surface wins.
+// Back faces are drawn (no culling): an open shell seen through an opening shows its inside;
+// there the normal is flipped to face the eye and back_facing[i] = 1 (K is unchanged: a
+// normal flip negates both principal curvatures, so K = k1·k2 keeps its sign).
+//
+// Geometry and camera do not change while the light is optimized (next stage), so render
+// once per keyframe and reuse the G-buffer; GBufferRenderer keeps the context, the compiled
+// program (~0.3 s of shader JIT on llvmpipe) and the uploaded mesh across keyframes.
+// Output is byte-identical across runs and LP_NUM_THREADS values.
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+
+#include "core/status.h"
+#include "gbuffer/gbuffer.h"
+#include "mesh/mesh.h"
+#include "view/camera.h"
+
+namespace st {
+
+class GBufferRenderer {
+ public:
+  // Creates a GL context, compiles the G-buffer shaders and uploads the mesh with one normal
+  // and one K_smooth per vertex (sizes must equal mesh.vertex_count(); typically
+  // CurvatureField::normal and ::K_smooth). Code::kProcessing when GL fails.
+  static Result<std::unique_ptr<GBufferRenderer>> Create(const Mesh& mesh,
+                                                         std::span<const Eigen::Vector3d> normals,
+                                                         std::span<const double> k_smooth);
+  ~GBufferRenderer();
+
+  // Renders `eye` (usually rig.View(Eye::kCenter, width / height)) at width × height.
+  Result<GBuffer> Render(const EyeView& eye, int width, int height);
+  // Same into `out`, reusing its storage when the size matches (no per-render allocation).
+  Status Render(const EyeView& eye, int width, int height, GBuffer* out);
+
+ private:
+  GBufferRenderer();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One-shot convenience: Create + Render.
+Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
+                              std::span<const double> k_smooth, const EyeView& eye, int width,
+                              int height);
+
+}  // namespace st

@@ -1,0 +1,68 @@
+#include "gl/context.h"
+
+#include <GL/osmesa.h>
+
+#include <cstdio>
+
+#include "gl/gl.h"
+
+namespace st::gl {
+
+Result<std::unique_ptr<Context>> Context::Create() {
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         4,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         5,
+                         0};
+  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!ctx)
+    return ProcessingError(
+        "cannot create an OpenGL 4.5 core context with OSMesa (is libosmesa6 from Mesa >= 20 "
+        "installed? LIBGL_ALWAYS_SOFTWARE / GALLIUM_DRIVER must not select a driver other than "
+        "llvmpipe)");
+  std::unique_ptr<Context> c(new Context);
+  c->ctx_ = ctx;
+  if (Status s = c->MakeCurrent(); !s.ok()) return s;
+  auto str = [](GLenum e) {
+    const GLubyte* s = glGetString(e);
+    return s ? std::string(reinterpret_cast<const char*>(s)) : std::string();
+  };
+  c->renderer_ = str(GL_RENDERER);
+  c->version_ = str(GL_VERSION);
+  GLint major = 0, minor = 0;
+  glGetIntegerv(GL_MAJOR_VERSION, &major);
+  glGetIntegerv(GL_MINOR_VERSION, &minor);
+  if (major * 10 + minor < 45)
+    return ProcessingError("OSMesa gave OpenGL " + c->version_ + " (" + c->renderer_ +
+                           "); stereotoon needs 4.5 core");
+  return c;
+}
+
+Context::~Context() {
+  if (ctx_) OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
+}
+
+Status Context::MakeCurrent() {
+  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), dummy_, GL_UNSIGNED_BYTE, 1, 1))
+    return ProcessingError("OSMesaMakeCurrent failed");
+  return Status::Ok();
+}
+
+Status CheckGl(const char* what) {
+  std::string codes;
+  for (GLenum e = glGetError(); e != GL_NO_ERROR; e = glGetError()) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "0x%04x", e);
+    codes += (codes.empty() ? "" : ", ") + std::string(buf);
+  }
+  if (codes.empty()) return Status::Ok();
+  return ProcessingError(std::string("OpenGL error during ") + what + ": " + codes);
+}
+
+}  // namespace st::gl

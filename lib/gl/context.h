@@ -1,0 +1,38 @@
+#pragma once
+// A headless OpenGL 4.5 core context (Mesa llvmpipe through OSMesa). No X, no GPU needed.
+//
+// llvmpipe reads LP_NUM_THREADS when the first context of the process is created; results
+// are byte-identical for any thread count (tests/gbuffer checks it). The context renders into
+// framebuffer objects; the OSMesa default buffer is a 1×1 dummy.
+// Thread affinity: a context is current on the thread that created it or called MakeCurrent.
+
+#include <memory>
+#include <string>
+
+#include "core/status.h"
+
+namespace st::gl {
+
+class Context {
+ public:
+  // Creates and makes current a 4.5 core context. Code::kProcessing when OSMesa cannot.
+  static Result<std::unique_ptr<Context>> Create();
+  ~Context();
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+
+  Status MakeCurrent();
+  const std::string& renderer() const { return renderer_; }  // GL_RENDERER
+  const std::string& version() const { return version_; }    // GL_VERSION
+
+ private:
+  Context() = default;
+  void* ctx_ = nullptr;  // OSMesaContext
+  unsigned char dummy_[4] = {0, 0, 0, 0};
+  std::string renderer_, version_;
+};
+
+// Drains glGetError; ProcessingError naming `what` and the GL error codes, if any.
+Status CheckGl(const char* what);
+
+}  // namespace st::gl

@@ -1,0 +1,6 @@
+# Light-position optimization (thesis §4.1, §5.0.2–5.0.3): consumes a GBuffer and a
+# Segmentation (plain structs), so it needs no GL.
+find_package(Ceres REQUIRED)
+add_library(st_light STATIC
+  light_problem.cpp optimize_light.cpp ceres_light.cpp light_report.cpp)
+target_link_libraries(st_light PUBLIC st_core Ceres::ceres nlohmann_json::nlohmann_json)

@@ -1,0 +1,2 @@
+add_library(st_segment STATIC segment_gbuffer.cpp debug_images.cpp)
+target_link_libraries(st_segment PUBLIC st_core st_mesh st_image)
