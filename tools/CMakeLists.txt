@@ -7,7 +7,7 @@ set(STEREOTOON_SKIP_COMMANDS "" CACHE STRING "commands to leave out of a develop
 foreach(cmd ${STEREOTOON_SKIP_COMMANDS})
   list(REMOVE_ITEM STEREOTOON_COMMANDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
 endforeach()
-add_library(st_cli OBJECT cli.cpp ${STEREOTOON_COMMANDS})
+add_library(st_cli OBJECT cli.cpp analysis_cli.cpp ${STEREOTOON_COMMANDS})
 target_include_directories(st_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Every stage library that exists is available to the commands.
 set(STEREOTOON_STAGE_LIBS)

@@ -2,7 +2,10 @@
 
 #include <chrono>
 
+#include "depth/harmonic_depth.h"
+#include "depth/toon_image.h"
 #include "gbuffer/render_gbuffer.h"
+#include "lines/view_dependent_curvature.h"
 #include "mesh/subdivide_loop.h"
 
 namespace st {
@@ -23,7 +26,8 @@ std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
   if (std::string e = ValidateOffsetOptions(o.offset); !e.empty()) return e;
   if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1)) return "--aggressiveness must be in [0, 1]";
   if (!(o.coherent_weight >= 0)) return "--coherent must be >= 0";
-  if (o.last_stage != "segments" && o.last_stage != "light" && o.last_stage != "offsets")
+  if (o.last_stage != "segments" && o.last_stage != "light" && o.last_stage != "offsets" &&
+      o.last_stage != "lines")
     return "internal: unknown last stage '" + o.last_stage + "'";
   return {};
 }
@@ -85,7 +89,8 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     a.timings.gbuffer += Seconds(t0);
     t0 = std::chrono::steady_clock::now();
     report("segments", static_cast<int>(k));
-    ka.segments = SegmentGBuffer(ka.gbuffer, o.segment);
+    ka.segments = o.segment_by_depth_only ? SegmentGBuffer(ka.gbuffer, o.segment)
+                                          : SegmentGBuffer(ka.gbuffer, o.segment, a.mesh.triangles);
     a.timings.segments += Seconds(t0);
     a.keyframes.push_back(std::move(ka));
   }
@@ -114,10 +119,10 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     for (std::size_t k = 0; k < a.keyframes.size(); ++k) a.keyframes[k].light = std::move(sol[k]);
   }
   a.timings.light = Seconds(t0);
-  if (o.last_stage == "light" || !o.offsets) return a;
+  if (o.last_stage == "light") return a;
 
   t0 = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+  for (std::size_t k = 0; k < a.keyframes.size() && o.offsets; ++k) {
     report("offsets", static_cast<int>(k));
     KeyframeAnalysis& ka = a.keyframes[k];
     OffsetOptions oo = o.offset;
@@ -129,6 +134,69 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
                                 ka.light.light, oo);
   }
   a.timings.offsets = Seconds(t0);
+  if (o.last_stage == "offsets") return a;
+
+  // Depth error of the center-eye toon images, and the lines. The feature size is a property
+  // of the mesh (rtsc), computed once.
+  const MeshEdges edges = BuildMeshEdges(a.mesh);
+  const double feature_size =
+      o.ridges.feature_size > 0 ? o.ridges.feature_size : DefaultFeatureSize(a.mesh, a.curvature);
+  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+    KeyframeAnalysis& ka = a.keyframes[k];
+    t0 = std::chrono::steady_clock::now();
+    report("depth", static_cast<int>(k));
+    const std::vector<std::uint8_t> object = ObjectMask(ka.gbuffer);
+    ToonImageOptions to;
+    to.threshold = o.light.threshold;
+    auto measure = [&](const Eigen::Vector3d& light, std::span<const double> offsets, double aggr,
+                       DepthErrorField* keep) {
+      ToonImageOptions t = to;
+      t.aggressiveness = aggr;
+      const Image8 img = RenderToonImage(ka.gbuffer, a.mesh, light, offsets, t);
+      const std::vector<std::uint8_t> feat = FindFeaturePixels(img, object);
+      DepthErrorField f = ComputeDepthError(ka.gbuffer.width, ka.gbuffer.height, ka.gbuffer.depth,
+                                            object, feat);
+      const HarmonicDepth h = ComputeHarmonicDepth(ka.gbuffer.width, ka.gbuffer.height,
+                                                   ka.gbuffer.depth, object, feat, f);
+      DepthMetrics m;
+      m.mse = f.normalized_mse;
+      m.mse_harmonic = h.normalized_mse;
+      m.feature_fraction = f.object_pixels ? double(f.feature_pixels) / double(f.object_pixels) : 0.0;
+      if (keep) *keep = std::move(f);
+      return m;
+    };
+    ka.depth_initial = measure(ka.light.light_initial, {}, 0.0, nullptr);
+    ka.depth_light = measure(ka.light.light, {}, 0.0, o.offsets ? nullptr : &ka.depth_field);
+    if (o.offsets) {
+      ka.depth_offsets = measure(ka.light.light, ka.offsets.offset, o.aggressiveness, &ka.depth_field);
+    } else {
+      ka.depth_offsets = ka.depth_light;
+    }
+    a.timings.depth += Seconds(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    report("lines", static_cast<int>(k));
+    ka.feature_size = feature_size;
+    AdaptiveThresholdOptions ao = o.adaptive;
+    ao.threshold = o.ridges.threshold;
+    ka.ridge_threshold = ComputeAdaptiveThreshold(a.mesh, ka.depth_field, ka.gbuffer.depth, object,
+                                                  ka.center.view, ka.center.projection, ao);
+    const ViewDependentCurvature vdc =
+        ComputeViewDependentCurvature(a.mesh, a.curvature, ka.center.position);
+    RidgeOptions ro = o.ridges;
+    ro.feature_size = feature_size;
+    ro.vertex_threshold.clear();
+    ka.ridge_segments_uniform = FindApparentRidges(a.mesh, a.curvature, vdc, ro).segments.size();
+    ro.vertex_threshold = ka.ridge_threshold.vertex_threshold;
+    ka.ridges = FindApparentRidges(a.mesh, a.curvature, vdc, ro);
+    ka.contours = FindContours(a.mesh, edges, ka.center.position);
+    StrokeOptions so = o.strokes;
+    so.view_projection = ka.center.projection * ka.center.view;
+    so.width = o.width;
+    so.height = o.height;
+    ka.strokes = ClusterStrokes(ka.ridges.segments, so);
+    a.timings.lines += Seconds(t0);
+  }
   return a;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
 // The analysis pipeline in one call (docs/architecture.md): load + repair → [subdivide] →
-// curvature → per keyframe: stereo rig → center-eye G-buffer → segments → light → offsets.
-// (Lines and the depth-error field join here as their stage lands.) `bake`, `light` and
-// the debug commands all run it, so they agree by construction.
+// curvature → per keyframe: stereo rig → center-eye G-buffer → segments → light → offsets →
+// toon images and perceived-depth error (nearest and harmonic; initial light, solved light,
+// solved light + offsets) → depth-adaptive ridge threshold → apparent ridges, contours,
+// borders → strokes. `bake`, `light`, `lines` and the debug commands all run it, so they
+// agree by construction.
 //
 // Keyframes are analysed one after another with one GL context (the G-buffer renderer keeps
 // the compiled shaders); the stages inside are parallel. With a coherent weight > 0 and the
@@ -18,6 +20,11 @@
 #include "core/status.h"
 #include "curvature/curvature.h"
 #include "gbuffer/gbuffer.h"
+#include "depth/adaptive_threshold.h"
+#include "depth/depth_error.h"
+#include "lines/apparent_ridges.h"
+#include "lines/cluster_strokes.h"
+#include "lines/contours.h"
 #include "light/optimize_light.h"
 #include "mesh/load_mesh.h"
 #include "segment/segment_gbuffer.h"
@@ -34,19 +41,32 @@ struct AnalysisOptions {
   int width = 1024;  // analysis resolution (--size)
   int height = 1024;
   SegmentOptions segment;
+  bool segment_by_depth_only = false;  // thesis rule: no mesh adjacency (docs/segmentation.md)
   LightOptions light;          // start_light is taken from each keyframe
   double coherent_weight = 0;  // --coherent W
   bool offsets = true;         // compute per-vertex offsets
   OffsetOptions offset;
   double aggressiveness = 0.5;  // stored default (--aggressiveness)
-  // Stop after this stage (for the debug commands): "segments" skips light and offsets.
-  std::string last_stage = "offsets";
+  RidgeOptions ridges;          // threshold (--ridge-threshold), feature size
+  AdaptiveThresholdOptions adaptive;  // strength 0 disables the depth-adaptive threshold
+  StrokeOptions strokes;        // join distance, smoothing, minimum vertices
+  // Stop after this stage (for the debug commands): "segments" skips everything after the
+  // segmentation, "light" everything after the light, "offsets" the lines and depth.
+  std::string last_stage = "lines";
 };
 
 std::string ValidateAnalysisOptions(const AnalysisOptions& o);
 
 struct StageTimings {
-  double load = 0, curvature = 0, gbuffer = 0, segments = 0, light = 0, offsets = 0;
+  double load = 0, curvature = 0, gbuffer = 0, segments = 0, light = 0, offsets = 0, depth = 0,
+         lines = 0;
+};
+
+// Perceived-depth error of one center-eye toon image (thesis §4.4; docs/depth.md).
+struct DepthMetrics {
+  double mse = 0;           // nearest feature, normalized by the squared depth range
+  double mse_harmonic = 0;  // harmonic fill-in, normalized
+  double feature_fraction = 0;
 };
 
 struct KeyframeAnalysis {
@@ -57,6 +77,14 @@ struct KeyframeAnalysis {
   Segmentation segments;
   LightSolution light;
   OffsetResult offsets;
+  DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
+  DepthErrorField depth_field;     // of the final image (solved light + offsets), for -> lines
+  AdaptiveThreshold ridge_threshold;  // per-vertex ridge threshold (rtsc units)
+  double feature_size = 0;
+  std::size_t ridge_segments_uniform = 0;  // with the uniform threshold
+  ApparentRidges ridges;                   // with the adaptive one
+  ContourLines contours;
+  StrokeSet strokes;
 };
 
 struct MeshAnalysis {

@@ -38,7 +38,7 @@ Scene MakeMultiDentScene(int size = 1024) {
   auto g = RenderGBuffer(s.mesh, s.curv.normal, s.curv.K_smooth, s.center, size, size);
   EXPECT_TRUE(g.ok()) << g.status().message();
   s.g = std::move(*g);
-  s.seg = SegmentGBuffer(s.g);
+  s.seg = SegmentGBuffer(s.g, {}, s.mesh.triangles);
   return s;
 }
 

@@ -1,0 +1,126 @@
+#pragma once
+// The bake stage's manual, part 1: BakedAsset, everything a baked file holds
+// (issue 8; file layout in docs/format.md). The pipeline fills one BakedAsset; the writer
+// (write_baked.h) turns it into .glb / .drc bytes, the reader (read_baked.h) gives it back.
+//
+// Units and conventions are those of the stages that produce the values:
+// - positions in the units of the input mesh; normals unit length (thesis §3.3 toon rule
+//   L·N uses them as stored);
+// - curvature as lib/curvature (Rusinkiewicz 2004; thesis §3.4, §4.5.1): k1, k2 in 1/length,
+//   |k1| >= |k2|, positive where convex; d1 unit, d2 = n × d1 is not stored; dcurv =
+//   (C111, C112, C122, C222) in the (d1, d2) frame, 1/length²; K_smooth 1/length²;
+// - per keyframe (thesis §4.3, §4.2): the shading offset O_v added to L·N at full strength
+//   (the renderer multiplies by the aggressiveness), and the apparent-ridge threshold T
+//   compared with q1 (interfaces.md "Ridges CSV": T = threshold / feature_size²).
+//
+// Every per-vertex array is empty (absent from the file) or has exactly one entry per
+// position. Values are float32 because that is what the file stores; an asset read back from
+// a file has the codec's vertex order (Draco's Edgebreaker renumbers vertices, docs/format.md
+// "Vertex order"), with every per-vertex array permuted consistently.
+// No timestamps: the same asset gives byte-identical files.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "mesh/mesh.h"
+#include "stereotoon/version.h"
+
+namespace st {
+
+// Incremented on every incompatible change of docs/format.md. The reader refuses others.
+inline constexpr int kBakedFormatVersion = 1;
+
+// Polylines (strokes, contours or border lines) in world space. Polyline i is
+// points[offsets[i] .. offsets[i+1]); offsets is empty (no polylines) or starts at 0, never
+// decreases and ends at points.size(). Every polyline has >= 2 points; a closed loop
+// repeats its first point at its end.
+struct BakedPolylines {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::uint32_t> offsets;
+
+  std::size_t polyline_count() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::size_t segment_count() const { return points.size() - polyline_count(); }
+  bool empty() const { return polyline_count() == 0; }
+  // Appends one polyline (precondition: >= 2 points).
+  void Add(const std::vector<Eigen::Vector3f>& polyline);
+};
+
+// The center-eye camera of a keyframe (views file, interfaces.md).
+struct BakedCamera {
+  Eigen::Vector3d eye = Eigen::Vector3d(0, 0, 3);
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  double fov_y_deg = 40.0;
+};
+
+struct BakedKeyframe {
+  double time = 0.0;
+  BakedCamera camera;
+  double ipd = 0.0;             // world units between the eyes
+  double convergence = 1.0;     // world units, center eye -> zero-disparity plane
+  double toon_threshold = 0.5;  // bright where L·N + a·O > this
+  Eigen::Vector3d bright_color = Eigen::Vector3d(1.0, 1.0, 1.0);  // linear RGB in [0, 1]
+  Eigen::Vector3d dark_color = Eigen::Vector3d(0.35, 0.35, 0.35);
+  double ratio_min = 0.375;  // acceptable bright fraction per segment (--ratio)
+  double ratio_max = 0.625;
+  Eigen::Vector3d light_initial = Eigen::Vector3d(0, 0, 3);  // starting light position
+  Eigen::Vector3d light = Eigen::Vector3d(0, 0, 3);          // solved light position
+  double aggressiveness = 0.5;         // default strength the renderer applies to the offsets
+  std::vector<float> shading_offset;   // per vertex or empty
+  std::vector<float> ridge_threshold;  // per vertex or empty
+  BakedPolylines strokes;              // clustered apparent ridges (§4.2.1)
+  BakedPolylines contours;             // silhouette/contour edges (§4.2.2)
+  BakedPolylines borders;              // boundary edges of open meshes
+  // What the bake measured, so `verify` can re-measure and compare (docs/format.md): the
+  // analysis resolution, the segmentation's depth threshold (fraction of the depth range) and
+  // each segment's bright fraction with the solved light and the offsets at the default
+  // aggressiveness. Empty / 0 when unknown.
+  int analysis_width = 0;
+  int analysis_height = 0;
+  double segment_depth_threshold = 0;
+  std::vector<float> segment_ratio;
+};
+
+struct BakedAsset {
+  int format_version = kBakedFormatVersion;
+  std::string tool_version = kVersion;
+
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Eigen::Vector3f> normals;  // unit, one per vertex (required)
+  std::vector<Tri> triangles;            // counter-clockwise from outside
+
+  std::vector<Eigen::Vector2f> curvature;        // (k1, k2)
+  std::vector<Eigen::Vector3f> principal_dir;    // d1
+  std::vector<Eigen::Vector4f> curvature_deriv;  // (C111, C112, C122, C222)
+  std::vector<float> gauss_smooth;               // K_smooth
+
+  std::vector<BakedKeyframe> keyframes;
+
+  std::size_t vertex_count() const { return positions.size(); }
+};
+
+// Attribute names in the files (docs/format.md "Attributes"). Per-keyframe names carry the
+// keyframe index: "_SHADING_OFFSET_0".
+inline constexpr const char* kAttrPosition = "POSITION";
+inline constexpr const char* kAttrNormal = "NORMAL";
+inline constexpr const char* kAttrCurvature = "_CURVATURE";
+inline constexpr const char* kAttrPrincipalDir = "_PRINCIPAL_DIR";
+inline constexpr const char* kAttrCurvatureDeriv = "_CURVATURE_DERIV";
+inline constexpr const char* kAttrGaussSmooth = "_GAUSS_SMOOTH";
+inline constexpr const char* kAttrShadingOffsetPrefix = "_SHADING_OFFSET_";
+inline constexpr const char* kAttrRidgeThresholdPrefix = "_RIDGE_THRESHOLD_";
+
+// Checks the invariants above (counts, finiteness, unit normals within 1e-3, triangle
+// indices in range, polyline offsets, format version). Code::kProcessing with a message
+// naming the array, element and keyframe: an asset the pipeline got wrong.
+Status ValidateBakedAsset(const BakedAsset& asset);
+
+// Drops vertices that no triangle references (Draco's Edgebreaker cannot store them, so the
+// writer applies this itself) and renumbers triangles, keeping the order of the others.
+// Returns the number of vertices removed.
+std::size_t RemoveUnreferencedVertices(BakedAsset& asset);
+
+}  // namespace st

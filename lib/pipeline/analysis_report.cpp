@@ -1,0 +1,85 @@
+#include "pipeline/analysis_report.h"
+
+#include "light/light_report.h"
+
+namespace st {
+
+nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, bool trace) {
+  nlohmann::json j = LightSolutionToJson(ka.light, ka.keyframe.time, trace);
+  const bool offsets = !ka.offsets.ratio_offsets_default.empty();
+  if (j.contains("segments")) {
+    for (std::size_t s = 0; s < j["segments"].size(); ++s) {
+      // ratio_offsets: the toon rule re-evaluated on the G-buffer with the smoothed offsets at
+      // the stored default aggressiveness (what a runtime shows); _full at aggressiveness 1.
+      j["segments"][s]["ratio_offsets"] =
+          offsets && s < ka.offsets.ratio_offsets_default.size() ? ka.offsets.ratio_offsets_default[s]
+                                                                 : ka.light.segments[s].ratio;
+      if (offsets && s < ka.offsets.ratio_offsets.size())
+        j["segments"][s]["ratio_offsets_full"] = ka.offsets.ratio_offsets[s];
+    }
+  }
+  j["in_range_offsets"] = offsets ? ka.offsets.in_range_offsets_default : ka.light.in_range;
+  if (offsets) {
+    j["in_range_offsets_full"] = ka.offsets.in_range_offsets;
+    j["offsets"] = {{"assigned_vertices", ka.offsets.assigned_vertices},
+                    {"max_edge_jump", ka.offsets.max_edge_jump},
+                    {"aggressiveness", o.aggressiveness}};
+  }
+  j["depth_mse_initial"] = ka.depth_initial.mse;
+  j["depth_mse"] = ka.depth_light.mse;
+  j["depth_mse_offsets"] = ka.depth_offsets.mse;
+  j["depth_mse_harmonic_initial"] = ka.depth_initial.mse_harmonic;
+  j["depth_mse_harmonic"] = ka.depth_light.mse_harmonic;
+  j["depth_mse_harmonic_offsets"] = ka.depth_offsets.mse_harmonic;
+  j["feature_fraction"] = {{"initial", ka.depth_initial.feature_fraction},
+                           {"light", ka.depth_light.feature_fraction},
+                           {"offsets", ka.depth_offsets.feature_fraction}};
+  j["lines"] = {{"ridge_segments", ka.ridges.segments.size()},
+                {"ridge_segments_uniform_threshold", ka.ridge_segments_uniform},
+                {"ridge_segments_added_by_depth", static_cast<long long>(ka.ridges.segments.size()) -
+                                                      static_cast<long long>(ka.ridge_segments_uniform)},
+                {"contour_segments", ka.contours.contours.size()},
+                {"border_segments", ka.contours.borders.size()},
+                {"strokes", ka.strokes.strokes.size()},
+                {"strokes_removed", ka.strokes.removed},
+                {"feature_size", ka.feature_size},
+                {"vertices_threshold_lowered", ka.ridge_threshold.vertices_lowered}};
+  j["segmentation"] = {{"segments", ka.segments.count()},
+                       {"depth_threshold", ka.segments.depth_threshold}};
+  return j;
+}
+
+nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
+                               const std::string& path, const std::string& output,
+                               double encode_s, double total_s, bool trace) {
+  nlohmann::json in;
+  in["path"] = path;
+  in["output"] = output;
+  const MeshStats& s = a.loaded.input_stats;
+  in["mesh"] = {{"vertices", s.vertices},
+                {"triangles", s.triangles},
+                {"components", s.components},
+                {"boundary_loops", s.boundary_loops},
+                {"nonmanifold_edges", s.nonmanifold_edges},
+                {"repaired", a.loaded.repair.repairs},
+                {"processed_vertices", a.mesh.vertex_count()},
+                {"processed_triangles", a.mesh.triangle_count()}};
+  const StageTimings& t = a.timings;
+  in["timings_s"] = {{"load", t.load},
+                     {"curvature", t.curvature},
+                     {"keyframes", t.gbuffer + t.segments + t.light + t.offsets + t.depth + t.lines},
+                     {"gbuffer", t.gbuffer},
+                     {"segments", t.segments},
+                     {"light", t.light},
+                     {"offsets", t.offsets},
+                     {"depth", t.depth},
+                     {"lines", t.lines},
+                     {"encode", encode_s},
+                     {"total", total_s}};
+  nlohmann::json kfs = nlohmann::json::array();
+  for (const KeyframeAnalysis& ka : a.keyframes) kfs.push_back(KeyframeReportJson(ka, o, trace));
+  in["keyframes"] = std::move(kfs);
+  return in;
+}
+
+}  // namespace st

@@ -1,0 +1,71 @@
+#pragma once
+// `verify`: renders every keyframe of a baked file and checks the stereo result, so CI can
+// gate on it (issue 9, issue 13; thesis §4.4). Per keyframe:
+// - both eyes (and the center eye) without lines, with the baked light and offsets and with
+//   the initial light and no offsets: feature-pixel fraction and perceived-depth MSE, both
+//   models (nearest feature, thesis §4.4; harmonic fill-in, docs/depth.md);
+// - left/right consistency of the lines: the share of line pixels of each eye that have a
+//   line pixel in the same row of the other eye within the disparity range the object's
+//   depth range allows (off-axis formula, docs/views.md) ± a slack;
+// - per-segment bright ratios re-measured on a fresh segmentation of the baked data, against
+//   the ratios stored in the file (when it has them);
+// - optionally, golden images: the anaglyph of each keyframe against DIR/<name>_k<K>.png.
+// Bounds (options): the baked solution must not be worse than the initial light on the
+// chosen metric (harmonic by default) beyond a tolerance; lines must match; ratios agree.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bake/baked_asset.h"
+#include "core/status.h"
+#include "image/image.h"
+
+namespace st {
+
+struct VerifyOptions {
+  int width = 512;
+  int height = 512;
+  std::string metric = "harmonic";  // harmonic | nearest: the gating metric
+  double mse_tolerance = 0.05;      // baked <= initial · (1 + tolerance)
+  double line_match_min = 0.9;      // share of line pixels with a partner in the other eye
+  double line_slack_px = 2.0;
+  double ratio_tolerance = 0.05;    // |re-measured − stored| per segment
+  std::filesystem::path golden_dir; // empty: no golden check
+  std::string golden_name = "golden";
+  bool update_golden = false;       // write the goldens instead of comparing
+  int golden_channel_tolerance = 2; // per-channel difference allowed
+  double golden_max_bad_fraction = 0.002;  // share of pixels allowed beyond it
+};
+
+struct EyeMetrics {
+  double feature_fraction = 0;  // feature pixels / object pixels
+  double mse_nearest = 0;       // normalized (interfaces.md)
+  double mse_harmonic = 0;
+};
+
+struct KeyframeVerification {
+  double time = 0;
+  EyeMetrics center_baked, center_initial, left_baked, left_initial, right_baked, right_initial;
+  double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
+  std::size_t line_pixels_left = 0, line_pixels_right = 0;
+  int segments = 0;
+  double max_ratio_difference = 0;  // over segments, when the file stores ratios
+  bool ratios_compared = false;
+  double golden_bad_fraction = 0;
+  std::vector<std::string> failures;
+};
+
+struct Verification {
+  std::vector<KeyframeVerification> keyframes;
+  bool passed = true;
+  nlohmann::ordered_json report;
+  std::vector<std::string> written;  // golden or diff images written
+};
+
+// Code::kProcessing when GL fails, kOutput when a golden/diff image cannot be written,
+// kInvalidInput when a golden image is missing or unreadable.
+Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& options);
+
+}  // namespace st

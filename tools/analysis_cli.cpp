@@ -1,0 +1,131 @@
+#include "analysis_cli.h"
+
+#include <cstdio>
+
+namespace st::cli {
+
+bool ParseSizeOption(const std::string& text, int* w, int* h) {
+  int a = 0, b = 0;
+  char x = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &tail) != 3 || (x != 'x' && x != 'X'))
+    return false;
+  if (a < 16 || b < 16 || a > 8192 || b > 8192) return false;
+  *w = a;
+  *h = b;
+  return true;
+}
+
+void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
+  sub.add_option("--views", s.views, "views file (default: one front keyframe, interfaces.md)");
+  sub.add_option("--size", s.size, "analysis resolution WxH")->capture_default_str();
+  sub.add_option("--ratio", s.ratio, "acceptable bright fraction LO,HI")->capture_default_str();
+  sub.add_option("--weight", s.weight, "segment weight: constant | area")->capture_default_str();
+  sub.add_option("--solver", s.solver, "light solver: thesis | ceres | anneal | random")
+      ->capture_default_str();
+  sub.add_option("--objective", s.objective,
+                 "what the light optimizes: ratio (the thesis' metric; depth and both are "
+                 "planned, docs/light.md)")
+      ->capture_default_str();
+  sub.add_option("--threshold", s.threshold, "toon threshold on L·N")->capture_default_str();
+  sub.add_option("--aggressiveness", s.aggressiveness,
+                 "stored default strength of the offsets, 0..1")
+      ->capture_default_str();
+  sub.add_option("--subdivide", s.subdivide, "Loop subdivision steps before processing")
+      ->capture_default_str();
+  sub.add_option("--smooth-iterations", s.smooth_iterations, "passes of smoothing of K")
+      ->capture_default_str();
+  sub.add_flag("--strict", s.strict, "refuse meshes that need repair instead of repairing them");
+  sub.add_option("--coherent", s.coherent,
+                 "W > 0: solve all keyframes jointly (ceres) with W·|Δlight|² between "
+                 "consecutive keyframes in camera frames")
+      ->capture_default_str();
+  sub.add_option("--seed", s.seed, "seed of the random and anneal solvers")->capture_default_str();
+  sub.add_option("--prior-weight", s.prior_weight,
+                 "ceres: weight keeping the light direction near the artist's start")
+      ->capture_default_str();
+  sub.add_flag("--last", s.last, "keep the solver's last iterate instead of its best");
+  sub.add_option("--depth-threshold", s.depth_threshold,
+                 "segmentation depth-jump threshold, fraction of the depth range")
+      ->capture_default_str();
+  sub.add_option("--min-segment-pixels", s.min_segment_pixels, "smaller segments are ignored")
+      ->capture_default_str();
+  sub.add_flag("--depth-only", s.depth_only,
+               "segmentation joins pixels by curvature sign and depth only (the thesis' rule), "
+               "not through mesh adjacency");
+  sub.add_flag("--no-offsets", s.no_offsets, "compute no per-vertex shading offsets");
+  sub.add_option("--offset-target", s.offset_target, "nearest | mid end of the ratio range")
+      ->capture_default_str();
+  sub.add_option("--offset-method", s.offset_method,
+                 "solve (screened Poisson) | bleed (the thesis' averaging)")
+      ->capture_default_str();
+  sub.add_option("--offset-smoothing", s.offset_smoothing, "smoothing radius in edges")
+      ->capture_default_str();
+  sub.add_option("--ridge-threshold", s.ridge_threshold,
+                 "apparent-ridge threshold (rtsc units, divided by feature size²)")
+      ->capture_default_str();
+  sub.add_option("--feature-size", s.feature_size, "ridge feature size (0: as rtsc computes it)")
+      ->capture_default_str();
+  sub.add_option("--adaptive-strength", s.adaptive_strength,
+                 "how much the depth error lowers the ridge threshold (0: off)")
+      ->capture_default_str();
+  sub.add_option("--min-stroke-vertices", s.min_stroke_vertices,
+                 "strokes with fewer vertices are removed")
+      ->capture_default_str();
+}
+
+Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
+  if (!ParseSizeOption(s.size, &o->width, &o->height))
+    return {Code::kUsage, "--size '" + s.size + "': expected WxH with 16 <= W, H <= 8192"};
+  char tail = 0;
+  if (std::sscanf(s.ratio.c_str(), "%lf,%lf%c", &o->light.ratio_lo, &o->light.ratio_hi, &tail) != 2)
+    return {Code::kUsage, "--ratio '" + s.ratio + "': expected LO,HI (e.g. 0.375,0.625)"};
+  if (s.weight == "constant")
+    o->light.weight = SegmentWeight::kConstant;
+  else if (s.weight == "area")
+    o->light.weight = SegmentWeight::kArea;
+  else
+    return {Code::kUsage, "--weight must be constant or area, got '" + s.weight + "'"};
+  if (s.objective != "ratio")
+    return {Code::kUsage, "--objective " + s.objective +
+                              ": only 'ratio' is available in this version (docs/light.md)"};
+  o->light.solver = s.solver;
+  o->light.threshold = s.threshold;
+  o->light.seed = s.seed;
+  o->light.prior_weight = s.prior_weight;
+  o->light.return_best = !s.last;
+  o->aggressiveness = s.aggressiveness;
+  o->subdivide = s.subdivide;
+  o->curvature.smooth_iterations = s.smooth_iterations;
+  o->load.repair.strict = s.strict;
+  o->coherent_weight = s.coherent;
+  o->segment.depth_threshold = s.depth_threshold;
+  o->segment.min_segment_pixels = s.min_segment_pixels;
+  o->segment_by_depth_only = s.depth_only;
+  o->offsets = !s.no_offsets;
+  if (s.offset_target == "nearest")
+    o->offset.target = OffsetTarget::kNearest;
+  else if (s.offset_target == "mid")
+    o->offset.target = OffsetTarget::kMid;
+  else
+    return {Code::kUsage, "--offset-target must be nearest or mid"};
+  if (s.offset_method == "solve")
+    o->offset.method = OffsetMethod::kSolve;
+  else if (s.offset_method == "bleed")
+    o->offset.method = OffsetMethod::kBleed;
+  else
+    return {Code::kUsage, "--offset-method must be solve or bleed"};
+  o->offset.smoothing = s.offset_smoothing;
+  o->ridges.threshold = s.ridge_threshold;
+  o->ridges.feature_size = s.feature_size;
+  o->adaptive.strength = s.adaptive_strength;
+  o->strokes.min_vertices = s.min_stroke_vertices;
+  if (!(s.ridge_threshold > 0)) return {Code::kUsage, "--ridge-threshold must be > 0"};
+  if (s.feature_size < 0) return {Code::kUsage, "--feature-size must be >= 0"};
+  if (s.adaptive_strength < 0) return {Code::kUsage, "--adaptive-strength must be >= 0"};
+  if (s.min_stroke_vertices < 2) return {Code::kUsage, "--min-stroke-vertices must be >= 2"};
+  if (!(s.depth_threshold > 0)) return {Code::kUsage, "--depth-threshold must be > 0"};
+  if (std::string e = ValidateAnalysisOptions(*o); !e.empty()) return {Code::kUsage, e};
+  return Status::Ok();
+}
+
+}  // namespace st::cli

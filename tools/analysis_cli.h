@@ -1,0 +1,46 @@
+#pragma once
+// Command-line options of the analysis pipeline, shared by `bake`, `light`, `lines` (one
+// definition, so the commands cannot drift apart). interfaces.md lists the bake options.
+
+#include <string>
+
+#include "cli.h"
+#include "pipeline/analyze_mesh.h"
+
+namespace st::cli {
+
+struct AnalysisSettings {
+  std::string views;
+  std::string size = "1024x1024";
+  std::string ratio = "0.375,0.625";
+  std::string weight = "constant";
+  std::string solver = "ceres";
+  std::string objective = "ratio";
+  double threshold = 0.5;
+  double aggressiveness = 0.5;
+  int subdivide = 0;
+  int smooth_iterations = 1;
+  bool strict = false;
+  double coherent = 0;
+  unsigned seed = 1;
+  double prior_weight = LightOptions{}.prior_weight;
+  bool last = false;
+  double depth_threshold = SegmentOptions{}.depth_threshold;
+  std::int64_t min_segment_pixels = SegmentOptions{}.min_segment_pixels;
+  bool depth_only = false;
+  bool no_offsets = false;
+  std::string offset_target = "nearest";
+  std::string offset_method = "solve";
+  double offset_smoothing = OffsetOptions{}.smoothing;
+  double ridge_threshold = RidgeOptions{}.threshold;
+  double feature_size = 0;
+  double adaptive_strength = AdaptiveThresholdOptions{}.strength;
+  int min_stroke_vertices = StrokeOptions{}.min_vertices;
+};
+
+void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s);
+// Usage errors (Code::kUsage) name the option.
+Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o);
+bool ParseSizeOption(const std::string& text, int* w, int* h);
+
+}  // namespace st::cli

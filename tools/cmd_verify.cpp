@@ -1,0 +1,91 @@
+// `stereotoon verify BAKED [--report M.json] [--golden DIR [--update-golden]]`: renders every
+// keyframe and checks the stereo metrics; exit 5 when a bound fails (interfaces.md).
+#include "bake/read_baked.h"
+#include "cli.h"
+#include "core/atomic_file.h"
+#include "render/verify_baked.h"
+
+namespace st::cli {
+namespace {
+
+struct VerifySettings {
+  std::string input;
+  std::string report;
+  VerifyOptions options;
+  std::string size = "512x512";
+  std::string golden;
+};
+
+int RunVerify(VerifySettings s, const Io& io) {
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(s.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 ||
+      h < 16 || w > 8192 || h > 8192)
+    return io.Fail({Code::kUsage, "--size '" + s.size + "': expected WxH, 16..8192 each"});
+  s.options.width = w;
+  s.options.height = h;
+  if (s.options.metric != "harmonic" && s.options.metric != "nearest")
+    return io.Fail({Code::kUsage, "--metric must be harmonic or nearest"});
+  if (s.options.update_golden && s.golden.empty())
+    return io.Fail({Code::kUsage, "--update-golden needs --golden DIR"});
+  s.options.golden_dir = s.golden;
+  if (!s.golden.empty()) {
+    s.options.golden_name = std::filesystem::path(s.input).stem().string();
+    if (s.options.update_golden) std::filesystem::create_directories(s.golden);
+  }
+  Result<BakedAsset> asset = ReadBakedFile(s.input);
+  if (!asset.ok()) return io.Fail(asset.status());
+  if (asset->keyframes.empty()) return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
+  Result<Verification> v = VerifyBaked(*asset, s.options);
+  if (!v.ok()) return io.Fail(v.status());
+  for (std::size_t k = 0; k < v->keyframes.size(); ++k) {
+    const KeyframeVerification& kv = v->keyframes[k];
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "keyframe %zu: depth MSE %s baked %.5f vs initial %.5f (center eye); lines "
+                  "matched %.3f/%.3f; segments %d%s",
+                  k, s.options.metric.c_str(),
+                  s.options.metric == "harmonic" ? kv.center_baked.mse_harmonic : kv.center_baked.mse_nearest,
+                  s.options.metric == "harmonic" ? kv.center_initial.mse_harmonic : kv.center_initial.mse_nearest,
+                  kv.line_match_left, kv.line_match_right, kv.segments,
+                  kv.ratios_compared ? (", ratios within " + std::to_string(kv.max_ratio_difference)).c_str() : "");
+    io.out << line << "\n";
+    for (const auto& f : kv.failures) io.err << "verify: " << f << "\n";
+  }
+  for (const auto& p : v->written) io.Info("wrote " + p);
+  if (!s.report.empty()) {
+    if (Status st = WriteFileAtomic(s.report, v->report.dump(2) + "\n"); !st.ok()) return io.Fail(st);
+  }
+  io.out << (v->passed ? "verify: passed" : "verify: FAILED") << "\n";
+  return v->passed ? 0 : static_cast<int>(Code::kVerifyFailed);
+}
+
+Registrar reg("verify", "render every keyframe and check the stereo metrics (exit 5 when out of bounds)", 90,
+              [](CLI::App& sub, CommonOptions& common) -> Action {
+                auto s = std::make_shared<VerifySettings>();
+                sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
+                sub.add_option("--report", s->report, "metrics as JSON");
+                sub.add_option("--size", s->size, "render size WxH")->capture_default_str();
+                sub.add_option("--metric", s->options.metric, "gating metric: harmonic | nearest")
+                    ->capture_default_str();
+                sub.add_option("--mse-tolerance", s->options.mse_tolerance,
+                               "baked may be this much worse than the initial light (relative)")
+                    ->capture_default_str();
+                sub.add_option("--line-match", s->options.line_match_min,
+                               "minimum share of line pixels matched in the other eye")
+                    ->capture_default_str();
+                sub.add_option("--ratio-tolerance", s->options.ratio_tolerance,
+                               "maximum difference of a segment's re-measured bright ratio")
+                    ->capture_default_str();
+                sub.add_option("--golden", s->golden, "folder of golden PNGs to compare with");
+                sub.add_flag("--update-golden", s->options.update_golden,
+                             "write the golden PNGs instead of comparing");
+                sub.add_option("--golden-tolerance", s->options.golden_channel_tolerance,
+                               "per-channel difference allowed")
+                    ->capture_default_str();
+                AddCommonOptions(sub, common);
+                return [s](const Io& io) { return RunVerify(*s, io); };
+              });
+
+}  // namespace
+}  // namespace st::cli
