@@ -9,11 +9,22 @@ foreach(stage core image mesh curvature view gl gbuffer segment light shading li
     list(APPEND BENCH_LIBS st_${stage})
   endif()
 endforeach()
+# OpenCV (libopencv-dev) is a benchmark-only dependency: bench_depth compares the EDT with
+# cv::distanceTransform and is left out when OpenCV is missing.
+find_package(OpenCV QUIET COMPONENTS core imgproc)
 foreach(src ${BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  if(name STREQUAL "bench_depth" AND NOT OpenCV_FOUND)
+    message(STATUS "bench_depth skipped: OpenCV not found (install libopencv-dev)")
+    continue()
+  endif()
   add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/support/shapes.cpp)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${BENCH_LIBS} benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE
     STEREOTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(name STREQUAL "bench_depth")
+    target_include_directories(${name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE ${OpenCV_LIBS})
+  endif()
 endforeach()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package stereotoon needs to build and test, if it is missing.
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
-# Usage: scripts/install-deps.sh [--with-npm]
+# Usage: scripts/install-deps.sh [--with-bench]   (--with-bench: also OpenCV, which only the
+# EDT benchmark uses as a reference)
 set -euo pipefail
 
 PKGS=(
@@ -14,7 +15,10 @@ PKGS=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
+  clang libclang-rt-14-dev
+  nodejs npm
 )
+if [ "${1:-}" = "--with-bench" ]; then PKGS+=(libopencv-dev); fi
 
 missing=()
 for p in "${PKGS[@]}"; do

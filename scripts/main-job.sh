@@ -1,31 +1,29 @@
 #!/usr/bin/env bash
 # The main job on the default asset, with an already built binary:
-#   scripts/main-job.sh BINARY OUT_DIR [MESH]
+#   scripts/main-job.sh BINARY OUT_DIR [MESH [VIEWS]]
 # Called by scripts/run-main.sh (README command 1) and by the end-to-end test, so both
-# exercise exactly the same steps. Each step grows as the pipeline's issues land.
+# exercise exactly the same steps: inspect → bake (.glb + .drc + report) → render the stereo
+# image (anaglyph, side by side, and a before/after pair) → verify.
 set -euo pipefail
 BIN=$1
 OUT=$2
 HERE="$(cd "$(dirname "$0")/.." && pwd)"
 MESH=${3:-$HERE/assets/spot.obj}
+VIEWS=${4:-$HERE/assets/spot_views.json}
 mkdir -p "$OUT"
-# Commands appear as their stages land.
-has_cmd() { "$BIN" --help | grep -qE "^  $1 "; }
+NAME=$(basename "${MESH%.*}")
 
 echo "== inspect $MESH"
-"$BIN" inspect "$MESH"
-"$BIN" inspect --json "$MESH" > "$OUT/inspect.json"
-
-if has_cmd curvature; then
-  echo "== curvature -> $OUT/curvature.csv"
-  "$BIN" curvature "$MESH" --csv "$OUT/curvature.csv"
-fi
-if has_cmd segments; then
-  echo "== segments -> $OUT/segments/"
-  "$BIN" segments "$MESH" --out-dir "$OUT/segments"
-fi
-if has_cmd light; then
-  echo "== light"
-  "$BIN" light "$MESH" --report "$OUT/light.json"
-fi
+"$BIN" inspect "$MESH" --json > "$OUT/inspect.json"
+echo "== bake -> $OUT/$NAME.glb, $OUT/$NAME.drc, $OUT/${NAME}_report.json"
+"$BIN" bake "$MESH" --views "$VIEWS" -o "$OUT/$NAME.glb" --drc "$OUT/$NAME.drc" \
+  --report "$OUT/${NAME}_report.json" -v
+echo "== render -> $OUT/${NAME}_anaglyph.png, ${NAME}_sbs.png, ${NAME}_before.png, ${NAME}_after.png"
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_anaglyph.png" --mode anaglyph
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_sbs.png" --mode sbs --size 768x768
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_before.png" --mode left --light initial --no-offsets --size 768x768
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_after.png" --mode left --size 768x768
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_t05.png" --time 0.5 --size 768x768
+echo "== verify"
+"$BIN" verify "$OUT/$NAME.glb" --report "$OUT/${NAME}_verify.json"
 echo "== done: outputs in $OUT"

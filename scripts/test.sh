@@ -5,5 +5,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/install-npm.sh
 bash scripts/build.sh
+# Fuzz smoke run of every reader under ASan+UBSan (scripts/fuzz.sh; docs/robustness.md),
+# before the unit tests so that CTest's summary is the last thing printed.
+FUZZ_SECONDS=${FUZZ_SECONDS:-15} bash scripts/fuzz.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900

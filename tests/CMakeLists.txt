@@ -20,7 +20,7 @@ function(st_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth pipeline bake render cli e2e cmake_package)
+foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth pipeline bake render cli e2e cmake_package golden)
   if(stage IN_LIST STEREOTOON_SKIP_STAGES)
     continue()
   endif()

@@ -1,11 +1,15 @@
 // `stereotoon inspect FILE [--json]`: statistics of a mesh as read, before any repair
-// (interfaces.md "inspect --json of a mesh"). Baked .glb/.drc files join when the bake
-// stage lands.
+// (interfaces.md "inspect --json of a mesh"), or of a baked .glb/.drc (lib/bake, told by
+// the first bytes; docs/format.md "inspect").
+#include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bake/inspect_baked.h"
+#include "bake/read_baked.h"
 #include "cli.h"
+#include "core/atomic_file.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/read_mesh.h"
 
@@ -42,7 +46,27 @@ nlohmann::ordered_json StatsJson(const MeshStats& s, const ReadInfo& info) {
   return j;
 }
 
+// A baked .glb/.drc (told by its first bytes): the bake stage's reader and summary.
+int InspectBakedFile(const InspectSettings& s, const std::string& bytes, const Io& io) {
+  BakedFileInfo info;
+  Result<BakedAsset> asset = ReadBaked(bytes, s.input, &info);
+  if (!asset.ok()) return io.Fail(asset.status());
+  const nlohmann::ordered_json j = InspectBaked(*asset, info);
+  if (s.json)
+    io.out << j.dump(2) << "\n";
+  else
+    io.out << InspectBakedText(j, s.input);
+  return 0;
+}
+
 int RunInspect(const InspectSettings& s, const Io& io) {
+  if (MeshFormatFromPath(s.input) == MeshFormat::kUnknown) {
+    Result<std::string> bytes = ReadFileBytes(s.input);
+    if (bytes.ok() && LooksLikeBakedFile(*bytes)) return InspectBakedFile(s, *bytes, io);
+    const std::string ext = std::filesystem::path(s.input).extension().string();
+    if (bytes.ok() && (ext == ".glb" || ext == ".drc"))
+      return io.Fail(InvalidInput(s.input + ": not a baked file (no glTF/DRACO magic)"));
+  }
   ReadInfo info;
   Result<Mesh> mesh = ReadMesh(s.input, {}, &info);
   if (!mesh.ok()) return io.Fail(mesh.status());

@@ -30,6 +30,20 @@ TEST(MainJob, RunsOnDefaultAsset) {
   EXPECT_EQ(j["triangles"], 23062);
   EXPECT_EQ(j["genus"], 0);
   EXPECT_NE(Slurp(out / "log").find("== done"), std::string::npos);
+  EXPECT_NE(Slurp(out / "log").find("verify: passed"), std::string::npos);
+  for (const char* f : {"spot.glb", "spot.drc", "spot_report.json", "spot_anaglyph.png",
+                        "spot_sbs.png", "spot_before.png", "spot_after.png", "spot_t05.png",
+                        "spot_verify.json"})
+    EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
+  // The report follows interfaces.md and the light improved the segments' ratios.
+  auto r = nlohmann::json::parse(Slurp(out / "spot_report.json"));
+  ASSERT_EQ(r["inputs"].size(), 1u);
+  ASSERT_EQ(r["inputs"][0]["keyframes"].size(), 2u);
+  for (const auto& k : r["inputs"][0]["keyframes"]) {
+    EXPECT_GT(k["in_range"].get<double>(), k["in_range_initial"].get<double>());
+    EXPECT_LT(k["depth_mse_harmonic"].get<double>(), k["depth_mse_harmonic_initial"].get<double>());
+    EXPECT_GT(k["lines"]["strokes"].get<int>(), 0);
+  }
   std::filesystem::remove_all(out);
 }
 

@@ -1,0 +1,54 @@
+#pragma once
+// Harmonic perceived depth (issue 13; a model beside the thesis' nearest-feature rule of
+// §4.4): the perceived depth u is a membrane stretched between the disparity edges, i.e. it
+// solves the 4-neighbour Laplace equation over the object pixels with u = depth at the
+// feature pixels (Dirichlet) and no flux to background pixels (the stencil only couples object
+// pixels). Object pixels whose 4-connected object region holds no feature pixel have no
+// boundary condition; they keep the nearest-feature value (depth_error.h).
+//
+// Solver: conjugate gradients on the free pixels, preconditioned with one symmetric V-cycle
+// of an aggregation multigrid (2×2 blocks, Galerkin coarse operators with piecewise-constant
+// interpolation, red-black Gauss–Seidel: red→black before, black→red after the coarse
+// correction, so the preconditioner is symmetric). Started from `warm_start` when given
+// (e.g. the previous light's solution inside an optimizer), else from the nearest-feature
+// values. Stops when ‖r‖₂ <= tolerance · ‖b‖₂ (b: the Dirichlet right-hand side).
+// Every reduction is a per-row partial combined in row order: identical results for any
+// thread count.
+//
+// Layout as gbuffer.h (row-major, row 0 top); depth in world units.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "depth/depth_error.h"
+
+namespace st {
+
+struct HarmonicOptions {
+  double tolerance = 1e-5;  // relative residual (depth_mse needs ~3 digits)
+  int max_iterations = 500;
+  bool multigrid = true;  // false: Jacobi preconditioner (for comparison)
+};
+
+struct HarmonicDepth {
+  std::vector<float> perceived;        // 0 outside the object
+  std::vector<float> error;            // perceived − actual; 0 outside the object
+  std::size_t free_pixels = 0;         // unknowns of the solve
+  std::size_t featureless_pixels = 0;  // object pixels in regions without features
+  int iterations = 0;
+  double relative_residual = 0;
+  double mse = 0;             // mean error² over object pixels
+  double normalized_mse = 0;  // mse / depth range² (the bake report's depth_mse_harmonic)
+};
+
+// `nearest`: ComputeDepthError of the same inputs (its `nearest` labels and depth range).
+// Preconditions: all spans width·height; feature pixels are object pixels.
+HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
+                                   std::span<const std::uint8_t> object,
+                                   std::span<const std::uint8_t> feature,
+                                   const DepthErrorField& nearest,
+                                   const HarmonicOptions& options = {},
+                                   std::span<const float> warm_start = {});
+
+}  // namespace st

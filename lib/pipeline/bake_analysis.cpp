@@ -1,0 +1,64 @@
+#include "pipeline/bake_analysis.h"
+
+#include "bake/make_baked_asset.h"
+
+namespace st {
+namespace {
+
+void AddEdges(BakedPolylines& out, const Mesh& mesh, const std::vector<EdgeSegment>& edges) {
+  for (const EdgeSegment& e : edges)
+    out.Add({mesh.positions[e.v0].cast<float>(), mesh.positions[e.v1].cast<float>()});
+}
+
+}  // namespace
+
+BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& o) {
+  BakedAsset asset = BakedAssetFromMesh(a.mesh, a.curvature);
+  for (std::size_t i = 0; i < a.keyframes.size(); ++i) {
+    const KeyframeAnalysis& ka = a.keyframes[i];
+    // The keyframe's index in the views file (all keyframes are analysed by bake).
+    BakedKeyframe f = BakedKeyframeFromViews(a.views, i);
+    f.ipd = ka.rig.ipd;
+    f.convergence = ka.rig.convergence;
+    f.toon_threshold = o.light.threshold;
+    f.ratio_min = o.light.ratio_lo;
+    f.ratio_max = o.light.ratio_hi;
+    f.aggressiveness = o.aggressiveness;
+    f.light_initial = ka.light.light_initial;
+    f.light = ka.light.light;
+    f.shading_offset.assign(a.mesh.vertex_count(), 0.f);
+    if (ka.offsets.offset.size() == a.mesh.vertex_count())
+      for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
+        f.shading_offset[v] = static_cast<float>(ka.offsets.offset[v]);
+    if (ka.feature_size > 0 && ka.ridge_threshold.vertex_threshold.size() == a.mesh.vertex_count()) {
+      const double fs2 = ka.feature_size * ka.feature_size;
+      f.ridge_threshold.resize(a.mesh.vertex_count());
+      for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
+        f.ridge_threshold[v] = static_cast<float>(ka.ridge_threshold.vertex_threshold[v] / fs2);
+    }
+    for (const Stroke& s : ka.strokes.strokes) {
+      if (s.points.size() < 2) continue;
+      std::vector<Eigen::Vector3f> pts;
+      pts.reserve(s.points.size() + 1);
+      for (const auto& p : s.points) pts.push_back(p.cast<float>());
+      if (s.closed) pts.push_back(pts.front());
+      f.strokes.Add(pts);
+    }
+    AddEdges(f.contours, a.mesh, ka.contours.contours);
+    AddEdges(f.borders, a.mesh, ka.contours.borders);
+    f.analysis_width = o.width;
+    f.analysis_height = o.height;
+    f.segment_depth_threshold = o.segment.depth_threshold;
+    const std::vector<double>& r =
+        ka.offsets.ratio_offsets_default.empty() ? std::vector<double>() : ka.offsets.ratio_offsets_default;
+    if (!r.empty()) {
+      f.segment_ratio.assign(r.begin(), r.end());
+    } else {
+      for (const auto& s : ka.light.segments) f.segment_ratio.push_back(static_cast<float>(s.ratio));
+    }
+    asset.keyframes.push_back(std::move(f));
+  }
+  return asset;
+}
+
+}  // namespace st

@@ -1,0 +1,234 @@
+// `stereotoon lines MESH [--views V.json] [--keyframe K] --out-dir DIR [--size WxH]
+// [--threshold T] [--feature-size F] [--adaptive-strength S] [--join-px D] [--smooth N]
+// [--min-stroke-vertices N]`: debug images of the lines and the perceived-depth error of one
+// keyframe (interfaces.md; docs/lines.md, docs/depth.md). Runs the analysis pipeline (G-buffer,
+// segments, light, offsets), then writes
+//   DIR/toon.png         center-eye two-tone render without lines (solved light + offsets),
+//   DIR/features.png     its feature pixels (thesis §4.4), black on white,
+//   DIR/depth_error.png  perceived − actual depth, blue > 0, orange < 0 (thesis Fig. 4.17),
+//                        saturated at 10% of the object's depth range,
+//   DIR/strokes.png      ridge strokes, one colour per stroke (Fig. 4.11), contours black,
+//                        border lines grey, over a faded toon image (depth-tested);
+// and prints the counts and the normalized depth MSE (nearest-feature and harmonic models,
+// docs/depth.md) on stdout.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cli.h"
+#include "depth/depth_error.h"
+#include "depth/toon_image.h"
+#include "image/png_io.h"
+#include "lines/apparent_ridges.h"
+#include "lines/cluster_strokes.h"
+#include "lines/contours.h"
+#include "pipeline/analyze_mesh.h"
+
+namespace st::cli {
+namespace {
+
+struct LinesSettings {
+  std::string input;
+  std::string views;
+  std::string out_dir;
+  int keyframe = 0;
+  std::string size = "1024x1024";
+  double threshold = RidgeOptions{}.threshold;
+  double feature_size = 0;
+  double adaptive_strength = AdaptiveThresholdOptions{}.strength;
+  double join_px = StrokeOptions{}.join_distance_px;
+  int smooth = StrokeOptions{}.smooth_iterations;
+  int min_stroke_vertices = StrokeOptions{}.min_vertices;
+};
+
+// Distinct colours for neighbouring stroke indices: golden-angle hue steps.
+std::array<std::uint8_t, 3> StrokeColour(std::size_t i) {
+  const double h = std::fmod(i * 137.50776, 360.0) / 60.0;
+  const double s = 0.85, v = 0.85, c = v * s;
+  const double x = c * (1 - std::abs(std::fmod(h, 2.0) - 1));
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
+  }
+  const double m = v - c;
+  return {static_cast<std::uint8_t>(std::lround(255 * (r + m))),
+          static_cast<std::uint8_t>(std::lround(255 * (g + m))),
+          static_cast<std::uint8_t>(std::lround(255 * (b + m)))};
+}
+
+// Draws a world-space segment into `img` with a depth test against the G-buffer: a sample is
+// drawn where the pixel is background (silhouettes) or the line is no deeper than the surface
+// plus `tol` (world units). 2×2 pixel dots every half pixel.
+void DrawSegment(Image8& img, const GBuffer& g, const Eigen::Matrix4d& vp,
+                 const Eigen::Matrix4d& view, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                 std::array<std::uint8_t, 3> c, double tol) {
+  Eigen::Vector2d pa, pb;
+  if (!ProjectToPixels(vp, g.width, g.height, a, pa) ||
+      !ProjectToPixels(vp, g.width, g.height, b, pb))
+    return;
+  const double da = -(view * a.homogeneous()).z(), db = -(view * b.homogeneous()).z();
+  const int steps = std::min(100000, 1 + static_cast<int>(2 * (pb - pa).norm()));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) / steps;
+    const Eigen::Vector2d p = (1 - t) * pa + t * pb;
+    const double d = (1 - t) * da + t * db;
+    const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+    if (x < 0 || y < 0 || x >= g.width || y >= g.height) continue;
+    const std::size_t i = static_cast<std::size_t>(y) * g.width + x;
+    if (g.triangle[i] >= 0 && d > g.depth[i] + tol) continue;
+    for (int yy = y; yy <= std::min(y + 1, g.height - 1); ++yy)
+      for (int xx = x; xx <= std::min(x + 1, g.width - 1); ++xx)
+        std::copy(c.begin(), c.end(), img.at(xx, yy));
+  }
+}
+
+int RunLines(const LinesSettings& s, const Io& io) {
+  AnalysisOptions ao;
+  char tail = 0;
+  if (std::sscanf(s.size.c_str(), "%dx%d%c", &ao.width, &ao.height, &tail) != 2 || ao.width < 16 ||
+      ao.height < 16 || ao.width > 8192 || ao.height > 8192)
+    return io.Fail(
+        {Code::kUsage, "--size must be WxH with 16 <= W, H <= 8192, got '" + s.size + "'"});
+  if (!(s.threshold >= 0)) return io.Fail({Code::kUsage, "--threshold must be >= 0"});
+  if (!(s.feature_size >= 0))
+    return io.Fail({Code::kUsage, "--feature-size must be > 0 (or omitted)"});
+  if (!(s.adaptive_strength >= 0))
+    return io.Fail({Code::kUsage, "--adaptive-strength must be >= 0"});
+  if (!(s.join_px >= 0)) return io.Fail({Code::kUsage, "--join-px must be >= 0"});
+  if (s.smooth < 0 || s.min_stroke_vertices < 1)
+    return io.Fail({Code::kUsage, "--smooth must be >= 0 and --min-stroke-vertices >= 1"});
+  if (s.keyframe < 0) return io.Fail({Code::kUsage, "--keyframe must be >= 0"});
+  if (std::string e = ValidateAnalysisOptions(ao); !e.empty()) return io.Fail({Code::kUsage, e});
+
+  // The pipeline computes the depth error, the adaptive threshold, ridges, contours and
+  // strokes of the keyframe (lib/pipeline), exactly as `bake` does.
+  ao.ridges.threshold = s.threshold;
+  ao.ridges.feature_size = s.feature_size;
+  ao.adaptive.strength = s.adaptive_strength;
+  ao.strokes.join_distance_px = s.join_px;
+  ao.strokes.smooth_iterations = s.smooth;
+  ao.strokes.min_vertices = s.min_stroke_vertices;
+  Result<MeshAnalysis> ar = AnalyzeMesh(s.input, s.views, ao, s.keyframe);
+  if (!ar.ok()) return io.Fail(ar.status());
+  MeshAnalysis& a = *ar;
+  for (const auto& r : a.loaded.repair.repairs) io.Info(s.input + ": repaired: " + r);
+  for (const auto& w : a.views.warnings) io.Warn(w);
+  if (a.keyframes.empty())
+    return io.Fail(ProcessingError("keyframe " + std::to_string(s.keyframe) + " was not analysed"));
+  const KeyframeAnalysis& ka = a.keyframes.front();
+  const GBuffer& g = ka.gbuffer;
+  const Mesh& mesh = a.mesh;
+
+  // The final toon image (solved light + offsets) and its feature pixels, for the pictures;
+  // the same inputs as the pipeline's depth_field.
+  ToonImageOptions to;
+  to.threshold = ao.light.threshold;
+  to.aggressiveness = ao.offsets ? ao.aggressiveness : 0.0;
+  const Image8 toon = RenderToonImage(g, mesh, ka.light.light, ka.offsets.offset, to);
+  const std::vector<std::uint8_t> object = ObjectMask(g);
+  const std::vector<std::uint8_t> features = FindFeaturePixels(toon, object);
+  const DepthErrorField& field = ka.depth_field;
+  const ContourLines& contours = ka.contours;
+  const StrokeSet& strokes = ka.strokes;
+  StrokeOptions so = ao.strokes;
+  so.view_projection = ka.center.projection * ka.center.view;
+
+  // Strokes over a faded toon image.
+  Image8 lines = toon;
+  for (auto& p : lines.pixels) p = static_cast<std::uint8_t>(255 - (255 - p) / 4);
+  const double tol = 0.02 * std::max(field.depth_max - field.depth_min, 1e-12);
+  for (const auto& e : contours.borders)
+    DrawSegment(lines, g, so.view_projection, ka.center.view, mesh.positions[e.v0],
+                mesh.positions[e.v1], {128, 128, 128}, tol);
+  for (const auto& e : contours.contours)
+    DrawSegment(lines, g, so.view_projection, ka.center.view, mesh.positions[e.v0],
+                mesh.positions[e.v1], {0, 0, 0}, tol);
+  for (std::size_t k = 0; k < strokes.strokes.size(); ++k) {
+    const Stroke& st = strokes.strokes[k];
+    const std::size_t n = st.points.size();
+    for (std::size_t i = 0; i + 1 < n + (st.closed ? 1 : 0); ++i)
+      DrawSegment(lines, g, so.view_projection, ka.center.view, st.points[i],
+                  st.points[(i + 1) % n], StrokeColour(k), tol);
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(s.out_dir, ec);
+  if (ec) return io.Fail(OutputError("cannot create --out-dir " + s.out_dir + ": " + ec.message()));
+  const std::filesystem::path dir(s.out_dir);
+  for (Status st :
+       {WritePng(dir / "toon.png", toon),
+        WritePng(dir / "features.png", FeatureImage(g.width, g.height, object, features)),
+        WritePng(dir / "depth_error.png",
+                 DepthErrorImage(field, object, 0.1 * (field.depth_max - field.depth_min))),
+        WritePng(dir / "strokes.png", lines)})
+    if (!st.ok()) return io.Fail(st);
+
+  const long long added = static_cast<long long>(ka.ridges.segments.size()) -
+                          static_cast<long long>(ka.ridge_segments_uniform);
+  const DepthMetrics& dm = ao.offsets ? ka.depth_offsets : ka.depth_light;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "feature_size %.6g, T = %.6g; %zu of %zu visible vertices got a lower threshold",
+                ka.ridges.feature_size, ka.ridges.T, ka.ridge_threshold.vertices_lowered,
+                ka.ridge_threshold.vertices_visible);
+  io.Verbose(buf);
+  io.out << "object_pixels: " << field.object_pixels << "\n"
+         << "feature_pixels: " << field.feature_pixels << "\n";
+  std::snprintf(buf, sizeof buf, "depth_mse: %.9g\ndepth_mse_harmonic: %.9g\n", dm.mse,
+                dm.mse_harmonic);
+  io.out << buf;
+  io.out << "ridge_segments_uniform: " << ka.ridge_segments_uniform << "\n"
+         << "ridge_segments: " << ka.ridges.segments.size() << "\n"
+         << "ridge_segments_added_by_adaptive_threshold: " << added << "\n"
+         << "contour_segments: " << contours.contours.size() << "\n"
+         << "border_segments: " << contours.borders.size() << "\n"
+         << "strokes: " << strokes.strokes.size() << " (" << strokes.closed << " closed, "
+         << strokes.removed << " removed with < " << so.min_vertices << " vertices)\n";
+  return 0;
+}
+
+Registrar reg("lines", "debug images of lines and the depth-error field of one keyframe", 45,
+              [](CLI::App& sub, CommonOptions& common) -> Action {
+                auto s = std::make_shared<LinesSettings>();
+                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+                sub.add_option("--views", s->views, "views file (default: one front keyframe)");
+                sub.add_option("--keyframe", s->keyframe, "keyframe (default 0)");
+                sub.add_option("--out-dir", s->out_dir, "folder for the PNGs")->required();
+                sub.add_option("--size", s->size, "analysis resolution WxH (default 1024x1024)");
+                sub.add_option("--threshold", s->threshold,
+                               "apparent-ridge threshold, divided by feature_size² (default 0.1)");
+                sub.add_option("--feature-size", s->feature_size,
+                               "feature size in world units (default: rtsc's estimate)");
+                sub.add_option("--adaptive-strength", s->adaptive_strength,
+                               "depth-adaptive threshold: threshold / (1 + S · local error / depth "
+                               "range); 0 = uniform (default 10)");
+                sub.add_option(
+                    "--join-px", s->join_px,
+                    "stroke clustering: join endpoints closer than this many pixels (default 2)");
+                sub.add_option("--smooth", s->smooth, "Laplacian passes over strokes (default 1)");
+                sub.add_option("--min-stroke-vertices", s->min_stroke_vertices,
+                               "drop strokes with fewer vertices (default 10, thesis)");
+                AddCommonOptions(sub, common);
+                return [s](const Io& io) { return RunLines(*s, io); };
+              });
+
+}  // namespace
+}  // namespace st::cli

@@ -1,0 +1,93 @@
+// `stereotoon ridges MESH --eye X,Y,Z --csv OUT.csv [--threshold T] [--feature-size F]`:
+// the raw apparent-ridge segments (before clustering and visibility) of interfaces.md
+// "Ridges CSV"; docs/lines.md.
+#include <array>
+#include <charconv>
+#include <string>
+
+#include "cli.h"
+#include "core/atomic_file.h"
+#include "curvature/curvature.h"
+#include "lines/apparent_ridges.h"
+#include "mesh/load_mesh.h"
+
+namespace st::cli {
+namespace {
+
+struct RidgesSettings {
+  std::string input;
+  std::string eye;
+  std::string csv;
+  double threshold = 0.1;
+  double feature_size = 0;  // 0: rtsc's default
+};
+
+// %.9g without printf's locale (std::to_chars general, precision 9 is specified as %.9g).
+void AppendNumber(std::string& s, double x) {
+  if (x == 0) x = 0;  // no "-0"
+  std::array<char, 32> buf;
+  auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 9);
+  s.append(buf.data(), r.ptr);
+}
+
+std::string RidgesCsv(const ApparentRidges& r) {
+  std::string s = "x0,y0,z0,x1,y1,z1,s0,s1\n";
+  s.reserve(s.size() + r.segments.size() * 120);
+  for (const RidgeSegment& g : r.segments) {
+    const double v[8] = {g.p0.x(), g.p0.y(), g.p0.z(), g.p1.x(), g.p1.y(), g.p1.z(), g.s0, g.s1};
+    for (int i = 0; i < 8; ++i) {
+      if (i) s += ',';
+      AppendNumber(s, v[i]);
+    }
+    s += '\n';
+  }
+  return s;
+}
+
+int RunRidges(const RidgesSettings& s, const Io& io) {
+  double eye[3];
+  if (!ParseVec3(s.eye, eye))
+    return io.Fail({Code::kUsage, "--eye must be X,Y,Z (three numbers), got '" + s.eye + "'"});
+  if (!(s.threshold >= 0))
+    return io.Fail({Code::kUsage, "--threshold must be >= 0, got " + std::to_string(s.threshold)});
+  if (!(s.feature_size >= 0))
+    return io.Fail(
+        {Code::kUsage, "--feature-size must be > 0 (or omitted for the rtsc default), got " +
+                           std::to_string(s.feature_size)});
+  Result<LoadedMesh> loaded = LoadMesh(s.input);
+  if (!loaded.ok()) return io.Fail(loaded.status());
+  for (const auto& r : loaded->repair.repairs) io.Info(s.input + ": repaired: " + r);
+  const Mesh& mesh = loaded->mesh;
+  if (mesh.triangle_count() == 0)
+    return io.Fail(InvalidInput(s.input + ": the mesh has no triangles; nothing to draw"));
+  const CurvatureField curv = ComputeCurvature(mesh);
+  RidgeOptions ro;
+  ro.threshold = s.threshold;
+  ro.feature_size = s.feature_size;
+  const ApparentRidges r =
+      FindApparentRidges(mesh, curv, Eigen::Vector3d(eye[0], eye[1], eye[2]), ro);
+  Status w = WriteFileAtomic(s.csv, RidgesCsv(r));
+  if (!w.ok()) return io.Fail(w);
+  io.Verbose("feature_size " + std::to_string(r.feature_size) +
+             ", T = threshold / feature_size² = " + std::to_string(r.T));
+  io.Info("wrote " + s.csv + " (" + std::to_string(r.segments.size()) + " segments)");
+  return 0;
+}
+
+Registrar reg(
+    "ridges", "apparent-ridge segments seen from an eye position (CSV)", 30,
+    [](CLI::App& sub, CommonOptions& common) -> Action {
+      auto s = std::make_shared<RidgesSettings>();
+      sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+      sub.add_option("--eye", s->eye, "center-eye position X,Y,Z (world units)")->required();
+      sub.add_option("--csv", s->csv, "output CSV (interfaces.md \"Ridges CSV\")")->required();
+      sub.add_option("--threshold", s->threshold,
+                     "rtsc threshold, divided by feature_size² (default 0.1)");
+      sub.add_option("--feature-size", s->feature_size,
+                     "feature size in world units (default: rtsc's estimate)");
+      AddCommonOptions(sub, common, true);
+      return [s](const Io& io) { return RunRidges(*s, io); };
+    });
+
+}  // namespace
+}  // namespace st::cli
