@@ -16,9 +16,13 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
   clang libclang-rt-14-dev
-  nodejs npm
 )
 if [ "${1:-}" = "--with-bench" ]; then PKGS+=(libopencv-dev); fi
+
+# Node.js with npm (for the glTF checks in tests/npm): the machine may already have a
+# Node.js that bundles npm (e.g. NodeSource's), which conflicts with Debian's npm package,
+# so Debian's are installed only when no npm is found at all.
+if ! command -v npm >/dev/null 2>&1; then PKGS+=(nodejs npm); fi
 
 missing=()
 for p in "${PKGS[@]}"; do
