@@ -111,7 +111,7 @@ std::string OptionsKey(const BakeSettings& s) {
 
 // Bakes one input; fills `report` (the input's entry). Returns an exit code.
 int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, const Io& io,
-            nlohmann::json* report) {
+            nlohmann::json* report, const std::string& counter = "") {
   const auto t0 = std::chrono::steady_clock::now();
   std::string cache_key;
   fs::path cache_glb, cache_drc, cache_report;
@@ -155,9 +155,10 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
   }
 
   ProgressFn progress;
-  if (io.verbosity >= 1 && s.inputs.size() == 1 && io.err_is_tty) {
+  if (io.verbosity >= 1 && io.err_is_tty && s.jobs == 1) {
+    // One status line on a TTY, rewritten per stage: "[2/5] spot.obj: light (keyframe 1)".
     progress = [&](const std::string& stage, int k) {
-      io.err << "\r\033[K" << fs::path(job.input).filename().string() << ": " << stage
+      io.err << "\r\033[K" << counter << fs::path(job.input).filename().string() << ": " << stage
              << (k >= 0 ? " (keyframe " + std::to_string(k) + ")" : "") << std::flush;
     };
   }
@@ -288,7 +289,9 @@ int RunBake(BakeSettings s, const Io& io) {
   std::vector<int> codes(jobs.size(), 0);
   if (s.jobs == 1 || jobs.size() == 1) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-      codes[i] = BakeOne(s, o, jobs[i], io, &entries[i]);
+      const std::string counter =
+          jobs.size() > 1 ? "[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] " : "";
+      codes[i] = BakeOne(s, o, jobs[i], io, &entries[i], counter);
       if (codes[i] != 0) {
         entries[i] = {{"path", jobs[i].input}, {"output", jobs[i].glb}, {"error", codes[i]}};
         if (s.fail_fast) break;

@@ -27,7 +27,11 @@ class BakeBatch : public ::testing::Test {
   fs::path dir_;
 };
 
-const char* kMeshes[] = {"spot.obj", "homer.obj", "knot1.obj", "fandisk.obj"};
+// Every shared mesh (issue 10's determinism test), including the open, non-manifold and
+// repaired ones.
+const char* kMeshes[] = {"spot.obj",           "homer.obj",          "knot1.obj",
+                         "fandisk.obj",        "kuka-kr16-robot.obj", "stanford-bunny.obj",
+                         "steins-asteroid.obj", "stanford-dragon-res2.obj"};
 
 TEST_F(BakeBatch, DeterministicAcrossThreadsAndJobs) {
   std::vector<std::string> args_base = {"bake"};
@@ -56,7 +60,7 @@ TEST_F(BakeBatch, DeterministicAcrossThreadsAndJobs) {
   }
   // One report covering all inputs, in input order.
   auto r = nlohmann::json::parse(Slurp(dir_ / "c.json"));
-  ASSERT_EQ(r["inputs"].size(), 4u);
+  ASSERT_EQ(r["inputs"].size(), 8u);
   EXPECT_EQ(r["inputs"][2]["path"], test::SharedMeshPath("knot1.obj").string());
   EXPECT_EQ(r["inputs"][2]["keyframes"].size(), 1u);
 }

@@ -1,0 +1,81 @@
+// `verify`: passes on a good bake of the default asset, exits 5 when the light was tampered
+// with (the baked solution is then worse than the initial light) and when the stored ratios
+// no longer match.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "bake/read_baked.h"
+#include "bake/write_baked.h"
+#include "render/verify_baked.h"
+#include "support/test_util.h"
+
+namespace st {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Verify : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::MakeTempDir("verify"));
+    const std::string src = STEREOTOON_SOURCE_DIR;
+    auto r = test::RunBinary({"bake", src + "/assets/spot.obj", "--views",
+                              src + "/assets/spot_views.json", "--size", "256x256", "-o",
+                              (*dir_ / "spot.glb").string(), "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static void Write(const BakedAsset& a, const fs::path& p) {
+    Result<std::vector<std::uint8_t>> bytes = EncodeGlb(a);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+  }
+  static fs::path* dir_;
+};
+fs::path* Verify::dir_ = nullptr;
+
+TEST_F(Verify, GoodBakePasses) {
+  auto r = test::RunBinary({"verify", (*dir_ / "spot.glb").string(), "--size", "256x256",
+                            "--report", (*dir_ / "m.json").string()});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("verify: passed"), std::string::npos);
+  EXPECT_TRUE(fs::exists(*dir_ / "m.json"));
+}
+
+TEST_F(Verify, TamperedLightFailsWithExit5) {
+  Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
+  ASSERT_TRUE(a.ok());
+  // A light straight behind the object: nearly all dark, worse than the front light.
+  for (auto& k : a->keyframes) {
+    const Eigen::Vector3d c = k.camera.target;
+    k.light = c - 3.0 * (k.camera.eye - c);
+  }
+  Write(*a, *dir_ / "tampered.glb");
+  auto r = test::RunBinary({"verify", (*dir_ / "tampered.glb").string(), "--size", "256x256"});
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.err.find("worse than the initial light"), std::string::npos) << r.err;
+}
+
+TEST_F(Verify, StoredRatiosThatNoLongerMatchFail) {
+  Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
+  ASSERT_TRUE(a.ok());
+  for (auto& k : a->keyframes)
+    for (auto& r : k.segment_ratio) r = r > 0.5f ? 0.0f : 1.0f;
+  Write(*a, *dir_ / "ratios.glb");
+  VerifyOptions o;
+  o.width = o.height = 256;
+  Result<Verification> v = VerifyBaked(*a, o);
+  ASSERT_TRUE(v.ok());
+  EXPECT_FALSE(v->passed);
+  ASSERT_FALSE(v->keyframes.empty());
+  EXPECT_TRUE(v->keyframes[0].ratios_compared);
+  EXPECT_GT(v->keyframes[0].max_ratio_difference, 0.3);
+}
+
+}  // namespace
+}  // namespace st
