@@ -75,8 +75,10 @@ float* Resize(std::vector<V>& v, std::size_t n) {
     v.assign(n, V(0));
     return v.data();
   } else {
+    // Fixed-size Eigen vectors of float are plain float arrays; with n == 0 data() is null
+    // and must not be dereferenced (UBSan found it).
     v.assign(n, V::Zero());
-    return v.data()->data();
+    return n ? v.data()->data() : nullptr;
   }
 }
 }  // namespace
