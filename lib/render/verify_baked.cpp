@@ -11,6 +11,7 @@
 #include "render/frame_state.h"
 #include "render/toon_renderer.h"
 #include "segment/segment_gbuffer.h"
+#include "shading/compute_offsets.h"
 
 namespace st {
 namespace {
@@ -192,34 +193,15 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
       if (seg.count() == bk.segment_ratio.size()) {
         kv.ratios_compared = true;
         // Bright fraction per segment with the baked light and offsets at the default
-        // aggressiveness: the toon rule on the G-buffer (as the bake measured it).
+        // aggressiveness: the toon rule on the G-buffer, measured as the bake measured it.
         std::vector<double> offsets(asset.positions.size(), 0.0);
         if (bk.shading_offset.size() == offsets.size())
           for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
-        std::vector<std::int64_t> bright(seg.count(), 0);
-        for (std::size_t i = 0; i < g->pixel_count(); ++i) {
-          const int s = seg.label[i];
-          if (s < 0) continue;
-          const Tri& t = mesh.triangles[g->triangle[i]];
-          // Offset at the pixel: nearest-vertex-free barycentric interpolation.
-          const Eigen::Vector3d p = g->position[i].cast<double>();
-          const Eigen::Vector3d a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-          const Eigen::Vector3d n = (b - a).cross(c - a);
-          const double area = n.squaredNorm();
-          double w0 = 1.0 / 3, w1 = 1.0 / 3, w2 = 1.0 / 3;
-          if (area > 0) {
-            w0 = (b - p).cross(c - p).dot(n) / area;
-            w1 = (c - p).cross(a - p).dot(n) / area;
-            w2 = 1 - w0 - w1;
-          }
-          const double off = w0 * offsets[t[0]] + w1 * offsets[t[1]] + w2 * offsets[t[2]];
-          const double ln = (bk.light - p).normalized().dot(g->normal[i].cast<double>());
-          if (ln + bk.aggressiveness * off > bk.toon_threshold) ++bright[s];
-        }
-        for (std::size_t s = 0; s < seg.count(); ++s) {
-          const double r = seg.sizes[s] ? double(bright[s]) / double(seg.sizes[s]) : 0.0;
-          kv.max_ratio_difference = std::max(kv.max_ratio_difference, std::abs(r - bk.segment_ratio[s]));
-        }
+        const std::vector<double> ratio = MeasureRatiosWithOffsets(
+            mesh, *g, seg, bk.light, bk.toon_threshold, offsets, bk.aggressiveness);
+        for (std::size_t s = 0; s < seg.count(); ++s)
+          kv.max_ratio_difference =
+              std::max(kv.max_ratio_difference, std::abs(ratio[s] - bk.segment_ratio[s]));
         if (kv.max_ratio_difference > o.ratio_tolerance)
           kv.failures.push_back("keyframe " + std::to_string(k) + ": a segment's bright ratio differs by " +
                                 std::to_string(kv.max_ratio_difference) + " from the bake's");
