@@ -13,13 +13,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 class BakeBatch : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = test::MakeTempDir("batch"); }
@@ -51,15 +44,15 @@ TEST_F(BakeBatch, DeterministicAcrossThreadsAndJobs) {
   for (const char* m : kMeshes) {
     const std::string stem = fs::path(m).stem().string();
     for (const char* ext : {".glb", ".drc"}) {
-      const std::string a = Slurp(dir_ / "a" / (stem + ext));
+      const std::string a = test::ReadAll(dir_ / "a" / (stem + ext));
       ASSERT_GT(a.size(), 1000u) << stem << ext;
-      EXPECT_EQ(a, Slurp(dir_ / "b" / (stem + ext))) << stem << ext << ": 1 vs 2 threads";
-      EXPECT_EQ(a, Slurp(dir_ / "c" / (stem + ext))) << stem << ext << ": -j 1 vs -j 2";
-      EXPECT_EQ(a, Slurp(dir_ / "d" / (stem + ext))) << stem << ext << ": two runs";
+      EXPECT_EQ(a, test::ReadAll(dir_ / "b" / (stem + ext))) << stem << ext << ": 1 vs 2 threads";
+      EXPECT_EQ(a, test::ReadAll(dir_ / "c" / (stem + ext))) << stem << ext << ": -j 1 vs -j 2";
+      EXPECT_EQ(a, test::ReadAll(dir_ / "d" / (stem + ext))) << stem << ext << ": two runs";
     }
   }
   // One report covering all inputs, in input order.
-  auto r = nlohmann::json::parse(Slurp(dir_ / "c.json"));
+  auto r = nlohmann::json::parse(test::ReadAll(dir_ / "c.json"));
   ASSERT_EQ(r["inputs"].size(), 8u);
   EXPECT_EQ(r["inputs"][2]["path"], test::SharedMeshPath("knot1.obj").string());
   EXPECT_EQ(r["inputs"][2]["keyframes"].size(), 1u);
@@ -77,7 +70,7 @@ TEST_F(BakeBatch, AFailureIsReportedAndDoesNotStopTheOthers) {
     EXPECT_NE(r.err.find("broken.obj:3"), std::string::npos) << r.err;
     EXPECT_TRUE(fs::exists(out / "knot1.glb"));
     EXPECT_FALSE(fs::exists(out / "broken.glb"));
-    auto rep = nlohmann::json::parse(Slurp(out.string() + ".json"));
+    auto rep = nlohmann::json::parse(test::ReadAll(out.string() + ".json"));
     ASSERT_EQ(rep["inputs"].size(), 2u);
     EXPECT_TRUE(rep["inputs"][0].contains("error"));
     EXPECT_FALSE(rep["inputs"][1].contains("error"));
@@ -97,19 +90,19 @@ TEST_F(BakeBatch, DepfileAndCache) {
                             dep.string(), "--cache", cache.string(), "--report",
                             (dir_ / "r1.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string d = Slurp(dep);
+  const std::string d = test::ReadAll(dep);
   EXPECT_EQ(d.rfind(glb.string() + ":", 0), 0u) << d;
   EXPECT_NE(d.find(fs::absolute(mesh).string()), std::string::npos);
   EXPECT_NE(d.find("stereotoon"), std::string::npos);
-  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "r1.json"))["inputs"][0]["cache"], "miss");
-  const std::string first = Slurp(glb);
+  EXPECT_EQ(nlohmann::json::parse(test::ReadAll(dir_ / "r1.json"))["inputs"][0]["cache"], "miss");
+  const std::string first = test::ReadAll(glb);
   fs::remove(glb);
   r = test::RunBinary({"bake", mesh, "-o", glb.string(), "--size", "128x128", "--cache",
                        cache.string(), "--report", (dir_ / "r2.json").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("cache hit"), std::string::npos);
-  EXPECT_EQ(Slurp(glb), first);
-  EXPECT_EQ(nlohmann::json::parse(Slurp(dir_ / "r2.json"))["inputs"][0]["cache"], "hit");
+  EXPECT_EQ(test::ReadAll(glb), first);
+  EXPECT_EQ(nlohmann::json::parse(test::ReadAll(dir_ / "r2.json"))["inputs"][0]["cache"], "hit");
   // Another option is another key: a miss.
   r = test::RunBinary({"bake", mesh, "-o", (dir_ / "k2.glb").string(), "--size", "128x128",
                        "--threshold", "0.4", "--cache", cache.string()});

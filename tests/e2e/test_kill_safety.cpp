@@ -19,13 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 pid_t Spawn(const std::vector<std::string>& args) {
   const pid_t p = fork();
   if (p == 0) {
@@ -48,7 +41,7 @@ TEST(KillSafety, OutputIsAbsentOrCompleteAfterSigkill) {
                                          "--size", "256x256", "-q"};
   // A complete previous file.
   ASSERT_EQ(test::RunBinary(args).code, 0);
-  const std::string previous = Slurp(out);
+  const std::string previous = test::ReadAll(out);
   ASSERT_TRUE(ReadBaked(previous, "previous").ok());
 
   // Kill new bakes at seeded random moments spread over a whole run (~0.5–2 s).
@@ -64,7 +57,7 @@ TEST(KillSafety, OutputIsAbsentOrCompleteAfterSigkill) {
     waitpid(p, &status, 0);
     if (WIFSIGNALED(status)) ++killed_before_end;
     ASSERT_TRUE(fs::exists(out));  // the previous file is only ever replaced whole
-    const std::string now = Slurp(out);
+    const std::string now = test::ReadAll(out);
     EXPECT_TRUE(ReadBaked(now, "after kill").ok()) << "round " << round;
     EXPECT_EQ(now, previous) << "round " << round;  // deterministic: same bytes either way
   }

@@ -11,32 +11,25 @@
 namespace st {
 namespace {
 
-std::string Slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(MainJob, RunsOnDefaultAsset) {
   auto out = test::MakeTempDir("mainjob");
   std::string cmd = "bash '" + std::string(STEREOTOON_SOURCE_DIR) + "/scripts/main-job.sh' '" +
                     STEREOTOON_BINARY + "' '" + out.string() + "' > '" + (out / "log").string() +
                     "' 2>&1";
   int rc = std::system(cmd.c_str());
-  ASSERT_EQ(rc, 0) << Slurp(out / "log");
-  auto j = nlohmann::json::parse(Slurp(out / "inspect.json"));
+  ASSERT_EQ(rc, 0) << test::ReadAll(out / "log");
+  auto j = nlohmann::json::parse(test::ReadAll(out / "inspect.json"));
   EXPECT_EQ(j["vertices"], 11533);
   EXPECT_EQ(j["triangles"], 23062);
   EXPECT_EQ(j["genus"], 0);
-  EXPECT_NE(Slurp(out / "log").find("== done"), std::string::npos);
-  EXPECT_NE(Slurp(out / "log").find("verify: passed"), std::string::npos);
+  EXPECT_NE(test::ReadAll(out / "log").find("== done"), std::string::npos);
+  EXPECT_NE(test::ReadAll(out / "log").find("verify: passed"), std::string::npos);
   for (const char* f : {"spot.glb", "spot.drc", "spot_report.json", "spot_anaglyph.png",
                         "spot_sbs.png", "spot_before.png", "spot_after.png", "spot_t05.png",
                         "spot_verify.json"})
     EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
   // The report follows interfaces.md and the light improved the segments' ratios.
-  auto r = nlohmann::json::parse(Slurp(out / "spot_report.json"));
+  auto r = nlohmann::json::parse(test::ReadAll(out / "spot_report.json"));
   ASSERT_EQ(r["inputs"].size(), 1u);
   ASSERT_EQ(r["inputs"][0]["keyframes"].size(), 2u);
   for (const auto& k : r["inputs"][0]["keyframes"]) {
@@ -48,8 +41,8 @@ TEST(MainJob, RunsOnDefaultAsset) {
 }
 
 TEST(MainJob, DefaultAssetIsTheSharedSpot) {
-  const std::string a = Slurp(std::filesystem::path(STEREOTOON_SOURCE_DIR) / "assets/spot.obj");
-  const std::string b = Slurp(test::SharedMeshPath("spot.obj"));
+  const std::string a = test::ReadAll(std::filesystem::path(STEREOTOON_SOURCE_DIR) / "assets/spot.obj");
+  const std::string b = test::ReadAll(test::SharedMeshPath("spot.obj"));
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
 }

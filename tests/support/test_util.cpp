@@ -57,6 +57,8 @@ CliResult RunBinary(const std::vector<std::string>& args) {
   return r;
 }
 
+std::string ReadAll(const std::filesystem::path& path) { return Slurp(path); }
+
 std::filesystem::path DataPath(const std::string& name) {
   return std::filesystem::path(STEREOTOON_TEST_DATA) / name;
 }

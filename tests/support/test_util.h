@@ -22,6 +22,8 @@ CliResult RunBinary(const std::vector<std::string>& args);
 std::filesystem::path DataPath(const std::string& name);
 // ../shared/assets/meshes/<name> beside the source tree (STEREOTOON_SHARED_MESHES overrides).
 std::filesystem::path SharedMeshPath(const std::string& name);
+// The whole file as bytes ("" when it cannot be read).
+std::string ReadAll(const std::filesystem::path& path);
 // A fresh empty folder under the system temp dir, unique per test.
 std::filesystem::path MakeTempDir(const std::string& tag);
 
