@@ -13,6 +13,9 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include "mesh/read_mesh.h"
 
 namespace st::read_detail {
 
@@ -135,6 +138,23 @@ inline bool EqualsNoCase(std::string_view a, std::string_view b) {
     if (x != y) return false;
   }
   return true;
+}
+
+// Keeps per-vertex file normals (normalized) unless one of them has zero length, in which
+// case all are dropped with a note and computed later (mesh.h: one unit normal per vertex
+// or none).
+inline void AdoptFileNormals(Mesh& mesh, std::vector<Eigen::Vector3d>&& normals, ReadInfo* info) {
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const double len = normals[i].norm();
+    if (!(len > 0)) {
+      info->notes.push_back("file normals ignored: vertex " + std::to_string(i) +
+                            " has a zero-length normal; normals are computed instead");
+      return;
+    }
+    normals[i] /= len;
+  }
+  mesh.normals = std::move(normals);
+  info->normals_from_file = true;
 }
 
 }  // namespace st::read_detail

@@ -256,23 +256,7 @@ Result<Mesh> ReadOff(std::string_view bytes, const std::string& name, const Read
                         std::to_string(counts_line) + ") is too small or the file has garbage");
   }
 
-  if (has_n) {
-    bool ok = true;
-    for (size_t i = 0; i < normals.size(); ++i) {
-      const double len = normals[i].norm();
-      if (!(len > 0)) {
-        info->notes.push_back("file normals ignored: vertex " + std::to_string(i) +
-                              " has a zero-length normal; normals are computed instead");
-        ok = false;
-        break;
-      }
-      normals[i] /= len;
-    }
-    if (ok) {
-      mesh.normals = std::move(normals);
-      info->normals_from_file = true;
-    }
-  }
+  if (has_n) read_detail::AdoptFileNormals(mesh, std::move(normals), info);
   return mesh;
 }
 

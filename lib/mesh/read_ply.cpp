@@ -678,24 +678,7 @@ Result<Mesh> ReadPly(std::string_view bytes, const std::string& name, const Read
   if (!s.ok()) return s;
   if (mesh.triangles.empty()) return InvalidInput(name + ": no faces found");
 
-  if (has_normals) {
-    // One unit normal per vertex or none (mesh.h): a single zero-length normal drops them all.
-    bool ok = true;
-    for (std::uint64_t i = 0; i < nv; ++i) {
-      const double len = normals[i].norm();
-      if (!(len > 0)) {
-        info->notes.push_back("file normals ignored: vertex " + std::to_string(i) +
-                              " has a zero-length normal; normals are computed instead");
-        ok = false;
-        break;
-      }
-      normals[i] /= len;
-    }
-    if (ok) {
-      mesh.normals = std::move(normals);
-      info->normals_from_file = true;
-    }
-  }
+  if (has_normals) read_detail::AdoptFileNormals(mesh, std::move(normals), info);
   return mesh;
 }
 
