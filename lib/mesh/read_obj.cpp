@@ -13,12 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
 
 namespace st {
 namespace {
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+using read_detail::IsSpace;
+using read_detail::ParseDouble;
+using read_detail::ParseInt;
+using read_detail::Printable;
+using read_detail::Where;
 
 struct Cursor {
   const char* p;
@@ -37,44 +42,6 @@ struct Cursor {
     return {b, static_cast<size_t>(p - b)};
   }
 };
-
-bool ParseDouble(std::string_view tok, double* out) {
-  if (tok.empty()) return false;
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (*b == '+') ++b;  // from_chars does not accept a leading '+'
-  auto [ptr, ec] = std::from_chars(b, e, *out);
-  if (ec == std::errc::result_out_of_range && ptr == e) {
-    // from_chars says the same for overflow and underflow: strtod tells them apart
-    // (HUGE_VAL, reported as non-finite by the caller, or a tiny value / 0 for underflow).
-    const std::string copy(b, e);
-    *out = std::strtod(copy.c_str(), nullptr);
-    return true;
-  }
-  return ec == std::errc() && ptr == e;
-}
-
-bool ParseInt(std::string_view tok, long long* out) {
-  if (tok.empty()) return false;
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (*b == '+') ++b;
-  auto [ptr, ec] = std::from_chars(b, e, *out);
-  return ec == std::errc() && ptr == e;
-}
-
-std::string Where(const std::string& name, size_t line) {
-  return name + ":" + std::to_string(line) + ": ";
-}
-
-std::string Printable(std::string_view s) {
-  std::string r;
-  for (char c : s.substr(0, 40)) {
-    unsigned char u = static_cast<unsigned char>(c);
-    r += (u >= 32 && u < 127) ? c : '?';
-  }
-  return r;
-}
 
 }  // namespace
 
