@@ -1,6 +1,7 @@
 # Benchmarks (Google Benchmark): every bench/bench_<name>.cpp becomes an executable
-# bench_<name> linked with all stage libraries. Run them with scripts/bench.sh; results go
-# to docs/benchmarks.md. Nothing here runs in the test suite.
+# bench_<name> linked with all stage libraries. scripts/bench-suite.py runs them (and the CLI)
+# and writes docs/benchmarks.md; scripts/bench.sh runs all of their cases. Nothing here runs in
+# the test suite.
 find_package(benchmark REQUIRED)
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 set(BENCH_LIBS)
@@ -28,3 +29,12 @@ foreach(src ${BENCH_SOURCES})
     target_link_libraries(${name} PRIVATE ${OpenCV_LIBS})
   endif()
 endforeach()
+
+# The suite script's own parts (plot/PNG writer, generated mesh, docs splicing), < 2 s, no
+# binaries run. The suite itself (scripts/bench-suite.py, ~15–20 min; --quick ~2 min) is not in
+# CI: it times things.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_FOUND AND STEREOTOON_BUILD_TESTS)
+  add_test(NAME bench_suite_selftest
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bench-suite.py --self-test)
+endif()

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <map>
 
+#include "bench_util.h"
 #include "core/parallel.h"
 #include "curvature/curvature.h"
 #include "mesh/load_mesh.h"
@@ -18,12 +19,7 @@
 
 namespace {
 
-std::filesystem::path MeshPath(const std::string& name) {
-  if (const char* env = std::getenv("STEREOTOON_SHARED_MESHES"))
-    return std::filesystem::path(env) / name;
-  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / "assets" / "meshes" /
-         name;
-}
+using st::bench::MeshPath;
 
 const st::Mesh* GetMesh(const std::string& which) {
   static std::map<std::string, st::Mesh> cache;

@@ -122,9 +122,12 @@ void BM_EdtOpenCvLabelsError(benchmark::State& state) {
 // Harmonic fill-in (issue 13) on the same image: object = the disc (40% coverage), depth of a
 // sphere cap, features as above; PCG + multigrid V-cycle from the nearest-feature start to
 // a relative residual of 1e-5 (the default), and the Jacobi-preconditioned CG for reference.
+// Args: side, multigrid, threads, workspace reuse.
 void BM_Harmonic(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool mg = state.range(1) != 0;
+  // range(3) == 1: one workspace and result reused across calls (what an optimizer does).
+  const bool reuse = state.range(3) != 0;
   st::SetThreadCount(static_cast<int>(state.range(2)));
   const auto& f = Features(n);
   const double R = n * std::sqrt(0.4 / M_PI), c = 0.5 * n;
@@ -142,18 +145,29 @@ void BM_Harmonic(benchmark::State& state) {
   o.multigrid = mg;
   o.max_iterations = 5000;
   int iterations = 0;
+  st::HarmonicWorkspace ws;
+  st::HarmonicDepth kept;
   for (auto _ : state) {
-    auto h = st::ComputeHarmonicDepth(n, n, depth, object, f, nf, o);
-    iterations = h.iterations;
-    benchmark::DoNotOptimize(h.perceived.data());
+    if (reuse) {
+      st::ComputeHarmonicDepth(n, n, depth, object, f, nf, o, {}, ws, kept);
+      iterations = kept.iterations;
+      benchmark::DoNotOptimize(kept.perceived.data());
+    } else {
+      auto h = st::ComputeHarmonicDepth(n, n, depth, object, f, nf, o);
+      iterations = h.iterations;
+      benchmark::DoNotOptimize(h.perceived.data());
+    }
   }
   state.counters["cg_iterations"] = iterations;
 }
 
 BENCHMARK(BM_Harmonic)
-    ->Args({1024, 1, 1})
-    ->Args({1024, 1, 2})
-    ->Args({1024, 0, 2})
+    ->Args({1024, 1, 1, 0})
+    ->Args({1024, 1, 2, 0})
+    ->Args({1024, 1, 1, 1})
+    ->Args({1024, 1, 2, 1})
+    ->Args({256, 1, 1, 1})
+    ->Args({1024, 0, 2, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_EdtStereotoon)

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "bench_util.h"
 #include "curvature/curvature.h"
 #include "gbuffer/render_gbuffer.h"
 #include "mesh/load_mesh.h"
@@ -21,12 +22,7 @@
 
 namespace {
 
-std::filesystem::path MeshPath(const std::string& name) {
-  if (const char* env = std::getenv("STEREOTOON_SHARED_MESHES"))
-    return std::filesystem::path(env) / name;
-  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / "assets" / "meshes" /
-         name;
-}
+using st::bench::MeshPath;
 
 struct Input {
   st::Mesh mesh;

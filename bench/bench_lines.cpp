@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "bench_util.h"
 #include "core/parallel.h"
 #include "curvature/curvature.h"
 #include "lines/apparent_ridges.h"
@@ -24,12 +25,7 @@
 
 namespace {
 
-std::filesystem::path MeshPath(const std::string& name) {
-  if (const char* env = std::getenv("STEREOTOON_SHARED_MESHES"))
-    return std::filesystem::path(env) / name;
-  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / "assets" / "meshes" /
-         name;
-}
+using st::bench::MeshPath;
 
 struct Scene {
   st::Mesh mesh;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Reruns every benchmark (bench/bench_*.cpp, Google Benchmark) and writes Google Benchmark
-# JSON per program to ${OUT:-bench-results}/. The figures in docs/benchmarks.md were taken
-# with these programs; rerun on an idle machine (no parallel builds) before comparing.
+# Reruns every benchmark program (bench/bench_*.cpp, Google Benchmark) with all its cases and
+# writes Google Benchmark JSON per program to ${OUT:-bench-results}/. The tables in
+# docs/benchmarks.md come from scripts/bench-suite.py, which runs a chosen subset of these
+# programs plus the CLI; this script is for digging into one program (pass a filter).
 #   scripts/bench.sh [benchmark-filter]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package stereotoon needs to build and test, if it is missing.
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
+# chromium: the web viewer's browser test (tests/web, headless through playwright-core).
 # Usage: scripts/install-deps.sh [--with-bench]   (--with-bench: also OpenCV, which only the
 # EDT benchmark uses as a reference)
 set -euo pipefail
@@ -16,6 +17,7 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
   clang libclang-rt-14-dev
+  chromium
 )
 if [ "${1:-}" = "--with-bench" ]; then PKGS+=(libopencv-dev); fi
 

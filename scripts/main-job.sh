@@ -23,7 +23,9 @@ echo "== render -> $OUT/${NAME}_anaglyph.png, ${NAME}_sbs.png, ${NAME}_before.pn
 "$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_sbs.png" --mode sbs --size 768x768
 "$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_before.png" --mode left --light initial --no-offsets --size 768x768
 "$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_after.png" --mode left --size 768x768
-"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_t05.png" --time 0.5 --size 768x768
+# Between keyframes the baked (view-dependent) lines belong to another view: draw the
+# runtime ridges and contours of the interpolated view instead (docs/rendering.md).
+"$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_t05.png" --time 0.5 --size 768x768 --lines runtime
 echo "== verify"
 "$BIN" verify "$OUT/$NAME.glb" --report "$OUT/${NAME}_verify.json"
 echo "== done: outputs in $OUT"

@@ -10,4 +10,7 @@ bash scripts/build.sh
 # Fuzz smoke run of every reader under ASan+UBSan (scripts/fuzz.sh; docs/robustness.md),
 # before the unit tests so that CTest's summary is the last thing printed.
 FUZZ_SECONDS=${FUZZ_SECONDS:-15} bash scripts/fuzz.sh
+# ASan + UBSan build of a representative subset of the tests (scripts/sanitize-tests.sh;
+# docs/robustness.md "Sanitizers"). SANITIZE=0 skips it.
+if [ "${SANITIZE:-1}" != 0 ]; then bash scripts/sanitize-tests.sh; fi
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 900

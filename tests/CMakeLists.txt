@@ -17,10 +17,14 @@ function(st_add_test name)
   # st_cli is an OBJECT library: linked directly so that every command's registrar is in.
   target_link_libraries(${name} PRIVATE st_test_support st_cli ${ARG_LIBS} GTest::gtest_main)
   add_dependencies(${name} stereotoon)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # PASSIVE: ctest -j runs test processes side by side on 2 cores; spinning OpenMP workers then
+  # turn every barrier into a wait for a descheduled thread (a 128² refinement: 15 s spinning,
+  # 0.5 s passive). The CLI sets the same in main.cpp.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+    ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
 
-foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth pipeline bake render cli e2e cmake_package golden)
+foreach(stage core image mesh curvature view gl gbuffer segment light shading lines depth pipeline bake render cli e2e cmake_package golden web robustness)
   if(stage IN_LIST STEREOTOON_SKIP_STAGES)
     continue()
   endif()

@@ -23,8 +23,18 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
   sub.add_option("--solver", s.solver, "light solver: thesis | ceres | anneal | random")
       ->capture_default_str();
   sub.add_option("--objective", s.objective,
-                 "what the light optimizes: ratio (the thesis' metric; depth and both are "
-                 "planned, docs/light.md)")
+                 "what the light optimizes: ratio (segment bright fractions, the thesis) | "
+                 "depth (then refine on the harmonic perceived-depth error) | both "
+                 "(weighted sum; docs/depth.md)")
+      ->capture_default_str();
+  sub.add_option("--objective-weight", s.objective_weight,
+                 "--objective both: share of the depth term, 0..1")
+      ->capture_default_str();
+  sub.add_option("--objective-size", s.objective_size,
+                 "depth objective: longest side of the reduced evaluation render")
+      ->capture_default_str();
+  sub.add_option("--objective-evaluations", s.objective_evaluations,
+                 "depth objective: cap on reduced-size evaluations per keyframe")
       ->capture_default_str();
   sub.add_option("--threshold", s.threshold, "toon threshold on L·N")->capture_default_str();
   sub.add_option("--aggressiveness", s.aggressiveness,
@@ -85,9 +95,12 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
     o->light.weight = SegmentWeight::kArea;
   else
     return {Code::kUsage, "--weight must be constant or area, got '" + s.weight + "'"};
-  if (s.objective != "ratio")
-    return {Code::kUsage, "--objective " + s.objective +
-                              ": only 'ratio' is available in this version (docs/light.md)"};
+  if (!ParseLightObjective(s.objective, &o->objective.objective))
+    return {Code::kUsage,
+            "--objective '" + s.objective + "': expected ratio, depth or both (docs/depth.md)"};
+  o->objective.weight = s.objective_weight;
+  o->objective.size = s.objective_size;
+  o->objective.max_evaluations = s.objective_evaluations;
   o->light.solver = s.solver;
   o->light.threshold = s.threshold;
   o->light.seed = s.seed;

@@ -15,7 +15,10 @@ struct AnalysisSettings {
   std::string ratio = "0.375,0.625";
   std::string weight = "constant";
   std::string solver = "ceres";
-  std::string objective = "ratio";
+  std::string objective = "depth";  // docs/depth.md: lowest harmonic error on all 8 meshes
+  double objective_weight = DepthObjectiveOptions{}.weight;
+  int objective_size = DepthObjectiveOptions{}.size;
+  int objective_evaluations = DepthObjectiveOptions{}.max_evaluations;
   double threshold = 0.5;
   double aggressiveness = 0.5;
   int subdivide = 0;

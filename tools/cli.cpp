@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/parallel.h"
+#include "mesh/read_mesh.h"
 #include "stereotoon/version.h"
 
 namespace st::cli {
@@ -41,6 +42,11 @@ void AddCommonOptions(CLI::App& sub, CommonOptions& common, bool computes) {
                    "worker threads (0 = all cores); results are identical for any count")
         ->check(CLI::Range(0, 1024));
   }
+  // Every command reads untrusted files (issue 11, docs/robustness.md "Limits").
+  sub.add_option("--max-triangles", common.max_triangles,
+                 "input budget: refuse files declaring more triangles (or more than 3x as many "
+                 "vertices) before allocating; default 200000000 triangles, 100000000 vertices")
+      ->check(CLI::PositiveNumber);
   sub.add_flag("-v,--verbose", common.verbose, "more diagnostics on stderr");
   sub.add_flag("-q,--quiet", common.quiet, "no diagnostics on stderr except errors");
 }
@@ -114,6 +120,13 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
   Io io{out, err, common.quiet ? 0 : (common.verbose ? 2 : 1),
         static_cast<bool>(::isatty(STDERR_FILENO)) && &err == &std::cerr};
   SetThreadCount(common.threads);
+  // The input budget for this command only: tests call Main repeatedly in one process.
+  struct BudgetScope {
+    explicit BudgetScope(std::uint64_t n) {
+      SetDefaultReadBudget(n > 0 ? BudgetForTriangles(n) : ReadBudget{});
+    }
+    ~BudgetScope() { SetDefaultReadBudget(ReadBudget{}); }
+  } budget_scope(common.max_triangles);
   for (auto* sub : app.get_subcommands()) {
     auto it = actions.find(sub);
     if (it != actions.end() && it->second) {

@@ -7,6 +7,7 @@
 // 4 output not written, 5 verify out of bounds.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -35,6 +36,8 @@ struct CommonOptions {
   int threads = 0;  // 0: all cores
   bool verbose = false;
   bool quiet = false;
+  // --max-triangles: the input budget (mesh/read_mesh.h ReadBudget); 0 = the default.
+  std::uint64_t max_triangles = 0;
 };
 
 using Action = std::function<int(const Io&)>;
@@ -53,7 +56,7 @@ struct Registrar {
   Registrar(std::string name, std::string help, int order, Setup setup);
 };
 
-// Adds --threads, -v, -q to a subcommand.
+// Adds --threads (computing commands), --max-triangles, -v, -q to a subcommand.
 void AddCommonOptions(CLI::App& sub, CommonOptions& common, bool computes = true);
 
 // The whole program: parses argv and runs the chosen command. `out`/`err` stand in for

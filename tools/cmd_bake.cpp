@@ -31,9 +31,9 @@ namespace fs = std::filesystem;
 
 struct BakeSettings {
   std::vector<std::string> inputs;
-  std::string output;   // .glb (one input)
-  std::string drc;      // optional .drc (one input)
-  std::string out_dir;  // several inputs
+  std::string output;      // .glb (one input)
+  std::string drc;         // optional .drc (one input)
+  std::string out_dir;     // several inputs
   bool write_drc = false;  // with --out-dir: also DIR/<stem>.drc
   std::string report;
   std::string depfile;
@@ -99,6 +99,7 @@ std::string OptionsKey(const BakeSettings& s) {
   const AnalysisSettings& a = s.analysis;
   std::ostringstream k;
   k << a.size << '|' << a.ratio << '|' << a.weight << '|' << a.solver << '|' << a.objective << '|'
+    << a.objective_weight << '|' << a.objective_size << '|' << a.objective_evaluations << '|'
     << a.threshold << '|' << a.aggressiveness << '|' << a.subdivide << '|' << a.smooth_iterations
     << '|' << a.strict << '|' << a.coherent << '|' << a.seed << '|' << a.prior_weight << '|'
     << a.last << '|' << a.depth_threshold << '|' << a.min_segment_pixels << '|' << a.depth_only
@@ -138,7 +139,8 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
         (job.drc.empty() || fs::exists(cache_drc, ec))) {
       Result<std::string> g = ReadFileBytes(cache_glb);
       Result<std::string> r = ReadFileBytes(cache_report);
-      Result<std::string> d = job.drc.empty() ? Result<std::string>(std::string()) : ReadFileBytes(cache_drc);
+      Result<std::string> d =
+          job.drc.empty() ? Result<std::string>(std::string()) : ReadFileBytes(cache_drc);
       if (g.ok() && r.ok() && d.ok()) {
         if (!job.drc.empty())
           if (Status w = WriteFileAtomic(job.drc, *d); !w.ok()) return io.Fail(w);
@@ -207,12 +209,14 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
                   ka.offsets.ratio_offsets_default.empty() ? ka.light.in_range
                                                            : ka.offsets.in_range_offsets_default,
                   ka.depth_initial.mse_harmonic, ka.depth_light.mse_harmonic,
-                  ka.depth_offsets.mse_harmonic, ka.strokes.strokes.size(), ka.contours.contours.size());
+                  ka.depth_offsets.mse_harmonic, ka.strokes.strokes.size(),
+                  ka.contours.contours.size());
     io.Verbose(line);
   }
-  io.Info("wrote " + job.glb + " (" + std::to_string(glb->size()) + " bytes" +
-          (s.write.draco ? ", Draco" : ", uncompressed") + ")" +
-          (job.drc.empty() ? "" : " and " + job.drc + " (" + std::to_string(drc->size()) + " bytes)"));
+  io.Info(
+      "wrote " + job.glb + " (" + std::to_string(glb->size()) + " bytes" +
+      (s.write.draco ? ", Draco" : ", uncompressed") + ")" +
+      (job.drc.empty() ? "" : " and " + job.drc + " (" + std::to_string(drc->size()) + " bytes)"));
 
   if (!s.cache.empty()) {
     // Store: atomic renames, so concurrent bakes of the same key are safe (last one wins
@@ -221,9 +225,10 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
     fs::create_directories(cache_glb.parent_path(), ec);
     nlohmann::json cached = *report;
     cached.erase("timings_s");
-    bool ok = WriteFileAtomic(cache_glb, std::span<const std::uint8_t>(*glb)).ok() &&
-              (job.drc.empty() || WriteFileAtomic(cache_drc, std::span<const std::uint8_t>(*drc)).ok()) &&
-              WriteFileAtomic(cache_report, cached.dump() + "\n").ok();
+    bool ok =
+        WriteFileAtomic(cache_glb, std::span<const std::uint8_t>(*glb)).ok() &&
+        (job.drc.empty() || WriteFileAtomic(cache_drc, std::span<const std::uint8_t>(*drc)).ok()) &&
+        WriteFileAtomic(cache_report, cached.dump() + "\n").ok();
     if (!ok) io.Warn("could not store the result in the cache " + s.cache + " (continuing)");
     (*report)["cache"] = "miss";
   }
@@ -252,8 +257,9 @@ int RunBake(BakeSettings s, const Io& io) {
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(in, ec)) {
         const std::string ext = e.path().extension().string();
-        if (e.is_regular_file() && (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" ||
-                                    ext == ".OBJ" || ext == ".PLY" || ext == ".OFF" || ext == ".STL"))
+        if (e.is_regular_file() &&
+            (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".OBJ" ||
+             ext == ".PLY" || ext == ".OFF" || ext == ".STL"))
           found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
@@ -266,7 +272,8 @@ int RunBake(BakeSettings s, const Io& io) {
   if (s.inputs.empty()) return io.Fail(InvalidInput("no mesh files found in the given folder(s)"));
   std::vector<Job> jobs;
   if (s.inputs.size() == 1 && s.out_dir.empty()) {
-    if (s.output.empty()) return io.Fail({Code::kUsage, "-o OUT.glb (or --out-dir DIR) is required"});
+    if (s.output.empty())
+      return io.Fail({Code::kUsage, "-o OUT.glb (or --out-dir DIR) is required"});
     jobs.push_back({s.inputs[0], s.output, s.drc});
   } else {
     if (s.out_dir.empty())
@@ -290,7 +297,8 @@ int RunBake(BakeSettings s, const Io& io) {
   if (s.jobs == 1 || jobs.size() == 1) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       const std::string counter =
-          jobs.size() > 1 ? "[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] " : "";
+          jobs.size() > 1 ? "[" + std::to_string(i + 1) + "/" + std::to_string(jobs.size()) + "] "
+                          : "";
       codes[i] = BakeOne(s, o, jobs[i], io, &entries[i], counter);
       if (codes[i] != 0) {
         entries[i] = {{"path", jobs[i].input}, {"output", jobs[i].glb}, {"error", codes[i]}};
@@ -301,8 +309,8 @@ int RunBake(BakeSettings s, const Io& io) {
     // Child processes (fork): each bakes one input with threads/jobs threads and writes its
     // report entry to a temporary file; stderr is shared (messages carry the input path).
     const int threads = std::max(1, ThreadCount() / s.jobs);
-    const fs::path tmp = fs::temp_directory_path() /
-                         ("stereotoon-bake-" + std::to_string(::getpid()));
+    const fs::path tmp =
+        fs::temp_directory_path() / ("stereotoon-bake-" + std::to_string(::getpid()));
     fs::create_directories(tmp);
     std::size_t next = 0, running = 0;
     std::vector<pid_t> pids(jobs.size(), -1);
@@ -354,7 +362,8 @@ int RunBake(BakeSettings s, const Io& io) {
         ss << in.rdbuf();
         entries[i] = nlohmann::json::parse(ss.str(), nullptr, false);
       } else {
-        entries[i] = {{"path", jobs[i].input}, {"output", jobs[i].glb},
+        entries[i] = {{"path", jobs[i].input},
+                      {"output", jobs[i].glb},
                       {"error", pids[i] > 0 ? codes[i] : -1}};
         if (pids[i] < 0 && codes[i] == 0) codes[i] = static_cast<int>(Code::kProcessing);
       }
@@ -381,34 +390,34 @@ int RunBake(BakeSettings s, const Io& io) {
   return failed ? (jobs.size() == 1 ? worst : static_cast<int>(Code::kProcessing)) : 0;
 }
 
-Registrar reg("bake", "the whole pipeline; writes the enriched compressed mesh (.glb/.drc)", 60,
-              [](CLI::App& sub, CommonOptions& common) -> Action {
-                auto s = std::make_shared<BakeSettings>();
-                sub.add_option("MESH", s->inputs, "input meshes (OBJ/PLY/OFF/STL) or folders")
-                    ->required();
-                sub.add_option("-o,--output", s->output, "output .glb (one input)");
-                sub.add_option("--drc", s->drc, "also write the Draco bitstream (.drc)");
-                sub.add_option("--out-dir", s->out_dir, "output folder: DIR/<stem>.glb per input");
-                sub.add_flag("--write-drc", s->write_drc, "with --out-dir: also DIR/<stem>.drc");
-                sub.add_option("--report", s->report, "the bake report (JSON, interfaces.md)");
-                sub.add_option("--depfile", s->depfile,
-                               "Makefile-style depfile of the output (Ninja/Make/CMake DEPFILE)");
-                sub.add_option("--cache", s->cache,
-                               "content-addressed cache folder (inputs, options, versions)");
-                sub.add_option("-j,--jobs", s->jobs, "inputs baked at once (child processes)")
-                    ->capture_default_str();
-                sub.add_flag("--fail-fast", s->fail_fast, "stop at the first input that fails");
-                AddAnalysisOptions(sub, s->analysis);
-                sub.add_flag("!--no-draco", s->write.draco,
-                             "write the .glb uncompressed (same asset, for validators)");
-                sub.add_flag("--lossless", s->write.lossless,
-                             "store every attribute unquantized (larger file)");
-                sub.add_option("--draco-speed", s->write.draco_speed,
-                               "Draco speed 0 (smallest) .. 10 (fastest)")
-                    ->capture_default_str();
-                AddCommonOptions(sub, common, true);
-                return [s](const Io& io) { return RunBake(*s, io); };
-              });
+Registrar reg(
+    "bake", "the whole pipeline; writes the enriched compressed mesh (.glb/.drc)", 60,
+    [](CLI::App& sub, CommonOptions& common) -> Action {
+      auto s = std::make_shared<BakeSettings>();
+      sub.add_option("MESH", s->inputs, "input meshes (OBJ/PLY/OFF/STL) or folders")->required();
+      sub.add_option("-o,--output", s->output, "output .glb (one input)");
+      sub.add_option("--drc", s->drc, "also write the Draco bitstream (.drc)");
+      sub.add_option("--out-dir", s->out_dir, "output folder: DIR/<stem>.glb per input");
+      sub.add_flag("--write-drc", s->write_drc, "with --out-dir: also DIR/<stem>.drc");
+      sub.add_option("--report", s->report, "the bake report (JSON, interfaces.md)");
+      sub.add_option("--depfile", s->depfile,
+                     "Makefile-style depfile of the output (Ninja/Make/CMake DEPFILE)");
+      sub.add_option("--cache", s->cache,
+                     "content-addressed cache folder (inputs, options, versions)");
+      sub.add_option("-j,--jobs", s->jobs, "inputs baked at once (child processes)")
+          ->capture_default_str();
+      sub.add_flag("--fail-fast", s->fail_fast, "stop at the first input that fails");
+      AddAnalysisOptions(sub, s->analysis);
+      sub.add_flag("!--no-draco", s->write.draco,
+                   "write the .glb uncompressed (same asset, for validators)");
+      sub.add_flag("--lossless", s->write.lossless,
+                   "store every attribute unquantized (larger file)");
+      sub.add_option("--draco-speed", s->write.draco_speed,
+                     "Draco speed 0 (smallest) .. 10 (fastest)")
+          ->capture_default_str();
+      AddCommonOptions(sub, common, true);
+      return [s](const Io& io) { return RunBake(*s, io); };
+    });
 
 }  // namespace
 }  // namespace st::cli

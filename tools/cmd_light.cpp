@@ -40,7 +40,8 @@ int RunLight(const LightSettings& s, const Io& io) {
   AnalysisOptions o;
   if (Status st = ToAnalysisOptions(s.analysis, &o); !st.ok()) return io.Fail(st);
   if (s.max_iterations >= 0) {
-    o.light.random_iterations = o.light.anneal_iterations = o.light.thesis_iterations = s.max_iterations;
+    o.light.random_iterations = o.light.anneal_iterations = o.light.thesis_iterations =
+        s.max_iterations;
     o.light.ceres_iterations = std::max(1, s.max_iterations);
   }
   if (o.coherent_weight > 0 && o.light.solver != "ceres")
@@ -49,8 +50,7 @@ int RunLight(const LightSettings& s, const Io& io) {
   const auto t0 = std::chrono::steady_clock::now();
   Result<MeshAnalysis> a = AnalyzeMesh(s.input, s.analysis.views, o);
   if (!a.ok()) return io.Fail(a.status());
-  const double total =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& r : a->loaded.repair.repairs) io.Info(s.input + ": repaired: " + r);
   for (const auto& w : a->views.warnings) io.Warn(w);
 
@@ -72,16 +72,31 @@ int RunLight(const LightSettings& s, const Io& io) {
     }
     out << "in_range " << Fmt("%.3f", r.in_range_initial) << " -> " << Fmt("%.3f", r.in_range)
         << " (last iterate " << Fmt("%.3f", r.in_range_last) << ")\n";
+    if (const auto& rf = a->keyframes[k].refinement) {
+      out << "objective " << LightObjectiveName(rf->objective) << ": chosen " << rf->best().name
+          << " (" << rf->evaluations << " evaluations at " << rf->reduced_width << "x"
+          << rf->reduced_height << ")\n";
+      for (const DepthCandidate& c : rf->candidates)
+        out << "  " << c.name << " light " << Vec(c.light) << "  objective "
+            << Fmt("%.4f", c.objective) << "  harmonic " << Fmt("%.5f", c.offsets.mse_harmonic)
+            << "  nearest " << Fmt("%.5f", c.offsets.mse) << "\n";
+    }
   }
   io.out << out.str();
-  io.Info("light: " + Fmt("%.3f", a->timings.light) + " s for " +
-          std::to_string(a->keyframes.size()) + " keyframe(s) (* = outside " + s.analysis.ratio + ")");
+  io.Info("light: " + Fmt("%.3f", a->timings.light) + " s" +
+          (o.objective.objective != LightObjective::kRatio
+               ? " + " + Fmt("%.3f", a->timings.light_depth) + " s depth objective"
+               : std::string()) +
+          " for " + std::to_string(a->keyframes.size()) + " keyframe(s) (* = outside " +
+          s.analysis.ratio + ")");
   if (!s.report.empty()) {
     nlohmann::json input = InputReportJson(*a, o, s.input, "", 0.0, total, s.trace);
     // The light stage alone has no offsets, depth or lines: keep only what it computed.
-    for (std::size_t k = 0; k < a->keyframes.size(); ++k)
+    for (std::size_t k = 0; k < a->keyframes.size(); ++k) {
       input["keyframes"][k] =
           LightSolutionToJson(a->keyframes[k].light, a->keyframes[k].keyframe.time, s.trace);
+      AddObjectiveJson(a->keyframes[k], o, &input["keyframes"][k]);
+    }
     input["options"] = {{"solver", o.light.solver},
                         {"ratio", {o.light.ratio_lo, o.light.ratio_hi}},
                         {"weight", s.analysis.weight},
@@ -89,6 +104,8 @@ int RunLight(const LightSettings& s, const Io& io) {
                         {"coherent", o.coherent_weight},
                         {"size", {o.width, o.height}},
                         {"seed", o.light.seed},
+                        {"objective", s.analysis.objective},
+                        {"objective_weight", o.objective.weight},
                         {"depth_threshold", o.segment.depth_threshold}};
     nlohmann::json report = {{"version", kVersion}, {"inputs", nlohmann::json::array({input})}};
     if (Status w = WriteFileAtomic(s.report, report.dump(2) + "\n"); !w.ok()) return io.Fail(w);

@@ -8,6 +8,7 @@
 #include "image/pfm_io.h"
 #include "image/png_io.h"
 #include "render/frame_state.h"
+#include "render/runtime_lines.h"
 #include "render/toon_renderer.h"
 
 namespace st::cli {
@@ -30,6 +31,7 @@ struct RenderSettings {
   int frames = 0;
   std::string out_pattern;
   double line_width = 2.0;
+  int msaa = 0;
 };
 
 bool ParseSize(const std::string& s, int* w, int* h) {
@@ -54,32 +56,45 @@ int RunRender(const RenderSettings& s, const Io& io) {
     return io.Fail({Code::kUsage, "--size '" + s.size + "': expected WxH, 16..8192 each"});
   if (s.mode != "anaglyph" && s.mode != "sbs" && s.mode != "left" && s.mode != "right")
     return io.Fail({Code::kUsage, "--mode must be anaglyph, sbs, left or right"});
-  if (s.lines != "on" && s.lines != "off")
-    return io.Fail({Code::kUsage, "--lines must be on or off"});
+  if (s.lines != "on" && s.lines != "off" && s.lines != "runtime")
+    return io.Fail({Code::kUsage, "--lines must be on, off or runtime"});
+  if (s.msaa < 0 || s.msaa == 1 || s.msaa > 16)
+    return io.Fail({Code::kUsage, "--msaa must be 0 (none) or 2..16 samples per pixel"});
+  if (s.msaa > 1 && !s.depth_out.empty())
+    return io.Fail(
+        {Code::kUsage, "--depth-out is analysis output and needs exact pixels: drop --msaa"});
   if (s.keyframe >= 0 && !std::isnan(s.time))
     return io.Fail({Code::kUsage, "--keyframe and --time contradict each other: choose one"});
   if (s.frames > 0 && s.out_pattern.empty())
     return io.Fail({Code::kUsage, "--frames needs --out-pattern (e.g. out_%04d.png)"});
   if (s.frames > 0 && (s.keyframe >= 0 || !std::isnan(s.time)))
-    return io.Fail({Code::kUsage, "--frames renders the whole keyframe range: drop --keyframe/--time"});
+    return io.Fail(
+        {Code::kUsage, "--frames renders the whole keyframe range: drop --keyframe/--time"});
   if (s.frames <= 0 && s.output.empty()) return io.Fail({Code::kUsage, "-o OUT.png is required"});
   if (s.aggressiveness > 1) return io.Fail({Code::kUsage, "--aggressiveness must be in [0, 1]"});
   double light_xyz[3];
   const bool light_fixed = s.light != "baked" && s.light != "initial";
   if (light_fixed && !ParseVec3(s.light, light_xyz))
     return io.Fail({Code::kUsage, "--light must be baked, initial or X,Y,Z"});
-  ro.lines = s.lines == "on";
+  ro.lines = s.lines != "off";
+  ro.runtime_lines = s.lines == "runtime";
+  ro.msaa = s.msaa;
   ro.offsets = !s.no_offsets;
   ro.aggressiveness = s.aggressiveness;
   ro.line_width_px = s.line_width;
 
   Result<BakedAsset> asset = ReadBakedFile(s.input);
   if (!asset.ok()) return io.Fail(asset.status());
-  if (asset->keyframes.empty()) return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
+  if (asset->keyframes.empty())
+    return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
   if (s.keyframe >= static_cast<int>(asset->keyframes.size()))
     return io.Fail(InvalidInput(s.input + ": --keyframe " + std::to_string(s.keyframe) +
                                 " but the file has " + std::to_string(asset->keyframes.size()) +
                                 " keyframes (numbered from 0)"));
+  if (ro.runtime_lines && !HasRuntimeCurvature(*asset))
+    return io.Fail(InvalidInput(s.input +
+                                ": --lines runtime needs the curvature attributes (_CURVATURE, "
+                                "_PRINCIPAL_DIR, _CURVATURE_DERIV) and the file has none"));
   Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset);
   if (!renderer.ok()) return io.Fail(renderer.status());
   const Bounds bounds = AssetBounds(*asset);
@@ -126,42 +141,47 @@ int RunRender(const RenderSettings& s, const Io& io) {
     io.Info("rendered " + std::to_string(s.frames) + " frames");
     return 0;
   }
-  const FrameState f = !std::isnan(s.time) ? FrameAtTime(*asset, s.time)
-                                           : FrameAtKeyframe(*asset, s.keyframe < 0 ? 0 : s.keyframe);
+  const FrameState f = !std::isnan(s.time)
+                           ? FrameAtTime(*asset, s.time)
+                           : FrameAtKeyframe(*asset, s.keyframe < 0 ? 0 : s.keyframe);
   if (Status st = render_frame(f, s.output, s.depth_out); !st.ok()) return io.Fail(st);
   io.Verbose("wrote " + s.output);
   return 0;
 }
 
-Registrar reg("render", "reference renderer: stereo toon image of a baked file", 80,
-              [](CLI::App& sub, CommonOptions& common) -> Action {
-                auto s = std::make_shared<RenderSettings>();
-                sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
-                sub.add_option("-o,--output", s->output, "output PNG");
-                sub.add_option("--mode", s->mode, "anaglyph | sbs | left | right")
-                    ->capture_default_str();
-                sub.add_option("--size", s->size, "image size WxH")->capture_default_str();
-                sub.add_option("--ipd", s->ipd, "interocular distance (default: baked)");
-                sub.add_option("--convergence", s->convergence,
-                               "convergence distance (default: baked)");
-                sub.add_option("--lines", s->lines, "on | off")->capture_default_str();
-                sub.add_option("--line-width", s->line_width, "line width in pixels")
-                    ->capture_default_str();
-                sub.add_option("--light", s->light,
-                               "baked | initial (the unoptimized start) | X,Y,Z")
-                    ->capture_default_str();
-                sub.add_flag("--no-offsets", s->no_offsets, "ignore the shading offsets");
-                sub.add_option("--aggressiveness", s->aggressiveness,
-                               "offset strength 0..1 (default: baked)");
-                sub.add_option("--keyframe", s->keyframe, "keyframe to render (from 0)");
-                sub.add_option("--time", s->time, "time to render (interpolated)");
-                sub.add_option("--depth-out", s->depth_out,
-                               "left eye's linear depth as float32 PFM (background 0)");
-                sub.add_option("--frames", s->frames, "render N frames over the keyframe range");
-                sub.add_option("--out-pattern", s->out_pattern, "printf pattern, e.g. f_%04d.png");
-                AddCommonOptions(sub, common);
-                return [s](const Io& io) { return RunRender(*s, io); };
-              });
+Registrar reg(
+    "render", "reference renderer: stereo toon image of a baked file", 80,
+    [](CLI::App& sub, CommonOptions& common) -> Action {
+      auto s = std::make_shared<RenderSettings>();
+      sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
+      sub.add_option("-o,--output", s->output, "output PNG");
+      sub.add_option("--mode", s->mode, "anaglyph | sbs | left | right")->capture_default_str();
+      sub.add_option("--size", s->size, "image size WxH")->capture_default_str();
+      sub.add_option("--ipd", s->ipd, "interocular distance (default: baked)");
+      sub.add_option("--convergence", s->convergence, "convergence distance (default: baked)");
+      sub.add_option("--lines", s->lines,
+                     "on (baked) | off | runtime (ridges and contours computed "
+                     "on the GPU for the rendered view)")
+          ->capture_default_str();
+      sub.add_option("--msaa", s->msaa,
+                     "multisampling for presentation: 2..16 samples (default 0: "
+                     "none, exact pixels)")
+          ->capture_default_str();
+      sub.add_option("--line-width", s->line_width, "line width in pixels")->capture_default_str();
+      sub.add_option("--light", s->light, "baked | initial (the unoptimized start) | X,Y,Z")
+          ->capture_default_str();
+      sub.add_flag("--no-offsets", s->no_offsets, "ignore the shading offsets");
+      sub.add_option("--aggressiveness", s->aggressiveness,
+                     "offset strength 0..1 (default: baked)");
+      sub.add_option("--keyframe", s->keyframe, "keyframe to render (from 0)");
+      sub.add_option("--time", s->time, "time to render (interpolated)");
+      sub.add_option("--depth-out", s->depth_out,
+                     "left eye's linear depth as float32 PFM (background 0)");
+      sub.add_option("--frames", s->frames, "render N frames over the keyframe range");
+      sub.add_option("--out-pattern", s->out_pattern, "printf pattern, e.g. f_%04d.png");
+      AddCommonOptions(sub, common);
+      return [s](const Io& io) { return RunRender(*s, io); };
+    });
 
 }  // namespace
 }  // namespace st::cli

@@ -118,16 +118,20 @@ int Components(const std::string& type) {
   return 0;
 }
 
-std::uint64_t AccessorCount(const json& acc, const std::string& w) {
+std::uint64_t AccessorCount(const json& acc, const std::string& w,
+                            std::uint64_t budget = kMaxCount) {
   const std::uint64_t n = AsIndex(Member(acc, "count", w), w + " count");
   if (n == 0 || n > kMaxCount)
     throw FormatError(w + " count " + std::to_string(n) + " is out of range");
+  if (n > budget)
+    throw FormatError(w + " count " + std::to_string(n) + " is above the reader's budget of " +
+                      std::to_string(budget) + " (--max-triangles)");
   return n;
 }
 
 // Float data of an uncompressed accessor (count × comps), stride-aware.
 std::vector<float> ReadFloatAccessor(const Glb& g, std::uint64_t i, int comps,
-                                     const std::string& what) {
+                                     const std::string& what, std::uint64_t budget = kMaxCount) {
   const json& acc = ArrayItem(g.gltf, "accessors", i, what);
   const std::string w = "accessors[" + std::to_string(i) + "] (" + what + ")";
   if (AsIndex(Member(acc, "componentType", w), w) != 5126)
@@ -135,7 +139,7 @@ std::vector<float> ReadFloatAccessor(const Glb& g, std::uint64_t i, int comps,
   const json& type = Member(acc, "type", w);
   if (!type.is_string() || Components(type.get<std::string>()) != comps)
     throw FormatError(w + " must have " + std::to_string(comps) + " components");
-  const std::uint64_t n = AccessorCount(acc, w);
+  const std::uint64_t n = AccessorCount(acc, w, budget);
   const json* bvj = OptionalMember(acc, "bufferView");
   if (!bvj) throw FormatError(w + " has no bufferView");
   const std::uint64_t bvi = AsIndex(*bvj, w + " bufferView");
@@ -156,7 +160,7 @@ std::vector<float> ReadFloatAccessor(const Glb& g, std::uint64_t i, int comps,
 }
 
 std::vector<std::uint32_t> ReadIndexAccessor(const Glb& g, std::uint64_t i, std::uint64_t limit,
-                                             const std::string& what) {
+                                             const std::string& what, std::uint64_t budget) {
   const json& acc = ArrayItem(g.gltf, "accessors", i, what);
   const std::string w = "accessors[" + std::to_string(i) + "] (" + what + ")";
   const std::uint64_t ct = AsIndex(Member(acc, "componentType", w), w);
@@ -165,7 +169,7 @@ std::vector<std::uint32_t> ReadIndexAccessor(const Glb& g, std::uint64_t i, std:
   const json& type = Member(acc, "type", w);
   if (!type.is_string() || type.get<std::string>() != "SCALAR")
     throw FormatError(w + " must be SCALAR");
-  const std::uint64_t n = AccessorCount(acc, w);
+  const std::uint64_t n = AccessorCount(acc, w, budget);
   const json* bvj = OptionalMember(acc, "bufferView");
   if (!bvj) throw FormatError(w + " has no bufferView");
   const Span s = ViewBytes(g, AsIndex(*bvj, w + " bufferView"), w);
@@ -221,7 +225,162 @@ void FromFloats(const std::vector<float>& f, BakedPolylines& p) {
   std::memcpy(p.points.data(), f.data(), f.size() * sizeof(float));
 }
 
-BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info) {
+// ---- Draco pre-parse (issue 11). Draco 1.5.5's decoder trusts declared counts: the
+// Edgebreaker connectivity header's face count sizes the corner table (≈ 24 bytes per
+// triangle) before a single symbol is read, and a metadata entry's declared size is
+// allocated before the bytes are checked, as is one object per declared attribute metadata.
+// A 40-byte file can thus ask for tens of gigabytes or loop for minutes. This walk reads the
+// same fields (layout: Draco bitstream specification 2.2, "Header", "Metadata",
+// "Connectivity"), with every length checked against the bytes that remain.
+
+// Stereotoon writes one level of metadata; Draco itself has no depth limit (recursion).
+constexpr int kMaxMetadataDepth = 32;
+
+struct DracoReader {
+  const std::uint8_t* p;
+  std::size_t n;
+  std::size_t pos = 0;
+
+  std::size_t Remaining() const { return n - pos; }
+  std::uint8_t U8(const char* what) {
+    if (pos >= n) throw FormatError(std::string("Draco data ends inside the ") + what);
+    return p[pos++];
+  }
+  // Draco's varint: little-endian base 128, at most 5 bytes for 32 bits; the value is taken
+  // modulo 2^32 as Draco does.
+  std::uint32_t Varint(const char* what) {
+    std::uint64_t v = 0;
+    for (int i = 0; i < 5; ++i) {
+      const std::uint8_t b = U8(what);
+      v |= std::uint64_t(b & 0x7F) << (7 * i);
+      if (!(b & 0x80)) return static_cast<std::uint32_t>(v);
+    }
+    throw FormatError(std::string("Draco data: the ") + what + " is not a valid varint");
+  }
+  void Skip(std::uint64_t len, const char* what) {
+    if (len > Remaining())
+      throw FormatError(std::string("Draco data: the ") + what + " claims " + std::to_string(len) +
+                        " bytes, only " + std::to_string(Remaining()) +
+                        " remain (truncated or corrupt)");
+    pos += static_cast<std::size_t>(len);
+  }
+  // A declared number of items, each of which takes at least `min_bytes`.
+  std::uint32_t Count(const char* what, std::uint64_t min_bytes) {
+    const std::uint32_t c = Varint(what);
+    if (std::uint64_t(c) * min_bytes > Remaining())
+      throw FormatError(std::string("Draco data declares ") + std::to_string(c) + " " + what +
+                        ", more than the " + std::to_string(Remaining()) +
+                        " remaining bytes can hold (corrupt)");
+    return c;
+  }
+  void Name(const char* what) { Skip(U8(what), what); }
+  void Metadata(int depth) {
+    if (depth > kMaxMetadataDepth)
+      throw FormatError("Draco metadata is nested more than " + std::to_string(kMaxMetadataDepth) +
+                        " levels deep (corrupt)");
+    // An entry: name length, value size, ≥ 1 value byte.
+    const std::uint32_t entries = Count("metadata entries", 3);
+    for (std::uint32_t i = 0; i < entries; ++i) {
+      Name("metadata entry name");
+      const std::uint32_t size = Varint("metadata entry size");
+      if (size == 0) throw FormatError("Draco metadata entry has size 0 (corrupt)");
+      Skip(size, "metadata entry value");
+    }
+    // A sub-metadata: name length and two counts.
+    const std::uint32_t subs = Count("sub-metadata", 3);
+    for (std::uint32_t i = 0; i < subs; ++i) {
+      Name("sub-metadata name");
+      Metadata(depth + 1);
+    }
+  }
+};
+
+std::string Plural(std::uint64_t n, const char* what) {
+  return std::to_string(n) + " " + what;
+}
+
+DracoHeaderInfo PreparseDraco(const std::uint8_t* data, std::size_t size,
+                              const ReadOptions& limits) {
+  DracoReader r{data, size};
+  DracoHeaderInfo h;
+  if (size < 5 || std::memcmp(data, "DRACO", 5) != 0)
+    throw FormatError("Draco data does not start with \"DRACO\"");
+  r.pos = 5;
+  h.version_major = r.U8("header");
+  h.version_minor = r.U8("header");
+  const std::uint8_t encoder_type = r.U8("header");
+  const std::uint8_t method = r.U8("header");
+  const std::uint16_t flags = std::uint16_t(r.U8("header") | r.U8("header") << 8);
+  if (h.version_major != 2 || h.version_minor != 2)
+    throw FormatError("Draco bitstream version " + std::to_string(h.version_major) + "." +
+                      std::to_string(h.version_minor) +
+                      " is not supported (stereotoon writes and reads 2.2)");
+  if (encoder_type != 1)
+    throw FormatError(encoder_type == 0
+                          ? "Draco data is a point cloud, expected a triangle mesh"
+                          : "Draco data has unknown geometry type " + std::to_string(encoder_type));
+  if (method > 1)
+    throw FormatError("Draco data has unknown encoding method " + std::to_string(method));
+  h.edgebreaker = method == 1;
+  if (flags & 0x8000) {  // METADATA_FLAG_MASK
+    const std::size_t start = r.pos;
+    // An attribute metadata: unique id and two counts.
+    const std::uint32_t att = r.Count("attribute metadata", 3);
+    for (std::uint32_t i = 0; i < att; ++i) {
+      r.Varint("attribute unique id");
+      r.Metadata(1);
+    }
+    r.Metadata(0);
+    h.metadata_bytes = r.pos - start;
+  }
+  std::uint64_t symbols = 0, splits = 0;
+  if (h.edgebreaker) {
+    const std::uint8_t traversal = r.U8("Edgebreaker header");
+    if (traversal != 0 && traversal != 2)  // standard, valence
+      throw FormatError("Draco Edgebreaker traversal type " + std::to_string(traversal) +
+                        " is unknown");
+    h.vertices = r.Varint("vertex count");
+    h.faces = r.Varint("face count");
+    r.U8("attribute data count");
+    symbols = r.Varint("symbol count");
+    splits = r.Varint("split symbol count");
+    if (symbols > h.faces || splits > symbols)
+      throw FormatError("Draco connectivity header is inconsistent (" + Plural(symbols, "symbols") +
+                        ", " + Plural(splits, "split symbols") + " for " +
+                        Plural(h.faces, "faces") + ")");
+    h.vertices += splits;
+  } else {
+    h.faces = r.Varint("face count");
+    h.vertices = r.Varint("point count");
+  }
+  if (h.faces == 0) throw FormatError("Draco data holds no triangles");
+  if (h.faces > limits.max_faces)
+    throw FormatError("Draco data declares " + Plural(h.faces, "triangles") +
+                      ", above the reader's budget of " + std::to_string(limits.max_faces) +
+                      " (--max-triangles): the file is corrupt or too large");
+  if (h.vertices > limits.max_vertices)
+    throw FormatError("Draco data declares " + Plural(h.vertices, "vertices") +
+                      ", above the reader's budget of " + std::to_string(limits.max_vertices) +
+                      " (--max-triangles): the file is corrupt or too large");
+  if (h.vertices > 3 * h.faces)
+    throw FormatError("Draco data declares " + Plural(h.vertices, "vertices") + " for " +
+                      Plural(h.faces, "triangles") + " (more than 3 per triangle: corrupt)");
+  h.payload_bytes = r.Remaining();
+  if (h.faces > kDracoMaxTrianglesPerByte * std::max<std::size_t>(r.Remaining(), 1))
+    throw FormatError("Draco data declares " + Plural(h.faces, "triangles") + " in " +
+                      Plural(r.Remaining(), "bytes") + " of connectivity and attribute data, " +
+                      "more than any encoding can hold (truncated or corrupt)");
+  return h;
+}
+
+// Pre-parse, then decode.
+std::unique_ptr<draco::Mesh> DecodeDraco(const std::uint8_t* data, std::size_t size,
+                                         const ReadOptions& limits) {
+  PreparseDraco(data, size, limits);
+  return DecodeDracoMesh(data, size);
+}
+
+BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info, const ReadOptions& limits) {
   const Glb g = ParseContainer(bytes);
   const json& gltf = g.gltf;
   info.container = BakedContainer::kGlb;
@@ -248,7 +407,7 @@ BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info) {
                                      "KHR_draco_mesh_compression bufferView"),
                              "KHR_draco_mesh_compression");
     info.mesh_bytes = s.size;
-    const std::unique_ptr<draco::Mesh> m = DecodeDracoMesh(s.data, s.size);
+    const std::unique_ptr<draco::Mesh> m = DecodeDraco(s.data, s.size, limits);
     CopyDracoGeometry(*m, a);
     const json& map = Member(*dj, "attributes", "KHR_draco_mesh_compression");
     if (!map.is_object())
@@ -281,7 +440,8 @@ BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info) {
       probe.keyframes.resize(a.keyframes.size());
       const int comps = AttributeStorage(probe, it.key(), 0, &out);
       if (comps == 0) continue;  // not ours: ignored
-      const std::vector<float> f = ReadFloatAccessor(g, AsIndex(it.value(), w), comps, w);
+      const std::vector<float> f =
+          ReadFloatAccessor(g, AsIndex(it.value(), w), comps, w, limits.max_vertices);
       if (n == 0) n = f.size() / comps;
       if (f.size() / comps != n)
         throw FormatError(w + " has " + std::to_string(f.size() / comps) + " values, expected " +
@@ -293,7 +453,8 @@ BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info) {
     const json* ij = OptionalMember(prim, "indices");
     if (!ij) throw FormatError("mesh primitive has no indices");
     const std::vector<std::uint32_t> idx =
-        ReadIndexAccessor(g, AsIndex(*ij, "indices"), n, "indices");
+        ReadIndexAccessor(g, AsIndex(*ij, "indices"), n, "indices",
+                          limits.max_faces > kMaxCount / 3 ? kMaxCount : 3 * limits.max_faces);
     if (idx.size() % 3) throw FormatError("index count is not a multiple of 3");
     a.triangles.resize(idx.size() / 3);
     std::memcpy(a.triangles.data(), idx.data(), idx.size() * sizeof(std::uint32_t));
@@ -325,12 +486,12 @@ BakedAsset ReadGlb(std::string_view bytes, BakedFileInfo& info) {
   return a;
 }
 
-BakedAsset ReadDrc(std::string_view bytes, BakedFileInfo& info) {
+BakedAsset ReadDrc(std::string_view bytes, BakedFileInfo& info, const ReadOptions& limits) {
   info.container = BakedContainer::kDrc;
   info.draco = true;
   info.mesh_bytes = bytes.size();
   const std::unique_ptr<draco::Mesh> m =
-      DecodeDracoMesh(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+      DecodeDraco(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), limits);
   const draco::GeometryMetadata* gm = m->GetMetadata();
   std::string text;
   if (!gm || !gm->GetEntryString("stereotoon", &text))
@@ -385,16 +546,26 @@ bool LooksLikeBakedFile(std::string_view bytes) {
   return bytes.substr(0, 4) == "glTF" || bytes.substr(0, 5) == "DRACO";
 }
 
+Result<DracoHeaderInfo> CheckDracoBitstream(std::string_view bytes, const ReadOptions& limits) {
+  try {
+    return PreparseDraco(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), limits);
+  } catch (const FormatError& e) {
+    return InvalidInput(e.what());
+  }
+}
+
 Result<BakedAsset> ReadBaked(std::string_view bytes, const std::string& name,
-                             BakedFileInfo* info_out) {
+                             BakedFileInfo* info_out, const ReadOptions& limits) {
   BakedFileInfo info;
   info.file_bytes = bytes.size();
   try {
     BakedAsset a;
+    if (bytes.empty())
+      throw FormatError("file is empty: expected a .glb or .drc written by `stereotoon bake`");
     if (bytes.substr(0, 4) == "glTF")
-      a = ReadGlb(bytes, info);
+      a = ReadGlb(bytes, info, limits);
     else if (bytes.substr(0, 5) == "DRACO")
-      a = ReadDrc(bytes, info);
+      a = ReadDrc(bytes, info, limits);
     else
       throw FormatError("neither a GLB (\"glTF\") nor a Draco (\"DRACO\") file");
     if (Status s = ValidateBakedAsset(a); !s.ok())
@@ -410,10 +581,11 @@ Result<BakedAsset> ReadBaked(std::string_view bytes, const std::string& name,
   }
 }
 
-Result<BakedAsset> ReadBakedFile(const std::filesystem::path& path, BakedFileInfo* info) {
+Result<BakedAsset> ReadBakedFile(const std::filesystem::path& path, BakedFileInfo* info,
+                                 const ReadOptions& limits) {
   Result<std::string> bytes = ReadFileBytes(path);
   if (!bytes.ok()) return bytes.status();
-  return ReadBaked(*bytes, path.string(), info);
+  return ReadBaked(*bytes, path.string(), info, limits);
 }
 
 }  // namespace st

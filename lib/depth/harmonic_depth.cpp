@@ -9,35 +9,43 @@
 namespace st {
 namespace {
 
-// Coarse levels are small: a parallel region there costs more than the loop.
-constexpr int kParallelRows = 128;
+// Small grids (coarse levels, the depth objective's reduced renders) run serially: there a
+// parallel region costs more than the loop, and under load (other processes on the cores)
+// OpenMP's barriers dominate — a 128² refinement took 15 s wall with spinning threads and
+// 0.5 s with passive ones. Results do not depend on it (per-row partials either way).
+constexpr std::size_t kParallelCells = std::size_t(1) << 16;
 
 // One grid level of the operator A = Σ_edges w (e_i − e_j)(e_i − e_j)ᵀ + Σ_i g_i e_i e_iᵀ:
 // a weighted graph Laplacian with a "ground" weight for the Dirichlet neighbours.
+// Stored in float: the weights are small integers (exact in float; Galerkin sums of unit
+// weights stay below 2^24), and the V-cycle is only the preconditioner, so its float
+// rounding changes the preconditioner slightly, not the solution (the outer CG runs in
+// double, in its flexible form, which tolerates such a preconditioner). Half the memory
+// traffic of double: the solver is bandwidth-bound.
 struct Level {
   int w = 0, h = 0;
-  std::vector<double> wr, wd, g, diag;  // edge to the right / below, ground, diagonal
-  std::vector<double> x, b, r;
+  std::vector<float> wr, wd, g, diag;  // edge to the right / below, ground, diagonal
+  std::vector<float> x, b;
   std::size_t n() const { return std::size_t(w) * h; }
   void Finish() {
     diag.assign(n(), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n() >= kParallelCells)
     for (int y = 0; y < h; ++y)
       for (int xx = 0; xx < w; ++xx) {
         const std::size_t i = std::size_t(y) * w + xx;
-        double d = g[i] + wr[i] + wd[i];
+        float d = g[i] + wr[i] + wd[i];
         if (xx > 0) d += wr[i - 1];
         if (y > 0) d += wd[i - w];
         diag[i] = d;
       }
-    x.assign(n(), 0.0);
-    b.assign(n(), 0.0);
-    r.assign(n(), 0.0);
+    x.assign(n(), 0.f);
+    b.assign(n(), 0.f);
   }
-  // (A v)_i at an active cell.
-  double Apply(const std::vector<double>& v, int xx, int y) const {
+  // (A v)_i at an active cell, in v's precision.
+  template <typename T>
+  T Apply(const std::vector<T>& v, int xx, int y) const {
     const std::size_t i = std::size_t(y) * w + xx;
-    double s = diag[i] * v[i];
+    T s = diag[i] * v[i];
     if (xx + 1 < w) s -= wr[i] * v[i + 1];
     if (xx > 0) s -= wr[i - 1] * v[i - 1];
     if (y + 1 < h) s -= wd[i] * v[i + w];
@@ -46,45 +54,64 @@ struct Level {
   }
 };
 
+constexpr std::size_t kMaxLevels = 16;
+
+}  // namespace
+
+// Every array of a solve, kept between calls (see the header).
+struct HarmonicWorkspace::Impl {
+  std::vector<std::uint32_t> parent;
+  std::vector<std::uint8_t> has_feature, is_free, co, cf;
+  std::vector<Level> levels;
+  std::vector<double> rhs, x, r, z, p, Ap, rows, rows2;
+  std::vector<float> cd, cfall, cwarm;
+  HarmonicDepth crop;  // the solve on the bounding box
+};
+
+HarmonicWorkspace::HarmonicWorkspace() : impl(std::make_unique<Impl>()) {}
+HarmonicWorkspace::~HarmonicWorkspace() = default;
+HarmonicWorkspace::HarmonicWorkspace(HarmonicWorkspace&&) noexcept = default;
+HarmonicWorkspace& HarmonicWorkspace::operator=(HarmonicWorkspace&&) noexcept = default;
+
+namespace {
+
 // 2×2 aggregation with Galerkin (piecewise-constant) coarse operator: edges inside a block
 // vanish, edges between blocks add up, ground weights add up.
-Level Coarsen(const Level& f) {
-  Level c;
+void Coarsen(const Level& f, Level& c) {
   c.w = (f.w + 1) / 2;
   c.h = (f.h + 1) / 2;
-  c.wr.assign(c.n(), 0.0);
-  c.wd.assign(c.n(), 0.0);
-  c.g.assign(c.n(), 0.0);
-#pragma omp parallel for schedule(static)
+  c.wr.assign(c.n(), 0.f);
+  c.wd.assign(c.n(), 0.f);
+  c.g.assign(c.n(), 0.f);
+#pragma omp parallel for schedule(static) if (c.n() >= kParallelCells)
   for (int Y = 0; Y < c.h; ++Y)
     for (int X = 0; X < c.w; ++X) {
       const std::size_t I = std::size_t(Y) * c.w + X;
-      double g = 0, wr = 0, wd = 0;
+      float g = 0, wr = 0, wd = 0;
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
           const int x = 2 * X + dx, y = 2 * Y + dy;
           if (x >= f.w || y >= f.h) continue;
           const std::size_t i = std::size_t(y) * f.w + x;
           g += f.g[i];
-          if (dx == 1 || x == f.w - 1) wr += (x + 1 < f.w) ? f.wr[i] : 0.0;
-          if (dy == 1 || y == f.h - 1) wd += (y + 1 < f.h) ? f.wd[i] : 0.0;
+          if (dx == 1 || x == f.w - 1) wr += (x + 1 < f.w) ? f.wr[i] : 0.f;
+          if (dy == 1 || y == f.h - 1) wd += (y + 1 < f.h) ? f.wd[i] : 0.f;
         }
       c.g[I] = g;
-      c.wr[I] = X + 1 < c.w ? wr : 0.0;
-      c.wd[I] = Y + 1 < c.h ? wd : 0.0;
+      c.wr[I] = X + 1 < c.w ? wr : 0.f;
+      c.wd[I] = Y + 1 < c.h ? wd : 0.f;
     }
   c.Finish();
-  return c;
 }
 
 // Red-black Gauss–Seidel sweep of one colour on A x = b.
 void Sweep(Level& L, int colour) {
-#pragma omp parallel for schedule(static) if (L.h >= kParallelRows)
+#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int y = 0; y < L.h; ++y)
     for (int x = (y + colour) & 1; x < L.w; x += 2) {
       const std::size_t i = std::size_t(y) * L.w + x;
       if (!(L.diag[i] > 0)) continue;
-      double s = L.b[i];
+      float s = L.b[i];
       if (x + 1 < L.w) s += L.wr[i] * L.x[i + 1];
       if (x > 0) s += L.wr[i - 1] * L.x[i - 1];
       if (y + 1 < L.h) s += L.wd[i] * L.x[i + L.w];
@@ -93,11 +120,11 @@ void Sweep(Level& L, int colour) {
     }
 }
 
-// Symmetric V-cycle from x = 0 on levels[l] (its b already set).
-void VCycle(std::vector<Level>& levels, std::size_t l) {
+// Symmetric V-cycle from x = 0 on levels[l] (its b already set); levels[0..count) are used.
+void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
   Level& L = levels[l];
-  std::fill(L.x.begin(), L.x.end(), 0.0);
-  if (l + 1 == levels.size()) {
+  std::fill(L.x.begin(), L.x.end(), 0.f);
+  if (l + 1 == count) {
     for (int k = 0; k < 20; ++k) {  // coarsest: symmetric sweeps, ~exact on a few cells
       Sweep(L, 0);
       Sweep(L, 1);
@@ -108,26 +135,24 @@ void VCycle(std::vector<Level>& levels, std::size_t l) {
   }
   Sweep(L, 0);
   Sweep(L, 1);
+  // Residual and restriction fused (the sum of the fine residuals of each 2×2 block, the
+  // transpose of piecewise-constant interpolation): the fine residual is never stored.
   Level& C = levels[l + 1];
-#pragma omp parallel for schedule(static) if (L.h >= kParallelRows)
-  for (int y = 0; y < L.h; ++y)
-    for (int x = 0; x < L.w; ++x) {
-      const std::size_t i = std::size_t(y) * L.w + x;
-      L.r[i] = L.diag[i] > 0 ? L.b[i] - L.Apply(L.x, x, y) : 0.0;
-    }
-#pragma omp parallel for schedule(static) if (C.h >= kParallelRows)
+#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int Y = 0; Y < C.h; ++Y)
     for (int X = 0; X < C.w; ++X) {
-      double s = 0;
+      float s = 0;
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
           const int x = 2 * X + dx, y = 2 * Y + dy;
-          if (x < L.w && y < L.h) s += L.r[std::size_t(y) * L.w + x];
+          if (x >= L.w || y >= L.h) continue;
+          const std::size_t i = std::size_t(y) * L.w + x;
+          if (L.diag[i] > 0) s += L.b[i] - L.Apply(L.x, x, y);
         }
       C.b[std::size_t(Y) * C.w + X] = s;
     }
-  VCycle(levels, l + 1);
-#pragma omp parallel for schedule(static) if (L.h >= kParallelRows)
+  VCycle(levels, l + 1, count);
+#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int y = 0; y < L.h; ++y)
     for (int x = 0; x < L.w; ++x) {
       const std::size_t i = std::size_t(y) * L.w + x;
@@ -140,7 +165,7 @@ void VCycle(std::vector<Level>& levels, std::size_t l) {
 // Deterministic dot product over active cells: per-row partials, summed in row order.
 double Dot(const Level& L, const std::vector<double>& a, const std::vector<double>& b,
            std::vector<double>& rows) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int y = 0; y < L.h; ++y) {
     double s = 0;
     const std::size_t base = std::size_t(y) * L.w;
@@ -163,21 +188,25 @@ std::uint32_t Find(std::vector<std::uint32_t>& p, std::uint32_t a) {
 // The solve on one (cropped) image. `fallback`: the nearest-feature depth per pixel (start
 // value and the value of featureless regions); `warm_start` replaces it as start value.
 // Fills perceived/error and the solver statistics, not the MSE.
-HarmonicDepth Solve(int width, int height, std::span<const float> depth,
-                    std::span<const std::uint8_t> object, std::span<const std::uint8_t> feature,
-                    std::span<const float> fallback, const HarmonicOptions& o,
-                    std::span<const float> warm_start) {
+void Solve(int width, int height, std::span<const float> depth,
+           std::span<const std::uint8_t> object, std::span<const std::uint8_t> feature,
+           std::span<const float> fallback, const HarmonicOptions& o,
+           std::span<const float> warm_start, HarmonicWorkspace::Impl& ws) {
   const std::size_t n = std::size_t(width) * height;
   assert(depth.size() == n && object.size() == n && feature.size() == n);
   assert(fallback.size() == n);
   assert(warm_start.empty() || warm_start.size() == n);
-  HarmonicDepth out;
+  HarmonicDepth& out = ws.crop;
+  out.free_pixels = out.featureless_pixels = 0;
+  out.iterations = 0;
+  out.relative_residual = out.mse = out.normalized_mse = 0;
   out.perceived.assign(n, 0.f);
   out.error.assign(n, 0.f);
-  if (n == 0) return out;
+  if (n == 0) return;
 
   // 4-connected object regions and whether they hold a feature (union-find, roots lowest).
-  std::vector<std::uint32_t> parent(n);
+  std::vector<std::uint32_t>& parent = ws.parent;
+  parent.resize(n);
   for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<std::uint32_t>(i);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -190,10 +219,12 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
       if (x > 0 && object[i - 1]) unite(i - 1);
       if (y > 0 && object[i - width]) unite(i - width);
     }
-  std::vector<std::uint8_t> has_feature(n, 0);
+  std::vector<std::uint8_t>& has_feature = ws.has_feature;
+  has_feature.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (object[i] && feature[i]) has_feature[Find(parent, i)] = 1;
-  std::vector<std::uint8_t> is_free(n, 0);
+  std::vector<std::uint8_t>& is_free = ws.is_free;
+  is_free.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!object[i] || feature[i]) continue;
     if (has_feature[Find(parent, i)]) {
@@ -205,24 +236,25 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
   }
 
   // Finest level: unit edges between free pixels, ground = Dirichlet neighbours.
-  std::vector<Level> levels;
-  levels.reserve(16);  // F stays valid while coarse levels are appended
-  levels.emplace_back();
+  std::vector<Level>& levels = ws.levels;
+  if (levels.size() < kMaxLevels) levels.resize(kMaxLevels);  // never shrinks: F stays valid
   Level& F = levels[0];
   F.w = width;
   F.h = height;
-  F.wr.assign(n, 0.0);
-  F.wd.assign(n, 0.0);
-  F.g.assign(n, 0.0);
-  std::vector<double> rhs(n, 0.0);
-#pragma omp parallel for schedule(static)
+  F.wr.assign(n, 0.f);
+  F.wd.assign(n, 0.f);
+  F.g.assign(n, 0.f);
+  std::vector<double>& rhs = ws.rhs;
+  rhs.assign(n, 0.0);
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const std::size_t i = std::size_t(y) * width + x;
       if (!is_free[i]) continue;
       if (x + 1 < width && is_free[i + 1]) F.wr[i] = 1;
       if (y + 1 < height && is_free[i + width]) F.wd[i] = 1;
-      double g = 0, b = 0;
+      float g = 0;
+      double b = 0;
       auto fixed = [&](std::size_t j) {
         if (object[j] && feature[j]) {
           g += 1;
@@ -237,16 +269,23 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
       rhs[i] = b;
     }
   F.Finish();
+  std::size_t count = 1;
   if (o.multigrid)
-    while (levels.size() < 16 && (levels.back().w > 4 || levels.back().h > 4))
-      levels.push_back(Coarsen(levels.back()));
+    while (count < kMaxLevels && (levels[count - 1].w > 4 || levels[count - 1].h > 4)) {
+      Coarsen(levels[count - 1], levels[count]);
+      ++count;
+    }
 
   // PCG on the free pixels (inactive cells stay 0 in every vector).
-  std::vector<double> x(n, 0.0), r(n, 0.0), z(n, 0.0), p(n, 0.0), Ap(n, 0.0), rows(height);
+  std::vector<double>&x = ws.x, &r = ws.r, &z = ws.z, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
+  &rows2 = ws.rows2;
+  for (std::vector<double>* v : {&x, &r, &z, &p, &Ap}) v->assign(n, 0.0);
+  rows.assign(height, 0.0);
+  rows2.assign(height, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (is_free[i]) x[i] = !warm_start.empty() ? warm_start[i] : fallback[i];
   auto apply = [&](const std::vector<double>& v, std::vector<double>& res) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
     for (int y = 0; y < height; ++y)
       for (int xx = 0; xx < width; ++xx) {
         const std::size_t i = std::size_t(y) * width + xx;
@@ -255,9 +294,9 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
   };
   auto precondition = [&](const std::vector<double>& res, std::vector<double>& zz) {
     if (o.multigrid) {
-      std::copy(res.begin(), res.end(), F.b.begin());
-      VCycle(levels, 0);
-      std::copy(F.x.begin(), F.x.end(), zz.begin());
+      for (std::size_t i = 0; i < n; ++i) F.b[i] = static_cast<float>(res[i]);
+      VCycle(levels, 0, count);
+      for (std::size_t i = 0; i < n; ++i) zz[i] = F.x[i];
     } else {
       for (std::size_t i = 0; i < n; ++i) zz[i] = is_free[i] ? res[i] / F.diag[i] : 0.0;
     }
@@ -276,7 +315,7 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
       const double pAp = Dot(F, p, Ap, rows);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
       for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
         x[i] += alpha * p[i];
         r[i] -= alpha * Ap[i];
@@ -284,18 +323,21 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
       out.iterations = it;
       rnorm = std::sqrt(Dot(F, r, r, rows));
       if (rnorm <= goal) break;
+      // Flexible (Polak–Ribière) β = r·(z_new − z_old) / (r_old·z_old): robust to the float
+      // V-cycle's rounding, which makes the preconditioner very slightly non-constant.
+      const double r_zold = Dot(F, r, z, rows2);
       precondition(r, z);
       const double rz_new = Dot(F, r, z, rows);
-      const double beta = rz_new / rz;
+      const double beta = (rz_new - r_zold) / rz;
       rz = rz_new;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
       for (std::int64_t i = 0; i < std::int64_t(n); ++i) p[i] = z[i] + beta * p[i];
     }
   }
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;
 
   // Perceived depth and its error.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
   for (int y = 0; y < height; ++y)
     for (int xx = 0; xx < width; ++xx) {
       const std::size_t i = std::size_t(y) * width + xx;
@@ -309,20 +351,20 @@ HarmonicDepth Solve(int width, int height, std::span<const float> depth,
       out.perceived[i] = u;
       out.error[i] = u - depth[i];
     }
-  return out;
 }
 
 }  // namespace
 
-HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
-                                   std::span<const std::uint8_t> object,
-                                   std::span<const std::uint8_t> feature,
-                                   const DepthErrorField& nearest, const HarmonicOptions& o,
-                                   std::span<const float> warm_start) {
+void ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
+                          std::span<const std::uint8_t> object,
+                          std::span<const std::uint8_t> feature, const DepthErrorField& nearest,
+                          const HarmonicOptions& o, std::span<const float> warm_start,
+                          HarmonicWorkspace& workspace, HarmonicDepth& out) {
   const std::size_t n = std::size_t(width) * height;
   assert(depth.size() == n && object.size() == n && feature.size() == n);
   assert(nearest.nearest.size() == n);
   assert(warm_start.empty() || warm_start.size() == n);
+  HarmonicWorkspace::Impl& ws = *workspace.impl;
   // Solve on the bounding box of the object only: background pixels carry no unknowns, and
   // every pass of the solver runs over its whole grid (the object often covers a fifth of
   // the image). Cropping changes no value: background never couples.
@@ -335,31 +377,40 @@ HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float>
         y0 = std::min(y0, y);
         y1 = std::max(y1, y);
       }
-  HarmonicDepth out;
+  out.free_pixels = out.featureless_pixels = 0;
+  out.iterations = 0;
+  out.relative_residual = out.mse = out.normalized_mse = 0;
   out.perceived.assign(n, 0.f);
   out.error.assign(n, 0.f);
-  if (x1 < 0) return out;
+  if (x1 < 0) return;
   const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
   const std::size_t cn = std::size_t(cw) * ch;
-  std::vector<float> cd(cn), cfall(cn), cwarm(warm_start.empty() ? 0 : cn);
-  std::vector<std::uint8_t> co(cn), cf(cn);
+  ws.cd.resize(cn);
+  ws.cfall.resize(cn);
+  ws.cwarm.resize(warm_start.empty() ? 0 : cn);
+  ws.co.resize(cn);
+  ws.cf.resize(cn);
+#pragma omp parallel for schedule(static) if (cn >= kParallelCells)
   for (int y = 0; y < ch; ++y)
     for (int x = 0; x < cw; ++x) {
       const std::size_t i = std::size_t(y + y0) * width + (x + x0), j = std::size_t(y) * cw + x;
-      cd[j] = depth[i];
-      co[j] = object[i];
-      cf[j] = feature[i];
+      ws.cd[j] = depth[i];
+      ws.co[j] = object[i];
+      ws.cf[j] = feature[i];
       const std::int32_t q = nearest.nearest[i];
-      cfall[j] = q >= 0 ? depth[q] : depth[i];
-      if (!warm_start.empty()) cwarm[j] = warm_start[i];
+      ws.cfall[j] = q >= 0 ? depth[q] : depth[i];
+      if (!warm_start.empty()) ws.cwarm[j] = warm_start[i];
     }
-  HarmonicDepth c = Solve(cw, ch, cd, co, cf, cfall, o, cwarm);
+  Solve(cw, ch, ws.cd, ws.co, ws.cf, ws.cfall, o, ws.cwarm, ws);
+  const HarmonicDepth& c = ws.crop;
   out.free_pixels = c.free_pixels;
   out.featureless_pixels = c.featureless_pixels;
   out.iterations = c.iterations;
   out.relative_residual = c.relative_residual;
   // Back to the full image; sums per row in row order.
-  std::vector<double> row_sum(ch, 0.0);
+  std::vector<double>& row_sum = ws.rows;
+  row_sum.assign(ch, 0.0);
+#pragma omp parallel for schedule(static) if (cn >= kParallelCells)
   for (int y = 0; y < ch; ++y) {
     double s = 0;
     for (int x = 0; x < cw; ++x) {
@@ -371,12 +422,22 @@ HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float>
     row_sum[y] = s;
   }
   double sum = 0;
-  for (double s : row_sum) sum += s;
+  for (int y = 0; y < ch; ++y) sum += row_sum[y];
   if (nearest.object_pixels > 0) {
     out.mse = sum / double(nearest.object_pixels);
     const double range = nearest.depth_max - nearest.depth_min;
     out.normalized_mse = range > 0 ? out.mse / (range * range) : 0.0;
   }
+}
+
+HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
+                                   std::span<const std::uint8_t> object,
+                                   std::span<const std::uint8_t> feature,
+                                   const DepthErrorField& nearest, const HarmonicOptions& o,
+                                   std::span<const float> warm_start) {
+  HarmonicWorkspace ws;
+  HarmonicDepth out;
+  ComputeHarmonicDepth(width, height, depth, object, feature, nearest, o, warm_start, ws, out);
   return out;
 }
 

@@ -9,7 +9,9 @@
 // Solver: conjugate gradients on the free pixels, preconditioned with one symmetric V-cycle
 // of an aggregation multigrid (2×2 blocks, Galerkin coarse operators with piecewise-constant
 // interpolation, red-black Gauss–Seidel: red→black before, black→red after the coarse
-// correction, so the preconditioner is symmetric). Started from `warm_start` when given
+// correction, so the preconditioner is symmetric; its levels are stored in float and the
+// outer CG, in double, uses the flexible Polak–Ribière β, which tolerates the float
+// rounding). Grids below 65536 cells run serially. Started from `warm_start` when given
 // (e.g. the previous light's solution inside an optimizer), else from the nearest-feature
 // values. Stops when ‖r‖₂ <= tolerance · ‖b‖₂ (b: the Dirichlet right-hand side).
 // Every reduction is a per-row partial combined in row order: identical results for any
@@ -18,6 +20,7 @@
 // Layout as gbuffer.h (row-major, row 0 top); depth in world units.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -50,5 +53,26 @@ HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float>
                                    const DepthErrorField& nearest,
                                    const HarmonicOptions& options = {},
                                    std::span<const float> warm_start = {});
+
+// Scratch memory of the solver (every array of a solve, ~60 bytes per bounding-box pixel),
+// kept between calls: at 1024² a solve into fresh memory spent about half its time in page
+// faults and zeroing (docs/depth.md). Callers that solve many images (an optimizer, the
+// pipeline's keyframes) keep one per thread; results do not depend on what it held before.
+struct HarmonicWorkspace {
+  HarmonicWorkspace();
+  ~HarmonicWorkspace();
+  HarmonicWorkspace(HarmonicWorkspace&&) noexcept;
+  HarmonicWorkspace& operator=(HarmonicWorkspace&&) noexcept;
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
+// The same into `out`, reusing its vectors and the workspace's storage (no allocation when
+// sizes repeat). `warm_start` must not alias out.perceived.
+void ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
+                          std::span<const std::uint8_t> object,
+                          std::span<const std::uint8_t> feature, const DepthErrorField& nearest,
+                          const HarmonicOptions& options, std::span<const float> warm_start,
+                          HarmonicWorkspace& workspace, HarmonicDepth& out);
 
 }  // namespace st

@@ -96,12 +96,73 @@ Result<Framebuffer> Framebuffer::Create(int width, int height, const std::vector
   return fb;
 }
 
+Result<Framebuffer> Framebuffer::CreateMultisample(int width, int height,
+                                                   const std::vector<Target>& targets,
+                                                   int samples) {
+  GLint max_size = 0, max_samples = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (width <= 0 || height <= 0 || width > max_size || height > max_size)
+    return ProcessingError("framebuffer size " + std::to_string(width) + "x" +
+                           std::to_string(height) + " is outside 1.." + std::to_string(max_size));
+  if (samples < 2 || samples > max_samples)
+    return ProcessingError("multisampling with " + std::to_string(samples) +
+                           " samples: this GL supports 2.." + std::to_string(max_samples));
+  for (Target t : targets)
+    if (t == Target::kR32i || t == Target::kRgba32ui || t == Target::kRg32ui)
+      return ProcessingError("integer targets cannot be multisampled and resolved");
+  Framebuffer fb;
+  fb.width_ = width;
+  fb.height_ = height;
+  fb.targets_ = targets;
+  fb.samples_ = samples;
+  glGenFramebuffers(1, &fb.fbo_);
+  glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo_);
+  fb.renderbuffers_.resize(targets.size());
+  glGenRenderbuffers(GLsizei(targets.size()), fb.renderbuffers_.data());
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    glBindRenderbuffer(GL_RENDERBUFFER, fb.renderbuffers_[i]);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, FormatOf(targets[i]).internal, width,
+                                     height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + GLenum(i), GL_RENDERBUFFER,
+                              fb.renderbuffers_[i]);
+  }
+  glGenRenderbuffers(1, &fb.depth_);
+  glBindRenderbuffer(GL_RENDERBUFFER, fb.depth_);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, fb.depth_);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    return ProcessingError("multisampled framebuffer incomplete (status " + std::to_string(status) +
+                           ")");
+  if (Status s = CheckGl("multisampled framebuffer creation"); !s.ok()) return s;
+  return fb;
+}
+
+void Framebuffer::ResolveInto(const Framebuffer& dst) const {
+  assert(samples_ > 0 && dst.samples_ == 0);
+  assert(dst.width_ == width_ && dst.height_ == height_ && dst.targets_ == targets_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, dst.fbo_);
+  for (std::size_t i = 0; i < targets_.size(); ++i) {
+    const GLenum att = GL_COLOR_ATTACHMENT0 + GLenum(i);
+    glReadBuffer(att);
+    glDrawBuffers(1, &att);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
+                      GL_NEAREST);
+  }
+}
+
 Framebuffer::~Framebuffer() {
   Release();
 }
 
 void Framebuffer::Release() {
   if (!textures_.empty()) glDeleteTextures(GLsizei(textures_.size()), textures_.data());
+  if (!renderbuffers_.empty())
+    glDeleteRenderbuffers(GLsizei(renderbuffers_.size()), renderbuffers_.data());
+  renderbuffers_.clear();
+  samples_ = 0;
   if (depth_) glDeleteRenderbuffers(1, &depth_);
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   textures_.clear();
@@ -121,7 +182,10 @@ Framebuffer& Framebuffer::operator=(Framebuffer&& o) noexcept {
     depth_ = std::exchange(o.depth_, 0u);
     textures_ = std::move(o.textures_);
     targets_ = std::move(o.targets_);
+    renderbuffers_ = std::move(o.renderbuffers_);
+    samples_ = std::exchange(o.samples_, 0);
     o.textures_.clear();
+    o.renderbuffers_.clear();
   }
   return *this;
 }

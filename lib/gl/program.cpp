@@ -57,7 +57,8 @@ struct Stage {
   const char* label;
 };
 
-Result<Program> LinkStages(const std::vector<Stage>& stages, const std::string& name) {
+Result<Program> LinkStages(const std::vector<Stage>& stages, const std::string& name,
+                           const std::vector<std::string>& feedback = {}) {
   std::vector<GLuint> shaders;
   for (const Stage& st : stages) {
     Result<GLuint> s = Compile(st.type, st.src, name + " (" + st.label + ")");
@@ -69,6 +70,11 @@ Result<Program> LinkStages(const std::vector<Stage>& stages, const std::string& 
   }
   GLuint p = glCreateProgram();
   for (GLuint x : shaders) glAttachShader(p, x);
+  if (!feedback.empty()) {
+    std::vector<const char*> names;
+    for (const std::string& f : feedback) names.push_back(f.c_str());
+    glTransformFeedbackVaryings(p, GLsizei(names.size()), names.data(), GL_INTERLEAVED_ATTRIBS);
+  }
   glLinkProgram(p);
   for (GLuint x : shaders) glDeleteShader(x);
   GLint ok = 0;
@@ -118,6 +124,14 @@ Result<Program> LinkEmbeddedProgram(std::string_view vfile, std::string_view gfi
   const std::string name = std::string(vfile) + "+" + std::string(gfile) + "+" + std::string(ffile);
   if (vs.empty() || gs.empty() || fs.empty()) return Missing(name);
   return LinkProgram(vs, gs, fs, name);
+}
+
+Result<Program> LinkEmbeddedFeedbackProgram(std::string_view vertex_file,
+                                            const std::vector<std::string>& varyings) {
+  const std::string_view vs = EmbeddedShader(vertex_file);
+  const std::string name = std::string(vertex_file) + " (transform feedback)";
+  if (vs.empty()) return Missing(name);
+  return LinkStages({{GL_VERTEX_SHADER, vs, "vertex"}}, name, varyings);
 }
 
 }  // namespace st::gl

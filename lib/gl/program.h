@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/status.h"
 
@@ -35,5 +36,11 @@ Result<Program> LinkProgram(std::string_view vertex_src, std::string_view geomet
 Result<Program> LinkEmbeddedProgram(std::string_view vertex_file, std::string_view fragment_file);
 Result<Program> LinkEmbeddedProgram(std::string_view vertex_file, std::string_view geometry_file,
                                     std::string_view fragment_file);
+
+// A vertex-only program whose outputs `varyings` are captured, interleaved in that order,
+// by transform feedback (draw with GL_RASTERIZER_DISCARD enabled). For per-vertex work
+// that several draws reuse.
+Result<Program> LinkEmbeddedFeedbackProgram(std::string_view vertex_file,
+                                            const std::vector<std::string>& varyings);
 
 }  // namespace st::gl

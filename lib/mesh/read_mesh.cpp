@@ -2,10 +2,34 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 
 #include "core/atomic_file.h"
 
 namespace st {
+
+namespace {
+ReadBudget& BudgetStorage() {
+  static ReadBudget b;
+  return b;
+}
+}  // namespace
+
+void SetDefaultReadBudget(const ReadBudget& budget) {
+  BudgetStorage() = budget;
+}
+const ReadBudget& DefaultReadBudget() {
+  return BudgetStorage();
+}
+
+ReadBudget BudgetForTriangles(std::uint64_t max_triangles) {
+  ReadBudget b;
+  b.max_faces = max_triangles;
+  // Saturating 3N: N may be anything the user typed.
+  constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+  b.max_vertices = max_triangles > kMax / 3 ? kMax : 3 * max_triangles;
+  return b;
+}
 
 MeshFormat MeshFormatFromPath(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -20,11 +44,16 @@ MeshFormat MeshFormatFromPath(const std::filesystem::path& path) {
 
 const char* MeshFormatName(MeshFormat f) {
   switch (f) {
-    case MeshFormat::kObj: return "obj";
-    case MeshFormat::kPly: return "ply";
-    case MeshFormat::kOff: return "off";
-    case MeshFormat::kStl: return "stl";
-    default: return "unknown";
+    case MeshFormat::kObj:
+      return "obj";
+    case MeshFormat::kPly:
+      return "ply";
+    case MeshFormat::kOff:
+      return "off";
+    case MeshFormat::kStl:
+      return "stl";
+    default:
+      return "unknown";
   }
 }
 
@@ -36,10 +65,14 @@ Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const
   inf->format = format;
   if (bytes.empty()) return InvalidInput(name + ": file is empty: expected a mesh");
   switch (format) {
-    case MeshFormat::kObj: return ReadObj(bytes, name, options, inf);
-    case MeshFormat::kPly: return ReadPly(bytes, name, options, inf);
-    case MeshFormat::kOff: return ReadOff(bytes, name, options, inf);
-    case MeshFormat::kStl: return ReadStl(bytes, name, options, inf);
+    case MeshFormat::kObj:
+      return ReadObj(bytes, name, options, inf);
+    case MeshFormat::kPly:
+      return ReadPly(bytes, name, options, inf);
+    case MeshFormat::kOff:
+      return ReadOff(bytes, name, options, inf);
+    case MeshFormat::kStl:
+      return ReadStl(bytes, name, options, inf);
     default:
       return InvalidInput(name +
                           ": unknown mesh format: use a file ending in .obj, .ply, .off or .stl");

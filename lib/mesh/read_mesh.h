@@ -27,10 +27,27 @@ enum class MeshFormat { kUnknown, kObj, kPly, kOff, kStl };
 MeshFormat MeshFormatFromPath(const std::filesystem::path& path);
 const char* MeshFormatName(MeshFormat f);
 
+// The input budget: declared counts above these are refused before anything is allocated
+// (issue 11; docs/robustness.md "Limits"). Every reader of untrusted files uses it: the four
+// mesh readers here and the baked-file reader (bake/read_baked.h, which also bounds what the
+// Draco decoder may allocate). The defaults keep a lying header of a few bytes from asking
+// for gigabytes; the CLI sets the process-wide values once from `--max-triangles`.
+struct ReadBudget {
+  std::uint64_t max_vertices = 100'000'000;
+  std::uint64_t max_faces = 200'000'000;  // triangles (after fan triangulation)
+};
+// Process-wide default budget, read by every default-constructed ReadOptions. Set it once at
+// startup, before any reading (like SetThreadCount); not meant to change while reading.
+void SetDefaultReadBudget(const ReadBudget& budget);
+const ReadBudget& DefaultReadBudget();
+// The budget for `--max-triangles N`: N triangles and 3N vertices (no triangle mesh needs
+// more vertices than corners; unreferenced vertices beyond that are not worth reading).
+ReadBudget BudgetForTriangles(std::uint64_t max_triangles);
+
 struct ReadOptions {
   // Declared counts above these are refused before anything is allocated.
-  std::uint64_t max_vertices = 100'000'000;
-  std::uint64_t max_faces = 200'000'000;
+  std::uint64_t max_vertices = DefaultReadBudget().max_vertices;
+  std::uint64_t max_faces = DefaultReadBudget().max_faces;
 };
 
 // What the reader did beyond copying, for the report and -v.
@@ -38,7 +55,7 @@ struct ReadInfo {
   MeshFormat format = MeshFormat::kUnknown;
   std::size_t polygons_triangulated = 0;  // faces with > 3 corners
   bool normals_from_file = false;
-  std::vector<std::string> notes;         // e.g. why file normals were not used
+  std::vector<std::string> notes;  // e.g. why file normals were not used
 };
 
 // `name` is used in messages only (usually the path).

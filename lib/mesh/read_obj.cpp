@@ -8,8 +8,8 @@
 // with a note and computed later.
 
 #include <charconv>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -81,11 +81,13 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
         p = e2 < end ? e2 + 1 : end;
         ++line_no;
         joined += ' ';
-        bool cont = !next.empty() && (next.back() == '\\' || (next.size() >= 2 && next.back() == '\r' &&
-                                                              next[next.size() - 2] == '\\'));
+        bool cont = !next.empty() &&
+                    (next.back() == '\\' ||
+                     (next.size() >= 2 && next.back() == '\r' && next[next.size() - 2] == '\\'));
         joined.append(next.data(), next.size());
         if (!cont) break;
-        while (!joined.empty() && (joined.back() == '\r' || joined.back() == '\\')) joined.pop_back();
+        while (!joined.empty() && (joined.back() == '\r' || joined.back() == '\\'))
+          joined.pop_back();
       }
       line = joined;
     }
@@ -97,7 +99,7 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
       if (mesh.positions.size() >= options.max_vertices) {
         return InvalidInput(Where(name, this_line) + "more than " +
                             std::to_string(options.max_vertices) +
-                            " vertices: above the reader's budget (ReadOptions::max_vertices)");
+                            " vertices: above the reader's budget (--max-triangles)");
       }
       double xyz[3];
       for (int k = 0; k < 3; ++k) {
@@ -117,7 +119,8 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
                               "': fix or remove the vertex in the modelling tool");
         }
       }
-      // An optional w (rational curves) or vertex colour may follow: ignored, but it must be numeric.
+      // An optional w (rational curves) or vertex colour may follow: ignored, but it must be
+      // numeric.
       mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (key == "vn") {
       double xyz[3];
@@ -146,7 +149,8 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
         std::string_view st_, sn;
         if (s1 != std::string_view::npos) {
           size_t s2 = t.find('/', s1 + 1);
-          st_ = t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
+          st_ =
+              t.substr(s1 + 1, s2 == std::string_view::npos ? std::string_view::npos : s2 - s1 - 1);
           if (s2 != std::string_view::npos) sn = t.substr(s2 + 1);
         }
         long long vi;
@@ -202,7 +206,7 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
       if (mesh.triangles.size() + (fv.size() - 2) > options.max_faces) {
         return InvalidInput(Where(name, this_line) + "more than " +
                             std::to_string(options.max_faces) +
-                            " triangles: above the reader's budget");
+                            " triangles: above the reader's budget (--max-triangles)");
       }
       if (fv.size() > 3) ++info->polygons_triangulated;
       for (size_t k = 1; k + 1 < fv.size(); ++k) {

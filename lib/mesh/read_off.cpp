@@ -112,13 +112,13 @@ Result<Mesh> ReadOff(std::string_view bytes, const std::string& name, const Read
                         std::to_string(nv) + " vertices, above the reader's budget of " +
                         std::to_string(std::min<std::uint64_t>(
                             options.max_vertices, std::numeric_limits<std::uint32_t>::max())) +
-                        " (ReadOptions::max_vertices): the file is corrupt or too large");
+                        " (--max-triangles): the file is corrupt or too large");
   }
   if (nf > options.max_faces) {
     return InvalidInput(Where(name, counts_line) + "the counts line declares " +
                         std::to_string(nf) + " faces, above the reader's budget of " +
                         std::to_string(options.max_faces) +
-                        " (ReadOptions::max_faces): the file is corrupt or too large");
+                        " (--max-triangles): the file is corrupt or too large");
   }
   if (nf == 0) {
     return InvalidInput(Where(name, counts_line) +
@@ -240,7 +240,7 @@ Result<Mesh> ReadOff(std::string_view bytes, const std::string& name, const Read
     }
     if (mesh.triangles.size() + static_cast<std::uint64_t>(n - 2) > options.max_faces) {
       return InvalidInput(Where(name, ln) + "more than " + std::to_string(options.max_faces) +
-                          " triangles: above the reader's budget (ReadOptions::max_faces)");
+                          " triangles: above the reader's budget (--max-triangles)");
     }
     if (n > 3) ++info->polygons_triangulated;
     for (long long k = 1; k + 1 < n; ++k) {

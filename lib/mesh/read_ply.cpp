@@ -202,7 +202,7 @@ Status AddFace(Plan& plan, std::uint64_t face_index, std::uint32_t source, Where
   Mesh& m = *plan.mesh;
   if (m.triangles.size() + (c.size() - 2) > plan.options->max_faces) {
     return InvalidInput(where() + "more than " + std::to_string(plan.options->max_faces) +
-                        " triangles: above the reader's budget (ReadOptions::max_faces)");
+                        " triangles: above the reader's budget (--max-triangles)");
   }
   if (c.size() > 3) ++plan.info->polygons_triangulated;
   // Fan from the first corner, as for OBJ (docs/input.md).
@@ -604,14 +604,14 @@ Result<Mesh> ReadPly(std::string_view bytes, const std::string& name, const Read
                         " vertices, above the reader's budget of " +
                         std::to_string(std::min<std::uint64_t>(
                             options.max_vertices, std::numeric_limits<std::uint32_t>::max())) +
-                        " (ReadOptions::max_vertices): the header is corrupt or the mesh is too "
+                        " (--max-triangles): the header is corrupt or the mesh is too "
                         "large; decimate it first");
   }
   if (nf > options.max_faces) {
     return InvalidInput(Where(name, face_el->line) + "the header declares " + std::to_string(nf) +
                         " faces, above the reader's budget of " +
                         std::to_string(options.max_faces) +
-                        " (ReadOptions::max_faces): the header is corrupt or the mesh is too "
+                        " (--max-triangles): the header is corrupt or the mesh is too "
                         "large; decimate it first");
   }
   if (nf == 0) {

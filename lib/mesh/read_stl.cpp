@@ -146,7 +146,7 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
   if (mesh.positions.size() > options.max_vertices) {
     return InvalidInput(name + ": " + std::to_string(mesh.positions.size()) +
                         " distinct vertices, above the reader's budget of " +
-                        std::to_string(options.max_vertices) + " (ReadOptions::max_vertices)");
+                        std::to_string(options.max_vertices) + " (--max-triangles)");
   }
   return mesh;
 }
@@ -270,13 +270,13 @@ Result<Mesh> ReadAsciiStl(std::string_view bytes, const std::string& name,
     if (mesh.triangles.size() >= options.max_faces) {
       return InvalidInput(Where(name, facet_line) + "more than " +
                           std::to_string(options.max_faces) +
-                          " facets: above the reader's budget (ReadOptions::max_faces)");
+                          " facets: above the reader's budget (--max-triangles)");
     }
     if (mesh.positions.size() > options.max_vertices) {
       return InvalidInput(Where(name, facet_line) + "more than " +
                           std::to_string(options.max_vertices) +
                           " distinct vertices: above the reader's budget "
-                          "(ReadOptions::max_vertices)");
+                          "(--max-triangles)");
     }
     mesh.triangles.push_back(t);
     mesh.triangle_source.push_back(static_cast<std::uint32_t>(facet_line));
@@ -312,7 +312,7 @@ Result<Mesh> ReadStl(std::string_view bytes, const std::string& name, const Read
       if (count > options.max_faces) {
         return InvalidInput(name + ": binary STL header declares " + std::to_string(count) +
                             " facets, above the reader's budget of " +
-                            std::to_string(options.max_faces) + " (ReadOptions::max_faces)");
+                            std::to_string(options.max_faces) + " (--max-triangles)");
       }
       return ReadBinaryStl(bytes, name, options, count);
     }

@@ -4,16 +4,55 @@
 
 namespace st {
 
-nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, bool trace) {
+void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohmann::json* jp) {
+  // The light objective (--objective; refine_light_depth.h). Every field below is additive.
+  (*jp)["objective"] = LightObjectiveName(o.objective.objective);
+  if (ka.refinement) {
+    const DepthRefinement& r = *ka.refinement;
+    auto vec = [](const Eigen::Vector3d& v) {
+      return nlohmann::json::array({v.x(), v.y(), v.z()});
+    };
+    if (r.objective == LightObjective::kBoth) (*jp)["objective_weight"] = o.objective.weight;
+    (*jp)["light_ratio"] = vec(r.candidates[1].light);
+    (*jp)["objective_chosen"] = r.best().name;
+    nlohmann::json values = nlohmann::json::object();
+    nlohmann::json cands = nlohmann::json::array();
+    for (const DepthCandidate& c : r.candidates) {
+      values[c.name] = c.objective;
+      cands.push_back({{"name", c.name},
+                       {"light", vec(c.light)},
+                       {"objective", c.objective},
+                       {"ratio_cost", c.ratio_cost},
+                       {"prior", c.prior},
+                       {"depth_mse", c.plain.mse},
+                       {"depth_mse_harmonic", c.plain.mse_harmonic},
+                       {"depth_mse_offsets", c.offsets.mse},
+                       {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic}});
+    }
+    (*jp)["objective_values"] = std::move(values);
+    (*jp)["objective_candidates"] = std::move(cands);
+    (*jp)["objective_search"] = {{"evaluations", r.evaluations},
+                                 {"size", {r.reduced_width, r.reduced_height}},
+                                 {"start", r.search_start},
+                                 {"harmonic_iterations", r.harmonic_iterations},
+                                 {"objective_start", r.objective_reduced_start},
+                                 {"objective_end", r.objective_reduced_end},
+                                 {"time_search", r.seconds_search},
+                                 {"time_check", r.seconds_check}};
+  }
+}
+
+nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o,
+                                  bool trace) {
   nlohmann::json j = LightSolutionToJson(ka.light, ka.keyframe.time, trace);
   const bool offsets = !ka.offsets.ratio_offsets_default.empty();
   if (j.contains("segments")) {
     for (std::size_t s = 0; s < j["segments"].size(); ++s) {
       // ratio_offsets: the toon rule re-evaluated on the G-buffer with the smoothed offsets at
       // the stored default aggressiveness (what a runtime shows); _full at aggressiveness 1.
-      j["segments"][s]["ratio_offsets"] =
-          offsets && s < ka.offsets.ratio_offsets_default.size() ? ka.offsets.ratio_offsets_default[s]
-                                                                 : ka.light.segments[s].ratio;
+      j["segments"][s]["ratio_offsets"] = offsets && s < ka.offsets.ratio_offsets_default.size()
+                                              ? ka.offsets.ratio_offsets_default[s]
+                                              : ka.light.segments[s].ratio;
       if (offsets && s < ka.offsets.ratio_offsets.size())
         j["segments"][s]["ratio_offsets_full"] = ka.offsets.ratio_offsets[s];
     }
@@ -31,27 +70,29 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
   j["depth_mse_harmonic_initial"] = ka.depth_initial.mse_harmonic;
   j["depth_mse_harmonic"] = ka.depth_light.mse_harmonic;
   j["depth_mse_harmonic_offsets"] = ka.depth_offsets.mse_harmonic;
+  AddObjectiveJson(ka, o, &j);
   j["feature_fraction"] = {{"initial", ka.depth_initial.feature_fraction},
                            {"light", ka.depth_light.feature_fraction},
                            {"offsets", ka.depth_offsets.feature_fraction}};
-  j["lines"] = {{"ridge_segments", ka.ridges.segments.size()},
-                {"ridge_segments_uniform_threshold", ka.ridge_segments_uniform},
-                {"ridge_segments_added_by_depth", static_cast<long long>(ka.ridges.segments.size()) -
-                                                      static_cast<long long>(ka.ridge_segments_uniform)},
-                {"contour_segments", ka.contours.contours.size()},
-                {"border_segments", ka.contours.borders.size()},
-                {"strokes", ka.strokes.strokes.size()},
-                {"strokes_removed", ka.strokes.removed},
-                {"feature_size", ka.feature_size},
-                {"vertices_threshold_lowered", ka.ridge_threshold.vertices_lowered}};
+  j["lines"] = {
+      {"ridge_segments", ka.ridges.segments.size()},
+      {"ridge_segments_uniform_threshold", ka.ridge_segments_uniform},
+      {"ridge_segments_added_by_depth", static_cast<long long>(ka.ridges.segments.size()) -
+                                            static_cast<long long>(ka.ridge_segments_uniform)},
+      {"contour_segments", ka.contours.contours.size()},
+      {"border_segments", ka.contours.borders.size()},
+      {"strokes", ka.strokes.strokes.size()},
+      {"strokes_removed", ka.strokes.removed},
+      {"feature_size", ka.feature_size},
+      {"vertices_threshold_lowered", ka.ridge_threshold.vertices_lowered}};
   j["segmentation"] = {{"segments", ka.segments.count()},
                        {"depth_threshold", ka.segments.depth_threshold}};
   return j;
 }
 
 nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
-                               const std::string& path, const std::string& output,
-                               double encode_s, double total_s, bool trace) {
+                               const std::string& path, const std::string& output, double encode_s,
+                               double total_s, bool trace) {
   nlohmann::json in;
   in["path"] = path;
   in["output"] = output;
@@ -67,10 +108,12 @@ nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
   const StageTimings& t = a.timings;
   in["timings_s"] = {{"load", t.load},
                      {"curvature", t.curvature},
-                     {"keyframes", t.gbuffer + t.segments + t.light + t.offsets + t.depth + t.lines},
+                     {"keyframes", t.gbuffer + t.segments + t.light + t.light_depth + t.offsets +
+                                       t.depth + t.lines},
                      {"gbuffer", t.gbuffer},
                      {"segments", t.segments},
                      {"light", t.light},
+                     {"light_depth", t.light_depth},
                      {"offsets", t.offsets},
                      {"depth", t.depth},
                      {"lines", t.lines},

@@ -15,10 +15,19 @@ namespace st {
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
                                   bool trace = false);
 
+// The light objective's fields (docs/depth.md): "objective" always; with --objective
+// depth|both also objective_weight (both), light_ratio, objective_chosen, objective_values
+// {initial, ratio[, refined]}, objective_candidates [{name, light, objective, ratio_cost,
+// prior, depth_mse, depth_mse_harmonic, depth_mse_offsets, depth_mse_harmonic_offsets}] and
+// objective_search {evaluations, size, start, harmonic_iterations, objective_start,
+// objective_end, time_search, time_check}.
+void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
+                      nlohmann::json* keyframe);
+
 // One input: path, output, mesh, timings_s (load, curvature, keyframes, encode, total) and
 // keyframes. `encode_s`/`total_s` come from the caller (the bake writes after analysing).
 nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& options,
-                               const std::string& path, const std::string& output,
-                               double encode_s, double total_s, bool trace = false);
+                               const std::string& path, const std::string& output, double encode_s,
+                               double total_s, bool trace = false);
 
 }  // namespace st

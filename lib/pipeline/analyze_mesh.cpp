@@ -24,8 +24,10 @@ std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
   if (o.curvature.smooth_iterations < 0) return "--smooth-iterations must be >= 0";
   if (std::string e = ValidateLightOptions(o.light); !e.empty()) return e;
   if (std::string e = ValidateOffsetOptions(o.offset); !e.empty()) return e;
-  if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1)) return "--aggressiveness must be in [0, 1]";
+  if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1))
+    return "--aggressiveness must be in [0, 1]";
   if (!(o.coherent_weight >= 0)) return "--coherent must be >= 0";
+  if (std::string e = ValidateDepthObjectiveOptions(o.objective); !e.empty()) return e;
   if (o.last_stage != "segments" && o.last_stage != "light" && o.last_stage != "offsets" &&
       o.last_stage != "lines")
     return "internal: unknown last stage '" + o.last_stage + "'";
@@ -33,9 +35,8 @@ std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
 }
 
 Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
-                                 const std::filesystem::path& views_path,
-                                 const AnalysisOptions& o, int only_keyframe,
-                                 const ProgressFn& progress) {
+                                 const std::filesystem::path& views_path, const AnalysisOptions& o,
+                                 int only_keyframe, const ProgressFn& progress) {
   auto report = [&](const char* stage, int k) {
     if (progress) progress(stage, k);
   };
@@ -61,8 +62,9 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   }
   if (only_keyframe >= static_cast<int>(a.views.keyframes.size())) {
     return InvalidInput((views_path.empty() ? std::string("default views") : views_path.string()) +
-                        ": keyframe " + std::to_string(only_keyframe) + " requested but there are " +
-                        std::to_string(a.views.keyframes.size()) + " (numbered from 0)");
+                        ": keyframe " + std::to_string(only_keyframe) +
+                        " requested but there are " + std::to_string(a.views.keyframes.size()) +
+                        " (numbered from 0)");
   }
 
   t0 = std::chrono::steady_clock::now();
@@ -99,8 +101,8 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   // Light: one problem per keyframe, solved alone or jointly (coherent).
   t0 = std::chrono::steady_clock::now();
   report("light", -1);
+  std::vector<LightProblem> problems;
   {
-    std::vector<LightProblem> problems;
     problems.reserve(a.keyframes.size());
     std::vector<const LightProblem*> ptrs;
     std::vector<CameraFrame> frames;
@@ -112,19 +114,64 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
       lo.scene_radius = a.bounds.radius();
       lo.scene_center = a.bounds.center();
       opts.push_back(lo);
-      frames.push_back(CameraFrame::LookAt(ka.rig.center.eye, ka.keyframe.target, ka.rig.center.up));
+      frames.push_back(
+          CameraFrame::LookAt(ka.rig.center.eye, ka.keyframe.target, ka.rig.center.up));
     }
     for (auto& p : problems) ptrs.push_back(&p);
     std::vector<LightSolution> sol = OptimizeLightKeyframes(ptrs, frames, opts, o.coherent_weight);
     for (std::size_t k = 0; k < a.keyframes.size(); ++k) a.keyframes[k].light = std::move(sol[k]);
   }
   a.timings.light = Seconds(t0);
+
+  // Depth objective: refine each keyframe's light on the harmonic perceived-depth error of a
+  // reduced-size center-eye render (refine_light_depth.h). It computes the offsets of the
+  // lights it compares, so the offsets stage reuses the chosen one's.
+  if (o.objective.objective != LightObjective::kRatio) {
+    t0 = std::chrono::steady_clock::now();
+    for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+      report("light_depth", static_cast<int>(k));
+      KeyframeAnalysis& ka = a.keyframes[k];
+      const int side = std::max(o.width, o.height);
+      GBuffer reduced;
+      const GBuffer* small = &ka.gbuffer;
+      if (o.objective.size < side) {
+        const int rw = std::max(16, int(std::lround(double(o.width) * o.objective.size / side)));
+        const int rh = std::max(16, int(std::lround(double(o.height) * o.objective.size / side)));
+        const EyeView ev = ka.rig.View(Eye::kCenter, double(rw) / rh);
+        if (Status s = (*renderer)->Render(ev, rw, rh, &reduced); !s.ok()) return s;
+        small = &reduced;
+      }
+      DepthProblem dp;
+      dp.mesh = &a.mesh;
+      dp.normals = a.curvature.normal;
+      dp.gbuffer = &ka.gbuffer;
+      dp.reduced = small;
+      dp.segments = &ka.segments;
+      dp.light_problem = &problems[k];
+      dp.center = ka.center;
+      dp.camera_up = ka.rig.center.up;
+      dp.scene_center = a.bounds.center();
+      dp.scene_radius = a.bounds.radius();
+      dp.light = o.light;
+      dp.offsets = o.offsets;
+      dp.offset = o.offset;
+      dp.aggressiveness = o.aggressiveness;
+      ka.refinement = RefineLightForDepth(dp, ka.light, OffsetResult{}, o.objective);
+      ApplyLight(problems[k], o.light, ka.refinement->light, &ka.light);
+    }
+    a.timings.light_depth = Seconds(t0);
+  }
   if (o.last_stage == "light") return a;
 
   t0 = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < a.keyframes.size() && o.offsets; ++k) {
     report("offsets", static_cast<int>(k));
     KeyframeAnalysis& ka = a.keyframes[k];
+    if (ka.refinement &&
+        ka.refinement->best().offset_result.offset.size() == a.mesh.vertex_count()) {
+      ka.offsets = ka.refinement->best().offset_result;  // computed by the refinement
+      continue;
+    }
     OffsetOptions oo = o.offset;
     oo.threshold = o.light.threshold;
     oo.ratio_lo = o.light.ratio_lo;
@@ -146,31 +193,32 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     t0 = std::chrono::steady_clock::now();
     report("depth", static_cast<int>(k));
     const std::vector<std::uint8_t> object = ObjectMask(ka.gbuffer);
-    ToonImageOptions to;
-    to.threshold = o.light.threshold;
+    MeasureDepthOptions mo;
+    mo.threshold = o.light.threshold;
     auto measure = [&](const Eigen::Vector3d& light, std::span<const double> offsets, double aggr,
                        DepthErrorField* keep) {
-      ToonImageOptions t = to;
-      t.aggressiveness = aggr;
-      const Image8 img = RenderToonImage(ka.gbuffer, a.mesh, light, offsets, t);
-      const std::vector<std::uint8_t> feat = FindFeaturePixels(img, object);
-      DepthErrorField f = ComputeDepthError(ka.gbuffer.width, ka.gbuffer.height, ka.gbuffer.depth,
-                                            object, feat);
-      const HarmonicDepth h = ComputeHarmonicDepth(ka.gbuffer.width, ka.gbuffer.height,
-                                                   ka.gbuffer.depth, object, feat, f);
-      DepthMetrics m;
-      m.mse = f.normalized_mse;
-      m.mse_harmonic = h.normalized_mse;
-      m.feature_fraction = f.object_pixels ? double(f.feature_pixels) / double(f.object_pixels) : 0.0;
-      if (keep) *keep = std::move(f);
-      return m;
+      MeasureDepthOptions m = mo;
+      m.aggressiveness = aggr;
+      return MeasureDepth(ka.gbuffer, a.mesh, object, light, offsets, m, keep);
     };
-    ka.depth_initial = measure(ka.light.light_initial, {}, 0.0, nullptr);
-    ka.depth_light = measure(ka.light.light, {}, 0.0, o.offsets ? nullptr : &ka.depth_field);
-    if (o.offsets) {
-      ka.depth_offsets = measure(ka.light.light, ka.offsets.offset, o.aggressiveness, &ka.depth_field);
+    if (ka.refinement) {
+      // The refinement measured these lights at this size already (same function).
+      const DepthRefinement& r = *ka.refinement;
+      ka.depth_initial = r.candidates[0].plain;
+      ka.depth_light = r.best().plain;
+      ka.depth_offsets = r.best().offsets;
+      measure(ka.light.light,
+              o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>(),
+              o.offsets ? o.aggressiveness : 0.0, &ka.depth_field);
     } else {
-      ka.depth_offsets = ka.depth_light;
+      ka.depth_initial = measure(ka.light.light_initial, {}, 0.0, nullptr);
+      ka.depth_light = measure(ka.light.light, {}, 0.0, o.offsets ? nullptr : &ka.depth_field);
+      if (o.offsets) {
+        ka.depth_offsets =
+            measure(ka.light.light, ka.offsets.offset, o.aggressiveness, &ka.depth_field);
+      } else {
+        ka.depth_offsets = ka.depth_light;
+      }
     }
     a.timings.depth += Seconds(t0);
 

@@ -19,14 +19,16 @@
 
 #include "core/status.h"
 #include "curvature/curvature.h"
-#include "gbuffer/gbuffer.h"
 #include "depth/adaptive_threshold.h"
 #include "depth/depth_error.h"
+#include "gbuffer/gbuffer.h"
+#include "light/optimize_light.h"
 #include "lines/apparent_ridges.h"
 #include "lines/cluster_strokes.h"
 #include "lines/contours.h"
-#include "light/optimize_light.h"
 #include "mesh/load_mesh.h"
+#include "pipeline/measure_depth.h"
+#include "pipeline/refine_light_depth.h"
 #include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
 #include "view/camera.h"
@@ -42,14 +44,17 @@ struct AnalysisOptions {
   int height = 1024;
   SegmentOptions segment;
   bool segment_by_depth_only = false;  // thesis rule: no mesh adjacency (docs/segmentation.md)
-  LightOptions light;          // start_light is taken from each keyframe
-  double coherent_weight = 0;  // --coherent W
-  bool offsets = true;         // compute per-vertex offsets
+  LightOptions light;                  // start_light is taken from each keyframe
+  double coherent_weight = 0;          // --coherent W
+  // What the light optimizes (--objective, refine_light_depth.h): ratio = the light solver
+  // alone; depth / both refine its solution per keyframe on the perceived-depth error.
+  DepthObjectiveOptions objective;
+  bool offsets = true;  // compute per-vertex offsets
   OffsetOptions offset;
-  double aggressiveness = 0.5;  // stored default (--aggressiveness)
-  RidgeOptions ridges;          // threshold (--ridge-threshold), feature size
+  double aggressiveness = 0.5;        // stored default (--aggressiveness)
+  RidgeOptions ridges;                // threshold (--ridge-threshold), feature size
   AdaptiveThresholdOptions adaptive;  // strength 0 disables the depth-adaptive threshold
-  StrokeOptions strokes;        // join distance, smoothing, minimum vertices
+  StrokeOptions strokes;              // join distance, smoothing, minimum vertices
   // Stop after this stage (for the debug commands): "segments" skips everything after the
   // segmentation, "light" everything after the light, "offsets" the lines and depth.
   std::string last_stage = "lines";
@@ -60,13 +65,7 @@ std::string ValidateAnalysisOptions(const AnalysisOptions& o);
 struct StageTimings {
   double load = 0, curvature = 0, gbuffer = 0, segments = 0, light = 0, offsets = 0, depth = 0,
          lines = 0;
-};
-
-// Perceived-depth error of one center-eye toon image (thesis §4.4; docs/depth.md).
-struct DepthMetrics {
-  double mse = 0;           // nearest feature, normalized by the squared depth range
-  double mse_harmonic = 0;  // harmonic fill-in, normalized
-  double feature_fraction = 0;
+  double light_depth = 0;  // the depth objective's refinement (search + full-size check)
 };
 
 struct KeyframeAnalysis {
@@ -75,10 +74,13 @@ struct KeyframeAnalysis {
   EyeView center;
   GBuffer gbuffer;
   Segmentation segments;
-  LightSolution light;
+  LightSolution light;  // the final light (after the depth objective's refinement, if any)
+  // --objective depth|both: the refinement, its candidates (initial, ratio, refined) with
+  // their full-size metrics and offsets; the ratio solver's light is candidates[1].light.
+  std::optional<DepthRefinement> refinement;
   OffsetResult offsets;
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
-  DepthErrorField depth_field;     // of the final image (solved light + offsets), for -> lines
+  DepthErrorField depth_field;        // of the final image (solved light + offsets), for -> lines
   AdaptiveThreshold ridge_threshold;  // per-vertex ridge threshold (rtsc units)
   double feature_size = 0;
   std::size_t ridge_segments_uniform = 0;  // with the uniform threshold

@@ -82,17 +82,22 @@ FrameState FrameAtTime(const BakedAsset& asset, double time) {
 
   FrameState f = FrameAtKeyframe(asset, w < 0.5 ? k : k + 1);  // lines of the nearer one
   f.time = time;
-  // Camera: eye lerp, orientation slerp, target distance lerp.
+  // Camera: an orbit about the target — target lerp, orientation slerp, distance lerp, and the
+  // eye placed behind the target along the slerped forward axis. Lerping the eye instead cuts
+  // the chord between two orbit positions: the camera comes closer (Spot at t = 0.5 of
+  // assets/spot_views.json: 2.3 instead of 3.5 units) and looks past the object, and a light
+  // kept in the camera frame then sinks into the model (94% of Spot dark).
   const Eigen::Matrix3d Ra = LookAtRotation(a.camera.eye, a.camera.target, a.camera.up);
   const Eigen::Matrix3d Rb = LookAtRotation(b.camera.eye, b.camera.target, b.camera.up);
   const Eigen::Quaterniond qa(Ra), qb(Rb);
   const Eigen::Matrix3d R = qa.slerp(w, qb).toRotationMatrix();
-  const Eigen::Vector3d eye = Lerp(a.camera.eye, b.camera.eye, w);
-  const double dist = Lerp((a.camera.target - a.camera.eye).norm(),
-                           (b.camera.target - b.camera.eye).norm(), w);
+  const Eigen::Vector3d target = Lerp(a.camera.target, b.camera.target, w);
+  const double dist =
+      Lerp((a.camera.target - a.camera.eye).norm(), (b.camera.target - b.camera.eye).norm(), w);
   const Eigen::Vector3d forward = -R.row(2).transpose();
+  const Eigen::Vector3d eye = target - forward * dist;
   f.camera.eye = eye;
-  f.camera.target = eye + forward * dist;
+  f.camera.target = target;
   f.camera.up = R.row(1).transpose();
   f.camera.fov_y_deg = Lerp(a.camera.fov_y_deg, b.camera.fov_y_deg, w);
   f.ipd = Lerp(a.ipd, b.ipd, w);

@@ -4,8 +4,9 @@
 // rule; the web viewer does too). Plain data, no GL.
 //
 // Interpolation between keyframes k and k+1 at weight w = (t − t_k)/(t_{k+1} − t_k):
-// - camera: eye position lerp; orientation slerp of the two look-at rotations; distance to
-//   the target lerp (target = eye + forward · distance); fov, ipd, convergence lerp;
+// - camera, an orbit about the target: target lerp; orientation slerp of the two look-at
+//   rotations; eye–target distance lerp; eye = target − forward · distance; fov, ipd,
+//   convergence lerp;
 // - light: in each keyframe's camera frame, c_k = R_k (light_k − eye_k), lerp of c_k, back to
 //   world with the interpolated camera (so a light that follows the camera stays put);
 // - per-vertex shading offsets and ridge thresholds: (1 − w)·a_k + w·a_{k+1};
@@ -34,9 +35,9 @@ struct FrameState {
   Eigen::Vector3d light = Eigen::Vector3d::Zero();
   Eigen::Vector3d light_initial = Eigen::Vector3d::Zero();
   double aggressiveness = 0.5;
-  std::vector<float> shading_offset;   // per vertex (empty: none)
-  std::vector<float> ridge_threshold;  // per vertex (empty: none)
-  const BakedPolylines* strokes = nullptr;   // point into the asset
+  std::vector<float> shading_offset;        // per vertex (empty: none)
+  std::vector<float> ridge_threshold;       // per vertex (empty: none)
+  const BakedPolylines* strokes = nullptr;  // point into the asset
   const BakedPolylines* contours = nullptr;
   const BakedPolylines* borders = nullptr;
   int nearest_keyframe = 0;

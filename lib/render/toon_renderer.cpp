@@ -1,11 +1,14 @@
 #include "render/toon_renderer.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/gl.h"
 #include "gl/program.h"
+#include "render/runtime_lines.h"
 
 namespace st {
 
@@ -19,17 +22,43 @@ struct ToonRenderer::Impl {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   int fb_width = 0, fb_height = 0;
   gl::Framebuffer fb;
+  // Multisampled twin of fb (presentation only), resolved into fb before reading.
+  int ms_samples = 0;
+  gl::Framebuffer ms;
+  std::vector<std::uint8_t> rgba_raw, before_raw;  // readback buffers, reused
+  std::vector<float> depth_raw;
+  // Runtime lines: curvature attributes (k1 k2 | d1 | C, 9 floats per vertex), the frame's
+  // ridge threshold, the adjacency index buffer; the program is linked on first use.
+  // ridges.vert runs once per frame over the vertices into feedback_vbo (transform
+  // feedback, 10 floats per vertex); ridges_pass.vert + ridges.geom draw it for each eye.
+  bool has_curvature = false;
+  gl::Program ridges_vertex, ridges;
+  GLuint ridge_vao = 0, curv_vbo = 0, threshold_vbo = 0, adj_ibo = 0;
+  GLuint pass_vao = 0, feedback_vbo = 0;
+  // What feedback_vbo was computed for (the center eye and the thresholds), to reuse it
+  // for the second eye of a stereo pair.
+  bool feedback_valid = false;
+  Eigen::Vector3f feedback_eye = Eigen::Vector3f::Zero();
+  std::vector<float> feedback_threshold;
+  GLsizei adj_count = 0;
+  double uniform_T = 0;
   ~Impl() {
     if (!context) return;
     context->MakeCurrent();
     fb = gl::Framebuffer();
+    ms = gl::Framebuffer();
     toon = gl::Program();
     lines = gl::Program();
-    GLuint bufs[] = {vbo, offset_vbo, ibo, line_vbo};
+    ridges = gl::Program();
+    ridges_vertex = gl::Program();
+    GLuint bufs[] = {vbo,      offset_vbo,    ibo,     line_vbo,
+                     curv_vbo, threshold_vbo, adj_ibo, feedback_vbo};
     for (GLuint b : bufs)
       if (b) glDeleteBuffers(1, &b);
     if (vao) glDeleteVertexArrays(1, &vao);
     if (line_vao) glDeleteVertexArrays(1, &line_vao);
+    if (ridge_vao) glDeleteVertexArrays(1, &ridge_vao);
+    if (pass_vao) glDeleteVertexArrays(1, &pass_vao);
   }
 };
 
@@ -105,14 +134,78 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
   glGenBuffers(1, &m.offset_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, m.offset_vbo);
   std::vector<float> zeros(m.vertex_count, 0.f);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)),
-               zeros.data(), GL_DYNAMIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(),
+               GL_DYNAMIC_DRAW);
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
   glGenBuffers(1, &m.ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(index.size() * sizeof(std::uint32_t)),
-               index.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(index.size() * sizeof(std::uint32_t)), index.data(),
+               GL_STATIC_DRAW);
+
+  // Runtime lines: a second vertex array over the same positions and normals plus the
+  // curvature attributes, drawn with the adjacency indices (runtime_lines.h).
+  m.has_curvature = HasRuntimeCurvature(asset);
+  if (m.has_curvature) {
+    std::vector<float> curv(m.vertex_count * 9);
+    for (std::size_t v = 0; v < m.vertex_count; ++v) {
+      float* c = &curv[v * 9];
+      c[0] = asset.curvature[v].x();
+      c[1] = asset.curvature[v].y();
+      for (int i = 0; i < 3; ++i) c[2 + i] = asset.principal_dir[v][i];
+      for (int i = 0; i < 4; ++i) c[5 + i] = asset.curvature_deriv[v][i];
+    }
+    const std::vector<std::uint32_t> adj = TrianglesAdjacencyIndices(asset.triangles);
+    m.adj_count = static_cast<GLsizei>(adj.size());
+    m.uniform_T = UniformRidgeT(asset);
+    glGenVertexArrays(1, &m.ridge_vao);
+    glBindVertexArray(m.ridge_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(3 * sizeof(float)));
+    glGenBuffers(1, &m.curv_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.curv_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(curv.size() * sizeof(float)), curv.data(),
+                 GL_STATIC_DRAW);
+    const GLsizei cs = 9 * sizeof(float);
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, cs, nullptr);
+    glEnableVertexAttribArray(4);
+    glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(2 * sizeof(float)));
+    glEnableVertexAttribArray(5);
+    glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(5 * sizeof(float)));
+    glGenBuffers(1, &m.threshold_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.threshold_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
+                 zeros.data(), GL_DYNAMIC_DRAW);
+    glEnableVertexAttribArray(6);
+    glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+    // Per-eye pass: the captured per-vertex values, drawn with the adjacency indices.
+    glGenVertexArrays(1, &m.pass_vao);
+    glBindVertexArray(m.pass_vao);
+    glGenBuffers(1, &m.feedback_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.feedback_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 10 * sizeof(float)),
+                 nullptr, GL_DYNAMIC_COPY);
+    const GLsizei fs = 10 * sizeof(float);
+    const int sizes[6] = {3, 1, 1, 3, 1, 1};  // position, ndotv, q1, t1, Dt1q1, T
+    int offset = 0;
+    for (int i = 0; i < 6; ++i) {
+      glEnableVertexAttribArray(i);
+      glVertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, fs,
+                            reinterpret_cast<void*>(offset * sizeof(float)));
+      offset += sizes[i];
+    }
+    glGenBuffers(1, &m.adj_ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.adj_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(adj.size() * sizeof(std::uint32_t)), adj.data(),
+                 GL_STATIC_DRAW);
+  }
 
   glGenVertexArrays(1, &m.line_vao);
   glBindVertexArray(m.line_vao);
@@ -126,7 +219,8 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
 
 namespace {
 
-void AppendSegments(const BakedPolylines* p, const Eigen::Vector3d& origin, std::vector<float>& out) {
+void AppendSegments(const BakedPolylines* p, const Eigen::Vector3d& origin,
+                    std::vector<float>& out) {
   if (!p) return;
   for (std::size_t i = 0; i + 1 < p->offsets.size(); ++i) {
     for (std::uint32_t k = p->offsets[i]; k + 1 < p->offsets[i + 1]; ++k) {
@@ -153,10 +247,29 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
     m.fb = std::move(*fb);
     m.fb_width = o.width;
     m.fb_height = o.height;
+    m.ms = gl::Framebuffer();
+    m.ms_samples = 0;
   }
-  m.fb.Bind();
+  const bool msaa = o.msaa > 1;
+  if (msaa && m.ms_samples != o.msaa) {
+    Result<gl::Framebuffer> ms = gl::Framebuffer::CreateMultisample(
+        o.width, o.height, {gl::Target::kRgba8, gl::Target::kR32f}, o.msaa);
+    if (!ms.ok()) return ms.status();
+    m.ms = std::move(*ms);
+    m.ms_samples = o.msaa;
+  }
+  const gl::Framebuffer& draw = msaa ? m.ms : m.fb;
+  // Colour and depth of what was drawn so far, read from the single-sample framebuffer.
+  auto resolve = [&]() {
+    if (msaa) m.ms.ResolveInto(m.fb);
+  };
+  if (o.lines && o.runtime_lines && !m.has_curvature)
+    return ProcessingError(
+        "runtime lines need the baked curvature attributes (_CURVATURE, _PRINCIPAL_DIR, "
+        "_CURVATURE_DERIV); this asset has none: bake it with curvature, or use the baked lines");
+  draw.Bind();
   glClearColor(0, 0, 0, 0);
-  m.fb.Clear(0);
+  draw.Clear(0);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
@@ -178,7 +291,8 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
     glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
                     zeros.data());
   }
-  const double aggr = use_offsets ? (o.aggressiveness >= 0 ? o.aggressiveness : f.aggressiveness) : 0.0;
+  const double aggr =
+      use_offsets ? (o.aggressiveness >= 0 ? o.aggressiveness : f.aggressiveness) : 0.0;
   const Eigen::Vector3f l = (light - m.origin).cast<float>();
 
   m.toon.Use();
@@ -196,13 +310,78 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
 
   RenderedEye out;
   const std::size_t n = static_cast<std::size_t>(o.width) * o.height;
-  std::vector<std::uint8_t> before;
-  if (o.lines) before = m.fb.ReadRgba8(0);
+  // Readbacks go into buffers the renderer keeps (GL order, row 0 = bottom): fresh 4 MB
+  // vectors per read cost more in first-touch page faults than the readback itself
+  // (gl/framebuffer.h ReadRaw).
+  m.rgba_raw.resize(n * 4);
+  m.depth_raw.resize(n);
+  if (o.lines) {
+    m.before_raw.resize(n * 4);
+    resolve();
+    m.fb.ReadRaw(0, m.before_raw.data());
+    draw.Bind();
+  }
+
+  if (o.lines && o.runtime_lines) {
+    // Runtime ridges and contours for this frame's center eye (docs/rendering.md).
+    if (!m.ridges.id()) {
+      Result<gl::Program> v = gl::LinkEmbeddedFeedbackProgram(
+          "ridges.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
+      if (!v.ok()) return v.status();
+      m.ridges_vertex = std::move(*v);
+      Result<gl::Program> p =
+          gl::LinkEmbeddedProgram("ridges_pass.vert", "ridges.geom", "lines.frag");
+      if (!p.ok()) return p.status();
+      m.ridges = std::move(*p);
+    }
+    const Eigen::Vector3f ce = (f.camera.eye - m.origin).cast<float>();
+    // The frame's thresholds (interpolated like the offsets), or the uniform fallback.
+    std::vector<float> T = f.ridge_threshold;
+    if (T.size() != m.vertex_count)
+      T.assign(m.vertex_count,
+               static_cast<float>(m.uniform_T * (o.runtime_uniform_threshold / 0.1)));
+    if (!m.feedback_valid || ce != m.feedback_eye || T != m.feedback_threshold) {
+      glBindBuffer(GL_ARRAY_BUFFER, m.threshold_vbo);
+      glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
+                      T.data());
+      m.ridges_vertex.Use();
+      glUniform3f(m.ridges_vertex.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
+      glBindVertexArray(m.ridge_vao);
+      glEnable(GL_RASTERIZER_DISCARD);
+      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, m.feedback_vbo);
+      glBeginTransformFeedback(GL_POINTS);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.vertex_count));
+      glEndTransformFeedback();
+      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+      glDisable(GL_RASTERIZER_DISCARD);
+      if (Status s = gl::CheckGl("computing the view-dependent curvature"); !s.ok()) return s;
+      m.feedback_valid = true;
+      m.feedback_eye = ce;
+      m.feedback_threshold = std::move(T);
+    }
+    m.ridges.Use();
+    glUniformMatrix4fv(m.ridges.Uniform("u_view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(m.ridges.Uniform("u_projection"), 1, GL_FALSE, proj.data());
+    glUniform3f(m.ridges.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
+    glUniform2f(m.ridges.Uniform("u_viewport"), static_cast<float>(o.width),
+                static_cast<float>(o.height));
+    glUniform1f(m.ridges.Uniform("u_width"), static_cast<float>(o.line_width_px));
+    glUniform1f(m.ridges.Uniform("u_depth_bias"), static_cast<float>(o.line_depth_bias));
+    glUniform1i(m.ridges.Uniform("u_ridges"), 1);
+    glUniform1i(m.ridges.Uniform("u_contours"), 1);
+    const Eigen::Vector3f lc = o.line_color.cast<float>();
+    glUniform3f(m.ridges.Uniform("u_color"), lc.x(), lc.y(), lc.z());
+    glBindVertexArray(m.pass_vao);
+    glDrawElements(GL_TRIANGLES_ADJACENCY, m.adj_count, GL_UNSIGNED_INT, nullptr);
+    if (Status s = gl::CheckGl("drawing the runtime lines"); !s.ok()) return s;
+  }
 
   if (o.lines) {
     std::vector<float> seg;
-    AppendSegments(f.strokes, m.origin, seg);
-    AppendSegments(f.contours, m.origin, seg);
+    if (!o.runtime_lines) {
+      AppendSegments(f.strokes, m.origin, seg);
+      AppendSegments(f.contours, m.origin, seg);
+    }
     AppendSegments(f.borders, m.origin, seg);
     if (!seg.empty()) {
       glBindVertexArray(m.line_vao);
@@ -223,9 +402,13 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
     }
   }
 
-  const std::vector<std::uint8_t> rgba = m.fb.ReadRgba8(0);
-  const std::vector<float> depth = m.fb.ReadFloat(1);
+  resolve();
+  m.fb.ReadRaw(0, m.rgba_raw.data());
+  m.fb.ReadRaw(1, m.depth_raw.data());
   if (Status s = gl::CheckGl("reading the render back"); !s.ok()) return s;
+  const std::uint8_t* rgba_gl = m.rgba_raw.data();
+  const std::uint8_t* before_gl = o.lines ? m.before_raw.data() : rgba_gl;
+  const float* depth_gl = m.depth_raw.data();
   out.image.width = o.width;
   out.image.height = o.height;
   out.image.channels = 3;
@@ -234,18 +417,28 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
   out.lines.assign(n, 0);
   out.object.assign(n, 0);
   const Eigen::Vector3d bg = o.background * 255.0;
+  const std::size_t w = static_cast<std::size_t>(o.width);
   for (std::size_t i = 0; i < n; ++i) {
-    const bool covered = rgba[4 * i + 3] != 0;  // alpha 1 where anything was drawn
-    const bool obj = o.lines ? before[4 * i + 3] != 0 : covered;
+    // Output row y (0 = top) is GL row height − 1 − y.
+    const std::size_t gi = (static_cast<std::size_t>(o.height) - 1 - i / w) * w + i % w;
+    const std::uint8_t* rgba = rgba_gl + 4 * gi;
+    const std::uint8_t* before = before_gl + 4 * gi;
+    const int alpha = rgba[3];  // 255 where anything was drawn (partial with MSAA)
+    const bool covered = alpha != 0;
+    const bool obj = o.lines ? before[3] != 0 : covered;
     out.object[i] = obj ? 1 : 0;
     if (o.lines && covered &&
-        (!obj || rgba[4 * i] != before[4 * i] || rgba[4 * i + 1] != before[4 * i + 1] ||
-         rgba[4 * i + 2] != before[4 * i + 2]))
+        (!obj || rgba[0] != before[0] || rgba[1] != before[1] || rgba[2] != before[2]))
       out.lines[i] = 1;
+    // The framebuffer holds premultiplied colour over a transparent clear: composite over
+    // the background. Without MSAA alpha is 0 or 255, i.e. either the colour or background.
     for (int c = 0; c < 3; ++c)
       out.image.pixels[3 * i + c] =
-          covered ? rgba[4 * i + c] : static_cast<std::uint8_t>(std::lround(bg[c]));
-    out.depth[i] = covered ? depth[i] : 0.f;
+          alpha == 255 ? rgba[c]
+          : alpha == 0 ? static_cast<std::uint8_t>(std::lround(bg[c]))
+                       : static_cast<std::uint8_t>(std::min<long>(
+                             255, rgba[c] + std::lround(bg[c] * (255 - alpha) / 255.0)));
+    out.depth[i] = covered ? depth_gl[gi] : 0.f;
   }
   return out;
 }

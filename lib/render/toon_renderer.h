@@ -5,7 +5,12 @@
 // consumer side; everything it is told comes in a FrameState (frame_state.h) and an EyeView
 // (lib/view), so interpolation, stereo and verification stay GL-free.
 //
-// One sample per pixel (no anti-aliasing): the analysis needs exact feature pixels.
+// One sample per pixel (no anti-aliasing) by default: the analysis needs exact feature
+// pixels; `msaa` is for presentation renders only.
+// Lines: the baked strokes, contours and borders of the frame, or (`runtime_lines`) apparent
+// ridges and contours computed on the GPU for the frame's view from the baked curvature
+// attributes and the frame's (interpolated) per-vertex ridge threshold, plus the baked
+// borders (shaders/ridges.*, runtime_lines.h, docs/rendering.md "Runtime apparent ridges").
 // Output: RGB image (row 0 = top), linear view-space depth per pixel (0 = background), and
 // a mask of line pixels. Byte-identical across runs and llvmpipe thread counts.
 
@@ -24,22 +29,34 @@ namespace st {
 struct RenderOptions {
   int width = 1024;
   int height = 1024;
-  bool lines = true;          // draw strokes, contours and borders of the frame
-  bool offsets = true;        // apply the shading offsets (× aggressiveness)
-  double aggressiveness = -1; // < 0: the frame's (baked) default
+  bool lines = true;           // draw strokes, contours and borders of the frame
+  bool offsets = true;         // apply the shading offsets (× aggressiveness)
+  double aggressiveness = -1;  // < 0: the frame's (baked) default
   double line_width_px = 2.0;
   Eigen::Vector3d line_color = Eigen::Vector3d::Zero();
   Eigen::Vector3d background = Eigen::Vector3d::Ones();
   // Depth bias of lines, in NDC z: pulls them toward the eye so the surface they lie on
   // does not hide them (thesis §4.2).
   double line_depth_bias = 2e-4;
+  // With `lines`: ridges and contours computed for this frame's view instead of the baked
+  // strokes and contours (the path a game runtime uses between keyframes). The view point
+  // is the frame's CENTER eye for both eyes, as in the bake, so both eyes draw the same 3D
+  // lines. Needs the baked curvature attributes (HasRuntimeCurvature).
+  bool runtime_lines = false;
+  // rtsc threshold (unitless) for frames without a baked per-vertex threshold; divided by
+  // the squared feature size (UniformRidgeT).
+  double runtime_uniform_threshold = 0.1;
+  // Samples per pixel for presentation images; <= 1: none (the analysis default). With
+  // MSAA, edge pixels blend with the background, `object` marks partly covered pixels,
+  // `depth` is the sample average and `lines` where the line pass changed the colour.
+  int msaa = 0;
 };
 
 struct RenderedEye {
-  Image8 image;                     // RGB
-  std::vector<float> depth;         // linear depth, 0 = background
-  std::vector<std::uint8_t> lines;  // 1 where a line was drawn
-  std::vector<std::uint8_t> object; // 1 where the mesh covers the pixel (before lines)
+  Image8 image;                      // RGB
+  std::vector<float> depth;          // linear depth, 0 = background
+  std::vector<std::uint8_t> lines;   // 1 where a line was drawn
+  std::vector<std::uint8_t> object;  // 1 where the mesh covers the pixel (before lines)
 };
 
 class ToonRenderer {

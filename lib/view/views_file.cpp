@@ -94,6 +94,12 @@ Views DefaultViews(const Bounds& bounds) {
 }
 
 Result<Views> ParseViews(std::string_view text, const std::string& source, const Bounds& bounds) {
+  // The JSON DOM takes up to ~64 bytes per input byte (measured on nested arrays): cap the
+  // text so that a hostile file cannot ask for gigabytes (issue 11, docs/robustness.md).
+  if (text.size() > kMaxViewsFileBytes)
+    return InvalidInput(source + ": " + std::to_string(text.size()) +
+                        " bytes, larger than any views file (limit " +
+                        std::to_string(kMaxViewsFileBytes) + " bytes): is this the right file?");
   json root;
   try {
     root = json::parse(text);
@@ -182,6 +188,12 @@ Result<Views> ParseViews(std::string_view text, const std::string& source, const
 }
 
 Result<Views> LoadViews(const std::filesystem::path& path, const Bounds& bounds) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxViewsFileBytes)  // refused before reading it
+    return InvalidInput(path.string() + ": " + std::to_string(size) +
+                        " bytes, larger than any views file (limit " +
+                        std::to_string(kMaxViewsFileBytes) + " bytes): is this the right file?");
   Result<std::string> text = ReadFileBytes(path);
   if (!text.ok()) return text.status();
   return ParseViews(*text, path.string(), bounds);

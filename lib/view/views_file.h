@@ -35,6 +35,10 @@ struct Views {
 // light at the eye.
 Views DefaultViews(const Bounds& bounds);
 
+// Views files larger than this are refused unread (a real one is a few kilobytes; the
+// JSON DOM would take up to ~64× the file size).
+inline constexpr std::size_t kMaxViewsFileBytes = 16u << 20;
+
 // Parses and validates JSON text. `source` names the file in messages. Every error is
 // Code::kInvalidInput and says the file, the keyframe and field, what is wrong and what to do.
 Result<Views> ParseViews(std::string_view json_text, const std::string& source,

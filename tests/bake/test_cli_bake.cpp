@@ -35,8 +35,11 @@ class CliBake : public ::testing::Test {
 
 TEST_F(CliBake, BakesBothFormatsAndInspectListsThem) {
   const fs::path glb = dir_ / "spot.glb", drc = dir_ / "spot.drc";
-  auto r = test::RunCli({"bake", mesh_.string(), "-o", glb.string(), "--drc", drc.string()});
+  const fs::path report = dir_ / "report.json";
+  auto r = test::RunCli({"bake", mesh_.string(), "-o", glb.string(), "--drc", drc.string(),
+                         "--report", report.string()});
   ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(test::ReadAll(report))["inputs"][0]["keyframes"][0];
   ASSERT_TRUE(fs::exists(glb) && fs::exists(drc));
   // Issue 8's goal is <= 25% of the input OBJ; with the full pipeline (ridge thresholds,
   // strokes and ~1000 contour segments) spot is at 29% (docs/benchmarks.md "Bake").
@@ -58,16 +61,19 @@ TEST_F(CliBake, BakesBothFormatsAndInspectListsThem) {
       EXPECT_EQ(a["count"], loaded->mesh.vertex_count());
       EXPECT_EQ(a["min"].size(), a["max"].size());
     }
-    EXPECT_EQ(names, (std::vector<std::string>{"POSITION", "NORMAL", "_CURVATURE",
-                                               "_PRINCIPAL_DIR", "_CURVATURE_DERIV",
-                                               "_GAUSS_SMOOTH", "_SHADING_OFFSET_0",
-                                               "_RIDGE_THRESHOLD_0"}));
+    EXPECT_EQ(names, (std::vector<std::string>{"POSITION", "NORMAL", "_CURVATURE", "_PRINCIPAL_DIR",
+                                               "_CURVATURE_DERIV", "_GAUSS_SMOOTH",
+                                               "_SHADING_OFFSET_0", "_RIDGE_THRESHOLD_0"}));
     // The front light leaves segments out of range: offsets of both signs are baked.
     EXPECT_LT(j["attributes"][6]["min"][0].get<double>(), 0.0);
     EXPECT_GT(j["attributes"][6]["max"][0].get<double>(), 0.0);
     ASSERT_EQ(j["keyframes"].size(), 1u);
     const auto& k = j["keyframes"][0];
-    EXPECT_NE(k["light"], k["camera"]["eye"]);  // solved, not the starting front light
+    // The default depth objective may keep the front light (it does on Spot's front view,
+    // docs/depth.md): the file holds the light the report chose, and the ratio solver's
+    // light, recorded beside it, was solved (not the starting front light).
+    EXPECT_EQ(k["light"], rep["light"]);
+    EXPECT_NE(rep["light_ratio"], k["camera"]["eye"]);
     EXPECT_EQ(k["toon_threshold"], 0.5);
     EXPECT_EQ(k["ratio_range"], nlohmann::json::array({0.375, 0.625}));
     // Bbox of the decoded positions matches the mesh's (within quantization).

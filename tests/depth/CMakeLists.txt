@@ -1,1 +1,1 @@
-st_add_test(test_depth SOURCES test_distance_transform.cpp test_depth_error.cpp test_harmonic_depth.cpp LIBS st_depth)
+st_add_test(test_depth SOURCES test_distance_transform.cpp test_depth_error.cpp test_harmonic_depth.cpp test_sphere_lighting.cpp LIBS st_depth)

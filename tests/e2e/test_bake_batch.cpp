@@ -22,9 +22,14 @@ class BakeBatch : public ::testing::Test {
 
 // Every shared mesh (issue 10's determinism test), including the open, non-manifold and
 // repaired ones.
-const char* kMeshes[] = {"spot.obj",           "homer.obj",          "knot1.obj",
-                         "fandisk.obj",        "kuka-kr16-robot.obj", "stanford-bunny.obj",
-                         "steins-asteroid.obj", "stanford-dragon-res2.obj"};
+const char* kMeshes[] = {"spot.obj",
+                         "homer.obj",
+                         "knot1.obj",
+                         "fandisk.obj",
+                         "kuka-kr16-robot.obj",
+                         "stanford-bunny.obj",
+                         "steins-asteroid.obj",
+                         "stanford-dragon-res2.obj"};
 
 TEST_F(BakeBatch, DeterministicAcrossThreadsAndJobs) {
   std::vector<std::string> args_base = {"bake"};
@@ -76,9 +81,9 @@ TEST_F(BakeBatch, AFailureIsReportedAndDoesNotStopTheOthers) {
     EXPECT_FALSE(rep["inputs"][1].contains("error"));
   }
   // --fail-fast stops at the first failure.
-  auto r = test::RunBinary({"bake", bad.string(), test::SharedMeshPath("knot1.obj").string(),
-                            "--out-dir", (dir_ / "ff").string(), "--size", "128x128",
-                            "--fail-fast"});
+  auto r =
+      test::RunBinary({"bake", bad.string(), test::SharedMeshPath("knot1.obj").string(),
+                       "--out-dir", (dir_ / "ff").string(), "--size", "128x128", "--fail-fast"});
   EXPECT_NE(r.code, 0);
   EXPECT_FALSE(fs::exists(dir_ / "ff" / "knot1.glb"));
 }
@@ -114,8 +119,11 @@ TEST_F(BakeBatch, UsageErrors) {
   const std::string mesh = test::SharedMeshPath("knot1.obj").string();
   EXPECT_EQ(test::RunBinary({"bake", mesh, mesh}).code, 1);  // several inputs need --out-dir
   EXPECT_EQ(test::RunBinary({"bake", mesh}).code, 1);        // no output
-  EXPECT_EQ(test::RunBinary({"bake", mesh, "-o", (dir_ / "x.glb").string(), "--objective", "depth"}).code, 1);
-  EXPECT_EQ(test::RunBinary({"bake", mesh, "-o", (dir_ / "x.glb").string(), "--size", "3x3"}).code, 1);
+  EXPECT_EQ(
+      test::RunBinary({"bake", mesh, "-o", (dir_ / "x.glb").string(), "--objective", "shape"}).code,
+      1);
+  EXPECT_EQ(test::RunBinary({"bake", mesh, "-o", (dir_ / "x.glb").string(), "--size", "3x3"}).code,
+            1);
   EXPECT_FALSE(fs::exists(dir_ / "x.glb"));
 }
 

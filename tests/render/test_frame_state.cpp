@@ -2,6 +2,8 @@
 // clamped outside, light carried in the camera frame.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "render/frame_state.h"
 
 namespace st {
@@ -57,8 +59,8 @@ TEST(FrameState, ContinuousInBetween) {
     max_eye_step = std::max(max_eye_step, (f.camera.eye - prev.camera.eye).norm());
     max_light_step = std::max(max_light_step, (f.light - prev.light).norm());
     for (int v = 0; v < 3; ++v)
-      max_offset_step = std::max(max_offset_step,
-                                 double(std::abs(f.shading_offset[v] - prev.shading_offset[v])));
+      max_offset_step =
+          std::max(max_offset_step, double(std::abs(f.shading_offset[v] - prev.shading_offset[v])));
     // The camera keeps looking at the target's distance and stays orthonormal.
     const Eigen::Vector3d fw = (f.camera.target - f.camera.eye).normalized();
     EXPECT_NEAR(fw.dot(f.camera.up), 0.0, 1e-9);
@@ -68,6 +70,19 @@ TEST(FrameState, ContinuousInBetween) {
   EXPECT_LT(max_eye_step, 0.03);
   EXPECT_LT(max_light_step, 0.05);
   EXPECT_LT(max_offset_step, 0.004);
+}
+
+TEST(FrameState, OrbitsTheSharedTarget) {
+  // Both keyframes look at the origin from distance 3: every frame in between does too (an eye
+  // lerp would cut the chord and come to 2.12 at the midpoint), and the light, kept in the
+  // camera frame, stays at its distance from the target.
+  BakedAsset a = TwoKeyframes();
+  for (int i = 0; i <= 20; ++i) {
+    FrameState f = FrameAtTime(a, 2.0 * i / 20);
+    EXPECT_NEAR(f.camera.target.norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR(f.camera.eye.norm(), 3.0, 1e-9) << i;
+    EXPECT_NEAR(f.light.norm(), std::sqrt(11.0), 1e-9) << i;
+  }
 }
 
 TEST(FrameState, LightFollowsTheCameraFrame) {

@@ -1,0 +1,82 @@
+// Minimal readers for the browser test: 8-bit non-interlaced PNG (what libpng writes for
+// `stereotoon render` and what Chromium's screenshots are) and float32 PFM
+// (`render --depth-out`). Pixels come back top row first.
+import fs from 'node:fs';
+import zlib from 'node:zlib';
+
+export function readPng(bytes) {
+  const sig = [137, 80, 78, 71, 13, 10, 26, 10];
+  for (let i = 0; i < 8; i++) if (bytes[i] !== sig[i]) throw new Error('not a PNG');
+  let off = 8, width = 0, height = 0, depth = 0, type = 0, interlace = 0;
+  const idat = [];
+  while (off < bytes.length) {
+    const len = bytes.readUInt32BE(off);
+    const kind = bytes.toString('latin1', off + 4, off + 8);
+    const data = bytes.subarray(off + 8, off + 8 + len);
+    if (kind === 'IHDR') {
+      width = data.readUInt32BE(0);
+      height = data.readUInt32BE(4);
+      depth = data[8];
+      type = data[9];
+      interlace = data[12];
+    } else if (kind === 'IDAT') idat.push(data);
+    else if (kind === 'IEND') break;
+    off += 12 + len;
+  }
+  const channels = { 0: 1, 2: 3, 4: 2, 6: 4 }[type];
+  if (depth !== 8 || !channels || interlace !== 0)
+    throw new Error(`unsupported PNG (depth ${depth}, colour type ${type}, interlace ${interlace})`);
+  const raw = zlib.inflateSync(Buffer.concat(idat));
+  const stride = width * channels;
+  const out = new Uint8Array(height * stride);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)];
+    const line = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    const cur = out.subarray(y * stride, (y + 1) * stride);
+    const prev = y > 0 ? out.subarray((y - 1) * stride, y * stride) : new Uint8Array(stride);
+    for (let x = 0; x < stride; x++) {
+      const a = x >= channels ? cur[x - channels] : 0;
+      const b = prev[x];
+      const c = x >= channels ? prev[x - channels] : 0;
+      let p;
+      switch (filter) {
+        case 0: p = 0; break;
+        case 1: p = a; break;
+        case 2: p = b; break;
+        case 3: p = (a + b) >> 1; break;
+        case 4: {
+          const pa = Math.abs(b - c), pb = Math.abs(a - c), pc = Math.abs(a + b - 2 * c);
+          p = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+          break;
+        }
+        default: throw new Error(`bad PNG filter ${filter}`);
+      }
+      cur[x] = (line[x] + p) & 255;
+    }
+  }
+  return { width, height, channels, data: out };
+}
+
+export const readPngFile = (path) => readPng(fs.readFileSync(path));
+
+export function readPfm(path) {
+  const bytes = fs.readFileSync(path);
+  let off = 0;
+  const token = () => {
+    while (/\s/.test(String.fromCharCode(bytes[off]))) off++;
+    const start = off;
+    while (!/\s/.test(String.fromCharCode(bytes[off]))) off++;
+    return bytes.toString('latin1', start, off);
+  };
+  const kind = token(), width = Number(token()), height = Number(token()), scale = Number(token());
+  off++; // the single whitespace after the scale
+  if (kind !== 'Pf') throw new Error(`${path}: only single-channel PFM is read`);
+  const little = scale < 0;
+  const out = new Float32Array(width * height);
+  for (let y = 0; y < height; y++) // file rows bottom to top
+    for (let x = 0; x < width; x++) {
+      const o = off + 4 * (y * width + x);
+      out[(height - 1 - y) * width + x] = little ? bytes.readFloatLE(o) : bytes.readFloatBE(o);
+    }
+  return { width, height, data: out };
+}

@@ -1,0 +1,597 @@
+// stereotoon web viewer (issue 14, docs/viewer.md): opens a baked .glb (docs/format.md) with
+// three.js's GLTFLoader + DRACOLoader and draws it as the reference renderer does
+// (docs/rendering.md): toon rule, baked lines, off-axis stereo, keyframe interpolation.
+//
+// URL parameters (all optional): src=URL of a .glb; mode=mono|anaglyph|sbs|left|right;
+// keyframe=K or time=T; size=N or WxH (fixed canvas size in CSS pixels, pixel ratio 1 — for
+// tests); lines=on|off; offsets=on|off; light=baked|initial; bg=RRGGBB (background).
+// State for tests and scripts: window.stereotoon (see docs/viewer.md).
+import * as THREE from 'three';
+import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { frameAtTime, frameAtKeyframe } from './frame_state.js';
+import { frameRig, eyeView } from './stereo.js';
+import { makeToonMaterial, makeLineMaterial, makeSegmentsGeometry, makeAnaglyphMaterial } from './materials.js';
+
+const SUPPORTED_FORMAT_VERSION = 1;
+const MODES = ['mono', 'anaglyph', 'sbs', 'left', 'right'];
+const params = new URLSearchParams(location.search);
+const $ = (id) => document.getElementById(id);
+
+// ---- state exposed for tests ------------------------------------------------------------
+const api = {
+  ready: false,       // true after the first frame of a loaded file was drawn
+  frames: 0,          // frames drawn since the last load
+  status: 'idle',     // idle | loading | ready | error
+  error: null,        // message shown on the page, or null
+  errors: [],         // every error seen (load errors, uncaught exceptions)
+  file: null,         // { name, vertices, triangles, keyframes, root, attributes: [names] }
+  attributes: {},     // glTF name -> { threeName, count, itemSize, min[], max[] }
+  frame: null,        // the current frame (frame_state.js) without per-vertex arrays
+  settings: null,     // mode, keyframe, time, lines, offsets, light, background
+  sample,             // sample(glTFName, indices) -> [[components], ...] decoded values
+  setMode: (m) => update({ mode: m }),
+  setTime: (t) => update({ time: Number(t), keyframe: null }),
+  setKeyframe: (k) => update({ keyframe: Number(k) }),
+  setLines: (on) => update({ lines: !!on }),
+  set: (changes) => update(changes), // any of settings: mode, keyframe, time, lines, offsets, light
+
+  loadUrl,
+  loadBuffer,
+};
+window.stereotoon = api;
+window.addEventListener('error', (e) => api.errors.push(String(e.message || e)));
+window.addEventListener('unhandledrejection', (e) => api.errors.push(String(e.reason && e.reason.message || e.reason)));
+
+// ---- renderer, scene, cameras -----------------------------------------------------------
+const canvas = $('view');
+let renderer = null;
+try {
+  renderer = new THREE.WebGLRenderer({ canvas, antialias: false, preserveDrawingBuffer: true });
+  // The toon material writes linear colours as they are, like the reference; the clear
+  // colour too (no sRGB conversion anywhere).
+  renderer.outputColorSpace = THREE.LinearSRGBColorSpace;
+  renderer.toneMapping = THREE.NoToneMapping;
+  renderer.autoClear = false;
+} catch (e) {
+  queueMicrotask(() => showError(`WebGL 2 is not available in this browser: ${describe(e)}`));
+}
+
+const fixedSize = parseSize(params.get('size'));
+const scene = new THREE.Scene();
+const eyeCamera = new THREE.Camera(); // matrices set from stereo.js every draw
+eyeCamera.matrixAutoUpdate = false;
+eyeCamera.matrixWorldAutoUpdate = false;
+const orbitCamera = new THREE.PerspectiveCamera(); // what OrbitControls moves
+const controls = new OrbitControls(orbitCamera, canvas);
+controls.enableDamping = false;
+let orbited = false; // the user moved away from the frame's camera
+controls.addEventListener('start', () => { orbited = true; });
+controls.addEventListener('change', () => {
+  if (!orbited || !asset) return;
+  fillFramePanel();
+  draw();
+});
+
+const toonMaterial = makeToonMaterial();
+const lineMaterial = makeLineMaterial();
+const quadScene = new THREE.Scene();
+const quadCamera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0, 1);
+let eyeTargets = null; // [left, right] render targets for the anaglyph
+let anaglyphQuad = null;
+
+const settings = {
+  mode: MODES.includes(params.get('mode')) ? params.get('mode') : 'anaglyph',
+  keyframe: params.has('keyframe') ? Number(params.get('keyframe')) : params.has('time') ? null : 0,
+  time: params.has('time') ? Number(params.get('time')) : 0,
+  lines: params.get('lines') !== 'off',
+  offsets: params.get('offsets') !== 'off',
+  light: params.get('light') === 'initial' ? 'initial' : 'baked',
+  background: parseColor(params.get('bg')) || [1, 1, 1],
+  lineWidth: 2,
+};
+
+let asset = null; // { root, geometry, mesh, bounds, attr(name), lines: [per keyframe segments Float32Array] }
+let frame = null;
+
+function parseSize(s) {
+  if (!s) return null;
+  const m = /^(\d+)(?:x(\d+))?$/i.exec(s);
+  if (!m) return null;
+  const w = Math.min(Math.max(Number(m[1]), 16), 8192);
+  return [w, m[2] ? Math.min(Math.max(Number(m[2]), 16), 8192) : w];
+}
+
+function parseColor(s) {
+  if (!s || !/^[0-9a-f]{6}$/i.test(s)) return null;
+  return [0, 2, 4].map((i) => parseInt(s.slice(i, i + 2), 16) / 255);
+}
+
+// ---- loading ----------------------------------------------------------------------------
+const dracoLoader = new DRACOLoader();
+// The decoder shipped in the three package (served next to the page; nothing from outside).
+dracoLoader.setDecoderPath(new URL('../node_modules/three/examples/jsm/libs/draco/', import.meta.url).href);
+const gltfLoader = new GLTFLoader();
+gltfLoader.setDRACOLoader(dracoLoader);
+
+function showError(message) {
+  api.status = 'error';
+  api.error = message;
+  api.errors.push(message);
+  api.ready = false;
+  const box = $('error');
+  box.textContent = message;
+  box.hidden = false;
+  $('hint').hidden = true;
+  canvas.classList.add('failed');
+  // The previous file is dropped too: the panel must not show data of another file.
+  if (asset) {
+    scene.remove(asset.mesh);
+    if (asset.lineMesh) scene.remove(asset.lineMesh);
+    asset.geometry.dispose();
+    if (asset.lineMesh) asset.lineMesh.geometry.dispose();
+    asset = null;
+    frame = null;
+  }
+  api.file = null;
+  api.attributes = {};
+  api.frame = null;
+  for (const id of ['frame-info', 'keyframe-info', 'file-info', 'attributes']) $(id).innerHTML = '';
+}
+
+function clearError() {
+  api.error = null;
+  $('error').hidden = true;
+  canvas.classList.remove('failed');
+}
+
+// An error of any origin as text: Error objects, DRACOLoader's worker messages
+// ({ type: 'error', error: '...' }), strings.
+function describe(e) {
+  if (!e) return 'unknown error';
+  if (typeof e === 'string') return e;
+  if (e.message) return e.message;
+  if (typeof e.error === 'string') return e.error;
+  try {
+    return JSON.stringify(e);
+  } catch {
+    return String(e);
+  }
+}
+
+const NO_WEBGL = 'WebGL 2 is not available in this browser: the viewer cannot draw';
+
+async function loadUrl(url) {
+  if (!renderer) return showError(NO_WEBGL);
+  beginLoad(url);
+  try {
+    const response = await fetch(url);
+    if (!response.ok) throw new Error(`HTTP ${response.status} ${response.statusText} for ${url}`);
+    await openBuffer(await response.arrayBuffer(), url.split('/').pop());
+  } catch (e) {
+    showError(`Cannot open ${url}: ${describe(e)}`);
+  }
+}
+
+async function loadBuffer(buffer, name) {
+  if (!renderer) return showError(NO_WEBGL);
+  beginLoad(name);
+  try {
+    await openBuffer(buffer, name);
+  } catch (e) {
+    showError(`Cannot open ${name}: ${describe(e)}`);
+  }
+}
+
+function beginLoad(name) {
+  clearError();
+  api.status = 'loading';
+  api.ready = false;
+  api.frames = 0;
+  $('hint').hidden = true;
+  $('filename').textContent = name;
+}
+
+function parseGltf(buffer) {
+  return new Promise((resolve, reject) => gltfLoader.parse(buffer, './', resolve, reject));
+}
+
+// The GLB container (docs/format.md ".glb"): header length = file size, a JSON chunk and
+// a BIN chunk inside the file; clearer messages than the loader's for a cut-off file.
+function checkContainer(buffer) {
+  if (buffer.byteLength < 20) throw new Error(`only ${buffer.byteLength} bytes: too short for a .glb`);
+  const v = new DataView(buffer);
+  const version = v.getUint32(4, true), length = v.getUint32(8, true);
+  if (version !== 2) throw new Error(`glTF container version ${version}, expected 2`);
+  if (length !== buffer.byteLength)
+    throw new Error(`truncated or padded: the header says ${length} bytes, the file has ${buffer.byteLength}`);
+  let off = 12;
+  for (const kind of ['JSON', 'BIN']) {
+    if (off + 8 > length) {
+      if (kind === 'BIN') break; // a .glb without BIN is legal (not ours, then caught below)
+      throw new Error('no JSON chunk');
+    }
+    const chunkLength = v.getUint32(off, true);
+    if (off + 8 + chunkLength > length)
+      throw new Error(`the ${kind} chunk (${chunkLength} bytes at ${off}) runs past the end of the file (${length} bytes)`);
+    off += 8 + chunkLength;
+  }
+}
+
+async function openBuffer(buffer, name) {
+  const head = new Uint8Array(buffer, 0, Math.min(4, buffer.byteLength));
+  if (String.fromCharCode(...head) !== 'glTF')
+    throw new Error('not a binary glTF (.glb) file: it does not start with "glTF" (a .drc is not viewable here)');
+  checkContainer(buffer);
+  let gltf;
+  try {
+    gltf = await parseGltf(buffer);
+  } catch (e) {
+    throw new Error(`three.js GLTFLoader: ${describe(e)}`);
+  }
+  const json = gltf.parser.json;
+  const root = json.scenes && json.scenes[0] && json.scenes[0].extras && json.scenes[0].extras.stereotoon;
+  if (!root) throw new Error('not a stereotoon bake: scenes[0].extras.stereotoon is missing');
+  if (root.format_version !== SUPPORTED_FORMAT_VERSION)
+    throw new Error(`format_version ${root.format_version}; this viewer reads version ${SUPPORTED_FORMAT_VERSION}`);
+  if (!Array.isArray(root.keyframes) || root.keyframes.length === 0) throw new Error('the file has no keyframes');
+  for (let k = 1; k < root.keyframes.length; k++)
+    if (!(root.keyframes[k].time > root.keyframes[k - 1].time))
+      throw new Error(`keyframe ${k}: times must strictly increase`);
+  const meshIndex = root.mesh ?? 0;
+  const meshObject = await gltf.parser.getDependency('mesh', meshIndex);
+  const triangleMesh = meshObject.isMesh ? meshObject : meshObject.children.find((c) => c.isMesh);
+  if (!triangleMesh) throw new Error(`meshes[${meshIndex}] has no triangle primitive`);
+  const geometry = triangleMesh.geometry;
+  const position = geometry.attributes.position;
+  if (!position || !geometry.attributes.normal) throw new Error('the triangle mesh has no POSITION or NORMAL');
+  const n = position.count;
+
+  // Attributes as the file names them (three lowercases custom names: _CURVATURE -> _curvature).
+  const prim = json.meshes[meshIndex].primitives[0];
+  const attributes = {};
+  for (const gltfName of Object.keys(prim.attributes)) {
+    const threeName = gltfName === 'POSITION' ? 'position' : gltfName === 'NORMAL' ? 'normal' : gltfName.toLowerCase();
+    const a = geometry.attributes[threeName];
+    if (!a) throw new Error(`attribute ${gltfName} was not decoded`);
+    if (a.count !== n) throw new Error(`attribute ${gltfName}: ${a.count} values for ${n} vertices`);
+    const min = new Array(a.itemSize).fill(Infinity), max = new Array(a.itemSize).fill(-Infinity);
+    for (let i = 0; i < a.count; i++)
+      for (let c = 0; c < a.itemSize; c++) {
+        const v = a.array[i * a.itemSize + c];
+        if (!Number.isFinite(v)) throw new Error(`attribute ${gltfName}: vertex ${i} is not finite`);
+        if (v < min[c]) min[c] = v;
+        if (v > max[c]) max[c] = v;
+      }
+    attributes[gltfName] = { threeName, count: a.count, itemSize: a.itemSize, min, max };
+  }
+  if (!geometry.index || geometry.index.count % 3 !== 0) throw new Error('the triangle mesh has no valid index');
+  for (const i of geometry.index.array) if (i >= n) throw new Error(`triangle index ${i} >= ${n} vertices`);
+  const attr = (gltfName) => {
+    const info = attributes[gltfName];
+    return info ? geometry.attributes[info.threeName].array : null;
+  };
+  for (const [k, kf] of root.keyframes.entries())
+    for (const key of ['shading_offset', 'ridge_threshold'])
+      if (kf[key] && !attributes[kf[key]]) throw new Error(`keyframe ${k}: ${key} names ${kf[key]}, which is not in the mesh`);
+
+  const bounds = { min: attributes.POSITION.min.slice(), max: attributes.POSITION.max.slice() };
+  const lines = [];
+  for (const kf of root.keyframes) lines.push(await keyframeSegments(gltf.parser, json, kf));
+
+  // Replace the previous asset.
+  if (asset) {
+    scene.remove(asset.mesh);
+    if (asset.lineMesh) scene.remove(asset.lineMesh);
+    asset.geometry.dispose();
+    if (asset.lineMesh) asset.lineMesh.geometry.dispose();
+  }
+  geometry.setAttribute('a_offset', new THREE.BufferAttribute(new Float32Array(n), 1).setUsage(THREE.DynamicDrawUsage));
+  const mesh = new THREE.Mesh(geometry, toonMaterial);
+  mesh.frustumCulled = false;
+  scene.add(mesh);
+  asset = { root, geometry, mesh, bounds, attr, lines, lineMesh: null, lineKeyframe: -1, name };
+  api.attributes = attributes;
+  api.file = {
+    name, vertices: n, triangles: geometry.index.count / 3, keyframes: root.keyframes.length,
+    root, attributes: Object.keys(attributes), draco: !!(json.extensionsUsed || []).includes('KHR_draco_mesh_compression'),
+  };
+  orbited = false;
+  buildControls();
+  fillFilePanel();
+  update({});
+}
+
+// Segments of a keyframe's strokes, contours and borders (world space), from the LINES
+// primitives and the polyline tables of the keyframe record (docs/format.md).
+async function keyframeSegments(parser, json, kf) {
+  const out = [];
+  const info = kf.lines;
+  if (!info || info.mesh === null || info.mesh === undefined) return new Float32Array(0);
+  for (const kind of ['strokes', 'contours', 'borders']) {
+    const table = info[kind];
+    if (!table) continue;
+    const prim = json.meshes[info.mesh] && json.meshes[info.mesh].primitives[table.primitive];
+    if (!prim) throw new Error(`lines of kind ${kind}: mesh ${info.mesh} primitive ${table.primitive} does not exist`);
+    const accessor = await parser.getDependency('accessor', prim.attributes.POSITION);
+    const p = accessor.array;
+    const offsets = table.offsets;
+    if (offsets[offsets.length - 1] !== accessor.count)
+      throw new Error(`lines of kind ${kind}: the polyline table ends at ${offsets[offsets.length - 1]}, the primitive has ${accessor.count} points`);
+    for (let i = 0; i + 1 < offsets.length; i++)
+      for (let k = offsets[i]; k + 1 < offsets[i + 1]; k++)
+        for (const e of [k, k + 1]) out.push(p[3 * e], p[3 * e + 1], p[3 * e + 2]);
+  }
+  return new Float32Array(out);
+}
+
+function sample(gltfName, indices) {
+  const info = api.attributes[gltfName];
+  if (!info || !asset) return null;
+  const a = asset.geometry.attributes[info.threeName];
+  return indices.map((i) => Array.from(a.array.subarray(i * a.itemSize, (i + 1) * a.itemSize)));
+}
+
+// ---- frame and drawing ------------------------------------------------------------------
+function update(changes) {
+  Object.assign(settings, changes);
+  if (!asset) return;
+  const ks = asset.root.keyframes;
+  if (changes.time !== undefined || changes.keyframe !== undefined) orbited = false;
+  if (!Number.isFinite(settings.time)) settings.time = ks[0].time;
+  if (settings.keyframe !== null && settings.keyframe !== undefined) {
+    const k = Number.isFinite(settings.keyframe) ? Math.min(Math.max(Math.round(settings.keyframe), 0), ks.length - 1) : 0;
+    settings.keyframe = k;
+    settings.time = ks[k].time;
+    frame = frameAtKeyframe(asset.root, k, asset.attr);
+  } else {
+    frame = frameAtTime(asset.root, settings.time, asset.attr);
+  }
+  // Per-vertex offsets of the frame (zeros when absent or disabled).
+  const offsets = asset.geometry.attributes.a_offset;
+  const useOffsets = settings.offsets && frame.shading_offset && frame.shading_offset.length === offsets.count;
+  if (useOffsets) offsets.array.set(frame.shading_offset);
+  else offsets.array.fill(0);
+  offsets.needsUpdate = true;
+  const u = toonMaterial.uniforms;
+  const light = settings.light === 'initial' ? frame.light_initial : frame.light;
+  u.u_light.value.fromArray(light);
+  u.u_threshold.value = frame.toon_threshold;
+  u.u_aggressiveness.value = useOffsets ? frame.aggressiveness : 0;
+  u.u_bright.value.fromArray(frame.bright_color);
+  u.u_dark.value.fromArray(frame.dark_color);
+  setLineKeyframe(frame.nearest_keyframe);
+  if (!orbited) resetOrbit();
+  api.frame = { ...frame, shading_offset: !!frame.shading_offset, ridge_threshold: !!frame.ridge_threshold };
+  api.settings = { ...settings };
+  syncControls();
+  fillFramePanel();
+  draw();
+}
+
+function setLineKeyframe(k) {
+  if (asset.lineKeyframe === k) return;
+  if (asset.lineMesh) {
+    scene.remove(asset.lineMesh);
+    asset.lineMesh.geometry.dispose();
+    asset.lineMesh = null;
+  }
+  asset.lineKeyframe = k;
+  const seg = asset.lines[k];
+  if (seg.length === 0) return;
+  asset.lineMesh = new THREE.Mesh(makeSegmentsGeometry(seg), lineMaterial);
+  asset.lineMesh.frustumCulled = false;
+  asset.lineMesh.renderOrder = 1; // after the surface, as the reference's second pass
+  scene.add(asset.lineMesh);
+}
+
+function resetOrbit() {
+  orbitCamera.position.fromArray(frame.camera.eye);
+  orbitCamera.up.fromArray(frame.camera.up);
+  controls.target.fromArray(frame.camera.target);
+  orbitCamera.lookAt(controls.target);
+}
+
+// The center camera: the frame's, or where the user orbited to (same construction).
+function centerCamera() {
+  if (!orbited) return frame.camera;
+  return {
+    eye: orbitCamera.position.toArray(),
+    target: controls.target.toArray(),
+    up: orbitCamera.up.toArray(),
+    fov_y_deg: frame.camera.fov_y_deg,
+  };
+}
+
+function drawingSize() {
+  if (fixedSize) return fixedSize;
+  const r = canvas.parentElement.getBoundingClientRect();
+  return [Math.max(16, Math.floor(r.width)), Math.max(16, Math.floor(r.height))];
+}
+
+function applySize() {
+  const [w, h] = drawingSize();
+  renderer.setPixelRatio(fixedSize ? 1 : window.devicePixelRatio || 1);
+  renderer.setSize(w, h, true);
+}
+
+// Sizes in device pixels.
+function setEye(view, viewportW, viewportH) {
+  eyeCamera.matrixWorldInverse.fromArray(view.view);
+  eyeCamera.matrixWorld.copy(eyeCamera.matrixWorldInverse).invert();
+  eyeCamera.matrix.copy(eyeCamera.matrixWorld);
+  eyeCamera.projectionMatrix.fromArray(view.projection);
+  eyeCamera.projectionMatrixInverse.copy(eyeCamera.projectionMatrix).invert();
+  lineMaterial.uniforms.u_viewport.value.set(viewportW, viewportH);
+  lineMaterial.uniforms.u_width.value = settings.lineWidth * renderer.getPixelRatio();
+}
+
+// One eye into a render target (whole target) or into a rectangle of the canvas; x, y, w, h
+// in device pixels.
+function drawEye(which, target, x, y, w, h) {
+  const rig = frameRig(centerCamera(), frame.ipd, frame.convergence, asset.bounds);
+  setEye(eyeView(rig, which, w / h), w, h);
+  if (asset.lineMesh) asset.lineMesh.visible = settings.lines;
+  renderer.setRenderTarget(target);
+  if (target) {
+    renderer.setScissorTest(false);
+  } else {
+    const pr = renderer.getPixelRatio();
+    renderer.setViewport(x / pr, y / pr, w / pr, h / pr);
+    renderer.setScissor(x / pr, y / pr, w / pr, h / pr);
+    renderer.setScissorTest(true);
+  }
+  renderer.clear(true, true, true);
+  renderer.render(scene, eyeCamera);
+}
+
+function ensureEyeTargets(w, h) {
+  if (eyeTargets && eyeTargets[0].width === w && eyeTargets[0].height === h) return;
+  if (eyeTargets) eyeTargets.forEach((t) => t.dispose());
+  const options = { minFilter: THREE.NearestFilter, magFilter: THREE.NearestFilter, depthBuffer: true, samples: 0 };
+  eyeTargets = [new THREE.WebGLRenderTarget(w, h, options), new THREE.WebGLRenderTarget(w, h, options)];
+  if (anaglyphQuad) quadScene.remove(anaglyphQuad);
+  anaglyphQuad = new THREE.Mesh(new THREE.PlaneGeometry(2, 2), makeAnaglyphMaterial(eyeTargets[0].texture, eyeTargets[1].texture));
+  quadScene.add(anaglyphQuad);
+}
+
+function draw() {
+  if (!renderer || !asset || !frame || (api.status === 'error' && api.error)) return;
+  applySize();
+  const pr = renderer.getPixelRatio();
+  const [cw, ch] = drawingSize().map((v) => Math.floor(v * pr));
+  renderer.setClearColor(new THREE.Color().setRGB(...settings.background, THREE.LinearSRGBColorSpace), 1);
+  const mode = settings.mode;
+  if (mode === 'anaglyph') {
+    ensureEyeTargets(cw, ch);
+    drawEye('left', eyeTargets[0], 0, 0, cw, ch);
+    drawEye('right', eyeTargets[1], 0, 0, cw, ch);
+    renderer.setRenderTarget(null);
+    renderer.setScissorTest(false);
+    renderer.setViewport(0, 0, cw / pr, ch / pr);
+    renderer.clear(true, true, true);
+    renderer.render(quadScene, quadCamera);
+  } else if (mode === 'sbs') {
+    const half = Math.floor(cw / 2);
+    drawEye('left', null, 0, 0, half, ch);
+    drawEye('right', null, half, 0, cw - half, ch);
+  } else {
+    drawEye(mode === 'mono' ? 'center' : mode, null, 0, 0, cw, ch);
+  }
+  renderer.setScissorTest(false);
+  api.frames++;
+  if (!api.ready) {
+    api.status = 'ready';
+    api.ready = true;
+  }
+}
+
+// ---- panel ------------------------------------------------------------------------------
+function buildControls() {
+  const sel = $('keyframe');
+  sel.innerHTML = '';
+  const opt = document.createElement('option');
+  opt.value = '';
+  opt.textContent = '(time slider)';
+  sel.appendChild(opt);
+  asset.root.keyframes.forEach((kf, k) => {
+    const o = document.createElement('option');
+    o.value = String(k);
+    o.textContent = `keyframe ${k} (t = ${kf.time})`;
+    sel.appendChild(o);
+  });
+  const ks = asset.root.keyframes;
+  const slider = $('time');
+  slider.min = String(ks[0].time);
+  slider.max = String(ks[ks.length - 1].time);
+  slider.step = String(ks.length > 1 ? (ks[ks.length - 1].time - ks[0].time) / 1000 : 1);
+  slider.disabled = ks.length < 2;
+}
+
+function syncControls() {
+  $('mode').value = settings.mode;
+  $('keyframe').value = settings.keyframe === null ? '' : String(settings.keyframe);
+  $('time').value = String(settings.time);
+  $('time-value').textContent = settings.time.toFixed(3);
+  $('lines').checked = settings.lines;
+  $('offsets').checked = settings.offsets;
+  $('light').value = settings.light;
+}
+
+const fmt = (v) => Array.isArray(v) ? `[${v.map(fmt).join(', ')}]` : typeof v === 'number' ? (Number.isInteger(v) ? String(v) : v.toPrecision(5)) : v === null ? '—' : typeof v === 'object' ? JSON.stringify(v) : String(v);
+
+function table(el, rows) {
+  el.innerHTML = '';
+  for (const [k, v] of rows) {
+    const tr = document.createElement('tr');
+    const th = document.createElement('th');
+    th.textContent = k;
+    const td = document.createElement('td');
+    td.textContent = fmt(v);
+    tr.append(th, td);
+    el.appendChild(tr);
+  }
+}
+
+function fillFilePanel() {
+  const r = asset.root;
+  table($('file-info'), [
+    ['file', asset.name], ['format_version', r.format_version], ['tool_version', r.tool_version],
+    ['vertices', api.file.vertices], ['triangles', api.file.triangles], ['draco', api.file.draco],
+    ['keyframes', r.keyframes.length],
+  ]);
+  table($('attributes'), Object.entries(api.attributes).map(([name, a]) => [
+    `${name} → ${a.threeName}`, `${a.itemSize}× ${a.count}, bits ${r.quantization_bits ? r.quantization_bits[name] ?? '?' : '?'}, min ${fmt(a.min)}, max ${fmt(a.max)}`]));
+}
+
+function fillFramePanel() {
+  const f = frame;
+  const cam = centerCamera();
+  table($('frame-info'), [
+    ['time', f.time], ['nearest keyframe', f.nearest_keyframe], ['eye', cam.eye], ['target', cam.target],
+    ['up', cam.up], ['fov_y_deg', cam.fov_y_deg], ['ipd', f.ipd], ['convergence', f.convergence],
+    ['toon_threshold', f.toon_threshold], ['aggressiveness', f.aggressiveness], ['light', f.light],
+    ['light_initial', f.light_initial], ['offsets', f.shading_offset ? 'yes' : 'none'], ['camera', orbited ? 'orbited' : 'frame'],
+  ]);
+  // The nearest keyframe's record: what the bake measured (metrics) and its lines.
+  const kf = asset.root.keyframes[f.nearest_keyframe];
+  const rows = [];
+  for (const [key, value] of Object.entries(kf)) {
+    if (key === 'camera') continue;
+    if (key === 'lines' && value) {
+      for (const kind of ['strokes', 'contours', 'borders'])
+        rows.push([`lines.${kind}`, value[kind] ? `${value[kind].offsets.length - 1} polylines, ${value[kind].offsets[value[kind].offsets.length - 1]} points` : '—']);
+      continue;
+    }
+    rows.push([key, value]);
+  }
+  table($('keyframe-info'), rows);
+}
+
+// ---- UI wiring --------------------------------------------------------------------------
+$('mode').addEventListener('change', (e) => update({ mode: e.target.value }));
+$('keyframe').addEventListener('change', (e) => e.target.value === '' ? update({ keyframe: null }) : update({ keyframe: Number(e.target.value) }));
+$('time').addEventListener('input', (e) => update({ time: Number(e.target.value), keyframe: null }));
+$('lines').addEventListener('change', (e) => update({ lines: e.target.checked }));
+$('offsets').addEventListener('change', (e) => update({ offsets: e.target.checked }));
+$('light').addEventListener('change', (e) => update({ light: e.target.value }));
+$('reset').addEventListener('click', () => { orbited = false; update({}); });
+$('file').addEventListener('change', async (e) => {
+  const f = e.target.files && e.target.files[0];
+  if (f) await loadBuffer(await f.arrayBuffer(), f.name);
+});
+document.addEventListener('dragover', (e) => { e.preventDefault(); document.body.classList.add('dragging'); });
+document.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
+document.addEventListener('drop', async (e) => {
+  e.preventDefault();
+  document.body.classList.remove('dragging');
+  const f = e.dataTransfer && e.dataTransfer.files && e.dataTransfer.files[0];
+  if (f) await loadBuffer(await f.arrayBuffer(), f.name);
+});
+if (fixedSize) canvas.parentElement.classList.add('fixed');
+else new ResizeObserver(() => draw()).observe(canvas.parentElement);
+
+syncControls();
+if (params.get('src')) loadUrl(params.get('src'));
+else $('hint').hidden = false;

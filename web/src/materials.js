@@ -1,0 +1,139 @@
+// The reference renderer's shaders (shaders/toon.*, shaders/lines.*) as three.js
+// ShaderMaterials. The rule is the same, so the images agree pixel for pixel away from
+// rasterization details at edges (tests/web measures it):
+// - toon (thesis §3.3 with the local edits of §4.3, Eq. 4.3): bright where
+//   L·N + a·O > t, L from the fragment to the point light in world space, N the baked vertex
+//   normal, O the keyframe's per-vertex shading offset at full strength, a the
+//   aggressiveness, t the baked threshold; back faces lit with the normal flipped toward
+//   the eye. Colours are written as they are (linear values, no sRGB encoding), as the
+//   reference writes them to its 8-bit buffer.
+// - lines (thesis §4.2): every segment a screen-space quad of constant pixel width, extended
+//   by half the width along the segment so consecutive segments join, pulled toward the eye
+//   by a small NDC depth bias so the surface under it does not hide it. lines.geom emits the
+//   quad from a geometry shader; WebGL has none, so here each segment is one instance of a
+//   4-vertex quad whose corners the vertex shader places the same way.
+import * as THREE from 'three';
+
+const TOON_VERTEX = /* glsl */ `
+attribute float a_offset;  // shading offset at full strength (frame's, interpolated)
+varying vec3 v_position;   // world space (the mesh node has no transform)
+varying vec3 v_normal;
+varying float v_offset;
+void main() {
+  v_position = position;
+  v_normal = normal;
+  v_offset = a_offset;
+  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+}`;
+
+const TOON_FRAGMENT = /* glsl */ `
+uniform vec3 u_light;
+uniform float u_threshold;
+uniform float u_aggressiveness;
+uniform vec3 u_bright;
+uniform vec3 u_dark;
+varying vec3 v_position;
+varying vec3 v_normal;
+varying float v_offset;
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 l = normalize(u_light - v_position);
+  float d = dot(l, n) + u_aggressiveness * v_offset;
+  gl_FragColor = vec4(d > u_threshold ? u_bright : u_dark, 1.0);
+}`;
+
+export function makeToonMaterial() {
+  return new THREE.ShaderMaterial({
+    uniforms: {
+      u_light: { value: new THREE.Vector3() },
+      u_threshold: { value: 0.5 },
+      u_aggressiveness: { value: 0.0 },
+      u_bright: { value: new THREE.Vector3(1, 1, 1) },
+      u_dark: { value: new THREE.Vector3(0.35, 0.35, 0.35) },
+    },
+    vertexShader: TOON_VERTEX,
+    fragmentShader: TOON_FRAGMENT,
+    side: THREE.DoubleSide, // no culling, as the reference
+  });
+}
+
+const LINE_VERTEX = /* glsl */ `
+attribute vec3 instanceStart;
+attribute vec3 instanceEnd;
+uniform vec2 u_viewport;     // pixels of the eye's image
+uniform float u_width;       // pixels
+uniform float u_depth_bias;  // NDC z pulled toward the eye
+void main() {
+  // position.x: 0 = start, 1 = end; position.y: side (-1, +1) along the normal;
+  // position.z: -1 at the start, +1 at the end (extension along the segment).
+  vec4 a = projectionMatrix * modelViewMatrix * vec4(instanceStart, 1.0);
+  vec4 b = projectionMatrix * modelViewMatrix * vec4(instanceEnd, 1.0);
+  if (a.w <= 0.0 || b.w <= 0.0) {  // crosses the eye plane: skipped, as lines.geom does
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    return;
+  }
+  vec2 sa = a.xy / a.w * 0.5 * u_viewport;
+  vec2 sb = b.xy / b.w * 0.5 * u_viewport;
+  vec2 dir = sb - sa;
+  float len = length(dir);
+  dir = len > 1e-6 ? dir / len : vec2(1.0, 0.0);
+  vec2 nrm = vec2(-dir.y, dir.x) * (0.5 * u_width);
+  vec2 ext = dir * (0.5 * u_width);
+  vec2 off = position.z * ext + position.y * nrm;
+  vec4 p = position.x < 0.5 ? a : b;
+  vec2 o = off / (0.5 * u_viewport) * p.w;
+  gl_Position = vec4(p.xy + o, p.z - u_depth_bias * p.w, p.w);
+}`;
+
+const LINE_FRAGMENT = /* glsl */ `
+uniform vec3 u_color;
+void main() { gl_FragColor = vec4(u_color, 1.0); }`;
+
+export function makeLineMaterial() {
+  return new THREE.ShaderMaterial({
+    uniforms: {
+      u_viewport: { value: new THREE.Vector2(1, 1) },
+      u_width: { value: 2.0 },
+      u_depth_bias: { value: 2e-4 },
+      u_color: { value: new THREE.Vector3(0, 0, 0) },
+    },
+    vertexShader: LINE_VERTEX,
+    fragmentShader: LINE_FRAGMENT,
+    side: THREE.DoubleSide,
+  });
+}
+
+// segments: Float32Array of (x0,y0,z0, x1,y1,z1) per segment, world space.
+export function makeSegmentsGeometry(segments) {
+  const g = new THREE.InstancedBufferGeometry();
+  // Corners in lines.geom's order: (a, -nrm), (a, +nrm), (b, -nrm), (b, +nrm).
+  g.setAttribute('position', new THREE.Float32BufferAttribute(
+    [0, -1, -1, 0, 1, -1, 1, -1, 1, 1, 1, 1], 3));
+  g.setIndex([0, 1, 2, 2, 1, 3]);
+  const buffer = new THREE.InstancedInterleavedBuffer(segments, 6, 1);
+  g.setAttribute('instanceStart', new THREE.InterleavedBufferAttribute(buffer, 3, 0));
+  g.setAttribute('instanceEnd', new THREE.InterleavedBufferAttribute(buffer, 3, 3));
+  g.instanceCount = segments.length / 6;
+  return g;
+}
+
+// Anaglyph (thesis §4.5.2): red from the left eye, green and blue from the right, as
+// ComposeAnaglyph of lib/render does with the two eye images.
+export function makeAnaglyphMaterial(left, right) {
+  return new THREE.ShaderMaterial({
+    uniforms: { t_left: { value: left }, t_right: { value: right } },
+    vertexShader: /* glsl */ `
+varying vec2 v_uv;
+void main() { v_uv = uv; gl_Position = vec4(position.xy, 0.0, 1.0); }`,
+    fragmentShader: /* glsl */ `
+uniform sampler2D t_left;
+uniform sampler2D t_right;
+varying vec2 v_uv;
+void main() {
+  gl_FragColor = vec4(texture2D(t_left, v_uv).r, texture2D(t_right, v_uv).gb, 1.0);
+}`,
+    depthTest: false,
+    depthWrite: false,
+  });
+}
