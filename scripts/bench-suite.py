@@ -251,8 +251,9 @@ class Suite:
             cmd += ["--drc", drc]
         else:
             cmd += ["--no-draco"]
-        if objective:
-            cmd += ["--objective", objective]
+        # Always explicit: since session 2 the CLI's default is `--objective depth`, and the
+        # solver rows (Tables 1-2) must show the ratio solvers themselves.
+        cmd += ["--objective", objective or "ratio"]
         rec = {"mesh": mesh, "args": list(extra), "solver": solver, "objective": objective or "ratio",
                "draco": draco, "command": " ".join(
                    ["stereotoon", "bake", os.path.basename(self.mesh_path(mesh)), "-o", "out.glb",
