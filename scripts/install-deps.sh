@@ -2,6 +2,11 @@
 # Installs every Debian 12 package stereotoon needs to build and test, if it is missing.
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
 # chromium: the web viewer's browser test (tests/web, headless through playwright-core).
+# ccache: optional compiler cache (scripts/build.sh uses it when present).
+# libtinygltf-dev, libstb-dev: the glTF reader (docs/dependencies.md).
+# libopencv-calib3d-dev: the stereo-matcher depth model (StereoSGBM).
+# assimp-testmodels: Khronos glTF sample files used as test data only.
+# bazel-bootstrap, nginx-light: the Bazel rules' example workspace and its remote-cache test.
 # Usage: scripts/install-deps.sh [--with-bench]   (--with-bench: also OpenCV, which only the
 # EDT benchmark uses as a reference)
 set -euo pipefail
@@ -18,6 +23,11 @@ PKGS=(
   libpng-dev zlib1g-dev
   clang libclang-rt-14-dev
   chromium
+  ccache
+  libtinygltf-dev libstb-dev
+  libopencv-calib3d-dev
+  assimp-testmodels
+  bazel-bootstrap nginx-light
 )
 if [ "${1:-}" = "--with-bench" ]; then PKGS+=(libopencv-dev); fi
 
