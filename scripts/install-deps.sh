@@ -6,7 +6,8 @@
 # libtinygltf-dev, libstb-dev: the glTF reader (docs/dependencies.md).
 # libopencv-calib3d-dev: the stereo-matcher depth model (StereoSGBM).
 # assimp-testmodels: Khronos glTF sample files used as test data only.
-# bazel-bootstrap, nginx-light: the Bazel rules' example workspace and its remote-cache test.
+# bazel-bootstrap, nginx-light, strace: the Bazel rules' example workspace, its remote-cache test
+# and that test's undeclared-read check.
 # Usage: scripts/install-deps.sh [--with-bench]   (--with-bench: also OpenCV, which only the
 # EDT benchmark uses as a reference)
 set -euo pipefail
@@ -27,7 +28,7 @@ PKGS=(
   libtinygltf-dev libstb-dev
   libopencv-calib3d-dev
   assimp-testmodels
-  bazel-bootstrap nginx-light
+  bazel-bootstrap nginx-light strace
 )
 if [ "${1:-}" = "--with-bench" ]; then PKGS+=(libopencv-dev); fi
 

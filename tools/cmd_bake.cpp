@@ -40,6 +40,7 @@ struct BakeSettings {
   std::string cache;
   int jobs = 1;
   bool fail_fast = false;
+  bool timings = true;  // --no-timings: reports without wall-clock times (reproducible bytes)
   AnalysisSettings analysis;
   BakeWriteOptions write;
 };
@@ -110,6 +111,15 @@ std::string OptionsKey(const BakeSettings& s) {
   return k.str();
 }
 
+// Removes the wall-clock measurements from a report entry (timings_s, the objective search's
+// time_*), leaving bytes that depend only on the inputs and options (build caches, Bazel).
+void StripTimings(nlohmann::json* j) {
+  if (j->is_object())
+    for (const char* k : {"timings_s", "time_search", "time_check"}) j->erase(k);
+  if (j->is_structured())
+    for (auto it = j->begin(); it != j->end(); ++it) StripTimings(&it.value());
+}
+
 // Bakes one input; fills `report` (the input's entry). Returns an exit code.
 int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, const Io& io,
             nlohmann::json* report, const std::string& counter = "") {
@@ -150,6 +160,7 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
         (*report)["path"] = job.input;
         (*report)["output"] = job.glb;
         (*report)["cache"] = "hit";
+        if (!s.timings) StripTimings(report);
         io.Info(job.input + ": cache hit -> " + job.glb);
         return 0;
       }
@@ -192,6 +203,7 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
     return io.Fail(w);
   }
   *report = InputReportJson(*a, o, job.input, job.glb, encode_s, Since(t0));
+  if (!s.timings) StripTimings(report);
   const StageTimings& t = a->timings;
   char line[512];
   std::snprintf(line, sizeof line,
@@ -407,6 +419,8 @@ Registrar reg(
       sub.add_option("-j,--jobs", s->jobs, "inputs baked at once (child processes)")
           ->capture_default_str();
       sub.add_flag("--fail-fast", s->fail_fast, "stop at the first input that fails");
+      sub.add_flag("!--no-timings", s->timings,
+                   "report without wall-clock timings (same bytes on every run; build caches)");
       AddAnalysisOptions(sub, s->analysis);
       sub.add_flag("!--no-draco", s->write.draco,
                    "write the .glb uncompressed (same asset, for validators)");

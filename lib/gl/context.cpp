@@ -35,6 +35,12 @@ Result<std::unique_ptr<Context>> Context::Create() {
   };
   c->renderer_ = str(GL_RENDERER);
   c->version_ = str(GL_VERSION);
+  // Only llvmpipe is known to give the same bytes everywhere (GALLIUM_DRIVER and friends could
+  // select another rasterizer): refuse rather than bake different assets (docs/pipeline.md).
+  if (c->renderer_.find("llvmpipe") == std::string::npos)
+    return ProcessingError("OSMesa renderer is '" + c->renderer_ +
+                           "', stereotoon needs llvmpipe: unset GALLIUM_DRIVER / "
+                           "MESA_LOADER_DRIVER_OVERRIDE");
   GLint major = 0, minor = 0;
   glGetIntegerv(GL_MAJOR_VERSION, &major);
   glGetIntegerv(GL_MINOR_VERSION, &minor);

@@ -109,6 +109,30 @@ TEST_F(CliBake, ByteIdenticalAcrossRunsAndThreadCounts) {
   EXPECT_EQ(Slurp(ad), Slurp(cd));
 }
 
+// --no-timings (build caches, bazel/defs.bzl): the report loses its wall-clock fields and is
+// then the same bytes on every run and thread count; without the flag they are there.
+TEST_F(CliBake, NoTimingsReportIsByteIdentical) {
+  const fs::path glb = dir_ / "spot.glb", report = dir_ / "r.json";
+  std::string first;
+  for (const char* threads : {"1", "2"}) {
+    ASSERT_EQ(test::RunCli({"bake", mesh_.string(), "-o", glb.string(), "--report", report.string(),
+                            "--no-timings", "--threads", threads, "--size", "128x128", "-q"})
+                  .code,
+              0);
+    const std::string r = Slurp(report);
+    EXPECT_EQ(r.find("timings_s"), std::string::npos);
+    EXPECT_EQ(r.find("time_search"), std::string::npos);
+    EXPECT_NE(r.find("\"keyframes\""), std::string::npos);
+    if (first.empty()) first = r;
+    EXPECT_EQ(r, first) << "threads " << threads;
+  }
+  ASSERT_EQ(test::RunCli({"bake", mesh_.string(), "-o", glb.string(), "--report", report.string(),
+                          "--size", "128x128", "-q"})
+                .code,
+            0);
+  EXPECT_NE(Slurp(report).find("timings_s"), std::string::npos);
+}
+
 TEST_F(CliBake, NoDracoAndLosslessAreReadable) {
   for (const char* flag : {"--no-draco", "--lossless"}) {
     const fs::path p = dir_ / "x.glb";

@@ -1,0 +1,310 @@
+#!/usr/bin/env bash
+# The Bazel rules end to end (issue 24; docs/pipeline.md "Bazel"):
+#   remote_cache_test.sh STEREOTOON_BIN SOURCE_DIR
+# 1. nginx with WebDAV PUT on a free 127.0.0.1 port is the shared HTTP cache (Bazel's protocol:
+#    GET/PUT /ac/<hash> and /cas/<hash>); its config and root live in this test's temp dir.
+# 2. "Machine A": a fresh copy of the example workspace (tests/bazel/example, plus knot1 and
+#    homer from ../shared when present) with its own output base cooks every asset (N actions).
+# 3. "Machine B": another fresh copy in another folder, another output base: the same targets
+#    with 0 bake actions executed (all remote cache hits) and byte-identical outputs.
+# 4. B changes one option of one asset, then one input mesh: each time exactly that asset is
+#    re-cooked; A then picks B's new results from the cache without cooking.
+# 5. Hermeticity: every bake ran in linux-sandbox (or processwrapper-sandbox where this machine
+#    cannot run it; reported) with no network; under strace the tool opens nothing but its
+#    declared inputs and outputs besides system files; a direct bake outside Bazel (other
+#    folder, absolute paths, 2 threads) gives the same .glb bytes.
+# Exit 77 (CTest SKIP) when bazel or nginx is missing, unless CI=true (then it fails).
+set -euo pipefail
+BIN=$(readlink -f "$1")
+SRC=$(cd "$2" && pwd)
+
+need() {
+  if ! command -v "$1" >/dev/null 2>&1; then
+    if [ "${CI:-}" = "true" ]; then
+      echo "FAIL: $1 is not installed (scripts/install-deps.sh installs it)"; exit 1
+    fi
+    echo "SKIP: $1 is not installed (scripts/install-deps.sh installs it)"; exit 77
+  fi
+}
+need bazel
+need nginx
+need python3
+NGINX=$(command -v nginx)
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/stereotoon-bazel.XXXXXX")
+NGINX_PID=""
+EXAMPLE=tests/bazel/example
+cleanup() {
+  local m
+  for m in a b; do
+    if [ -e "$WORK/ob_$m/server" ] && [ -d "$WORK/$m/$EXAMPLE" ]; then
+      (cd "$WORK/$m/$EXAMPLE" && bazel --output_base="$WORK/ob_$m" shutdown >/dev/null 2>&1) || true
+    fi
+  done
+  if [ -n "$NGINX_PID" ]; then kill "$NGINX_PID" 2>/dev/null || true; wait "$NGINX_PID" 2>/dev/null || true; fi
+  chmod -R u+w "$WORK" 2>/dev/null || true
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+T0=$(date +%s)
+step() { echo "== [$(( $(date +%s) - T0 )) s] $*"; }
+
+# --- the cache server -------------------------------------------------------------------
+PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+mkdir -p "$WORK/nginx/root" "$WORK/nginx/tmp" "$WORK/nginx/logs"
+USER_LINE=""
+# As root nginx would hand the requests to "nobody", who cannot write into a private temp dir.
+if [ "$(id -u)" -eq 0 ]; then USER_LINE="user root root;"; fi
+cat > "$WORK/nginx/nginx.conf" <<EOF
+$USER_LINE
+daemon off;
+worker_processes 1;
+pid $WORK/nginx/nginx.pid;
+error_log $WORK/nginx/logs/error.log;
+events { worker_connections 128; }
+http {
+  access_log $WORK/nginx/logs/access.log;
+  client_body_temp_path $WORK/nginx/tmp;
+  proxy_temp_path $WORK/nginx/tmp;
+  fastcgi_temp_path $WORK/nginx/tmp;
+  uwsgi_temp_path $WORK/nginx/tmp;
+  scgi_temp_path $WORK/nginx/tmp;
+  server {
+    listen 127.0.0.1:$PORT;
+    root $WORK/nginx/root;
+    client_max_body_size 0;
+    location / {
+      dav_methods PUT;
+      create_full_put_path on;
+      dav_access user:rw;
+    }
+  }
+}
+EOF
+step "nginx (WebDAV) on 127.0.0.1:$PORT"
+"$NGINX" -p "$WORK/nginx" -c "$WORK/nginx/nginx.conf" -e "$WORK/nginx/logs/error.log" \
+  > "$WORK/nginx/logs/stdout.log" 2>&1 &
+NGINX_PID=$!
+for _ in $(seq 50); do
+  if (exec 3<>"/dev/tcp/127.0.0.1/$PORT") 2>/dev/null; then break; fi
+  kill -0 "$NGINX_PID" 2>/dev/null || { cat "$WORK/nginx/logs/"*; fail "nginx did not start"; }
+  sleep 0.1
+done
+CACHE=http://127.0.0.1:$PORT
+
+# --- two checkouts ----------------------------------------------------------------------
+# The example refers to ../../../bazel and ../../../assets: copy those with the same layout.
+checkout() {
+  local dst=$1
+  mkdir -p "$dst/tests/bazel"
+  cp -a "$SRC/bazel" "$SRC/assets" "$dst/"
+  cp -a "$SRC/tests/bazel/example" "$dst/tests/bazel/"
+  rm -f "$dst/tests/bazel/example"/bazel-*
+  local shared="$SRC/../shared/assets/meshes"
+  if [ -d "$shared" ]; then
+    cp "$shared/knot1.obj" "$dst/tests/bazel/example/assets/models/"
+  fi
+}
+checkout "$WORK/a"
+checkout "$WORK/b"
+N=$(ls "$WORK/a/$EXAMPLE/assets/models" | grep -c '\.obj$')
+N=$((N + 1))  # + spot_keyframes
+echo "assets: $N ($(ls "$WORK/a/$EXAMPLE/assets/models" | tr '\n' ' '))"
+
+# One Bazel server per output base, reused for every build there, shut down at the end.
+bz() {  # bz MACHINE LOGNAME bazel-args...
+  local m=$1 log=$2
+  shift 2
+  (cd "$WORK/$m/$EXAMPLE" &&
+    STEREOTOON_BIN="$BIN" bazel --output_base="$WORK/ob_$m" --max_idle_secs=120 "$@")
+}
+
+# Machine B starts its server and loads the workspace while A cooks (no bake: --nobuild), so
+# that the two JVM start-ups overlap the cooking instead of adding to the wall time.
+bz b warm build --nobuild //assets:all --color=no --curses=no > "$WORK/b_warm.log" 2>&1 &
+WARM_PID=$!
+
+step "probe linux-sandbox"
+INSTALL_BASE=$(bz a probe info install_base 2>/dev/null)
+STRATEGY=processwrapper-sandbox
+if "$INSTALL_BASE/linux-sandbox" -N -- /bin/true >/dev/null 2>&1; then
+  STRATEGY=linux-sandbox
+else
+  echo "NOTE: linux-sandbox cannot run here (needs user or mount namespaces); using" \
+    "processwrapper-sandbox: still only declared inputs in the action's folder"
+fi
+echo "spawn strategy: $STRATEGY"
+
+build() {  # build MACHINE NAME [extra args]: builds //assets:all, exec log in $WORK/NAME.json
+  local m=$1 name=$2
+  shift 2
+  if ! bz "$m" "$name" build //assets:all --remote_cache="$CACHE" --spawn_strategy="$STRATEGY" \
+    --execution_log_json_file="$WORK/$name.json" --color=no --curses=no "$@" \
+    > "$WORK/$name.log" 2>&1; then
+    cat "$WORK/$name.log"
+    fail "bazel build on machine $m ($name) failed"
+  fi
+  grep -E "processes|Elapsed" "$WORK/$name.log" | sed "s/^/  $name: /"
+}
+
+# Bake spawns of an execution log: "executed hits target,target,..." (executed ones listed).
+spawns() {
+  python3 - "$1" <<'EOF'
+import json, sys
+text = open(sys.argv[1]).read()
+dec, i, executed, hits, runners = json.JSONDecoder(), 0, [], 0, set()
+while True:
+    while i < len(text) and text[i].isspace():
+        i += 1
+    if i >= len(text):
+        break
+    e, i = dec.raw_decode(text, i)
+    if e.get("mnemonic") != "StereotoonBake":
+        continue
+    if e.get("remoteCacheHit"):
+        hits += 1
+    else:
+        executed.append(e.get("progressMessage", "?").replace("Cooking //assets:", ""))
+        runners.add(e.get("runner", "?"))
+print(len(executed), hits, ",".join(sorted(executed)) or "-", ",".join(sorted(runners)) or "-")
+EOF
+}
+expect() {  # expect LOG EXECUTED HITS [TARGETS]
+  read -r ex hi targets runners < <(spawns "$WORK/$1.json")
+  echo "  $1: $ex bake actions executed ($targets; runner $runners), $hi remote cache hits"
+  [ "$ex" -eq "$2" ] || fail "$1: $ex bake actions executed, expected $2"
+  [ "$hi" -eq "$3" ] || fail "$1: $hi remote cache hits, expected $3"
+  if [ -n "${4:-}" ]; then [ "$targets" = "$4" ] || fail "$1: cooked $targets, expected $4"; fi
+  if [ "$ex" -gt 0 ] && [ "$runners" != "$STRATEGY" ]; then fail "$1: ran with $runners"; fi
+}
+outputs() {  # sha256 of every output file of //assets, by path
+  (cd "$WORK/$1/$EXAMPLE/bazel-bin/assets" && find . -type f \( -name '*.glb' -o -name '*.drc' -o -name '*.json' \) \
+    | LC_ALL=C sort | xargs sha256sum)
+}
+
+step "machine A: cold cook"
+build a a1
+expect a1 "$N" 0
+outputs a > "$WORK/a1.sha"
+[ "$(grep -c '\.glb$' "$WORK/a1.sha")" -eq "$N" ] || { cat "$WORK/a1.sha"; fail "not $N .glb outputs"; }
+grep -q 'spot_keyframes.drc$' "$WORK/a1.sha" || fail "spot_keyframes.drc missing"
+grep -q '"timings_s"' "$WORK/a/$EXAMPLE/bazel-bin/assets/models/spot.report.json" &&
+  fail "the report carries wall-clock timings"
+grep -q "$WORK" "$WORK/a/$EXAMPLE/bazel-bin/assets/models/spot.report.json" &&
+  fail "the report carries an absolute path"
+ls "$WORK/nginx/root/ac" >/dev/null 2>&1 || fail "nothing was uploaded to the cache"
+
+step "machine B: same targets from the shared cache"
+wait "$WARM_PID" || { cat "$WORK/b_warm.log"; fail "machine B could not load the workspace"; }
+build b b1
+expect b1 0 "$N"
+outputs b > "$WORK/b1.sha"
+diff "$WORK/a1.sha" "$WORK/b1.sha" || fail "machine B's outputs differ from machine A's"
+
+step "machine B: one option of one asset changes"
+python3 - "$WORK/b/$EXAMPLE/assets/BUILD.bazel" <<'EOF'
+import sys
+p = sys.argv[1]
+s = open(p).read()
+old = 'views = "spot_views.json",\n    opts = ["--size", "256x256"],'
+assert old in s, "spot_keyframes block not found"
+open(p, "w").write(s.replace(old, old[:-2] + ', "--aggressiveness", "0.8"],'))
+EOF
+build b b2
+expect b2 1 0 spot_keyframes
+outputs b > "$WORK/b2.sha"
+[ "$(diff "$WORK/b1.sha" "$WORK/b2.sha" | grep -c '^>')" -ge 1 ] || fail "the option change left every output as it was"
+diff "$WORK/b1.sha" "$WORK/b2.sha" | grep '^[<>]' | grep -v spot_keyframes && fail "another asset changed"
+
+step "machine B: one input mesh changes"
+echo "# edited" >> "$WORK/b/$EXAMPLE/assets/models/trefoil.obj"
+build b b3
+expect b3 1 0 models/trefoil
+
+step "machine A: the same edits come from the cache"
+cp "$WORK/b/$EXAMPLE/assets/BUILD.bazel" "$WORK/a/$EXAMPLE/assets/BUILD.bazel"
+cp "$WORK/b/$EXAMPLE/assets/models/trefoil.obj" "$WORK/a/$EXAMPLE/assets/models/trefoil.obj"
+build a a2
+expect a2 0 2
+outputs a > "$WORK/a2.sha"
+outputs b > "$WORK/b3.sha"
+diff "$WORK/a2.sha" "$WORK/b3.sha" || fail "A and B differ after the same edits"
+
+step "hermeticity: the same bytes outside Bazel, other folder, absolute paths, 2 threads"
+mkdir -p "$WORK/direct"
+(cd "$WORK/direct" && "$BIN" bake "$WORK/a/$EXAMPLE/assets/models/trefoil.obj" \
+  -o "$WORK/direct/trefoil.glb" --threads 2 -q --size 256x256)
+cmp "$WORK/direct/trefoil.glb" "$WORK/a/$EXAMPLE/bazel-bin/assets/models/trefoil.glb" ||
+  fail "the .glb baked outside Bazel differs"
+
+if command -v strace >/dev/null 2>&1; then
+  step "hermeticity: files the bake action opens (strace), with the action's own command and env"
+  # Replay the logged spawn of models/trefoil in a folder holding only its declared inputs.
+  python3 - "$WORK/b3.json" "$WORK/b/$EXAMPLE" "$WORK/replay" > "$WORK/replay.sh" <<'EOF'
+import json, os, shlex, sys
+text, i, dec = open(sys.argv[1]).read(), 0, json.JSONDecoder()
+execroot = os.path.realpath(os.path.join(sys.argv[2], "bazel-" + os.path.basename(sys.argv[2])))
+while True:
+    while i < len(text) and text[i].isspace():
+        i += 1
+    e, i = dec.raw_decode(text, i)
+    if e.get("mnemonic") == "StereotoonBake":
+        break
+root = sys.argv[3]
+print("set -e; mkdir -p %s" % shlex.quote(root))
+for inp in e["inputs"]:
+    dst = os.path.join(root, inp["path"])
+    src = os.path.join(execroot, inp["path"])
+    print("mkdir -p %s && cp -L %s %s" % (shlex.quote(os.path.dirname(dst)), shlex.quote(src), shlex.quote(dst)))
+for out in e["listedOutputs"]:
+    print("mkdir -p %s" % shlex.quote(os.path.dirname(os.path.join(root, out))))
+print("printf '%%s\\n' %s > %s/declared.txt" % (" ".join(shlex.quote(p["path"]) for p in e["inputs"]) + " " + " ".join(shlex.quote(o) for o in e["listedOutputs"]), shlex.quote(root)))
+env = " ".join(shlex.quote(v["name"] + "=" + v["value"]) for v in e["environmentVariables"])
+print("cd %s && env -i %s strace -f -qq -s 4096 -e trace=%%file -o %s/trace.txt %s" % (shlex.quote(root), env, shlex.quote(root), " ".join(shlex.quote(a) for a in e["commandArgs"])))
+EOF
+  bash "$WORK/replay.sh" > "$WORK/replay.log" 2>&1 || { cat "$WORK/replay.log"; fail "the replayed action failed"; }
+  # Opens/stats (also failed ones) of paths outside the system folders must be declared files.
+  python3 - "$WORK/replay" <<'EOF'
+import os, re, sys
+root = sys.argv[1]
+declared = set(open(root + "/declared.txt").read().split())
+system = ("/usr/", "/lib", "/etc/", "/proc/", "/sys/", "/dev/", "/bin/", "/sbin/")
+
+
+def declared_path(p):
+    for d in declared:
+        base, name = os.path.split(d)
+        if p == d or d.startswith(p + "/"):  # the file or a folder on its way
+            return True
+        if os.path.dirname(p) == base and (name + ".tmp.") in os.path.basename(p):
+            return True  # the atomic writer's temp file beside an output
+    return False
+
+
+seen, bad = set(), set()
+for line in open(root + "/trace.txt"):
+    m = re.search(r'^\d+\s+(\w+)\((?:AT_FDCWD, |\d+, )?"([^"]*)"', line)
+    if not m:
+        continue  # failed lookups count too: a missing undeclared file is still a dependency
+    call, path = m.groups()
+    if path.startswith(root + "/"):
+        path = path[len(root) + 1:]
+    if path in ("", ".", "/", root) or root.startswith(path + "/") or path.startswith(system) or \
+            path in ("/proc", "/sys", "/etc", "/usr", "/dev"):
+        if path.startswith("/etc/"):
+            seen.add(path)
+        continue
+    if path.startswith("/") or not declared_path(path):
+        bad.add("%s %s" % (call, path))
+print("  system config read:", " ".join(sorted(seen)) or "none")
+if bad:
+    print("FAIL: the bake touched undeclared paths:\n  " + "\n  ".join(sorted(bad)))
+    sys.exit(1)
+print("  every other path it touched is a declared input or output")
+EOF
+else
+  echo "NOTE: strace not installed: the undeclared-read check is skipped (the sandbox still ran)"
+fi
+
+step "done: remote cache test passed ($N assets)"
