@@ -15,19 +15,30 @@
 // (zero on the convergence plane, crossed (< 0) in front of it, uncrossed (> 0) behind).
 
 #include <Eigen/Core>
+#include <optional>
+#include <string>
 
 #include "mesh/mesh.h"
 
 namespace st {
 
 // One keyframe of the views file (interfaces.md "Views file"). Positions in world units.
+// The animation a keyframe poses (views file `"animation": NAME_OR_INDEX`, docs/views.md):
+// by name when `name` is non-empty, else by index. Resolved against the asset when it is
+// loaded (a keyframe naming a missing animation is an input error there).
+struct AnimationRef {
+  std::string name;
+  int index = -1;
+};
+
 struct Keyframe {
-  double time = 0.0;
+  double time = 0.0;  // seconds; with `animation`, the animation clock's time
   Eigen::Vector3d eye = Eigen::Vector3d(0, 0, 3);
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitY();
   double fov_y_deg = 40.0;
   Eigen::Vector3d light = Eigen::Vector3d(0, 0, 3);  // starting light position
+  std::optional<AnimationRef> animation;              // none: the rest pose
 };
 
 // A perspective camera with near/far planes. Build it with MakeCamera.

@@ -69,6 +69,30 @@ struct Parser {
     return Status::Ok();
   }
 
+  // `"animation": "Walk"` or a non-negative integer index.
+  Status Animation(const json& obj, const std::string& where,
+                   std::optional<AnimationRef>& out) const {
+    auto it = obj.find("animation");
+    if (it == obj.end()) return Status::Ok();
+    AnimationRef ref;
+    if (it->is_string()) {
+      ref.name = it->get<std::string>();
+      if (ref.name.empty())
+        return Error(where + ".animation", "is an empty name",
+                     "give the animation's name or its index in the asset");
+    } else if (it->is_number_integer() && it->get<long long>() >= 0 &&
+               it->get<long long>() <= 1000000) {
+      ref.index = static_cast<int>(it->get<long long>());
+    } else {
+      return Error(where + ".animation",
+                   "expected an animation name or a non-negative integer index, got " +
+                       (it->is_number() ? it->dump() : TypeName(*it)),
+                   "write \"animation\": \"Walk\" or \"animation\": 0");
+    }
+    out = ref;
+    return Status::Ok();
+  }
+
   void WarnUnknown(const json& obj, const std::set<std::string>& known,
                    const std::string& where) const {
     for (auto it = obj.begin(); it != obj.end(); ++it)
@@ -125,7 +149,7 @@ Result<Views> ParseViews(std::string_view text, const std::string& source, const
   if (!root.is_object())
     return p.Error("top level", "expected a JSON object, got " + TypeName(root),
                    "write { \"keyframes\": [ ... ] }");
-  p.WarnUnknown(root, {"ipd", "convergence", "keyframes"}, "top level");
+  p.WarnUnknown(root, {"ipd", "convergence", "keyframes", "camera"}, "top level");
   if (Status s = p.Number(root, "ipd", "top level", v.ipd, false); !s.ok()) return s;
   if (v.ipd < 0) return p.Error("ipd", "is negative", "give the eye distance in world units, >= 0");
   if (root.contains("convergence")) {
@@ -135,6 +159,16 @@ Result<Views> ParseViews(std::string_view text, const std::string& source, const
       return p.Error("convergence", "must be > 0 (distance to the zero-disparity plane)",
                      "give a positive distance in world units, or omit it");
     v.convergence = c;
+  }
+  // A camera given once for every keyframe that has none of its own (field by field).
+  static const json kNoCamera = json::object();
+  const json* camera = &kNoCamera;
+  if (auto c = root.find("camera"); c != root.end()) {
+    if (!c->is_object())
+      return p.Error("camera", "expected an object, got " + TypeName(*c),
+                     "write \"camera\": { \"eye\": [...], \"target\": [...] }");
+    p.WarnUnknown(*c, {"eye", "target", "up", "fov_y_deg"}, "camera");
+    camera = &*c;
   }
   auto kfs = root.find("keyframes");
   if (kfs == root.end())
@@ -151,14 +185,25 @@ Result<Views> ParseViews(std::string_view text, const std::string& source, const
     if (!kj.is_object())
       return p.Error(where, "expected an object, got " + TypeName(kj),
                      "write { \"eye\": [...], \"target\": [...] }");
-    p.WarnUnknown(kj, {"time", "eye", "target", "up", "fov_y_deg", "light"}, where);
+    p.WarnUnknown(kj, {"time", "eye", "target", "up", "fov_y_deg", "light", "animation"}, where);
     Keyframe k;
     k.time = 0;
     if (Status s = p.Number(kj, "time", where, k.time, kfs->size() > 1); !s.ok()) return s;
-    if (Status s = p.Vec3(kj, "eye", where, k.eye, true); !s.ok()) return s;
-    if (Status s = p.Vec3(kj, "target", where, k.target, true); !s.ok()) return s;
-    if (Status s = p.Vec3(kj, "up", where, k.up, false); !s.ok()) return s;
-    if (Status s = p.Number(kj, "fov_y_deg", where, k.fov_y_deg, false); !s.ok()) return s;
+    // Each camera field from the keyframe, else from the top-level camera.
+    auto from = [&](const char* key) -> std::pair<const json*, std::string> {
+      if (kj.contains(key) || !camera->contains(key)) return {&kj, where};
+      return {camera, "camera"};
+    };
+    for (const char* key : {"eye", "target", "up"}) {
+      auto [obj, at] = from(key);
+      Eigen::Vector3d& out = key[0] == 'e' ? k.eye : key[0] == 't' ? k.target : k.up;
+      if (Status s = p.Vec3(*obj, key, at, out, key[0] != 'u'); !s.ok()) return s;
+    }
+    {
+      auto [obj, at] = from("fov_y_deg");
+      if (Status s = p.Number(*obj, "fov_y_deg", at, k.fov_y_deg, false); !s.ok()) return s;
+    }
+    if (Status s = p.Animation(kj, where, k.animation); !s.ok()) return s;
     k.light = k.eye;
     if (Status s = p.Vec3(kj, "light", where, k.light, false); !s.ok()) return s;
 

@@ -5,8 +5,11 @@
 //     "keyframes": [ { "time": 0.0, "eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 1, 0],
 //                      "fov_y_deg": 40, "light": [0, 0, 3] } ] }
 //
-// Required per keyframe: `eye`, `target`; `time` too when there is more than one keyframe
-// (times strictly increasing). Defaults: up +Y, fov_y_deg 40, light = eye (front light,
+// Required per keyframe: `eye`, `target` (or a top-level `"camera": {eye, target, up,
+// fov_y_deg}` that every keyframe takes each missing field from); `time` too when there is
+// more than one keyframe (times strictly increasing). A keyframe may name an animation
+// (`"animation": "Walk"` or its index): its time is then that animation's clock, and the
+// keyframe analyses the pose at that time; without it the keyframe is the rest pose. Defaults: up +Y, fov_y_deg 40, light = eye (front light,
 // thesis §5.0.3), ipd = 0.06 × the mesh's bounding-sphere radius, convergence = |eye − target|
 // of each keyframe. Unknown keys are reported as warnings (a typo would otherwise silently
 // fall back to a default).

@@ -118,6 +118,53 @@ TEST(ViewsFile, WarnsAboutUnknownKeys) {
   EXPECT_EQ(v->keyframes[0].fov_y_deg, 40);
 }
 
+TEST(ViewsFile, TopLevelCameraFillsKeyframesFieldByField) {
+  Result<Views> v = Parse(R"({
+    "camera": { "eye": [0, 0, 4], "target": [0, 1, 0], "fov_y_deg": 30 },
+    "keyframes": [ { "time": 0, "animation": "Walk" },
+                   { "time": 0.5, "animation": 1, "eye": [4, 0, 0], "light": [0, 5, 0] } ] })");
+  ASSERT_TRUE(v.ok()) << v.status().message();
+  EXPECT_TRUE(v->warnings.empty());
+  const Keyframe& a = v->keyframes[0];
+  EXPECT_EQ(a.eye, Eigen::Vector3d(0, 0, 4));
+  EXPECT_EQ(a.target, Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(a.fov_y_deg, 30);
+  EXPECT_EQ(a.light, a.eye);  // front light of the camera it took
+  ASSERT_TRUE(a.animation.has_value());
+  EXPECT_EQ(a.animation->name, "Walk");
+  const Keyframe& b = v->keyframes[1];
+  EXPECT_EQ(b.eye, Eigen::Vector3d(4, 0, 0));     // its own
+  EXPECT_EQ(b.target, Eigen::Vector3d(0, 1, 0));  // the camera's
+  EXPECT_EQ(b.light, Eigen::Vector3d(0, 5, 0));
+  ASSERT_TRUE(b.animation.has_value());
+  EXPECT_TRUE(b.animation->name.empty());
+  EXPECT_EQ(b.animation->index, 1);
+}
+
+TEST(ViewsFile, KeyframesWithoutAnimationAreTheRestPose) {
+  Result<Views> v = Parse(R"({ "keyframes": [ { "eye": [0,0,3], "target": [0,0,0] } ] })");
+  ASSERT_TRUE(v.ok());
+  EXPECT_FALSE(v->keyframes[0].animation.has_value());
+}
+
+TEST(ViewsFile, RejectsBadCamerasAndAnimations) {
+  ExpectError(R"({ "camera": [0, 0, 3], "keyframes": [ { "eye": [0,0,3], "target": [0,0,0] } ] })",
+              {"camera", "expected an object"});
+  ExpectError(R"({ "camera": { "eye": [0, 0] }, "keyframes": [ { "target": [0,0,0] } ] })",
+              {"camera.eye", "3 numbers"});
+  ExpectError(R"({ "camera": { "eye": [0, 0, 3] }, "keyframes": [ { "time": 0 } ] })",
+              {"keyframes[0]", "target"});
+  const std::string kf = R"("eye": [0,0,3], "target": [0,0,0])";
+  ExpectError("{ \"keyframes\": [ { " + kf + ", \"animation\": -1 } ] }",
+              {"keyframes[0].animation", "non-negative"});
+  ExpectError("{ \"keyframes\": [ { " + kf + ", \"animation\": 1.5 } ] }",
+              {"keyframes[0].animation"});
+  ExpectError("{ \"keyframes\": [ { " + kf + ", \"animation\": true } ] }",
+              {"keyframes[0].animation"});
+  ExpectError("{ \"keyframes\": [ { " + kf + ", \"animation\": \"\" } ] }",
+              {"keyframes[0].animation", "empty"});
+}
+
 TEST(ViewsFile, LoadNamesTheMissingFile) {
   Result<Views> v = LoadViews("/nonexistent/views.json", UnitBounds());
   ASSERT_FALSE(v.ok());
