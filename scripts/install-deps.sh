@@ -2,6 +2,7 @@
 # Installs every Debian 12 package stereotoon needs to build and test, if it is missing.
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
 # chromium: the web viewer's browser test (tests/web, headless through playwright-core).
+# libgif-dev: animated GIF previews (render --frames).
 # ccache: optional compiler cache (scripts/build.sh uses it when present).
 # libtinygltf-dev, libstb-dev: the glTF reader (docs/dependencies.md).
 # libopencv-calib3d-dev: the stereo-matcher depth model (StereoSGBM).
@@ -21,7 +22,7 @@ PKGS=(
   libdraco-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpng-dev zlib1g-dev
+  libpng-dev zlib1g-dev libgif-dev
   clang libclang-rt-14-dev
   chromium
   ccache

@@ -1,3 +1,4 @@
 find_package(PNG REQUIRED)
-add_library(st_image STATIC png_io.cpp pfm_io.cpp)
-target_link_libraries(st_image PUBLIC st_core PRIVATE PNG::PNG)
+find_package(GIF 5 REQUIRED)  # giflib (Debian's libgif-dev): animated previews
+add_library(st_image STATIC png_io.cpp pfm_io.cpp gif_io.cpp)
+target_link_libraries(st_image PUBLIC st_core PRIVATE PNG::PNG GIF::GIF)
