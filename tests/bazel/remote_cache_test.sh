@@ -191,8 +191,10 @@ outputs a > "$WORK/a1.sha"
 grep -q 'spot_keyframes.drc$' "$WORK/a1.sha" || fail "spot_keyframes.drc missing"
 grep -q '"timings_s"' "$WORK/a/$EXAMPLE/bazel-bin/assets/models/spot.report.json" &&
   fail "the report carries wall-clock timings"
-grep -q "$WORK" "$WORK/a/$EXAMPLE/bazel-bin/assets/models/spot.report.json" &&
-  fail "the report carries an absolute path"
+# No absolute path of the workspace, the output base or the tool in any output.
+if grep -rlaF -e "$WORK" -e "$(dirname "$BIN")" "$WORK/a/$EXAMPLE/bazel-bin/assets/"; then
+  fail "an output names an absolute path"
+fi
 ls "$WORK/nginx/root/ac" >/dev/null 2>&1 || fail "nothing was uploaded to the cache"
 
 step "machine B: same targets from the shared cache"
@@ -231,6 +233,24 @@ outputs a > "$WORK/a2.sha"
 outputs b > "$WORK/b3.sha"
 diff "$WORK/a2.sha" "$WORK/b3.sha" || fail "A and B differ after the same edits"
 
+step "the rules refuse what would escape Bazel: file options in opts, clashing asset names"
+BAD=$WORK/b/$EXAMPLE
+mkdir -p "$BAD/bad_opts" "$BAD/bad_folder"
+touch "$BAD/bad_opts/m.obj" "$BAD/bad_folder/m.obj" "$BAD/bad_folder/m.ply"
+printf '%s\n' 'load("@stereotoon_rules//:defs.bzl", "stereotoon_bake")' \
+  'stereotoon_bake(name = "m", src = "m.obj", opts = ["--cache", "/var/cache/x"])' \
+  > "$BAD/bad_opts/BUILD.bazel"
+printf '%s\n' 'load("@stereotoon_rules//:defs.bzl", "stereotoon_bake_folder")' \
+  'stereotoon_bake_folder(name = "all_meshes", srcs = ["m.obj", "m.ply"])' \
+  > "$BAD/bad_folder/BUILD.bazel"
+for t in "bad_opts:m|opts must not contain --cache" "bad_folder:all_meshes|both give the target m"; do
+  if bz b bad build --nobuild "//${t%%|*}" --color=no --curses=no > "$WORK/bad.log" 2>&1; then
+    fail "//${t%%|*} was accepted"
+  fi
+  grep -q "${t#*|}" "$WORK/bad.log" || { cat "$WORK/bad.log"; fail "//${t%%|*}: no clear message"; }
+  echo "  //${t%%|*} refused: $(grep -o "${t#*|}.*" "$WORK/bad.log" | head -1)"
+done
+
 step "hermeticity: the same bytes outside Bazel, other folder, absolute paths, 2 threads"
 mkdir -p "$WORK/direct"
 (cd "$WORK/direct" && "$BIN" bake "$WORK/a/$EXAMPLE/assets/models/trefoil.obj" \
@@ -265,10 +285,10 @@ print("cd %s && env -i %s strace -f -qq -s 4096 -e trace=%%file -o %s/trace.txt 
 EOF
   bash "$WORK/replay.sh" > "$WORK/replay.log" 2>&1 || { cat "$WORK/replay.log"; fail "the replayed action failed"; }
   # Opens/stats (also failed ones) of paths outside the system folders must be declared files.
-  python3 - "$WORK/replay" <<'EOF'
+  cat > "$WORK/check_trace.py" <<'EOF'
 import os, re, sys
 root = sys.argv[1]
-declared = set(open(root + "/declared.txt").read().split())
+declared = set(open(sys.argv[2]).read().split())
 system = ("/usr/", "/lib", "/etc/", "/proc/", "/sys/", "/dev/", "/bin/", "/sbin/")
 
 
@@ -303,6 +323,13 @@ if bad:
     sys.exit(1)
 print("  every other path it touched is a declared input or output")
 EOF
+  python3 "$WORK/check_trace.py" "$WORK/replay" "$WORK/replay/declared.txt"
+  # The check can fail: with the mesh left out of the declared list it must object.
+  grep -v 'trefoil.obj$' "$WORK/replay/declared.txt" > "$WORK/replay/declared_less.txt"
+  if python3 "$WORK/check_trace.py" "$WORK/replay" "$WORK/replay/declared_less.txt" > "$WORK/check_less.log"; then
+    fail "the trace check accepted an undeclared read of the mesh"
+  fi
+  grep -q "trefoil.obj" "$WORK/check_less.log" || fail "the trace check did not name the mesh"
 else
   echo "NOTE: strace not installed: the undeclared-read check is skipped (the sandbox still ran)"
 fi
