@@ -41,21 +41,7 @@ EOF
 done
 N=$(ls "$MESHES"/*.obj | wc -l)
 bz() { local m=$1; shift; (cd "$W/ws$m" && STEREOTOON_BIN="$BIN" bazel --output_base="$W/ob$m" --max_idle_secs=300 "$@"); }
-count() {  # executed and cache-hit bake spawns of an execution log
-  python3 - "$1" <<'EOF'
-import json, sys
-t, i, d, ex, hit = open(sys.argv[1]).read(), 0, json.JSONDecoder(), 0, 0
-while True:
-    while i < len(t) and t[i].isspace():
-        i += 1
-    if i >= len(t):
-        break
-    e, i = d.raw_decode(t, i)
-    if e.get("mnemonic") == "StereotoonBake":
-        hit, ex = (hit + 1, ex) if e.get("remoteCacheHit") else (hit, ex + 1)
-print(ex, hit)
-EOF
-}
+count() { python3 "$HERE/tests/bazel/bazel_log.py" summary "$1" | cut -d" " -f1-2; }  # executed hits
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 t=$(now); "$BIN" bake "$MESHES"/*.obj --out-dir "$W/local" -j 2 -q; LOCAL=$(secs "$t" "$(now)")

@@ -17,6 +17,7 @@
 set -euo pipefail
 BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
+HERE=$(cd "$(dirname "$0")" && pwd)  # bazel_log.py, check_trace.py
 
 need() {
   if ! command -v "$1" >/dev/null 2>&1; then
@@ -148,30 +149,8 @@ build() {  # build MACHINE NAME [extra args]: builds //assets:all, exec log in $
   grep -E "processes|Elapsed" "$WORK/$name.log" | sed "s/^/  $name: /"
 }
 
-# Bake spawns of an execution log: "executed hits target,target,..." (executed ones listed).
-spawns() {
-  python3 - "$1" <<'EOF'
-import json, sys
-text = open(sys.argv[1]).read()
-dec, i, executed, hits, runners = json.JSONDecoder(), 0, [], 0, set()
-while True:
-    while i < len(text) and text[i].isspace():
-        i += 1
-    if i >= len(text):
-        break
-    e, i = dec.raw_decode(text, i)
-    if e.get("mnemonic") != "StereotoonBake":
-        continue
-    if e.get("remoteCacheHit"):
-        hits += 1
-    else:
-        executed.append(e.get("progressMessage", "?").replace("Cooking //assets:", ""))
-        runners.add(e.get("runner", "?"))
-print(len(executed), hits, ",".join(sorted(executed)) or "-", ",".join(sorted(runners)) or "-")
-EOF
-}
 expect() {  # expect LOG EXECUTED HITS [TARGETS]
-  read -r ex hi targets runners < <(spawns "$WORK/$1.json")
+  read -r ex hi targets runners < <(python3 "$HERE/bazel_log.py" summary "$WORK/$1.json")
   echo "  $1: $ex bake actions executed ($targets; runner $runners), $hi remote cache hits"
   [ "$ex" -eq "$2" ] || fail "$1: $ex bake actions executed, expected $2"
   [ "$hi" -eq "$3" ] || fail "$1: $hi remote cache hits, expected $3"
@@ -261,72 +240,13 @@ cmp "$WORK/direct/trefoil.glb" "$WORK/a/$EXAMPLE/bazel-bin/assets/models/trefoil
 if command -v strace >/dev/null 2>&1; then
   step "hermeticity: files the bake action opens (strace), with the action's own command and env"
   # Replay the logged spawn of models/trefoil in a folder holding only its declared inputs.
-  python3 - "$WORK/b3.json" "$WORK/b/$EXAMPLE" "$WORK/replay" > "$WORK/replay.sh" <<'EOF'
-import json, os, shlex, sys
-text, i, dec = open(sys.argv[1]).read(), 0, json.JSONDecoder()
-execroot = os.path.realpath(os.path.join(sys.argv[2], "bazel-" + os.path.basename(sys.argv[2])))
-while True:
-    while i < len(text) and text[i].isspace():
-        i += 1
-    e, i = dec.raw_decode(text, i)
-    if e.get("mnemonic") == "StereotoonBake":
-        break
-root = sys.argv[3]
-print("set -e; mkdir -p %s" % shlex.quote(root))
-for inp in e["inputs"]:
-    dst = os.path.join(root, inp["path"])
-    src = os.path.join(execroot, inp["path"])
-    print("mkdir -p %s && cp -L %s %s" % (shlex.quote(os.path.dirname(dst)), shlex.quote(src), shlex.quote(dst)))
-for out in e["listedOutputs"]:
-    print("mkdir -p %s" % shlex.quote(os.path.dirname(os.path.join(root, out))))
-print("printf '%%s\\n' %s > %s/declared.txt" % (" ".join(shlex.quote(p["path"]) for p in e["inputs"]) + " " + " ".join(shlex.quote(o) for o in e["listedOutputs"]), shlex.quote(root)))
-env = " ".join(shlex.quote(v["name"] + "=" + v["value"]) for v in e["environmentVariables"])
-print("cd %s && env -i %s strace -f -qq -s 4096 -e trace=%%file -o %s/trace.txt %s" % (shlex.quote(root), env, shlex.quote(root), " ".join(shlex.quote(a) for a in e["commandArgs"])))
-EOF
+  python3 "$HERE/bazel_log.py" replay "$WORK/b3.json" "$WORK/b/$EXAMPLE" "$WORK/replay" > "$WORK/replay.sh"
   bash "$WORK/replay.sh" > "$WORK/replay.log" 2>&1 || { cat "$WORK/replay.log"; fail "the replayed action failed"; }
-  # Opens/stats (also failed ones) of paths outside the system folders must be declared files.
-  cat > "$WORK/check_trace.py" <<'EOF'
-import os, re, sys
-root = sys.argv[1]
-declared = set(open(sys.argv[2]).read().split())
-system = ("/usr/", "/lib", "/etc/", "/proc/", "/sys/", "/dev/", "/bin/", "/sbin/")
-
-
-def declared_path(p):
-    for d in declared:
-        base, name = os.path.split(d)
-        if p == d or d.startswith(p + "/"):  # the file or a folder on its way
-            return True
-        if os.path.dirname(p) == base and (name + ".tmp.") in os.path.basename(p):
-            return True  # the atomic writer's temp file beside an output
-    return False
-
-
-seen, bad = set(), set()
-for line in open(root + "/trace.txt"):
-    m = re.search(r'^\d+\s+(\w+)\((?:AT_FDCWD, |\d+, )?"([^"]*)"', line)
-    if not m:
-        continue  # failed lookups count too: a missing undeclared file is still a dependency
-    call, path = m.groups()
-    if path.startswith(root + "/"):
-        path = path[len(root) + 1:]
-    if path in ("", ".", "/", root) or root.startswith(path + "/") or path.startswith(system) or \
-            path in ("/proc", "/sys", "/etc", "/usr", "/dev"):
-        if path.startswith("/etc/"):
-            seen.add(path)
-        continue
-    if path.startswith("/") or not declared_path(path):
-        bad.add("%s %s" % (call, path))
-print("  system config read:", " ".join(sorted(seen)) or "none")
-if bad:
-    print("FAIL: the bake touched undeclared paths:\n  " + "\n  ".join(sorted(bad)))
-    sys.exit(1)
-print("  every other path it touched is a declared input or output")
-EOF
-  python3 "$WORK/check_trace.py" "$WORK/replay" "$WORK/replay/declared.txt"
+  # Opens, stats and failed lookups outside the system folders must be declared files.
+  python3 "$HERE/check_trace.py" "$WORK/replay" "$WORK/replay/declared.txt"
   # The check can fail: with the mesh left out of the declared list it must object.
   grep -v 'trefoil.obj$' "$WORK/replay/declared.txt" > "$WORK/replay/declared_less.txt"
-  if python3 "$WORK/check_trace.py" "$WORK/replay" "$WORK/replay/declared_less.txt" > "$WORK/check_less.log"; then
+  if python3 "$HERE/check_trace.py" "$WORK/replay" "$WORK/replay/declared_less.txt" > "$WORK/check_less.log"; then
     fail "the trace check accepted an undeclared read of the mesh"
   fi
   grep -q "trefoil.obj" "$WORK/check_less.log" || fail "the trace check did not name the mesh"
