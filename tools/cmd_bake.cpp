@@ -215,11 +215,14 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
   for (std::size_t k = 0; k < a->keyframes.size(); ++k) {
     const KeyframeAnalysis& ka = a->keyframes[k];
     std::snprintf(line, sizeof line,
-                  "keyframe %zu: %zu segments, in range %.2f -> %.2f (light) -> %.2f (offsets); "
+                  "keyframe %zu: %zu segments, in range %.2f -> %.2f (light) -> %.2f (offsets, "
+                  "%.2f of reachable); "
                   "depth MSE harmonic %.5f -> %.5f -> %.5f; %zu strokes, %zu contour segments",
                   k, ka.segments.count(), ka.light.in_range_initial, ka.light.in_range,
                   ka.offsets.ratio_offsets_default.empty() ? ka.light.in_range
                                                            : ka.offsets.in_range_offsets_default,
+                  ka.offsets.ratio_offsets_default.empty() ? ka.light.in_range
+                                                           : ka.offsets.in_range_offsets_reachable,
                   ka.depth_initial.mse_harmonic, ka.depth_light.mse_harmonic,
                   ka.depth_offsets.mse_harmonic, ka.strokes.strokes.size(),
                   ka.contours.contours.size());

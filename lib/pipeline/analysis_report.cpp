@@ -42,6 +42,37 @@ void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nloh
   }
 }
 
+namespace {
+
+// The offsets' diagnostics (compute_offsets.h): what they were solved for, how the smoothing
+// went, and every segment still out of range at the baked aggressiveness with its pixel and
+// visible-vertex counts (those under OffsetOptions::min_vertices cannot be reached).
+nlohmann::json OffsetsJson(const OffsetResult& r, const Segmentation& seg,
+                           const AnalysisOptions& o) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t s = 0; s < r.ratio_offsets_default.size(); ++s) {
+    const double x = r.ratio_offsets_default[s];
+    if (x >= o.light.ratio_lo && x <= o.light.ratio_hi) continue;
+    const int verts = s < r.visible_vertices.size() ? r.visible_vertices[s] : 0;
+    out.push_back({{"id", s},
+                   {"pixels", s < seg.sizes.size() ? seg.sizes[s] : 0},
+                   {"visible_vertices", verts},
+                   {"ratio_offsets", x},
+                   {"reachable", verts >= o.offset.min_vertices}});
+  }
+  return {{"aggressiveness", r.aggressiveness},
+          {"assigned_vertices", r.assigned_vertices},
+          {"reachable_segments", r.reachable_segments},
+          {"max_edge_jump", r.max_edge_jump},
+          {"cut_segments", r.cut_segments},
+          {"pinned_segments", r.pinned_segments},
+          {"refine_rounds", r.refine_rounds},
+          {"solver_iterations", r.solver_iterations},
+          {"out_of_range", std::move(out)}};
+}
+
+}  // namespace
+
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o,
                                   bool trace) {
   nlohmann::json j = LightSolutionToJson(ka.light, ka.keyframe.time, trace);
@@ -55,14 +86,15 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
                                               : ka.light.segments[s].ratio;
       if (offsets && s < ka.offsets.ratio_offsets.size())
         j["segments"][s]["ratio_offsets_full"] = ka.offsets.ratio_offsets[s];
+      if (offsets && s < ka.offsets.visible_vertices.size())
+        j["segments"][s]["visible_vertices"] = ka.offsets.visible_vertices[s];
     }
   }
   j["in_range_offsets"] = offsets ? ka.offsets.in_range_offsets_default : ka.light.in_range;
   if (offsets) {
+    j["in_range_offsets_reachable"] = ka.offsets.in_range_offsets_reachable;
     j["in_range_offsets_full"] = ka.offsets.in_range_offsets;
-    j["offsets"] = {{"assigned_vertices", ka.offsets.assigned_vertices},
-                    {"max_edge_jump", ka.offsets.max_edge_jump},
-                    {"aggressiveness", o.aggressiveness}};
+    j["offsets"] = OffsetsJson(ka.offsets, ka.segments, o);
   }
   j["depth_mse_initial"] = ka.depth_initial.mse;
   j["depth_mse"] = ka.depth_light.mse;

@@ -10,8 +10,13 @@
 
 namespace st {
 
-// One keyframe: the light stage's fields (light_report.h) plus ratio_offsets per segment,
-// in_range_offsets, depth_mse*, depth_mse_harmonic*, feature fractions and lines.
+// One keyframe: the light stage's fields (light_report.h) plus ratio_offsets (at the baked
+// aggressiveness), ratio_offsets_full (a = 1) and visible_vertices per segment,
+// in_range_offsets (baked aggressiveness), in_range_offsets_reachable (over segments with
+// enough visible vertices), in_range_offsets_full, offsets {aggressiveness,
+// assigned_vertices, reachable_segments, max_edge_jump, cut_segments, pinned_segments,
+// refine_rounds, solver_iterations, out_of_range [{id, pixels, visible_vertices,
+// ratio_offsets, reachable}]}, depth_mse*, depth_mse_harmonic*, feature fractions and lines.
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
                                   bool trace = false);
 

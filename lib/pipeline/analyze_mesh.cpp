@@ -176,7 +176,7 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     oo.threshold = o.light.threshold;
     oo.ratio_lo = o.light.ratio_lo;
     oo.ratio_hi = o.light.ratio_hi;
-    oo.report_aggressiveness = o.aggressiveness;
+    oo.aggressiveness = o.aggressiveness;
     ka.offsets = ComputeOffsets(a.mesh, a.curvature.normal, ka.gbuffer, ka.segments, ka.center,
                                 ka.light.light, oo);
   }

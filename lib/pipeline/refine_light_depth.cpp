@@ -109,7 +109,7 @@ DepthRefinement RefineLightForDepth(const DepthProblem& P, const LightSolution& 
   oo.threshold = P.light.threshold;
   oo.ratio_lo = P.light.ratio_lo;
   oo.ratio_hi = P.light.ratio_hi;
-  oo.report_aggressiveness = P.aggressiveness;
+  oo.aggressiveness = P.aggressiveness;
   auto offsets_at = [&](const Eigen::Vector3d& light) {
     return ComputeOffsets(*P.mesh, P.normals, *P.gbuffer, *P.segments, P.center, light, oo);
   };

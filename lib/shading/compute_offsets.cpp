@@ -2,8 +2,9 @@
 // See compute_offsets.h for the steps; docs/shading.md for what differs from the thesis.
 #include "shading/compute_offsets.h"
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
+#include "shading/build_vertex_graph.h"
+#include "shading/solve_screened_poisson.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -123,22 +124,203 @@ double QuantileOffset(std::vector<float>& values, double want, double t) {
   return t - 0.5 * (static_cast<double>(lo) + static_cast<double>(hi));
 }
 
-struct Edges {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> e;  // unique, i < j
+bool InRangeOne(double r, const OffsetOptions& o) { return r >= o.ratio_lo && r <= o.ratio_hi; }
+
+// Step 2: the segment of each vertex's pixel through the center eye, when the vertex is
+// visible there; −1 otherwise.
+std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const GBuffer& g,
+                                         const Segmentation& seg, const EyeView& eye,
+                                         double visibility_tolerance) {
+  const std::size_t nv = mesh.positions.size();
+  std::vector<std::int32_t> out(nv, -1);
+  double dmin = INFINITY, dmax = -INFINITY;
+  for (std::size_t i = 0; i < g.pixel_count(); ++i)
+    if (g.covered(i)) {
+      dmin = std::min(dmin, static_cast<double>(g.depth[i]));
+      dmax = std::max(dmax, static_cast<double>(g.depth[i]));
+    }
+  const double tol = visibility_tolerance * std::max(dmax - dmin, 1e-12);
+  const Eigen::Matrix4d vp = eye.projection * eye.view;
+  const std::int64_t n = static_cast<std::int64_t>(nv);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t v = 0; v < n; ++v) {
+    const Eigen::Vector3d& p = mesh.positions[v];
+    const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    if (!(c.w() > 0)) continue;
+    const double fx = (c.x() / c.w() + 1) * 0.5 * g.width, fy = (1 - c.y() / c.w()) * 0.5 * g.height;
+    if (!(fx >= 0 && fx < g.width && fy >= 0 && fy < g.height)) continue;
+    const std::size_t i = static_cast<std::size_t>(static_cast<int>(fy)) * g.width +
+                          static_cast<std::size_t>(static_cast<int>(fx));
+    if (!g.covered(i) || seg.label[i] < 0) continue;
+    const Tri& tr = mesh.triangles[g.triangle[i]];
+    const bool touches = tr[0] == v || tr[1] == v || tr[2] == v;
+    const double depth = (p - eye.position).dot(eye.forward);
+    if (!touches && std::abs(depth - g.depth[i]) > tol) continue;
+    out[v] = seg.label[i];
+  }
+  return out;
+}
+
+// The thesis' smoothing (§4.3: "the offset of each vertex 'bleeds' to its neighbouring
+// vertices"): targets averaged over the closed one-ring, `iterations` times.
+std::vector<double> Bleed(const VertexGraph& graph, std::vector<double> cur, int iterations) {
+  std::vector<double> next(cur.size());
+  const std::int64_t n = static_cast<std::int64_t>(cur.size());
+  for (int it = 0; it < iterations; ++it) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t v = 0; v < n; ++v) {
+      double s = cur[v];
+      for (std::uint32_t k = graph.begin[v]; k < graph.begin[v + 1]; ++k) s += cur[graph.nbr[k]];
+      next[v] = s / (1.0 + (graph.begin[v + 1] - graph.begin[v]));
+    }
+    cur.swap(next);
+  }
+  return cur;
+}
+
+// Everything the refinement works on: the pixels, the vertex graph and the linear system.
+struct Problem {
+  Problem(const Mesh& m, const Segmentation& s, const OffsetOptions& opt)
+      : mesh(m), seg(s), o(opt) {}
+  const Mesh& mesh;
+  const Segmentation& seg;
+  const OffsetOptions& o;
+  std::vector<PixelSample> px;
+  std::vector<std::vector<std::uint32_t>> seg_pixels;
+  VertexGraph graph;
+  std::vector<std::int32_t> vseg;    // per vertex segment, −1 none
+  std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
+  std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
+  std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
+  std::vector<double> edge_weight, data_weight, vtarget;
+  std::vector<double> x;  // offsets O (warm start of the next solve)
+  int iterations = 0;
 };
 
-Edges MeshEdges(const Mesh& mesh) {
-  Edges out;
-  out.e.reserve(mesh.triangles.size() * 3);
-  for (const Tri& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      out.e.emplace_back(a, b);
+// λ on every edge, 0 across a border (two different segments) when either side is cut.
+void SetEdgeWeights(Problem& P) {
+  const double lambda = P.o.smoothing * P.o.smoothing;
+  P.edge_weight.resize(P.graph.nbr.size());
+  const std::int64_t n = static_cast<std::int64_t>(P.graph.vertex_count());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t v = 0; v < n; ++v) {
+    const std::int32_t a = P.vseg[v];
+    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
+      const std::int32_t b = P.vseg[P.graph.nbr[k]];
+      const bool border = a >= 0 && b >= 0 && a != b;
+      P.edge_weight[k] = border && (P.cut[a] || P.cut[b]) ? 0.0 : lambda;
     }
-  std::sort(out.e.begin(), out.e.end());
-  out.e.erase(std::unique(out.e.begin(), out.e.end()), out.e.end());
-  return out;
+  }
+}
+
+// Warm start: the last solution, moved by each vertex's change of target (inside a segment
+// the solution follows its target; only borders and unseen parts are left to iterate on).
+void Solve(Problem& P, const std::vector<double>& seg_target) {
+  const std::size_t nv = P.vseg.size();
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::int32_t s = P.vseg[v];
+    const double t = P.pinned[v] || s < 0 ? 0.0 : seg_target[s];
+    P.x[v] += t - P.vtarget[v];
+    P.vtarget[v] = t;
+    P.held[v] = P.pinned[v] || (s >= 0 && P.cut[s]);
+  }
+  ScreenedPoissonProblem sp;
+  sp.graph = &P.graph;
+  sp.edge_weight = P.edge_weight;
+  sp.data_weight = P.data_weight;
+  sp.target = P.vtarget;
+  sp.held = P.held;
+  ConjugateGradientOptions co;
+  co.tolerance = P.o.solver_tolerance;
+  P.iterations += SolveScreenedPoisson(sp, co, &P.x).iterations;
+  for (double& v : P.x)
+    if (!std::isfinite(v)) v = 0.0;
+}
+
+// Mean of a·O over each segment's pixels.
+std::vector<double> MeanPixelOffsets(const Problem& P) {
+  std::vector<double> m(P.seg_pixels.size(), 0.0);
+  for (std::size_t s = 0; s < m.size(); ++s) {
+    double sum = 0;
+    for (auto i : P.seg_pixels[s]) sum += PixelOffset(P.mesh, P.px[i], P.x);
+    m[s] = P.seg_pixels[s].empty() ? 0 : P.o.aggressiveness * sum / double(P.seg_pixels[s].size());
+  }
+  return m;
+}
+
+// A segment's a-priori gain: the share of its pixels' interpolation weight that comes from
+// its own vertices (a target change reaches the rest of a pixel only through smoothing).
+std::vector<double> OwnWeight(const Problem& P) {
+  std::vector<double> gain(P.seg_pixels.size(), 1.0);
+  for (std::size_t s = 0; s < gain.size(); ++s) {
+    double sum = 0;
+    for (auto i : P.seg_pixels[s]) {
+      const PixelSample& q = P.px[i];
+      const Tri& t = P.mesh.triangles[q.tri];
+      const float b[3] = {q.b0, q.b1, q.b2};
+      for (int k = 0; k < 3; ++k)
+        if (P.vseg[t[k]] == static_cast<std::int32_t>(s)) sum += b[k];
+    }
+    gain[s] = P.seg_pixels[s].empty() ? 1.0 : std::clamp(sum / double(P.seg_pixels[s].size()), 0.1, 1.0);
+  }
+  return gain;
+}
+
+// Step 4: re-measure at the solved-for aggressiveness and correct the target of every
+// segment that is out of range (also one that was in range and got pushed out): by the
+// uniform shift of a·O that puts the desired fraction above t, divided by the segment's
+// gain (how much of a target change reaches its pixels; secant estimate from the last
+// round). kAdaptive cuts a segment free of its neighbours when it still fails after
+// `cut_after` rounds. `active[s]` = the segment may get a target.
+int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
+           std::vector<double>& target, std::size_t* cut_count) {
+  const OffsetOptions& o = P.o;
+  const double a = o.aggressiveness;
+  const double cap = o.max_offset / a;
+  const std::size_t ns = target.size();
+  std::vector<double> gain = OwnWeight(P), prev_target = target, prev_mean;
+  std::vector<std::uint8_t> has_prev(ns, 0);
+  std::vector<float> scratch;
+  int done = 0;
+  for (int it = 0; it < rounds; ++it, ++done) {
+    const auto now = Ratios(P.mesh, P.seg, P.px, o.threshold, P.x, a);
+    const auto mean = MeanPixelOffsets(P);
+    bool changed = false, cuts = false;
+    for (std::size_t s = 0; s < ns; ++s) {
+      if (has_prev[s] && std::abs(a * (target[s] - prev_target[s])) > 1e-4)
+        gain[s] = std::clamp((mean[s] - prev_mean[s]) / (a * (target[s] - prev_target[s])), 0.05, 1.0);
+      prev_target[s] = target[s];
+      has_prev[s] = 1;
+      if (InRangeOne(now[s], o) || !active[s]) continue;
+      const bool capped = std::abs(target[s]) >= cap;
+      if (o.borders == OffsetBorders::kAdaptive && (it >= o.cut_after || capped) && !P.cut[s]) {
+        P.cut[s] = 1;
+        cuts = true;
+        has_prev[s] = 0;  // the response changes with the cut
+        ++*cut_count;
+      }
+      scratch.clear();
+      for (auto i : P.seg_pixels[s]) scratch.push_back(P.px[i].dot + float(a) * PixelOffset(P.mesh, P.px[i], P.x));
+      const double need = QuantileOffset(scratch, Desired(now[s], o), o.threshold);
+      const double next = std::clamp(target[s] + need / (a * gain[s]), -cap, cap);
+      if (next != target[s]) {
+        target[s] = next;
+        changed = true;
+      }
+    }
+    prev_mean = mean;
+    if (!changed && !cuts) break;
+    if (cuts) SetEdgeWeights(P);
+    Solve(P, target);
+  }
+  return done;
+}
+
+// Holds every vertex of the triangles under segment s's pixels at exactly 0, so s shows
+// its ratio without offsets.
+void Pin(Problem& P, std::size_t s) {
+  for (auto i : P.seg_pixels[s])
+    for (std::uint32_t v : P.mesh.triangles[P.px[i].tri]) P.pinned[v] = 1;
 }
 
 }  // namespace
@@ -146,11 +328,16 @@ Edges MeshEdges(const Mesh& mesh) {
 std::string ValidateOffsetOptions(const OffsetOptions& o) {
   if (!(o.ratio_lo >= 0 && o.ratio_hi <= 1 && o.ratio_lo <= o.ratio_hi))
     return "ratio range must satisfy 0 <= LO <= HI <= 1";
+  if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1)) return "--aggressiveness must be in [0, 1]";
   if (!(o.inset >= 0 && o.inset <= 0.5)) return "offset inset must be in [0, 0.5]";
   if (!(o.smoothing >= 0 && std::isfinite(o.smoothing))) return "--offset-smoothing must be >= 0";
+  if (!(o.fade > 0)) return "offset fade must be > 0";
   if (o.bleed_iterations < 0) return "bleed iterations must be >= 0";
   if (!(o.visibility_tolerance > 0)) return "visibility tolerance must be > 0";
-  if (o.refine_iterations < 0) return "refine iterations must be >= 0";
+  if (o.refine_iterations < 0 || o.cut_after < 0) return "refine iterations must be >= 0";
+  if (o.min_vertices < 0) return "minimum vertices must be >= 0";
+  if (!(o.max_offset > 0)) return "maximum offset must be > 0";
+  if (!(o.solver_tolerance > 0 && o.solver_tolerance < 1)) return "solver tolerance must be in (0, 1)";
   return {};
 }
 
@@ -171,159 +358,100 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   (void)normals;
   const std::size_t nv = mesh.positions.size();
   const std::size_t ns = seg.count();
+  const double a = o.aggressiveness;
   OffsetResult r;
-  r.offset.assign(nv, 0.0);
-  r.segment.assign(nv, -1);
-  r.segment_target.assign(ns, 0.0);
-
-  const std::vector<PixelSample> px = SamplePixels(mesh, g, seg, light);
-  r.ratio = Ratios(mesh, seg, px, o.threshold, {}, 0);
+  r.aggressiveness = a;
+  Problem P(mesh, seg, o);
+  P.px = SamplePixels(mesh, g, seg, light);
+  r.ratio = Ratios(mesh, seg, P.px, o.threshold, {}, 0);
   r.in_range = InRange(r.ratio, o.ratio_lo, o.ratio_hi);
+  P.seg_pixels.resize(ns);
+  for (std::size_t i = 0; i < P.px.size(); ++i)
+    if (P.px[i].segment >= 0) P.seg_pixels[P.px[i].segment].push_back(static_cast<std::uint32_t>(i));
 
-  // Pixels of each segment, for the quantiles.
-  std::vector<std::vector<std::uint32_t>> seg_pixels(ns);
-  for (std::size_t i = 0; i < px.size(); ++i)
-    if (px[i].segment >= 0) seg_pixels[px[i].segment].push_back(static_cast<std::uint32_t>(i));
-
-  // Step 1: per-segment offsets (thesis §4.3: "the dot products ... are sorted ... the
-  // offset is the difference between the threshold and the dot product of the percentile").
-  std::vector<float> scratch;
+  P.vseg = AssignVertices(mesh, g, seg, eye, o.visibility_tolerance);
+  r.visible_vertices.assign(ns, 0);
+  for (auto s : P.vseg)
+    if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
+  // Segments that may get a target: out of range, covered by enough visible vertices.
+  std::vector<std::uint8_t> reachable(ns), active(ns);
   for (std::size_t s = 0; s < ns; ++s) {
-    const double rr = r.ratio[s];
-    if (rr >= o.ratio_lo && rr <= o.ratio_hi) continue;
+    reachable[s] = r.visible_vertices[s] >= o.min_vertices;
+    active[s] = reachable[s];
+  }
+
+  // Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset
+  // is the difference between the threshold and the dot product of the percentile"), in
+  // stored units: the runtime adds a·O.
+  std::vector<double> target(ns, 0.0);
+  std::vector<float> scratch;
+  for (std::size_t s = 0; s < ns && a > 0; ++s) {
+    if (InRangeOne(r.ratio[s], o) || !reachable[s]) continue;
     scratch.clear();
-    for (auto i : seg_pixels[s]) scratch.push_back(px[i].dot);
-    r.segment_target[s] =
-        std::clamp(QuantileOffset(scratch, Desired(rr, o), o.threshold), -o.max_offset, o.max_offset);
+    for (auto i : P.seg_pixels[s]) scratch.push_back(P.px[i].dot);
+    target[s] = std::clamp(QuantileOffset(scratch, Desired(r.ratio[s], o), o.threshold) / a,
+                           -o.max_offset / a, o.max_offset / a);
   }
 
-  // Step 2: vertex assignment through the center eye.
-  double dmin = INFINITY, dmax = -INFINITY;
-  for (std::size_t i = 0; i < g.pixel_count(); ++i)
-    if (g.covered(i)) {
-      dmin = std::min(dmin, static_cast<double>(g.depth[i]));
-      dmax = std::max(dmax, static_cast<double>(g.depth[i]));
-    }
-  const double tol = o.visibility_tolerance * std::max(dmax - dmin, 1e-12);
-  const Eigen::Matrix4d vp = eye.projection * eye.view;
-  {
-    // Triangles using each vertex are needed for the "pixel's triangle touches the vertex"
-    // test; the three corners of the pixel's triangle are compared directly instead.
-    const std::int64_t n = static_cast<std::int64_t>(nv);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t v = 0; v < n; ++v) {
-      const Eigen::Vector3d& p = mesh.positions[v];
-      const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
-      if (!(c.w() > 0)) continue;
-      const double nx = c.x() / c.w(), ny = c.y() / c.w();
-      const double fx = (nx + 1) * 0.5 * g.width, fy = (1 - ny) * 0.5 * g.height;
-      if (!(fx >= 0 && fx < g.width && fy >= 0 && fy < g.height)) continue;
-      const std::size_t i = static_cast<std::size_t>(static_cast<int>(fy)) * g.width +
-                            static_cast<std::size_t>(static_cast<int>(fx));
-      if (!g.covered(i) || seg.label[i] < 0) continue;
-      const Tri& tr = mesh.triangles[g.triangle[i]];
-      const bool touches = tr[0] == v || tr[1] == v || tr[2] == v;
-      const double depth = (p - eye.position).dot(eye.forward);
-      if (!touches && std::abs(depth - g.depth[i]) > tol) continue;
-      r.segment[v] = seg.label[i];
-    }
-  }
-  for (auto s : r.segment)
-    if (s >= 0) ++r.assigned_vertices;
-
-  const Edges edges = MeshEdges(mesh);
-  auto fill_targets = [&](std::vector<double>& target) {
-    target.assign(nv, 0.0);
+  P.graph = BuildVertexGraph(mesh);
+  P.x.assign(nv, 0.0);
+  if (a > 0 && o.method == OffsetMethod::kBleed) {
+    std::vector<double> t(nv, 0.0);
     for (std::size_t v = 0; v < nv; ++v)
-      if (r.segment[v] >= 0) target[v] = r.segment_target[r.segment[v]];
-  };
-  std::vector<double> target;
-
-  if (o.method == OffsetMethod::kBleed) {
-    // Thesis §4.3: "the offset of each vertex 'bleeds' to its neighbouring vertices".
-    fill_targets(target);
-    std::vector<double> cur = target, sum(nv), cnt(nv);
-    for (int it = 0; it < o.bleed_iterations; ++it) {
-      std::fill(sum.begin(), sum.end(), 0.0);
-      std::fill(cnt.begin(), cnt.end(), 0.0);
-      for (const auto& [a, b] : edges.e) {
-        sum[a] += cur[b];
-        sum[b] += cur[a];
-        cnt[a] += 1;
-        cnt[b] += 1;
-      }
-      for (std::size_t v = 0; v < nv; ++v) cur[v] = (cur[v] + sum[v]) / (1 + cnt[v]);
-    }
-    r.offset = cur;
-  } else {
-    // Screened Poisson: (W + λL) O = W·target. W = 1 on assigned vertices; a tiny ridge
-    // keeps parts with no assigned vertex at 0 instead of singular.
-    const double lambda = o.smoothing * o.smoothing;
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(nv + 4 * edges.e.size());
-    std::vector<double> diag(nv, 1e-9 * std::max(lambda, 1.0));
-    for (std::size_t v = 0; v < nv; ++v)
-      if (r.segment[v] >= 0) diag[v] += 1.0;
-    for (const auto& [a, b] : edges.e) {
-      diag[a] += lambda;
-      diag[b] += lambda;
-      trip.emplace_back(a, b, -lambda);
-      trip.emplace_back(b, a, -lambda);
-    }
-    for (std::size_t v = 0; v < nv; ++v) trip.emplace_back(v, v, diag[v]);
-    Eigen::SparseMatrix<double> A(static_cast<Eigen::Index>(nv), static_cast<Eigen::Index>(nv));
-    A.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-    Eigen::VectorXd rhs(static_cast<Eigen::Index>(nv));
-    auto solve = [&]() {
-      fill_targets(target);
-      for (std::size_t v = 0; v < nv; ++v) rhs[v] = r.segment[v] >= 0 ? target[v] : 0.0;
-      Eigen::VectorXd x = ldlt.solve(rhs);
-      for (std::size_t v = 0; v < nv; ++v) r.offset[v] = std::isfinite(x[v]) ? x[v] : 0.0;
-    };
-    solve();
-    // Step 4: re-measure with the interpolated smoothed offsets, correct each segment that
-    // is (or was pushed) out of range by the quantile of L·N + O over its own pixels. The
-    // smoothing passes only part of a target change through to a small segment's pixels
-    // (its neighbours pull back), so each correction is divided by the segment's measured
-    // gain: mean pixel offset over target, clamped to [0.1, 1].
-    std::vector<double> mean_px(ns, 0.0);
-    auto measure_means = [&]() {
-      for (std::size_t s = 0; s < ns; ++s) {
-        double sum = 0;
-        for (auto i : seg_pixels[s]) sum += PixelOffset(mesh, px[i], r.offset);
-        mean_px[s] = seg_pixels[s].empty() ? 0 : sum / static_cast<double>(seg_pixels[s].size());
-      }
-    };
-    for (int it = 0; it < o.refine_iterations; ++it) {
-      const auto now = Ratios(mesh, seg, px, o.threshold, r.offset, 1.0);
-      measure_means();
-      bool changed = false;
-      for (std::size_t s = 0; s < ns; ++s) {
-        if (now[s] >= o.ratio_lo && now[s] <= o.ratio_hi) continue;
-        scratch.clear();
-        for (auto i : seg_pixels[s]) scratch.push_back(px[i].dot + PixelOffset(mesh, px[i], r.offset));
-        const double c = QuantileOffset(scratch, Desired(now[s], o), o.threshold);
-        const double tgt = r.segment_target[s];
-        double gain = 1.0;
-        if (std::abs(tgt) > 1e-6) gain = std::clamp(mean_px[s] / tgt, 0.1, 1.0);
-        const double next = std::clamp(tgt + c / gain, -o.max_offset, o.max_offset);
-        if (next != tgt) {
-          r.segment_target[s] = next;
-          changed = true;
+      if (P.vseg[v] >= 0) t[v] = target[P.vseg[v]];
+    P.x = Bleed(P.graph, std::move(t), o.bleed_iterations);
+  } else if (a > 0) {
+    // Screened Poisson: (W + λL) O = W·target, W = 1 on assigned vertices, a weak pull to 0
+    // elsewhere (offsets fade out beyond what was seen).
+    const double mu = (o.smoothing / o.fade) * (o.smoothing / o.fade);
+    P.data_weight.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : mu;
+    P.vtarget.assign(nv, 0.0);
+    P.pinned.assign(nv, 0);
+    P.held.assign(nv, 0);
+    P.cut.assign(ns, 0);
+    if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
+    SetEdgeWeights(P);
+    Solve(P, target);
+    r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
+    // Guarantee: a segment in range without offsets stays in range. One that the smoothing
+    // still pushes out is pinned (its pixels show exactly no offset) and the rest refined
+    // again; pinned segments can never fail again, so this ends.
+    for (;;) {
+      const auto now = Ratios(mesh, seg, P.px, o.threshold, P.x, a);
+      bool any = false;
+      for (std::size_t s = 0; s < ns; ++s)
+        if (InRangeOne(r.ratio[s], o) && !InRangeOne(now[s], o)) {
+          Pin(P, s);
+          active[s] = 0;
+          target[s] = 0;
+          ++r.pinned_segments;
+          any = true;
         }
-      }
-      if (!changed) break;
-      solve();
+      if (!any) break;
+      Solve(P, target);
+      r.refine_rounds += Refine(P, active, 3, target, &r.cut_segments);
     }
   }
+  r.offset = P.x;
+  r.segment = P.vseg;
+  r.segment_target = target;
+  r.solver_iterations = P.iterations;
 
-  r.ratio_offsets = Ratios(mesh, seg, px, o.threshold, r.offset, 1.0);
-  r.ratio_offsets_default = Ratios(mesh, seg, px, o.threshold, r.offset, o.report_aggressiveness);
+  r.ratio_offsets = Ratios(mesh, seg, P.px, o.threshold, r.offset, 1.0);
+  r.ratio_offsets_default = Ratios(mesh, seg, P.px, o.threshold, r.offset, a);
   r.in_range_offsets = InRange(r.ratio_offsets, o.ratio_lo, o.ratio_hi);
   r.in_range_offsets_default = InRange(r.ratio_offsets_default, o.ratio_lo, o.ratio_hi);
-  for (const auto& [a, b] : edges.e)
-    r.max_edge_jump = std::max(r.max_edge_jump, std::abs(r.offset[a] - r.offset[b]));
+  std::size_t ok = 0;
+  for (std::size_t s = 0; s < ns; ++s)
+    if (reachable[s]) {
+      ++r.reachable_segments;
+      if (InRangeOne(r.ratio_offsets_default[s], o)) ++ok;
+    }
+  r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
+  for (std::size_t v = 0; v < nv; ++v)
+    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k)
+      r.max_edge_jump = std::max(r.max_edge_jump, std::abs(r.offset[v] - r.offset[P.graph.nbr[k]]));
   return r;
 }
 

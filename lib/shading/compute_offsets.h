@@ -4,23 +4,30 @@
 // segment a bright fraction inside the acceptable range, where one light cannot.
 // Offsets live on the mesh, so they stay on the surface when the camera or model moves.
 //
-// Steps (docs/shading.md):
+// Steps (docs/shading.md), all at the aggressiveness a that is baked (the runtime shows
+// what was solved for; stored O, runtime adds a·O):
 //  1. per segment, from the G-buffer's L·N values at the solved light: the offset that puts
-//     the desired fraction above t (a quantile; segments already in range get 0);
+//     the desired fraction above t (a quantile; segments in range get 0, segments covered
+//     by fewer than min_vertices visible vertices get none);
 //  2. vertex assignment: a vertex takes the segment of the pixel it projects to when it is
 //     visible there (the pixel's triangle touches the vertex, or its depth matches within a
 //     tolerance); hidden and off-screen vertices get no direct value;
 //  3. smoothing on the mesh (thesis Fig. 4.15): a screened Poisson solve
-//     min Σ_assigned (O_v − target_v)² + λ Σ_edges (O_i − O_j)², so unassigned vertices get a
-//     harmonic fill instead of 0 — or the thesis' simple "bleeding" for comparison;
+//     min Σ_assigned (O_v − target_v)² + λ Σ_edges (O_i − O_j)² + μ Σ_unassigned O_v²
+//     (conjugate gradients, warm-started; solve_screened_poisson.h) — or the thesis' simple
+//     "bleeding" for comparison;
 //  4. refinement: the per-pixel offsets interpolated from the smoothed vertex values are
-//     re-measured on the G-buffer and each segment's target corrected, a few times (one
-//     factorization, new right-hand sides), so the reported ratios are the achieved ones.
+//     re-measured on the G-buffer and each failing segment's target corrected by its
+//     measured gain; a segment that still fails (or reaches the cap) is cut free of its
+//     neighbours (OffsetBorders::kAdaptive: continuity kept only where it does not keep a
+//     segment out of range), its vertices held at its target;
+//  5. guarantee: a segment in range without offsets that is still pushed out is pinned (the
+//     vertices under its pixels held at 0), so it is in range after, exactly as before.
 //
 // Preconditions: a repaired mesh; `normals` one per vertex (the G-buffer's normals came from
 // them); gbuffer/segmentation of the same keyframe; `eye` the center-eye matrices the
 // G-buffer was rendered with. Units: offsets are in L·N units (dimensionless).
-// Deterministic; the sparse solve is single-threaded, the pixel loops parallel.
+// Deterministic for any thread count (fixed-order sums; parallel loops gather).
 
 #include <Eigen/Core>
 #include <span>
@@ -36,11 +43,19 @@ namespace st {
 
 enum class OffsetTarget { kNearest, kMid };
 enum class OffsetMethod { kSolve, kBleed };
+// How the smoothing treats the border between two segments (docs/shading.md "Borders"):
+// kSmooth: always continuous; kCut: cut around every segment that has a target;
+// kAdaptive: continuous, until a segment still misses the range after `cut_after` rounds
+// (or a neighbour that was in range is pushed out): then that segment's borders are cut.
+enum class OffsetBorders { kSmooth, kAdaptive, kCut };
 
 struct OffsetOptions {
   double threshold = 0.5;  // toon threshold t on L·N
   double ratio_lo = 0.375;
   double ratio_hi = 0.625;
+  // The aggressiveness a the offsets are solved for: every ratio below is measured with
+  // L·N + a·O, which is what a runtime applying the baked aggressiveness shows.
+  double aggressiveness = 0.5;
   // kNearest: the nearest end of the range, moved inside by `inset` of the range's width so
   // that pixel rounding and smoothing keep the segment in range; kMid: the middle.
   OffsetTarget target = OffsetTarget::kNearest;
@@ -48,29 +63,47 @@ struct OffsetOptions {
   OffsetMethod method = OffsetMethod::kSolve;
   // Screened-Poisson smoothing radius in edges: λ = smoothing² (uniform graph Laplacian).
   double smoothing = 3.0;
+  // Vertices with no segment (hidden, off-screen) are pulled to 0 with weight
+  // (smoothing / fade)²: offsets fade out over about `fade` edges beyond what was seen.
+  double fade = 12.0;
+  OffsetBorders borders = OffsetBorders::kAdaptive;
+  int cut_after = 3;  // kAdaptive: refinement rounds before a failing segment is cut free
   int bleed_iterations = 8;  // kBleed: passes of one-ring averaging
   // A vertex is visible at its pixel when the pixel's triangle uses it, or when its depth is
   // within this fraction of the object's depth range of the G-buffer depth there.
   double visibility_tolerance = 0.005;
-  int refine_iterations = 6;  // kSolve only
-  // Targets are clamped to ±max_offset: L·N spans [−1, 1], a larger offset only saturates.
+  // Segments covered by fewer visible vertices get no target (vertex offsets cannot shape
+  // them; thesis §4.3 "unless the segment is not covered by vertices"), and are left out of
+  // in_range_offsets_reachable.
+  int min_vertices = 3;
+  int refine_iterations = 10;  // kSolve only
+  // What a runtime adds to L·N at the solved-for aggressiveness, |a·O|, is at most this
+  // (L·N spans [−1, 1]: more only saturates); the stored O is up to max_offset / a.
   double max_offset = 1.0;
-  // Aggressiveness used for the second set of reported ratios (the baked default).
-  double report_aggressiveness = 0.5;
+  double solver_tolerance = 1e-6;  // conjugate gradients, relative residual
 };
 
 struct OffsetResult {
-  std::vector<double> offset;          // per vertex, at full strength (a = 1)
+  double aggressiveness = 0;           // what the offsets were solved for
+  std::vector<double> offset;          // per vertex O, stored at full strength (a runtime adds a·O)
   std::vector<std::int32_t> segment;   // per vertex: assigned segment, −1 none
   std::size_t assigned_vertices = 0;
-  std::vector<double> segment_target;  // per segment: the target offset finally used
+  std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
+  std::vector<double> segment_target;  // per segment: the target offset finally used (O units)
   std::vector<double> ratio;           // per segment: bright fraction without offsets
-  std::vector<double> ratio_offsets;   // per segment: with the smoothed offsets, a = 1
-  std::vector<double> ratio_offsets_default;  // ... at a = report_aggressiveness
+  std::vector<double> ratio_offsets;   // per segment: with the offsets at a = 1
+  std::vector<double> ratio_offsets_default;  // ... at a = aggressiveness (what is baked)
   double in_range = 0;                  // fractions of segments in range
-  double in_range_offsets = 0;
-  double in_range_offsets_default = 0;
-  double max_edge_jump = 0;  // max |O_i − O_j| over mesh edges (continuity diagnostic)
+  double in_range_offsets = 0;          // a = 1
+  double in_range_offsets_default = 0;  // a = aggressiveness
+  // At a = aggressiveness, over the segments with ≥ min_vertices visible vertices.
+  double in_range_offsets_reachable = 0;
+  std::size_t reachable_segments = 0;
+  std::size_t cut_segments = 0;     // segments whose borders the smoothing cut
+  std::size_t pinned_segments = 0;  // in-range segments held at exactly no offset
+  int refine_rounds = 0;
+  int solver_iterations = 0;  // conjugate-gradient iterations over all solves
+  double max_edge_jump = 0;   // max |O_i − O_j| over mesh edges (continuity diagnostic)
 };
 
 std::string ValidateOffsetOptions(const OffsetOptions& o);

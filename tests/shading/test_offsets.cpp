@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/parallel.h"
+#include "depth/toon_image.h"
 #include "curvature/curvature.h"
 #include "gbuffer/render_gbuffer.h"
 #include "segment/segment_gbuffer.h"
@@ -57,27 +58,84 @@ TEST(Offsets, FrontLightFailsOffsetsFix) {
   const Scene& s = SharedScene();
   OffsetOptions o;
   OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+  EXPECT_EQ(r.aggressiveness, o.aggressiveness);
   // Front light: mostly bright, so some segment is out of range without offsets.
   EXPECT_LT(r.in_range, 1.0);
-  // With offsets at full strength every segment that the mesh's vertices cover is in range
-  // (measured on the G-buffer, not assumed), within 0.01. Thin slivers along the silhouette
-  // with a handful of vertices cannot be reached by vertex offsets (thesis §4.3: "unless the
-  // segment is not covered by vertices"); they are counted, not asserted.
-  std::vector<int> covered_by(s.seg.count(), 0);
-  for (auto x : r.segment)
-    if (x >= 0) ++covered_by[x];
+  // At the aggressiveness they were solved for, every segment the mesh's vertices cover is
+  // in range (measured on the G-buffer, not assumed). Thin slivers along the silhouette
+  // with a handful of vertices cannot be reached by vertex offsets (thesis §4.3: "unless
+  // the segment is not covered by vertices"); they are counted, not asserted.
   int checked = 0, out_before = 0;
-  for (std::size_t k = 0; k < r.ratio_offsets.size(); ++k) {
-    if (covered_by[k] < 30) continue;
+  for (std::size_t k = 0; k < r.ratio_offsets_default.size(); ++k) {
+    if (r.visible_vertices[k] < 30) continue;
     ++checked;
     if (r.ratio[k] < o.ratio_lo || r.ratio[k] > o.ratio_hi) ++out_before;
-    EXPECT_GE(r.ratio_offsets[k], o.ratio_lo - 0.01) << "segment " << k;
-    EXPECT_LE(r.ratio_offsets[k], o.ratio_hi + 0.01) << "segment " << k;
+    EXPECT_GE(r.ratio_offsets_default[k], o.ratio_lo) << "segment " << k;
+    EXPECT_LE(r.ratio_offsets_default[k], o.ratio_hi) << "segment " << k;
   }
   EXPECT_GE(checked, 5);     // body, and bowl + ring of the visible dents
   EXPECT_GE(out_before, 4);  // front light fails most of them
-  EXPECT_GT(r.in_range_offsets, r.in_range);
+  EXPECT_GT(r.in_range_offsets_default, r.in_range);
+  EXPECT_GE(r.in_range_offsets_reachable, 0.95);
   EXPECT_GT(r.assigned_vertices, s.mesh.positions.size() / 4);
+}
+
+// The runtime's view of the result: an independent implementation of the toon rule (the
+// toon image, lib/depth) at the baked aggressiveness gives the ratios the solver reported.
+TEST(Offsets, ToonImageAtTheBakedAggressivenessShowsWhatWasSolved) {
+  const Scene& s = SharedScene();
+  for (double a : {0.5, 1.0}) {
+    OffsetOptions o;
+    o.aggressiveness = a;
+    const OffsetResult r =
+        ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+    ToonImageOptions to;
+    to.threshold = o.threshold;
+    to.aggressiveness = a;
+    const Image8 img = RenderToonImage(s.g, s.mesh, s.center.position, r.offset, to);
+    std::vector<double> bright(s.seg.count(), 0), total(s.seg.count(), 0);
+    for (int y = 0; y < s.g.height; ++y)
+      for (int x = 0; x < s.g.width; ++x) {
+        const std::int32_t l = s.seg.label[static_cast<std::size_t>(y) * s.g.width + x];
+        if (l < 0) continue;
+        ++total[l];
+        bright[l] += img.at(x, y)[0] == to.bright[0];
+      }
+    for (std::size_t k = 0; k < s.seg.count(); ++k) {
+      if (r.visible_vertices[k] < 30) continue;
+      const double ratio = bright[k] / total[k];
+      EXPECT_NEAR(ratio, r.ratio_offsets_default[k], 0.002) << "a " << a << ", segment " << k;
+      EXPECT_GE(ratio, o.ratio_lo - 0.002) << "a " << a << ", segment " << k;
+      EXPECT_LE(ratio, o.ratio_hi + 0.002) << "a " << a << ", segment " << k;
+    }
+  }
+}
+
+TEST(Offsets, SegmentsInRangeStayInRange) {
+  const Scene& s = SharedScene();
+  for (OffsetBorders b : {OffsetBorders::kSmooth, OffsetBorders::kAdaptive, OffsetBorders::kCut}) {
+    OffsetOptions o;
+    o.borders = b;
+    o.smoothing = 6;  // wide smoothing: neighbours' targets reach far into each segment
+    const OffsetResult r =
+        ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+    for (std::size_t k = 0; k < r.ratio.size(); ++k)
+      if (r.ratio[k] >= o.ratio_lo && r.ratio[k] <= o.ratio_hi) {
+        EXPECT_GE(r.ratio_offsets_default[k], o.ratio_lo) << int(b) << " segment " << k;
+        EXPECT_LE(r.ratio_offsets_default[k], o.ratio_hi) << int(b) << " segment " << k;
+      }
+    EXPECT_GE(r.in_range_offsets_default, r.in_range);
+  }
+}
+
+TEST(Offsets, ZeroAggressivenessStoresNoOffsets) {
+  const Scene& s = SharedScene();
+  OffsetOptions o;
+  o.aggressiveness = 0;
+  const OffsetResult r =
+      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+  for (double x : r.offset) ASSERT_EQ(x, 0.0);
+  EXPECT_EQ(r.ratio_offsets_default, r.ratio);
 }
 
 TEST(Offsets, FarSideVerticesAreNeverAssigned) {
@@ -115,21 +173,8 @@ TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
   bleed.method = OffsetMethod::kBleed;
   OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, bleed);
   OffsetResult p = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
-  EXPECT_GT(b.in_range_offsets, b.in_range);  // bleeding helps ...
-  EXPECT_GE(p.in_range_offsets, b.in_range_offsets);  // ... the solve at least as much
-}
-
-TEST(Offsets, SegmentsAlreadyInRangeKeepZeroTargetWhenUntouched) {
-  const Scene& s = SharedScene();
-  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
-  OffsetOptions o;
-  for (std::size_t k = 0; k < r.ratio.size(); ++k) {
-    const bool was_in = r.ratio[k] >= o.ratio_lo && r.ratio[k] <= o.ratio_hi;
-    const bool now_in = r.ratio_offsets[k] >= o.ratio_lo && r.ratio_offsets[k] <= o.ratio_hi;
-    if (was_in && now_in) {
-      EXPECT_NEAR(r.segment_target[k], 0.0, 0.25);
-    }
-  }
+  EXPECT_GT(b.in_range_offsets_default, b.in_range);  // bleeding helps ...
+  EXPECT_GE(p.in_range_offsets_default, b.in_range_offsets_default);  // ... the solve more
 }
 
 TEST(Offsets, DeterministicAcrossRunsAndThreads) {

@@ -136,6 +136,25 @@ Mesh DentedSphere(double radius, int levels, const std::vector<Dent>& dents) {
   return m;
 }
 
+Mesh MultiDentSphere(int levels, int count, unsigned seed) {
+  std::uint32_t state = seed * 2654435761u + 1u;
+  auto uniform = [&state]() {  // [0, 1), platform-independent
+    state = 1664525u * state + 1013904223u;
+    return (state >> 8) * (1.0 / 16777216.0);
+  };
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized();
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(2 * kPi * uniform(), axis).toRotationMatrix();
+  std::vector<Dent> dents;
+  const double golden = kPi * (3 - std::sqrt(5.0));
+  for (int k = 0; k < count; ++k) {
+    const double z = 1 - (2 * k + 1.0) / count, rho = std::sqrt(1 - z * z);
+    const Eigen::Vector3d d(rho * std::cos(golden * k), rho * std::sin(golden * k), z);
+    dents.push_back({turn * d, 0.30 + 0.15 * uniform(), 0.08 + 0.06 * uniform()});
+  }
+  return DentedSphere(1.0, levels, dents);
+}
+
 void Jitter(Mesh& mesh, double amount, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amount, amount);

@@ -27,6 +27,11 @@ struct Dent {
   double depth;
 };
 Mesh DentedSphere(double radius, int levels, const std::vector<Dent>& dents);
+// The thesis' multi-dent sphere (Fig. 4.7, §4.3) generated: `count` dents spread evenly over
+// the unit sphere (Fibonacci directions, turned by a seeded rotation), widths 0.30–0.45 rad
+// and depths 0.08–0.14 drawn from a seeded LCG (the same mesh on every platform). No single
+// light puts a shading line on every dent; the offsets have to.
+Mesh MultiDentSphere(int levels, int count, unsigned seed);
 
 // Moves every vertex by a deterministic pseudo-random offset of up to `amount` (seeded).
 void Jitter(Mesh& mesh, double amount, unsigned seed);

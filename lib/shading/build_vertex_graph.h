@@ -1,0 +1,23 @@
+#pragma once
+// The vertex adjacency of a mesh as one flat array (CSR), for the offsets' smoothing
+// (solve_screened_poisson.h). Depends on the triangles only: build it once per mesh.
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace st {
+
+// Symmetric vertex adjacency in CSR form: the neighbours of v are nbr[begin[v] .. begin[v+1]),
+// ascending, without v itself (degenerate triangles add no self-edge).
+struct VertexGraph {
+  std::vector<std::uint32_t> begin;  // vertex_count() + 1
+  std::vector<std::uint32_t> nbr;
+  std::size_t vertex_count() const { return begin.empty() ? 0 : begin.size() - 1; }
+};
+
+// O(triangles), parallel over vertices.
+VertexGraph BuildVertexGraph(const Mesh& mesh);
+
+}  // namespace st

@@ -1,0 +1,152 @@
+// The offsets' promises (thesis §4.3; docs/shading.md "What is promised") measured the way a
+// user meets them: the whole analysis (load, curvature, G-buffer, segments, solved light,
+// offsets) on the eight shared meshes with their default view and with the oracle folder's
+// view, and on a generated multi-dent sphere. At the baked aggressiveness:
+//  - a segment in range without offsets is still in range with them;
+//  - in_range_offsets is never below in_range (follows from the first);
+//  - of the segments covered by ≥ 3 visible vertices, the median share in range over the
+//    meshes is ≥ 0.9 per set of views, and ≥ 0.95 on the multi-dent sphere.
+// 384² analysis (CI cost); the light objective is the ratio solver's (the depth objective
+// only moves the light; the offsets' rules hold for any light).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/analyze_mesh.h"
+#include "support/shapes.h"
+#include "support/test_util.h"
+
+namespace st {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kMeshes[] = {"fandisk",         "homer", "knot1",
+                               "kuka-kr16-robot", "spot",  "stanford-bunny",
+                               "stanford-dragon-res2", "steins-asteroid"};
+
+constexpr int kSize = 384;
+
+fs::path OracleView(const std::string& name) {
+  return test::SharedMeshPath(name + ".obj").parent_path().parent_path().parent_path() /
+         "oracle" / "views" / (name + ".json");
+}
+
+// /work/shared is optional locally (skip, saying why), required under CI=true.
+bool SharedAvailable(std::string* why) {
+  const fs::path p = test::SharedMeshPath("spot.obj");
+  if (fs::exists(p) && fs::exists(OracleView("spot"))) return true;
+  *why = "shared meshes or oracle views not found beside the checkout (" + p.string() + ")";
+  return false;
+}
+
+#define REQUIRE_SHARED()                                        \
+  do {                                                          \
+    std::string why;                                            \
+    if (!SharedAvailable(&why)) {                               \
+      const char* ci = std::getenv("CI");                       \
+      if (ci != nullptr && std::string(ci) == "true") FAIL() << why; \
+      GTEST_SKIP() << why;                                      \
+    }                                                           \
+  } while (0)
+
+// A views file for the oracle's view: its eye, looking at its center.
+fs::path WriteOracleViews(const std::string& name, const fs::path& dir) {
+  std::ifstream in(OracleView(name));
+  const nlohmann::json v = nlohmann::json::parse(in);
+  const nlohmann::json views = {{"keyframes", {{{"eye", v["eye"]}, {"target", v["center"]}}}}};
+  const fs::path out = dir / (name + ".views.json");
+  std::ofstream(out) << views.dump();
+  return out;
+}
+
+struct Outcome {
+  std::string name;
+  double in_range = 0, in_range_offsets = 0, reachable = 0;
+  int broken = 0;  // segments in range before offsets and out after
+};
+
+Outcome Analyze(const std::string& name, const fs::path& mesh, const fs::path& views) {
+  AnalysisOptions o;
+  o.width = o.height = kSize;
+  o.objective.objective = LightObjective::kRatio;
+  o.last_stage = "offsets";
+  Result<MeshAnalysis> a = AnalyzeMesh(mesh, views, o);
+  EXPECT_TRUE(a.ok()) << name << ": " << a.status().message();
+  Outcome out{name};
+  if (!a.ok()) return out;
+  const OffsetResult& r = a->keyframes[0].offsets;
+  EXPECT_EQ(r.aggressiveness, o.aggressiveness) << name;
+  out.in_range = r.in_range;
+  out.in_range_offsets = r.in_range_offsets_default;
+  out.reachable = r.in_range_offsets_reachable;
+  auto in = [&](double x) { return x >= o.light.ratio_lo && x <= o.light.ratio_hi; };
+  for (std::size_t s = 0; s < r.ratio.size(); ++s)
+    if (in(r.ratio[s]) && !in(r.ratio_offsets_default[s])) {
+      ++out.broken;
+      ADD_FAILURE() << name << ": segment " << s << " was in range (" << r.ratio[s]
+                    << ") and is not with offsets (" << r.ratio_offsets_default[s] << ")";
+    }
+  EXPECT_GE(out.in_range_offsets, out.in_range) << name;
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void ExpectMedianReachable(const std::vector<Outcome>& all, const char* what) {
+  std::vector<double> shares;
+  std::string table;
+  for (const Outcome& o : all) {
+    shares.push_back(o.reachable);
+    table += "  " + o.name + ": in range " + std::to_string(o.in_range) + " -> " +
+             std::to_string(o.in_range_offsets) + ", reachable " + std::to_string(o.reachable) + "\n";
+  }
+  EXPECT_GE(Median(shares), 0.9) << what << "\n" << table;
+  std::cout << what << "\n" << table;
+}
+
+TEST(OffsetsShared, DefaultViews) {
+  REQUIRE_SHARED();
+  std::vector<Outcome> all;
+  for (const char* m : kMeshes)
+    all.push_back(Analyze(m, test::SharedMeshPath(std::string(m) + ".obj"), {}));
+  ExpectMedianReachable(all, "default views");
+}
+
+TEST(OffsetsShared, OracleViews) {
+  REQUIRE_SHARED();
+  const fs::path dir = test::MakeTempDir("offsets_oracle_views");
+  std::vector<Outcome> all;
+  for (const char* m : kMeshes)
+    all.push_back(Analyze(m, test::SharedMeshPath(std::string(m) + ".obj"), WriteOracleViews(m, dir)));
+  ExpectMedianReachable(all, "oracle views");
+}
+
+// Writes a mesh as a plain OBJ (test input).
+void WriteObj(const Mesh& m, const fs::path& path) {
+  std::ofstream f(path);
+  f.precision(17);
+  for (const auto& p : m.positions) f << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const Tri& t : m.triangles) f << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+}
+
+TEST(OffsetsShared, GeneratedMultiDentSphere) {
+  const fs::path dir = test::MakeTempDir("offsets_multident");
+  const fs::path mesh = dir / "multident.obj";
+  WriteObj(test::MultiDentSphere(5, 10, 7), mesh);
+  const Outcome o = Analyze("multi-dent sphere", mesh, {});
+  std::cout << "multi-dent sphere: in range " << o.in_range << " -> " << o.in_range_offsets
+            << ", reachable " << o.reachable << "\n";
+  EXPECT_GE(o.reachable, 0.95);
+  EXPECT_LT(o.in_range, 0.9);  // the light alone cannot do it: the offsets have work to do
+}
+
+}  // namespace
+}  // namespace st

@@ -1,0 +1,160 @@
+// The offsets' linear solve (lib/shading/solve_screened_poisson.h) against an independent
+// reference: Eigen's sparse Cholesky on the same assembled matrix, with data weights, cut
+// edges and pinned vertices; the iteration count does not grow with the mesh (what makes
+// the solve linear in n); warm starts; thread invariance; the vertex graph.
+#include <gtest/gtest.h>
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <cmath>
+
+#include "core/parallel.h"
+#include "shading/build_vertex_graph.h"
+#include "shading/solve_screened_poisson.h"
+#include "support/shapes.h"
+
+namespace st {
+namespace {
+
+struct System {
+  VertexGraph graph;
+  std::vector<double> edge, data, target;
+  std::vector<std::uint8_t> held;
+  ScreenedPoissonProblem Problem() const {
+    return {&graph, edge, data, target, held};
+  }
+};
+
+// Deterministic pseudo-random weights: every third vertex without data, a band of cut edges,
+// a few held vertices.
+System MakeSystem(const Mesh& m, double lambda) {
+  System s;
+  s.graph = BuildVertexGraph(m);
+  const std::size_t n = m.positions.size();
+  s.data.resize(n);
+  s.target.resize(n);
+  s.held.assign(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    s.data[v] = v % 3 == 0 ? 0.0 : 1.0;
+    s.target[v] = std::sin(3 * m.positions[v].x()) + (m.positions[v].y() > 0.3 ? 0.5 : 0.0);
+    s.held[v] = v % 97 == 5;
+  }
+  s.edge.resize(s.graph.nbr.size());
+  for (std::size_t v = 0; v < n; ++v)
+    for (std::uint32_t k = s.graph.begin[v]; k < s.graph.begin[v + 1]; ++k) {
+      const std::size_t u = s.graph.nbr[k];
+      const bool cut = (m.positions[v].z() > 0.5) != (m.positions[u].z() > 0.5);
+      s.edge[k] = cut ? 0.0 : lambda;
+    }
+  return s;
+}
+
+// Sparse-Cholesky reference: held vertices eliminated (their value moved to the right-hand
+// side), the rest assembled as (W + L) and factorized.
+std::vector<double> Reference(const System& s) {
+  const std::size_t n = s.graph.vertex_count();
+  std::vector<double> diag(n, 0.0), value(n, 0.0);
+  std::vector<std::uint8_t> fixed(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    diag[v] = s.data[v];
+    for (std::uint32_t k = s.graph.begin[v]; k < s.graph.begin[v + 1]; ++k) diag[v] += s.edge[k];
+    fixed[v] = s.held[v] || !(diag[v] > 0);
+    value[v] = s.held[v] && diag[v] > 0 ? s.target[v] : 0.0;
+  }
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::VectorXd b(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    b[v] = fixed[v] ? value[v] : s.data[v] * s.target[v];
+    trip.emplace_back(v, v, fixed[v] ? 1.0 : diag[v]);
+    if (fixed[v]) continue;
+    for (std::uint32_t k = s.graph.begin[v]; k < s.graph.begin[v + 1]; ++k) {
+      const std::size_t u = s.graph.nbr[k];
+      if (fixed[u])
+        b[v] += s.edge[k] * value[u];
+      else
+        trip.emplace_back(v, u, -s.edge[k]);
+    }
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  const Eigen::VectorXd x = ldlt.solve(b);
+  return std::vector<double>(x.data(), x.data() + n);
+}
+
+TEST(VertexGraph, IcosphereHasTheIcosahedronsValences) {
+  const Mesh m = test::Icosphere(1.0, 2);
+  const VertexGraph g = BuildVertexGraph(m);
+  ASSERT_EQ(g.vertex_count(), m.positions.size());
+  // Euler: E = 3F/2, so Σ degree = 2E = 3F; 12 vertices of valence 5, the rest 6.
+  EXPECT_EQ(g.nbr.size(), 3 * m.triangles.size());
+  int five = 0;
+  for (std::size_t v = 0; v < g.vertex_count(); ++v) {
+    const std::uint32_t deg = g.begin[v + 1] - g.begin[v];
+    five += deg == 5;
+    EXPECT_TRUE(deg == 5 || deg == 6);
+    for (std::uint32_t k = g.begin[v]; k + 1 < g.begin[v + 1]; ++k) EXPECT_LT(g.nbr[k], g.nbr[k + 1]);
+  }
+  EXPECT_EQ(five, 12);
+}
+
+TEST(SolveScreenedPoisson, MatchesSparseCholesky) {
+  const Mesh m = test::Icosphere(1.0, 4);
+  const System s = MakeSystem(m, 9.0);
+  std::vector<double> x;
+  ConjugateGradientOptions o;
+  o.tolerance = 1e-10;
+  const ConjugateGradientStats st = SolveScreenedPoisson(s.Problem(), o, &x);
+  EXPECT_LE(st.relative_residual, 1e-10);
+  const std::vector<double> ref = Reference(s);
+  double err = 0, mag = 0;
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    err = std::max(err, std::abs(x[v] - ref[v]));
+    mag = std::max(mag, std::abs(ref[v]));
+    if (s.held[v]) {
+      EXPECT_EQ(x[v], s.target[v]);
+    }
+  }
+  EXPECT_GT(mag, 0.1);
+  EXPECT_LT(err, 1e-7 * mag);
+}
+
+TEST(SolveScreenedPoisson, IterationsDoNotGrowWithTheMesh) {
+  // Same smoothing radius in edges on meshes 16× apart in size: the iteration count (the
+  // whole cost beyond O(n) per iteration) stays about the same.
+  ConjugateGradientOptions o;
+  std::vector<double> x;
+  const System small = MakeSystem(test::Icosphere(1.0, 4), 9.0);
+  const int a = SolveScreenedPoisson(small.Problem(), o, &x).iterations;
+  x.clear();
+  const System big = MakeSystem(test::Icosphere(1.0, 6), 9.0);
+  const int b = SolveScreenedPoisson(big.Problem(), o, &x).iterations;
+  EXPECT_GT(a, 5);
+  EXPECT_LT(b, 1.6 * a) << "small " << a << ", big " << b;
+}
+
+TEST(SolveScreenedPoisson, WarmStartFromTheSolutionNeedsNoIterations) {
+  const System s = MakeSystem(test::Icosphere(1.0, 4), 9.0);
+  std::vector<double> x;
+  ConjugateGradientOptions o;
+  SolveScreenedPoisson(s.Problem(), o, &x);
+  const std::vector<double> first = x;
+  const ConjugateGradientStats again = SolveScreenedPoisson(s.Problem(), o, &x);
+  EXPECT_EQ(again.iterations, 0);
+  EXPECT_EQ(x, first);
+}
+
+TEST(SolveScreenedPoisson, SameBitsForAnyThreadCount) {
+  const System s = MakeSystem(test::Icosphere(1.0, 5), 9.0);
+  ConjugateGradientOptions o;
+  std::vector<double> a, b;
+  SetThreadCount(1);
+  SolveScreenedPoisson(s.Problem(), o, &a);
+  SetThreadCount(2);
+  SolveScreenedPoisson(s.Problem(), o, &b);
+  SetThreadCount(0);
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace st
