@@ -14,6 +14,7 @@
 #    declared inputs and outputs besides system files; a direct bake outside Bazel (other
 #    folder, absolute paths, 2 threads) gives the same .glb bytes.
 # Exit 77 (CTest SKIP) when bazel or nginx is missing, unless CI=true (then it fails).
+# STEREOTOON_TEST_SPAWN_STRATEGY=processwrapper-sandbox forces the fallback sandbox.
 set -euo pipefail
 BIN=$(readlink -f "$1")
 SRC=$(cd "$2" && pwd)
@@ -129,7 +130,9 @@ WARM_PID=$!
 step "probe linux-sandbox"
 INSTALL_BASE=$(bz a probe info install_base 2>/dev/null)
 STRATEGY=processwrapper-sandbox
-if "$INSTALL_BASE/linux-sandbox" -N -- /bin/true >/dev/null 2>&1; then
+if [ -n "${STEREOTOON_TEST_SPAWN_STRATEGY:-}" ]; then
+  STRATEGY=$STEREOTOON_TEST_SPAWN_STRATEGY  # to try the fallback where linux-sandbox works
+elif "$INSTALL_BASE/linux-sandbox" -N -- /bin/true >/dev/null 2>&1; then
   STRATEGY=linux-sandbox
 else
   echo "NOTE: linux-sandbox cannot run here (needs user or mount namespaces); using" \
