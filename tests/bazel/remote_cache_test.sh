@@ -53,12 +53,13 @@ T0=$(date +%s)
 step() { echo "== [$(( $(date +%s) - T0 )) s] $*"; }
 
 # --- the cache server -------------------------------------------------------------------
-PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 mkdir -p "$WORK/nginx/root" "$WORK/nginx/tmp" "$WORK/nginx/logs"
 USER_LINE=""
 # As root nginx would hand the requests to "nobody", who cannot write into a private temp dir.
 if [ "$(id -u)" -eq 0 ]; then USER_LINE="user root root;"; fi
-cat > "$WORK/nginx/nginx.conf" <<EOF
+start_nginx() {  # on a free port: picked, then bound by nginx (retried if taken meanwhile)
+  PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  cat > "$WORK/nginx/nginx.conf" <<EOF
 $USER_LINE
 daemon off;
 worker_processes 1;
@@ -84,15 +85,21 @@ http {
   }
 }
 EOF
-step "nginx (WebDAV) on 127.0.0.1:$PORT"
-"$NGINX" -p "$WORK/nginx" -c "$WORK/nginx/nginx.conf" -e "$WORK/nginx/logs/error.log" \
-  > "$WORK/nginx/logs/stdout.log" 2>&1 &
-NGINX_PID=$!
-for _ in $(seq 50); do
-  if (exec 3<>"/dev/tcp/127.0.0.1/$PORT") 2>/dev/null; then break; fi
-  kill -0 "$NGINX_PID" 2>/dev/null || { cat "$WORK/nginx/logs/"*; fail "nginx did not start"; }
-  sleep 0.1
+  "$NGINX" -p "$WORK/nginx" -c "$WORK/nginx/nginx.conf" -e "$WORK/nginx/logs/error.log" \
+    > "$WORK/nginx/logs/stdout.log" 2>&1 &
+  NGINX_PID=$!
+  for _ in $(seq 100); do
+    if (exec 3<>"/dev/tcp/127.0.0.1/$PORT") 2>/dev/null; then return 0; fi
+    if ! kill -0 "$NGINX_PID" 2>/dev/null; then NGINX_PID=""; return 1; fi
+    sleep 0.1
+  done
+  return 1
+}
+for try in 1 2 3; do
+  if start_nginx; then break; fi
+  [ "$try" -lt 3 ] || { cat "$WORK/nginx/logs/"*; fail "nginx did not start"; }
 done
+step "nginx (WebDAV) on 127.0.0.1:$PORT"
 CACHE=http://127.0.0.1:$PORT
 
 # --- two checkouts ----------------------------------------------------------------------
