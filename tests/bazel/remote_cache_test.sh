@@ -184,6 +184,10 @@ grep -q '"timings_s"' "$WORK/a/$EXAMPLE/bazel-bin/assets/models/spot.report.json
 if grep -rlaF -e "$WORK" -e "$(dirname "$BIN")" "$WORK/a/$EXAMPLE/bazel-bin/assets/"; then
   fail "an output names an absolute path"
 fi
+HOST=$(hostname 2>/dev/null || cat /proc/sys/kernel/hostname)
+if [ "${#HOST}" -ge 6 ] && grep -rlaF -e "$HOST" "$WORK/a/$EXAMPLE/bazel-bin/assets/"; then
+  fail "an output names the host ($HOST)"
+fi
 ls "$WORK/nginx/root/ac" >/dev/null 2>&1 || fail "nothing was uploaded to the cache"
 
 step "machine B: same targets from the shared cache"
