@@ -217,7 +217,8 @@ def stereotoon_bake_folder(
       srcs: mesh files (labels or package-relative paths; typically a glob). Asset i is the
         target <srcs[i] without extension and strip_prefix>, e.g. models/hero.obj → models/hero
         with outputs bazel-bin/<pkg>/models/hero.glb, ...
-      views: the views file shared by every asset.
+      views: the views file shared by every asset, or a dict {src: views file} per asset
+        (assets missing from the dict get the tool's default view).
       opts: bake options shared by every asset.
       data: extra files: a list shared by every asset, or a dict {src: [files]} per asset (a
         texture shared by all re-cooks all when it changes; per-asset lists re-cook one).
@@ -234,14 +235,12 @@ def stereotoon_bake_folder(
             fail("stereotoon_bake_folder: %s and %s both give the target %s" %
                  (seen[asset], src, asset))
         seen[asset] = src
-        if type(data) == "dict":
-            asset_data = data.get(src, [])
-        else:
-            asset_data = data
+        asset_data = data.get(src, []) if type(data) == "dict" else data
+        asset_views = views.get(src) if type(views) == "dict" else views
         stereotoon_bake(
             name = asset,
             src = src,
-            views = views,
+            views = asset_views,
             opts = opts,
             data = asset_data,
             drc = drc,
