@@ -69,6 +69,7 @@ GBENCH = [
      "BM_EdtStereotoon/1024/1/1/|BM_EdtOpenCvPrecise/1024/1/"),
     ("bench_bake", "BM_EncodeGlb/(0|6|7)/1/-1/|BM_DecodeGlb/(0|6|7)/", "BM_EncodeGlb/3/1/-1/"),
     ("bench_render", "BM_StereoPair", "BM_StereoPair/0/"),
+    ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch", "BM_MatchStereo/size:512/hh4:0"),
 ]
 
 
@@ -295,6 +296,8 @@ class Suite:
                 "mse_nearest": [k.get("depth_mse_initial"), k.get("depth_mse"), k.get("depth_mse_offsets")],
                 "mse_harmonic": [k.get("depth_mse_harmonic_initial"), k.get("depth_mse_harmonic"),
                                  k.get("depth_mse_harmonic_offsets")],
+                "matcher_px": [k.get("depth_matcher_initial"), k.get("depth_matcher"),
+                               k.get("depth_matcher_offsets")],
             }
         self.bakes[key] = rec
         return rec
@@ -452,20 +455,21 @@ def table1(suite, runs, thesis_rows):
 def table2(suite, meshes, runs, depth_ok):
     rows = ["| mesh | solver | segments | in range: front → light → +offsets (full strength) "
             "| nearest MSE ×1e-3: front / light / +offsets | harmonic MSE ×1e-3: front / light / +offsets "
+            "| stereo matcher RMS px: front / light / +offsets "
             "| evaluations | light s (depth objective: + refinement) |",
-            "|---|---|---|---|---|---|---|---|"]
+            "|---|---|---|---|---|---|---|---|---|"]
     data = []
     for mesh in meshes:
         variants = [(s, None) for s in SOLVERS] + [("ceres", "depth")]
         for solver, objective in variants:
             name = "`%s`" % solver if not objective else "`ceres --objective depth`"
             if objective and not depth_ok:
-                rows.append("| %s | %s | n/a | n/a | n/a | n/a | n/a | n/a |" % (mesh, name))
+                rows.append("| %s | %s | n/a | n/a | n/a | n/a | n/a | n/a | n/a |" % (mesh, name))
                 data.append({"mesh": mesh, "solver": solver, "objective": objective, "available": False})
                 continue
             r = suite.bake(mesh, [], solver, objective, runs=1)  # Table 1's meshes: already --runs
             if "summary" not in r:
-                rows.append("| %s | %s | %s | | | | | |" % (
+                rows.append("| %s | %s | %s | | | | | | |" % (
                     mesh, name, "not run yet" if r.get("pending") else "failed: " + r.get("error", "")))
                 continue
             s = r["summary"]
@@ -479,10 +483,11 @@ def table2(suite, meshes, runs, depth_ok):
                 ld = r["timings_s"].get("light_depth")
                 if ld:
                     light += " + %s" % fs(ld, 3)
-            rows.append("| %s | %s | %d | %s → %s → %s (%s) | %s | %s | %s | %s |" % (
+            px = " / ".join(fnum(x, "%.3f") for x in s.get("matcher_px") or [None] * 3)
+            rows.append("| %s | %s | %d | %s → %s → %s (%s) | %s | %s | %s | %s | %s |" % (
                 mesh, name, s["segments"], fnum(s["in_range_initial"]), fnum(s["in_range"]),
                 fnum(s["in_range_offsets"]), fnum(s["in_range_offsets_full"]), e3(s["mse_nearest"]), e3(s["mse_harmonic"]),
-                evals, light))
+                px, evals, light))
             data.append({"mesh": mesh, "solver": solver, "objective": objective or "ratio",
                          "available": True, **s, "light_s": r["timings_s"].get("light")})
     return rows, data
@@ -566,6 +571,13 @@ def table3(suite, gres, render, bakes_for_stage):
     for t in (1, 2):
         add("harmonic perceived depth (CG + multigrid, workspace reused)", "1024² synthetic, sphere cap", t,
             gb(gres, "bench_depth", "BM_Harmonic/1024/1/%d/1/real_time" % t), "`bench_depth`")
+    for n in (512, 1024):
+        for hh4, what in ((0, "full 8-path MODE_HH (the report's)"), (1, "4-path MODE_HH4 (proxy)")):
+            add("stereo matcher (OpenCV SGBM, %s, crop + scoring)" % what, "Spot front, toon pair, %d²" % n,
+                "1 (serial)", gb(gres, "bench_matcher", "BM_MatchStereo/size:%d/hh4:%d/real_time" % (n, hh4)),
+                "`bench_matcher`", "; target 60 ms at 512², 250 ms at 1024²" if not hh4 else "")
+        add("stereo matcher, a keyframe's 3 shadings side by side", "Spot front, %d²" % n, 2,
+            gb(gres, "bench_matcher", "BM_MatchStereoBatch/size:%d/real_time" % n), "`bench_matcher`")
     for i, name in ((0, "spot (11.5k vertices)"), (6, "stanford-dragon-res2 (104k vertices)"),
                     (7, "Spot ×2 (184k vertices)")):
         add("Draco encode (`EncodeGlb`, speed 0)", name, 1,
@@ -1002,7 +1014,9 @@ def write_outputs(suite, st):
            "segments whose bright ratio is inside the range: with the start light (front, at the eye),",
            "with the solved light, and with the solved light plus per-vertex offsets at the stored",
            "default aggressiveness 0.5 (at full strength 1.0 in parentheses). Depth MSE is",
-           "perceived against true depth (docs/depth.md): nearest-feature model and harmonic model.",
+           "perceived against true depth (docs/depth.md): nearest-feature model and harmonic model;",
+           "the stereo matcher's RMS disparity error in pixels over the object (docs/depth.md",
+           "\"Stereo matcher\": OpenCV SGBM on the left/right toon renders, lines off).",
            "Light times of `random`, `anneal` and the depth objective are from one run (all solvers are",
            "deterministic); `thesis` and `ceres` are timed --runs times on Table 1's meshes (with min–max),",
            "once on the others.",

@@ -4,13 +4,15 @@
 // with the offsets computed for it (lib/pipeline/refine_light_depth.h). Each is rendered with
 // and without offsets by the reference renderer (lib/render, its public API) as an anaglyph
 // (top row) and the left eye's toon image (bottom row), with both perceived-depth metrics of
-// the center-eye render (nearest feature, thesis §4.4; harmonic fill-in, docs/depth.md)
-// printed under each column. Labels use a small embedded 5×7 bitmap font (no dependency).
+// the center-eye render (nearest feature, thesis §4.4; harmonic fill-in, docs/depth.md) and
+// the stereo matcher's RMS disparity error on the column's own left/right pair
+// (lib/depth/stereo_matcher.h) printed under each column. Labels use a small embedded 5×7 bitmap font (no dependency).
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "analysis_cli.h"
+#include "depth/stereo_matcher.h"
 #include "cli.h"
 #include "image/png_io.h"
 #include "pipeline/bake_analysis.h"
@@ -152,7 +154,7 @@ int RunCompare(const CompareSettings& s, const Io& io) {
   }
 
   const int C = s.cell, scale = C >= 256 ? 2 : 1, line = 9 * scale, pad = 4;
-  const int header = line + 2 * pad, caption = 2 * line + 3 * pad;
+  const int header = line + 2 * pad, caption = 3 * line + 4 * pad;
   const int cols = static_cast<int>(variants.size());
   Image8 grid(cols * C + (cols + 1) * pad, header + 2 * C + pad + caption, 3);
   std::fill(grid.pixels.begin(), grid.pixels.end(), std::uint8_t(255));
@@ -192,7 +194,13 @@ int RunCompare(const CompareSettings& s, const Io& io) {
     const int yc = header + 2 * C + 2 * pad;
     DrawText(grid, x0, yc, "nearest " + Num(m.mse), scale, grey);
     DrawText(grid, x0, yc + line + pad, "harmonic " + Num(m.mse_harmonic), scale, black);
-    io.Verbose(v.label + ": nearest " + Num(m.mse) + ", harmonic " + Num(m.mse_harmonic));
+    // Third model: the stereo matcher on this very pair (lines included with --lines).
+    const StereoMatchScore sm = MatchStereo({&l->image, &r->image, l->depth, r->depth}, rig);
+    char mtext[64];
+    std::snprintf(mtext, sizeof mtext, "matcher %.3f px", sm.rmse_px);
+    DrawText(grid, x0, yc + 2 * (line + pad), mtext, scale, black);
+    io.Verbose(v.label + ": nearest " + Num(m.mse) + ", harmonic " + Num(m.mse_harmonic) + ", " +
+               mtext + " (" + Num(sm.within_1px) + " within 1 px)");
   }
   if (Status st = WritePng(s.output, grid); !st.ok()) return io.Fail(st);
   io.Info("wrote " + s.output);

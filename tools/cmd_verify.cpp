@@ -42,11 +42,13 @@ int RunVerify(VerifySettings s, const Io& io) {
     const KeyframeVerification& kv = v->keyframes[k];
     char line[512];
     std::snprintf(line, sizeof line,
-                  "keyframe %zu: depth MSE %s baked %.5f vs initial %.5f (center eye); lines "
+                  "keyframe %zu: depth MSE %s baked %.5f vs initial %.5f (center eye); stereo "
+                  "matcher %.3f px vs %.3f px (%.3f px with lines); lines "
                   "matched %.3f/%.3f; segments %d%s",
                   k, s.options.metric.c_str(),
                   s.options.metric == "harmonic" ? kv.center_baked.mse_harmonic : kv.center_baked.mse_nearest,
                   s.options.metric == "harmonic" ? kv.center_initial.mse_harmonic : kv.center_initial.mse_nearest,
+                  kv.matcher_baked.rmse_px, kv.matcher_initial.rmse_px, kv.matcher_lines.rmse_px,
                   kv.line_match_left, kv.line_match_right, kv.segments,
                   kv.ratios_compared ? (", ratios within " + std::to_string(kv.max_ratio_difference)).c_str() : "");
     io.out << line << "\n";
@@ -70,6 +72,10 @@ Registrar reg("verify", "render every keyframe and check the stereo metrics (exi
                     ->capture_default_str();
                 sub.add_option("--mse-tolerance", s->options.mse_tolerance,
                                "baked may be this much worse than the initial light (relative)")
+                    ->capture_default_str();
+                sub.add_option("--matcher-tolerance", s->options.matcher_tolerance,
+                               "baked stereo-matcher RMS may be this much worse than the initial "
+                               "light's (relative, plus 0.05 px; < 0: no bound)")
                     ->capture_default_str();
                 sub.add_option("--line-match", s->options.line_match_min,
                                "minimum share of line pixels matched in the other eye")

@@ -73,6 +73,28 @@ nlohmann::json OffsetsJson(const OffsetResult& r, const Segmentation& seg,
 
 }  // namespace
 
+void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohmann::json* jp) {
+  // The stereo-matcher model (measure_matcher.h; interfaces.md "Additions"): RMS disparity
+  // error in px for the initial light, the solved light and the solved light + offsets, and
+  // the rest of each score under depth_matcher_detail.
+  if (!o.matcher) return;
+  (*jp)["depth_matcher_initial"] = ka.matcher_initial.rmse_px;
+  (*jp)["depth_matcher"] = ka.matcher_light.rmse_px;
+  (*jp)["depth_matcher_offsets"] = ka.matcher_offsets.rmse_px;
+  auto detail = [](const StereoMatchScore& m) {
+    return nlohmann::json{{"rmse_px", m.rmse_px},
+                          {"within_1px", m.within_1px},
+                          {"rmse_normalized", m.rmse_normalized},
+                          {"missing", m.missing},
+                          {"scored_pixels", m.scored_pixels},
+                          {"disparity_range", {m.disparity_min, m.disparity_max}},
+                          {"search", {m.search_min, m.search_count}}};
+  };
+  (*jp)["depth_matcher_detail"] = {{"initial", detail(ka.matcher_initial)},
+                                   {"light", detail(ka.matcher_light)},
+                                   {"offsets", detail(ka.matcher_offsets)}};
+}
+
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o,
                                   bool trace) {
   nlohmann::json j = LightSolutionToJson(ka.light, ka.keyframe.time, trace);
@@ -102,6 +124,7 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
   j["depth_mse_harmonic_initial"] = ka.depth_initial.mse_harmonic;
   j["depth_mse_harmonic"] = ka.depth_light.mse_harmonic;
   j["depth_mse_harmonic_offsets"] = ka.depth_offsets.mse_harmonic;
+  AddMatcherJson(ka, o, &j);
   AddObjectiveJson(ka, o, &j);
   j["feature_fraction"] = {{"initial", ka.depth_initial.feature_fraction},
                            {"light", ka.depth_light.feature_fraction},
@@ -148,6 +171,7 @@ nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
                      {"light_depth", t.light_depth},
                      {"offsets", t.offsets},
                      {"depth", t.depth},
+                     {"matcher", t.matcher},
                      {"lines", t.lines},
                      {"encode", encode_s},
                      {"total", total_s}};

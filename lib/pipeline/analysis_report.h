@@ -20,6 +20,13 @@ namespace st {
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
                                   bool trace = false);
 
+// The stereo-matcher model's fields (with AnalysisOptions::matcher): depth_matcher_initial,
+// depth_matcher, depth_matcher_offsets (RMS disparity error, px) and depth_matcher_detail
+// {initial, light, offsets: {rmse_px, within_1px, rmse_normalized, missing, scored_pixels,
+// disparity_range, search}}.
+void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
+                    nlohmann::json* keyframe);
+
 // The light objective's fields (docs/depth.md): "objective" always; with --objective
 // depth|both also objective_weight (both), light_ratio, objective_chosen, objective_values
 // {initial, ratio[, refined]}, objective_candidates [{name, light, objective, ratio_cost,

@@ -28,6 +28,7 @@ std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
     return "--aggressiveness must be in [0, 1]";
   if (!(o.coherent_weight >= 0)) return "--coherent must be >= 0";
   if (std::string e = ValidateDepthObjectiveOptions(o.objective); !e.empty()) return e;
+  if (std::string e = ValidateStereoMatcherOptions(o.matcher_options); !e.empty()) return e;
   if (o.last_stage != "segments" && o.last_stage != "light" && o.last_stage != "offsets" &&
       o.last_stage != "lines")
     return "internal: unknown last stage '" + o.last_stage + "'";
@@ -219,6 +220,23 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
       } else {
         ka.depth_offsets = ka.depth_light;
       }
+    }
+    if (o.matcher) {
+      const auto tm = std::chrono::steady_clock::now();
+      StereoGBuffers eyes;
+      if (Status s = RenderStereoGBuffers(**renderer, ka.rig, o.width, o.height, &eyes); !s.ok())
+        return s;
+      std::span<const double> off;
+      if (o.offsets) off = ka.offsets.offset;
+      const MatcherShading shadings[] = {
+          {ka.light.light_initial, {}, 0.0}, {ka.light.light, {}, 0.0},
+          {ka.light.light, off, o.aggressiveness}};
+      const std::vector<StereoMatchScore> m =
+          MeasureMatcher(eyes, a.mesh, shadings, o.light.threshold, o.matcher_options);
+      ka.matcher_initial = m[0];
+      ka.matcher_light = m[1];
+      ka.matcher_offsets = o.offsets ? m[2] : m[1];
+      a.timings.matcher += Seconds(tm);
     }
     a.timings.depth += Seconds(t0);
 

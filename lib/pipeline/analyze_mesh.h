@@ -28,6 +28,7 @@
 #include "lines/contours.h"
 #include "mesh/load_mesh.h"
 #include "pipeline/measure_depth.h"
+#include "pipeline/measure_matcher.h"
 #include "pipeline/refine_light_depth.h"
 #include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
@@ -55,6 +56,11 @@ struct AnalysisOptions {
   RidgeOptions ridges;                // threshold (--ridge-threshold), feature size
   AdaptiveThresholdOptions adaptive;  // strength 0 disables the depth-adaptive threshold
   StrokeOptions strokes;              // join distance, smoothing, minimum vertices
+  // The stereo-matcher depth model (measure_matcher.h) in the depth stage: both eyes'
+  // G-buffers, toon-shaded without lines, matched for the initial light, the solved light and
+  // the solved light + offsets (report `depth_matcher*`).
+  bool matcher = true;
+  StereoMatcherOptions matcher_options;
   // Stop after this stage (for the debug commands): "segments" skips everything after the
   // segmentation, "light" everything after the light, "offsets" the lines and depth.
   std::string last_stage = "lines";
@@ -66,6 +72,7 @@ struct StageTimings {
   double load = 0, curvature = 0, gbuffer = 0, segments = 0, light = 0, offsets = 0, depth = 0,
          lines = 0;
   double light_depth = 0;  // the depth objective's refinement (search + full-size check)
+  double matcher = 0;      // the stereo-matcher model (part of the depth stage)
 };
 
 struct KeyframeAnalysis {
@@ -80,6 +87,8 @@ struct KeyframeAnalysis {
   std::optional<DepthRefinement> refinement;
   OffsetResult offsets;
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
+  // Stereo-matcher model (AnalysisOptions::matcher), same three shadings; all 0 when off.
+  StereoMatchScore matcher_initial, matcher_light, matcher_offsets;
   DepthErrorField depth_field;        // of the final image (solved light + offsets), for -> lines
   AdaptiveThreshold ridge_threshold;  // per-vertex ridge threshold (rtsc units)
   double feature_size = 0;

@@ -121,6 +121,7 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
     } pairs[] = {{&kv.center_baked, &kv.center_initial, Eye::kCenter},
                  {&kv.left_baked, &kv.left_initial, Eye::kLeft},
                  {&kv.right_baked, &kv.right_initial, Eye::kRight}};
+    std::vector<RenderedEye> eyes;  // left baked, left initial, right baked, right initial
     for (const Pair& p : pairs) {
       Result<RenderedEye> b = render(p.eye, f.light, shade);
       if (!b.ok()) return b.status();
@@ -128,6 +129,10 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
       if (!i.ok()) return i.status();
       *p.baked = Measure(*b);
       *p.init = Measure(*i);
+      if (p.eye != Eye::kCenter) {
+        eyes.push_back(std::move(*b));
+        eyes.push_back(std::move(*i));
+      }
     }
     const bool harmonic = o.metric == "harmonic";
     for (const Pair& p : pairs) {
@@ -154,9 +159,8 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
           dmax = std::max(dmax, d);
         }
       if (dmax > 0) {
-        // disparity_px(z) = (h/2)·ipd·(1/c − 1/z)/tan(fov/2): right minus left.
-        const double fpx = (o.height / 2.0) / std::tan(rig.center.fov_y_deg * 3.14159265358979323846 / 360.0);
-        auto disp = [&](double z) { return fpx * rig.ipd * (1.0 / rig.convergence - 1.0 / z); };
+        // Screen disparity, right minus left (camera.h): the matcher's formula, negated.
+        auto disp = [&](double z) { return -StereoDisparityPx(rig, o.height, z); };
         const double d0 = disp(dmin), d1 = disp(dmax);
         kv.line_match_left = LineMatch(*ll, *rl, std::min(d0, d1), std::max(d0, d1), o.line_slack_px,
                                        &kv.line_pixels_left);
@@ -167,6 +171,24 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
         kv.failures.push_back("keyframe " + std::to_string(k) + ": only " +
                               std::to_string(std::min(kv.line_match_left, kv.line_match_right)) +
                               " of the line pixels have a partner in the other eye");
+    }
+
+    // Stereo matcher on the left/right pairs: baked, initial, baked with lines.
+    {
+      const StereoPair mp[] = {
+          {&eyes[0].image, &eyes[2].image, eyes[0].depth, eyes[2].depth},
+          {&eyes[1].image, &eyes[3].image, eyes[1].depth, eyes[3].depth},
+          {&ll->image, &rl->image, eyes[0].depth, eyes[2].depth}};
+      const std::vector<StereoMatchScore> m = MatchStereoBatch(mp, rig);
+      kv.matcher_baked = m[0];
+      kv.matcher_initial = m[1];
+      kv.matcher_lines = m[2];
+      if (o.matcher_tolerance >= 0 &&
+          m[0].rmse_px > m[1].rmse_px * (1 + o.matcher_tolerance) + o.matcher_slack_px)
+        kv.failures.push_back("keyframe " + std::to_string(k) + ": baked stereo-matcher RMS " +
+                              std::to_string(m[0].rmse_px) +
+                              " px is worse than the initial light's " +
+                              std::to_string(m[1].rmse_px) + " px");
     }
 
     // Ratios re-measured on a fresh segmentation of the baked data.
@@ -254,6 +276,15 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
     j["center"] = {{"baked", MetricsJson(kv.center_baked)}, {"initial", MetricsJson(kv.center_initial)}};
     j["left"] = {{"baked", MetricsJson(kv.left_baked)}, {"initial", MetricsJson(kv.left_initial)}};
     j["right"] = {{"baked", MetricsJson(kv.right_baked)}, {"initial", MetricsJson(kv.right_initial)}};
+    auto mj = [](const StereoMatchScore& m) {
+      return nlohmann::ordered_json{{"rmse_px", m.rmse_px},
+                                    {"within_1px", m.within_1px},
+                                    {"rmse_normalized", m.rmse_normalized},
+                                    {"missing", m.missing}};
+    };
+    j["matcher"] = {{"baked", mj(kv.matcher_baked)},
+                    {"initial", mj(kv.matcher_initial)},
+                    {"baked_lines", mj(kv.matcher_lines)}};
     j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
                   {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
     j["segments"] = kv.segments;

@@ -10,8 +10,11 @@
 // - per-segment bright ratios re-measured on a fresh segmentation of the baked data, against
 //   the ratios stored in the file (when it has them);
 // - optionally, golden images: the anaglyph of each keyframe against DIR/<name>_k<K>.png.
+// - the stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right pair: baked and
+//   initial without lines, baked with lines (reported separately: lines are what players see);
 // Bounds (options): the baked solution must not be worse than the initial light on the
-// chosen metric (harmonic by default) beyond a tolerance; lines must match; ratios agree.
+// chosen metric (harmonic by default) beyond a tolerance, nor on the matcher's RMS disparity
+// error; lines must match; ratios agree.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -20,6 +23,7 @@
 
 #include "bake/baked_asset.h"
 #include "core/status.h"
+#include "depth/stereo_matcher.h"
 #include "image/image.h"
 
 namespace st {
@@ -32,6 +36,11 @@ struct VerifyOptions {
   double line_match_min = 0.9;      // share of line pixels with a partner in the other eye
   double line_slack_px = 2.0;
   double ratio_tolerance = 0.05;    // |re-measured − stored| per segment
+  // Stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right renders without
+  // lines: baked rmse <= initial rmse · (1 + tolerance) + slack_px; < 0 disables the bound
+  // (the values are reported either way, and with lines too).
+  double matcher_tolerance = 0.05;
+  double matcher_slack_px = 0.05;
   std::filesystem::path golden_dir; // empty: no golden check
   std::string golden_name = "golden";
   bool update_golden = false;       // write the goldens instead of comparing
@@ -48,6 +57,8 @@ struct EyeMetrics {
 struct KeyframeVerification {
   double time = 0;
   EyeMetrics center_baked, center_initial, left_baked, left_initial, right_baked, right_initial;
+  // Stereo matcher (left/right pair): baked and initial without lines, baked with lines.
+  StereoMatchScore matcher_baked, matcher_initial, matcher_lines;
   double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
   int segments = 0;

@@ -1,0 +1,271 @@
+// Stereo-matcher depth model: OpenCV StereoSGBM (MODE_HH) on a toon stereo pair, scored
+// against the rig's true disparity (issue 23). See stereo_matcher.h.
+#include "depth/stereo_matcher.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <sstream>
+
+namespace st {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+bool Covered(float z) {
+  return std::isfinite(z) && z > 0;
+}
+
+// Luma of one pixel (Rec. 601 weights in 8-bit fixed point); grey images pass through.
+std::uint8_t Grey(const Image8& img, int x, int y) {
+  const std::uint8_t* p = img.at(x, y);
+  if (img.channels < 3) return p[0];
+  return static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2] + 128) >> 8);
+}
+
+struct Box {
+  int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max();
+  int x1 = -1, y1 = -1;  // inclusive
+  void Add(int x, int y) {
+    x0 = std::min(x0, x);
+    y0 = std::min(y0, y);
+    x1 = std::max(x1, x);
+    y1 = std::max(y1, y);
+  }
+};
+
+// 1 where an object pixel of the left eye is at Chebyshev distance > m from every "edge"
+// pixel (background, depth edge, outside the image).
+std::vector<std::uint8_t> AwayFromEdges(int w, int h, const std::vector<std::uint8_t>& edge,
+                                        int m) {
+  // Row pass: any edge within ±m columns (prefix counts); then the same down the columns.
+  std::vector<std::uint8_t> row_hit(edge.size(), 0), out(edge.size(), 0);
+  std::vector<int> prefix(static_cast<std::size_t>(std::max(w, h)) + 1);
+  for (int y = 0; y < h; ++y) {
+    const std::size_t b = static_cast<std::size_t>(y) * w;
+    prefix[0] = 0;
+    for (int x = 0; x < w; ++x) prefix[x + 1] = prefix[x] + edge[b + x];
+    for (int x = 0; x < w; ++x) {
+      const int lo = x - m, hi = x + m;
+      row_hit[b + x] = lo < 0 || hi >= w || prefix[hi + 1] - prefix[lo] > 0;
+    }
+  }
+  for (int x = 0; x < w; ++x) {
+    prefix[0] = 0;
+    for (int y = 0; y < h; ++y)
+      prefix[y + 1] = prefix[y] + row_hit[static_cast<std::size_t>(y) * w + x];
+    for (int y = 0; y < h; ++y) {
+      const int lo = y - m, hi = y + m;
+      out[static_cast<std::size_t>(y) * w + x] =
+          !(lo < 0 || hi >= h || prefix[hi + 1] - prefix[lo] > 0);
+    }
+  }
+  return out;
+}
+
+int RoundUp16(int n) {
+  return (n + 15) / 16 * 16;
+}
+
+}  // namespace
+
+double StereoDisparityPx(const StereoRig& rig, int height, double depth) {
+  assert(depth > 0);
+  const double f = 0.5 * height / std::tan(rig.center.fov_y_deg * std::numbers::pi / 360.0);
+  return f * rig.ipd * (1.0 / depth - 1.0 / rig.convergence);
+}
+
+std::string ValidateStereoMatcherOptions(const StereoMatcherOptions& o) {
+  std::ostringstream m;
+  if (o.block_size < 1 || o.block_size > 31 || o.block_size % 2 == 0)
+    m << "matcher block size must be odd, 1..31";
+  else if (o.p1 < 0 || o.p2 <= o.p1)
+    m << "matcher penalties must satisfy 0 <= P1 < P2";
+  else if (o.uniqueness_ratio < 0 || o.uniqueness_ratio > 100 || o.search_slack_px < 0)
+    m << "matcher uniqueness ratio must be in [0, 100] and the search slack >= 0";
+  else if (!(o.edge_px > 0) || !(o.occlusion_tolerance >= 0))
+    m << "matcher edge_px must be > 0 and occlusion_tolerance >= 0";
+  return m.str();
+}
+
+StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
+                             const StereoMatcherOptions& o, StereoMatchField* field) {
+  static std::once_flag cv_threads;
+  std::call_once(cv_threads, [] { cv::setNumThreads(0); });  // our threads, not OpenCV's
+  const Image8& L = *pair.left;
+  const Image8& R = *pair.right;
+  const int w = L.width, h = L.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  assert(R.width == w && R.height == h && pair.left_depth.size() == n &&
+         pair.right_depth.size() == n);
+  StereoMatchScore s;
+  if (field != nullptr) {
+    field->width = w;
+    field->height = h;
+    field->estimated.assign(n, kNaN);
+    field->truth.assign(n, kNaN);
+    field->scored.assign(n, 0);
+  }
+
+  // True disparities, their range, the object's box in both eyes.
+  std::vector<float> truth(n, kNaN);
+  double dmin = std::numeric_limits<double>::infinity(), dmax = -dmin;
+  double search_lo = dmin, search_hi = -dmin;
+  Box box;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (Covered(pair.left_depth[i])) {
+        const double d = StereoDisparityPx(rig, h, pair.left_depth[i]);
+        truth[i] = static_cast<float>(d);
+        dmin = std::min(dmin, d);
+        dmax = std::max(dmax, d);
+        box.Add(x, y);
+      }
+      if (Covered(pair.right_depth[i])) {
+        const double d = StereoDisparityPx(rig, h, pair.right_depth[i]);
+        search_lo = std::min(search_lo, d);
+        search_hi = std::max(search_hi, d);
+        box.Add(x, y);
+      }
+    }
+  if (box.x1 < 0 || !std::isfinite(dmin)) return s;
+  search_lo = std::min(search_lo, dmin);
+  search_hi = std::max(search_hi, dmax);
+  s.disparity_min = dmin;
+  s.disparity_max = dmax;
+  const double range = std::max(dmax - dmin, 1.0);
+
+  // Search range and crop (both images cropped alike keep every disparity).
+  const int min_d = static_cast<int>(std::floor(search_lo)) - o.search_slack_px;
+  const int max_d = static_cast<int>(std::ceil(search_hi)) + o.search_slack_px;
+  const int num_d = RoundUp16(std::max(16, max_d - min_d + 1));
+  s.search_min = min_d;
+  s.search_count = num_d;
+  // OpenCV leaves the first max-disparity and the last |min-disparity| columns unmatched, so
+  // the window may reach past the image: there it repeats the border column (the images'
+  // content beyond the frame is unknown; pixels whose match lies outside are not scored).
+  const int r = o.block_size / 2;
+  const int cx0 = box.x0 - std::max(min_d + num_d, 0) - r - 2;
+  const int cx1 = box.x1 + std::max(-min_d, 0) + r + 2;
+  const int cy0 = std::max(0, box.y0 - r - 2), cy1 = std::min(h - 1, box.y1 + r + 2);
+  const int cw = cx1 - cx0 + 1, ch = cy1 - cy0 + 1;
+  cv::Mat left(ch, cw, CV_8UC1), right(ch, cw, CV_8UC1);
+  for (int y = 0; y < ch; ++y)
+    for (int x = 0; x < cw; ++x) {
+      const int xi = std::clamp(cx0 + x, 0, w - 1);
+      left.at<std::uint8_t>(y, x) = Grey(L, xi, cy0 + y);
+      right.at<std::uint8_t>(y, x) = Grey(R, xi, cy0 + y);
+    }
+  const int area = o.block_size * o.block_size;
+  cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
+      min_d, num_d, o.block_size, o.p1 * area, o.p2 * area, o.lr_max_diff, o.pre_filter_cap,
+      o.uniqueness_ratio, 0, 0,
+      o.mode == StereoMatcherMode::kFull8Path ? cv::StereoSGBM::MODE_HH : cv::StereoSGBM::MODE_HH4);
+  cv::Mat disp;
+  sgbm->compute(left, right, disp);
+  assert(disp.type() == CV_16S);
+  const int invalid = (min_d - 1) * cv::StereoMatcher::DISP_SCALE;
+
+  // Silhouettes and depth edges, then the scored pixels.
+  std::vector<std::uint8_t> edge(n, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (std::isnan(truth[i])) {
+        edge[i] = 1;
+        continue;
+      }
+      auto jump = [&](std::size_t j) {
+        return !std::isnan(truth[j]) && std::abs(truth[j] - truth[i]) > o.edge_px;
+      };
+      edge[i] = (x + 1 < w && jump(i + 1)) || (y + 1 < h && jump(i + w)) ||
+                (x > 0 && jump(i - 1)) || (y > 0 && jump(i - w));
+    }
+  const int margin = o.margin_px >= 0 ? o.margin_px : r + 2;
+  const std::vector<std::uint8_t> away = AwayFromEdges(w, h, edge, margin);
+
+  double sum2 = 0;
+  std::size_t within = 0, missing = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      if (!away[i]) continue;
+      const double z = pair.left_depth[i], d = truth[i];
+      // Visible in the right eye: the right pixel(s) at x − d show this depth.
+      const double xr = x - d;
+      bool visible = false;
+      for (int xi : {static_cast<int>(std::floor(xr)), static_cast<int>(std::ceil(xr))}) {
+        if (xi < 0 || xi >= w) continue;
+        const float zr = pair.right_depth[static_cast<std::size_t>(y) * w + xi];
+        visible = visible || (Covered(zr) && std::abs(zr - z) <= o.occlusion_tolerance * z);
+      }
+      if (!visible) continue;
+      double err = range;
+      float est = kNaN;
+      if (x >= cx0 && x <= cx1 && y >= cy0 && y <= cy1) {
+        const int v = disp.at<std::int16_t>(y - cy0, x - cx0);
+        if (v != invalid && v >= min_d * cv::StereoMatcher::DISP_SCALE) {
+          est = static_cast<float>(v) / static_cast<float>(int(cv::StereoMatcher::DISP_SCALE));
+          err = std::abs(est - d);
+        }
+      }
+      ++s.scored_pixels;
+      if (std::isnan(est))
+        ++missing;
+      else
+        within += err <= 1.0;
+      sum2 += err * err;
+      if (field != nullptr) {
+        field->scored[i] = 1;
+        field->estimated[i] = est;
+      }
+    }
+  if (field != nullptr) field->truth = truth;
+  if (s.scored_pixels == 0) return StereoMatchScore{};
+  const double cnt = static_cast<double>(s.scored_pixels);
+  s.rmse_px = std::sqrt(sum2 / cnt);
+  s.within_1px = static_cast<double>(within) / cnt;
+  s.missing = static_cast<double>(missing) / cnt;
+  s.rmse_normalized = s.rmse_px / range;
+  return s;
+}
+
+std::vector<StereoMatchScore> MatchStereoBatch(std::span<const StereoPair> pairs,
+                                               const StereoRig& rig,
+                                               const StereoMatcherOptions& o) {
+  std::vector<StereoMatchScore> out(pairs.size());
+  const int count = static_cast<int>(pairs.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < count; ++k) out[k] = MatchStereo(pairs[k], rig, o);
+  return out;
+}
+
+Image8 StereoErrorImage(const StereoMatchField& f, double scale) {
+  Image8 img(f.width, f.height, 3);
+  if (!(scale > 0)) scale = 1.0;
+  for (int y = 0; y < f.height; ++y)
+    for (int x = 0; x < f.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * f.width + x;
+      std::uint8_t* p = img.at(x, y);
+      if (std::isnan(f.truth[i])) {
+        p[0] = p[1] = p[2] = 40;
+      } else if (!f.scored[i]) {
+        p[0] = p[1] = p[2] = 200;
+      } else if (std::isnan(f.estimated[i])) {
+        p[0] = 40, p[1] = 90, p[2] = 230;
+      } else {
+        const double a = std::min(1.0, std::abs(f.estimated[i] - f.truth[i]) / scale);
+        p[0] = 255;
+        p[1] = p[2] = static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - a)));
+      }
+    }
+  return img;
+}
+
+}  // namespace st

@@ -1,0 +1,115 @@
+#pragma once
+// The stereo-matcher depth model (issue 23): what a standard computer-vision matcher recovers
+// from the left/right toon renders of a keyframe, scored against the true disparity. A third
+// opinion beside the nearest-feature model (thesis §4.4, depth_error.h) and the harmonic
+// fill-in (harmonic_depth.h), both of which are ours; this one is OpenCV's semi-global block
+// matcher (cv::StereoSGBM; H. Hirschmüller, "Stereo Processing by Semiglobal Matching and
+// Mutual Information", PAMI 30(2), 2008) in its full 8-path mode (MODE_HH) with sub-pixel
+// (1/16 px) disparities, Birchfield–Tomasi pixel costs on OpenCV's clipped x-Sobel prefilter,
+// a uniqueness test and a left-right consistency check. Parameters and why: docs/depth.md
+// "Stereo matcher".
+//
+// Conventions. Disparity is the OpenCV one, d = x_left − x_right in pixels (a left pixel x
+// matches the right pixel x − d); camera.h's screen disparity has the opposite sign. The TRUE
+// disparity of a left pixel at linear depth z (camera.h: distance along the view axis, the
+// same for both eyes of the off-axis rig) is
+//     d(z) = f · b · (1/z − 1/C),   f = (height / 2) / tan(fov_y / 2)  [pixels]
+// with b the rig's ipd and C its convergence distance (StereoDisparityPx, one function; checked
+// against rendered G-buffers of both eyes in tests/depth/test_stereo_matcher.cpp).
+//
+// Scored pixels: left-eye object pixels farther than `margin_px` (Chebyshev) from every
+// silhouette — a background pixel, or a depth edge where the true disparity of two
+// 4-neighbours differs by more than `edge_px` — and visible in the right eye (the right
+// image at x − d(z) shows the same depth within `occlusion_tolerance`): near silhouettes and
+// in occlusions no matcher can be right, and they are not what toon shading changes.
+// Score over them: RMS error (px), share within 1 px, RMS / the object's true disparity range
+// (max − min over all left object pixels). A pixel WITHOUT an estimate (rejected by the
+// uniqueness test or the left-right check) counts as an error of the full disparity range
+// (at least 1 px): the matcher recovered nothing there, as bad as any guess inside the object.
+//
+// Speed: the match runs on the bounding box of both eyes' object pixels with a margin, over
+// the disparity range of the object's depths (plus a slack) rounded up to OpenCV's multiple of
+// 16; the background outside is uniform, so the crop changes nothing but the time.
+// Determinism: MODE_HH is one serial pass of OpenCV's code and OpenCV's own thread pool is
+// switched off (cv::setNumThreads(0), once): the result is identical for any thread count;
+// callers parallelize over independent matches (MatchStereoBatch).
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "image/image.h"
+#include "view/camera.h"
+
+namespace st {
+
+// The true disparity d(z) above (OpenCV sign: x_left − x_right), for images `height` pixels
+// high. Precondition: depth > 0.
+double StereoDisparityPx(const StereoRig& rig, int height, double depth);
+
+enum class StereoMatcherMode {
+  kFull8Path,  // cv::StereoSGBM::MODE_HH: Hirschmüller's 8 paths, full-image cost volume
+  kFourPath,   // MODE_HH4: 4 paths, a cheaper proxy (not used by the report)
+};
+
+struct StereoMatcherOptions {
+  StereoMatcherMode mode = StereoMatcherMode::kFull8Path;
+  int block_size = 5;         // odd; matching window side (px)
+  int p1 = 8;                 // × block_size²: penalty of a ±1 px disparity change
+  int p2 = 32;                // × block_size²: penalty of a larger change
+  int uniqueness_ratio = 10;  // %: best cost must beat the second best by this much
+  int lr_max_diff = 1;        // px: left-right consistency check (OpenCV disp12MaxDiff)
+  int pre_filter_cap = 63;    // clip of the x-Sobel prefilter
+  int search_slack_px = 2;    // search range = the object's true range ± this
+  // Scoring (see above). margin_px < 0: block_size / 2 + 2.
+  int margin_px = -1;
+  double edge_px = 1.0;
+  double occlusion_tolerance = 0.01;  // relative depth difference
+};
+
+std::string ValidateStereoMatcherOptions(const StereoMatcherOptions& o);
+
+// One keyframe's stereo pair. Images RGB (or grey), same size; depths linear, one per pixel,
+// <= 0 (or not finite) for background, e.g. GBuffer::depth or RenderedEye::depth.
+struct StereoPair {
+  const Image8* left = nullptr;
+  const Image8* right = nullptr;
+  std::span<const float> left_depth;
+  std::span<const float> right_depth;
+};
+
+struct StereoMatchScore {
+  double rmse_px = 0;          // RMS disparity error over scored pixels, missing = range
+  double within_1px = 0;       // share of scored pixels with |error| <= 1 px (missing: no)
+  double rmse_normalized = 0;  // rmse_px / disparity range
+  double missing = 0;          // share of scored pixels without an estimate
+  std::size_t scored_pixels = 0;
+  double disparity_min = 0, disparity_max = 0;  // true, over left object pixels (px)
+  int search_min = 0, search_count = 0;         // OpenCV minDisparity, numDisparities
+};
+
+// Per-pixel results (debug images, tests). NaN where not applicable.
+struct StereoMatchField {
+  int width = 0, height = 0;
+  std::vector<float> estimated;  // matcher disparity (px); NaN: no estimate / not matched
+  std::vector<float> truth;      // true disparity of left object pixels
+  std::vector<std::uint8_t> scored;
+};
+
+// Matches the pair and scores it. Without any scored pixel every field is 0.
+StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
+                             const StereoMatcherOptions& options = {},
+                             StereoMatchField* field = nullptr);
+
+// Several independent pairs (same rig), in parallel over the pairs (OpenMP, one serial match
+// per thread); identical to calling MatchStereo on each.
+std::vector<StereoMatchScore> MatchStereoBatch(std::span<const StereoPair> pairs,
+                                               const StereoRig& rig,
+                                               const StereoMatcherOptions& options = {});
+
+// Debug image of a field: error |estimated − truth| from white (0) to red (>= scale px),
+// missing estimates blue, unscored object pixels light grey, background dark grey.
+Image8 StereoErrorImage(const StereoMatchField& field, double scale = 2.0);
+
+}  // namespace st
