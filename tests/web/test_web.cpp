@@ -370,5 +370,25 @@ TEST(JsPort, FrameStateAndStereoRigMatchTheReference) {
   fs::remove_all(dir);
 }
 
+// The toon rule has one GLSL port (shaders/toon.frag) and one three.js port
+// (web/src/materials.js): the same function text, so the viewer cannot drift from the
+// reference renderer (tests/toon/test_toon_gl.cpp holds the GL image equal to the CPU one).
+TEST(JsPort, ToonRuleIsTheSameFunctionAsTheReferenceShader) {
+  auto rule = [](const std::string& text) {
+    const std::size_t a = text.find("bool toonBright(");
+    if (a == std::string::npos) return std::string();
+    const std::size_t b = text.find("\n}", a);
+    std::string f = text.substr(a, b + 2 - a), out;
+    for (char c : f)  // whitespace-insensitive
+      if (c != ' ' && c != '\n' && c != '\r' && c != '\t') out += c;
+    return out;
+  };
+  const std::string frag = rule(test::ReadAll(kSource / "shaders/toon.frag"));
+  const std::string js = rule(test::ReadAll(kSource / "web/src/materials.js"));
+  ASSERT_FALSE(frag.empty()) << "shaders/toon.frag has no toonBright";
+  EXPECT_EQ(frag, js);
+  EXPECT_NE(frag.find("normalize(light-position)"), std::string::npos) << frag;
+}
+
 }  // namespace
 }  // namespace st

@@ -26,7 +26,15 @@ void main() {
   gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
 }`;
 
-const TOON_FRAGMENT = /* glsl */ `
+// --- toon rule (the GLSL port of lib/toon/toon_rule.h; shaders/toon.frag holds the same
+// function, tests/web checks the text, tests/toon/test_toon_gl.cpp the CPU image) ---
+export const TOON_RULE = /* glsl */ `
+bool toonBright(vec3 light, vec3 position, vec3 normal, float offsetTerm, float threshold) {
+  return dot(normalize(light - position), normal) + offsetTerm > threshold;
+}`;
+// --- end toon rule ---
+
+const TOON_FRAGMENT = /* glsl */ `${TOON_RULE}
 uniform vec3 u_light;
 uniform float u_threshold;
 uniform float u_aggressiveness;
@@ -38,9 +46,8 @@ varying float v_offset;
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
-  vec3 l = normalize(u_light - v_position);
-  float d = dot(l, n) + u_aggressiveness * v_offset;
-  gl_FragColor = vec4(d > u_threshold ? u_bright : u_dark, 1.0);
+  bool bright = toonBright(u_light, v_position, n, u_aggressiveness * v_offset, u_threshold);
+  gl_FragColor = vec4(bright ? u_bright : u_dark, 1.0);
 }`;
 
 export function makeToonMaterial() {

@@ -1,0 +1,266 @@
+// The per-keyframe toon evaluator (thesis §3.3, §4.1, §4.3, §4.4). See toon_evaluator.h.
+#include "toon/toon_evaluator.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+#include "toon/toon_rule.h"
+
+namespace st {
+namespace {
+
+std::uint8_t Channel(double c) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+}
+
+}  // namespace
+
+ToonEvaluator::ToonEvaluator(const Mesh& mesh, const GBuffer& g, const Segmentation& seg,
+                             const ToonParams& toon)
+    : width_(g.width), height_(g.height), toon_(toon), eye_(g.eye) {
+  assert(seg.width == g.width && seg.height == g.height);
+  assert(seg.label.size() == g.pixel_count());
+  const std::size_t n_px = g.pixel_count();
+  const int n_seg = static_cast<int>(seg.count());
+  vertex_count_ = mesh.positions.size();
+  object_.assign(n_px, 0);
+  depth_.assign(g.depth.begin(), g.depth.end());
+  pixels_.assign(n_seg, 0);
+  std::int64_t unlabeled = 0;
+  bool all_valid = true;
+  for (std::size_t i = 0; i < n_px; ++i) {
+    if (!g.covered(i)) continue;
+    object_[i] = 1;
+    const std::int32_t t = g.triangle[i];
+    if (static_cast<std::size_t>(t) >= mesh.triangles.size()) all_valid = false;
+    const int s = seg.label[i];
+    assert(s < n_seg);
+    if (s >= 0)
+      ++pixels_[s];
+    else
+      ++unlabeled;
+  }
+  has_triangles_ = all_valid && !mesh.triangles.empty();
+  // Counting sort: segment after segment, then the unlabeled object pixels; row-major inside.
+  begin_.assign(n_seg + 1, 0);
+  for (int s = 0; s < n_seg; ++s) begin_[s + 1] = begin_[s] + pixels_[s];
+  const std::int64_t total = begin_[n_seg] + unlabeled;
+  for (auto* v : {&px_, &py_, &pz_, &nx_, &ny_, &nz_, &b0_, &b1_, &b2_}) v->resize(total);
+  for (auto* v : {&v0_, &v1_, &v2_, &pixel_}) v->resize(total);
+  std::vector<std::int64_t> cursor(begin_.begin(), begin_.end() - 1);
+  std::int64_t rest = begin_[n_seg];
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+  Eigen::Vector3f hi = -lo;
+  for (std::size_t i = 0; i < n_px; ++i) {
+    if (!object_[i]) continue;
+    const int s = seg.label[i];
+    const std::int64_t k = s >= 0 ? cursor[s]++ : rest++;
+    const Eigen::Vector3f& p = g.position[i];
+    const Eigen::Vector3f& nn = g.normal[i];
+    px_[k] = p.x(), py_[k] = p.y(), pz_[k] = p.z();
+    nx_[k] = nn.x(), ny_[k] = nn.y(), nz_[k] = nn.z();
+    pixel_[k] = static_cast<std::uint32_t>(i);
+    if (s >= 0) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  }
+  if (begin_[n_seg] > 0) {
+    center_ = (0.5f * (lo + hi)).cast<double>();
+    radius_ = std::max(0.5 * static_cast<double>((hi - lo).norm()), 1e-12);
+  }
+  if (has_triangles_) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < total; ++k) {
+      const Tri& tr = mesh.triangles[g.triangle[pixel_[k]]];
+      const Eigen::Vector3d p(px_[k], py_[k], pz_[k]);
+      const Eigen::Vector3d w = BarycentricInTriangle(p, mesh.positions[tr[0]],
+                                                      mesh.positions[tr[1]], mesh.positions[tr[2]]);
+      v0_[k] = tr[0], v1_[k] = tr[1], v2_[k] = tr[2];
+      b0_[k] = static_cast<float>(w[0]);
+      b1_[k] = static_cast<float>(w[1]);
+      b2_[k] = static_cast<float>(w[2]);
+    }
+  }
+  for (int s = 0; s < n_seg; ++s)
+    for (std::int64_t b = begin_[s]; b < begin_[s + 1]; b += kToonChunk)
+      chunks_.push_back({b, std::min(b + kToonChunk, begin_[s + 1]), s});
+}
+
+ToonEvaluator ToonEvaluator::Subsampled(int stride) const {
+  assert(stride >= 1);
+  if (stride == 1) return *this;
+  ToonEvaluator r;
+  r.toon_ = toon_;
+  r.eye_ = eye_;
+  r.has_triangles_ = has_triangles_;
+  r.vertex_count_ = vertex_count_;
+  r.center_ = center_;
+  r.radius_ = radius_;
+  const int w = std::max(1, width_ / stride), h = std::max(1, height_ / stride);
+  r.width_ = w;
+  r.height_ = h;
+  // Full pixel → sample index.
+  std::vector<std::int64_t> sample_of(object_.size(), -1);
+  for (std::int64_t k = 0; k < samples(); ++k) sample_of[pixel_[k]] = k;
+  r.object_.assign(static_cast<std::size_t>(w) * h, 0);
+  r.depth_.assign(static_cast<std::size_t>(w) * h, 0.f);
+  r.begin_.assign(1, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t full =
+          static_cast<std::size_t>(y * stride + stride / 2) * width_ + (x * stride + stride / 2);
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      r.depth_[i] = depth_[full];
+      const std::int64_t k = sample_of[full];
+      if (k < 0) continue;
+      r.object_[i] = 1;
+      r.px_.push_back(px_[k]), r.py_.push_back(py_[k]), r.pz_.push_back(pz_[k]);
+      r.nx_.push_back(nx_[k]), r.ny_.push_back(ny_[k]), r.nz_.push_back(nz_[k]);
+      r.b0_.push_back(b0_[k]), r.b1_.push_back(b1_[k]), r.b2_.push_back(b2_[k]);
+      r.v0_.push_back(v0_[k]), r.v1_.push_back(v1_[k]), r.v2_.push_back(v2_[k]);
+      r.pixel_.push_back(static_cast<std::uint32_t>(i));
+    }
+  return r;
+}
+
+int ToonEvaluator::segment_of(std::int64_t k) const {
+  if (k >= segment_samples()) return -1;
+  return static_cast<int>(std::upper_bound(begin_.begin(), begin_.end(), k) - begin_.begin()) - 1;
+}
+
+void ToonEvaluator::Dots(const Eigen::Vector3d& light, std::vector<float>* dot) const {
+  const std::int64_t n = samples();
+  dot->resize(static_cast<std::size_t>(n));
+  const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
+              lz = static_cast<float>(light.z());
+  float* d = dot->data();
+#pragma omp parallel for simd schedule(static)
+  for (std::int64_t k = 0; k < n; ++k)
+    d[k] = ToonDot(lx - px_[k], ly - py_[k], lz - pz_[k], nx_[k], ny_[k], nz_[k]);
+}
+
+void ToonEvaluator::OffsetTerms(std::span<const double> offsets, double aggressiveness,
+                                std::vector<float>* term) const {
+  const std::int64_t n = samples();
+  term->assign(static_cast<std::size_t>(n), 0.f);
+  if (offsets.empty() || !has_triangles_ || aggressiveness == 0) return;
+  assert(offsets.size() == vertex_count_);
+  const float a = static_cast<float>(aggressiveness);
+  float* t = term->data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) t[k] = a * Offset(k, offsets);
+}
+
+ToonRatios ToonEvaluator::RatiosFrom(std::span<const float> dot,
+                                     std::span<const float> offset_term) const {
+  assert(static_cast<std::int64_t>(dot.size()) >= segment_samples());
+  const bool with_offsets = !offset_term.empty();
+  const float t = static_cast<float>(toon_.threshold);
+  const int n_chunks = static_cast<int>(chunks_.size());
+  std::vector<std::int64_t> part(n_chunks, 0);
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < n_chunks; ++c) {
+    std::int64_t bright = 0;
+    for (std::int64_t k = chunks_[c].begin; k < chunks_[c].end; ++k)
+      bright += ToonBright(dot[k], with_offsets ? offset_term[k] : 0.f, t) ? 1 : 0;
+    part[c] = bright;
+  }
+  ToonRatios r;
+  r.bright.assign(pixels_.size(), 0);
+  r.ratio.assign(pixels_.size(), 0.0);
+  for (int c = 0; c < n_chunks; ++c) r.bright[chunks_[c].segment] += part[c];
+  for (std::size_t s = 0; s < pixels_.size(); ++s)
+    if (pixels_[s] > 0) r.ratio[s] = static_cast<double>(r.bright[s]) / pixels_[s];
+  return r;
+}
+
+ToonRatios ToonEvaluator::Ratios(const Eigen::Vector3d& light, std::span<const double> offsets,
+                                 double aggressiveness) const {
+  std::vector<float> dot, term;
+  Dots(light, &dot);
+  const bool with_offsets = !offsets.empty() && has_triangles_ && aggressiveness != 0;
+  if (with_offsets) OffsetTerms(offsets, aggressiveness, &term);
+  return RatiosFrom(dot, term);
+}
+
+double ToonEvaluator::InRange(std::span<const double> ratio) const {
+  return InRangeShare(ratio, pixels_, toon_);
+}
+
+std::vector<std::uint8_t> ToonEvaluator::Shade(const Eigen::Vector3d& light,
+                                               std::span<const double> offsets,
+                                               double aggressiveness) const {
+  std::vector<std::uint8_t> shade(object_.size(), static_cast<std::uint8_t>(ToonShade::kBackground));
+  const bool with_offsets = !offsets.empty() && has_triangles_ && aggressiveness != 0;
+  assert(!with_offsets || offsets.size() == vertex_count_);
+  const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
+              lz = static_cast<float>(light.z()), t = static_cast<float>(toon_.threshold),
+              a = static_cast<float>(aggressiveness);
+  const std::int64_t n = samples();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) {
+    const float d = ToonDot(lx - px_[k], ly - py_[k], lz - pz_[k], nx_[k], ny_[k], nz_[k]);
+    const float o = with_offsets ? a * Offset(k, offsets) : 0.f;
+    shade[pixel_[k]] =
+        static_cast<std::uint8_t>(ToonBright(d, o, t) ? ToonShade::kBright : ToonShade::kDark);
+  }
+  return shade;
+}
+
+Image8 ToonEvaluator::ToonImage(std::span<const std::uint8_t> shade) const {
+  assert(shade.size() == object_.size());
+  Image8 img(width_, height_, 3);
+  const std::uint8_t colours[3][3] = {
+      {255, 255, 255},
+      {Channel(toon_.dark.x()), Channel(toon_.dark.y()), Channel(toon_.dark.z())},
+      {Channel(toon_.bright.x()), Channel(toon_.bright.y()), Channel(toon_.bright.z())}};
+  for (std::size_t i = 0; i < shade.size(); ++i)
+    std::copy_n(colours[std::min<int>(shade[i], 2)], 3, &img.pixels[3 * i]);
+  return img;
+}
+
+std::vector<std::uint8_t> ToonEvaluator::FeatureMask(std::span<const std::uint8_t> shade) const {
+  assert(shade.size() == object_.size());
+  const int w = width_, h = height_;
+  std::vector<std::uint8_t> feature(shade.size(), 0);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < h; ++y) {
+    const std::size_t base = static_cast<std::size_t>(y) * w;
+    // A neighbour differs when it is background (the silhouette) or has the other shade.
+    auto differs = [&](int xa, int xb) {
+      return shade[base + xb] == static_cast<std::uint8_t>(ToonShade::kBackground) ||
+             shade[base + xa] != shade[base + xb];
+    };
+    for (int x = 0; x < w; ++x) {
+      if (!object_[base + x]) continue;
+      feature[base + x] = (x > 0 && differs(x, x - 1)) || (x + 1 < w && differs(x, x + 1));
+    }
+  }
+  return feature;
+}
+
+DepthMetrics ToonEvaluator::Depth(const Eigen::Vector3d& light, std::span<const double> offsets,
+                                  double aggressiveness, const DepthScratch& scratch) const {
+  const std::vector<std::uint8_t> feat = FeatureMask(Shade(light, offsets, aggressiveness));
+  DepthErrorField f = ComputeDepthError(width_, height_, depth_, object_, feat);
+  std::span<const float> warm;
+  if (scratch.perceived != nullptr && scratch.perceived->size() == object_.size())
+    warm = *scratch.perceived;
+  HarmonicWorkspace local;
+  HarmonicDepth hd;
+  ComputeHarmonicDepth(width_, height_, depth_, object_, feat, f, {}, warm,
+                       scratch.workspace != nullptr ? *scratch.workspace : local, hd);
+  DepthMetrics m;
+  m.mse = f.normalized_mse;
+  m.mse_harmonic = hd.normalized_mse;
+  m.feature_fraction = f.object_pixels ? double(f.feature_pixels) / double(f.object_pixels) : 0.0;
+  m.harmonic_iterations = hd.iterations;
+  if (scratch.perceived != nullptr) *scratch.perceived = std::move(hd.perceived);
+  if (scratch.field != nullptr) *scratch.field = std::move(f);
+  return m;
+}
+
+}  // namespace st
