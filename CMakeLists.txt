@@ -52,7 +52,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/stereotoon/versi
 # Stages appear as their issues land; each folder defines its own target st_<stage>.
 # STEREOTOON_SKIP_STAGES (a ;-list) leaves stages out of a development build.
 set(STEREOTOON_SKIP_STAGES "" CACHE STRING "stages (lib/ and tests/ folders) to leave out")
-foreach(stage core image mesh anim curvature view gl gbuffer segment light shading lines depth toon pipeline bake render)
+foreach(stage core image mesh anim curvature view gl gbuffer segment light shading lines depth toon pipeline bake gltf render)
   if(stage IN_LIST STEREOTOON_SKIP_STAGES)
     continue()
   endif()

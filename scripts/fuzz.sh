@@ -18,11 +18,12 @@ seeds_for() {
     obj|ply|off|stl) find tests/data -type f -iname "*.$1" ;;
     views) find tests/data -type f -iname "*.json" ;;
     baked) find tests/data fuzz/corpus/baked -type f \( -iname "*.glb" -o -iname "*.drc" \) 2>/dev/null ;;
+    gltf) find tests/data -type f \( -iname "*.glb" -o -iname "*.gltf" \) 2>/dev/null ;;
   esac
 }
 total=0
 status=0
-for t in obj ply off stl views baked; do
+for t in obj ply off stl views baked gltf; do
   corpus="fuzz/corpus/$t"
   mkdir -p "$corpus"
   work="$B/corpus-$t"

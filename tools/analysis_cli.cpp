@@ -45,6 +45,12 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
   sub.add_option("--smooth-iterations", s.smooth_iterations, "passes of smoothing of K")
       ->capture_default_str();
   sub.add_flag("--strict", s.strict, "refuse meshes that need repair instead of repairing them");
+  sub.add_flag("--no-weld", s.no_weld,
+               "analyse vertex records as they are (no welding of coinciding positions at seams)");
+  sub.add_option("--weld-tolerance", s.weld_tolerance,
+                 "weld vertices closer than this fraction of the bounding-box diagonal "
+                 "(default 0: exactly equal positions only)")
+      ->capture_default_str();
   sub.add_option("--coherent", s.coherent,
                  "W > 0: solve all keyframes jointly (ceres) with W·|Δlight|² between "
                  "consecutive keyframes in camera frames")
@@ -110,6 +116,10 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->subdivide = s.subdivide;
   o->curvature.smooth_iterations = s.smooth_iterations;
   o->load.repair.strict = s.strict;
+  if (!(s.weld_tolerance >= 0 && s.weld_tolerance < 0.1))
+    return {Code::kUsage, "--weld-tolerance must be in [0, 0.1)"};
+  o->load.weld.enabled = !s.no_weld;
+  o->load.weld.tolerance = s.weld_tolerance;
   o->coherent_weight = s.coherent;
   o->segment.depth_threshold = s.depth_threshold;
   o->segment.min_segment_pixels = s.min_segment_pixels;

@@ -24,6 +24,8 @@ struct AnalysisSettings {
   int subdivide = 0;
   int smooth_iterations = 1;
   bool strict = false;
+  bool no_weld = false;         // --no-weld
+  double weld_tolerance = 0.0;  // --weld-tolerance (fraction of the bbox diagonal)
   double coherent = 0;
   unsigned seed = 1;
   double prior_weight = LightOptions{}.prior_weight;

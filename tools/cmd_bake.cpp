@@ -20,6 +20,8 @@
 #include "cli.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
+#include "gltf/read_gltf.h"
+#include "gltf/write_enriched_gltf.h"
 #include "pipeline/analysis_report.h"
 #include "pipeline/bake_analysis.h"
 #include "stereotoon/version.h"
@@ -102,7 +104,7 @@ std::string OptionsKey(const BakeSettings& s) {
   k << a.size << '|' << a.ratio << '|' << a.weight << '|' << a.solver << '|' << a.objective << '|'
     << a.objective_weight << '|' << a.objective_size << '|' << a.objective_evaluations << '|'
     << a.threshold << '|' << a.aggressiveness << '|' << a.subdivide << '|' << a.smooth_iterations
-    << '|' << a.strict << '|' << a.coherent << '|' << a.seed << '|' << a.prior_weight << '|'
+    << '|' << a.strict << '|' << a.no_weld << '|' << a.weld_tolerance << '|' << a.coherent << '|' << a.seed << '|' << a.prior_weight << '|'
     << a.last << '|' << a.depth_threshold << '|' << a.min_segment_pixels << '|' << a.depth_only
     << '|' << a.no_offsets << '|' << a.offset_target << '|' << a.offset_method << '|'
     << a.offset_smoothing << '|' << a.ridge_threshold << '|' << a.feature_size << '|'
@@ -131,6 +133,16 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
     if (!mesh_bytes.ok()) return io.Fail(mesh_bytes.status());
     Hasher h;
     h.Add(*mesh_bytes);
+    if (IsGltfPath(job.input)) {
+      // A .gltf's buffers and images are part of the input.
+      Result<std::vector<fs::path>> files = GltfReferencedFiles(job.input);
+      if (!files.ok()) return io.Fail(files.status());
+      for (const fs::path& f : *files) {
+        Result<std::string> fb = ReadFileBytes(f);
+        if (!fb.ok()) return io.Fail(fb.status());
+        h.Add(*fb);
+      }
+    }
     if (!s.analysis.views.empty()) {
       Result<std::string> vb = ReadFileBytes(s.analysis.views);
       if (!vb.ok()) return io.Fail(vb.status());
@@ -184,7 +196,13 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
   const auto te = std::chrono::steady_clock::now();
   const BakedAsset asset = BakedAssetFromAnalysis(*a, o);
   // Encode everything in memory first, so that a failure writes nothing.
-  Result<std::vector<std::uint8_t>> glb = EncodeGlb(asset, s.write);
+  // glTF input: the input document enriched (lib/gltf); mesh files: the baked asset.
+  EnrichedWriteOptions enriched;
+  enriched.bake = s.write;
+  Result<std::vector<std::uint8_t>> glb =
+      a->gltf ? EncodeEnrichedGlb(*a->gltf, a->gltf_ranges, a->loaded.weld.representative, asset,
+                                  enriched)
+              : EncodeGlb(asset, s.write);
   if (!glb.ok()) return io.Fail(glb.status());
   Result<std::vector<std::uint8_t>> drc = std::vector<std::uint8_t>{};
   if (!job.drc.empty()) {
@@ -252,6 +270,9 @@ int BakeOne(const BakeSettings& s, const AnalysisOptions& o, const Job& job, con
     // Makefile syntax: every file this bake read, including the tool itself.
     std::string dep = EscapeDep(job.glb) + ":";
     dep += " " + EscapeDep(fs::absolute(job.input).string());
+    if (a->gltf)
+      for (const fs::path& f : a->gltf->referenced_files)
+        dep += " " + EscapeDep(fs::absolute(f).string());
     if (!s.analysis.views.empty()) dep += " " + EscapeDep(fs::absolute(s.analysis.views).string());
     dep += " " + EscapeDep(SelfPath()) + "\n";
     if (Status w = WriteFileAtomic(s.depfile, dep); !w.ok()) return io.Fail(w);
@@ -274,7 +295,7 @@ int RunBake(BakeSettings s, const Io& io) {
         const std::string ext = e.path().extension().string();
         if (e.is_regular_file() &&
             (ext == ".obj" || ext == ".ply" || ext == ".off" || ext == ".stl" || ext == ".OBJ" ||
-             ext == ".PLY" || ext == ".OFF" || ext == ".STL"))
+             ext == ".PLY" || ext == ".OFF" || ext == ".STL" || IsGltfPath(e.path())))
           found.push_back(e.path().string());
       }
       std::sort(found.begin(), found.end());
@@ -409,7 +430,7 @@ Registrar reg(
     "bake", "the whole pipeline; writes the enriched compressed mesh (.glb/.drc)", 60,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<BakeSettings>();
-      sub.add_option("MESH", s->inputs, "input meshes (OBJ/PLY/OFF/STL) or folders")->required();
+      sub.add_option("MESH", s->inputs, "input meshes (OBJ/PLY/OFF/STL, glTF .gltf/.glb) or folders")->required();
       sub.add_option("-o,--output", s->output, "output .glb (one input)");
       sub.add_option("--drc", s->drc, "also write the Draco bitstream (.drc)");
       sub.add_option("--out-dir", s->out_dir, "output folder: DIR/<stem>.glb per input");

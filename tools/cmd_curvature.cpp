@@ -7,6 +7,7 @@
 
 #include "cli.h"
 #include "core/atomic_file.h"
+#include "gltf/gltf_scene_mesh.h"
 #include "curvature/curvature.h"
 #include "mesh/load_mesh.h"
 #include "mesh/subdivide_loop.h"
@@ -34,24 +35,28 @@ void AppendNumber(std::string& s, double x) {
 // Rows: without --subdivide, one per vertex record of the input file (vertices appended by
 // the repair are not rows); with --subdivide N, one per vertex of the subdivided mesh, the
 // input's vertices first (docs/curvature.md).
-std::string CurvatureCsv(const CurvatureField& c, std::size_t rows) {
+// Row v holds vertex rep[v]'s values (welded copies repeat their welded vertex: docs/input.md
+// "Seams").
+std::string CurvatureCsv(const CurvatureField& c, std::size_t rows,
+                         const std::vector<std::uint32_t>& rep) {
   std::string s = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
   s.reserve(s.size() + rows * 200);
   for (std::size_t v = 0; v < rows; ++v) {
     s += std::to_string(v);
+    const std::size_t u = v < rep.size() ? rep[v] : v;
     auto num = [&](double x) {
       s += ',';
       AppendNumber(s, x);
     };
-    for (int i = 0; i < 3; ++i) num(c.normal[v][i]);
-    num(c.k1[v]);
-    num(c.k2[v]);
-    for (int i = 0; i < 3; ++i) num(c.d1[v][i]);
-    for (int i = 0; i < 3; ++i) num(c.d2[v][i]);
-    for (int i = 0; i < 4; ++i) num(c.dcurv[v][i]);
-    num(c.area[v]);
-    num(c.K[v]);
-    num(c.K_smooth[v]);
+    for (int i = 0; i < 3; ++i) num(c.normal[u][i]);
+    num(c.k1[u]);
+    num(c.k2[u]);
+    for (int i = 0; i < 3; ++i) num(c.d1[u][i]);
+    for (int i = 0; i < 3; ++i) num(c.d2[u][i]);
+    for (int i = 0; i < 4; ++i) num(c.dcurv[u][i]);
+    num(c.area[u]);
+    num(c.K[u]);
+    num(c.K_smooth[u]);
     s += '\n';
   }
   return s;
@@ -74,8 +79,9 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
   const auto t0 = Clock::now();
   LoadOptions lo;
   lo.repair.strict = s.strict;
-  Result<LoadedMesh> loaded = LoadMesh(s.input, lo);
-  if (!loaded.ok()) return io.Fail(loaded.status());
+  Result<LoadedInput> in = LoadInput(s.input, lo);
+  if (!in.ok()) return io.Fail(in.status());
+  LoadedMesh* loaded = &in->loaded;
   for (const auto& r : loaded->repair.repairs) io.Info(s.input + ": repaired: " + r);
   const auto t1 = Clock::now();
   Mesh subdivided;
@@ -90,7 +96,7 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
   const CurvatureField c = ComputeCurvature(*mesh, co);
   const auto t3 = Clock::now();
   const std::size_t rows = s.subdivide > 0 ? mesh->vertex_count() : loaded->input_vertices;
-  Status w = WriteFileAtomic(s.csv, CurvatureCsv(c, rows));
+  Status w = WriteFileAtomic(s.csv, CurvatureCsv(c, rows, loaded->weld.representative));
   if (!w.ok()) return io.Fail(w);
   const auto t4 = Clock::now();
   const auto& R = c.report;
@@ -116,7 +122,8 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
 Registrar reg("curvature", "per-vertex curvature dump (CSV)", 20,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<CurvatureSettings>();
-                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")
+                    ->required();
                 sub.add_option("--csv", s->csv, "output CSV (interfaces.md)")->required();
                 sub.add_option("--smooth-iterations", s->smooth_iterations,
                                "passes of area-weighted one-ring smoothing of K (default 1)");

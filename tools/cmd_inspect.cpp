@@ -10,8 +10,12 @@
 #include "bake/read_baked.h"
 #include "cli.h"
 #include "core/atomic_file.h"
+#include "gltf/inspect_gltf.h"
+#include "gltf/read_enriched_gltf.h"
+#include "gltf/read_gltf.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/read_mesh.h"
+#include "mesh/weld_vertices.h"
 
 namespace st::cli {
 namespace {
@@ -59,7 +63,48 @@ int InspectBakedFile(const InspectSettings& s, const std::string& bytes, const I
   return 0;
 }
 
+// Key: value lines of a JSON object (nested values on one line), then its notes.
+void PrintText(const nlohmann::ordered_json& j, const std::string& input, const Io& io) {
+  io.out << input << "\n";
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "notes") continue;
+    io.out << "  " << std::left << std::setw(24) << (it.key() + ":") << it.value().dump() << "\n";
+  }
+  if (j.contains("notes"))
+    for (const auto& n : j["notes"]) io.out << "  note: " << n.get<std::string>() << "\n";
+}
+
+// A glTF document (not one of our baked files): its contents and the welded scene mesh.
+int InspectGltfFile(const InspectSettings& s, const Io& io) {
+  Result<LoadedInput> in = LoadInput(s.input);
+  if (!in.ok()) return io.Fail(in.status());
+  nlohmann::ordered_json j = InspectGltf(*in);
+  // Our enriched output: also the bake summary of what it carries.
+  Result<std::string> bytes = ReadFileBytes(s.input);
+  if (bytes.ok() && LooksLikeEnrichedGltf(*bytes)) {
+    Result<BakedAsset> asset = ReadEnrichedGltf(*bytes, s.input, std::filesystem::path(s.input).parent_path());
+    if (!asset.ok()) return io.Fail(asset.status());
+    BakedFileInfo info;
+    info.file_bytes = bytes->size();
+    j["stereotoon"] = InspectBaked(*asset, info);
+  }
+  if (s.json)
+    io.out << j.dump(2) << "\n";
+  else
+    PrintText(j, s.input, io);
+  return 0;
+}
+
 int RunInspect(const InspectSettings& s, const Io& io) {
+  if (IsGltfPath(s.input)) {
+    // Our own baked files (and what cannot be parsed at all) go to the bake reader; any other
+    // glTF document is inspected as a document.
+    Result<std::string> bytes = ReadFileBytes(s.input);
+    if (!bytes.ok()) return io.Fail(bytes.status());
+    const bool text = std::filesystem::path(s.input).extension() != ".glb" &&
+                      std::filesystem::path(s.input).extension() != ".GLB";
+    if (text || LooksLikeGltfDocument(*bytes)) return InspectGltfFile(s, io);
+  }
   if (MeshFormatFromPath(s.input) == MeshFormat::kUnknown) {
     Result<std::string> bytes = ReadFileBytes(s.input);
     if (bytes.ok() && LooksLikeBakedFile(*bytes)) return InspectBakedFile(s, *bytes, io);
@@ -71,21 +116,24 @@ int RunInspect(const InspectSettings& s, const Io& io) {
   Result<Mesh> mesh = ReadMesh(s.input, {}, &info);
   if (!mesh.ok()) return io.Fail(mesh.status());
   const MeshStats st = ComputeMeshStats(*mesh);
-  const nlohmann::ordered_json j = StatsJson(st, info);
-  if (s.json) {
+  nlohmann::ordered_json j = StatsJson(st, info);
+  // After welding coinciding positions (weld_vertices.h), as the analysis sees the surface.
+  const WeldResult weld = WeldVertices(*mesh, WeldOptions{});
+  const MeshStats ws = weld.copies_joined ? ComputeMeshStats(*mesh) : st;
+  j["welded"] = {{"copies_joined", weld.copies_joined},
+                 {"components", ws.components},
+                 {"boundary_edges", ws.boundary_edges},
+                 {"boundary_loops", ws.boundary_loops},
+                 {"nonmanifold_edges", ws.nonmanifold_edges},
+                 {"closed", ws.closed}};
+  if (s.json)
     io.out << j.dump(2) << "\n";
-    return 0;
-  }
-  io.out << s.input << "\n";
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() == "notes") continue;
-    io.out << "  " << std::left << std::setw(24) << (it.key() + ":") << it.value().dump() << "\n";
-  }
-  for (const auto& n : info.notes) io.out << "  note: " << n << "\n";
+  else
+    PrintText(j, s.input, io);
   return 0;
 }
 
-Registrar reg("inspect", "statistics of a mesh (OBJ/PLY/OFF/STL) or of a baked .glb/.drc", 10,
+Registrar reg("inspect", "statistics of a mesh (OBJ/PLY/OFF/STL), a glTF document or a baked .glb/.drc", 10,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<InspectSettings>();
                 sub.add_option("FILE", s->input, "mesh or baked file")->required();

@@ -5,6 +5,7 @@
 
 #include "bake/read_baked.h"
 #include "cli.h"
+#include "gltf/read_enriched_gltf.h"
 #include "image/pfm_io.h"
 #include "image/png_io.h"
 #include "render/frame_state.h"
@@ -83,7 +84,7 @@ int RunRender(const RenderSettings& s, const Io& io) {
   ro.aggressiveness = s.aggressiveness;
   ro.line_width_px = s.line_width;
 
-  Result<BakedAsset> asset = ReadBakedFile(s.input);
+  Result<BakedAsset> asset = ReadAnyBakedFile(s.input);  // baked file or enriched glTF
   if (!asset.ok()) return io.Fail(asset.status());
   if (asset->keyframes.empty())
     return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));

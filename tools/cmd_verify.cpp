@@ -2,6 +2,7 @@
 // keyframe and checks the stereo metrics; exit 5 when a bound fails (interfaces.md).
 #include "bake/read_baked.h"
 #include "cli.h"
+#include "gltf/read_enriched_gltf.h"
 #include "core/atomic_file.h"
 #include "render/verify_baked.h"
 
@@ -33,7 +34,7 @@ int RunVerify(VerifySettings s, const Io& io) {
     s.options.golden_name = std::filesystem::path(s.input).stem().string();
     if (s.options.update_golden) std::filesystem::create_directories(s.golden);
   }
-  Result<BakedAsset> asset = ReadBakedFile(s.input);
+  Result<BakedAsset> asset = ReadAnyBakedFile(s.input);  // baked file or enriched glTF
   if (!asset.ok()) return io.Fail(asset.status());
   if (asset->keyframes.empty()) return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
   Result<Verification> v = VerifyBaked(*asset, s.options);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bake/baked_detail.h"
+#include "bake/glb_container.h"
 
 namespace st {
 
@@ -184,10 +185,6 @@ ordered_json QuantizationJson(const std::vector<AttributeRef>& attrs) {
   return q;
 }
 
-void Append32(std::vector<std::uint8_t>& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-
 }  // namespace
 
 Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& in, const BakeWriteOptions& o) {
@@ -303,23 +300,7 @@ Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& in, const BakeWrit
   gltf["buffers"] = {{{"byteLength", bin.bytes.size()}}};
   (void)mesh_bytes;
 
-  std::string text = gltf.dump();
-  while (text.size() % 4) text.push_back(' ');
-  while (bin.bytes.size() % 4) bin.bytes.push_back(0);
-  const std::size_t total = 12 + 8 + text.size() + 8 + bin.bytes.size();
-  if (total > 0xFFFFFFFFu) return ProcessingError("baked .glb would exceed 4 GiB");
-  std::vector<std::uint8_t> out;
-  out.reserve(total);
-  Append32(out, 0x46546C67u);  // "glTF"
-  Append32(out, 2);
-  Append32(out, static_cast<std::uint32_t>(total));
-  Append32(out, static_cast<std::uint32_t>(text.size()));
-  Append32(out, 0x4E4F534Au);  // "JSON"
-  out.insert(out.end(), text.begin(), text.end());
-  Append32(out, static_cast<std::uint32_t>(bin.bytes.size()));
-  Append32(out, 0x004E4942u);  // "BIN\0"
-  out.insert(out.end(), bin.bytes.begin(), bin.bytes.end());
-  return out;
+  return AssembleGlb(gltf.dump(), std::move(bin.bytes));
 }
 
 Result<std::vector<std::uint8_t>> EncodeDrc(const BakedAsset& in, const BakeWriteOptions& o) {

@@ -2,16 +2,26 @@
 
 namespace st {
 
-Result<LoadedMesh> LoadMesh(const std::filesystem::path& path, const LoadOptions& options) {
+Result<LoadedMesh> PrepareLoadedMesh(Mesh mesh, ReadInfo read_info, const std::string& name,
+                                     const LoadOptions& options) {
   LoadedMesh out;
-  Result<Mesh> mesh = ReadMesh(path, options.read, &out.read_info);
-  if (!mesh.ok()) return mesh.status();
-  out.mesh = std::move(*mesh);
+  out.mesh = std::move(mesh);
+  out.read_info = std::move(read_info);
   out.input_vertices = out.mesh.positions.size();
   out.input_stats = ComputeMeshStats(out.mesh);
-  Status s = RepairMesh(out.mesh, path.string(), options.repair, &out.repair);
+  out.weld = WeldVertices(out.mesh, options.weld);
+  for (const std::string& n : out.weld.notes) out.read_info.notes.push_back(n);
+  out.welded_stats = out.weld.copies_joined ? ComputeMeshStats(out.mesh) : out.input_stats;
+  Status s = RepairMesh(out.mesh, name, options.repair, &out.repair);
   if (!s.ok()) return s;
   return out;
+}
+
+Result<LoadedMesh> LoadMesh(const std::filesystem::path& path, const LoadOptions& options) {
+  ReadInfo info;
+  Result<Mesh> mesh = ReadMesh(path, options.read, &info);
+  if (!mesh.ok()) return mesh.status();
+  return PrepareLoadedMesh(std::move(*mesh), std::move(info), path.string(), options);
 }
 
 }  // namespace st

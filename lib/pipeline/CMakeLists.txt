@@ -1,3 +1,3 @@
 add_library(st_pipeline STATIC analyze_mesh.cpp analysis_report.cpp bake_analysis.cpp
   measure_depth.cpp measure_matcher.cpp refine_light_depth.cpp)
-target_link_libraries(st_pipeline PUBLIC st_mesh st_curvature st_view st_gbuffer st_segment st_light st_shading st_lines st_depth st_bake)
+target_link_libraries(st_pipeline PUBLIC st_mesh st_curvature st_view st_gbuffer st_segment st_light st_shading st_lines st_depth st_bake st_gltf)

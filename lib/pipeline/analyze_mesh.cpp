@@ -5,6 +5,7 @@
 #include "depth/harmonic_depth.h"
 #include "depth/toon_image.h"
 #include "gbuffer/render_gbuffer.h"
+#include "gltf/read_gltf.h"
 #include "lines/view_dependent_curvature.h"
 #include "mesh/subdivide_loop.h"
 
@@ -45,10 +46,23 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   auto t0 = std::chrono::steady_clock::now();
   report("load", -1);
   {
-    Result<LoadedMesh> lm = LoadMesh(mesh_path, o.load);
-    if (!lm.ok()) return lm.status();
-    a.loaded = std::move(*lm);
+    Result<LoadedInput> in = LoadInput(mesh_path, o.load);
+    if (!in.ok()) return in.status();
+    a.loaded = std::move(in->loaded);
+    a.gltf = std::move(in->gltf);
+    a.gltf_ranges = std::move(in->ranges);
   }
+  if (a.gltf && o.subdivide > 0 && !IsGltfPath(mesh_path)) {
+    // An OBJ's UVs and material (gltf_from_obj.h) belong to its own vertices.
+    a.gltf.reset();
+    a.gltf_ranges.clear();
+    a.loaded.read_info.notes.push_back(
+        "texture coordinates and material not carried: --subdivide makes new vertices");
+  }
+  if (a.gltf && o.subdivide > 0)
+    return InvalidInput(mesh_path.string() +
+                        ": --subdivide is not available for glTF input: the asset's own vertices "
+                        "carry the results (drop --subdivide)");
   a.mesh = o.subdivide > 0 ? SubdivideLoop(a.loaded.mesh, o.subdivide) : a.loaded.mesh;
   a.bounds = ComputeBounds(a.mesh);
   a.timings.load = Seconds(t0);

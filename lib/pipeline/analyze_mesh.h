@@ -21,6 +21,7 @@
 #include "curvature/curvature.h"
 #include "depth/adaptive_threshold.h"
 #include "depth/depth_error.h"
+#include "gltf/gltf_scene_mesh.h"
 #include "gbuffer/gbuffer.h"
 #include "light/optimize_light.h"
 #include "lines/apparent_ridges.h"
@@ -99,7 +100,11 @@ struct KeyframeAnalysis {
 };
 
 struct MeshAnalysis {
-  LoadedMesh loaded;  // as read and repaired (before subdivision)
+  LoadedMesh loaded;  // as read, welded and repaired (before subdivision)
+  // glTF input (lib/gltf): the document and where each primitive's vertices are in `mesh`;
+  // null / empty for mesh files.
+  std::shared_ptr<const GltfAsset> gltf;
+  std::vector<ScenePrimitiveRange> gltf_ranges;
   Mesh mesh;          // what was processed (after subdivision)
   Bounds bounds;
   CurvatureField curvature;

@@ -2,7 +2,8 @@
 """Writes the bad views files and baked files of the robustness corpus (issue 11) into
 tests/data/bad/: views_*.json, glb_*.glb, drc_*.drc (run from anywhere; the files are
 committed, this script records how they were made). The mesh files of tests/data/bad/ come
-from make_mesh_files.py. tests/robustness/bad_inputs.txt lists every file with the command
+from make_mesh_files.py. gltf_*.gltf/.glb are broken third-party-style glTF documents (issue 21):
+a small triangle document written here, then edited. tests/robustness/bad_inputs.txt lists every file with the command
 it is fed to and the message it must produce.
 
 The broken baked files are edits of three small good bakes, committed as
@@ -350,8 +351,92 @@ def drcs():
           drc[L["connectivity"]:])
 
 
+# ---------------------------------------------------------------- glTF documents (issue 21)
+def glb_pack(doc, bin_bytes):
+    js = json.dumps(doc).encode()
+    js += b" " * (-len(js) % 4)
+    bin_bytes += b"\0" * (-len(bin_bytes) % 4)
+    total = 12 + 8 + len(js) + 8 + len(bin_bytes)
+    return (struct.pack("<III", 0x46546C67, 2, total) + struct.pack("<II", len(js), 0x4E4F534A) + js +
+            struct.pack("<II", len(bin_bytes), 0x004E4942) + bin_bytes)
+
+
+def tetra_doc():
+    """A closed tetrahedron: positions (4 x VEC3 float) then indices (12 x uint16)."""
+    pos = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1]
+    idx = [0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3]
+    b = struct.pack("<12f", *pos) + struct.pack("<12H", *idx)
+    doc = {
+        "asset": {"version": "2.0"},
+        "buffers": [{"byteLength": len(b)}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48},
+                        {"buffer": 0, "byteOffset": 48, "byteLength": 24}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 1]},
+                      {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
+        "nodes": [{"mesh": 0}],
+        "scenes": [{"nodes": [0]}],
+        "scene": 0,
+    }
+    return doc, b
+
+
+def gltfs():
+    import base64
+    import copy
+    doc, b = tetra_doc()
+    uri = "data:application/octet-stream;base64," + base64.b64encode(b).decode()
+
+    def text(d):
+        d = copy.deepcopy(d)
+        d["buffers"][0]["uri"] = uri
+        return json.dumps(d, indent=1)
+
+    bad = copy.deepcopy(doc)
+    bb = bytearray(b)
+    struct.pack_into("<H", bb, 48 + 2 * 5, 9)  # index 5 -> vertex 9 of 4
+    write("gltf_index_out_of_range.glb", glb_pack(bad, bytes(bb)))
+    bad = copy.deepcopy(doc)
+    bad["extensionsUsed"] = ["EXT_meshopt_compression"]
+    bad["extensionsRequired"] = ["EXT_meshopt_compression"]
+    write("gltf_required_extension.gltf", text(bad))
+    bad = copy.deepcopy(doc)
+    bad["accessors"][0]["count"] = 4000000
+    write("gltf_accessor_count_lies.glb", glb_pack(bad, b))
+    bad = copy.deepcopy(doc)
+    bad["nodes"] = [{"mesh": 0, "children": [1]}, {"children": [0]}]
+    write("gltf_node_cycle.gltf", text(bad))
+    bb = bytearray(b)
+    struct.pack_into("<f", bb, 4 * 4, float("nan"))  # vertex 1 y
+    write("gltf_nan_position.glb", glb_pack(doc, bytes(bb)))
+    bad = copy.deepcopy(doc)
+    del bad["buffers"][0]["byteLength"]
+    bad["buffers"][0] = {"byteLength": len(b), "uri": "missing.bin"}
+    write("gltf_missing_buffer.gltf", json.dumps(bad, indent=1))
+    bad = copy.deepcopy(doc)
+    bad["accessors"][0]["sparse"] = {"count": 1, "indices": {"bufferView": 1, "componentType": 5123},
+                                     "values": {"bufferView": 0}}
+    bb = bytearray(b)
+    struct.pack_into("<H", bb, 48, 7)  # sparse index 7 of 4
+    write("gltf_sparse_index_out_of_range.glb", glb_pack(bad, bytes(bb)))
+    bad = copy.deepcopy(doc)
+    bad["bufferViews"].append({"buffer": 0, "byteOffset": 0, "byteLength": 72})
+    bad["meshes"][0]["primitives"][0]["extensions"] = {
+        "KHR_draco_mesh_compression": {"bufferView": 2, "attributes": {"POSITION": 0}}}
+    bad["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    bad["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    write("gltf_draco_garbage.glb", glb_pack(bad, b))
+    write("gltf_truncated.glb", glb_pack(doc, b)[:100])
+    write("gltf_deep_json.gltf", '{"asset": {"version": "2.0"}, "extras": ' + "[" * 5000 + "]" * 5000 + "}")
+    bad = copy.deepcopy(doc)
+    bad["accessors"][0]["type"] = "VEC2"
+    write("gltf_position_vec2.gltf", text(bad))
+
+
 if __name__ == "__main__":
     os.makedirs(BAD, exist_ok=True)
     views()
     glbs()
     drcs()
+    gltfs()

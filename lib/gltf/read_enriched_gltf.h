@@ -1,0 +1,31 @@
+#pragma once
+// Reading our enriched glTF output back (write_enriched_gltf.h) as the bake stage's asset, so
+// `render`, `verify` and `view` work on it like on a baked file: the analysed primitives of
+// the default scene in world space (gltf_scene_mesh.h), our attributes from each primitive
+// (a mesh used by several nodes repeats its first instance's values), NORMAL transformed
+// to world space (area-weighted normals where a primitive has none), the keyframes and
+// their lines from the scene extras (docs/gltf.md "Output").
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "bake/baked_asset.h"
+#include "core/status.h"
+#include "mesh/read_mesh.h"
+
+namespace st {
+
+// True when the bytes are a glTF document carrying our enriched-output record.
+bool LooksLikeEnrichedGltf(std::string_view bytes);
+
+Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& name,
+                                    const std::filesystem::path& base_dir,
+                                    const ReadOptions& limits = {});
+
+// The one entry for commands that take a bake: an enriched glTF or a baked .glb/.drc
+// (bake/read_baked.h).
+Result<BakedAsset> ReadAnyBakedFile(const std::filesystem::path& path,
+                                    const ReadOptions& limits = {});
+
+}  // namespace st

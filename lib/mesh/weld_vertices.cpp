@@ -1,0 +1,118 @@
+#include "mesh/weld_vertices.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include "mesh/mesh_topology.h"
+
+namespace st {
+namespace {
+
+bool LessXyz(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  if (a.x() != b.x()) return a.x() < b.x();
+  if (a.y() != b.y()) return a.y() < b.y();
+  return a.z() < b.z();
+}
+
+// Exact: sort by position, groups of equal positions; the representative is the lowest index.
+void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
+  std::vector<std::uint32_t> order(mesh.positions.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const auto& pa = mesh.positions[a];
+    const auto& pb = mesh.positions[b];
+    if (pa != pb) return LessXyz(pa, pb);
+    return a < b;
+  });
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && mesh.positions[order[j]] == mesh.positions[order[i]]) ++j;
+    for (std::size_t k = i; k < j; ++k) rep[order[k]] = order[i];  // order[i] is the lowest
+    i = j;
+  }
+}
+
+// Within eps: vertices binned on a grid of cell eps; each vertex is compared with those of
+// the 27 neighbouring cells (binary search in the cell-sorted order); union-find joins.
+void GroupTolerance(const Mesh& mesh, double eps, std::vector<std::uint32_t>& rep) {
+  const std::size_t n = mesh.positions.size();
+  using Cell = std::array<long long, 3>;
+  std::vector<Cell> cell(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      cell[i][c] = static_cast<long long>(std::floor(mesh.positions[i][c] / eps));
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return cell[a] != cell[b] ? cell[a] < cell[b] : a < b;
+  });
+  detail::UnionFind uf(n);
+  const double eps2 = eps * eps;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const Cell c{cell[i][0] + dx, cell[i][1] + dy, cell[i][2] + dz};
+          auto it = std::lower_bound(order.begin(), order.end(), c,
+                                     [&](std::uint32_t v, const Cell& k) { return cell[v] < k; });
+          for (; it != order.end() && cell[*it] == c; ++it)
+            if (*it > i && (mesh.positions[*it] - mesh.positions[i]).squaredNorm() <= eps2)
+              uf.Union(i, *it);
+        }
+  }
+  for (std::uint32_t i = 0; i < n; ++i) rep[i] = uf.Find(i);  // root = lowest index
+}
+
+}  // namespace
+
+WeldResult IdentityWeld(std::size_t n) {
+  WeldResult r;
+  r.representative.resize(n);
+  std::iota(r.representative.begin(), r.representative.end(), 0u);
+  return r;
+}
+
+WeldResult WeldVertices(Mesh& mesh, const WeldOptions& o) {
+  const std::size_t n = mesh.positions.size();
+  WeldResult r = IdentityWeld(n);
+  if (!o.enabled || n == 0) return r;
+  if (o.tolerance > 0) {
+    const Bounds b = ComputeBounds(mesh);
+    const double eps = o.tolerance * (b.max - b.min).norm();
+    if (eps > 0)
+      GroupTolerance(mesh, eps, r.representative);
+    else
+      GroupExact(mesh, r.representative);
+  } else {
+    GroupExact(mesh, r.representative);
+  }
+  std::vector<std::uint32_t> group_size(n, 0);
+  for (std::uint32_t i = 0; i < n; ++i) ++group_size[r.representative[i]];
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (r.representative[i] != i) ++r.copies_joined;
+    if (r.representative[i] == i && group_size[i] > 1) ++r.groups_welded;
+  }
+  if (r.copies_joined == 0) return r;
+  for (Tri& t : mesh.triangles)
+    for (std::uint32_t& v : t) v = r.representative[v];
+  if (mesh.has_normals()) {
+    std::vector<Eigen::Vector3d> sum(n, Eigen::Vector3d::Zero());
+    for (std::uint32_t i = 0; i < n; ++i) sum[r.representative[i]] += mesh.normals[i];
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (r.representative[i] != i || group_size[i] < 2) continue;
+      const double len = sum[i].norm();
+      if (!(len > 1e-12)) {
+        mesh.normals.clear();
+        r.notes.push_back("file normals ignored: the welded copies of vertex " + std::to_string(i) +
+                          " have opposite normals; normals are computed on the welded surface");
+        return r;
+      }
+      mesh.normals[i] = sum[i] / len;
+    }
+  }
+  return r;
+}
+
+}  // namespace st
