@@ -6,7 +6,7 @@ add_library(st_gltf STATIC
   write_enriched_gltf.cpp inspect_gltf.cpp read_enriched_gltf.cpp
   gltf_from_obj.cpp)
 target_link_libraries(st_gltf
-  PUBLIC st_core st_mesh st_bake nlohmann_json::nlohmann_json
+  PUBLIC st_core st_mesh st_anim st_bake nlohmann_json::nlohmann_json
   PRIVATE draco::draco)
 # tinygltf's own code is not ours to keep -Wextra clean.
 set_source_files_properties(tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")

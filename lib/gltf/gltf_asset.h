@@ -15,8 +15,8 @@
 // first from its root nodes in order; every node with a mesh is an instance with its world
 // matrix (node matrix, or T·R·S, times the parents'). Skins, animations and morph targets are
 // not applied (the bind pose / rest shape is analysed) but stay reachable: `model` has them,
-// `nodes` has each node's local transform and children so a pose can be evaluated
-// (issue 22), `GltfPrimitive::targets` lists the morph-target accessors.
+// `nodes` holds lib/anim's node records so a pose can be evaluated (issue 22),
+// `GltfPrimitive::targets` lists the morph-target accessors.
 //
 // Units are those of the file (glTF: metres), +Y up, counter-clockwise front faces; a world
 // matrix with negative determinant flips the winding (glTF 2.0 §3.7.4), which the scene mesh
@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "anim/animation.h"
 #include "mesh/mesh.h"
 
 namespace st_tinygltf {
@@ -73,13 +74,6 @@ struct GltfPrimitive {
   std::vector<std::map<std::string, int>> targets;  // morph targets: attribute -> accessor
 };
 
-struct GltfNode {
-  std::string name;
-  int mesh = -1, skin = -1, camera = -1;
-  std::vector<int> children;
-  Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
-};
-
 // A mesh placed in the default scene by a node.
 struct GltfInstance {
   int node = -1;
@@ -99,7 +93,11 @@ struct GltfAsset {
   // resolved against the document's folder, in the order they were read.
   std::vector<std::filesystem::path> referenced_files;
   int scene = -1;  // the default scene (-1: none; every root node is used)
-  std::vector<GltfNode> nodes;
+  // Every node as lib/anim's plain record (TRS or matrix, children, mesh, skin, morph
+  // weights) and its parent (-1: root), for posing (issue 22: anim::PoseNodes with an
+  // animation); the instances' world matrices are anim::PoseNodes' rest pose.
+  std::vector<anim::Node> nodes;
+  std::vector<int> parents;
   std::vector<GltfInstance> instances;            // mesh instances of the default scene
   std::vector<std::vector<GltfPrimitive>> meshes;  // [mesh][primitive]
 };

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "bake/glb_container.h"
+#include "anim/pose_nodes.h"
 #include "bake/read_baked.h"
 #include "core/atomic_file.h"
 #include "gltf/decode_gltf_accessor.h"
@@ -313,49 +314,44 @@ Result<GltfPrimitive> DecodePrimitive(const tg::Model& m, int mi, int pi, const 
   return out;
 }
 
-Eigen::Matrix4d LocalMatrix(const tg::Node& n) {
-  Eigen::Matrix4d l = Eigen::Matrix4d::Identity();
+anim::Node AnimNode(const tg::Node& n) {
+  anim::Node a;
+  a.name = n.name;
+  a.children = n.children;
+  a.mesh = n.mesh;
+  a.skin = n.skin;
+  a.weights = n.weights;
   if (n.matrix.size() == 16) {
+    Eigen::Matrix4d m;
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) l(r, c) = n.matrix[c * 4 + r];  // column-major
-    return l;
+      for (int r = 0; r < 4; ++r) m(r, c) = n.matrix[c * 4 + r];  // column-major
+    a.matrix = m;
   }
-  Eigen::Affine3d t = Eigen::Affine3d::Identity();
-  if (n.translation.size() == 3) t.translate(Eigen::Vector3d(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.translation.size() == 3) a.translation = {n.translation[0], n.translation[1], n.translation[2]};
   if (n.rotation.size() == 4)
-    t.rotate(Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]).normalized());
-  if (n.scale.size() == 3) t.scale(Eigen::Vector3d(n.scale[0], n.scale[1], n.scale[2]));
-  return t.matrix();
+    a.rotation = Eigen::Quaterniond(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2]);
+  if (n.scale.size() == 3) a.scale = {n.scale[0], n.scale[1], n.scale[2]};
+  return a;
 }
 
-// Depth-first from the scene's roots; a cycle or a second parent is an error.
+// The node records (lib/anim), their parents (checked there: no cycles, one parent each),
+// the rest pose, and the default scene's mesh instances depth first from its roots.
 Status CollectInstances(GltfAsset& a, const tg::Model& m) {
   const int nn = static_cast<int>(m.nodes.size());
-  std::vector<int> parent(nn, -1);
   for (int i = 0; i < nn; ++i) {
     const tg::Node& n = m.nodes[i];
-    const std::string w = a.name + ": nodes[" + std::to_string(i) + "]";
-    for (int c : n.children) {
-      if (c < 0 || c >= nn)
-        return InvalidInput(w + ": child " + std::to_string(c) + " does not exist");
-      if (c == i || parent[c] >= 0)
-        return InvalidInput(w + ": node " + std::to_string(c) +
-                            " has more than one parent (or is its own child): the node "
-                            "hierarchy must be a tree; re-export the scene");
-      parent[c] = i;
-    }
     if (n.mesh < -1 || n.mesh >= static_cast<int>(m.meshes.size()))
-      return InvalidInput(w + ": mesh " + std::to_string(n.mesh) + " does not exist");
-    GltfNode g;
-    g.name = n.name;
-    g.mesh = n.mesh;
-    g.skin = n.skin;
-    g.camera = n.camera;
-    g.children = n.children;
-    g.local = LocalMatrix(n);
-    if (!g.local.allFinite()) return InvalidInput(w + ": transform is not finite");
-    a.nodes.push_back(std::move(g));
+      return InvalidInput(a.name + ": nodes[" + std::to_string(i) + "]: mesh " +
+                          std::to_string(n.mesh) + " does not exist");
+    a.nodes.push_back(AnimNode(n));
   }
+  Result<std::vector<int>> parents = anim::NodeParents(a.nodes, a.name);
+  if (!parents.ok()) return parents.status();
+  a.parents = std::move(*parents);
+  const anim::NodePose pose = anim::PoseNodes(a.nodes, a.parents, nullptr, 0.0);
+  for (int i = 0; i < nn; ++i)
+    if (!pose.global[i].allFinite())
+      return InvalidInput(a.name + ": nodes[" + std::to_string(i) + "]: transform is not finite");
   std::vector<int> roots;
   a.scene = m.defaultScene >= 0 ? m.defaultScene : (m.scenes.empty() ? -1 : 0);
   if (a.scene >= static_cast<int>(m.scenes.size()))
@@ -364,28 +360,26 @@ Status CollectInstances(GltfAsset& a, const tg::Model& m) {
     roots = m.scenes[a.scene].nodes;
   } else {
     for (int i = 0; i < nn; ++i)
-      if (parent[i] < 0) roots.push_back(i);
+      if (a.parents[i] < 0) roots.push_back(i);
   }
   std::vector<char> seen(nn, 0);
-  // Explicit stack: (node, world of its parent).
-  std::vector<std::pair<int, Eigen::Matrix4d>> stack;
+  std::vector<int> stack;
   for (auto it = roots.rbegin(); it != roots.rend(); ++it) {
     if (*it < 0 || *it >= nn)
       return InvalidInput(a.name + ": scenes[" + std::to_string(a.scene) + "]: node " +
                           std::to_string(*it) + " does not exist");
-    stack.emplace_back(*it, Eigen::Matrix4d::Identity());
+    stack.push_back(*it);
   }
   while (!stack.empty()) {
-    auto [i, pw] = stack.back();
+    const int i = stack.back();
     stack.pop_back();
     if (seen[i])
       return InvalidInput(a.name + ": nodes[" + std::to_string(i) +
-                          "] is reached twice from the scene (a cycle or a repeated root)");
+                          "] is reached twice from the scene (a repeated root)");
     seen[i] = 1;
-    const Eigen::Matrix4d world = pw * a.nodes[i].local;
-    if (a.nodes[i].mesh >= 0) a.instances.push_back({i, a.nodes[i].mesh, world});
+    if (a.nodes[i].mesh >= 0) a.instances.push_back({i, a.nodes[i].mesh, pose.global[i]});
     const auto& ch = a.nodes[i].children;
-    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.emplace_back(*it, world);
+    for (auto it = ch.rbegin(); it != ch.rend(); ++it) stack.push_back(*it);
   }
   return Status::Ok();
 }

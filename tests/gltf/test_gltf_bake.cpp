@@ -36,24 +36,55 @@ void ExpectKept(const oj& in, const oj& out, bool draco) {
     if (key == "buffers" || key == "bufferViews" || key == "accessors" || key == "meshes" ||
         key == "scenes" || key == "images" || key == "extensionsUsed" || key == "extensionsRequired")
       continue;
+    if (draco && (key == "skins" || key == "animations")) continue;  // accessors renumbered
     EXPECT_EQ(out[key], value) << key;
   }
-  if (in.contains("images"))
+  // Draco: accessors only the replaced data used are removed, so references to the others are
+  // renumbered (docs/gltf.md "Output"); everything else in skins and animations is kept.
+  if (draco) {
+    auto strip = [](oj j) {
+      for (auto& s : j) {
+        s.erase("inverseBindMatrices");
+        if (s.contains("samplers"))
+          for (auto& x : s["samplers"]) {
+            x.erase("input");
+            x.erase("output");
+          }
+      }
+      return j;
+    };
+    for (const char* key : {"skins", "animations"})
+      if (in.contains(key)) {
+        EXPECT_EQ(strip(out[key]), strip(in[key])) << key;
+      }
+  }
+  if (in.contains("images")) {
     for (std::size_t i = 0; i < in["images"].size(); ++i)
-      for (const auto& [k, v] : in["images"][i].items())
-        if (k != "uri" && k != "bufferView") EXPECT_EQ(out["images"][i][k], v) << "images " << k;
+      for (const auto& [k, v] : in["images"][i].items()) {
+        if (k != "uri" && k != "bufferView") {
+          EXPECT_EQ(out["images"][i][k], v) << "images " << k;
+        }
+      }
+  }
   for (std::size_t m = 0; m < in["meshes"].size(); ++m) {
-    for (const auto& [k, v] : in["meshes"][m].items())
-      if (k != "primitives") EXPECT_EQ(out["meshes"][m][k], v);
+    for (const auto& [k, v] : in["meshes"][m].items()) {
+      if (k != "primitives") {
+        EXPECT_EQ(out["meshes"][m][k], v);
+      }
+    }
     for (std::size_t p = 0; p < in["meshes"][m]["primitives"].size(); ++p) {
       const oj& ip = in["meshes"][m]["primitives"][p];
       const oj& op = out["meshes"][m]["primitives"][p];
-      for (const auto& [k, v] : ip.items())
-        if (k != "attributes" && k != "indices" && k != "mode" && k != "extensions")
+      for (const auto& [k, v] : ip.items()) {
+        if (k != "attributes" && k != "indices" && k != "mode" && k != "extensions") {
           EXPECT_EQ(op[k], v) << "primitive " << k;
+        }
+      }
       for (const auto& [name, acc] : ip["attributes"].items()) {
         ASSERT_TRUE(op["attributes"].contains(name)) << name;
-        if (!draco) EXPECT_EQ(op["attributes"][name], acc) << name;
+        if (!draco) {
+          EXPECT_EQ(op["attributes"][name], acc) << name;
+        }
       }
     }
   }

@@ -129,7 +129,11 @@ TEST(Repair, DragonBecomesManifold) {
 }
 
 TEST(Repair, KukaPinchesSplitOpenPartsKept) {
-  Result<LoadedMesh> lm = LoadMesh(test::SharedMeshPath("kuka-kr16-robot.obj"));
+  // The file's own pinches, so without seam welding (which joins 58 coinciding vertices of
+  // touching parts first: docs/input.md "Seams").
+  LoadOptions o;
+  o.weld.enabled = false;
+  Result<LoadedMesh> lm = LoadMesh(test::SharedMeshPath("kuka-kr16-robot.obj"), o);
   ASSERT_TRUE(lm.ok());
   ExpectClean(lm->mesh);
   EXPECT_GE(lm->repair.vertices_split, 8u);  // a vertex with three fans gets two copies
