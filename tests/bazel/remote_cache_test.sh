@@ -244,26 +244,6 @@ for t in "bad_opts:m|opts must not contain --cache" "bad_folder:all_meshes|both 
   echo "  //${t%%|*} refused: $(grep -o "${t#*|}.*" "$WORK/bad.log" | head -1)"
 done
 
-step "glTF with an external buffer and texture: declared in data, cooked; undeclared, refused"
-TEX=$WORK/b/$EXAMPLE/textured
-if "$BIN" inspect "$TEX/trefoil_uv.gltf" > /dev/null 2>&1; then
-  TARGET=//textured:trefoil_uv build b g1
-  expect g1 1 0 trefoil_uv
-  test -s "$WORK/b/$EXAMPLE/bazel-bin/textured/trefoil_uv.glb" || fail "trefoil_uv.glb missing"
-  # The same asset with the texture left out of data: the sandbox does not have it.
-  printf '%s\n' 'stereotoon_bake(name = "undeclared", src = "trefoil_uv.gltf",' \
-    '    data = ["trefoil_uv.bin"], opts = ["--size", "256x256"], tags = ["manual"])' \
-    >> "$TEX/BUILD.bazel"
-  if bz b undeclared build //textured:undeclared --spawn_strategy="$STRATEGY" --color=no \
-    --curses=no > "$WORK/undeclared.log" 2>&1; then
-    fail "a bake with an undeclared texture succeeded"
-  fi
-  grep -q "stripes.png" "$WORK/undeclared.log" || { cat "$WORK/undeclared.log"; fail "no message naming the texture"; }
-  echo "  undeclared texture: $(grep -o "images\[0\].*" "$WORK/undeclared.log" | head -1)"
-else
-  echo "NOTE: this stereotoon has no glTF input yet (issue 21): the glTF step is skipped"
-fi
-
 step "hermeticity: the same bytes outside Bazel, other folder, absolute paths, 2 threads"
 mkdir -p "$WORK/direct"
 (cd "$WORK/direct" && "$BIN" bake "$WORK/a/$EXAMPLE/assets/models/trefoil.obj" \
@@ -286,6 +266,26 @@ if command -v strace >/dev/null 2>&1; then
   grep -q "trefoil.obj" "$WORK/check_less.log" || fail "the trace check did not name the mesh"
 else
   echo "NOTE: strace not installed: the undeclared-read check is skipped (the sandbox still ran)"
+fi
+
+step "glTF with an external buffer and texture: declared in data, cooked; undeclared, refused"
+TEX=$WORK/b/$EXAMPLE/textured
+if "$BIN" inspect "$TEX/trefoil_uv.gltf" > /dev/null 2>&1; then
+  TARGET=//textured:trefoil_uv build b g1
+  expect g1 1 0 trefoil_uv
+  test -s "$WORK/b/$EXAMPLE/bazel-bin/textured/trefoil_uv.glb" || fail "trefoil_uv.glb missing"
+  # The same asset with the texture left out of data: the sandbox does not have it.
+  printf '%s\n' 'stereotoon_bake(name = "undeclared", src = "trefoil_uv.gltf",' \
+    '    data = ["trefoil_uv.bin"], opts = ["--size", "256x256"], tags = ["manual"])' \
+    >> "$TEX/BUILD.bazel"
+  if bz b undeclared build //textured:undeclared --spawn_strategy="$STRATEGY" --color=no \
+    --curses=no > "$WORK/undeclared.log" 2>&1; then
+    fail "a bake with an undeclared texture succeeded"
+  fi
+  grep -q "stripes.png" "$WORK/undeclared.log" || { cat "$WORK/undeclared.log"; fail "no message naming the texture"; }
+  echo "  undeclared texture: $(grep -o "images\[0\].*" "$WORK/undeclared.log" | head -1)"
+else
+  echo "NOTE: this stereotoon has no glTF input yet (issue 21): the glTF step is skipped"
 fi
 
 step "done: remote cache test passed ($N assets)"
