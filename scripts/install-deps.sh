@@ -3,6 +3,8 @@
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
 # chromium: the web viewer's browser test (tests/web, headless through playwright-core).
 # libgif-dev: animated GIF previews (render --frames).
+# libssl-dev: SHA-256 (libcrypto) for the bake cache's keys and entry checks.
+# python3: scripts/readme-figures.py (the main job's README figures) and the bench scripts.
 # ccache: optional compiler cache (scripts/build.sh uses it when present).
 # libtinygltf-dev, libstb-dev: the glTF reader (docs/dependencies.md).
 # libopencv-calib3d-dev: the stereo-matcher depth model (StereoSGBM).
@@ -23,6 +25,7 @@ PKGS=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev libgif-dev
+  libssl-dev python3
   clang libclang-rt-14-dev
   chromium
   ccache

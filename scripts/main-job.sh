@@ -28,4 +28,9 @@ echo "== render -> $OUT/${NAME}_anaglyph.png, ${NAME}_sbs.png, ${NAME}_before.pn
 "$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_t05.png" --time 0.5 --size 768x768 --lines runtime
 echo "== verify"
 "$BIN" verify "$OUT/$NAME.glb" --report "$OUT/${NAME}_verify.json"
+if [ "$NAME" = spot ]; then
+  # README's figures come from this bake (scripts/readme-figures.py --splice README.md).
+  python3 "$HERE/scripts/readme-figures.py" "$OUT" --write "$OUT/readme_figures.md"
+  echo "== README figures -> $OUT/readme_figures.md"
+fi
 echo "== done: outputs in $OUT"

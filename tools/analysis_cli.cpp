@@ -2,18 +2,9 @@
 
 #include <cstdio>
 
-namespace st::cli {
+#include "cli.h"
 
-bool ParseSizeOption(const std::string& text, int* w, int* h) {
-  int a = 0, b = 0;
-  char x = 0, tail = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &tail) != 3 || (x != 'x' && x != 'X'))
-    return false;
-  if (a < 16 || b < 16 || a > 8192 || b > 8192) return false;
-  *w = a;
-  *h = b;
-  return true;
-}
+namespace st::cli {
 
 void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
   sub.add_option("--views", s.views, "views file (default: one front keyframe, interfaces.md)");
@@ -87,11 +78,15 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
   sub.add_option("--min-stroke-vertices", s.min_stroke_vertices,
                  "strokes with fewer vertices are removed")
       ->capture_default_str();
+  sub.add_option("--join-px", s.join_px,
+                 "stroke clustering: join endpoints closer than this many pixels")
+      ->capture_default_str();
+  sub.add_option("--stroke-smooth", s.stroke_smooth, "Laplacian smoothing passes over strokes")
+      ->capture_default_str();
 }
 
 Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
-  if (!ParseSizeOption(s.size, &o->width, &o->height))
-    return {Code::kUsage, "--size '" + s.size + "': expected WxH with 16 <= W, H <= 8192"};
+  if (Status st = ParseSize("--size", s.size, &o->width, &o->height); !st.ok()) return st;
   char tail = 0;
   if (std::sscanf(s.ratio.c_str(), "%lf,%lf%c", &o->light.ratio_lo, &o->light.ratio_hi, &tail) != 2)
     return {Code::kUsage, "--ratio '" + s.ratio + "': expected LO,HI (e.g. 0.375,0.625)"};
@@ -142,6 +137,10 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->ridges.feature_size = s.feature_size;
   o->adaptive.strength = s.adaptive_strength;
   o->strokes.min_vertices = s.min_stroke_vertices;
+  o->strokes.join_distance_px = s.join_px;
+  o->strokes.smooth_iterations = s.stroke_smooth;
+  if (!(s.join_px >= 0)) return {Code::kUsage, "--join-px must be >= 0"};
+  if (s.stroke_smooth < 0) return {Code::kUsage, "--stroke-smooth must be >= 0"};
   if (!(s.ridge_threshold > 0)) return {Code::kUsage, "--ridge-threshold must be > 0"};
   if (s.feature_size < 0) return {Code::kUsage, "--feature-size must be >= 0"};
   if (s.adaptive_strength < 0) return {Code::kUsage, "--adaptive-strength must be >= 0"};

@@ -1,6 +1,7 @@
 #pragma once
-// Command-line options of the analysis pipeline, shared by `bake`, `light`, `lines` (one
-// definition, so the commands cannot drift apart). interfaces.md lists the bake options.
+// Command-line options of the analysis pipeline, shared by `bake`, `light`, `lines`,
+// `segments` and `compare` (one definition and one set of defaults, so the commands cannot
+// drift apart: the same options give the same analysis). interfaces.md lists the bake options.
 
 #include <string>
 
@@ -41,11 +42,12 @@ struct AnalysisSettings {
   double feature_size = 0;
   double adaptive_strength = AdaptiveThresholdOptions{}.strength;
   int min_stroke_vertices = StrokeOptions{}.min_vertices;
+  double join_px = StrokeOptions{}.join_distance_px;
+  int stroke_smooth = StrokeOptions{}.smooth_iterations;
 };
 
 void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s);
 // Usage errors (Code::kUsage) name the option.
 Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o);
-bool ParseSizeOption(const std::string& text, int* w, int* h);
 
 }  // namespace st::cli

@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
 
+#include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "mesh/read_mesh.h"
 #include "stereotoon/version.h"
@@ -69,6 +72,39 @@ bool ParseVec3(const std::string& s, double v[3]) {
   return n == 3;
 }
 
+Status ParseSize(const std::string& option, const std::string& text, int* w, int* h) {
+  int a = 0, b = 0;
+  char x = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &tail) != 3 || (x != 'x' && x != 'X') ||
+      a < 16 || b < 16 || a > 8192 || b > 8192)
+    return {Code::kUsage, option + " '" + text + "': expected WxH with 16 <= W, H <= 8192"};
+  *w = a;
+  *h = b;
+  return Status::Ok();
+}
+
+std::string SerializeOptions(const CLI::App& sub, const std::vector<std::string>& ignore) {
+  std::vector<std::string> lines;
+  for (const CLI::Option* o : sub.get_options()) {
+    if (o->get_positional() || o->get_lnames().empty()) continue;
+    const std::string& name = o->get_lnames().front();
+    if (name == "help" || name == "version" ||
+        std::find(ignore.begin(), ignore.end(), name) != ignore.end())
+      continue;
+    std::string line = "--" + name + "=";
+    if (o->count() == 0) {
+      line += "default:" + o->get_default_str();
+    } else {
+      for (const std::string& r : o->results()) line += r + '\x1f';
+    }
+    lines.push_back(line);
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string out;
+  for (const std::string& l : lines) out += l + "\n";
+  return out;
+}
+
 int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"stereotoon: toon shading that reads in depth on stereoscopic displays"};
   app.name("stereotoon");
@@ -117,6 +153,7 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
     err << "error: -v and -q contradict each other: choose one\n";
     return static_cast<int>(Code::kUsage);
   }
+  IgnoreFileSizeSignal();  // a full quota is an error (exit 4), not death by SIGXFSZ
   Io io{out, err, common.quiet ? 0 : (common.verbose ? 2 : 1),
         static_cast<bool>(::isatty(STDERR_FILENO)) && &err == &std::cerr};
   SetThreadCount(common.threads);

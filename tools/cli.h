@@ -67,4 +67,14 @@ int Main(const std::vector<std::string>& args, std::ostream& out, std::ostream& 
 // Parses "x,y,z" (for --eye, --light); false on anything else.
 bool ParseVec3(const std::string& s, double v[3]);
 
+// The one image-size syntax of every command: "WxH" (or "WXH") with 16 <= W, H <= 8192.
+// A usage error naming `option` otherwise.
+Status ParseSize(const std::string& option, const std::string& text, int* w, int* h);
+
+// The serialized settings of a parsed subcommand: one line "--name=value" per option (the
+// values as given, or the default), except positionals, --help, --version and the long names
+// in `ignore`. An option added to a command is part of it unless it is listed in `ignore`, so
+// a cache keyed on it can only miss too often, never serve a stale result.
+std::string SerializeOptions(const CLI::App& sub, const std::vector<std::string>& ignore);
+
 }  // namespace st::cli

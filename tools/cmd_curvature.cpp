@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.h"
+#include "core/check_outputs.h"
 #include "core/atomic_file.h"
 #include "gltf/gltf_scene_mesh.h"
 #include "curvature/curvature.h"
@@ -67,6 +68,8 @@ double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_cloc
 }
 
 int RunCurvature(const CurvatureSettings& s, const Io& io) {
+  if (Status st = CheckOutputsAgainstInputs({{"input", s.input}}, {{"--csv", s.csv}}); !st.ok())
+    return io.Fail(st);
   using Clock = std::chrono::steady_clock;
   if (s.smooth_iterations < 0)
     return io.Fail({Code::kUsage, "--smooth-iterations must be >= 0, got " +

@@ -1,21 +1,22 @@
-// `stereotoon lines MESH [--views V.json] [--keyframe K] --out-dir DIR [--size WxH]
-// [--threshold T] [--feature-size F] [--adaptive-strength S] [--join-px D] [--smooth N]
-// [--min-stroke-vertices N]`: debug images of the lines and the perceived-depth error of one
-// keyframe (interfaces.md; docs/lines.md, docs/depth.md). Runs the analysis pipeline (G-buffer,
-// segments, light, offsets), then writes
+// `stereotoon lines MESH [--views V.json] [--keyframe K] --out-dir DIR` plus every analysis
+// option of `bake` (tools/analysis_cli.h: the same names and defaults; `--ridge-threshold T`
+// is the apparent-ridge threshold, `--threshold` the toon threshold as everywhere): debug
+// images of the lines and the perceived-depth error of one keyframe (interfaces.md;
+// docs/lines.md, docs/depth.md). Runs the analysis pipeline exactly as `bake` does, then writes
 //   DIR/toon.png         center-eye two-tone render without lines (solved light + offsets),
 //   DIR/features.png     its feature pixels (thesis §4.4), black on white,
 //   DIR/depth_error.png  perceived − actual depth, blue > 0, orange < 0 (thesis Fig. 4.17),
 //                        saturated at 10% of the object's depth range,
 //   DIR/strokes.png      ridge strokes, one colour per stroke (Fig. 4.11), contours black,
 //                        border lines grey, over a faded toon image (depth-tested);
-// and prints the counts and the normalized depth MSE (nearest-feature and harmonic models,
-// docs/depth.md) on stdout.
+// and prints the solved light, the counts and the normalized depth MSE (nearest-feature and
+// harmonic models, docs/depth.md) on stdout.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 
+#include "analysis_cli.h"
 #include "cli.h"
 #include "depth/depth_error.h"
 #include "depth/toon_image.h"
@@ -30,16 +31,9 @@ namespace {
 
 struct LinesSettings {
   std::string input;
-  std::string views;
   std::string out_dir;
   int keyframe = 0;
-  std::string size = "1024x1024";
-  double threshold = RidgeOptions{}.threshold;
-  double feature_size = 0;
-  double adaptive_strength = AdaptiveThresholdOptions{}.strength;
-  double join_px = StrokeOptions{}.join_distance_px;
-  int smooth = StrokeOptions{}.smooth_iterations;
-  int min_stroke_vertices = StrokeOptions{}.min_vertices;
+  AnalysisSettings analysis;  // the same options and defaults as `bake`
 };
 
 // Distinct colours for neighbouring stroke indices: golden-angle hue steps.
@@ -102,31 +96,12 @@ void DrawSegment(Image8& img, const GBuffer& g, const Eigen::Matrix4d& vp,
 
 int RunLines(const LinesSettings& s, const Io& io) {
   AnalysisOptions ao;
-  char tail = 0;
-  if (std::sscanf(s.size.c_str(), "%dx%d%c", &ao.width, &ao.height, &tail) != 2 || ao.width < 16 ||
-      ao.height < 16 || ao.width > 8192 || ao.height > 8192)
-    return io.Fail(
-        {Code::kUsage, "--size must be WxH with 16 <= W, H <= 8192, got '" + s.size + "'"});
-  if (!(s.threshold >= 0)) return io.Fail({Code::kUsage, "--threshold must be >= 0"});
-  if (!(s.feature_size >= 0))
-    return io.Fail({Code::kUsage, "--feature-size must be > 0 (or omitted)"});
-  if (!(s.adaptive_strength >= 0))
-    return io.Fail({Code::kUsage, "--adaptive-strength must be >= 0"});
-  if (!(s.join_px >= 0)) return io.Fail({Code::kUsage, "--join-px must be >= 0"});
-  if (s.smooth < 0 || s.min_stroke_vertices < 1)
-    return io.Fail({Code::kUsage, "--smooth must be >= 0 and --min-stroke-vertices >= 1"});
+  if (Status st = ToAnalysisOptions(s.analysis, &ao); !st.ok()) return io.Fail(st);
   if (s.keyframe < 0) return io.Fail({Code::kUsage, "--keyframe must be >= 0"});
-  if (std::string e = ValidateAnalysisOptions(ao); !e.empty()) return io.Fail({Code::kUsage, e});
 
   // The pipeline computes the depth error, the adaptive threshold, ridges, contours and
   // strokes of the keyframe (lib/pipeline), exactly as `bake` does.
-  ao.ridges.threshold = s.threshold;
-  ao.ridges.feature_size = s.feature_size;
-  ao.adaptive.strength = s.adaptive_strength;
-  ao.strokes.join_distance_px = s.join_px;
-  ao.strokes.smooth_iterations = s.smooth;
-  ao.strokes.min_vertices = s.min_stroke_vertices;
-  Result<MeshAnalysis> ar = AnalyzeMesh(s.input, s.views, ao, s.keyframe);
+  Result<MeshAnalysis> ar = AnalyzeMesh(s.input, s.analysis.views, ao, s.keyframe);
   if (!ar.ok()) return io.Fail(ar.status());
   MeshAnalysis& a = *ar;
   for (const auto& r : a.loaded.repair.repairs) io.Info(s.input + ": repaired: " + r);
@@ -190,6 +165,9 @@ int RunLines(const LinesSettings& s, const Io& io) {
                 ka.ridges.feature_size, ka.ridges.T, ka.ridge_threshold.vertices_lowered,
                 ka.ridge_threshold.vertices_visible);
   io.Verbose(buf);
+  std::snprintf(buf, sizeof buf, "light: %.9g,%.9g,%.9g\n", ka.light.light.x(), ka.light.light.y(),
+                ka.light.light.z());
+  io.out << buf;
   io.out << "object_pixels: " << field.object_pixels << "\n"
          << "feature_pixels: " << field.feature_pixels << "\n";
   std::snprintf(buf, sizeof buf, "depth_mse: %.9g\ndepth_mse_harmonic: %.9g\n", dm.mse,
@@ -209,23 +187,13 @@ Registrar reg("lines", "debug images of lines and the depth-error field of one k
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<LinesSettings>();
                 sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
-                sub.add_option("--views", s->views, "views file (default: one front keyframe)");
                 sub.add_option("--keyframe", s->keyframe, "keyframe (default 0)");
                 sub.add_option("--out-dir", s->out_dir, "folder for the PNGs")->required();
-                sub.add_option("--size", s->size, "analysis resolution WxH (default 1024x1024)");
-                sub.add_option("--threshold", s->threshold,
-                               "apparent-ridge threshold, divided by feature_size² (default 0.1)");
-                sub.add_option("--feature-size", s->feature_size,
-                               "feature size in world units (default: rtsc's estimate)");
-                sub.add_option("--adaptive-strength", s->adaptive_strength,
-                               "depth-adaptive threshold: threshold / (1 + S · local error / depth "
-                               "range); 0 = uniform (default 10)");
-                sub.add_option(
-                    "--join-px", s->join_px,
-                    "stroke clustering: join endpoints closer than this many pixels (default 2)");
-                sub.add_option("--smooth", s->smooth, "Laplacian passes over strokes (default 1)");
-                sub.add_option("--min-stroke-vertices", s->min_stroke_vertices,
-                               "drop strokes with fewer vertices (default 10, thesis)");
+                AddAnalysisOptions(sub, s->analysis);
+                // Before --stroke-smooth had its name (kept for scripts).
+                sub.add_option("--smooth", s->analysis.stroke_smooth,
+                               "same as --stroke-smooth")
+                    ->group("");
                 AddCommonOptions(sub, common);
                 return [s](const Io& io) { return RunLines(*s, io); };
               });

@@ -5,6 +5,7 @@
 
 #include "bake/read_baked.h"
 #include "cli.h"
+#include "core/check_outputs.h"
 #include "gltf/read_enriched_gltf.h"
 #include "image/pfm_io.h"
 #include "image/png_io.h"
@@ -35,16 +36,6 @@ struct RenderSettings {
   int msaa = 0;
 };
 
-bool ParseSize(const std::string& s, int* w, int* h) {
-  int a = 0, b = 0;
-  char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &a, &x, &b) != 3 || (x != 'x' && x != 'X')) return false;
-  if (a < 16 || b < 16 || a > 8192 || b > 8192) return false;
-  *w = a;
-  *h = b;
-  return true;
-}
-
 std::string FormatPattern(const std::string& pattern, int i) {
   char buf[4096];
   std::snprintf(buf, sizeof buf, pattern.c_str(), i);
@@ -52,9 +43,12 @@ std::string FormatPattern(const std::string& pattern, int i) {
 }
 
 int RunRender(const RenderSettings& s, const Io& io) {
+  if (Status st = CheckOutputsAgainstInputs({{"input", s.input}},
+                                            {{"-o", s.output}, {"--depth-out", s.depth_out}});
+      !st.ok())
+    return io.Fail(st);
   RenderOptions ro;
-  if (!ParseSize(s.size, &ro.width, &ro.height))
-    return io.Fail({Code::kUsage, "--size '" + s.size + "': expected WxH, 16..8192 each"});
+  if (Status st = ParseSize("--size", s.size, &ro.width, &ro.height); !st.ok()) return io.Fail(st);
   if (s.mode != "anaglyph" && s.mode != "sbs" && s.mode != "left" && s.mode != "right")
     return io.Fail({Code::kUsage, "--mode must be anaglyph, sbs, left or right"});
   if (s.lines != "on" && s.lines != "off" && s.lines != "runtime")

@@ -1,4 +1,4 @@
-// `stereotoon ridges MESH --eye X,Y,Z --csv OUT.csv [--threshold T] [--feature-size F]`:
+// `stereotoon ridges MESH --eye X,Y,Z --csv OUT.csv [--ridge-threshold T] [--feature-size F]`:
 // the raw apparent-ridge segments (before clustering and visibility) of interfaces.md
 // "Ridges CSV"; docs/lines.md.
 #include <array>
@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.h"
+#include "core/check_outputs.h"
 #include "core/atomic_file.h"
 #include "curvature/curvature.h"
 #include "lines/apparent_ridges.h"
@@ -45,11 +46,13 @@ std::string RidgesCsv(const ApparentRidges& r) {
 }
 
 int RunRidges(const RidgesSettings& s, const Io& io) {
+  if (Status st = CheckOutputsAgainstInputs({{"input", s.input}}, {{"--csv", s.csv}}); !st.ok())
+    return io.Fail(st);
   double eye[3];
   if (!ParseVec3(s.eye, eye))
     return io.Fail({Code::kUsage, "--eye must be X,Y,Z (three numbers), got '" + s.eye + "'"});
   if (!(s.threshold >= 0))
-    return io.Fail({Code::kUsage, "--threshold must be >= 0, got " + std::to_string(s.threshold)});
+    return io.Fail({Code::kUsage, "--ridge-threshold must be >= 0, got " + std::to_string(s.threshold)});
   if (!(s.feature_size >= 0))
     return io.Fail(
         {Code::kUsage, "--feature-size must be > 0 (or omitted for the rtsc default), got " +
@@ -81,8 +84,10 @@ Registrar reg(
       sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
       sub.add_option("--eye", s->eye, "center-eye position X,Y,Z (world units)")->required();
       sub.add_option("--csv", s->csv, "output CSV (interfaces.md \"Ridges CSV\")")->required();
-      sub.add_option("--threshold", s->threshold,
-                     "rtsc threshold, divided by feature_size² (default 0.1)");
+      // --ridge-threshold as in bake and lines; --threshold is this command's name for it in
+      // interfaces.md (ridges has no toon threshold), kept.
+      sub.add_option("--ridge-threshold,--threshold", s->threshold,
+                     "apparent-ridge threshold (rtsc units), divided by feature_size² (default 0.1)");
       sub.add_option("--feature-size", s->feature_size,
                      "feature size in world units (default: rtsc's estimate)");
       AddCommonOptions(sub, common, true);

@@ -2,6 +2,7 @@
 // keyframe and checks the stereo metrics; exit 5 when a bound fails (interfaces.md).
 #include "bake/read_baked.h"
 #include "cli.h"
+#include "core/check_outputs.h"
 #include "gltf/read_enriched_gltf.h"
 #include "core/atomic_file.h"
 #include "render/verify_baked.h"
@@ -18,11 +19,11 @@ struct VerifySettings {
 };
 
 int RunVerify(VerifySettings s, const Io& io) {
+  if (Status st = CheckOutputsAgainstInputs({{"input", s.input}}, {{"--report", s.report}});
+      !st.ok())
+    return io.Fail(st);
   int w = 0, h = 0;
-  char x = 0;
-  if (std::sscanf(s.size.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-      h < 16 || w > 8192 || h > 8192)
-    return io.Fail({Code::kUsage, "--size '" + s.size + "': expected WxH, 16..8192 each"});
+  if (Status st = ParseSize("--size", s.size, &w, &h); !st.ok()) return io.Fail(st);
   s.options.width = w;
   s.options.height = h;
   if (s.options.metric != "harmonic" && s.options.metric != "nearest")

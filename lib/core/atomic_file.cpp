@@ -1,47 +1,149 @@
 #include "core/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 namespace st {
+namespace fs = std::filesystem;
 namespace {
 
-std::string ErrnoText() { return std::strerror(errno); }
+std::string ErrnoText(int e) { return std::strerror(e); }
 
-// Unique within the process (counter) and across processes (pid), so concurrent
-// writers of the same destination never share a temporary file.
-std::filesystem::path TempPathFor(const std::filesystem::path& path) {
+// What a user can do about a failed write.
+std::string WriteAdvice(int e) {
+  switch (e) {
+    case ENOSPC:
+      return ": the file system is full: free space or write elsewhere";
+    case EDQUOT:
+      return ": the disk quota is exhausted: free space or write elsewhere";
+    case EFBIG:
+      return ": the file-size limit was reached (ulimit -f, quota): raise it or write elsewhere";
+    case EACCES:
+    case EPERM:
+    case EROFS:
+      return ": the folder is not writable: check its permissions or write elsewhere";
+    case ENOENT:
+    case ENOTDIR:
+      return ": the folder does not exist: create it first";
+    default:
+      return "";
+  }
+}
+
+const std::string& HostName() {
+  static const std::string host = [] {
+    char buf[256] = {0};
+    if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == 0) return std::string("localhost");
+    std::string h(buf);
+    for (char& c : h)
+      if (c == '/' || c == '\\') c = '_';
+    return h;
+  }();
+  return host;
+}
+
+// A process that has exited, or that only survives as a zombie.
+bool ProcessGone(long pid) {
+  if (pid <= 0) return false;
+  if (pid == static_cast<long>(::getpid())) return false;
+  if (::kill(static_cast<pid_t>(pid), 0) != 0) return errno == ESRCH;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');
+  if (close == std::string::npos || close + 2 >= line.size()) return false;
+  const char state = line[close + 2];
+  return state == 'Z' || state == 'X';
+}
+
+bool AllDigits(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
+// The pid of a temporary name's suffix "<host>.<pid>.<n>" (or "<pid>.<n>" of older
+// versions) when its host is ours, else -1.
+long LocalWriterPid(std::string_view suffix) {
+  const std::size_t last = suffix.rfind('.');
+  if (last == std::string_view::npos || !AllDigits(suffix.substr(last + 1))) return -1;
+  const std::string_view head = suffix.substr(0, last);
+  const std::size_t dot = head.rfind('.');
+  const std::string_view pid = dot == std::string_view::npos ? head : head.substr(dot + 1);
+  const std::string_view host = dot == std::string_view::npos ? "" : head.substr(0, dot);
+  if (!AllDigits(pid) || pid.size() > 9) return -1;
+  if (!host.empty() && host != HostName()) return -1;
+  return std::stol(std::string(pid));
+}
+
+void SyncFolder(const fs::path& folder) {
+  const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);  // best effort: some file systems refuse fsync on folders
+  ::close(fd);
+}
+
+}  // namespace
+
+fs::path TempPathFor(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
   // Built with append(): GCC 12 at -O3 warns falsely (-Wrestrict) on a chain of operator+.
   std::string name(".");
   name.append(path.filename().string());
   name.append(".tmp.");
+  name.append(HostName());
+  name.append(".");
   name.append(std::to_string(::getpid()));
   name.append(".");
   name.append(std::to_string(counter.fetch_add(1)));
   return path.parent_path() / name;
 }
 
-}  // namespace
+int RemoveStaleTempFiles(const fs::path& path) {
+  const std::string prefix = "." + path.filename().string() + ".tmp.";
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  fs::directory_iterator it(folder, ec);
+  if (ec) return 0;
+  int removed = 0;
+  for (const fs::directory_entry& e : it) {
+    const std::string n = e.path().filename().string();
+    if (n.size() <= prefix.size() || n.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = LocalWriterPid(std::string_view(n).substr(prefix.size()));
+    if (pid < 0 || !ProcessGone(pid)) continue;
+    std::error_code rec;
+    if (fs::remove(e.path(), rec)) ++removed;
+  }
+  return removed;
+}
 
-Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
+void IgnoreFileSizeSignal() { ::signal(SIGXFSZ, SIG_IGN); }
+
+Status WriteFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes) {
   if (path.empty()) return OutputError("output path is empty: give a file name");
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
+  if (fs::is_directory(path, ec)) {
     return OutputError(path.string() + ": is a directory, not a file: give a file name");
   }
-  const std::filesystem::path tmp = TempPathFor(path);
+  RemoveStaleTempFiles(path);
+  const fs::path tmp = TempPathFor(path);
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return OutputError(path.string() + ": cannot create output file (" + ErrnoText() +
-                       "): check that the folder exists and is writable");
+    const int e = errno;
+    return OutputError(path.string() + ": cannot create output file (" + ErrnoText(e) + ")" +
+                       (WriteAdvice(e).empty()
+                            ? ": check that the folder exists and is writable"
+                            : WriteAdvice(e)));
   }
   const std::uint8_t* p = bytes.data();
   size_t left = bytes.size();
@@ -49,51 +151,88 @@ Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::u
     ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      std::string err = ErrnoText();
+      const int e = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      return OutputError(path.string() + ": write failed (" + err + ")");
+      return OutputError(path.string() + ": write failed (" + ErrnoText(e) + ")" + WriteAdvice(e) +
+                         "; the previous file, if any, is unchanged");
     }
     p += n;
     left -= static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    std::string err = ErrnoText();
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
     ::unlink(tmp.c_str());
-    return OutputError(path.string() + ": flushing the output failed (" + err + ")");
+    return OutputError(path.string() + ": flushing the output failed (" + ErrnoText(e) + ")" +
+                       WriteAdvice(e) + "; the previous file, if any, is unchanged");
+  }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    return OutputError(path.string() + ": closing the output failed (" + ErrnoText(e) + ")" +
+                       WriteAdvice(e) + "; the previous file, if any, is unchanged");
   }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::string err = ErrnoText();
+    const int e = errno;
     ::unlink(tmp.c_str());
-    return OutputError(path.string() + ": cannot move the finished file into place (" + err + ")");
+    return OutputError(path.string() + ": cannot move the finished file into place (" +
+                       ErrnoText(e) + ")" + WriteAdvice(e));
   }
+  SyncFolder(path.parent_path());
   return Status::Ok();
 }
 
-Status WriteFileAtomic(const std::filesystem::path& path, std::string_view text) {
+Status WriteFileAtomic(const fs::path& path, std::string_view text) {
   return WriteFileAtomic(
       path, std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()),
                                           text.size()));
 }
 
-Result<std::string> ReadFileBytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) {
-    return InvalidInput(path.string() + ": no such file: check the path");
+Result<std::string> ReadFileBytes(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == ENOENT) return InvalidInput(path.string() + ": no such file: check the path");
+    return InvalidInput(path.string() + ": cannot open for reading (" + ErrnoText(e) + ")");
   }
-  if (std::filesystem::is_directory(path, ec)) {
-    return InvalidInput(path.string() + ": is a directory, not a file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return InvalidInput(path.string() + ": cannot open for reading (" + ErrnoText() + ")");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat before {};
+  if (::fstat(fd, &before) != 0)
+    return InvalidInput(path.string() + ": cannot examine the file (" + ErrnoText(errno) + ")");
+  if (S_ISDIR(before.st_mode)) return InvalidInput(path.string() + ": is a directory, not a file");
+  const bool regular = S_ISREG(before.st_mode);
   std::string data;
-  in.seekg(0, std::ios::end);
-  std::streamoff size = in.tellg();
-  if (size < 0) return InvalidInput(path.string() + ": cannot determine the file size");
-  data.resize(static_cast<size_t>(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0 && !in.read(data.data(), size)) {
-    return InvalidInput(path.string() + ": read failed");
+  if (regular) data.reserve(static_cast<std::size_t>(before.st_size));
+  std::vector<char> buf(1 << 20);
+  while (true) {
+    const ssize_t n = ::read(fd, buf.data(), buf.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      return InvalidInput(path.string() + ": read error after " + std::to_string(data.size()) +
+                          " bytes (" + ErrnoText(e) +
+                          "): the file or its device is damaged or unavailable");
+    }
+    if (n == 0) break;
+    data.append(buf.data(), static_cast<std::size_t>(n));
+  }
+  if (regular) {
+    struct stat after {};
+    const bool changed =
+        ::fstat(fd, &after) != 0 || after.st_size != before.st_size ||
+        data.size() != static_cast<std::size_t>(before.st_size) ||
+        after.st_mtim.tv_sec != before.st_mtim.tv_sec ||
+        after.st_mtim.tv_nsec != before.st_mtim.tv_nsec;
+    if (changed)
+      return InvalidInput(path.string() + ": the file changed while it was read (" +
+                          std::to_string(before.st_size) + " bytes when opened, " +
+                          std::to_string(data.size()) +
+                          " read): another program is writing or truncating it; retry when it "
+                          "is done");
   }
   return data;
 }

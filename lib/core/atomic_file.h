@@ -1,23 +1,50 @@
 #pragma once
-// Every output file is written through this: bytes go to a temporary file next to the
-// destination, are flushed to disk, then renamed over it. A failed or killed run never
-// leaves a partial output (rename is atomic within one file system, POSIX).
+// Every output file is written through this (docs/robustness.md "Writing files"): bytes go to
+// a temporary file `.<name>.tmp.<host>.<pid>.<n>` next to the destination, are flushed to
+// disk, then renamed over it, and the folder is flushed. A failed, killed or concurrent run
+// never leaves a partial or mixed output: rename(2) is atomic within one file system (POSIX;
+// NFS and other network file systems give the same guarantee for a rename within one
+// folder), so every reader sees the complete previous file or the complete new one.
+//
+// A run that is killed leaves its temporary file behind. The next write of the same
+// destination removes the temporary files of that destination whose writer is gone: same
+// host (the name's host part equals ours; names without one, from older versions, count as
+// ours) and the process id no longer exists (or is a zombie). Files of live processes and of
+// other hosts are never touched.
+//
+// Writes fail with an error instead of killing the process when the file-size limit is
+// reached (RLIMIT_FSIZE, as a full quota looks to many programs) once IgnoreFileSizeSignal()
+// has run (the CLI calls it first thing): write(2) then returns EFBIG.
 
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "core/status.h"
 
 namespace st {
 
-// Writes `bytes` to `path` atomically. On failure returns Code::kOutput naming the path
-// and the system error; the destination is untouched and no temporary file is left.
+// Writes `bytes` to `path` atomically. On failure returns Code::kOutput naming the path, the
+// system error and what to do; the destination is untouched and no temporary file is left.
 Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 Status WriteFileAtomic(const std::filesystem::path& path, std::string_view text);
 
-// Reads a whole file. Code::kInvalidInput when it does not exist or cannot be read.
+// The temporary name WriteFileAtomic uses for `path` (exposed for tests and docs).
+std::filesystem::path TempPathFor(const std::filesystem::path& path);
+
+// Removes `.<name>.tmp.*` files next to `path` left by dead processes of this host (above).
+// Returns how many were removed. WriteFileAtomic calls it.
+int RemoveStaleTempFiles(const std::filesystem::path& path);
+
+// SIGXFSZ → ignored, so that exceeding the file-size limit is an error (EFBIG), not death.
+void IgnoreFileSizeSignal();
+
+// Reads a whole file: regular files, and also pipes and FIFOs (read to the end). Errors are
+// Code::kInvalidInput naming the path and the reason: missing, a folder, unreadable, a read
+// error (with the system's reason), or a regular file that changed size while it was read
+// (another program is writing or truncating it: retry when it is done).
 Result<std::string> ReadFileBytes(const std::filesystem::path& path);
 
 }  // namespace st

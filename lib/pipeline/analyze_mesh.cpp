@@ -76,10 +76,11 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     a.views = std::move(*v);
   }
   if (only_keyframe >= static_cast<int>(a.views.keyframes.size())) {
-    return InvalidInput((views_path.empty() ? std::string("default views") : views_path.string()) +
-                        ": keyframe " + std::to_string(only_keyframe) +
-                        " requested but there are " + std::to_string(a.views.keyframes.size()) +
-                        " (numbered from 0)");
+    return Status{Code::kUsage,
+                  "--keyframe " + std::to_string(only_keyframe) + " is out of range: " +
+                      (views_path.empty() ? std::string("the default views") : views_path.string()) +
+                      " has " + std::to_string(a.views.keyframes.size()) +
+                      " keyframe(s), numbered from 0"};
   }
 
   t0 = std::chrono::steady_clock::now();

@@ -426,8 +426,8 @@ TEST_F(BakeFormat, CurvatureBitsFollowTheMedian) {
 // stored value, and every attribute within its one-step bound.
 TEST(BakeSharedMeshes, CurvatureWithinDocumentedRelativeError) {
   for (const char* name : {"spot.obj", "fandisk.obj", "kuka-kr16-robot.obj"}) {
+    ST_REQUIRE_SHARED_MESH(name);
     const auto path = test::SharedMeshPath(name);
-    ASSERT_TRUE(std::filesystem::exists(path)) << path;
     Result<LoadedMesh> loaded = LoadMesh(path);
     ASSERT_TRUE(loaded.ok());
     BakedAsset a = BakedAssetFromMesh(loaded->mesh, ComputeCurvature(loaded->mesh));

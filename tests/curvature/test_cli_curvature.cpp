@@ -107,7 +107,7 @@ TEST(CurvatureCli, ThreadCountDoesNotChangeTheBytes) {
 
 TEST(CurvatureCli, SharedBunnyRowsAreFileVertexRecords) {
   const auto mesh = test::SharedMeshPath("stanford-bunny.obj");
-  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << mesh << " not found";
+  ST_REQUIRE_FILE(mesh);
   const auto dir = test::MakeTempDir("curv_cli_bunny");
   const auto csv = dir / "bunny.csv";
   auto r = test::RunCli({"curvature", mesh.string(), "--csv", csv.string(), "-q"});

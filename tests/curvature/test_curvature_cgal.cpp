@@ -135,7 +135,7 @@ class CurvatureVsCgal : public ::testing::TestWithParam<Expect> {};
 
 TEST_P(CurvatureVsCgal, AgreesWithJetFitting) {
   const Expect e = GetParam();
-  if (!std::filesystem::exists(test::SharedMeshPath(e.mesh))) GTEST_SKIP() << e.mesh;
+  ST_REQUIRE_SHARED_MESH(e.mesh);
   const Agreement a = Compare(e.mesh);
   EXPECT_GE(a.sign_K, e.sign_K);
   EXPECT_GE(a.k1, e.k1);

@@ -1,5 +1,7 @@
 // Pipeline integration (issue 10): several inputs, -j, failures that do not stop the others,
-// --fail-fast, --depfile, --cache, and byte-identical outputs for threads and jobs.
+// --fail-fast, --depfile, --cache, and byte-identical outputs for threads and jobs. Spot (in
+// the repository) where one real mesh is enough; every shared mesh for determinism. The
+// file-safety cases (collisions, corrupt cache entries...) are tests/robustness.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -33,6 +35,7 @@ const char* kMeshes[] = {"spot.obj",
 
 TEST_F(BakeBatch, DeterministicAcrossThreadsAndJobs) {
   std::vector<std::string> args_base = {"bake"};
+  for (const char* m : kMeshes) ST_REQUIRE_SHARED_MESH(m);
   for (const char* m : kMeshes) args_base.push_back(test::SharedMeshPath(m).string());
   auto run = [&](const std::string& out, const std::vector<std::string>& extra) {
     std::vector<std::string> a = args_base;
@@ -68,12 +71,12 @@ TEST_F(BakeBatch, AFailureIsReportedAndDoesNotStopTheOthers) {
   std::ofstream(bad) << "v 0 0 0\nv 1 0 0\nf 1 2 3\n";
   for (const char* jobs : {"1", "2"}) {
     const fs::path out = dir_ / (std::string("out") + jobs);
-    auto r = test::RunBinary({"bake", bad.string(), test::SharedMeshPath("knot1.obj").string(),
+    auto r = test::RunBinary({"bake", bad.string(), test::SharedMeshPath("spot.obj").string(),
                               "--out-dir", out.string(), "--size", "128x128", "-j", jobs,
                               "--report", (out.string() + ".json")});
     EXPECT_NE(r.code, 0);
     EXPECT_NE(r.err.find("broken.obj:3"), std::string::npos) << r.err;
-    EXPECT_TRUE(fs::exists(out / "knot1.glb"));
+    EXPECT_TRUE(fs::exists(out / "spot.glb"));
     EXPECT_FALSE(fs::exists(out / "broken.glb"));
     auto rep = nlohmann::json::parse(test::ReadAll(out.string() + ".json"));
     ASSERT_EQ(rep["inputs"].size(), 2u);
@@ -82,15 +85,15 @@ TEST_F(BakeBatch, AFailureIsReportedAndDoesNotStopTheOthers) {
   }
   // --fail-fast stops at the first failure.
   auto r =
-      test::RunBinary({"bake", bad.string(), test::SharedMeshPath("knot1.obj").string(),
+      test::RunBinary({"bake", bad.string(), test::SharedMeshPath("spot.obj").string(),
                        "--out-dir", (dir_ / "ff").string(), "--size", "128x128", "--fail-fast"});
   EXPECT_NE(r.code, 0);
-  EXPECT_FALSE(fs::exists(dir_ / "ff" / "knot1.glb"));
+  EXPECT_FALSE(fs::exists(dir_ / "ff" / "spot.glb"));
 }
 
 TEST_F(BakeBatch, DepfileAndCache) {
   const fs::path glb = dir_ / "k.glb", dep = dir_ / "k.glb.d", cache = dir_ / "cache";
-  const std::string mesh = test::SharedMeshPath("knot1.obj").string();
+  const std::string mesh = test::SharedMeshPath("spot.obj").string();
   auto r = test::RunBinary({"bake", mesh, "-o", glb.string(), "--size", "128x128", "--depfile",
                             dep.string(), "--cache", cache.string(), "--report",
                             (dir_ / "r1.json").string()});
@@ -116,7 +119,7 @@ TEST_F(BakeBatch, DepfileAndCache) {
 }
 
 TEST_F(BakeBatch, UsageErrors) {
-  const std::string mesh = test::SharedMeshPath("knot1.obj").string();
+  const std::string mesh = test::SharedMeshPath("spot.obj").string();
   EXPECT_EQ(test::RunBinary({"bake", mesh, mesh}).code, 1);  // several inputs need --out-dir
   EXPECT_EQ(test::RunBinary({"bake", mesh}).code, 1);        // no output
   EXPECT_EQ(

@@ -24,6 +24,14 @@ TEST(MainJob, RunsOnDefaultAsset) {
   EXPECT_EQ(j["genus"], 0);
   EXPECT_NE(test::ReadAll(out / "log").find("== done"), std::string::npos);
   EXPECT_NE(test::ReadAll(out / "log").find("verify: passed"), std::string::npos);
+  // README's figures are this bake's (scripts/readme-figures.py; no hand-typed numbers).
+  const std::string check = "python3 '" + std::string(STEREOTOON_SOURCE_DIR) +
+                            "/scripts/readme-figures.py' '" + out.string() + "' --check '" +
+                            STEREOTOON_SOURCE_DIR + "/README.md' > '" + (out / "readme").string() +
+                            "' 2>&1";
+  EXPECT_EQ(std::system(check.c_str()), 0)
+      << test::ReadAll(out / "readme") << "\n"
+      << test::ReadAll(out / "readme_figures.md");
   for (const char* f : {"spot.glb", "spot.drc", "spot_report.json", "spot_anaglyph.png",
                         "spot_sbs.png", "spot_before.png", "spot_after.png", "spot_t05.png",
                         "spot_verify.json"})
@@ -41,10 +49,21 @@ TEST(MainJob, RunsOnDefaultAsset) {
 }
 
 TEST(MainJob, DefaultAssetIsTheSharedSpot) {
+  ST_REQUIRE_FILE(test::SharedPath("assets/meshes/spot.obj"));
   const std::string a = test::ReadAll(std::filesystem::path(STEREOTOON_SOURCE_DIR) / "assets/spot.obj");
-  const std::string b = test::ReadAll(test::SharedMeshPath("spot.obj"));
+  const std::string b = test::ReadAll(test::SharedPath("assets/meshes/spot.obj"));
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+// The repository's copies of the textured Spot (tests/data/textured) are the shared ones.
+TEST(MainJob, TexturedCopiesAreTheSharedFiles) {
+  for (const char* name : {"spot_uv.obj", "spot_uv.mtl", "spot_texture.png", "spot_textured.glb"}) {
+    ST_REQUIRE_FILE(test::SharedPath(std::string("assets/textured/") + name));
+    const std::string own = test::ReadAll(test::TexturedAssetPath(name));
+    ASSERT_FALSE(own.empty()) << name;
+    EXPECT_EQ(own, test::ReadAll(test::SharedPath(std::string("assets/textured/") + name))) << name;
+  }
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ class SharedMeshStats : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(SharedMeshStats, MatchesSourcesTable) {
   const Expected& e = GetParam();
+  ST_REQUIRE_SHARED_MESH(e.file);
   auto r = test::RunCli({"inspect", "--json", test::SharedMeshPath(e.file).string()});
   ASSERT_EQ(r.code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);

@@ -111,6 +111,8 @@ TEST(Repair, ThreeSheetsOnOneEdgeBecomeManifold) {
 }
 
 TEST(Repair, DragonBecomesManifold) {
+  ST_REQUIRE_SHARED_MESH("stanford-dragon-res2.obj");
+  ST_REQUIRE_SHARED_MESH("stanford-dragon-res2.obj");
   Result<LoadedMesh> lm = LoadMesh(test::SharedMeshPath("stanford-dragon-res2.obj"));
   ASSERT_TRUE(lm.ok()) << lm.status().message();
   EXPECT_EQ(lm->input_stats.nonmanifold_edges, 2534u);
@@ -129,6 +131,7 @@ TEST(Repair, DragonBecomesManifold) {
 }
 
 TEST(Repair, KukaPinchesSplitOpenPartsKept) {
+  ST_REQUIRE_SHARED_MESH("kuka-kr16-robot.obj");
   // The file's own pinches, so without seam welding (which joins 58 coinciding vertices of
   // touching parts first: docs/input.md "Seams").
   LoadOptions o;

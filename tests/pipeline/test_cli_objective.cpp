@@ -29,8 +29,8 @@ class CliObjective : public ::testing::Test {
 
 TEST_F(CliObjective, DepthIsNeverWorseThanItsStartOnSharedMeshes) {
   for (const char* name : {"spot.obj", "fandisk.obj", "knot1.obj"}) {
+    ST_REQUIRE_SHARED_MESH(name);
     const fs::path mesh = test::SharedMeshPath(name);
-    ASSERT_TRUE(fs::exists(mesh)) << mesh;
     const fs::path glb = dir_ / "out.glb", report = dir_ / "report.json";
     const test::CliResult r =
         test::RunCli({"bake", mesh.string(), "-o", glb.string(), "--size", "256x256", "--objective",

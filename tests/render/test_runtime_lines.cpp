@@ -233,6 +233,7 @@ fs::path* RuntimeLinesBaked::dir_ = nullptr;
 
 TEST_F(RuntimeLinesBaked, AgreeWithTheCpuPathOnTheBakedData) {
   for (const char* name : {"spot", "fandisk"}) {
+    ST_REQUIRE_SHARED_MESH(std::string(name) + ".obj");
     const BakedAsset a = Load(name);
     ASSERT_TRUE(HasRuntimeCurvature(a)) << name;
     for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
@@ -251,6 +252,7 @@ TEST_F(RuntimeLinesBaked, KeyframeViewMatchesTheBakedLines) {
   // dropped (lib/lines/cluster_strokes.h): nearly every baked line pixel has a runtime line
   // pixel near it; runtime lines have more pixels (the short strokes the bake dropped).
   for (const char* name : {"spot", "fandisk"}) {
+    ST_REQUIRE_SHARED_MESH(std::string(name) + ".obj");
     const BakedAsset a = Load(name);
     auto r = ToonRenderer::Create(a);
     ASSERT_TRUE(r.ok());

@@ -64,11 +64,28 @@ std::filesystem::path DataPath(const std::string& name) {
 }
 
 std::filesystem::path SharedMeshPath(const std::string& name) {
-  if (const char* env = std::getenv("STEREOTOON_SHARED_MESHES")) {
-    return std::filesystem::path(env) / name;
-  }
-  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / "assets" / "meshes" /
-         name;
+  const std::filesystem::path shared =
+      std::getenv("STEREOTOON_SHARED_MESHES")
+          ? std::filesystem::path(std::getenv("STEREOTOON_SHARED_MESHES")) / name
+          : SharedPath("assets/meshes/" + name);
+  if (std::filesystem::exists(shared)) return shared;
+  // The repository's copies (byte-identical: tests/e2e/test_main_job.cpp checks Spot).
+  const std::filesystem::path own = std::filesystem::path(STEREOTOON_SOURCE_DIR) / "assets" / name;
+  if (name == "spot.obj" && std::filesystem::exists(own)) return own;
+  return shared;
+}
+
+std::filesystem::path SharedPath(const std::string& relative) {
+  return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / relative;
+}
+
+std::filesystem::path TexturedAssetPath(const std::string& name) {
+  return DataPath("textured/" + name);
+}
+
+bool RunningInCi() {
+  const char* ci = std::getenv("CI");
+  return ci && (std::string(ci) == "true" || std::string(ci) == "1");
 }
 
 std::filesystem::path MakeTempDir(const std::string& tag) {

@@ -1,0 +1,48 @@
+/* Fault injection for tests/robustness/test_file_safety.cpp (docs/robustness.md "Fault
+ * injection"): an LD_PRELOAD library that wraps read(2) for one file, chosen by the
+ * environment, and makes it fail the way real devices and concurrent writers do:
+ *   ST_FAULT_PATH=/path/of/the/file   the file (as /proc/self/fd/N resolves it)
+ *   ST_FAULT=eio     the second read of that file fails with EIO (a bad sector, a dropped
+ *                    network mount) after the first returned data;
+ *   ST_FAULT=shrink  after the first read of that file returns, the file is truncated to
+ *                    half its size (another program rewriting it while we read).
+ * Nothing else is changed; without the variables the wrapper only forwards. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static ssize_t (*real_read)(int, void*, size_t);
+static int reads_of_target;
+
+static int IsTarget(int fd) {
+  const char* want = getenv("ST_FAULT_PATH");
+  if (!want || !*want) return 0;
+  char link[64], path[4096];
+  snprintf(link, sizeof link, "/proc/self/fd/%d", fd);
+  const ssize_t n = readlink(link, path, sizeof path - 1);
+  if (n <= 0) return 0;
+  path[n] = 0;
+  return strcmp(path, want) == 0;
+}
+
+ssize_t read(int fd, void* buf, size_t count) {
+  if (!real_read) real_read = (ssize_t(*)(int, void*, size_t))dlsym(RTLD_NEXT, "read");
+  if (!IsTarget(fd)) return real_read(fd, buf, count);
+  const char* fault = getenv("ST_FAULT");
+  ++reads_of_target;
+  if (fault && strcmp(fault, "eio") == 0 && reads_of_target >= 2) {
+    errno = EIO;
+    return -1;
+  }
+  const ssize_t got = real_read(fd, buf, count);
+  if (fault && strcmp(fault, "shrink") == 0 && reads_of_target == 1) {
+    struct stat st;
+    if (fstat(fd, &st) == 0) truncate(getenv("ST_FAULT_PATH"), st.st_size / 2);
+  }
+  return got;
+}
