@@ -110,7 +110,8 @@ fs::path TempPathFor(const fs::path& path) {
 }
 
 int RemoveStaleTempFiles(const fs::path& path) {
-  const std::string prefix = "." + path.filename().string() + ".tmp.";
+  std::string prefix(".");  // append(): see TempPathFor
+  prefix.append(path.filename().string()).append(".tmp.");
   const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   std::error_code ec;
   fs::directory_iterator it(folder, ec);

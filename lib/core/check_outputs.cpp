@@ -12,12 +12,15 @@ namespace {
 // Equal for the same file: device and inode when it exists, else the resolved path.
 std::string Identity(const fs::path& p) {
   struct stat st {};
+  // append(): GCC 12 at -O3 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string id;
   if (::stat(p.c_str(), &st) == 0)
-    return "i" + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+    return id.append("i").append(std::to_string(st.st_dev)).append(":").append(
+        std::to_string(st.st_ino));
   std::error_code ec;
   const fs::path abs = fs::absolute(p, ec);
   fs::path r = fs::weakly_canonical(abs, ec);
-  return "p" + (ec ? abs.lexically_normal() : r).string();
+  return id.append("p").append((ec ? abs.lexically_normal() : r).string());
 }
 
 std::string Describe(const NamedFile& f) { return f.role + " " + f.path.string(); }

@@ -107,7 +107,7 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"report", {"--report", (dir_ / "r.json").string()}},
       {"depfile", {"--depfile", (dir_ / "x.d").string()}},
       {"cache", {"--cache", (dir_ / "other_cache").string()}},
-      {"cache-max-bytes", {"--cache-max-bytes", "1000000"}},
+      {"cache-max-bytes", {"--cache", (dir_ / "c2").string(), "--cache-max-bytes", "1000000"}},
       {"jobs", {"-j", "2"}},
       {"fail-fast", {"--fail-fast"}},
       {"threads", {"--threads", "1"}},
