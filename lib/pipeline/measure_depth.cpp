@@ -1,8 +1,7 @@
 // Both perceived-depth metrics of one toon render (thesis §4.4, issue 13). See measure_depth.h.
 #include "pipeline/measure_depth.h"
 
-#include "depth/harmonic_depth.h"
-#include "depth/toon_image.h"
+#include <cassert>
 
 namespace st {
 
@@ -10,26 +9,22 @@ DepthMetrics MeasureDepth(const GBuffer& g, const Mesh& mesh, std::span<const st
                           const Eigen::Vector3d& light, std::span<const double> offsets,
                           const MeasureDepthOptions& o, DepthErrorField* field,
                           std::vector<float>* perceived, HarmonicWorkspace* workspace) {
-  ToonImageOptions to;
-  to.threshold = o.threshold;
-  to.aggressiveness = o.aggressiveness;
-  const Image8 img = RenderToonImage(g, mesh, light, offsets, to);
-  const std::vector<std::uint8_t> feat = FindFeaturePixels(img, object);
-  DepthErrorField f = ComputeDepthError(g.width, g.height, g.depth, object, feat);
-  std::span<const float> warm;
-  if (perceived != nullptr && perceived->size() == g.pixel_count()) warm = *perceived;
-  HarmonicWorkspace local;
-  HarmonicDepth h;
-  ComputeHarmonicDepth(g.width, g.height, g.depth, object, feat, f, {}, warm,
-                       workspace != nullptr ? *workspace : local, h);
-  DepthMetrics m;
-  m.mse = f.normalized_mse;
-  m.mse_harmonic = h.normalized_mse;
-  m.feature_fraction = f.object_pixels ? double(f.feature_pixels) / double(f.object_pixels) : 0.0;
-  m.harmonic_iterations = h.iterations;
-  if (perceived != nullptr) *perceived = std::move(h.perceived);
-  if (field != nullptr) *field = std::move(f);
-  return m;
+  // The toon evaluator (lib/toon) is the one implementation of the toon image, its feature
+  // pixels and both metrics; its object mask is the G-buffer's coverage, as `object`.
+  assert(object.size() == g.pixel_count());
+  (void)object;
+  Segmentation none;  // depth only: no segment ratios are asked for
+  none.width = g.width;
+  none.height = g.height;
+  none.label.assign(g.pixel_count(), -1);
+  ToonParams toon;
+  toon.threshold = o.threshold;
+  const ToonEvaluator ev(mesh, g, none, toon);
+  DepthScratch scratch;
+  scratch.perceived = perceived;
+  scratch.workspace = workspace;
+  scratch.field = field;
+  return ev.Depth(light, offsets, o.aggressiveness, scratch);
 }
 
 }  // namespace st

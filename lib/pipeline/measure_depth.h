@@ -1,7 +1,8 @@
 #pragma once
-// Both perceived-depth metrics of one center-eye toon render without lines (thesis §4.4;
-// docs/depth.md): the toon image of a light (and optional per-vertex offsets × aggressiveness,
-// Eq. 4.3) on a G-buffer, its feature pixels, the nearest-feature error (the thesis' model)
+// Both perceived-depth metrics of one center-eye toon render without lines, computed by the
+// toon evaluator (lib/toon/toon_evaluator.h, the one toon rule; thesis §4.4; docs/depth.md):
+// the toon image of a light (and optional per-vertex offsets × aggressiveness, Eq. 4.3) on a
+// G-buffer, its feature pixels, the nearest-feature error (the thesis' model)
 // and the harmonic fill-in (issue 13). The pipeline's depth stage, the depth objective's
 // evaluations (refine_light_depth.h) and `stereotoon compare` all call this one function,
 // so the numbers they print agree by construction.
@@ -18,16 +19,11 @@
 #include "depth/harmonic_depth.h"
 #include "gbuffer/gbuffer.h"
 #include "mesh/mesh.h"
+#include "toon/toon_evaluator.h"
 
 namespace st {
 
-// Perceived-depth error of one center-eye toon image (normalized MSE, interfaces.md).
-struct DepthMetrics {
-  double mse = 0;           // nearest feature, normalized by the squared depth range
-  double mse_harmonic = 0;  // harmonic fill-in, normalized
-  double feature_fraction = 0;
-  int harmonic_iterations = 0;  // PCG iterations of the harmonic solve
-};
+// DepthMetrics: lib/toon/toon_evaluator.h (one definition).
 
 struct MeasureDepthOptions {
   double threshold = 0.5;       // toon threshold t on L·N + a·O
