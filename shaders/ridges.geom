@@ -3,14 +3,15 @@
 // GL_TRIANGLES_ADJACENCY) the apparent-ridge segment(s) and the contour edges for the
 // current view, emitted as thick screen-space quads like lines.geom (thesis §4.2).
 //
-// Ridges: the rules of FindApparentRidges (lib/lines/apparent_ridges.h, rtsc's
-// draw_face_app_ridges) on the per-vertex values of ridges.vert (via ridges_pass.vert):
-//   g = Dt1q1·t1 per corner; edge (a, b) has a zero crossing when g_a·g_b <= 0 and it is a
-//   maximum when g_a·(p_b − p_a) > 0 or g_b·(p_a − p_b) > 0; the crossing is at
-//   λ = |Dt1q1_a| / (|Dt1q1_a| + |Dt1q1_b|) from the LOWER vertex index (so both triangles of
-//   an edge give the same point); two crossings: one segment, three: each to the centroid;
-//   q1 and T interpolated like the point, a segment is kept when q1 > T at one of its ends;
-//   triangles with n·w <= 0 at all corners and triangles where no corner passes T: nothing.
+// Ridges: the rules of FindApparentRidges (lib/lines/apparent_ridges.h, rtsc 1.6's
+// draw_face_app_ridges) on the per-vertex values of ridges.vert / ridges_dq1.vert (via
+// ridges_pass.vert):
+//   g = Dt1q1·t1 per corner; edge (a, b) has a zero crossing when g_a·g_b <= 0; the crossing
+//   is at λ = |Dt1q1_a| / (|Dt1q1_a| + |Dt1q1_b|) from the LOWER vertex index (so both
+//   triangles of an edge give the same point); two crossings: one segment, three: each to
+//   the centroid; q1 and T interpolated like the point, a segment is kept when q1 > T at one
+//   of its ends and it passes rtsc's maximum ("Trim AR") test; no back-face culling;
+//   triangles where no corner passes T: nothing.
 // Contours: the edge to a neighbour that faces the other way (face normals, as FindContours,
 //   lib/lines/contours.h), emitted by the front-facing triangle only, so once. Boundary edges
 //   (the neighbour slot repeats this triangle's own opposite corner) are skipped: the baked
@@ -84,24 +85,28 @@ Crossing EdgeCrossing(int ka, int kb) {
   return x;
 }
 
-void EmitRidge(Crossing x, Crossing y) {
-  if (x.q1 > x.T || y.q1 > y.T) EmitSegment(x.p, y.p);
+// rtsc's draw_segment_app_ridge: kept when q1 > T at one end and, the maximum test, when
+// with perp = n_face × (x − y) the corner `mid` between the two crossed edges has g·perp < 0
+// and the other two g·perp > 0.
+void EmitRidge(vec3 g[3], int mid, Crossing x, Crossing y) {
+  if (!(x.q1 > x.T || y.q1 > y.T)) return;
+  vec3 n = cross(v_position[2] - v_position[0], v_position[4] - v_position[0]);
+  vec3 perp = cross(n, x.p - y.p);
+  for (int k = 0; k < 3; ++k) {
+    float d = dot(g[k], perp);
+    if (k == mid ? !(d < 0.0) : !(d > 0.0)) return;
+  }
+  EmitSegment(x.p, y.p);
 }
 
 void Ridges() {
-  if (v_ndotv[0] <= 0.0 && v_ndotv[2] <= 0.0 && v_ndotv[4] <= 0.0) return;
   if (v_q1[0] <= v_threshold[0] && v_q1[2] <= v_threshold[2] && v_q1[4] <= v_threshold[4]) return;
   vec3 g[3];
   for (int k = 0; k < 3; ++k) g[k] = v_dq1[2 * k] * v_t1[2 * k];
   bool z[3];
   int count = 0;
   for (int k = 0; k < 3; ++k) {
-    int l = (k + 1) % 3;
-    z[k] = dot(g[k], g[l]) <= 0.0;
-    if (z[k]) {
-      vec3 e = v_position[2 * l] - v_position[2 * k];
-      z[k] = dot(g[k], e) > 0.0 || dot(g[l], -e) > 0.0;
-    }
+    z[k] = dot(g[k], g[(k + 1) % 3]) <= 0.0;
     count += z[k] ? 1 : 0;
   }
   if (count < 2) return;
@@ -109,16 +114,18 @@ void Ridges() {
   for (int k = 0; k < 3; ++k)
     if (z[k]) x[k] = EdgeCrossing(k, (k + 1) % 3);
   if (count == 2) {
-    int a = z[0] ? 0 : 1;
-    int b = z[2] ? 2 : 1;
-    EmitRidge(x[a], x[b]);
+    int m = !z[0] ? 0 : (!z[1] ? 1 : 2);  // the edge without a crossing
+    EmitRidge(g, (m + 2) % 3, x[(m + 1) % 3], x[(m + 2) % 3]);
     return;
   }
   Crossing center;
   center.p = (v_position[0] + v_position[2] + v_position[4]) / 3.0;
   center.q1 = (v_q1[0] + v_q1[2] + v_q1[4]) / 3.0;
   center.T = (v_threshold[0] + v_threshold[2] + v_threshold[4]) / 3.0;
-  for (int k = 0; k < 3; ++k) EmitRidge(x[k], center);
+  for (int i = 0; i < 3; ++i) {
+    int k = (i + 1) % 3;  // edges 1, 2, 0 as rtsc
+    EmitRidge(g, (k + 1) % 3, x[k], center);
+  }
 }
 
 bool FrontFacing(vec3 p0, vec3 p1, vec3 p2) {

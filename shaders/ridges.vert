@@ -1,19 +1,17 @@
 #version 450 core
 // Runtime apparent ridges, vertex stage (Judd, Durand, Adelson 2007 §3-4; thesis §4.2):
 // per vertex the view-dependent curvature q1 (the SQUARE of the largest view-dependent
-// curvature, rtsc's convention), its direction t1 and the derivative Dt1q1 along t1 divided
-// by |n·w|, from the baked curvature attributes. A float port of AtVertex in
-// lib/lines/view_dependent_curvature.cpp (the CPU path of the bake) so both find the same
-// lines; the derivation is in docs/lines.md "Derivative of q1", the runtime rule in
-// docs/rendering.md "Runtime apparent ridges".
-// Run once per frame over the vertices (GL_POINTS) with transform feedback capturing the
-// outputs (they depend on the center eye, not on the eye drawn); ridges_pass.vert feeds
-// them to ridges.geom for each eye.
+// curvature, rtsc's convention) and its direction t1 from the baked curvature attributes.
+// A float port of AtVertex in lib/lines/view_dependent_curvature.cpp (the CPU path of the
+// bake) so both find the same lines; the runtime rule is in docs/rendering.md "Runtime
+// apparent ridges". Run once per frame over the vertices (GL_POINTS) with transform feedback
+// capturing the outputs (they depend on the center eye, not on the eye drawn);
+// ridges_dq1.vert then adds rtsc's finite-difference Dt1q1 and ridges_pass.vert feeds the
+// result to ridges.geom for each eye.
 layout(location = 0) in vec3 a_position;   // relative to origin
 layout(location = 1) in vec3 a_normal;     // the curvature stage's unit normal
 layout(location = 3) in vec2 a_curvature;  // k1, k2 (1/length), |k1| >= |k2|
 layout(location = 4) in vec3 a_d1;         // unit principal direction of k1; d2 = n × d1
-layout(location = 5) in vec4 a_deriv;      // C111, C112, C122, C222 in the (d1, d2) frame
 layout(location = 6) in float a_threshold; // T of this frame (1/length², compared with q1)
 
 uniform vec3 u_eye;         // the CENTER eye, relative to origin (both eyes: same lines)
@@ -22,7 +20,7 @@ out vec3 v_position;  // relative to origin
 out float v_ndotv;
 out float v_q1;
 out vec3 v_t1;        // unit world tangent
-out float v_dq1;
+out float v_dq1;      // 0 here; ridges_dq1.vert fills it
 out float v_threshold;
 
 // At the exact silhouette q1 is infinite (JDA07 §3); as on the CPU a finite stand-in.
@@ -37,7 +35,6 @@ void main() {
   vec3 e1 = a_d1;
   vec3 e2 = cross(n, e1);
   float k1 = a_curvature.x, k2 = a_curvature.y;
-  vec4 C = a_deriv;
   vec3 wv = u_eye - a_position;
   float L = length(wv);
   v_ndotv = 0.0;
@@ -74,26 +71,5 @@ void main() {
   t = len > 0.0 ? t / len : (a >= d ? vec2(1.0, 0.0) : vec2(0.0, 1.0));
   v_q1 = q1;
   v_t1 = t.x * e1 + t.y * e2;
-
-  // First-order change of Q along t (docs/lines.md): dS = C(·,·,t); dn = S t; the frame
-  // tilts by −(S t)_i n; the view vector turns by −(t − (w·t) w)/L.
-  float t0 = t.x, t1 = t.y;
-  float s01 = C.y * t0 + C.z * t1;
-  mat2 dS = mat2(C.x * t0 + C.y * t1, s01, s01, C.z * t0 + C.w * t1);
-  float wt = u * t0 + v * t1;
-  float du = -(t0 - wt * u) / L - k1 * t0 * c;
-  float dv = -(t1 - wt * v) / L - k2 * t1 * c;
-  float dc = wt * c / L + k1 * t0 * u + k2 * t1 * v;
-  float dsigma = clamped ? 0.0 : -(c >= 0.0 ? dc : -dc) / (ac * ac);
-  vec2 dwh = vec2(0.0);
-  if (has_dir) {
-    vec2 da = vec2(du, dv);
-    dwh = (da - wh * dot(wh, da)) / rho;
-  }
-  mat2 dPinv = dsigma * outerProduct(wh, wh) +
-               sigma * (outerProduct(dwh, wh) + outerProduct(wh, dwh));
-  mat2 dQ = dS * Pinv + S * dPinv;
-  mat2 dM = transpose(dQ) * Q + transpose(Q) * dQ;
-  // rtsc divides by the projected distance |n·w|·ds.
-  v_dq1 = dot(t, dM * t) / ac;
+  // Dt1q1 needs the neighbours' q1: ridges_dq1.vert, the next pass (rtsc's finite difference).
 }

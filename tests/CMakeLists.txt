@@ -2,9 +2,12 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test code: analytic shapes, CLI runner, paths to test data.
-add_library(st_test_support STATIC support/shapes.cpp support/test_util.cpp support/cpu_gbuffer.cpp)
+find_package(ZLIB REQUIRED)
+add_library(st_test_support STATIC support/shapes.cpp support/test_util.cpp support/cpu_gbuffer.cpp
+  support/shared_data.cpp support/oracle.cpp)
 target_include_directories(st_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(st_test_support PUBLIC st_mesh CLI11::CLI11 GTest::gtest)
+target_link_libraries(st_test_support PUBLIC st_mesh CLI11::CLI11 GTest::gtest
+  PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(st_test_support PUBLIC
   STEREOTOON_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   STEREOTOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -35,6 +35,8 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
       ->capture_default_str();
   sub.add_option("--smooth-iterations", s.smooth_iterations, "passes of smoothing of K")
       ->capture_default_str();
+  sub.add_option("--areas", s.areas, "curvature weights: trimesh2 or meyer (docs/curvature.md)")
+      ->capture_default_str();
   sub.add_flag("--strict", s.strict, "refuse meshes that need repair instead of repairing them");
   sub.add_flag("--no-weld", s.no_weld,
                "analyse vertex records as they are (no welding of coinciding positions at seams)");
@@ -110,6 +112,8 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->aggressiveness = s.aggressiveness;
   o->subdivide = s.subdivide;
   o->curvature.smooth_iterations = s.smooth_iterations;
+  if (!ParseCornerAreas(s.areas, o->curvature.areas))
+    return Status{Code::kUsage, "--areas '" + s.areas + "': expected trimesh2 or meyer"};
   o->load.repair.strict = s.strict;
   if (!(s.weld_tolerance >= 0 && s.weld_tolerance < 0.1))
     return {Code::kUsage, "--weld-tolerance must be in [0, 0.1)"};

@@ -24,6 +24,7 @@ struct AnalysisSettings {
   double aggressiveness = 0.5;
   int subdivide = 0;
   int smooth_iterations = 1;
+  std::string areas = "trimesh2";  // CurvatureOptions::areas
   bool strict = false;
   bool no_weld = false;         // --no-weld
   double weld_tolerance = 0.0;  // --weld-tolerance (fraction of the bbox diagonal)

@@ -1,4 +1,5 @@
-// `stereotoon curvature MESH --csv OUT.csv [--smooth-iterations N] [--subdivide N] [--strict]`:
+// `stereotoon curvature MESH --csv OUT.csv [--smooth-iterations N] [--subdivide N]
+// [--areas trimesh2|meyer] [--strict]`:
 // the per-vertex curvature dump of interfaces.md ("Curvature CSV"); docs/curvature.md.
 #include <array>
 #include <charconv>
@@ -21,6 +22,7 @@ struct CurvatureSettings {
   std::string csv;
   int smooth_iterations = 1;
   int subdivide = 0;
+  std::string areas = "trimesh2";
   bool strict = false;
 };
 
@@ -79,6 +81,10 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
                     "--subdivide must be in 0..6 (each step multiplies the "
                     "triangles by 4), got " +
                         std::to_string(s.subdivide)});
+  CurvatureOptions co;
+  co.smooth_iterations = s.smooth_iterations;
+  if (!ParseCornerAreas(s.areas, co.areas))
+    return io.Fail({Code::kUsage, "--areas must be trimesh2 or meyer, got '" + s.areas + "'"});
   const auto t0 = Clock::now();
   LoadOptions lo;
   lo.repair.strict = s.strict;
@@ -94,8 +100,6 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
     mesh = &subdivided;
   }
   const auto t2 = Clock::now();
-  CurvatureOptions co;
-  co.smooth_iterations = s.smooth_iterations;
   const CurvatureField c = ComputeCurvature(*mesh, co);
   const auto t3 = Clock::now();
   const std::size_t rows = s.subdivide > 0 ? mesh->vertex_count() : loaded->input_vertices;
@@ -133,6 +137,9 @@ Registrar reg("curvature", "per-vertex curvature dump (CSV)", 20,
                 sub.add_option("--subdivide", s->subdivide,
                                "Loop subdivision steps before processing (default 0); rows "
                                "are then the subdivided mesh's vertices, input's first");
+                sub.add_option("--areas", s->areas,
+                               "vertex weights: trimesh2 (default, Rusinkiewicz's corner "
+                               "areas) or meyer (mixed areas); docs/curvature.md");
                 sub.add_flag("--strict", s->strict,
                              "refuse meshes that need repair instead of repairing them");
                 AddCommonOptions(sub, common, true);

@@ -10,6 +10,8 @@
 
 #include "curvature/curvature.h"
 
+#include "mesh/mesh_adjacency.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -196,90 +198,108 @@ void Prepare(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
-// The one-ring of v (sorted, unique, without v) into buf (room for 2 × its face count);
-// returns its length. `boundary` is set when a neighbour is seen once: it lies across an edge
-// with a single triangle.
-std::uint32_t GatherRing(const std::uint32_t* vf_off, const std::uint32_t* vf,
-                         const std::vector<Tri>& T, std::size_t v, std::uint32_t* buf,
-                         bool* boundary) {
-  std::uint32_t len = 0;
-  for (std::uint32_t i = vf_off[v]; i < vf_off[v + 1]; ++i) {
-    const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
-    buf[len++] = T[f][(k + 1) % 3];
-    buf[len++] = T[f][(k + 2) % 3];
-  }
-  std::sort(buf, buf + len);
-  std::uint32_t w = 0;
-  bool bnd = false;
-  for (std::uint32_t i = 0; i < len;) {
-    std::uint32_t j = i;
-    while (j < len && buf[j] == buf[i]) ++j;
-    bnd = bnd || j - i == 1;
-    buf[w++] = buf[i];
-    i = j;
-  }
-  if (boundary) *boundary = bnd;
-  return w;
-}
+// ---- The stage as named steps over one set of scratch arrays. Each step is one parallel
+// pass: per face (writes only that face's slots) or per vertex (gathers that vertex's
+// corners in increasing face order).
+struct Work {
+  const Mesh& mesh;
+  const std::vector<Vec3>& P;
+  const std::vector<Tri>& T;
+  std::size_t nv, nf;
+  VertexCorners vc;
+  std::size_t ring_cap = 0;  // room for any vertex's one-ring in GatherOneRing
+  std::unique_ptr<std::uint8_t[]> boundary, referenced, vertex_ok, face_ok, face_c_ok;
+  std::unique_ptr<FaceFrame[]> frame;
+  std::unique_ptr<std::array<double, 3>[]> corner_area;
+  // Per-face tensor: II (first three entries) until the derivative step overwrites it with
+  // the cubic C (which needs only the vertex tensors): one array instead of two.
+  std::unique_ptr<Eigen::Vector4d[]> ften;
+  // Per corner: the vertex↔face frame map (AverageVertexCurvature).
+  std::unique_ptr<FrameMap[]> cmap;
 
-}  // namespace
-
-CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& options) {
-  const std::size_t nv = mesh.positions.size();
-  const std::size_t nf = mesh.triangles.size();
-  const auto& P = mesh.positions;
-  const auto& T = mesh.triangles;
-  CurvatureField out;
-  auto& R = out.report;
-
-  // ---- vertex -> corners (3f + k), in increasing face order (counting sort, serial O(F)).
-  std::vector<std::uint32_t> vf_off_v(nv + 1, 0);
-  std::uint32_t* vf_off = vf_off_v.data();
-  const auto vf_own = Uninit<std::uint32_t>(3 * nf);
-  std::uint32_t* vf = vf_own.get();
-  for (const Tri& t : T)
-    for (int k = 0; k < 3; ++k) {
-      assert(t[k] < nv);
-      ++vf_off[t[k] + 1];
-    }
-  std::uint32_t max_faces = 0;
-  for (std::size_t v = 0; v < nv; ++v) {
-    max_faces = std::max(max_faces, vf_off[v + 1]);
-    vf_off[v + 1] += vf_off[v];
+  Work(const Mesh& m)
+      : mesh(m), P(m.positions), T(m.triangles), nv(m.positions.size()), nf(m.triangles.size()),
+        vc(BuildVertexCorners(m)) {
+    ring_cap = 2 * static_cast<std::size_t>(vc.max_valence);
   }
-  {
-    std::vector<std::uint32_t> fill(vf_off, vf_off + nv);
-    for (std::size_t f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) vf[fill[T[f][k]]++] = static_cast<std::uint32_t>(3 * f + k);
-  }
-  const std::size_t ring_cap = 2 * static_cast<std::size_t>(max_faces);
+  std::uint32_t Face(std::uint32_t i) const { return vc.corner[i] / 3; }
+  std::uint32_t Corner(std::uint32_t i) const { return vc.corner[i] % 3; }
+};
 
-  // ---- boundary flags (one-rings are gathered on the fly where needed, not stored).
-  const auto boundary = Uninit<std::uint8_t>(nv);
+// Boundary flags: a vertex with a neighbour across an edge of a single triangle.
+void FindBoundaryVertices(Work& w) {
+  w.boundary = Uninit<std::uint8_t>(w.nv);
 #pragma omp parallel
   {
-    std::vector<std::uint32_t> buf(ring_cap);
+    std::vector<std::uint32_t> buf(w.ring_cap);
 #pragma omp for schedule(static)
-    for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+    for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
       bool b = false;
-      GatherRing(vf_off, vf, T, vi, buf.data(), &b);
-      boundary[vi] = b;
+      GatherOneRing(w.vc, w.T, vi, buf.data(), &b);
+      w.boundary[vi] = b;
     }
   }
+}
 
-  // ---- per face: frame and Meyer et al. 2003 mixed ("Voronoi") corner areas (their §3.3,
-  // Fig. 4): non-obtuse triangle: the Voronoi region, (|PR|² cot Q + |PQ|² cot R) / 8;
-  // obtuse triangle: half the area at the obtuse corner, a quarter at the others. Each sums
-  // to the face area, so the vertex areas tile the surface. Zero-area faces get zeros.
-  const auto frame = Uninit<FaceFrame>(nf);
-  const auto corner_area = Uninit<std::array<double, 3>>(nf);
+// Corner areas of one triangle with edges e[j] (from corner j+1 to j+2) and area `area` > 0.
+// Both rules give the Voronoi split (|PR|² cot Q + |PQ|² cot R) / 8 in a non-obtuse triangle
+// and sum to the area; docs/curvature.md "Areas".
+std::array<double, 3> SplitArea(const Vec3 (&e)[3], double area, CornerAreas rule) {
+  double l2[3];  // length² of the edge opposite corner k
+  for (int k = 0; k < 3; ++k) l2[k] = e[k].squaredNorm();
+  std::array<double, 3> ca{};
+  if (rule == CornerAreas::kTrimesh2) {
+    // trimesh2 (TriMesh_pointareas.cc): w_k = l2[k] (l2[k+1] + l2[k+2] − l2[k]) is
+    // 8·area·l2[k]·cot(angle k), so w_k <= 0 exactly when corner k is obtuse (or right).
+    // Then each other corner j gets the right triangle cut off by the perpendicular bisector
+    // of its edge to k: |e_jk|² tan(angle j) / 8 = −l2[edge jk] area / (4 e_k·e_(edge jk));
+    // corner k gets the rest. Otherwise the Voronoi split from the w's.
+    double w[3];
+    for (int k = 0; k < 3; ++k) w[k] = l2[k] * (l2[(k + 1) % 3] + l2[(k + 2) % 3] - l2[k]);
+    for (int k = 0; k < 3; ++k) {
+      if (w[k] > 0) continue;
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      // Corner a's edge to k is e[b] (opposite b); corner b's edge to k is e[a].
+      ca[a] = -0.25 * l2[b] * area / e[k].dot(e[b]);
+      ca[b] = -0.25 * l2[a] * area / e[k].dot(e[a]);
+      ca[k] = area - ca[a] - ca[b];
+      return ca;
+    }
+    const double s = 0.5 * area / (w[0] + w[1] + w[2]);
+    for (int k = 0; k < 3; ++k) ca[k] = s * (w[(k + 1) % 3] + w[(k + 2) % 3]);
+    return ca;
+  }
+  // Meyer et al. 2003 §3.3, Fig. 4 ("mixed" area). dot[k]: the dot product of the edges
+  // leaving corner k (2 area · cot of the angle at k).
+  double dot[3];
+  for (int k = 0; k < 3; ++k) dot[k] = -e[(k + 1) % 3].dot(e[(k + 2) % 3]);
+  int obtuse = -1;
+  for (int k = 0; k < 3; ++k)
+    if (dot[k] < 0) obtuse = k;
+  if (obtuse >= 0) {
+    for (int k = 0; k < 3; ++k) ca[k] = (k == obtuse ? 0.5 : 0.25) * area;
+    return ca;
+  }
+  const double s = 1.0 / (8 * 2 * area);  // cot(angle at k) = dot[k] / (2 area)
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    ca[k] = s * (l2[k2] * dot[k2] + l2[k1] * dot[k1]);  // edge k–k1 is opposite k2
+  }
+  return ca;
+}
+
+// Per face: the frame (t along edge 0, unit normal) and the corner areas. Zero-area faces get
+// a zero frame and zero areas.
+void FaceFramesAndCornerAreas(Work& w, CornerAreas rule) {
+  w.frame = Uninit<FaceFrame>(w.nf);
+  w.corner_area = Uninit<std::array<double, 3>>(w.nf);
 #pragma omp parallel for schedule(static)
-  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
-    const Tri& t = T[fi];
-    const Vec3 e[3] = {P[t[2]] - P[t[1]], P[t[0]] - P[t[2]], P[t[1]] - P[t[0]]};
+  for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
+    const Tri& t = w.T[fi];
+    const Vec3 e[3] = {w.P[t[2]] - w.P[t[1]], w.P[t[0]] - w.P[t[2]], w.P[t[1]] - w.P[t[0]]};
     const Vec3 c = e[0].cross(e[1]);
     const double c_norm = c.norm();
-    FaceFrame& fr = frame[fi];
+    FaceFrame& fr = w.frame[fi];
     const double e0n = e[0].norm();
     if (c_norm > 0 && e0n > 0 && std::isfinite(c_norm)) {
       fr.t = e[0] / e0n;
@@ -288,62 +308,48 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
       fr.t = fr.n = Vec3::Zero();
     }
     const double area = 0.5 * c_norm;
-    auto& ca = corner_area[fi];
+    auto& ca = w.corner_area[fi];
     ca = {0, 0, 0};
     if (!(area > 0) || !std::isfinite(area)) continue;
-    // e[j] runs from corner j+1 to j+2, so the edges leaving corner k are e[k+2] and
-    // -e[k+1]; dot[k] is their dot product (2 area · cot of the angle at k).
-    double dot[3], l2[3];
-    for (int k = 0; k < 3; ++k) {
-      dot[k] = -e[(k + 1) % 3].dot(e[(k + 2) % 3]);
-      l2[k] = e[k].squaredNorm();  // length² of the edge opposite corner k
-    }
-    int obtuse = -1;
-    for (int k = 0; k < 3; ++k)
-      if (dot[k] < 0) obtuse = k;
-    if (obtuse >= 0) {
-      for (int k = 0; k < 3; ++k) ca[k] = (k == obtuse ? 0.5 : 0.25) * area;
-    } else {
-      // cot(angle at k) = dot[k] / (2 area).
-      const double s = 1.0 / (8 * 2 * area);
-      for (int k = 0; k < 3; ++k) {
-        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-        // Edge k–k1 is opposite k2, edge k–k2 opposite k1.
-        ca[k] = s * (l2[k2] * dot[k2] + l2[k1] * dot[k1]);
-      }
-    }
+    ca = SplitArea(e, area, rule);
   }
+}
 
-  // ---- per vertex: normal and area.
-  // Normals (when the mesh has none): Max 1999 weights, as trimesh2: each face adds
-  // (a × b) / (|a|² |b|²) for the two edges a, b leaving the vertex, which is exact for
-  // vertices on a sphere. Fallback when that sum vanishes: area weights (plain a × b).
-  Prepare(out.normal, nv);  // Eigen vectors: no initialisation, written below
-  Prepare(out.area, nv);
-  const auto referenced = Uninit<std::uint8_t>(nv);
-  R.normals_from_mesh = mesh.has_normals();
+// Per vertex: normal and area (the sum of its corner areas).
+// Normals (when the mesh has none): Max 1999 weights, as trimesh2: each face adds
+// (a × b) / (|a|² |b|²) for the two edges a, b leaving the vertex, which is exact for
+// vertices on a sphere. Fallback when that sum vanishes: area weights (plain a × b).
+void VertexNormalsAndAreas(Work& w, CurvatureField& out) {
+  Prepare(out.normal, w.nv);  // Eigen vectors: no initialisation, written below
+  Prepare(out.area, w.nv);
+  w.referenced = Uninit<std::uint8_t>(w.nv);
+  const bool from_mesh = out.report.normals_from_mesh = w.mesh.has_normals();
 #pragma omp parallel for schedule(static)
-  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
-    const std::uint32_t b = vf_off[vi], e = vf_off[vi + 1];
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
+    const std::uint32_t b = w.vc.begin(vi), e = w.vc.end(vi);
     out.normal[vi].setZero();
     out.area[vi] = 0;
-    referenced[vi] = 0;
+    w.referenced[vi] = 0;
     if (b == e) continue;
     double area = 0;
+    for (std::uint32_t i = b; i < e; ++i) area += w.corner_area[w.Face(i)][w.Corner(i)];
+    out.area[vi] = area;
     Vec3 nmax = Vec3::Zero(), narea = Vec3::Zero();
-    for (std::uint32_t i = b; i < e; ++i) {
-      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
-      area += corner_area[f][k];
-      const Vec3 a = P[T[f][(k + 1) % 3]] - P[vi], c = P[T[f][(k + 2) % 3]] - P[vi];
-      const Vec3 x = a.cross(c);
-      const double w = a.squaredNorm() * c.squaredNorm();
-      narea += x;
-      if (w > 0) nmax += x / w;
-    }
+    auto computed = [&] {
+      for (std::uint32_t i = b; i < e; ++i) {
+        const std::uint32_t f = w.Face(i), k = w.Corner(i);
+        const Vec3 a = w.P[w.T[f][(k + 1) % 3]] - w.P[vi], c = w.P[w.T[f][(k + 2) % 3]] - w.P[vi];
+        const Vec3 x = a.cross(c);
+        const double l = a.squaredNorm() * c.squaredNorm();
+        narea += x;
+        if (l > 0) nmax += x / l;
+      }
+    };
     Vec3 n = Vec3::Zero();
-    if (R.normals_from_mesh) n = mesh.normals[vi];
+    if (from_mesh) n = w.mesh.normals[vi];
     double len = n.norm();
     if (!(len > 0) || !std::isfinite(len)) {
+      computed();  // no (usable) file normal
       n = nmax;
       len = n.norm();
     }
@@ -351,86 +357,87 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
       n = narea;
       len = n.norm();
     }
-    out.area[vi] = area;
     if (!(len > 0) || !std::isfinite(len)) continue;  // no usable normal: stays all zeros
     n /= len;
     out.normal[vi] = n;
-    referenced[vi] = 1;
+    w.referenced[vi] = 1;
   }
+}
 
-  // ---- boundary normals (computed normals only). A one-sided fan makes the Max normal
-  // O(h) wrong, and since the fit below divides normal differences by edge lengths, that
-  // is an O(1) curvature error at the boundary and in the next row (measured: K off by 50%
-  // and 25% on a saddle patch). Instead: least-squares height field z = d x + e y + a x² +
-  // b xy + c y² through the vertex over its two-ring (or more), in the tangent frame of the Max
-  // normal; the fitted gradient gives the normal with O(h²) error (docs/curvature.md).
-  if (!R.normals_from_mesh) {
+// Boundary normals (computed normals only). A one-sided fan makes the Max normal O(h) wrong,
+// and since the fit below divides normal differences by edge lengths, that is an O(1)
+// curvature error at the boundary and in the next row (measured: K off by 50% and 25% on a
+// saddle patch). Instead: least-squares height field z = d x + e y + a x² + b xy + c y²
+// through the vertex over its two-ring (or more), in the tangent frame of the Max normal;
+// the fitted gradient gives the normal with O(h²) error (docs/curvature.md).
+void FitBoundaryNormals(const Work& w, CurvatureField& out) {
+  if (out.report.normals_from_mesh) return;
 #pragma omp parallel
-    {
-      std::vector<std::uint32_t> two, buf(ring_cap);  // per thread, rebuilt per vertex
+  {
+    std::vector<std::uint32_t> two, buf(w.ring_cap);  // per thread, rebuilt per vertex
 #pragma omp for schedule(static)
-      for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
-        if (!boundary[vi] || !referenced[vi]) continue;
-        // Grow k-rings from the vertex: at least the two-ring, more (up to the four-ring)
-        // until 12 points, so that corners in a single triangle still get a sound fit.
-        two.assign(1, static_cast<std::uint32_t>(vi));
-        for (int k = 0; k < kMaxRings && (k < 2 || two.size() < kMinFitPoints + 1); ++k) {
-          const std::size_t end = two.size();
-          for (std::size_t i = 0; i < end; ++i) {
-            const std::uint32_t len = GatherRing(vf_off, vf, T, two[i], buf.data(), nullptr);
-            two.insert(two.end(), buf.data(), buf.data() + len);
-          }
-          std::sort(two.begin(), two.end());
-          two.erase(std::unique(two.begin(), two.end()), two.end());
+    for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
+      if (!w.boundary[vi] || !w.referenced[vi]) continue;
+      // Grow k-rings from the vertex: at least the two-ring, more (up to the four-ring)
+      // until enough points, so that corners in a single triangle still get a sound fit.
+      two.assign(1, static_cast<std::uint32_t>(vi));
+      for (int k = 0; k < kMaxRings && (k < 2 || two.size() < kMinFitPoints + 1); ++k) {
+        const std::size_t end = two.size();
+        for (std::size_t i = 0; i < end; ++i) {
+          const std::uint32_t len = GatherOneRing(w.vc, w.T, two[i], buf.data());
+          two.insert(two.end(), buf.data(), buf.data() + len);
         }
-        const Vec3 n0 = out.normal[vi];
-        const Vec3 u = AnyPerpendicular(n0), v = n0.cross(u);
-        double h = 0;
-        for (std::uint32_t q : two) h = std::max(h, (P[q] - P[vi]).norm());
-        if (!(h > 0) || two.size() < kMinFitPoints + 1) continue;  // keep the Max normal
-        double A[kFit][kFit] = {}, m[kFit] = {}, x[kFit];
-        for (std::uint32_t q : two) {
-          if (q == static_cast<std::uint32_t>(vi)) continue;
-          const Vec3 d = (P[q] - P[vi]) / h;
-          const double px = d.dot(u), py = d.dot(v), pz = d.dot(n0);
-          const double row[kFit] = {px, py, px * px, px * py, py * py};
-          for (int a = 0; a < kFit; ++a) {
-            for (int c = a; c < kFit; ++c) A[a][c] += row[a] * row[c];
-            m[a] += row[a] * pz;
-          }
-        }
-        if (!SolveSpd<kFit>(A, m, x, 1e-12)) continue;
-        Vec3 n = n0 - x[0] * u - x[1] * v;
-        const double len = n.norm();
-        if (!(len > 0) || !std::isfinite(len)) continue;
-        n /= len;
-        if (n.dot(n0) < 0.5) continue;  // implausible fit (sheet folds over): keep Max
-        out.normal[vi] = n;
+        std::sort(two.begin(), two.end());
+        two.erase(std::unique(two.begin(), two.end()), two.end());
       }
+      const Vec3 n0 = out.normal[vi];
+      const Vec3 u = AnyPerpendicular(n0), v = n0.cross(u);
+      double h = 0;
+      for (std::uint32_t q : two) h = std::max(h, (w.P[q] - w.P[vi]).norm());
+      if (!(h > 0) || two.size() < kMinFitPoints + 1) continue;  // keep the Max normal
+      double A[kFit][kFit] = {}, m[kFit] = {}, x[kFit];
+      for (std::uint32_t q : two) {
+        if (q == static_cast<std::uint32_t>(vi)) continue;
+        const Vec3 d = (w.P[q] - w.P[vi]) / h;
+        const double px = d.dot(u), py = d.dot(v), pz = d.dot(n0);
+        const double row[kFit] = {px, py, px * px, px * py, py * py};
+        for (int a = 0; a < kFit; ++a) {
+          for (int c = a; c < kFit; ++c) A[a][c] += row[a] * row[c];
+          m[a] += row[a] * pz;
+        }
+      }
+      if (!SolveSpd<kFit>(A, m, x, 1e-12)) continue;
+      Vec3 n = n0 - x[0] * u - x[1] * v;
+      const double len = n.norm();
+      if (!(len > 0) || !std::isfinite(len)) continue;
+      n /= len;
+      if (n.dot(n0) < 0.5) continue;  // implausible fit (sheet folds over): keep Max
+      out.normal[vi] = n;
     }
   }
+}
 
-  // ---- per face: least-squares second fundamental form from the normal differences along
-  // the three edges (Rusinkiewicz §3, eq. 4): II · (e·t, e·b) = (Δn·t, Δn·b) for each edge
-  // e from corner next(j) to prev(j) with Δn = n_prev - n_next; unknowns (e, f, g) of
-  // II = [e f; f g]. With outward normals Δn points along e on a sphere, hence k > 0 where
-  // convex (interfaces.md). The 3×3 normal equations are solved in full (all entries set).
-  // Per-face tensor: II (first three entries) until the derivative pass overwrites it with
-  // the cubic C (which needs only the vertex tensors): one array instead of two.
-  const auto ften = Uninit<Eigen::Vector4d>(nf);
-  const auto face_ok = Uninit<std::uint8_t>(nf);
+// Per face: least-squares second fundamental form from the normal differences along the
+// three edges (Rusinkiewicz §3, eq. 4): II · (e·t, e·b) = (Δn·t, Δn·b) for each edge e from
+// corner next(j) to prev(j) with Δn = n_prev − n_next; unknowns (e, f, g) of II = [e f; f g].
+// With outward normals Δn points along e on a sphere, hence k > 0 where convex
+// (interfaces.md). The 3×3 normal equations are solved in full (all entries set).
+void FitFaceCurvature(Work& w, const CurvatureField& out) {
+  w.ften = Uninit<Eigen::Vector4d>(w.nf);
+  w.face_ok = Uninit<std::uint8_t>(w.nf);
 #pragma omp parallel for schedule(static)
-  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
-    const Tri& t = T[fi];
-    const FaceFrame& fr = frame[fi];
-    ften[fi].setZero();
-    face_ok[fi] = 0;
-    if (fr.n.isZero(0) || !referenced[t[0]] || !referenced[t[1]] || !referenced[t[2]]) continue;
+  for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
+    const Tri& t = w.T[fi];
+    const FaceFrame& fr = w.frame[fi];
+    w.ften[fi].setZero();
+    w.face_ok[fi] = 0;
+    if (fr.n.isZero(0) || !w.referenced[t[0]] || !w.referenced[t[1]] || !w.referenced[t[2]])
+      continue;
     const Vec3 fb = fr.b();
     double A[3][3] = {}, m[3] = {}, x[3];
     for (int j = 0; j < 3; ++j) {
       const int nx = (j + 1) % 3, pv = (j + 2) % 3;
-      const Vec3 e = P[t[pv]] - P[t[nx]];
+      const Vec3 e = w.P[t[pv]] - w.P[t[nx]];
       const Vec3 dn = out.normal[t[pv]] - out.normal[t[nx]];
       const double u = e.dot(fr.t), v = e.dot(fb);
       const double dnu = dn.dot(fr.t), dnv = dn.dot(fb);
@@ -446,57 +453,59 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
     const double off[2] = {A[0][1], A[0][1]};
     if (!SolveTridiagonalSpd<3>(diag, off, m, x, kPivotTol)) continue;
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) continue;
-    ften[fi] = {x[0], x[1], x[2], 0};
-    face_ok[fi] = 1;
+    w.ften[fi] = {x[0], x[1], x[2], 0};
+    w.face_ok[fi] = 1;
   }
+}
 
-  // ---- per vertex: rotate each face's tensor into the vertex frame, average with the
-  // corner's Voronoi area as weight (Rusinkiewicz §3, "per-vertex curvature"), then
-  // diagonalize: k1, k2 with |k1| >= |k2|, d2 = n × d1 (interfaces.md).
-  Prepare(out.k1, nv);
-  Prepare(out.k2, nv);
-  Prepare(out.d1, nv);
-  Prepare(out.d2, nv);
-  const auto vertex_ok = Uninit<std::uint8_t>(nv);
-  // Per corner (3f + k): the frame map between its vertex and face f, computed once here and
-  // reused by both derivative passes. It first relates the initial vertex frame (u, v) to
-  // the face frame and is then turned into the principal frame (d1, d2) by the in-plane
-  // rotation from the diagonalisation: rows = R d1, R d2 in face coordinates (t, b), R the
-  // rotation taking the vertex normal to the face normal. (R maps n × d1 to n_f × R d1, so
-  // rotating the rows is exact.) Only corners of faces with a fit are written or read.
-  const auto cmap = Uninit<FrameMap>(3 * nf);
+// Per vertex: rotate each face's tensor into the vertex frame, average with the corner area
+// as weight (Rusinkiewicz §3, "per-vertex curvature"), then diagonalize: k1, k2 with
+// |k1| >= |k2|, d2 = n × d1 (interfaces.md).
+// Per corner it also stores the frame map between its vertex and the face, reused by both
+// derivative steps. It first relates the initial vertex frame (u, v) to the face frame and
+// is then turned into the principal frame (d1, d2) by the in-plane rotation from the
+// diagonalisation: rows = R d1, R d2 in face coordinates (t, b), R the rotation taking the
+// vertex normal to the face normal. (R maps n × d1 to n_f × R d1, so rotating the rows is
+// exact.) Only corners of faces with a fit are written or read.
+void AverageVertexCurvature(Work& w, CurvatureField& out) {
+  Prepare(out.k1, w.nv);
+  Prepare(out.k2, w.nv);
+  Prepare(out.d1, w.nv);
+  Prepare(out.d2, w.nv);
+  w.vertex_ok = Uninit<std::uint8_t>(w.nv);
+  w.cmap = Uninit<FrameMap>(3 * w.nf);
 #pragma omp parallel for schedule(static)
-  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.k1[vi] = out.k2[vi] = 0;
     out.d1[vi].setZero();
     out.d2[vi].setZero();
-    vertex_ok[vi] = 0;
-    if (!referenced[vi]) continue;
+    w.vertex_ok[vi] = 0;
+    if (!w.referenced[vi]) continue;
     const Vec3& n = out.normal[vi];
     // Initial tangent frame from the first face's edge leaving the vertex (any tangent
     // works; the choice only has to be deterministic).
     Vec3 u;
     {
-      const std::uint32_t f = vf[vf_off[vi]] / 3, k = vf[vf_off[vi]] % 3;
-      u = (P[T[f][(k + 1) % 3]] - P[vi]).cross(n);
+      const std::uint32_t f = w.Face(w.vc.begin(vi)), k = w.Corner(w.vc.begin(vi));
+      u = (w.P[w.T[f][(k + 1) % 3]] - w.P[vi]).cross(n);
       const double ul = u.norm();
       u = ul > 0 ? Vec3(u / ul) : AnyPerpendicular(n);
     }
     const Vec3 v = n.cross(u);
     double su = 0, suv = 0, sv = 0, wsum = 0;
-    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
-      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
-      if (!face_ok[f]) continue;
-      const double w = corner_area[f][k];
-      const FaceFrame& fr = frame[f];
+    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+      const std::uint32_t f = w.Face(i), k = w.Corner(i);
+      if (!w.face_ok[f]) continue;
+      const double wt = w.corner_area[f][k];
+      const FaceFrame& fr = w.frame[f];
       const FrameMap map = MapFrame(u, v, n, fr.t, fr.b(), fr.n);
-      cmap[vf[i]] = map;
+      w.cmap[w.vc.corner[i]] = map;
       double a, b, c;
-      MapTensor(map, ften[f][0], ften[f][1], ften[f][2], a, b, c);
-      su += w * a;
-      suv += w * b;
-      sv += w * c;
-      wsum += w;
+      MapTensor(map, w.ften[f][0], w.ften[f][1], w.ften[f][2], a, b, c);
+      su += wt * a;
+      suv += wt * b;
+      sv += wt * c;
+      wsum += wt;
     }
     if (!(wsum > 0)) {
       // Every face skipped: no curvature evidence; k = 0 with the initial frame.
@@ -527,43 +536,45 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
     out.k2[vi] = k2;
     out.d1[vi] = d1;
     out.d2[vi] = n.cross(d1);
-    vertex_ok[vi] = 1;
-    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
-      if (!face_ok[vf[i] / 3]) continue;
-      FrameMap& m = cmap[vf[i]];
+    w.vertex_ok[vi] = 1;
+    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+      if (!w.face_ok[w.Face(i)]) continue;
+      FrameMap& m = w.cmap[w.vc.corner[i]];
       const FrameMap o = m;
       m = {al * o.u1 + be * o.u2, al * o.v1 + be * o.v2, -be * o.u1 + al * o.u2,
            -be * o.v1 + al * o.v2};
     }
   }
+}
 
-  // ---- per face: the curvature derivative, one order up (Rusinkiewicz §4): the vertex
-  // tensors, rotated into the face frame, differ along each edge by dII(e); fit the cubic
-  // C = (a, b, c, d) with dII(u, v) = [a u + b v, b u + c v; b u + c v, c u + d v].
-  // The off-diagonal equation is weighted 2 (it appears twice in the tensor: Frobenius
-  // norm of the residual), giving the 4×4 normal equations below.
-  const auto face_c_ok = Uninit<std::uint8_t>(nf);
+// Per face: the curvature derivative, one order up (Rusinkiewicz §4): the vertex tensors,
+// rotated into the face frame, differ along each edge by dII(e); fit the cubic
+// C = (a, b, c, d) with dII(u, v) = [a u + b v, b u + c v; b u + c v, c u + d v]. The
+// off-diagonal equation is weighted 2 (it appears twice in the tensor: Frobenius norm of the
+// residual), giving the 4×4 normal equations below.
+void FitFaceDerivatives(Work& w, const CurvatureField& out) {
+  w.face_c_ok = Uninit<std::uint8_t>(w.nf);
 #pragma omp parallel for schedule(static)
-  for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
-    face_c_ok[fi] = 0;
-    if (!face_ok[fi]) continue;
-    const Tri& t = T[fi];
-    if (!vertex_ok[t[0]] || !vertex_ok[t[1]] || !vertex_ok[t[2]]) continue;
-    const FaceFrame& fr = frame[fi];
+  for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
+    w.face_c_ok[fi] = 0;
+    if (!w.face_ok[fi]) continue;
+    const Tri& t = w.T[fi];
+    if (!w.vertex_ok[t[0]] || !w.vertex_ok[t[1]] || !w.vertex_ok[t[2]]) continue;
+    const FaceFrame& fr = w.frame[fi];
     const Vec3 fb = fr.b();
     double vt[3][3];  // each corner's vertex tensor in the face frame
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = t[k];
       // The vertex tensor k1 d1⊗d1 + k2 d2⊗d2 seen from the face: the transpose of the
       // corner's map (face frame rotated into the vertex plane, in (d1, d2) coordinates).
-      const FrameMap& c = cmap[3 * fi + k];
+      const FrameMap& c = w.cmap[3 * fi + k];
       const FrameMap map = {c.u1, c.u2, c.v1, c.v2};
       MapTensor(map, out.k1[v], 0, out.k2[v], vt[k][0], vt[k][1], vt[k][2]);
     }
     double A[4][4] = {}, m[4] = {}, x[4];
     for (int j = 0; j < 3; ++j) {
       const int nx = (j + 1) % 3, pv = (j + 2) % 3;
-      const Vec3 e = P[t[pv]] - P[t[nx]];
+      const Vec3 e = w.P[t[pv]] - w.P[t[nx]];
       const double u = e.dot(fr.t), v = e.dot(fb);
       const double dk0 = vt[pv][0] - vt[nx][0], dk1 = vt[pv][1] - vt[nx][1],
                    dk2 = vt[pv][2] - vt[nx][2];
@@ -582,62 +593,67 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
     if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) ||
         !std::isfinite(x[3]))
       continue;
-    ften[fi] = {x[0], x[1], x[2], x[3]};
-    face_c_ok[fi] = 1;
+    w.ften[fi] = {x[0], x[1], x[2], x[3]};
+    w.face_c_ok[fi] = 1;
   }
+}
 
-  // ---- per vertex: cubic into the (d1, d2) frame, Voronoi-weighted average.
-  Prepare(out.dcurv, nv);
+// Per vertex: each face's cubic into the (d1, d2) frame, corner-area-weighted average.
+void AverageVertexDerivatives(const Work& w, CurvatureField& out) {
+  Prepare(out.dcurv, w.nv);
 #pragma omp parallel for schedule(static)
-  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.dcurv[vi].setZero();
-    if (!vertex_ok[vi]) continue;
+    if (!w.vertex_ok[vi]) continue;
     Eigen::Vector4d s = Eigen::Vector4d::Zero();
     double wsum = 0;
-    for (std::uint32_t i = vf_off[vi]; i < vf_off[vi + 1]; ++i) {
-      const std::uint32_t f = vf[i] / 3, k = vf[i] % 3;
-      if (!face_c_ok[f]) continue;
-      const double w = corner_area[f][k];
-      s += w * MapCubic(cmap[vf[i]], ften[f]);
-      wsum += w;
+    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+      const std::uint32_t f = w.Face(i), k = w.Corner(i);
+      if (!w.face_c_ok[f]) continue;
+      const double wt = w.corner_area[f][k];
+      s += wt * MapCubic(w.cmap[w.vc.corner[i]], w.ften[f]);
+      wsum += wt;
     }
     if (wsum > 0) out.dcurv[vi] = s / wsum;
   }
+}
 
-  // ---- K and its smoothing (thesis §3.4, Fig. 4.18): K_smooth(v) = Σ A_u K_u / Σ A_u over
-  // u in {v} ∪ one-ring(v), `smooth_iterations` times (Jacobi style: each pass reads the
-  // previous pass only).
-  Prepare(out.K, nv);
+// K and its smoothing (thesis §3.4, Fig. 4.18): K_smooth(v) = Σ A_u K_u / Σ A_u over u in
+// {v} ∪ one-ring(v), `iterations` times (Jacobi style: each pass reads the previous only).
+void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out) {
+  Prepare(out.K, w.nv);
 #pragma omp parallel for schedule(static)
-  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) out.K[vi] = out.k1[vi] * out.k2[vi];
-  Prepare(out.K_smooth, nv);
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) out.K[vi] = out.k1[vi] * out.k2[vi];
+  Prepare(out.K_smooth, w.nv);
   std::copy(out.K.begin(), out.K.end(), out.K_smooth.begin());
   std::vector<double> next;
-  if (options.smooth_iterations > 0) Prepare(next, nv);
-  for (int it = 0; it < options.smooth_iterations; ++it) {
+  if (iterations > 0) Prepare(next, w.nv);
+  for (int it = 0; it < iterations; ++it) {
 #pragma omp parallel
     {
-      std::vector<std::uint32_t> buf(ring_cap);
+      std::vector<std::uint32_t> buf(w.ring_cap);
 #pragma omp for schedule(static)
-      for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
-        double s = out.area[vi] * out.K_smooth[vi], w = out.area[vi];
-        const std::uint32_t len = GatherRing(vf_off, vf, T, vi, buf.data(), nullptr);
+      for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
+        double s = out.area[vi] * out.K_smooth[vi], sw = out.area[vi];
+        const std::uint32_t len = GatherOneRing(w.vc, w.T, vi, buf.data());
         for (std::uint32_t i = 0; i < len; ++i) {
           s += out.area[buf[i]] * out.K_smooth[buf[i]];
-          w += out.area[buf[i]];
+          sw += out.area[buf[i]];
         }
-        next[vi] = w > 0 ? s / w : out.K_smooth[vi];
+        next[vi] = sw > 0 ? s / sw : out.K_smooth[vi];
       }
     }
     out.K_smooth.swap(next);
   }
+}
 
-  // ---- guarantee: nothing non-finite leaves the stage. The passes above are written not
-  // to produce NaN/inf; this catches what slips through (counted, should stay 0).
-  // (Integer counts: the OpenMP reduction is exact, hence deterministic.)
+// Guarantee: nothing non-finite leaves the stage. The steps above are written not to
+// produce NaN/inf; this catches what slips through (counted, should stay 0), and fills the
+// report. (Integer counts: the OpenMP reduction is exact, hence deterministic.)
+void SanitizeAndReport(const Work& w, CurvatureField& out) {
   std::size_t sanitized = 0, unref = 0, nbound = 0, no_fit = 0;
 #pragma omp parallel for schedule(static) reduction(+ : sanitized, unref, nbound, no_fit)
-  for (Index vi = 0; vi < static_cast<Index>(nv); ++vi) {
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     const auto v = static_cast<std::size_t>(vi);
     auto fix = [&](double& x) {
       if (!std::isfinite(x)) {
@@ -656,17 +672,51 @@ CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& option
       fix(out.d1[v][i]);
       fix(out.d2[v][i]);
     }
-    if (vf_off[v] == vf_off[v + 1]) ++unref;
-    if (boundary[v]) ++nbound;
-    if (referenced[v] && !vertex_ok[v]) ++no_fit;
+    if (w.vc.begin(v) == w.vc.end(v)) ++unref;
+    if (w.boundary[v]) ++nbound;
+    if (w.referenced[v] && !w.vertex_ok[v]) ++no_fit;
   }
   std::size_t skipped = 0;
-  for (std::size_t f = 0; f < nf; ++f) skipped += face_ok[f] ? 0 : 1;
+  for (std::size_t f = 0; f < w.nf; ++f) skipped += w.face_ok[f] ? 0 : 1;
+  auto& R = out.report;
   R.unreferenced_vertices = unref;
   R.boundary_vertices = nbound;
   R.faces_skipped = skipped;
   R.vertices_without_fit = no_fit;
   R.values_sanitized = sanitized;
+}
+
+}  // namespace
+
+const char* CornerAreasName(CornerAreas a) {
+  return a == CornerAreas::kMeyer ? "meyer" : "trimesh2";
+}
+
+bool ParseCornerAreas(const std::string& text, CornerAreas& out) {
+  if (text == "trimesh2") {
+    out = CornerAreas::kTrimesh2;
+    return true;
+  }
+  if (text == "meyer") {
+    out = CornerAreas::kMeyer;
+    return true;
+  }
+  return false;
+}
+
+CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& options) {
+  CurvatureField out;
+  Work w(mesh);
+  FindBoundaryVertices(w);
+  FaceFramesAndCornerAreas(w, options.areas);
+  VertexNormalsAndAreas(w, out);
+  FitBoundaryNormals(w, out);
+  FitFaceCurvature(w, out);
+  AverageVertexCurvature(w, out);
+  FitFaceDerivatives(w, out);
+  AverageVertexDerivatives(w, out);
+  SmoothGaussianCurvature(w, options.smooth_iterations, out);
+  SanitizeAndReport(w, out);
   return out;
 }
 

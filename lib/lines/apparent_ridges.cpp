@@ -43,9 +43,24 @@ double Strength(double q1, double T) {
   return q1 > T ? 1.0 - T / q1 : 0.0;
 }
 
-void Emit(const Crossing& x, const Crossing& y, std::uint32_t tri, std::vector<RidgeSegment>& out) {
+// One candidate segment x–y in triangle t (rtsc's draw_segment_app_ridge): dropped when
+// neither end passes its threshold; with the maximum test, kept only when the gradients at
+// the corners point towards the segment from both sides: with perp = n_t × (x − y), the
+// corner between the two crossed edges (`mid`) must have g·perp < 0 and the other two
+// g·perp > 0 (a zero gradient fails).
+void Emit(const Context& c, const Tri& t, const std::array<Vector3d, 3>& g, int mid,
+          const Crossing& x, const Crossing& y, std::uint32_t tri, std::vector<RidgeSegment>& out) {
   const double s0 = Strength(x.q1, x.T), s1 = Strength(y.q1, y.T);
   if (!(s0 > 0) && !(s1 > 0)) return;
+  if (c.test) {
+    const auto& P = c.mesh.positions;
+    const Vector3d n = (P[t[1]] - P[t[0]]).cross(P[t[2]] - P[t[0]]);
+    const Vector3d perp = n.cross(x.p - y.p);
+    for (int k = 0; k < 3; ++k) {
+      const double d = g[k].dot(perp);
+      if (k == mid ? !(d < 0) : !(d > 0)) return;
+    }
+  }
   out.push_back({x.p, y.p, s0, s1, tri});
 }
 
@@ -59,16 +74,12 @@ void Triangle(const Context& c, std::uint32_t f, std::vector<RidgeSegment>& out)
     return;
   std::array<Vector3d, 3> g;
   for (int k = 0; k < 3; ++k) g[k] = vdc.Dt1q1[t[k]] * vdc.t1[t[k]];
-  // Edge k runs from corner k to corner k+1.
+  // Edge k runs from corner k to corner k+1: a zero crossing when the gradients at its ends
+  // point in opposite directions (or one is zero).
   std::array<bool, 3> z;
   int count = 0;
   for (int k = 0; k < 3; ++k) {
-    const int l = (k + 1) % 3;
-    z[k] = g[k].dot(g[l]) <= 0;
-    if (z[k] && c.test) {
-      const Vector3d e = c.mesh.positions[t[l]] - c.mesh.positions[t[k]];
-      z[k] = g[k].dot(e) > 0 || g[l].dot(-e) > 0;
-    }
+    z[k] = g[k].dot(g[(k + 1) % 3]) <= 0;
     count += z[k];
   }
   if (count < 2) return;
@@ -76,17 +87,20 @@ void Triangle(const Context& c, std::uint32_t f, std::vector<RidgeSegment>& out)
   for (int k = 0; k < 3; ++k)
     if (z[k]) x[k] = EdgeCrossing(c, t[k], t[(k + 1) % 3]);
   if (count == 2) {
-    const int a = z[0] ? 0 : 1;
-    const int b = z[2] ? 2 : 1;
-    Emit(x[a], x[b], f, out);
+    // Edge m has no crossing: the segment runs from edge m+1 (corners m+1, m+2) to edge m+2
+    // (corners m+2, m); corner m+2 lies between them.
+    const int m = !z[0] ? 0 : (!z[1] ? 1 : 2);
+    const int a = (m + 1) % 3, b = (m + 2) % 3;
+    Emit(c, t, g, b, x[a], x[b], f, out);
     return;
   }
-  // Three crossings: each to the centroid (rtsc's to_center case).
+  // Three crossings: each to the centroid (rtsc's to_center case), tested on their own; for
+  // edge k (corners k, k+1) the corner k+1 plays the middle. rtsc's order: edges 1, 2, 0.
   Crossing center;
   center.p = (c.mesh.positions[t[0]] + c.mesh.positions[t[1]] + c.mesh.positions[t[2]]) / 3.0;
   center.q1 = (vdc.q1[t[0]] + vdc.q1[t[1]] + vdc.q1[t[2]]) / 3.0;
   center.T = (c.VertexT(t[0]) + c.VertexT(t[1]) + c.VertexT(t[2])) / 3.0;
-  for (int k = 0; k < 3; ++k) Emit(x[k], center, f, out);
+  for (int k : {1, 2, 0}) Emit(c, t, g, (k + 1) % 3, x[k], center, f, out);
 }
 
 }  // namespace
@@ -135,7 +149,10 @@ ApparentRidges FindApparentRidges(const Mesh& mesh, const CurvatureField& curv,
 
 ApparentRidges FindApparentRidges(const Mesh& mesh, const CurvatureField& curv,
                                   const Eigen::Vector3d& eye, const RidgeOptions& options) {
-  return FindApparentRidges(mesh, curv, ComputeViewDependentCurvature(mesh, curv, eye), options);
+  ViewCurvatureOptions vo;
+  vo.derivative = options.derivative;
+  return FindApparentRidges(mesh, curv, ComputeViewDependentCurvature(mesh, curv, eye, vo),
+                            options);
 }
 
 }  // namespace st

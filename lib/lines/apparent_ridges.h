@@ -1,21 +1,29 @@
 #pragma once
 // Apparent ridges (Judd, Durand, Adelson 2007, §4 "Finding apparent ridges"; thesis §4.2):
 // lines where the view-dependent curvature q1 has a maximum along its direction t1 and
-// passes a threshold. One pass over the triangles, conventions of the rtsc program
-// (draw_face_app_ridges), so that thresholds and strengths are comparable with it:
+// passes a threshold. One pass over the triangles with the rules of rtsc 1.6
+// (draw_face_app_ridges / draw_segment_app_ridge, the code the thesis' lines follow; the
+// oracle data in ../shared/oracle/ holds its output), so that thresholds, strengths and the
+// lines themselves are comparable with it:
 //
-// - gradient vector g_i = Dt1q1_i · t1_i at each corner (view_dependent_curvature.h);
-// - an edge (a, b) has a zero crossing when g_a·g_b <= 0, and it crosses a MAXIMUM when at
-//   least one of the two gradients points along the edge towards the other corner
-//   (g_a·(p_b − p_a) > 0 or g_b·(p_a − p_b) > 0), as rtsc's "correct flavor" test;
+// - gradient vector g_i = Dt1q1_i · t1_i at each corner (view_dependent_curvature.h), which
+//   points the way q1 increases;
+// - an edge (a, b) has a zero crossing when g_a·g_b <= 0; fewer than two: no line;
 // - the crossing sits at p = (1−λ) p_a + λ p_b with λ = |Dt1q1_a| / (|Dt1q1_a| + |Dt1q1_b|),
 //   and q1, the threshold likewise interpolated; computed with a < b (vertex index) so that
-//   the two triangles of an edge produce bit-identical points;
-// - two crossings make one segment, three make three segments to the triangle's centroid;
+//   the two triangles of an edge produce bit-identical points (both Dt1q1 zero: λ = ½, and
+//   the maximum test below drops the segment, where rtsc gets a NaN point);
+// - two crossings make one segment, three make three segments to the triangle's centroid
+//   (q1 there: the mean of the corners'), each judged on its own;
 // - threshold: T = threshold / feature_size² (q1 is a squared curvature, so T is 1/length²);
-//   strength at an end s = 1 − T/q1 where q1 > T, else 0 (rtsc's faded lines); a segment is
-//   kept when at least one end has s > 0;
-// - triangles whose three corners have n·w <= 0 are skipped (back-facing).
+//   strength at an end s = 1 − T/q1 where q1 > T, else 0 (rtsc's faded lines: its
+//   (q1 − T) / (q1 − T + T)); a segment is kept when at least one end has s > 0;
+// - maximum test (rtsc's "Trim AR", on by default; this is its APPARENT-ridge test, not the
+//   principal-ridge test of its draw_face_ridges): with perp = n_face × (p0 − p1), the corner
+//   between the segment's two edges must have g·perp < 0 and the other two corners g·perp > 0:
+//   q1 increases towards the segment from both sides;
+// - no back-face culling and no visibility test by default (rtsc: apparent ridges near
+//   contours need faces that are just barely back-facing); 1/|n·w| uses |n·w|.
 //
 // Output order: by triangle index, then in the order above: deterministic and identical for
 // any thread count.
@@ -37,8 +45,10 @@ struct RidgeOptions {
   // Per-vertex `threshold` values replacing the uniform one (the depth-adaptive threshold,
   // depth/adaptive_threshold.h); empty: uniform. Size must be the vertex count.
   std::vector<double> vertex_threshold;
-  bool cull_backfacing = true;  // skip triangles with n·w <= 0 at all three corners
-  bool test_maximum = true;     // keep only crossings of a maximum (rtsc's do_test)
+  bool cull_backfacing = false;  // skip triangles with n·w <= 0 at all three corners (not rtsc)
+  bool test_maximum = true;      // keep only maxima: rtsc's "Trim AR" test (see above)
+  // How Dt1q1 is computed (view_dependent_curvature.h), for the convenience overload.
+  Dt1q1Method derivative = Dt1q1Method::kFiniteDifference;
 };
 
 struct RidgeSegment {

@@ -41,8 +41,10 @@ struct VertexVdc {
   Vector3d t1 = Vector3d::Zero();
 };
 
+// q1, t1 and n·w at one vertex; with `analytic`, also the analytic Dt1q1.
 VertexVdc AtVertex(const Vector3d& p, const Vector3d& n, const Vector3d& e1, const Vector3d& e2,
-                   double k1, double k2, const Eigen::Vector4d& C, const Vector3d& eye) {
+                   double k1, double k2, const Eigen::Vector4d& C, const Vector3d& eye,
+                   bool analytic) {
   VertexVdc r;
   const Vector3d wv = eye - p;
   const double L = wv.norm();
@@ -66,6 +68,7 @@ VertexVdc AtVertex(const Vector3d& p, const Vector3d& n, const Vector3d& e1, con
   Vector2d t;
   MaxEigen(M, r.q1, t);
   r.t1 = t.x() * e1 + t.y() * e2;
+  if (!analytic) return r;
 
   // First-order change of Q when moving by ds along t (docs/lines.md "Derivative of q1"):
   // dS = C(·,·,t) (Rusinkiewicz 2004 eq. 11); dn = S t; the parallel-transported frame tilts
@@ -94,12 +97,45 @@ VertexVdc AtVertex(const Vector3d& p, const Vector3d& n, const Vector3d& e1, con
   return r;
 }
 
+// rtsc's finite-difference Dt1q1 at vertex i (view_dependent_curvature.h): along the line
+// through p_i in direction t1, the opposite edge (p_a, p_b) of a triangle of i is crossed
+// at p = λ p_a + (1 − λ) p_b where (p − p_i)·t2 = 0, t2 = n × t1; λ in [0, 1) counts.
+double FiniteDifferenceDt1q1(const Mesh& mesh, const VertexCorners& vc, const Vector3d& n,
+                             std::size_t i, const ViewDependentCurvature& out) {
+  const Vector3d& p0 = mesh.positions[i];
+  const Vector3d& t1 = out.t1[i];
+  const Vector3d t2 = n.cross(t1);
+  const double scale = std::max(std::abs(out.ndotv[i]), kMinNdotV);
+  double sum = 0;
+  int count = 0;
+  for (std::uint32_t c = vc.begin(i); c < vc.end(i); ++c) {
+    const Tri& t = mesh.triangles[vc.corner[c] / 3];
+    const std::uint32_t k = vc.corner[c] % 3;
+    const std::uint32_t a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+    const Vector3d da = mesh.positions[a] - p0, db = mesh.positions[b] - p0;
+    const double sa = da.dot(t2), sb = db.dot(t2);
+    const double lambda = sb / (sb - sa);  // weight of p_a
+    if (!(lambda >= 0 && lambda < 1)) continue;  // also NaN (edge along t1)
+    const Vector3d d = lambda * da + (1 - lambda) * db;
+    const double dist = d.dot(t1) * scale;
+    if (!(dist != 0) || !std::isfinite(dist)) continue;
+    const double q = lambda * out.q1[a] + (1 - lambda) * out.q1[b];
+    sum += (q - out.q1[i]) / dist;
+    if (++count == 2) return 0.5 * sum;
+  }
+  return sum;  // one estimate, or 0 for none
+}
+
 }  // namespace
 
 ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const CurvatureField& curv,
-                                                     const Vector3d& eye) {
+                                                     const VertexCorners& corners,
+                                                     const Vector3d& eye,
+                                                     const ViewCurvatureOptions& options) {
   const std::size_t nv = mesh.vertex_count();
   assert(curv.k1.size() == nv && curv.dcurv.size() == nv);
+  const bool analytic = options.derivative == Dt1q1Method::kAnalytic;
+  assert(analytic || corners.offset.size() == nv + 1);
   ViewDependentCurvature out;
   out.ndotv.resize(nv);
   out.q1.resize(nv);
@@ -109,25 +145,107 @@ ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const Cur
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     const VertexVdc r = AtVertex(mesh.positions[i], curv.normal[i], curv.d1[i], curv.d2[i],
-                                 curv.k1[i], curv.k2[i], curv.dcurv[i], eye);
+                                 curv.k1[i], curv.k2[i], curv.dcurv[i], eye, analytic);
     out.ndotv[i] = r.ndotv;
     out.q1[i] = r.q1;
     out.t1[i] = r.t1;
     out.Dt1q1[i] = r.dq1;
   }
+  if (analytic) return out;
+  // Second pass: reads the neighbours' q1 of the first.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+    out.Dt1q1[i] = FiniteDifferenceDt1q1(mesh, corners, curv.normal[i], i, out);
   return out;
 }
 
+ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const CurvatureField& curv,
+                                                     const Vector3d& eye,
+                                                     const ViewCurvatureOptions& options) {
+  if (options.derivative == Dt1q1Method::kAnalytic)
+    return ComputeViewDependentCurvature(mesh, curv, VertexCorners{}, eye, options);
+  return ComputeViewDependentCurvature(mesh, curv, BuildVertexCorners(mesh), eye, options);
+}
+
+namespace {
+
+struct Ball {
+  Vector3d c = Vector3d::Zero();
+  double r2 = -1;  // squared radius; < 0: empty
+  bool Contains(const Vector3d& p) const {
+    return (p - c).squaredNorm() <= r2 * (1 + 1e-12) + 1e-300;
+  }
+};
+
+Ball Ball2(const Vector3d& a, const Vector3d& b) {
+  return {0.5 * (a + b), 0.25 * (a - b).squaredNorm()};
+}
+
+// Smallest ball with a, b, c on its boundary: the circumcircle's (collinear points: the
+// diametral ball of the farthest pair).
+Ball Ball3(const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  const Vector3d u = b - a, v = c - a, w = u.cross(v);
+  const double w2 = w.squaredNorm();
+  if (!(w2 > 1e-24 * u.squaredNorm() * v.squaredNorm())) {
+    Ball best = Ball2(a, b);
+    for (const Ball& x : {Ball2(a, c), Ball2(b, c)})
+      if (x.r2 > best.r2) best = x;
+    return best;
+  }
+  const Vector3d d = (u.squaredNorm() * v.cross(w) + v.squaredNorm() * w.cross(u)) / (2 * w2);
+  return {a + d, d.squaredNorm()};
+}
+
+// The ball through a, b, c, d (coplanar points: the largest of the four 3-point balls).
+Ball Ball4(const Vector3d& a, const Vector3d& b, const Vector3d& c, const Vector3d& d) {
+  Eigen::Matrix3d A;
+  A.row(0) = (b - a).transpose();
+  A.row(1) = (c - a).transpose();
+  A.row(2) = (d - a).transpose();
+  const Vector3d rhs(0.5 * (b - a).squaredNorm(), 0.5 * (c - a).squaredNorm(),
+                     0.5 * (d - a).squaredNorm());
+  const double det = A.determinant();
+  const double scale = (b - a).norm() * (c - a).norm() * (d - a).norm();
+  if (!(std::abs(det) > 1e-12 * scale)) {
+    Ball best = Ball3(a, b, c);
+    for (const Ball& x : {Ball3(a, b, d), Ball3(a, c, d), Ball3(b, c, d)})
+      if (x.r2 > best.r2) best = x;
+    return best;
+  }
+  const Vector3d x = A.partialPivLu().solve(rhs);
+  return {a + x, x.squaredNorm()};
+}
+
+}  // namespace
+
 double BoundingSphereRadius(const Mesh& mesh) {
-  const Bounds b = ComputeBounds(mesh);
-  const Vector3d c = b.center();
-  std::vector<char> used(mesh.vertex_count(), mesh.triangles.empty() ? 1 : 0);
-  for (const Tri& t : mesh.triangles)
-    for (std::uint32_t v : t) used[v] = 1;
-  double r2 = 0;
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
-    if (used[v]) r2 = std::max(r2, (mesh.positions[v] - c).squaredNorm());
-  return std::sqrt(r2);
+  // Welzl's algorithm unrolled into its incremental form: the ball of the first i points is
+  // kept; a point outside it is on the boundary of the next one, found with the same scheme
+  // over the earlier points and one more boundary point. Expected linear time for points in
+  // random order: a fixed pseudo-random permutation (same result every run).
+  std::vector<Vector3d> p = mesh.positions;
+  std::uint32_t r = 12345u;
+  for (std::size_t i = p.size(); i > 1; --i) {
+    r = 1664525u * r + 1013904223u;
+    std::swap(p[i - 1], p[r % i]);
+  }
+  if (p.empty()) return 0;
+  Ball b{p[0], 0};
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (b.Contains(p[i])) continue;
+    b = {p[i], 0};
+    for (std::size_t j = 0; j < i; ++j) {
+      if (b.Contains(p[j])) continue;
+      b = Ball2(p[i], p[j]);
+      for (std::size_t k = 0; k < j; ++k) {
+        if (b.Contains(p[k])) continue;
+        b = Ball3(p[i], p[j], p[k]);
+        for (std::size_t l = 0; l < k; ++l)
+          if (!b.Contains(p[l])) b = Ball4(p[i], p[j], p[k], p[l]);
+      }
+    }
+  }
+  return std::sqrt(std::max(0.0, b.r2));
 }
 
 double DefaultFeatureSize(const Mesh& mesh, const CurvatureField& curv) {

@@ -11,11 +11,18 @@
 //   curvature (as rtsc's compute_viewdep_curv; interfaces.md "Ridges CSV"). Units 1/length².
 // - `t1` is its unit eigenvector, stored as a world-space tangent vector t1x·d1 + t1y·d2.
 //   Its sign is arbitrary; the ridge test (apparent_ridges.h) uses Dt1q1·t1, which is not.
-// - `Dt1q1` = d q1 / ds along t1, divided by |n·w| (rtsc's "projected" distance), units
-//   1/length³. Unlike rtsc (finite differences over the one-ring) it is the exact first-order
-//   derivative from the curvature derivative tensor dcurv (Rusinkiewicz 2004): dS from C_ijk,
-//   dn = S·t, parallel-transported frame, and the change of the view vector with position.
-//   See docs/lines.md for the derivation.
+// - `Dt1q1` = the derivative of q1 along t1 divided by |n·w| (rtsc's "projected" distance),
+//   units 1/length³. Two ways (ViewCurvatureOptions::derivative):
+//   * kFiniteDifference (default, rtsc's compute_Dt1q1): for each triangle of the vertex
+//     (increasing triangle index, trimesh2's adjacent-faces order) whose opposite edge the
+//     line through the vertex along t1 crosses (edge weight in [0, 1)), the difference of
+//     q1 at the crossing (linear along the edge) and at the vertex, divided by the signed
+//     distance along t1 times |n·w|; the mean of the first two such estimates, the only one
+//     when there is one, 0 when there is none (boundaries, degenerate fans).
+//   * kAnalytic: the exact first-order derivative from the curvature derivative tensor
+//     dcurv (Rusinkiewicz 2004): dS from C_ijk, dn = S·t, parallel-transported frame, and
+//     the change of the view vector with position (docs/lines.md "Derivative of q1").
+//     Smoother, but not what rtsc (or the oracle) draws; kept for comparison.
 //
 // Units: world units of the mesh. Results are bit-identical for any thread count.
 
@@ -24,6 +31,7 @@
 
 #include "curvature/curvature.h"
 #include "mesh/mesh.h"
+#include "mesh/mesh_adjacency.h"
 
 namespace st {
 
@@ -34,18 +42,35 @@ struct ViewDependentCurvature {
   std::vector<double> Dt1q1;        // derivative of q1 along t1 (see above)
 };
 
-// Preconditions: `curv` computed on `mesh` (same vertex count). Vertices at the eye get zeros.
-ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const CurvatureField& curv,
-                                                     const Eigen::Vector3d& eye);
+enum class Dt1q1Method { kFiniteDifference, kAnalytic };
 
-// rtsc's feature size: min(0.01 / p10, 0.05 · r), p10 = the 10th percentile of |k1|, |k2|
-// over min(V, 500) vertices drawn with rtsc's LCG (randq = 1664525·randq + 1013904223 from 0,
-// index = randq mod V); r = the bounding-sphere radius (here: the largest distance of a
-// referenced vertex from the bounding-box center, an upper bound of the minimal sphere that
-// rtsc's Miniball finds; docs/lines.md). Length units. Returns 0.05·r when p10 == 0.
+struct ViewCurvatureOptions {
+  Dt1q1Method derivative = Dt1q1Method::kFiniteDifference;
+};
+
+// Preconditions: `curv` computed on `mesh` (same vertex count); `corners` built from `mesh`
+// (BuildVertexCorners; only read by kFiniteDifference; build it once per mesh and reuse it
+// for every view). Vertices at the eye get zeros.
+ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const CurvatureField& curv,
+                                                     const VertexCorners& corners,
+                                                     const Eigen::Vector3d& eye,
+                                                     const ViewCurvatureOptions& options = {});
+// Convenience: builds the adjacency itself.
+ViewDependentCurvature ComputeViewDependentCurvature(const Mesh& mesh, const CurvatureField& curv,
+                                                     const Eigen::Vector3d& eye,
+                                                     const ViewCurvatureOptions& options = {});
+
+// rtsc's feature size ("1% of the reciprocal of the 10-th percentile curvature"):
+// min(0.01 / p10, 0.05 · R), p10 = element int(0.1·count) of |k1|, |k2| over min(V, 500)
+// vertices drawn with rtsc's LCG (randq = 1664525·randq + 1013904223 from 0, index =
+// randq mod V, unreferenced vertices included, as their zero curvature); R = the radius of
+// the smallest sphere enclosing all vertices (MinimalEnclosingSphere). Length units.
+// Returns 0.05·R when p10 == 0.
 double DefaultFeatureSize(const Mesh& mesh, const CurvatureField& curv);
 
-// Largest distance of a referenced vertex from the bounding-box center (see above).
+// Radius of the smallest sphere enclosing every vertex position (unreferenced ones too, as
+// trimesh2's need_bsphere): Welzl's algorithm (1991) in its iterative move-to-front form
+// over the points in a fixed pseudo-random order (deterministic); exact up to rounding.
 double BoundingSphereRadius(const Mesh& mesh);
 
 }  // namespace st

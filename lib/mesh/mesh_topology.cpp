@@ -4,11 +4,11 @@
 
 namespace st::detail {
 
-std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh) {
+std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles) {
   std::vector<HalfEdge> he;
-  he.reserve(mesh.triangles.size() * 3);
-  for (std::uint32_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Tri& tr = mesh.triangles[t];
+  he.reserve(triangles.size() * 3);
+  for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+    const Tri& tr = triangles[t];
     for (std::uint8_t k = 0; k < 3; ++k) {
       std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
       if (a == b) continue;

@@ -17,8 +17,12 @@ struct HalfEdge {
   bool forward;          // traversed min -> max
 };
 
-// All half-edges of non-self edges (a != b), sorted by (key, tri, corner).
-std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh);
+// All half-edges of non-self edges (a != b), sorted by (key, tri, corner): the project's one
+// edge builder (repair, statistics, contours, the runtime-lines adjacency indices).
+std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles);
+inline std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh) {
+  return SortedHalfEdges(mesh.triangles);
+}
 
 inline std::uint32_t KeyLo(std::uint64_t k) { return static_cast<std::uint32_t>(k >> 32); }
 inline std::uint32_t KeyHi(std::uint64_t k) { return static_cast<std::uint32_t>(k); }

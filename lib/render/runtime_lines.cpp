@@ -6,53 +6,47 @@
 #include <cassert>
 
 #include "lines/view_dependent_curvature.h"
+#include "mesh/mesh_adjacency.h"
+#include "mesh/mesh_topology.h"
 
 namespace st {
 
 std::vector<std::uint32_t> TrianglesAdjacencyIndices(const std::vector<Tri>& triangles) {
-  // Every directed edge (lo, hi, triangle, apex), sorted by the undirected edge: the
-  // triangles of an edge are then adjacent in the list, in triangle order.
-  struct Half {
-    std::uint32_t lo, hi, tri, apex;
-  };
-  std::vector<Half> half;
-  half.reserve(triangles.size() * 3);
-  for (std::uint32_t f = 0; f < triangles.size(); ++f) {
-    const Tri& t = triangles[f];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      half.push_back({std::min(a, b), std::max(a, b), f, t[(k + 2) % 3]});
-    }
-  }
-  std::sort(half.begin(), half.end(), [](const Half& x, const Half& y) {
-    if (x.lo != y.lo) return x.lo < y.lo;
-    if (x.hi != y.hi) return x.hi < y.hi;
-    return x.tri < y.tri;
-  });
   std::vector<std::uint32_t> out(triangles.size() * 6);
   for (std::uint32_t f = 0; f < triangles.size(); ++f)
     for (int k = 0; k < 3; ++k) {
       out[6 * f + 2 * k] = triangles[f][k];
       out[6 * f + 2 * k + 1] = triangles[f][(k + 2) % 3];  // "no neighbour" until found
     }
-  for (std::size_t i = 0; i < half.size();) {
+  // The mesh stage's one edge builder: half-edges sorted by undirected edge, then triangle.
+  const std::vector<detail::HalfEdge> he = detail::SortedHalfEdges(triangles);
+  for (std::size_t i = 0; i < he.size();) {
     std::size_t j = i + 1;
-    while (j < half.size() && half[j].lo == half[i].lo && half[j].hi == half[i].hi) ++j;
-    if (j - i == 2) {  // a manifold interior edge
+    while (j < he.size() && he[j].key == he[i].key) ++j;
+    if (j - i == 2) {  // a manifold interior edge: each side gets the other's apex
       for (int s = 0; s < 2; ++s) {
-        const Half& self = half[i + s];
-        const Half& other = half[i + 1 - s];
-        const Tri& t = triangles[self.tri];
-        for (int k = 0; k < 3; ++k) {
-          const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-          if (std::min(a, b) == self.lo && std::max(a, b) == self.hi)
-            out[6 * self.tri + 2 * k + 1] = other.apex;
-        }
+        const detail::HalfEdge& self = he[i + s];
+        const detail::HalfEdge& other = he[i + 1 - s];
+        out[6 * self.tri + 2 * self.corner + 1] = triangles[other.tri][(other.corner + 2) % 3];
       }
     }
     i = j;
   }
   return out;
+}
+
+VertexFans BuildVertexFans(const std::vector<Tri>& triangles, std::size_t vertex_count) {
+  const VertexCorners vc = BuildVertexCorners(triangles, vertex_count);
+  VertexFans f;
+  f.offset = vc.offset;
+  f.pairs.resize(2 * vc.corner.size());
+  for (std::size_t i = 0; i < vc.corner.size(); ++i) {
+    const Tri& t = triangles[vc.corner[i] / 3];
+    const std::uint32_t k = vc.corner[i] % 3;
+    f.pairs[2 * i] = t[(k + 1) % 3];
+    f.pairs[2 * i + 1] = t[(k + 2) % 3];
+  }
+  return f;
 }
 
 bool HasRuntimeCurvature(const BakedAsset& a) {

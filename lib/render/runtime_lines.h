@@ -23,6 +23,16 @@ namespace st {
 // as "no neighbour". Deterministic; O(T log T).
 std::vector<std::uint32_t> TrianglesAdjacencyIndices(const std::vector<Tri>& triangles);
 
+// The per-vertex fans for rtsc's finite-difference Dt1q1 on the GPU (shaders/ridges_dq1.vert):
+// the corners of vertex v are pairs[2·offset[v] .. 2·offset[v+1]), each the two other
+// vertices of its triangle (next, previous), in increasing triangle order
+// (BuildVertexCorners, the order the CPU rule walks).
+struct VertexFans {
+  std::vector<std::uint32_t> offset;  // V + 1
+  std::vector<std::uint32_t> pairs;   // 2 per corner
+};
+VertexFans BuildVertexFans(const std::vector<Tri>& triangles, std::size_t vertex_count);
+
 // True when the asset has every curvature attribute the runtime ridges need (_CURVATURE,
 // _PRINCIPAL_DIR, _CURVATURE_DERIV).
 bool HasRuntimeCurvature(const BakedAsset& asset);

@@ -30,9 +30,12 @@ struct ToonRenderer::Impl {
   // Runtime lines: curvature attributes (k1 k2 | d1 | C, 9 floats per vertex), the frame's
   // ridge threshold, the adjacency index buffer; the program is linked on first use.
   // ridges.vert runs once per frame over the vertices into feedback_vbo (transform
-  // feedback, 10 floats per vertex); ridges_pass.vert + ridges.geom draw it for each eye.
+  // feedback, 10 floats per vertex), ridges_dq1.vert adds rtsc's finite-difference Dt1q1
+  // from it and the vertex fans (fan_*_ssbo) into feedback2_vbo; ridges_pass.vert +
+  // ridges.geom draw that for each eye.
   bool has_curvature = false;
-  gl::Program ridges_vertex, ridges;
+  gl::Program ridges_vertex, ridges_dq1, ridges;
+  GLuint fan_offset_ssbo = 0, fan_ssbo = 0, feedback2_vbo = 0;
   GLuint ridge_vao = 0, curv_vbo = 0, threshold_vbo = 0, adj_ibo = 0;
   GLuint pass_vao = 0, feedback_vbo = 0;
   // What feedback_vbo was computed for (the center eye and the thresholds), to reuse it
@@ -50,9 +53,11 @@ struct ToonRenderer::Impl {
     toon = gl::Program();
     lines = gl::Program();
     ridges = gl::Program();
+    ridges_dq1 = gl::Program();
     ridges_vertex = gl::Program();
-    GLuint bufs[] = {vbo,      offset_vbo,    ibo,     line_vbo,
-                     curv_vbo, threshold_vbo, adj_ibo, feedback_vbo};
+    GLuint bufs[] = {vbo,          offset_vbo,      ibo,      line_vbo,     curv_vbo,
+                     threshold_vbo, adj_ibo,        feedback_vbo, fan_offset_ssbo, fan_ssbo,
+                     feedback2_vbo};
     for (GLuint b : bufs)
       if (b) glDeleteBuffers(1, &b);
     if (vao) glDeleteVertexArrays(1, &vao);
@@ -184,11 +189,30 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
                  zeros.data(), GL_DYNAMIC_DRAW);
     glEnableVertexAttribArray(6);
     glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
-    // Per-eye pass: the captured per-vertex values, drawn with the adjacency indices.
-    glGenVertexArrays(1, &m.pass_vao);
-    glBindVertexArray(m.pass_vao);
+    // The fans of rtsc's finite-difference Dt1q1 (ridges_dq1.vert).
+    const VertexFans fans = BuildVertexFans(asset.triangles, m.vertex_count);
+    glGenBuffers(1, &m.fan_offset_ssbo);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, m.fan_offset_ssbo);
+    glBufferData(GL_SHADER_STORAGE_BUFFER,
+                 static_cast<GLsizeiptr>(fans.offset.size() * sizeof(std::uint32_t)),
+                 fans.offset.data(), GL_STATIC_DRAW);
+    glGenBuffers(1, &m.fan_ssbo);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, m.fan_ssbo);
+    glBufferData(GL_SHADER_STORAGE_BUFFER,
+                 static_cast<GLsizeiptr>(std::max<std::size_t>(fans.pairs.size(), 2) *
+                                         sizeof(std::uint32_t)),
+                 fans.pairs.empty() ? nullptr : fans.pairs.data(), GL_STATIC_DRAW);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
     glGenBuffers(1, &m.feedback_vbo);
     glBindBuffer(GL_ARRAY_BUFFER, m.feedback_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 10 * sizeof(float)),
+                 nullptr, GL_DYNAMIC_COPY);
+    // Per-eye pass: the captured per-vertex values (with Dt1q1), drawn with the adjacency
+    // indices.
+    glGenVertexArrays(1, &m.pass_vao);
+    glBindVertexArray(m.pass_vao);
+    glGenBuffers(1, &m.feedback2_vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.feedback2_vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 10 * sizeof(float)),
                  nullptr, GL_DYNAMIC_COPY);
     const GLsizei fs = 10 * sizeof(float);
@@ -329,6 +353,10 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
           "ridges.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
       if (!v.ok()) return v.status();
       m.ridges_vertex = std::move(*v);
+      Result<gl::Program> d = gl::LinkEmbeddedFeedbackProgram(
+          "ridges_dq1.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
+      if (!d.ok()) return d.status();
+      m.ridges_dq1 = std::move(*d);
       Result<gl::Program> p =
           gl::LinkEmbeddedProgram("ridges_pass.vert", "ridges.geom", "lines.frag");
       if (!p.ok()) return p.status();
@@ -352,6 +380,16 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
       glBeginTransformFeedback(GL_POINTS);
       glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.vertex_count));
       glEndTransformFeedback();
+      // Second pass: Dt1q1 from the neighbours' q1 (rtsc's finite difference).
+      m.ridges_dq1.Use();
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.feedback_vbo);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.fan_offset_ssbo);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m.fan_ssbo);
+      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, m.feedback2_vbo);
+      glBeginTransformFeedback(GL_POINTS);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.vertex_count));
+      glEndTransformFeedback();
+      for (GLuint i = 0; i < 3; ++i) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, 0);
       glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
       glDisable(GL_RASTERIZER_DISCARD);
       if (Status s = gl::CheckGl("computing the view-dependent curvature"); !s.ok()) return s;

@@ -128,6 +128,36 @@ TEST(CurvatureCli, SharedBunnyRowsAreFileVertexRecords) {
   std::filesystem::remove_all(dir);
 }
 
+// --areas picks the corner-area rule: a flat triangular bipyramid, whose triangles are
+// obtuse at the poles (about 117°), gives different areas; an unknown name is a usage error.
+TEST(CurvatureCli, AreasOption) {
+  const auto dir = test::MakeTempDir("curv_cli_areas");
+  {
+    std::ofstream o(dir / "flat.obj");
+    o << "v 1 0 0\nv -0.5 0.8660254 0\nv -0.5 -0.8660254 0\nv 0 0 0.2\nv 0 0 -0.2\n"
+         "f 1 2 4\nf 2 3 4\nf 3 1 4\nf 2 1 5\nf 3 2 5\nf 1 3 5\n";
+  }
+  const auto in = (dir / "flat.obj").string();
+  const auto a = (dir / "a.csv").string(), b = (dir / "b.csv").string();
+  ASSERT_EQ(test::RunCli({"curvature", in, "--csv", a}).code, 0);
+  ASSERT_EQ(test::RunCli({"curvature", in, "--csv", b, "--areas", "meyer"}).code, 0);
+  const Csv ca = ReadCsv(a), cb = ReadCsv(b);
+  ASSERT_EQ(ca.rows.size(), 5u);
+  // Pole vertex 3 is the obtuse corner of its three triangles: Meyer gives it half of each,
+  // trimesh2 more than half.
+  double total_a = 0, total_b = 0;
+  for (std::size_t v = 0; v < 5; ++v) {
+    total_a += ca.rows[v][16];
+    total_b += cb.rows[v][16];
+  }
+  EXPECT_NEAR(total_a, total_b, 1e-6 * total_a);  // both tile the surface
+  EXPECT_GT(ca.rows[3][16], cb.rows[3][16] * 1.01);
+  const auto bad = test::RunCli({"curvature", in, "--csv", a, "--areas", "voronoi"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--areas"), std::string::npos) << bad.err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CurvatureCli, Errors) {
   const auto dir = test::MakeTempDir("curv_cli_err");
   EXPECT_EQ(

@@ -224,6 +224,56 @@ TEST(Curvature, OpenPatchIsFiniteAndRightInside) {
   EXPECT_LT(max_b, 1e-2);
 }
 
+// One obtuse triangle (0,0), (4,0), (2,1): area 2, obtuse at corner 2, tan of the angles at
+// corners 0 and 1 is 1/2, the edges to the obtuse corner have length² 5.
+Mesh ObtuseTriangle() {
+  Mesh m;
+  m.positions = {{0, 0, 0}, {4, 0, 0}, {2, 1, 0}};
+  m.triangles = {{0, 1, 2}};
+  return m;
+}
+
+TEST(Curvature, Trimesh2CornerAreasInAnObtuseTriangle) {
+  // trimesh2: each acute corner keeps the right triangle cut off by the perpendicular
+  // bisector of its edge to the obtuse corner, |e|² tan(angle) / 8 = 5 · 0.5 / 8; the obtuse
+  // corner the rest.
+  const CurvatureField c = ComputeCurvature(ObtuseTriangle());
+  EXPECT_NEAR(c.area[0], 0.3125, 1e-14);
+  EXPECT_NEAR(c.area[1], 0.3125, 1e-14);
+  EXPECT_NEAR(c.area[2], 2 - 0.625, 1e-14);
+}
+
+TEST(Curvature, MeyerMixedAreasInAnObtuseTriangle) {
+  CurvatureOptions o;
+  o.areas = CornerAreas::kMeyer;
+  const CurvatureField c = ComputeCurvature(ObtuseTriangle(), o);
+  EXPECT_NEAR(c.area[0], 0.5, 1e-14);  // a quarter
+  EXPECT_NEAR(c.area[1], 0.5, 1e-14);
+  EXPECT_NEAR(c.area[2], 1.0, 1e-14);  // half at the obtuse corner
+}
+
+TEST(Curvature, BothAreaRulesAreVoronoiInAcuteTriangles) {
+  // (0,0), (2,0), (0.8,1.5): acute; Voronoi corner areas (|PR|² cot Q + |PQ|² cot R) / 8.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {2, 0, 0}, {0.8, 1.5, 0}};
+  m.triangles = {{0, 1, 2}};
+  auto cot = [&](int k) {
+    const Eigen::Vector3d a = m.positions[(k + 1) % 3] - m.positions[k],
+                          b = m.positions[(k + 2) % 3] - m.positions[k];
+    return a.dot(b) / a.cross(b).norm();
+  };
+  auto l2 = [&](int i, int j) { return (m.positions[i] - m.positions[j]).squaredNorm(); };
+  const double expect[3] = {(l2(0, 1) * cot(2) + l2(0, 2) * cot(1)) / 8,
+                            (l2(1, 2) * cot(0) + l2(1, 0) * cot(2)) / 8,
+                            (l2(2, 0) * cot(1) + l2(2, 1) * cot(0)) / 8};
+  for (CornerAreas rule : {CornerAreas::kTrimesh2, CornerAreas::kMeyer}) {
+    CurvatureOptions o;
+    o.areas = rule;
+    const CurvatureField c = ComputeCurvature(m, o);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c.area[k], expect[k], 1e-14) << CornerAreasName(rule);
+  }
+}
+
 TEST(Curvature, UnreferencedVertexIsAllZeros) {
   Mesh m = test::Icosphere(1.0, 2);
   m.positions.push_back({5, 5, 5});

@@ -293,8 +293,11 @@ TEST_F(RuntimeLinesBaked, InterpolatedViewHasItsOwnLines) {
     ASSERT_TRUE(img.ok());
     masks.push_back(img->lines);
   }
+  // The middle frame has about as many line pixels as the ends (not an empty or a broken
+  // pass): at least half of either.
   const std::size_t mid = Count(masks[1]);
-  EXPECT_GT(mid, 2000u);
+  EXPECT_GT(mid, Count(masks[0]) / 2);
+  EXPECT_GT(mid, Count(masks[2]) / 2);
   for (int e : {0, 2}) {
     std::size_t diff = 0;
     for (std::size_t i = 0; i < masks[1].size(); ++i) diff += masks[1][i] != masks[e][i];
