@@ -22,7 +22,7 @@ function(st_add_test name)
   add_dependencies(${name} stereotoon)
   # PASSIVE: ctest -j runs test processes side by side on 2 cores; spinning OpenMP workers then
   # turn every barrier into a wait for a descheduled thread (a 128² refinement: 15 s spinning,
-  # 0.5 s passive). The CLI sets the same in main.cpp.
+  # 0.5 s passive). Every executable linking st_core sets the same itself (lib/core/parallel.cpp).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()

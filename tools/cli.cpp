@@ -42,7 +42,7 @@ Registrar::Registrar(std::string name, std::string help, int order, Setup setup)
 void AddCommonOptions(CLI::App& sub, CommonOptions& common, bool computes) {
   if (computes) {
     sub.add_option("--threads", common.threads,
-                   "worker threads (0 = all cores); results are identical for any count")
+                   "worker threads (0 = the cores other processes leave idle); results are identical for any count")
         ->check(CLI::Range(0, 1024));
   }
   // Every command reads untrusted files (issue 11, docs/robustness.md "Limits").

@@ -1,6 +1,5 @@
 // stereotoon: the one executable. All logic is in the st_cli object library (tools/cli.h),
 // which the tests link too.
-#include <cstdlib>
 #include <iostream>
 
 #include "cli.h"
@@ -8,7 +7,7 @@
 int main(int argc, char** argv) {
   // Build farms run many stereotoon processes at once: OpenMP threads that spin at barriers
   // then steal each other's cores (measured: `lines` 1.5 s → 12–20 s on a loaded 2-core
-  // machine). Passive waiting unless the user chose otherwise; set before the runtime starts.
-  setenv("OMP_WAIT_POLICY", "PASSIVE", 0);
+  // machine). Waits are passive unless the user chose otherwise: lib/core/parallel.cpp sets
+  // that before the OpenMP runtime starts (here in main would be too late).
   return st::cli::Main(argc, argv, std::cout, std::cerr);
 }

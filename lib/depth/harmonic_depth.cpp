@@ -56,6 +56,13 @@ struct Level {
 
 constexpr std::size_t kMaxLevels = 16;
 
+// Piecewise-constant interpolation makes the coarse correction too small (its energy is that
+// of a staircase, not of the smooth error it stands for); scaling it up is the classic
+// remedy for plain aggregation multigrid (Braess 1995 used about 1.8; "over-correction").
+// 1.5 halved the CG iterations at 1024² (19 → 10; 2.0: 13) and keeps the V-cycle symmetric
+// (one scalar on every level), so it is still a valid CG preconditioner.
+constexpr float kOverCorrection = 1.5f;
+
 }  // namespace
 
 // Every array of a solve, kept between calls (see the header).
@@ -63,7 +70,7 @@ struct HarmonicWorkspace::Impl {
   std::vector<std::uint32_t> parent;
   std::vector<std::uint8_t> has_feature, is_free, co, cf;
   std::vector<Level> levels;
-  std::vector<double> rhs, x, r, z, p, Ap, rows, rows2;
+  std::vector<double> rhs, x, r, p, Ap, rows, rows2, rows3;
   std::vector<float> cd, cfall, cwarm;
   HarmonicDepth crop;  // the solve on the bounding box
 };
@@ -156,25 +163,10 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
   for (int y = 0; y < L.h; ++y)
     for (int x = 0; x < L.w; ++x) {
       const std::size_t i = std::size_t(y) * L.w + x;
-      if (L.diag[i] > 0) L.x[i] += C.x[std::size_t(y / 2) * C.w + x / 2];
+      if (L.diag[i] > 0) L.x[i] += kOverCorrection * C.x[std::size_t(y / 2) * C.w + x / 2];
     }
   Sweep(L, 1);
   Sweep(L, 0);
-}
-
-// Deterministic dot product over active cells: per-row partials, summed in row order.
-double Dot(const Level& L, const std::vector<double>& a, const std::vector<double>& b,
-           std::vector<double>& rows) {
-#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
-  for (int y = 0; y < L.h; ++y) {
-    double s = 0;
-    const std::size_t base = std::size_t(y) * L.w;
-    for (int x = 0; x < L.w; ++x) s += a[base + x] * b[base + x];
-    rows[y] = s;
-  }
-  double s = 0;
-  for (int y = 0; y < L.h; ++y) s += rows[y];
-  return s;
 }
 
 std::uint32_t Find(std::vector<std::uint32_t>& p, std::uint32_t a) {
@@ -276,62 +268,120 @@ void Solve(int width, int height, std::span<const float> depth,
       ++count;
     }
 
-  // PCG on the free pixels (inactive cells stay 0 in every vector).
-  std::vector<double>&x = ws.x, &r = ws.r, &z = ws.z, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
+  // PCG on the free pixels (inactive cells stay 0 in every vector). Four passes per
+  // iteration besides the V-cycle, each one parallel region that also yields its dot
+  // products as per-row partials: (1) p = z + βp; (2) Ap and p·Ap; (3) x += αp, r −= αAp,
+  // the float copy of r the V-cycle reads, r·r and r·z_old; (4) after the V-cycle, r·z_new.
+  // z is the V-cycle's own float result F.x (no copy).
+  std::vector<double>&x = ws.x, &r = ws.r, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
   &rows2 = ws.rows2;
-  for (std::vector<double>* v : {&x, &r, &z, &p, &Ap}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->assign(n, 0.0);
   rows.assign(height, 0.0);
   rows2.assign(height, 0.0);
+  std::vector<double>& rows3 = ws.rows3;
+  rows3.assign(height, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (is_free[i]) x[i] = !warm_start.empty() ? warm_start[i] : fallback[i];
-  auto apply = [&](const std::vector<double>& v, std::vector<double>& res) {
-#pragma omp parallel for schedule(static) if (n >= kParallelCells)
-    for (int y = 0; y < height; ++y)
-      for (int xx = 0; xx < width; ++xx) {
-        const std::size_t i = std::size_t(y) * width + xx;
-        res[i] = is_free[i] ? F.Apply(v, xx, y) : 0.0;
-      }
+  const bool par = n >= kParallelCells;
+  auto row_sum = [&](const std::vector<double>& partial) {
+    double t = 0;
+    for (int y = 0; y < height; ++y) t += partial[y];
+    return t;
   };
-  auto precondition = [&](const std::vector<double>& res, std::vector<double>& zz) {
+  // z = M⁻¹ F.b into F.x (Jacobi: diagonal scaling).
+  auto precondition = [&]() {
     if (o.multigrid) {
-      for (std::size_t i = 0; i < n; ++i) F.b[i] = static_cast<float>(res[i]);
       VCycle(levels, 0, count);
-      for (std::size_t i = 0; i < n; ++i) zz[i] = F.x[i];
     } else {
-      for (std::size_t i = 0; i < n; ++i) zz[i] = is_free[i] ? res[i] / F.diag[i] : 0.0;
+#pragma omp parallel for schedule(static) if (par)
+      for (std::int64_t i = 0; i < std::int64_t(n); ++i)
+        F.x[i] = is_free[i] ? F.b[i] / F.diag[i] : 0.f;
     }
   };
-  apply(x, Ap);
-  for (std::size_t i = 0; i < n; ++i) r[i] = is_free[i] ? rhs[i] - Ap[i] : 0.0;
-  const double bnorm = std::sqrt(Dot(F, rhs, rhs, rows));
-  double rnorm = std::sqrt(Dot(F, r, r, rows));
+  // r = rhs − A x, its float copy and the norms of rhs and r.
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y) {
+    double bb = 0, rr = 0;
+    for (int xx = 0; xx < width; ++xx) {
+      const std::size_t i = std::size_t(y) * width + xx;
+      const double ri = is_free[i] ? rhs[i] - F.Apply(x, xx, y) : 0.0;
+      r[i] = ri;
+      F.b[i] = static_cast<float>(ri);
+      bb += rhs[i] * rhs[i];
+      rr += ri * ri;
+    }
+    rows[y] = bb;
+    rows2[y] = rr;
+  }
+  const double bnorm = std::sqrt(row_sum(rows));
+  double rnorm = std::sqrt(row_sum(rows2));
   const double goal = o.tolerance * (bnorm > 0 ? bnorm : 1.0);
   if (out.free_pixels > 0 && rnorm > goal) {
-    precondition(r, z);
-    p = z;
-    double rz = Dot(F, r, z, rows);
+    precondition();
+    // r·z and p = z.
+#pragma omp parallel for schedule(static) if (par)
+    for (int y = 0; y < height; ++y) {
+      double rz = 0;
+      for (int xx = 0; xx < width; ++xx) {
+        const std::size_t i = std::size_t(y) * width + xx;
+        p[i] = F.x[i];
+        rz += r[i] * F.x[i];
+      }
+      rows[y] = rz;
+    }
+    double rz = row_sum(rows);
     for (int it = 1; it <= o.max_iterations; ++it) {
-      apply(p, Ap);
-      const double pAp = Dot(F, p, Ap, rows);
+      // (2) Ap and p·Ap.
+#pragma omp parallel for schedule(static) if (par)
+      for (int y = 0; y < height; ++y) {
+        double s = 0;
+        for (int xx = 0; xx < width; ++xx) {
+          const std::size_t i = std::size_t(y) * width + xx;
+          const double a = is_free[i] ? F.Apply(p, xx, y) : 0.0;
+          Ap[i] = a;
+          s += p[i] * a;
+        }
+        rows[y] = s;
+      }
+      const double pAp = row_sum(rows);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
-#pragma omp parallel for schedule(static) if (n >= kParallelCells)
-      for (std::int64_t i = 0; i < std::int64_t(n); ++i) {
-        x[i] += alpha * p[i];
-        r[i] -= alpha * Ap[i];
+      // (3) x, r, the V-cycle's right-hand side, r·r and r·z_old.
+#pragma omp parallel for schedule(static) if (par)
+      for (int y = 0; y < height; ++y) {
+        double rr = 0, rzo = 0;
+        for (int xx = 0; xx < width; ++xx) {
+          const std::size_t i = std::size_t(y) * width + xx;
+          x[i] += alpha * p[i];
+          const double ri = r[i] - alpha * Ap[i];
+          r[i] = ri;
+          F.b[i] = static_cast<float>(ri);
+          rr += ri * ri;
+          rzo += ri * F.x[i];
+        }
+        rows[y] = rr;
+        rows2[y] = rzo;
       }
       out.iterations = it;
-      rnorm = std::sqrt(Dot(F, r, r, rows));
+      rnorm = std::sqrt(row_sum(rows));
       if (rnorm <= goal) break;
       // Flexible (Polak–Ribière) β = r·(z_new − z_old) / (r_old·z_old): robust to the float
       // V-cycle's rounding, which makes the preconditioner very slightly non-constant.
-      const double r_zold = Dot(F, r, z, rows2);
-      precondition(r, z);
-      const double rz_new = Dot(F, r, z, rows);
+      const double r_zold = row_sum(rows2);
+      precondition();
+      // (4) r·z_new, then (1) p = z + βp.
+#pragma omp parallel for schedule(static) if (par)
+      for (int y = 0; y < height; ++y) {
+        double s = 0;
+        const std::size_t base = std::size_t(y) * width;
+        for (int xx = 0; xx < width; ++xx) s += r[base + xx] * F.x[base + xx];
+        rows3[y] = s;
+      }
+      const double rz_new = row_sum(rows3);
       const double beta = (rz_new - r_zold) / rz;
       rz = rz_new;
-#pragma omp parallel for schedule(static) if (n >= kParallelCells)
-      for (std::int64_t i = 0; i < std::int64_t(n); ++i) p[i] = z[i] + beta * p[i];
+#pragma omp parallel for schedule(static) if (par)
+      for (std::int64_t i = 0; i < std::int64_t(n); ++i) p[i] = F.x[i] + beta * p[i];
     }
   }
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;

@@ -11,8 +11,8 @@
 namespace st {
 
 struct GBufferRenderer::Impl {
-  std::unique_ptr<gl::Context> context;
-  gl::Program program;
+  gl::Context* context = nullptr;       // the process's shared context (gl/context.h)
+  const gl::Program* program = nullptr;  // compiled once per process
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei index_count = 0;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -26,7 +26,6 @@ struct GBufferRenderer::Impl {
     if (!context) return;
     context->MakeCurrent();
     fb = gl::Framebuffer();
-    program = gl::Program();
     if (ibo) glDeleteBuffers(1, &ibo);
     if (vbo) glDeleteBuffers(1, &vbo);
     if (vao) glDeleteVertexArrays(1, &vao);
@@ -41,12 +40,12 @@ Result<std::unique_ptr<GBufferRenderer>> GBufferRenderer::Create(
   assert(normals.size() == mesh.vertex_count() && k_smooth.size() == mesh.vertex_count());
   std::unique_ptr<GBufferRenderer> r(new GBufferRenderer);
   Impl& m = *r->impl_;
-  Result<std::unique_ptr<gl::Context>> ctx = gl::Context::Create();
+  Result<gl::Context*> ctx = gl::SharedContext();
   if (!ctx.ok()) return ctx.status();
-  m.context = std::move(*ctx);
-  Result<gl::Program> prog = gl::LinkEmbeddedProgram("gbuffer.vert", "gbuffer.frag");
+  m.context = *ctx;
+  Result<const gl::Program*> prog = gl::SharedEmbeddedProgram("gbuffer.vert", "gbuffer.frag");
   if (!prog.ok()) return prog.status();
-  m.program = std::move(*prog);
+  m.program = *prog;
 
   // Float vertex data relative to the bounds center: meshes in metres far from the origin
   // keep their sub-millimetre digits (mesh.h keeps double for the same reason).
@@ -126,9 +125,9 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
   shift.block<3, 1>(0, 3) = m.origin;
   const Eigen::Matrix4f view = (eye.view * shift).cast<float>();
   const Eigen::Matrix4f proj = eye.projection.cast<float>();
-  m.program.Use();
-  glUniformMatrix4fv(m.program.Uniform("u_view"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(m.program.Uniform("u_projection"), 1, GL_FALSE, proj.data());
+  m.program->Use();
+  glUniformMatrix4fv(m.program->Uniform("u_view"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(m.program->Uniform("u_projection"), 1, GL_FALSE, proj.data());
   glBindVertexArray(m.vao);
   glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
   if (Status s = gl::CheckGl("drawing the G-buffer"); !s.ok()) return s;

@@ -9,8 +9,10 @@
 // normal flip negates both principal curvatures, so K = k1·k2 keeps its sign).
 //
 // Geometry and camera do not change while the light is optimized (next stage), so render
-// once per keyframe and reuse the G-buffer; GBufferRenderer keeps the context, the compiled
-// program (~0.3 s of shader JIT on llvmpipe) and the uploaded mesh across keyframes.
+// once per keyframe and reuse the G-buffer; GBufferRenderer keeps the uploaded mesh across
+// keyframes, and the context and the compiled program (~0.3 s of context creation and shader
+// JIT on llvmpipe) are the process's shared ones (gl::SharedContext), created by the first
+// renderer and reused by every later one (the next batch input, verify, the benchmarks).
 // Output is byte-identical across runs and LP_NUM_THREADS values.
 
 #include <Eigen/Core>
@@ -26,7 +28,8 @@ namespace st {
 
 class GBufferRenderer {
  public:
-  // Creates a GL context, compiles the G-buffer shaders and uploads the mesh with one normal
+  // Gets the shared GL context and G-buffer program (creating them on first use) and uploads
+  // the mesh with one normal
   // and one K_smooth per vertex (sizes must equal mesh.vertex_count(); typically
   // CurvatureField::normal and ::K_smooth). Code::kProcessing when GL fails.
   static Result<std::unique_ptr<GBufferRenderer>> Create(const Mesh& mesh,

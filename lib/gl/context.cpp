@@ -2,7 +2,10 @@
 
 #include <GL/osmesa.h>
 
+#include <pthread.h>
+
 #include <cstdio>
+#include <mutex>
 
 #include "gl/gl.h"
 
@@ -58,6 +61,26 @@ Status Context::MakeCurrent() {
   if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), dummy_, GL_UNSIGNED_BYTE, 1, 1))
     return ProcessingError("OSMesaMakeCurrent failed");
   return Status::Ok();
+}
+
+namespace {
+std::mutex g_shared_mutex;
+Context* g_shared = nullptr;  // never destroyed: Mesa may be torn down before statics are
+void ForgetSharedAfterFork() { g_shared = nullptr; }  // leaks the parent's (unusable) one
+}  // namespace
+
+Result<Context*> SharedContext() {
+  std::lock_guard<std::mutex> lock(g_shared_mutex);
+  if (!g_shared) {
+    static std::once_flag fork_handler;
+    std::call_once(fork_handler, [] { pthread_atfork(nullptr, nullptr, &ForgetSharedAfterFork); });
+    Result<std::unique_ptr<Context>> c = Context::Create();
+    if (!c.ok()) return c.status();
+    g_shared = c->release();
+    return g_shared;
+  }
+  if (Status s = g_shared->MakeCurrent(); !s.ok()) return s;
+  return g_shared;
 }
 
 Status CheckGl(const char* what) {

@@ -32,6 +32,14 @@ class Context {
   std::string renderer_, version_;
 };
 
+// The process's one context, created (and made current) on first use and kept until exit:
+// llvmpipe's context creation and every shader compile are paid once per process, not per
+// keyframe or batch input. Made current on every call. A child process after fork() gets a
+// fresh one on first use (the parent's llvmpipe threads do not survive fork). Use it from
+// one thread at a time; GL state other than what a caller binds itself is not preserved
+// between users, so every user sets the state it needs.
+Result<Context*> SharedContext();
+
 // Drains glGetError; ProcessingError naming `what` and the GL error codes, if any.
 Status CheckGl(const char* what);
 

@@ -1,5 +1,10 @@
 #include "gl/program.h"
 
+#include <pthread.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "gl/gl.h"
@@ -124,6 +129,25 @@ Result<Program> LinkEmbeddedProgram(std::string_view vfile, std::string_view gfi
   const std::string name = std::string(vfile) + "+" + std::string(gfile) + "+" + std::string(ffile);
   if (vs.empty() || gs.empty() || fs.empty()) return Missing(name);
   return LinkProgram(vs, gs, fs, name);
+}
+
+Result<const Program*> SharedEmbeddedProgram(std::string_view vfile, std::string_view ffile) {
+  // Keyed by the file names; cleared in a child after fork like the context it belongs to.
+  static std::mutex mutex;
+  static std::map<std::string, std::unique_ptr<Program>>* cache = nullptr;
+  static std::once_flag fork_handler;
+  std::call_once(fork_handler, [] { pthread_atfork(nullptr, nullptr, [] { cache = nullptr; }); });
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!cache) cache = new std::map<std::string, std::unique_ptr<Program>>;  // kept until exit
+  const std::string key = std::string(vfile) + "+" + std::string(ffile);
+  auto it = cache->find(key);
+  if (it != cache->end()) return it->second.get();
+  Result<Program> p = LinkEmbeddedProgram(vfile, ffile);
+  if (!p.ok()) return p.status();
+  auto owned = std::make_unique<Program>(std::move(*p));
+  const Program* raw = owned.get();
+  (*cache)[key] = std::move(owned);
+  return raw;
 }
 
 Result<Program> LinkEmbeddedFeedbackProgram(std::string_view vertex_file,

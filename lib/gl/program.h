@@ -37,6 +37,12 @@ Result<Program> LinkEmbeddedProgram(std::string_view vertex_file, std::string_vi
 Result<Program> LinkEmbeddedProgram(std::string_view vertex_file, std::string_view geometry_file,
                                     std::string_view fragment_file);
 
+// The same programs, compiled and linked once per process in SharedContext() (which must be
+// current) and kept until exit; later calls return the cached program. Not owned by the
+// caller. The GL program object stays valid for the life of the shared context.
+Result<const Program*> SharedEmbeddedProgram(std::string_view vertex_file,
+                                             std::string_view fragment_file);
+
 // A vertex-only program whose outputs `varyings` are captured, interleaved in that order,
 // by transform feedback (draw with GL_RASTERIZER_DISCARD enabled). For per-vertex work
 // that several draws reuse.

@@ -12,7 +12,8 @@ Result<LoadedMesh> PrepareLoadedMesh(Mesh mesh, ReadInfo read_info, const std::s
   out.weld = WeldVertices(out.mesh, options.weld);
   for (const std::string& n : out.weld.notes) out.read_info.notes.push_back(n);
   out.welded_stats = out.weld.copies_joined ? ComputeMeshStats(out.mesh) : out.input_stats;
-  Status s = RepairMesh(out.mesh, name, options.repair, &out.repair);
+  // The stats of the mesh as repaired: a clean closed mesh skips to the outward check.
+  Status s = RepairMesh(out.mesh, name, options.repair, &out.repair, &out.welded_stats);
   if (!s.ok()) return s;
   return out;
 }

@@ -1,45 +1,33 @@
 // Mesh statistics for `inspect` (interfaces.md "inspect --json of a mesh"). Definitions
 // match the table in ../shared/assets/meshes/SOURCES.md, which a test checks.
+// Four independent serial parts run as OpenMP sections (the same numbers for any thread
+// count); every part is linear in the mesh size (mesh_topology.h).
 #include "mesh/mesh_stats.h"
 
 #include <algorithm>
-#include <map>
 
 #include "mesh/mesh_topology.h"
 
 namespace st {
+namespace {
 
 using detail::HalfEdge;
 
-MeshStats ComputeMeshStats(const Mesh& mesh) {
-  MeshStats s;
-  const std::size_t nv = mesh.positions.size();
-  s.vertices = nv;
-  s.triangles = mesh.triangles.size();
-  s.bbox = ComputeBounds(mesh);
-
-  std::vector<char> used(nv, 0);
+// Referenced vertices, degenerate and duplicate triangles.
+void CountTriangleDefects(const Mesh& mesh, std::vector<char>& used, MeshStats& s) {
+  used.assign(mesh.positions.size(), 0);
   for (const Tri& t : mesh.triangles)
     for (auto v : t) used[v] = 1;
   s.vertices_used = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
-  s.unreferenced_vertices = nv - s.vertices_used;
-
-  // Degenerate and duplicate triangles.
-  std::vector<Tri> sorted_corners;
-  sorted_corners.reserve(mesh.triangles.size());
-  for (const Tri& t : mesh.triangles) {
+  s.unreferenced_vertices = mesh.positions.size() - s.vertices_used;
+  for (const Tri& t : mesh.triangles)
     if (detail::IsDegenerate(mesh, t)) ++s.degenerate_triangles;
-    Tri c = t;
-    std::sort(c.begin(), c.end());
-    sorted_corners.push_back(c);
-  }
-  std::sort(sorted_corners.begin(), sorted_corners.end());
-  for (std::size_t i = 1; i < sorted_corners.size(); ++i)
-    if (sorted_corners[i] == sorted_corners[i - 1]) ++s.duplicate_triangles;
+  const std::vector<char> repeated = detail::RepeatedTriangles(mesh);
+  s.duplicate_triangles = static_cast<std::size_t>(std::count(repeated.begin(), repeated.end(), 1));
+}
 
-  // Edges.
-  const std::vector<HalfEdge> he = detail::SortedHalfEdges(mesh);
-  std::size_t edges = 0;
+// Boundary, non-manifold edges, orientation and boundary loops from the sorted half-edges.
+void CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshStats& s) {
   bool oriented = true;
   // Boundary half-edges, as directed edges a -> b, for loop counting.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
@@ -47,7 +35,6 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
     std::size_t j = i;
     while (j < he.size() && he[j].key == he[i].key) ++j;
     const std::size_t n = j - i;
-    ++edges;
     if (n == 1) {
       ++s.boundary_edges;
       const Tri& t = mesh.triangles[he[i].tri];
@@ -61,66 +48,73 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   }
   s.closed = s.boundary_edges == 0;
   s.oriented = oriented;
-
+  if (boundary.empty()) return;
   // Boundary loops: connected sets of boundary edges (linked through shared vertices).
   // Two holes that touch at a pinch vertex count as one loop, as in SOURCES.md's table.
-  {
-    detail::UnionFind buf(nv);
-    for (const auto& [a, b] : boundary) buf.Union(a, b);
-    std::vector<char> seen(nv, 0);
-    for (const auto& e : boundary) {
-      std::uint32_t r = buf.Find(e.first);
-      if (!seen[r]) {
-        seen[r] = 1;
-        ++s.boundary_loops;
-      }
+  const std::size_t nv = mesh.positions.size();
+  detail::UnionFind buf(nv);
+  for (const auto& [a, b] : boundary) buf.Union(a, b);
+  std::vector<char> seen(nv, 0);
+  for (const auto& e : boundary) {
+    std::uint32_t r = buf.Find(e.first);
+    if (!seen[r]) {
+      seen[r] = 1;
+      ++s.boundary_loops;
     }
   }
+}
 
-  // Non-manifold vertices: the vertex's triangles, linked through the edges they share at
-  // the vertex, form more than one fan.
+// Non-manifold vertices: the vertex's triangles, linked through the edges they share at the
+// vertex, form more than one fan.
+void CountNonmanifoldVertices(const Mesh& mesh, MeshStats& s) {
   const detail::VertexTriangles vt = detail::BuildVertexTriangles(mesh);
+  std::vector<std::uint32_t> parent;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+    if (detail::CountFans(mesh, vt, static_cast<std::uint32_t>(v), parent, pairs) > 1)
+      ++s.nonmanifold_vertices;
+}
+
+}  // namespace
+
+MeshStats ComputeMeshStats(const Mesh& mesh) {
+  MeshStats s;
+  const std::size_t nv = mesh.positions.size();
+  s.vertices = nv;
+  s.triangles = mesh.triangles.size();
+
+  std::vector<char> used;
+  std::vector<HalfEdge> he;
+  MeshStats edge_part, vertex_part;  // sections write disjoint records, merged below
+  detail::UnionFind uf(nv);          // components: triangles connected through a vertex
+  const bool parallel = mesh.triangles.size() >= 20000;
+#pragma omp parallel sections if (parallel)
   {
-    std::vector<std::uint32_t> parent;
-    for (std::size_t v = 0; v < nv; ++v) {
-      const std::uint32_t b = vt.offset[v], e = vt.offset[v + 1];
-      const std::uint32_t n = e - b;
-      if (n <= 1) continue;
-      parent.resize(n);
-      for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
-      auto find = [&](std::uint32_t a) {
-        while (parent[a] != a) a = parent[a] = parent[parent[a]];
-        return a;
-      };
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const Tri& ti = mesh.triangles[vt.tri[b + i]];
-        for (std::uint32_t j = i + 1; j < n; ++j) {
-          const Tri& tj = mesh.triangles[vt.tri[b + j]];
-          bool share = false;
-          for (auto x : ti) {
-            if (x == v) continue;
-            for (auto y : tj)
-              if (x == y) share = true;
-          }
-          if (share) {
-            std::uint32_t ri = find(i), rj = find(j);
-            if (ri != rj) parent[std::max(ri, rj)] = std::min(ri, rj);
-          }
-        }
-      }
-      std::uint32_t fans = 0;
-      for (std::uint32_t i = 0; i < n; ++i)
-        if (find(i) == i) ++fans;
-      if (fans > 1) ++s.nonmanifold_vertices;
+#pragma omp section
+    {
+      s.bbox = ComputeBounds(mesh);
+      CountTriangleDefects(mesh, used, s);
+    }
+#pragma omp section
+    {
+      he = detail::SortedHalfEdges(mesh);
+      CountEdges(mesh, he, edge_part);
+    }
+#pragma omp section
+    CountNonmanifoldVertices(mesh, vertex_part);
+#pragma omp section
+    for (const Tri& t : mesh.triangles) {
+      uf.Union(t[0], t[1]);
+      uf.Union(t[1], t[2]);
     }
   }
+  s.boundary_edges = edge_part.boundary_edges;
+  s.nonmanifold_edges = edge_part.nonmanifold_edges;
+  s.boundary_loops = edge_part.boundary_loops;
+  s.closed = edge_part.closed;
+  s.oriented = edge_part.oriented;
+  s.nonmanifold_vertices = vertex_part.nonmanifold_vertices;
 
-  // Components: triangles connected through a shared vertex.
-  detail::UnionFind uf(nv);
-  for (const Tri& t : mesh.triangles) {
-    uf.Union(t[0], t[1]);
-    uf.Union(t[1], t[2]);
-  }
   std::vector<std::uint32_t> comp_of(nv, UINT32_MAX);
   std::size_t ncomp = 0;
   for (std::size_t v = 0; v < nv; ++v) {
@@ -152,7 +146,6 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
     }
     if (integral) s.genus = g;
   }
-  (void)edges;
   return s;
 }
 

@@ -4,24 +4,142 @@
 
 namespace st::detail {
 
+namespace {
+
+// Stable sort of a small range (the buckets below hold a handful of entries); large ones
+// (a cone apex with thousands of triangles) go to std::stable_sort.
+template <class T, class Less>
+void SortBucket(T* b, T* e, Less less) {
+  if (e - b > 32) {
+    std::stable_sort(b, e, less);
+    return;
+  }
+  for (T* i = b + 1; i < e; ++i) {
+    T x = *i;
+    T* j = i;
+    for (; j > b && less(x, j[-1]); --j) *j = j[-1];
+    *j = x;
+  }
+}
+
+}  // namespace
+
+// Linear time: a counting sort of the half-edges by their lower vertex (stable, so each
+// bucket is in (tri, corner) order), then a stable sort of each small bucket by the upper
+// vertex. The result is the order of a full sort by (key, tri, corner).
 std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles) {
-  std::vector<HalfEdge> he;
-  he.reserve(triangles.size() * 3);
+  std::size_t nv = 0;  // buckets for every vertex index in use
+  for (const Tri& tr : triangles)
+    for (std::uint32_t v : tr) nv = std::max<std::size_t>(nv, std::size_t(v) + 1);
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (const Tri& tr : triangles)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
+      if (a != b) ++start[std::min(a, b) + 1];
+    }
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<HalfEdge> he(start[nv]);
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
   for (std::uint32_t t = 0; t < triangles.size(); ++t) {
     const Tri& tr = triangles[t];
     for (std::uint8_t k = 0; k < 3; ++k) {
-      std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
+      const std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
       if (a == b) continue;
-      std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      he.push_back({(std::uint64_t{lo} << 32) | hi, t, k, a == lo});
+      const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+      he[fill[lo]++] = {(std::uint64_t{lo} << 32) | hi, t, k, a == lo};
     }
   }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    if (x.key != y.key) return x.key < y.key;
-    if (x.tri != y.tri) return x.tri < y.tri;
-    return x.corner < y.corner;
-  });
+  for (std::size_t v = 0; v < nv; ++v)
+    SortBucket(he.data() + start[v], he.data() + start[v + 1],
+               [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
   return he;
+}
+
+// Same scheme on the sorted corner triples: bucket by the smallest corner in triangle
+// order, then a stable sort by the other two.
+std::vector<char> RepeatedTriangles(const Mesh& mesh) {
+  const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+  struct Entry {
+    std::uint64_t rest;  // (middle << 32) | largest corner
+    std::uint32_t tri;
+  };
+  auto sorted = [](Tri c) {
+    if (c[0] > c[1]) std::swap(c[0], c[1]);
+    if (c[1] > c[2]) std::swap(c[1], c[2]);
+    if (c[0] > c[1]) std::swap(c[0], c[1]);
+    return c;
+  };
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (const Tri& t : mesh.triangles) ++start[std::min({t[0], t[1], t[2]}) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<Entry> e(nt);
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const Tri c = sorted(mesh.triangles[t]);
+    e[fill[c[0]]++] = {(std::uint64_t{c[1]} << 32) | c[2], t};
+  }
+  std::vector<char> repeated(nt, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    Entry* b = e.data() + start[v];
+    Entry* end = e.data() + start[v + 1];
+    SortBucket(b, end, [](const Entry& x, const Entry& y) { return x.rest < y.rest; });
+    for (Entry* i = b + 1; i < end; ++i)
+      if (i->rest == i[-1].rest) repeated[i->tri] = 1;
+  }
+  return repeated;
+}
+
+std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t v,
+                      std::vector<std::uint32_t>& parent,
+                      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  const std::uint32_t b = vt.offset[v], n = vt.offset[v + 1] - b;
+  if (n <= 1) return n;
+  parent.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  // The usual interior vertex first: its triangles (v, x_i, y_i), wound alike, form one
+  // closed cycle y_i = x_next. Walk it; anything else takes the general path below.
+  pairs.clear();
+  bool simple = true;
+  for (std::uint32_t i = 0; i < n && simple; ++i) {
+    const Tri& t = mesh.triangles[vt.tri[b + i]];
+    const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    const std::uint32_t x = t[(k + 1) % 3], y = t[(k + 2) % 3];
+    if (x == v || y == v || x == y) simple = false;
+    pairs.emplace_back(x, y);
+  }
+  if (simple) {
+    std::uint32_t visited = 1, cur = pairs[0].second;
+    while (true) {
+      std::uint32_t j = 0;
+      while (j < n && pairs[j].first != cur) ++j;
+      if (j == n || j == 0 || visited == n) break;
+      ++visited;
+      cur = pairs[j].second;
+    }
+    // Closed after visiting all n (the loop left at j == 0 with every triangle seen once:
+    // a wrong x match would revisit and exceed n).
+    if (visited == n && cur == pairs[0].first) return 1;
+  }
+  // Two triangles of v are linked when they share another corner x (the edge v–x).
+  pairs.clear();
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t x : mesh.triangles[vt.tri[b + i]])
+      if (x != v) pairs.emplace_back(x, i);
+  SortBucket(pairs.data(), pairs.data() + pairs.size(),
+             [](const auto& p, const auto& q) { return p.first < q.first; });
+  std::size_t fans = n;
+  for (std::size_t k = 1; k < pairs.size(); ++k) {
+    if (pairs[k].first != pairs[k - 1].first) continue;
+    const std::uint32_t ri = find(pairs[k - 1].second), rj = find(pairs[k].second);
+    if (ri == rj) continue;
+    parent[std::max(ri, rj)] = std::min(ri, rj);
+    --fans;
+  }
+  return fans;
 }
 
 bool IsDegenerate(const Mesh& mesh, const Tri& t) {

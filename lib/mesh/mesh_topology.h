@@ -1,9 +1,10 @@
 #pragma once
 // Shared topology helpers of the mesh stage (statistics and repair): undirected edges with
-// the triangles that use them, found by sorting half-edges (no hash maps: deterministic and
-// cache-friendly for millions of triangles).
+// the triangles that use them, found by bucketing half-edges by vertex (no hash maps and no
+// global sort: linear time, deterministic and cache-friendly for millions of triangles).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "mesh/mesh.h"
@@ -46,5 +47,14 @@ struct VertexTriangles {
   std::vector<std::uint32_t> tri;
 };
 VertexTriangles BuildVertexTriangles(const Mesh& mesh);
+
+// Per triangle: 1 when an earlier triangle has the same corner set (a duplicate), else 0.
+std::vector<char> RepeatedTriangles(const Mesh& mesh);
+
+// Number of fans of vertex v: its triangles (vt) linked through the edges they share at v
+// (1 on a manifold vertex; 0 when unused). `parent` and `pairs` are scratch space.
+std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t v,
+                      std::vector<std::uint32_t>& parent,
+                      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs);
 
 }  // namespace st::detail

@@ -43,6 +43,84 @@ struct Cursor {
   }
 };
 
+// Fast paths for the two statements that make up nearly every byte of a large OBJ ("v x y z"
+// and "f a b c" with optional /vt/vn). Each returns false, having changed nothing, whenever
+// the line is anything but plain and valid; the general code below then reads the same line
+// and reports the problem. So messages and accepted inputs are the general code's alone.
+
+inline bool EndOfToken(const char* p, const char* end) { return p == end || IsSpace(*p); }
+
+inline const char* SkipBlank(const char* p, const char* end) {
+  while (p < end && IsSpace(*p)) ++p;
+  return p;
+}
+
+// "v x y z [...]" after the key: three finite numbers (whatever follows is ignored, as in
+// the general code).
+inline bool FastVertex(const char* p, const char* end, double xyz[3]) {
+  for (int k = 0; k < 3; ++k) {
+    p = SkipBlank(p, end);
+    if (p == end || *p == '+') return false;
+    auto [q, ec] = std::from_chars(p, end, xyz[k]);
+    if (ec != std::errc() || !EndOfToken(q, end) || !std::isfinite(xyz[k])) return false;
+    p = q;
+  }
+  return true;
+}
+
+// An optional-sign decimal integer of at most 18 digits (no overflow); false when none.
+inline bool FastInt(const char*& p, const char* end, long long* out) {
+  bool neg = false;
+  if (p < end && *p == '-') {
+    neg = true;
+    ++p;
+  }
+  const char* b = p;
+  long long v = 0;
+  while (p < end && static_cast<unsigned>(*p - '0') < 10 && p - b < 18) v = 10 * v + (*p++ - '0');
+  if (p == b || (p < end && static_cast<unsigned>(*p - '0') < 10)) return false;
+  *out = neg ? -v : v;
+  return true;
+}
+
+// Resolves a 1-based or negative (relative) OBJ index against `count` defined so far; false
+// when it is out of range. Returns the 0-based index in *out.
+inline bool Resolve(long long i, long long count, long long* out) {
+  if (i < 0) i = count + i + 1;
+  if (i < 1 || i > count) return false;
+  *out = i - 1;
+  return true;
+}
+
+// "f c1 c2 c3 ..." after the key, corners v, v/vt, v//vn or v/vt/vn: fills fv (0-based) and fn
+// (0-based, -1 when none).
+inline bool FastFace(const char* p, const char* end, long long nv, long long nt, long long nn,
+                     std::vector<long long>& fv, std::vector<long long>& fn) {
+  fv.clear();
+  fn.clear();
+  while (true) {
+    p = SkipBlank(p, end);
+    if (p == end) break;
+    long long v, t, n = 0;
+    if (!FastInt(p, end, &v) || !Resolve(v, nv, &v)) return false;
+    n = -1;
+    if (p < end && *p == '/') {
+      ++p;
+      if (p < end && *p != '/') {
+        if (!FastInt(p, end, &t) || !Resolve(t, nt, &t)) return false;
+      }
+      if (p < end && *p == '/') {
+        ++p;
+        if (!FastInt(p, end, &n) || !Resolve(n, nn, &n)) return false;
+      }
+    }
+    if (!EndOfToken(p, end)) return false;
+    fv.push_back(v);
+    fn.push_back(n);
+  }
+  return fv.size() >= 3;
+}
+
 }  // namespace
 
 Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
@@ -95,6 +173,25 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
     std::string_view key = c.Token();
     if (key.empty() || key[0] == '#') continue;
 
+    bool fast_face = false;
+    if (key == "v" && mesh.positions.size() < options.max_vertices) {
+      double xyz[3];
+      if (FastVertex(c.p, c.end, xyz)) {
+        mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+        continue;
+      }
+    } else if (key == "f") {
+      fast_face = FastFace(c.p, c.end, static_cast<long long>(mesh.positions.size()),
+                           static_cast<long long>(vt_count), static_cast<long long>(vn.size()),
+                           fv, fn);
+      if (fast_face && mesh.triangles.empty()) {
+        // Closed meshes have about twice as many triangles as vertices.
+        mesh.triangles.reserve(std::min<std::size_t>(2 * mesh.positions.size() + 16,
+                                                     options.max_faces));
+        mesh.triangle_source.reserve(mesh.triangles.capacity());
+      }
+    }
+
     if (key == "v") {
       if (mesh.positions.size() >= options.max_vertices) {
         return InvalidInput(Where(name, this_line) + "more than " +
@@ -139,9 +236,9 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
     } else if (key == "vt") {
       ++vt_count;
     } else if (key == "f") {
-      fv.clear();
-      fn.clear();
-      while (!c.AtEnd()) {
+      if (!fast_face) fv.clear();
+      if (!fast_face) fn.clear();
+      while (!fast_face && !c.AtEnd()) {
         std::string_view t = c.Token();
         // v, v/vt, v//vn, v/vt/vn
         size_t s1 = t.find('/');
@@ -214,6 +311,7 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
                                   static_cast<std::uint32_t>(fv[k]),
                                   static_cast<std::uint32_t>(fv[k + 1])});
         mesh.triangle_source.push_back(static_cast<std::uint32_t>(this_line));
+        if (!all_corners_have_normals) continue;  // file normals are dropped anyway
         for (size_t q : {size_t{0}, k, k + 1}) {
           corner_normal.push_back(fn[q]);
           if (fn[q] < 0) all_corners_have_normals = false;

@@ -20,8 +20,10 @@ using detail::HalfEdge;
 constexpr std::uint32_t kNone = UINT32_MAX;
 
 // For every triangle corner edge (3 per triangle), the (tri*3+corner) it is paired with,
-// or kNone when it is a boundary (or left unpaired on a non-manifold edge).
-std::vector<std::uint32_t> PairEdges(const Mesh& mesh) {
+// or kNone when it is a boundary (or left unpaired on a non-manifold edge). *nonmanifold
+// (when given) tells whether some edge has more than two triangles.
+std::vector<std::uint32_t> PairEdges(const Mesh& mesh, bool* nonmanifold = nullptr) {
+  if (nonmanifold) *nonmanifold = false;
   std::vector<std::uint32_t> mate(mesh.triangles.size() * 3, kNone);
   const std::vector<HalfEdge> he = detail::SortedHalfEdges(mesh);
   std::vector<char> taken;
@@ -34,6 +36,7 @@ std::vector<std::uint32_t> PairEdges(const Mesh& mesh) {
       mate[a] = b;
       mate[b] = a;
     } else if (n > 2) {
+      if (nonmanifold) *nonmanifold = true;
       // Pair greedily in triangle order, preferring a partner of opposite direction (a
       // consistently oriented sheet); the rest stay unpaired and are split apart below.
       taken.assign(n, 0);
@@ -111,10 +114,39 @@ std::size_t SplitFans(Mesh& mesh, const std::vector<std::uint32_t>& mate,
   return copies;
 }
 
+// A closed, oriented, manifold mesh without degenerate or duplicate triangles: steps (1)-(5)
+// change nothing and every component is consistently wound, so only (6)'s outward flip of
+// components with negative volume remains. Without non-manifold vertices, components through
+// shared vertices are the components through paired edges that (6) walks.
+std::size_t OrientCleanClosed(Mesh& mesh) {
+  detail::UnionFind uf(mesh.positions.size());
+  for (const Tri& t : mesh.triangles) {
+    uf.Union(t[0], t[1]);
+    uf.Union(t[1], t[2]);
+  }
+  std::vector<double> volume(mesh.positions.size(), 0.0);
+  for (const Tri& t : mesh.triangles)
+    volume[uf.Find(t[0])] +=
+        mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]]));
+  std::size_t flipped = 0;
+  for (Tri& t : mesh.triangles)
+    if (volume[uf.Find(t[0])] < 0) {
+      std::swap(t[1], t[2]);
+      ++flipped;
+    }
+  return flipped;
+}
+
+void ReportFlipped(RepairReport& r) {
+  if (r.triangles_flipped)
+    r.repairs.push_back("reoriented " + std::to_string(r.triangles_flipped) +
+                        " triangles (consistent winding, closed parts outward)");
+}
+
 }  // namespace
 
 Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& options,
-                  RepairReport* report) {
+                  RepairReport* report, const MeshStats* stats) {
   RepairReport local;
   RepairReport& r = report ? *report : local;
   r = RepairReport{};
@@ -122,7 +154,7 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
   std::iota(r.source_vertex.begin(), r.source_vertex.end(), 0u);
 
   if (options.strict) {
-    const MeshStats s = ComputeMeshStats(mesh);
+    const MeshStats s = stats ? *stats : ComputeMeshStats(mesh);
     std::vector<std::string> bad;
     if (s.degenerate_triangles) bad.push_back(std::to_string(s.degenerate_triangles) + " degenerate triangles");
     if (s.duplicate_triangles) bad.push_back(std::to_string(s.duplicate_triangles) + " duplicate triangles");
@@ -137,22 +169,24 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
     }
   }
 
+  if (stats && stats->closed && stats->oriented && stats->degenerate_triangles == 0 &&
+      stats->duplicate_triangles == 0 && stats->nonmanifold_edges == 0 &&
+      stats->nonmanifold_vertices == 0 && !mesh.triangles.empty()) {
+    r.triangles_flipped = OrientCleanClosed(mesh);
+    ReportFlipped(r);
+    return Status::Ok();
+  }
+
   // (1) and (2): degenerate and duplicate triangles, keeping the first of each corner set.
   {
-    std::vector<std::uint32_t> order(mesh.triangles.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::vector<Tri> key(mesh.triangles.size());
-    for (std::size_t t = 0; t < key.size(); ++t) {
-      key[t] = mesh.triangles[t];
-      std::sort(key[t].begin(), key[t].end());
-    }
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    const std::vector<char> repeated = detail::RepeatedTriangles(mesh);
     std::vector<char> drop(mesh.triangles.size(), 0);
-    for (std::size_t i = 1; i < order.size(); ++i)
-      if (key[order[i]] == key[order[i - 1]]) drop[order[i]] = 2;
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-      if (!drop[t] && detail::IsDegenerate(mesh, mesh.triangles[t])) drop[t] = 1;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      if (repeated[t])
+        drop[t] = 2;
+      else if (detail::IsDegenerate(mesh, mesh.triangles[t]))
+        drop[t] = 1;
+    }
     std::size_t w = 0;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       if (drop[t] == 1) ++r.degenerate_removed;
@@ -181,9 +215,18 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
   // paired two on such an edge gets its own three vertex copies (rare; always manifold).
   std::vector<std::uint32_t> mate;
   std::size_t fan_copies = 0, detached = 0;
+  bool mate_current = false;
   for (int round = 0; round < 6; ++round) {
-    mate = PairEdges(mesh);
+    bool nonmanifold_edges = false;
+    mate = PairEdges(mesh, &nonmanifold_edges);
     fan_copies += SplitFans(mesh, mate, r.source_vertex);
+    if (!nonmanifold_edges) {
+      // Splitting fans only renames the vertices of whole fans: edges never merge and mated
+      // triangles stay together, so no edge gains a third triangle and `mate` still
+      // describes the mesh (the usual case: one pairing for the whole repair).
+      mate_current = true;
+      break;
+    }
     const std::vector<HalfEdge> he = detail::SortedHalfEdges(mesh);
     std::vector<char> detach(mesh.triangles.size(), 0);
     bool any = false;
@@ -235,7 +278,7 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
   // flipped. Closed components with negative volume are then turned inside out, so that
   // normals point outward (curvature signs depend on it).
   {
-    mate = PairEdges(mesh);
+    if (!mate_current) mate = PairEdges(mesh);
     const std::size_t nt = mesh.triangles.size();
     std::vector<std::uint32_t> comp(nt, kNone);
     std::vector<char> flip(nt, 0);
@@ -292,9 +335,7 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
       ++ncomp;
     }
     r.triangles_flipped = flipped;
-    if (flipped)
-      r.repairs.push_back("reoriented " + std::to_string(flipped) +
-                          " triangles (consistent winding, closed parts outward)");
+    ReportFlipped(r);
     if (inconsistent)
       r.repairs.push_back("warning: a component is not orientable; its winding was left mixed");
   }

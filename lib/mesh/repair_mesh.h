@@ -10,6 +10,7 @@
 
 #include "core/status.h"
 #include "mesh/mesh.h"
+#include "mesh/mesh_stats.h"
 
 namespace st {
 
@@ -28,8 +29,11 @@ struct RepairReport {
   std::vector<std::uint32_t> source_vertex;
 };
 
-// Repairs `mesh` in place. `name` is used in messages.
+// Repairs `mesh` in place. `name` is used in messages. `stats`, when given, must be
+// ComputeMeshStats(mesh) of the mesh as passed: a mesh it shows clean (closed, oriented, no
+// degenerate, duplicate or non-manifold elements) then skips straight to the outward check
+// of its components (same result, a fraction of the time; LoadMesh does this).
 Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& options,
-                  RepairReport* report);
+                  RepairReport* report, const MeshStats* stats = nullptr);
 
 }  // namespace st

@@ -50,6 +50,35 @@ TEST(Repair, FlippedTriangleIsReoriented) {
   EXPECT_EQ(m.triangles, test::Icosphere(1, 2).triangles);
 }
 
+// The clean-mesh shortcut (stats given, as LoadMesh does) must give what the full repair
+// gives: two spheres, one inside out, and a clean one.
+TEST(Repair, StatsShortcutEqualsFullRepair) {
+  Mesh m = test::Icosphere(1, 2);
+  Mesh other = test::Icosphere(0.5, 1);
+  const auto base = static_cast<std::uint32_t>(m.positions.size());
+  for (const auto& p : other.positions) m.positions.push_back(p + Eigen::Vector3d(3, 0, 0));
+  for (Tri t : other.triangles) {
+    std::swap(t[1], t[2]);
+    for (auto& c : t) c += base;
+    m.triangles.push_back(t);
+    m.triangle_source.push_back(0);
+  }
+  m.triangle_source.resize(m.triangles.size(), 0);
+  for (const Mesh& input : {m, test::Icosphere(1, 3)}) {
+    Mesh full = input, quick = input;
+    RepairReport rf, rq;
+    const MeshStats stats = ComputeMeshStats(input);
+    ASSERT_TRUE(stats.closed && stats.oriented);
+    ASSERT_TRUE(RepairMesh(full, "full", {}, &rf).ok());
+    ASSERT_TRUE(RepairMesh(quick, "quick", {}, &rq, &stats).ok());
+    EXPECT_EQ(quick.triangles, full.triangles);
+    EXPECT_EQ(rq.repairs, rf.repairs);
+    EXPECT_EQ(rq.triangles_flipped, rf.triangles_flipped);
+    EXPECT_EQ(rq.source_vertex, rf.source_vertex);
+  }
+  EXPECT_GT(ComputeMeshStats(m).triangles, 0u);
+}
+
 TEST(Repair, InsideOutClosedMeshIsTurnedOutward) {
   Mesh m = test::Icosphere(1, 1);
   for (auto& t : m.triangles) std::swap(t[1], t[2]);
