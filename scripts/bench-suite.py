@@ -228,6 +228,12 @@ class Suite:
     def mesh_path(self, mesh):
         if mesh == "dented-sphere":
             return os.path.join(self.tmp, "dented-sphere.obj")
+        if mesh == BUDGET_MESH:
+            path = os.path.join(self.tmp, BUDGET_MESH)
+            if not os.path.exists(path):
+                subprocess.check_call([sys.executable, os.path.join(HERE, "make-large-mesh.py"),
+                                       os.path.join(self.args.meshes, "spot.obj"), "2", path])
+            return path
         return os.path.join(self.args.meshes, mesh)
 
     @staticmethod
@@ -237,8 +243,8 @@ class Suite:
                                         "" if draco else " no-draco")
         return re.sub(r"\s+", " ", key)
 
-    def bake(self, mesh, extra=(), solver="ceres", objective=None, runs=1, draco=True):
-        key = self.key(mesh, extra, solver, objective, draco)
+    def bake(self, mesh, extra=(), solver="ceres", objective=None, runs=1, draco=True, exe=None):
+        key = self.key(mesh, extra, solver, objective, draco) + (" exe=" + exe if exe else "")
         if key in self.bakes:
             return self.bakes[key]
         if self.dry:  # formatting only: what has not run yet is "pending"
@@ -246,7 +252,7 @@ class Suite:
                     "draco": draco, "pending": True, "runs": []}
         stem = re.sub(r"[^A-Za-z0-9]+", "_", key)
         glb, drc, rep = (os.path.join(self.tmp, stem + e) for e in (".glb", ".drc", ".json"))
-        cmd = [self.exe, "bake", self.mesh_path(mesh), "-o", glb, "--report", rep, "--size",
+        cmd = [exe or self.exe, "bake", self.mesh_path(mesh), "-o", glb, "--report", rep, "--size",
                self.args.size, "--solver", solver, "-q"] + list(extra)
         if draco:
             cmd += ["--drc", drc]
@@ -262,6 +268,7 @@ class Suite:
                "runs": []}
         log("bake %s (%d run%s)" % (key, runs, "s" if runs > 1 else ""))
         for _ in range(runs):
+            load = os.getloadavg()[0]
             rc, wall, cpu, err = run_timed(cmd, timeout=self.args.timeout)
             if rc != 0:
                 rec["error"] = "exit %d: %s" % (rc, err.strip().splitlines()[-1] if err.strip() else "")
@@ -269,7 +276,8 @@ class Suite:
                 log("  failed: " + rec["error"])
                 break
             report = json.load(open(rep))["inputs"][0]
-            rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {})})
+            rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
+                                "load_1min": load})
             if "report" not in rec:
                 rec["report"] = report
                 rec["glb_bytes"] = os.path.getsize(glb)
@@ -508,6 +516,84 @@ def table4(suite, meshes):
         data.append({"mesh": mesh, "obj_bytes": obj, "glb_draco_bytes": g, "glb_uncompressed_bytes": n,
                      "drc_bytes": r})
     return rows, data
+
+
+# Issue 20's bake budget: the default bake of a 13 MB, 369k-triangle OBJ (spot.obj after two
+# Loop steps, written by scripts/make-large-mesh.py: the issue's armadillo class) at 1024²
+# with 2 threads. (report timings key, stage, issue 20's "before" on an idle machine, target).
+BUDGET_MESH = "spot-loop2.obj"
+BUDGET_STAGES = [
+    ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB"),
+    ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s"),
+    ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, ""),
+    ("segments", "segments", 0.06, None, ""),
+    ("light", "light", 0.13, None, ""),
+    ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, ""),
+    ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k"),
+    ("depth", "depth metrics (3 harmonic solves)", 0.29, None, "harmonic ≤ 50 ms each"),
+    ("lines", "lines", 0.05, None, ""),
+    ("encode", "Draco encode (.glb + .drc)", 2.19, 0.40, "≤ 5% larger than today's default"),
+    ("total", "total (report)", 8.15, 1.70, "< 1.7 s wall, 2 threads"),
+]
+
+
+def budget_bakes(suite, runs):
+    extra = ["--threads", "2"]
+    rec = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs)
+    base = None
+    if suite.args.baseline_exe:
+        base = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs,
+                          exe=os.path.abspath(suite.args.baseline_exe))
+    return rec, base
+
+
+def table_budget(suite, runs):
+    rec, base = budget_bakes(suite, runs)
+    rows = ["| stage | before: issue 20 (idle) | before: this run (baseline binary) | after: this run | share of after | target | note |",
+            "|---|---|---|---|---|---|---|"]
+    data = []
+
+    def cell(r, key):
+        if not r or not r.get("timings_s") or key not in r["timings_s"]:
+            return None
+        return r["timings_s"][key]["median"]
+
+    total_after = cell(rec, "total")
+    for key, label, before, target, note in BUDGET_STAGES:
+        a, b = cell(rec, key), cell(base, key)
+        share = "%.0f%%" % (100 * a / total_after) if a is not None and total_after and key != "total" else ""
+        f = lambda v: "—" if v is None else "%.3f s" % v  # noqa: E731
+        met = "" if a is None or target is None else (" (met)" if a <= target else " (missed ×%.1f)" % (a / target))
+        rows.append("| %s | %s | %s | %s | %s | %s%s | %s |" % (label, f(before), f(b), f(a), share, f(target), met, note))
+        data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": a, "target_s": target})
+    for name, r in (("baseline", base), ("after", rec)):
+        if r and r.get("runs"):
+            rows.append("| process: wall / CPU (%s) | | %s | %s | | | load %.1f at start |" % (
+                name, "%.2f / %.2f s" % (r["wall_s"]["median"], r["cpu_s"]["median"]) if name == "baseline" else "",
+                "%.2f / %.2f s" % (r["wall_s"]["median"], r["cpu_s"]["median"]) if name == "after" else "",
+                statistics.median(x["load_1min"] for x in r["runs"] if "load_1min" in x) if any("load_1min" in x for x in r["runs"]) else float("nan")))
+            data.append({"stage": "process_" + name, "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                         "glb_bytes": r.get("glb_bytes"), "drc_bytes": r.get("drc_bytes")})
+    return rows, data
+
+
+def first_use(args, tmp):
+    """Fresh clone → first .glb: clone the checkout, build only the main job's target without
+    ccache, run the main job's inspect + bake. Seconds, or None when something failed."""
+    src = os.path.join(tmp, "fresh-clone")
+    t0 = time.perf_counter()
+    try:
+        subprocess.check_call(["git", "clone", "-q", "--no-hardlinks", ROOT, src])
+        env = dict(os.environ, CCACHE="0", TARGETS="stereotoon", JOBS=str(args.jobs), BUILD_DIR="build")
+        subprocess.check_call(["bash", "scripts/build.sh"], cwd=src, env=env, stdout=subprocess.DEVNULL)
+        exe = os.path.join(src, "build", "tools", "stereotoon")
+        subprocess.check_call([exe, "bake", os.path.join(src, "assets", "spot.obj"), "--views",
+                               os.path.join(src, "assets", "spot_views.json"), "-o",
+                               os.path.join(tmp, "first.glb"), "-q"])
+    except (subprocess.CalledProcessError, OSError) as e:
+        log("first use failed: %s" % e)
+        return None
+    return time.perf_counter() - t0
 
 
 def gb(results, prog, name):
@@ -924,6 +1010,7 @@ def write_outputs(suite, st):
                    and (r["mesh"], tuple(r["args"])) in (("spot.obj", ()), ("stanford-dragon-res2.obj", ()),
                                                          ("spot.obj", ("--subdivide", "2")), ("knot1.obj", ()))]
     t3_rows, t3_data = table3(suite, st["gres"], st["render"], stage_bakes)
+    tb_rows, tb_data = table_budget(suite, args.runs)
     suite.dry = False
 
     images = {}
@@ -961,6 +1048,7 @@ def write_outputs(suite, st):
                        "objective_depth_available": st["depth_ok"], "suite_seconds": elapsed,
                        "build_seconds": st.get("build_seconds")},
            "partial": partial,
+           "table_budget": tb_data, "first_use_s": st.get("first_use_s"),
            "table1_thesis": t1_data, "table2_quality": t2_data, "table3_stages": t3_data,
            "table4_sizes": t4_data, "convergence": traces, "google_benchmark": st["gres"],
            "render_cli": st["render"],
@@ -1002,6 +1090,19 @@ def write_outputs(suite, st):
            "segmentation, light, offsets, depth metrics ×3, lines, encode, write) unless the row says",
            "otherwise; CPU is user + system time of the process (both threads). Under load the wall",
            "times grow and the CPU times stay nearly put.", ""]
+    md += ["### Bake budget (issue 20)", "",
+           "The default bake (`--objective depth`, 1024², `--threads 2`, .glb + .drc) of `spot.obj` after",
+           "two Loop steps written as a 13.4 MB OBJ by `scripts/make-large-mesh.py` (184,498 vertices,",
+           "368,992 triangles: the issue's 13 MB armadillo class), stage times from the bake report",
+           "(wall, per stage). \"before: issue 20\" is the issue's idle-machine measurement; \"before: this",
+           "run\" is the pre-session binary (`--baseline-exe`) timed beside the current one in the same run.",
+           "**This machine is shared**: under load the wall times grow for both columns alike; compare the",
+           "two \"this run\" columns with each other, and the process CPU times.", ""] + tb_rows + [""]
+    if st.get("first_use_s"):
+        md += ["Fresh clone → first .glb (`git clone`, `scripts/build.sh` with `TARGETS=stereotoon`, no",
+               "ccache, 2 jobs, then the main job's bake): %.0f s (%.1f min), install time excluded; before:" % (
+                   st["first_use_s"], st["first_use_s"] / 60),
+               "9 min 24 s (issue 20, all targets built). Load average at the end: %.1f." % os.getloadavg()[0], ""]
     md += ["### Table 1: the thesis' Table 5.1 next to ours", "",
            "The thesis' figures: its Table 5.1 (GPU, its own renderer, 64 solver iterations with a re-render",
            "each). Ours: 2-core CPU, OSMesa llvmpipe, the pixels rendered once and re-evaluated on the CPU.",
@@ -1096,6 +1197,11 @@ def main():
     ap.add_argument("--timeout", type=float, default=300, help="seconds per CLI run before it counts as failed")
     ap.add_argument("--meshes", default=os.environ.get("STEREOTOON_SHARED_MESHES",
                                                        os.path.join(ROOT, "..", "shared", "assets", "meshes")))
+    ap.add_argument("--baseline-exe", metavar="STEREOTOON", help="an older binary to time side by side in the "
+                    "bake budget table (issue 20: the lead's pre-session build)")
+    ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use)")
+    ap.add_argument("--first-use", action="store_true", help="also time fresh clone → first .glb (clones, "
+                    "builds the stereotoon target without ccache: minutes)")
     ap.add_argument("--self-test", action="store_true", help="check this script's own parts (no binaries run)")
     ap.add_argument("--from-json", metavar="JSON", help="run nothing: rewrite benchmarks.md and the plots in "
                     "--out-dir (default docs/) from a benchmarks.json an earlier run wrote")
@@ -1144,7 +1250,13 @@ def main():
             if not args.no_gbench:
                 st["gres"] = suite.gbench(args.quick)
 
+        def budget():
+            st["budget"] = table_budget(suite, args.runs)
+            if args.first_use:
+                st["first_use_s"] = first_use(args, tmp)
+
         phases = [
+            ("Bake budget", budget),
             ("Table 1", lambda: table1(suite, args.runs, st["thesis_rows"])),
             ("Table 2", lambda: table2(suite, st["meshes"], args.runs, st["depth_ok"])),
             ("Table 4", lambda: table4(suite, st["meshes"])),
@@ -1152,6 +1264,8 @@ def main():
             ("render CLI", render),
             ("Google Benchmark programs", gbench),
         ]
+        if args.budget_only:
+            phases = phases[:1]
         st["pending"] = [p[0] for p in phases]
         for name, run in phases:
             log("phase: " + name)

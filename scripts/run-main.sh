@@ -4,5 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+# Only what the main job runs (the stereotoon target: no tests, benchmarks or CGAL cross-check;
+# command 2, scripts/test.sh, builds those): 73 of the 146 compile steps, and not the slowest.
+TARGETS=${TARGETS:-stereotoon} bash scripts/build.sh
 bash scripts/main-job.sh "$PWD/${BUILD_DIR:-build}/tools/stereotoon" "${OUT_DIR:-out}"

@@ -3,7 +3,9 @@
 // chunk padded with zeros, both to 4 bytes); KHR_draco_mesh_compression for the mesh.
 #include "bake/write_baked.h"
 
+#include <draco/core/encoder_buffer.h>
 #include <draco/mesh/mesh.h>
+#include <draco/metadata/metadata_encoder.h>
 
 #include <algorithm>
 #include <cmath>
@@ -187,23 +189,25 @@ ordered_json QuantizationJson(const std::vector<AttributeRef>& attrs) {
 
 }  // namespace
 
-Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& in, const BakeWriteOptions& o) {
-  Prepared prep;
-  if (Status s = Prepare(in, prep, o); !s.ok()) return s;
-  const BakedAsset& a = *prep.a;
-  const std::vector<AttributeRef> attrs = ListAttributes(a, o);
+namespace {
 
+// The .glb around an already encoded Draco stream of `a` (`build`/`drc_in` from
+// BuildDracoMesh/EncodeDracoMesh; both unused with o.draco false).
+Result<std::vector<std::uint8_t>> GlbAroundStream(const BakedAsset& a,
+                                              const std::vector<AttributeRef>& attrs,
+                                              const DracoBuild* build_in,
+                                              const std::vector<std::uint8_t>* drc_in,
+                                              const BakeWriteOptions& o) {
   Bin bin;
   ordered_json meshes = ordered_json::array();
   ordered_json nodes = ordered_json::array();
   ordered_json prim = {{"attributes", ordered_json::object()}};
   std::size_t mesh_bytes = 0;
   if (o.draco) {
-    std::vector<std::uint8_t> drc;
     std::unique_ptr<draco::Mesh> decoded;
     try {
-      const DracoBuild build = BuildDracoMesh(a, attrs);
-      drc = EncodeDracoMesh(build, attrs, o);
+      const DracoBuild& build = *build_in;
+      const std::vector<std::uint8_t>& drc = *drc_in;
       // Accessor counts and POSITION min/max must describe the decoded data (the decoder may
       // renumber and, on non-manifold input, split points): decode our own output once.
       decoded = DecodeDracoMesh(drc.data(), drc.size());
@@ -303,6 +307,114 @@ Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& in, const BakeWrit
   return AssembleGlb(gltf.dump(), std::move(bin.bytes));
 }
 
+// Geometry metadata of the .drc (docs/format.md ".drc"): one JSON string with the keyframe
+// records, each line kind's points as a double array (x, y, z per point), and the attribute
+// names BuildDracoMesh gave (AddMetadata replaces the mesh's whole metadata object).
+std::unique_ptr<draco::GeometryMetadata> DrcMetadata(const BakedAsset& a,
+                                                     const std::vector<AttributeRef>& attrs,
+                                                     const DracoBuild& build) {
+  auto gm = std::make_unique<draco::GeometryMetadata>();
+  ordered_json keyframes = ordered_json::array();
+  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+    ordered_json kj = KeyframeJson(a, k);
+    ordered_json lines = ordered_json::object();
+    for (int kind = 0; kind < 3; ++kind) {
+      const BakedPolylines& p = LineKind(a.keyframes[k], kind);
+      if (p.empty()) {
+        lines[LineKindName(kind)] = nullptr;
+        continue;
+      }
+      const std::string entry =
+          "stereotoon_keyframe_" + std::to_string(k) + "_" + LineKindName(kind);
+      std::vector<double> xyz;
+      xyz.reserve(p.points.size() * 3);
+      for (const Eigen::Vector3f& q : p.points)
+        for (int c = 0; c < 3; ++c) xyz.push_back(q[c]);
+      gm->AddEntryDoubleArray(entry, xyz);
+      lines[LineKindName(kind)] = {{"metadata", entry}, {"offsets", OffsetsJson(p)}};
+    }
+    kj["lines"] = std::move(lines);
+    keyframes.push_back(std::move(kj));
+  }
+  ordered_json root = {{"format_version", a.format_version},
+                       {"tool_version", a.tool_version},
+                       {"quantization_bits", QuantizationJson(attrs)},
+                       {"keyframes", std::move(keyframes)}};
+  gm->AddEntryString("stereotoon", root.dump());
+  for (std::size_t i = 0; i < attrs.size(); ++i) {
+    auto md = std::make_unique<draco::AttributeMetadata>();
+    md->AddEntryString("name", attrs[i].name);
+    md->set_att_unique_id(build.unique_ids[i]);
+    gm->AddAttributeMetadata(std::move(md));
+  }
+  return gm;
+}
+
+// The Draco bitstream (2.2) is an 11-byte header ("DRACO", version, geometry type, method,
+// flags), then the metadata section when the flags say so, then the geometry, which does not
+// depend on the metadata. So the .drc is the .glb's stream with its metadata section (the
+// attribute names only) replaced by the full one: one encode for both files. Empty when the
+// stream does not start the way that needs (the caller then encodes again).
+std::vector<std::uint8_t> SpliceMetadata(const std::vector<std::uint8_t>& stream,
+                                         const draco::GeometryMetadata& in_stream,
+                                         const draco::GeometryMetadata& wanted) {
+  constexpr std::size_t kHeader = 11;
+  draco::EncoderBuffer old_md, new_md;
+  draco::MetadataEncoder enc;
+  if (!enc.EncodeGeometryMetadata(&old_md, &in_stream) ||
+      !enc.EncodeGeometryMetadata(&new_md, &wanted))
+    return {};
+  if (stream.size() < kHeader + old_md.size() || std::memcmp(stream.data(), "DRACO", 5) != 0 ||
+      std::memcmp(stream.data() + kHeader, old_md.data(), old_md.size()) != 0)
+    return {};
+  std::vector<std::uint8_t> out(stream.begin(), stream.begin() + kHeader);
+  out.insert(out.end(), new_md.data(), new_md.data() + new_md.size());
+  out.insert(out.end(), stream.begin() + kHeader + old_md.size(), stream.end());
+  return out;
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& in, const BakeWriteOptions& o) {
+  Result<BakedFiles> f = EncodeBakedFiles(in, o, false);
+  if (!f.ok()) return f.status();
+  return std::move(f->glb);
+}
+
+Result<BakedFiles> EncodeBakedFiles(const BakedAsset& in, const BakeWriteOptions& o,
+                                    bool with_drc) {
+  Prepared prep;
+  if (Status s = Prepare(in, prep, o); !s.ok()) return s;
+  const BakedAsset& a = *prep.a;
+  const std::vector<AttributeRef> attrs = ListAttributes(a, o);
+  BakedFiles files;
+  DracoBuild build;
+  std::vector<std::uint8_t> stream;
+  if (o.draco || with_drc) {
+    try {
+      build = BuildDracoMesh(a, attrs);
+      stream = EncodeDracoMesh(build, attrs, o);
+    } catch (const std::exception& e) {
+      return ProcessingError(std::string("encoding the mesh with Draco failed: ") + e.what());
+    }
+  }
+  Result<std::vector<std::uint8_t>> glb = GlbAroundStream(a, attrs, &build, &stream, o);
+  if (!glb.ok()) return glb.status();
+  files.glb = std::move(*glb);
+  if (!with_drc) return files;
+  try {
+    std::unique_ptr<draco::GeometryMetadata> gm = DrcMetadata(a, attrs, build);
+    files.drc = SpliceMetadata(stream, *build.mesh->GetMetadata(), *gm);
+    if (files.drc.empty()) {  // not the layout SpliceMetadata knows: encode again
+      build.mesh->AddMetadata(std::move(gm));
+      files.drc = EncodeDracoMesh(build, attrs, o);
+    }
+  } catch (const std::exception& e) {
+    return ProcessingError(std::string("encoding the .drc with Draco failed: ") + e.what());
+  }
+  return files;
+}
+
 Result<std::vector<std::uint8_t>> EncodeDrc(const BakedAsset& in, const BakeWriteOptions& o) {
   Prepared prep;
   if (Status s = Prepare(in, prep, o); !s.ok()) return s;
@@ -310,45 +422,7 @@ Result<std::vector<std::uint8_t>> EncodeDrc(const BakedAsset& in, const BakeWrit
   const std::vector<AttributeRef> attrs = ListAttributes(a, o);
   try {
     DracoBuild build = BuildDracoMesh(a, attrs);
-    // Geometry metadata (docs/format.md ".drc"): one JSON string with the keyframe records,
-    // each line kind's points as a double array (x, y, z per point).
-    auto gm = std::make_unique<draco::GeometryMetadata>();
-    ordered_json keyframes = ordered_json::array();
-    for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
-      ordered_json kj = KeyframeJson(a, k);
-      ordered_json lines = ordered_json::object();
-      for (int kind = 0; kind < 3; ++kind) {
-        const BakedPolylines& p = LineKind(a.keyframes[k], kind);
-        if (p.empty()) {
-          lines[LineKindName(kind)] = nullptr;
-          continue;
-        }
-        const std::string entry =
-            "stereotoon_keyframe_" + std::to_string(k) + "_" + LineKindName(kind);
-        std::vector<double> xyz;
-        xyz.reserve(p.points.size() * 3);
-        for (const Eigen::Vector3f& q : p.points)
-          for (int c = 0; c < 3; ++c) xyz.push_back(q[c]);
-        gm->AddEntryDoubleArray(entry, xyz);
-        lines[LineKindName(kind)] = {{"metadata", entry}, {"offsets", OffsetsJson(p)}};
-      }
-      kj["lines"] = std::move(lines);
-      keyframes.push_back(std::move(kj));
-    }
-    ordered_json root = {{"format_version", a.format_version},
-                         {"tool_version", a.tool_version},
-                         {"quantization_bits", QuantizationJson(attrs)},
-                         {"keyframes", std::move(keyframes)}};
-    gm->AddEntryString("stereotoon", root.dump());
-    // Keep the attribute metadata BuildDracoMesh added: move it into the new geometry
-    // metadata by rebuilding (AddMetadata replaces the whole object).
-    for (std::size_t i = 0; i < attrs.size(); ++i) {
-      auto md = std::make_unique<draco::AttributeMetadata>();
-      md->AddEntryString("name", attrs[i].name);
-      md->set_att_unique_id(build.unique_ids[i]);
-      gm->AddAttributeMetadata(std::move(md));
-    }
-    build.mesh->AddMetadata(std::move(gm));
+    build.mesh->AddMetadata(DrcMetadata(a, attrs, build));
     return EncodeDracoMesh(build, attrs, o);
   } catch (const std::exception& e) {
     return ProcessingError(std::string("encoding the .drc with Draco failed: ") + e.what());

@@ -74,4 +74,13 @@ Result<std::vector<std::uint8_t>> EncodeGlb(const BakedAsset& asset,
 Result<std::vector<std::uint8_t>> EncodeDrc(const BakedAsset& asset,
                                             const BakeWriteOptions& options = {});
 
+// Both files from one Draco encode (the .drc is the .glb's Draco stream with the .drc's
+// metadata section; byte-identical to EncodeGlb and EncodeDrc, tested): what `bake` calls.
+// drc is empty unless with_drc.
+struct BakedFiles {
+  std::vector<std::uint8_t> glb, drc;
+};
+Result<BakedFiles> EncodeBakedFiles(const BakedAsset& asset, const BakeWriteOptions& options,
+                                    bool with_drc);
+
 }  // namespace st

@@ -149,6 +149,26 @@ TEST_F(BakeFormat, DracoGlbRoundTripWithinTolerance) {
   ExpectSameKeyframes(asset_, *back);
 }
 
+// `bake` encodes once for both files (the .drc is the .glb's Draco stream with the .drc's
+// metadata spliced in): the bytes must be those of the two separate encoders.
+TEST_F(BakeFormat, OneEncodeGivesTheSeparateFilesBytes) {
+  for (bool draco : {true, false}) {
+    BakeWriteOptions o;
+    o.draco = draco;
+    auto both = EncodeBakedFiles(asset_, o, true);
+    ASSERT_TRUE(both.ok()) << both.status().message();
+    auto glb = EncodeGlb(asset_, o);
+    auto drc = EncodeDrc(asset_, o);
+    ASSERT_TRUE(glb.ok() && drc.ok());
+    EXPECT_EQ(both->glb, *glb) << "draco " << draco;
+    EXPECT_EQ(both->drc, *drc) << "draco " << draco;
+    auto only = EncodeBakedFiles(asset_, o, false);
+    ASSERT_TRUE(only.ok());
+    EXPECT_EQ(only->glb, *glb);
+    EXPECT_TRUE(only->drc.empty());
+  }
+}
+
 TEST_F(BakeFormat, DrcRoundTripWithinTolerance) {
   BakeWriteOptions o;
   auto drc = EncodeDrc(asset_, o);
