@@ -10,6 +10,7 @@ namespace {
 // (a cone apex with thousands of triangles) go to std::stable_sort.
 template <class T, class Less>
 void SortBucket(T* b, T* e, Less less) {
+  if (e - b < 2) return;  // also keeps `b + 1` off a null pointer when there are no entries
   if (e - b > 32) {
     std::stable_sort(b, e, less);
     return;
