@@ -36,13 +36,17 @@ TEST(MainJob, RunsOnDefaultAsset) {
                         "spot_sbs.png", "spot_before.png", "spot_after.png", "spot_t05.png",
                         "spot_verify.json"})
     EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
-  // The report follows interfaces.md and the light improved the segments' ratios.
+  // The report follows interfaces.md and what the bake shows (light + offsets at the baked
+  // aggressiveness) beats the starting light on both measures. The light alone need not: the
+  // default depth objective may keep the start light when it is best once offsets are added.
   auto r = nlohmann::json::parse(test::ReadAll(out / "spot_report.json"));
   ASSERT_EQ(r["inputs"].size(), 1u);
   ASSERT_EQ(r["inputs"][0]["keyframes"].size(), 2u);
   for (const auto& k : r["inputs"][0]["keyframes"]) {
-    EXPECT_GT(k["in_range"].get<double>(), k["in_range_initial"].get<double>());
-    EXPECT_LT(k["depth_mse_harmonic"].get<double>(), k["depth_mse_harmonic_initial"].get<double>());
+    EXPECT_GT(k["in_range_offsets"].get<double>(), k["in_range_initial"].get<double>());
+    EXPECT_GE(k["in_range_offsets"].get<double>(), k["in_range"].get<double>());
+    EXPECT_LT(k["depth_mse_harmonic_offsets"].get<double>(),
+              k["depth_mse_harmonic_initial"].get<double>());
     EXPECT_GT(k["lines"]["strokes"].get<int>(), 0);
   }
   std::filesystem::remove_all(out);

@@ -75,6 +75,7 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"threshold", {"--threshold", "0.45"}},
       {"aggressiveness", {"--aggressiveness", "0.7"}},
       {"subdivide", {"--subdivide", "1"}},
+      {"areas", {"--areas", "meyer"}},
       {"smooth-iterations", {"--smooth-iterations", "2"}},
       {"strict", {"--strict"}},
       {"no-weld", {"--no-weld"}},
