@@ -134,6 +134,10 @@ MtlMaterial FindMaterial(const fs::path& dir, const ObjMaterialScan& s) {
 
 Result<std::shared_ptr<const GltfAsset>> GltfFromObj(const fs::path& obj_path, const Mesh& mesh,
                                                      std::string* note) {
+  // A pipe or FIFO has already been read to its end by the mesh reader and cannot be read a
+  // second time: such an input carries no UVs/material (a second open would wait forever).
+  std::error_code ec;
+  if (!fs::is_regular_file(obj_path, ec)) return std::shared_ptr<const GltfAsset>();
   Result<std::string> text = ReadFileBytes(obj_path);
   if (!text.ok()) return text.status();
   const ObjMaterialScan s = Scan(*text, mesh.vertex_count());
