@@ -4,6 +4,7 @@
 
 #include "shading/build_vertex_graph.h"
 #include "shading/solve_screened_poisson.h"
+#include "toon/toon_rule.h"
 
 #include <algorithm>
 #include <cassert>
@@ -34,24 +35,13 @@ std::vector<PixelSample> SamplePixels(const Mesh& mesh, const GBuffer& g,
       const Eigen::Vector3d p = g.position[i].cast<double>();
       const Eigen::Vector3d a = mesh.positions[tr[0]], b = mesh.positions[tr[1]],
                             c = mesh.positions[tr[2]];
-      // Barycentrics of p projected onto the triangle's plane (p lies on it up to float
-      // rounding); clamped so rounding at edges cannot extrapolate.
-      const Eigen::Vector3d v0 = b - a, v1 = c - a, v2 = p - a;
-      const double d00 = v0.dot(v0), d01 = v0.dot(v1), d11 = v1.dot(v1);
-      const double d20 = v2.dot(v0), d21 = v2.dot(v1);
-      const double den = d00 * d11 - d01 * d01;
-      double w1 = 1.0 / 3, w2 = 1.0 / 3;
-      if (den > 0) {
-        w1 = (d11 * d20 - d01 * d21) / den;
-        w2 = (d00 * d21 - d01 * d20) / den;
-      }
-      w1 = std::clamp(w1, 0.0, 1.0);
-      w2 = std::clamp(w2, 0.0, 1.0 - w1);
+      // The one barycentric rule (lib/toon/toon_rule.h, header-only).
+      const Eigen::Vector3d w = BarycentricInTriangle(p, a, b, c);
       const Eigen::Vector3d l = (light - p).normalized();
       s.tri = t;
-      s.b0 = static_cast<float>(1 - w1 - w2);
-      s.b1 = static_cast<float>(w1);
-      s.b2 = static_cast<float>(w2);
+      s.b0 = static_cast<float>(w[0]);
+      s.b1 = static_cast<float>(w[1]);
+      s.b2 = static_cast<float>(w[2]);
       s.dot = static_cast<float>(l.dot(g.normal[i].cast<double>()));
       s.segment = seg.label[i];
     }

@@ -32,13 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void WriteObj(const Mesh& m, const fs::path& path) {
-  std::ofstream out(path);
-  out.precision(9);
-  for (const auto& p : m.positions) out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
-  for (const auto& t : m.triangles)
-    out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-}
+using test::WriteObj;
 
 void WriteOff(const Mesh& m, const fs::path& path) {
   std::ofstream out(path);

@@ -101,4 +101,12 @@ std::filesystem::path MakeTempDir(const std::string& tag) {
   return p;
 }
 
+void WriteObj(const Mesh& m, const std::filesystem::path& path) {
+  std::ofstream out(path);
+  out.precision(9);
+  for (const auto& p : m.positions) out << "v " << p.x() << " " << p.y() << " " << p.z() << "\n";
+  for (const auto& t : m.triangles)
+    out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+}
+
 }  // namespace st::test

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mesh/mesh.h"
+
 namespace st::test {
 
 struct CliResult {
@@ -51,6 +53,9 @@ bool RunningInCi();
 #define ST_REQUIRE_SHARED_MESH(name) ST_REQUIRE_FILE(::st::test::SharedMeshPath(name))
 // The whole file as bytes ("" when it cannot be read).
 std::string ReadAll(const std::filesystem::path& path);
+
+// Writes `mesh` as a plain OBJ (v and f lines, 9 significant digits).
+void WriteObj(const Mesh& mesh, const std::filesystem::path& path);
 // A fresh empty folder under the system temp dir, unique per test.
 std::filesystem::path MakeTempDir(const std::string& tag);
 
