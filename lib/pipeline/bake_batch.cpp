@@ -130,6 +130,29 @@ void StoreInCache(const BakeBatchSettings& s, const std::string& key, const Cach
   }
 }
 
+// The job's file bytes (drc empty when the job writes none). Mesh files: one Draco encode for
+// both files (EncodeBakedFiles); glTF input: the input document enriched (lib/gltf) plus the
+// baked asset's .drc.
+Result<BakedFiles> EncodeOutputs(const MeshAnalysis& a, const BakeBatchSettings& s,
+                                 const BakeJob& job) {
+  const BakedAsset asset = BakedAssetFromAnalysis(a, s.analysis);
+  const bool with_drc = !job.drc.empty();
+  if (!a.gltf) return EncodeBakedFiles(asset, s.write, with_drc);
+  EnrichedWriteOptions enriched;
+  enriched.bake = s.write;
+  Result<std::vector<std::uint8_t>> glb =
+      EncodeEnrichedGlb(*a.gltf, a.gltf_ranges, a.loaded.weld.representative, asset, enriched);
+  if (!glb.ok()) return glb.status();
+  BakedFiles files;
+  files.glb = std::move(*glb);
+  if (with_drc) {
+    Result<std::vector<std::uint8_t>> drc = EncodeDrc(asset, s.write);
+    if (!drc.ok()) return drc.status();
+    files.drc = std::move(*drc);
+  }
+  return files;
+}
+
 // Bakes one input; fills `report` (the input's entry). Returns an exit code.
 // `label` non-empty: shown by the progress display ("[2/5] spot.obj").
 int BakeOne(const BakeBatchSettings& s, const BakeJob& job, const BakeMessages& m,
@@ -159,22 +182,12 @@ int BakeOne(const BakeBatchSettings& s, const BakeJob& job, const BakeMessages& 
 
   // Encode everything in memory first, so that a failure writes nothing.
   const auto te = std::chrono::steady_clock::now();
-  const BakedAsset asset = BakedAssetFromAnalysis(*a, s.analysis);
-  // glTF input: the input document enriched (lib/gltf); mesh files: the baked asset.
-  EnrichedWriteOptions enriched;
-  enriched.bake = s.write;
-  Result<std::vector<std::uint8_t>> glb =
-      a->gltf ? EncodeEnrichedGlb(*a->gltf, a->gltf_ranges, a->loaded.weld.representative, asset,
-                                  enriched)
-              : EncodeGlb(asset, s.write);
-  if (!glb.ok()) return fail(glb.status());
-  Result<std::vector<std::uint8_t>> drc = std::vector<std::uint8_t>{};
-  if (!job.drc.empty()) {
-    drc = EncodeDrc(asset, s.write);
-    if (!drc.ok()) return fail(drc.status());
-  }
+  Result<BakedFiles> files = EncodeOutputs(*a, s, job);
+  if (!files.ok()) return fail(files.status());
   const double encode_s = Since(te);
-  const std::string glb_bytes(glb->begin(), glb->end()), drc_bytes(drc->begin(), drc->end());
+  const std::string glb_bytes(files->glb.begin(), files->glb.end()),
+      drc_bytes(files->drc.begin(), files->drc.end());
+  files = BakedFiles{};  // one copy of the bytes at a time
   if (Status w = WriteOutputs(job, glb_bytes, drc_bytes); !w.ok()) return fail(w);
   *report = InputReportJson(*a, s.analysis, job.input.string(), job.glb.string(), encode_s,
                             Since(t0));
