@@ -69,6 +69,10 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
       ->capture_default_str();
   sub.add_option("--offset-smoothing", s.offset_smoothing, "smoothing radius in edges")
       ->capture_default_str();
+  sub.add_option("--offset-borders", s.offset_borders,
+                 "adaptive (cut a segment free only where smoothing keeps it out of range) | smooth | "
+                 "cut (docs/shading.md)")
+      ->capture_default_str();
   sub.add_option("--ridge-threshold", s.ridge_threshold,
                  "apparent-ridge threshold (rtsc units, divided by feature size²)")
       ->capture_default_str();
@@ -137,6 +141,14 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   else
     return {Code::kUsage, "--offset-method must be solve or bleed"};
   o->offset.smoothing = s.offset_smoothing;
+  if (s.offset_borders == "adaptive")
+    o->offset.borders = OffsetBorders::kAdaptive;
+  else if (s.offset_borders == "smooth")
+    o->offset.borders = OffsetBorders::kSmooth;
+  else if (s.offset_borders == "cut")
+    o->offset.borders = OffsetBorders::kCut;
+  else
+    return {Code::kUsage, "--offset-borders must be adaptive, smooth or cut"};
   o->ridges.threshold = s.ridge_threshold;
   o->ridges.feature_size = s.feature_size;
   o->adaptive.strength = s.adaptive_strength;

@@ -39,6 +39,7 @@ struct AnalysisSettings {
   std::string offset_target = "nearest";
   std::string offset_method = "solve";
   double offset_smoothing = OffsetOptions{}.smoothing;
+  std::string offset_borders = "adaptive";
   double ridge_threshold = RidgeOptions{}.threshold;
   double feature_size = 0;
   double adaptive_strength = AdaptiveThresholdOptions{}.strength;

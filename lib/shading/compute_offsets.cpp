@@ -55,23 +55,35 @@ float PixelOffset(const Mesh& mesh, const PixelSample& s, std::span<const double
   return static_cast<float>(s.b0 * off[tr[0]] + s.b1 * off[tr[1]] + s.b2 * off[tr[2]]);
 }
 
-// Bright pixels per segment; chunked per row so the sums are exact integers in any order.
-std::vector<double> Ratios(const Mesh& mesh, const Segmentation& seg,
-                           const std::vector<PixelSample>& px, double t,
-                           std::span<const double> off, double a) {
-  const std::size_t ns = seg.count();
-  std::vector<std::int64_t> bright(ns, 0), total(ns, 0);
-  for (std::size_t i = 0; i < px.size(); ++i) {
-    const PixelSample& s = px[i];
-    if (s.segment < 0) continue;
-    float v = s.dot;
-    if (!off.empty() && a != 0) v += static_cast<float>(a) * PixelOffset(mesh, s, off);
-    ++total[s.segment];
-    if (v > t) ++bright[s.segment];
+// Pixels of each segment, in row-major order.
+std::vector<std::vector<std::uint32_t>> SegmentPixels(const std::vector<PixelSample>& px,
+                                                      std::size_t ns) {
+  std::vector<std::vector<std::uint32_t>> out(ns);
+  for (std::size_t i = 0; i < px.size(); ++i)
+    if (px[i].segment >= 0) out[px[i].segment].push_back(static_cast<std::uint32_t>(i));
+  return out;
+}
+
+// Bright fraction per segment: the toon rule L·N + a·O > t (Eq. 4.3) on every pixel, with O
+// interpolated over the pixel's triangle. One segment per iteration: exact counts for any
+// thread count.
+std::vector<double> Ratios(const Mesh& mesh, const std::vector<PixelSample>& px,
+                           const std::vector<std::vector<std::uint32_t>>& seg_pixels, double t,
+                           std::span<const double> x, double a) {
+  const std::int64_t ns = static_cast<std::int64_t>(seg_pixels.size());
+  std::vector<double> r(seg_pixels.size(), 0.0);
+  const bool use = !x.empty() && a != 0;
+  const float af = static_cast<float>(a);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t s = 0; s < ns; ++s) {
+    std::int64_t bright = 0;
+    for (auto i : seg_pixels[s]) {
+      float v = px[i].dot;
+      if (use) v += af * PixelOffset(mesh, px[i], x);
+      if (v > t) ++bright;
+    }
+    if (!seg_pixels[s].empty()) r[s] = double(bright) / double(seg_pixels[s].size());
   }
-  std::vector<double> r(ns, 0);
-  for (std::size_t k = 0; k < ns; ++k)
-    r[k] = total[k] ? static_cast<double>(bright[k]) / static_cast<double>(total[k]) : 0;
   return r;
 }
 
@@ -168,6 +180,26 @@ std::vector<double> Bleed(const VertexGraph& graph, std::vector<double> cur, int
   return cur;
 }
 
+// 1 for vertices more than `rings` edges from every vertex with a segment (BFS).
+std::vector<std::uint8_t> FarFrom(const VertexGraph& g, const std::vector<std::int32_t>& vseg,
+                                  int rings) {
+  const std::size_t nv = vseg.size();
+  std::vector<int> dist(nv, -1);
+  std::vector<std::uint32_t> front, next;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (vseg[v] >= 0) dist[v] = 0, front.push_back(static_cast<std::uint32_t>(v));
+  for (int d = 1; d <= rings && !front.empty(); ++d) {
+    next.clear();
+    for (std::uint32_t v : front)
+      for (std::uint32_t k = g.begin[v]; k < g.begin[v + 1]; ++k)
+        if (dist[g.nbr[k]] < 0) dist[g.nbr[k]] = d, next.push_back(g.nbr[k]);
+    front.swap(next);
+  }
+  std::vector<std::uint8_t> far(nv);
+  for (std::size_t v = 0; v < nv; ++v) far[v] = dist[v] < 0;
+  return far;
+}
+
 // Everything the refinement works on: the pixels, the vertex graph and the linear system.
 struct Problem {
   Problem(const Mesh& m, const Segmentation& s, const OffsetOptions& opt)
@@ -230,7 +262,9 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
 // Mean of a·O over each segment's pixels.
 std::vector<double> MeanPixelOffsets(const Problem& P) {
   std::vector<double> m(P.seg_pixels.size(), 0.0);
-  for (std::size_t s = 0; s < m.size(); ++s) {
+  const std::int64_t ns = static_cast<std::int64_t>(m.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
     for (auto i : P.seg_pixels[s]) sum += PixelOffset(P.mesh, P.px[i], P.x);
     m[s] = P.seg_pixels[s].empty() ? 0 : P.o.aggressiveness * sum / double(P.seg_pixels[s].size());
@@ -242,7 +276,9 @@ std::vector<double> MeanPixelOffsets(const Problem& P) {
 // its own vertices (a target change reaches the rest of a pixel only through smoothing).
 std::vector<double> OwnWeight(const Problem& P) {
   std::vector<double> gain(P.seg_pixels.size(), 1.0);
-  for (std::size_t s = 0; s < gain.size(); ++s) {
+  const std::int64_t ns = static_cast<std::int64_t>(gain.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
     for (auto i : P.seg_pixels[s]) {
       const PixelSample& q = P.px[i];
@@ -273,7 +309,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   std::vector<float> scratch;
   int done = 0;
   for (int it = 0; it < rounds; ++it, ++done) {
-    const auto now = Ratios(P.mesh, P.seg, P.px, o.threshold, P.x, a);
+    const auto now = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, P.x, a);
     const auto mean = MeanPixelOffsets(P);
     bool changed = false, cuts = false;
     for (std::size_t s = 0; s < ns; ++s) {
@@ -337,7 +373,8 @@ std::vector<double> MeasureRatiosWithOffsets(const Mesh& mesh, const GBuffer& gb
                                              std::span<const double> offsets,
                                              double aggressiveness) {
   const auto px = SamplePixels(mesh, gbuffer, segmentation, light);
-  return Ratios(mesh, segmentation, px, threshold, offsets, aggressiveness);
+  return Ratios(mesh, px, SegmentPixels(px, segmentation.count()), threshold, offsets,
+                aggressiveness);
 }
 
 OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
@@ -353,11 +390,9 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   r.aggressiveness = a;
   Problem P(mesh, seg, o);
   P.px = SamplePixels(mesh, g, seg, light);
-  r.ratio = Ratios(mesh, seg, P.px, o.threshold, {}, 0);
+  P.seg_pixels = SegmentPixels(P.px, ns);
+  r.ratio = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, {}, 0);
   r.in_range = InRange(r.ratio, o.ratio_lo, o.ratio_hi);
-  P.seg_pixels.resize(ns);
-  for (std::size_t i = 0; i < P.px.size(); ++i)
-    if (P.px[i].segment >= 0) P.seg_pixels[P.px[i].segment].push_back(static_cast<std::uint32_t>(i));
 
   P.vseg = AssignVertices(mesh, g, seg, eye, o.visibility_tolerance);
   r.visible_vertices.assign(ns, 0);
@@ -391,13 +426,13 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
       if (P.vseg[v] >= 0) t[v] = target[P.vseg[v]];
     P.x = Bleed(P.graph, std::move(t), o.bleed_iterations);
   } else if (a > 0) {
-    // Screened Poisson: (W + λL) O = W·target, W = 1 on assigned vertices, a weak pull to 0
-    // elsewhere (offsets fade out beyond what was seen).
-    const double mu = (o.smoothing / o.fade) * (o.smoothing / o.fade);
+    // Screened Poisson: (W + λL) O = W·target, W = 1 on assigned vertices, 0 elsewhere
+    // (harmonic fill); offsets fade to 0 over `fade` rings beyond what was seen: vertices
+    // farther from every assigned vertex are held at 0 (and cost the solver nothing).
     P.data_weight.resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : mu;
+    for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : 0.0;
     P.vtarget.assign(nv, 0.0);
-    P.pinned.assign(nv, 0);
+    P.pinned = FarFrom(P.graph, P.vseg, static_cast<int>(std::ceil(o.fade)));
     P.held.assign(nv, 0);
     P.cut.assign(ns, 0);
     if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
@@ -408,7 +443,7 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
     // still pushes out is pinned (its pixels show exactly no offset) and the rest refined
     // again; pinned segments can never fail again, so this ends.
     for (;;) {
-      const auto now = Ratios(mesh, seg, P.px, o.threshold, P.x, a);
+      const auto now = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, P.x, a);
       bool any = false;
       for (std::size_t s = 0; s < ns; ++s)
         if (InRangeOne(r.ratio[s], o) && !InRangeOne(now[s], o)) {
@@ -428,8 +463,8 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   r.segment_target = target;
   r.solver_iterations = P.iterations;
 
-  r.ratio_offsets = Ratios(mesh, seg, P.px, o.threshold, r.offset, 1.0);
-  r.ratio_offsets_default = Ratios(mesh, seg, P.px, o.threshold, r.offset, a);
+  r.ratio_offsets = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, 1.0);
+  r.ratio_offsets_default = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, a);
   r.in_range_offsets = InRange(r.ratio_offsets, o.ratio_lo, o.ratio_hi);
   r.in_range_offsets_default = InRange(r.ratio_offsets_default, o.ratio_lo, o.ratio_hi);
   std::size_t ok = 0;

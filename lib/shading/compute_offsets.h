@@ -13,7 +13,7 @@
 //     visible there (the pixel's triangle touches the vertex, or its depth matches within a
 //     tolerance); hidden and off-screen vertices get no direct value;
 //  3. smoothing on the mesh (thesis Fig. 4.15): a screened Poisson solve
-//     min Σ_assigned (O_v − target_v)² + λ Σ_edges (O_i − O_j)² + μ Σ_unassigned O_v²
+//     min Σ_assigned (O_v − target_v)² + λ Σ_edges (O_i − O_j)², 0 beyond `fade` rings
 //     (conjugate gradients, warm-started; solve_screened_poisson.h) — or the thesis' simple
 //     "bleeding" for comparison;
 //  4. refinement: the per-pixel offsets interpolated from the smoothed vertex values are
@@ -63,9 +63,9 @@ struct OffsetOptions {
   OffsetMethod method = OffsetMethod::kSolve;
   // Screened-Poisson smoothing radius in edges: λ = smoothing² (uniform graph Laplacian).
   double smoothing = 3.0;
-  // Vertices with no segment (hidden, off-screen) are pulled to 0 with weight
-  // (smoothing / fade)²: offsets fade out over about `fade` edges beyond what was seen.
-  double fade = 12.0;
+  // Vertices with no segment (hidden, off-screen) get a harmonic fill; offsets fade to 0
+  // over this many edge rings beyond the assigned vertices (farther ones are held at 0).
+  double fade = 6.0;
   OffsetBorders borders = OffsetBorders::kAdaptive;
   int cut_after = 3;  // kAdaptive: refinement rounds before a failing segment is cut free
   int bleed_iterations = 8;  // kBleed: passes of one-ring averaging
@@ -80,7 +80,7 @@ struct OffsetOptions {
   // What a runtime adds to L·N at the solved-for aggressiveness, |a·O|, is at most this
   // (L·N spans [−1, 1]: more only saturates); the stored O is up to max_offset / a.
   double max_offset = 1.0;
-  double solver_tolerance = 1e-6;  // conjugate gradients, relative residual
+  double solver_tolerance = 1e-4;  // conjugate gradients, relative residual
 };
 
 struct OffsetResult {

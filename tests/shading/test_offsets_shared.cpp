@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -65,7 +66,8 @@ fs::path WriteOracleViews(const std::string& name, const fs::path& dir) {
 
 struct Outcome {
   std::string name;
-  double in_range = 0, in_range_offsets = 0, reachable = 0;
+  double in_range = 0, in_range_offsets = 0, reachable = 0, max_edge_jump = 0;
+  std::size_t segments = 0, cut = 0, pinned = 0;
   int broken = 0;  // segments in range before offsets and out after
 };
 
@@ -83,6 +85,10 @@ Outcome Analyze(const std::string& name, const fs::path& mesh, const fs::path& v
   out.in_range = r.in_range;
   out.in_range_offsets = r.in_range_offsets_default;
   out.reachable = r.in_range_offsets_reachable;
+  out.max_edge_jump = r.max_edge_jump;
+  out.segments = r.ratio.size();
+  out.cut = r.cut_segments;
+  out.pinned = r.pinned_segments;
   auto in = [&](double x) { return x >= o.light.ratio_lo && x <= o.light.ratio_hi; };
   for (std::size_t s = 0; s < r.ratio.size(); ++s)
     if (in(r.ratio[s]) && !in(r.ratio_offsets_default[s])) {
@@ -105,8 +111,12 @@ void ExpectMedianReachable(const std::vector<Outcome>& all, const char* what) {
   std::string table;
   for (const Outcome& o : all) {
     shares.push_back(o.reachable);
-    table += "  " + o.name + ": in range " + std::to_string(o.in_range) + " -> " +
-             std::to_string(o.in_range_offsets) + ", reachable " + std::to_string(o.reachable) + "\n";
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "| %s | %zu | %.3f | %.3f | %.3f | %zu | %zu | %.3f |\n", o.name.c_str(),
+                  o.segments, o.in_range, o.in_range_offsets, o.reachable, o.cut, o.pinned,
+                  o.max_edge_jump);
+    table += line;
   }
   EXPECT_GE(Median(shares), 0.9) << what << "\n" << table;
   std::cout << what << "\n" << table;
