@@ -85,6 +85,7 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"offset-target", {"--offset-target", "mid"}},
       {"offset-method", {"--offset-method", "bleed"}},
       {"offset-smoothing", {"--offset-smoothing", "2"}},
+      {"offset-borders", {"--offset-borders", "smooth"}},
       {"ridge-threshold", {"--ridge-threshold", "0.2"}},
       {"feature-size", {"--feature-size", "0.05"}},
       {"adaptive-strength", {"--adaptive-strength", "5"}},

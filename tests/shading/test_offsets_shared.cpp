@@ -139,18 +139,10 @@ TEST(OffsetsShared, OracleViews) {
   ExpectMedianReachable(all, "oracle views");
 }
 
-// Writes a mesh as a plain OBJ (test input).
-void WriteObj(const Mesh& m, const fs::path& path) {
-  std::ofstream f(path);
-  f.precision(17);
-  for (const auto& p : m.positions) f << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  for (const Tri& t : m.triangles) f << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
-}
-
 TEST(OffsetsShared, GeneratedMultiDentSphere) {
   const fs::path dir = test::MakeTempDir("offsets_multident");
   const fs::path mesh = dir / "multident.obj";
-  WriteObj(test::MultiDentSphere(5, 10, 7), mesh);
+  test::WriteObj(test::MultiDentSphere(5, 10, 7), mesh);
   const Outcome o = Analyze("multi-dent sphere", mesh, {});
   std::cout << "multi-dent sphere: in range " << o.in_range << " -> " << o.in_range_offsets
             << ", reachable " << o.reachable << "\n";
