@@ -13,6 +13,8 @@ Usage:
     python3 scripts/bench-suite.py                 # full suite (≈ 10–12 min on 2 idle cores)
     python3 scripts/bench-suite.py --quick         # smoke: knot1 only, 1 run, into a temp dir
     python3 scripts/bench-suite.py --runs 5 --build-dir build-bench --no-build
+    python3 scripts/bench-suite.py --phases "Table 2" --no-build --build-dir build
+                                                   # only Table 2; the other sections stay
 
 Timings are medians of --runs runs with min–max; wall time and CPU time (user + system of the
 child process, from getrusage) are both recorded, because the machine is shared. Quality figures
@@ -27,6 +29,7 @@ import os
 import platform
 import re
 import resource
+import shutil
 import signal
 import statistics
 import struct
@@ -934,6 +937,76 @@ def splice(text, block):
     return "\n".join(lines[:i] + ["", block] + lines[i:])
 
 
+# --phases: which section of the generated part, and which benchmarks.json keys, each phase
+# writes. A run of some phases splices only those; everything else stays from the last run.
+PHASE_SECTIONS = {"Bake budget": "### Bake budget", "Table 1": "### Table 1", "Table 2": "### Table 2",
+                  "Table 4": "### Table 4", "convergence traces": "### Plots", "render CLI": "### Table 3",
+                  "Google Benchmark programs": "### Table 3"}
+PHASE_KEYS = {"Bake budget": ["table_budget", "first_use_s"], "Table 1": ["table1_thesis"],
+              "Table 2": ["table2_quality"], "Table 4": ["table4_sizes"], "convergence traces": ["convergence"],
+              "render CLI": ["render_cli", "table3_stages"],
+              "Google Benchmark programs": ["google_benchmark", "table3_stages"]}
+
+
+def sections(block):
+    """The generated block as [(heading or None, lines)], split at its "### " headings."""
+    out = [(None, [])]
+    for line in block.split("\n"):
+        if line.startswith("### "):
+            out.append((line, []))
+        out[-1][1].append(line)
+    return out
+
+
+def splice_phases(old_text, new_text, ran, note):
+    """old_text's generated part with the sections of the phases in `ran` taken from new_text
+    (each marked with `note`); every other section, and the header saying when the rest was
+    run, stays as it was."""
+    def block(text):
+        return text[text.index(BEGIN):text.index(END) + len(END)] if BEGIN in text and END in text else ""
+    old, new = sections(block(old_text)), sections(block(new_text))
+    if not old[0][1]:
+        return new_text  # no earlier run to keep: the new page as it is
+    prefixes = [PHASE_SECTIONS[p] for p in ran]
+    fresh = {h: lines for h, lines in new if h and any(h.startswith(x) for x in prefixes)}
+    lines, done = [], set()
+    for h, body in old:
+        key = next((x for x in prefixes if h and h.startswith(x)), None)
+        if key is None:
+            lines += body
+            continue
+        if key in done:
+            continue
+        done.add(key)
+        got = next((b for nh, b in fresh.items() if nh.startswith(key)), body)
+        lines += got[:2] + [note, ""] + got[2:]
+    for x in prefixes:  # sections the earlier run did not have: before the plots
+        if x not in done:
+            got = next((b for nh, b in fresh.items() if nh.startswith(x)), None)
+            if got:
+                at = next((i for i, ln in enumerate(lines) if ln.startswith("### Plots")), len(lines) - 1)
+                lines[at:at] = got[:2] + [note, ""] + got[2:]
+                done.add(x)
+    a, b = old_text.index(BEGIN), old_text.index(END) + len(END)
+    return old_text[:a] + "\n".join(lines) + old_text[b:]
+
+
+def merge_phases_json(old, new, ran, rerun):
+    """old benchmarks.json with the keys of the phases in `ran` and their bakes from new."""
+    doc = dict(old)
+    for p in ran:
+        for k in PHASE_KEYS[p]:
+            if k in new:
+                doc[k] = new[k]
+    key = lambda r: (r["mesh"], tuple(r["args"]), r["solver"], r["objective"], r["draco"])  # noqa: E731
+    bakes = {key(r): r for r in old.get("bakes", [])}
+    bakes.update({key(r): r for r in new.get("bakes", [])})
+    doc["bakes"] = list(bakes.values())
+    doc["failures"] = old.get("failures", []) + new.get("failures", [])
+    doc["reruns"] = old.get("reruns", []) + [rerun]
+    return doc
+
+
 def self_test():
     """Checks this script's own parts without running any binary (CTest: bench_suite_selftest)."""
     failures = []
@@ -986,6 +1059,20 @@ def self_test():
           "splice without markers")
     twice = splice(once, BEGIN + "\nB\n" + END)
     check(twice == once.replace("\nA\n", "\nB\n"), "splice between markers keeps the rest")
+    old = "\n".join(["# T", BEGIN, "Generated old", "### Table 1: x", "", "t1 old", "### Table 2: q", "", "t2 old",
+                     "### Plots", "", "p old", END, "tail"])
+    new = "\n".join([BEGIN, "Generated new", "### Bake budget (issue 20)", "", "b new", "### Table 1: x", "",
+                     "t1 new", "### Table 2: q", "", "t2 new", "### Plots", "", "p new", END])
+    got = splice_phases(old, new, ["Table 2", "Bake budget"], "NOTE")
+    check(got == "\n".join(["# T", BEGIN, "Generated old", "### Table 1: x", "", "t1 old", "### Table 2: q", "",
+                            "NOTE", "", "t2 new", "### Bake budget (issue 20)", "", "NOTE", "", "b new", "### Plots",
+                            "", "p old", END, "tail"]), "--phases splices only what ran: " + repr(got))
+    j = merge_phases_json({"table1_thesis": 1, "table2_quality": 2, "bakes": [
+        {"mesh": "m", "args": [], "solver": "s", "objective": "ratio", "draco": True, "v": 1}]},
+        {"table1_thesis": 9, "table2_quality": 8, "bakes": [
+            {"mesh": "m", "args": [], "solver": "s", "objective": "ratio", "draco": True, "v": 2}]}, ["Table 2"], {"r": 1})
+    check(j["table1_thesis"] == 1 and j["table2_quality"] == 8 and [b["v"] for b in j["bakes"]] == [2]
+          and j["reruns"] == [{"r": 1}], "--phases json keeps the other keys: %r" % j)
     for f_ in failures:
         print("self-test FAILED: " + f_, file=sys.stderr)
     print("self-test: %d failure(s)" % len(failures))
@@ -1202,6 +1289,11 @@ def main():
     ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use)")
     ap.add_argument("--first-use", action="store_true", help="also time fresh clone → first .glb (clones, "
                     "builds the stereotoon target without ccache: minutes)")
+    ap.add_argument("--phases", metavar="LIST", help="run only these comma-separated phases (names as logged: "
+                    "\"Bake budget\", \"Table 1\", \"Table 2\", \"Table 4\", \"convergence traces\", "
+                    "\"render CLI\", \"Google Benchmark programs\"): only their sections of benchmarks.md "
+                    "and their keys of benchmarks.json are replaced (marked with this run's date); the rest "
+                    "stays from the last run")
     ap.add_argument("--self-test", action="store_true", help="check this script's own parts (no binaries run)")
     ap.add_argument("--from-json", metavar="JSON", help="run nothing: rewrite benchmarks.md and the plots in "
                     "--out-dir (default docs/) from a benchmarks.json an earlier run wrote")
@@ -1217,6 +1309,23 @@ def main():
         args.runs = 1 if args.quick else 3
     out_dir = args.out_dir or (tempfile.mkdtemp(prefix="bench-suite-") if args.quick else os.path.join(ROOT, "docs"))
     os.makedirs(os.path.join(out_dir, "images"), exist_ok=True)
+    final_dir = out_dir
+    if args.phases:  # write into a scratch folder, then splice only what ran into out_dir
+        ran = [p.strip() for p in args.phases.split(",") if p.strip()]
+        unknown = [p for p in ran if p not in PHASE_SECTIONS]
+        if unknown or not ran:
+            log("--phases: unknown phase(s) %s; the phases are: %s" % (", ".join(unknown) or "(none)",
+                                                                    ", ".join(PHASE_SECTIONS)))
+            return 1
+        out_dir = tempfile.mkdtemp(prefix="bench-suite-phases-")
+        os.makedirs(os.path.join(out_dir, "images"), exist_ok=True)
+        md_path = os.path.join(final_dir, "benchmarks.md")
+        if not os.path.exists(md_path):
+            md_path = os.path.join(ROOT, "docs", "benchmarks.md")
+        with open(md_path) as f:
+            old_md = f.read()
+        with open(os.path.join(out_dir, "benchmarks.md"), "w") as f:
+            f.write(old_md)  # the template write_outputs splices into
     st = {"args": args, "argv": argv, "out_dir": out_dir, "t_start": time.time(), "load_before": os.getloadavg(),
           "meshes": ["knot1.obj"] if args.quick else SHARED,
           "thesis_rows": [THESIS_TABLE[1]] if args.quick else THESIS_TABLE,
@@ -1266,12 +1375,37 @@ def main():
         ]
         if args.budget_only:
             phases = phases[:1]
+        if args.phases:
+            phases = [p for p in phases if p[0] in ran]
         st["pending"] = [p[0] for p in phases]
         for name, run in phases:
             log("phase: " + name)
             run()
             st["pending"].remove(name)
             target, jpath, images = write_outputs(suite, st)
+    if args.phases:
+        with open(jpath) as f:
+            new_doc = json.load(f)
+        old_json = os.path.join(final_dir, "benchmarks.json")
+        old_doc = json.load(open(old_json)) if os.path.exists(old_json) else {}
+        m = st["machine"]
+        rerun = {"phases": ran, "date": new_doc["date"], "git_commit": m["git_commit"], "git_dirty": m["git_dirty"],
+                 "argv": argv, "load_average_before": list(st["load_before"]), "load_average_after": list(os.getloadavg())}
+        note = "*%s regenerated %s by `python3 scripts/bench-suite.py%s` at commit `%s`%s (load %.1f → %.1f); the" % (
+            ", ".join(ran), new_doc["date"], "".join(" '%s'" % a if " " in a else " " + a for a in argv),
+            m["git_commit"][:12], " plus uncommitted changes" if m["git_dirty"] else "",
+            st["load_before"][0], os.getloadavg()[0])
+        note += " other generated sections are from the run stated at the top.*"
+        text = splice_phases(old_md, open(target).read(), ran, note)
+        target = os.path.join(final_dir, "benchmarks.md")
+        jpath = os.path.join(final_dir, "benchmarks.json")
+        for path, content in ((target, text), (jpath, json.dumps(merge_phases_json(old_doc, new_doc, ran, rerun),
+                                                                  indent=1, sort_keys=True) + "\n")):
+            with open(path + ".tmp", "w") as f:
+                f.write(content)
+            os.replace(path + ".tmp", path)
+        images = {}  # the plots stay from the run that drew them
+        shutil.rmtree(out_dir, ignore_errors=True)
     log("wrote %s, %s and %s in %.0f s" % (target, jpath, ", ".join(os.path.join(out_dir, v) for v in images.values()),
                                           time.time() - st["t_start"]))
     if suite.failures:
