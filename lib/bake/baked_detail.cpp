@@ -256,14 +256,35 @@ DracoBuild BuildDracoMesh(const BakedAsset& a, const std::vector<AttributeRef>& 
   return b;
 }
 
+int DracoPrediction(const std::string& name, int draco_speed) {
+  if (draco_speed >= 8) return draco::PREDICTION_UNDEFINED;  // Draco's own: differences
+  // Fields that vary smoothly over the surface: parallelogram prediction. The constrained
+  // multi-parallelogram variant (Draco's speed-0 choice) saves 1-3 % on them for 5x the time.
+  if (name == kAttrPosition || name == kAttrCurvature || name == kAttrGaussSmooth ||
+      name.rfind(kAttrShadingOffsetPrefix, 0) == 0)
+    return draco::MESH_PREDICTION_PARALLELOGRAM;
+  // Sign-ambiguous fields (a principal direction and the derivative components expressed in
+  // its frame flip sign between neighbours) and the piecewise-constant ridge threshold: a
+  // parallelogram predicts them worse than the neighbour's value. Normals: the geometric
+  // normal predictor saves 4 % of the file for a third of the encode time.
+  return draco::PREDICTION_DIFFERENCE;
+}
+
 std::vector<std::uint8_t> EncodeDracoMesh(const DracoBuild& b,
                                           const std::vector<AttributeRef>& attrs,
                                           const BakeWriteOptions& o) {
   draco::ExpertEncoder enc(*b.mesh);
   enc.SetSpeedOptions(o.draco_speed, o.draco_speed);
   enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
-  for (std::size_t i = 0; i < attrs.size(); ++i)
+  // One connectivity for all attributes: every attribute maps point i to value i (no seams),
+  // so Draco's per-attribute seam tables would only cost time.
+  enc.options().SetGlobalBool("split_mesh_on_seams", true);
+  for (std::size_t i = 0; i < attrs.size(); ++i) {
     if (attrs[i].bits > 0) enc.SetAttributeQuantization(b.attribute_ids[i], attrs[i].bits);
+    const int scheme = DracoPrediction(attrs[i].name, o.draco_speed);
+    if (scheme != draco::PREDICTION_UNDEFINED)
+      enc.SetAttributePredictionScheme(b.attribute_ids[i], scheme);
+  }
   draco::EncoderBuffer buf;
   const draco::Status s = enc.EncodeToBuffer(&buf);
   if (!s.ok()) throw std::runtime_error("Draco encoder failed: " + s.error_msg_string());

@@ -73,7 +73,12 @@ struct DracoBuild {
   std::vector<int> attribute_ids;
 };
 DracoBuild BuildDracoMesh(const BakedAsset& a, const std::vector<AttributeRef>& attrs);
-// Encodes with Edgebreaker and the bits in attrs (throws std::runtime_error on failure).
+// Draco's prediction scheme for attribute `name` (a draco::PredictionSchemeMethod value;
+// PREDICTION_UNDEFINED = Draco's choice for the speed), docs/format.md "Quantization and
+// precision".
+int DracoPrediction(const std::string& name, int draco_speed);
+// Encodes with Edgebreaker, the bits in attrs and DracoPrediction's schemes (throws
+// std::runtime_error on failure).
 std::vector<std::uint8_t> EncodeDracoMesh(const DracoBuild& b,
                                           const std::vector<AttributeRef>& attrs,
                                           const BakeWriteOptions& o);

@@ -40,25 +40,28 @@ namespace st {
 struct BakeWriteOptions {
   bool draco = true;      // .glb only: false = uncompressed twin (--no-draco)
   bool lossless = false;  // no quantization at all (--lossless)
-  // Fixed quantization bits (Draco allows 1..30). Defaults chosen in docs/format.md
-  // "Precision" against the shared meshes.
+  // Fixed quantization bits (Draco allows 1..30), each chosen for the precision its reader
+  // needs (docs/format.md "Quantization and precision").
   int position_bits = 14;
-  int normal_bits = 12;     // octahedral
-  int direction_bits = 10;  // _PRINCIPAL_DIR (unit vector components in [-1, 1])
-  int offset_bits = 12;     // _SHADING_OFFSET_<k>
-  int threshold_bits = 12;  // _RIDGE_THRESHOLD_<k>
+  int normal_bits = 12;     // octahedral; L·N moves by <= ~0.001
+  int direction_bits = 8;   // _PRINCIPAL_DIR (unit vector components in [-1, 1]): <= 0.4°
+  int offset_bits = 10;     // _SHADING_OFFSET_<k> (L·N units): half a step <= the normals'
+                            // own L·N error for offset ranges up to 2
+  int threshold_bits = 8;   // _RIDGE_THRESHOLD_<k>: 0.2 % of its range
   // _CURVATURE, _CURVATURE_DERIV and _GAUSS_SMOOTH get bits chosen per file: the fewest
   // (within [min_bits, max_bits]) for which half a quantization step is at most
   // <attribute>_rel_error × the median magnitude of the attribute over the vertices (the
   // median of max_c |value_c|). Curvature ranges are heavy-tailed (sharp edges, scan noise),
   // so fixed bits would be wasteful on smooth meshes and too coarse on the others.
   double curvature_rel_error = 0.0025;  // _CURVATURE
-  double deriv_rel_error = 0.01;        // _CURVATURE_DERIV (only its sign along t1 matters
-                                        // to apparent ridges, Judd et al. 2007)
+  double deriv_rel_error = 0.04;        // _CURVATURE_DERIV (only its sign along t1 matters
+                                        // to apparent ridges, Judd et al. 2007, and only
+                                        // the analytic Dt1q1 reads it)
   double gauss_rel_error = 0.0025;      // _GAUSS_SMOOTH
   int min_bits = 8;
   int max_bits = 24;
-  // Draco speed 0 (smallest) .. 10 (fastest); encoder and decoder speed alike.
+  // Draco speed 0 .. 10 (fastest); encoder and decoder speed alike. Below 8 the predictor of
+  // each attribute is ours (bake_detail::DracoPrediction), from 8 on Draco's differences.
   int draco_speed = 0;
 };
 
