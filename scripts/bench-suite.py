@@ -33,6 +33,7 @@ import shutil
 import signal
 import statistics
 import struct
+import threading
 import subprocess
 import sys
 import tempfile
@@ -83,25 +84,33 @@ def log(msg):
 # ----------------------------------------------------------------------------------------
 # Running things
 # ----------------------------------------------------------------------------------------
-def run_timed(cmd, timeout=None, cwd=None):
-    """Runs cmd; returns (exit code, wall s, CPU s of the child, stderr text)."""
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+def run_timed(cmd, timeout=None, cwd=None, usage=None):
+    """Runs cmd; returns (exit code, wall s, CPU s of the child, stderr text). With a dict
+    `usage`, also sets usage["maxrss_kb"], the child's own peak RSS (os.wait4: RUSAGE_CHILDREN's
+    maximum would be over every child so far)."""
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=cwd)
+    timer = threading.Timer(timeout, p.kill) if timeout else None  # our own child, by its id
+    if timer:
+        timer.start()
     try:
-        _, err = p.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        p.kill()  # our own child, by its id
-        p.communicate()
-        return (-1, time.perf_counter() - t0, 0.0, "timed out after %s s" % timeout)
+        err = p.stderr.read()
+        _, status, ru = os.wait4(p.pid, 0)
     except BaseException:  # interrupted (Ctrl-C, SIGTERM): leave no child behind
         p.kill()
         p.wait()
         raise
+    finally:
+        if timer:
+            timer.cancel()
+    p.returncode = os.waitstatus_to_exitcode(status)
+    p.stderr.close()
     wall = time.perf_counter() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return (p.returncode, wall, cpu, err.decode(errors="replace"))
+    if timeout and wall >= timeout and p.returncode < 0:
+        return (-1, wall, 0.0, "timed out after %s s" % timeout)
+    if usage is not None:
+        usage["maxrss_kb"] = ru.ru_maxrss
+    return (p.returncode, wall, ru.ru_utime + ru.ru_stime, err.decode(errors="replace"))
 
 
 def stats(values):
@@ -272,7 +281,8 @@ class Suite:
         log("bake %s (%d run%s)" % (key, runs, "s" if runs > 1 else ""))
         for _ in range(runs):
             load = os.getloadavg()[0]
-            rc, wall, cpu, err = run_timed(cmd, timeout=self.args.timeout)
+            usage = {}
+            rc, wall, cpu, err = run_timed(cmd, timeout=self.args.timeout, usage=usage)
             if rc != 0:
                 rec["error"] = "exit %d: %s" % (rc, err.strip().splitlines()[-1] if err.strip() else "")
                 self.failures.append(key + ": " + rec["error"])
@@ -280,7 +290,7 @@ class Suite:
                 break
             report = json.load(open(rep))["inputs"][0]
             rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
-                                "load_1min": load})
+                                "load_1min": load, "maxrss_kb": usage.get("maxrss_kb")})
             if "report" not in rec:
                 rec["report"] = report
                 rec["glb_bytes"] = os.path.getsize(glb)
@@ -289,6 +299,7 @@ class Suite:
         if rec["runs"]:
             rec["wall_s"] = stats([r["wall_s"] for r in rec["runs"]])
             rec["cpu_s"] = stats([r["cpu_s"] for r in rec["runs"]])
+            rec["maxrss_kb"] = stats([r.get("maxrss_kb") for r in rec["runs"]])
             names = sorted({k for r in rec["runs"] for k in r["timings_s"]})
             rec["timings_s"] = {n: stats([r["timings_s"].get(n) for r in rec["runs"]]) for n in names}
             r0 = rec["report"]
@@ -525,19 +536,30 @@ def table4(suite, meshes):
 # Loop steps, written by scripts/make-large-mesh.py: the issue's armadillo class) at 1024²
 # with 2 threads. (report timings key, stage, issue 20's "before" on an idle machine, target).
 BUDGET_MESH = "spot-loop2.obj"
+# (key, stage, before (issue 20, idle), target, note, why a miss is a miss)
 BUDGET_STAGES = [
-    ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB"),
-    ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s"),
-    ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, ""),
-    ("segments", "segments", 0.06, None, ""),
-    ("light", "light", 0.13, None, ""),
-    ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, ""),
-    ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k"),
-    ("depth", "depth metrics (3 harmonic solves)", 0.29, None, "harmonic ≤ 50 ms each"),
-    ("lines", "lines", 0.05, None, ""),
-    ("encode", "Draco encode (.glb + .drc)", 2.19, 0.40, "≤ 5% larger than today's default"),
-    ("total", "total (report)", 8.15, 1.70, "< 1.7 s wall, 2 threads"),
+    ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
+     "the parse alone is 384 MB/s; the topology checks of 369k triangles (≈ 48 ms CPU) are the rest"),
+    ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
+     "trimesh2's exact method in 10 steps (lib/curvature), partly serial"),
+    ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, "",
+     "llvmpipe context creation and shader JIT, once per process"),
+    ("segments", "segments", 0.06, None, "", ""),
+    ("light", "light", 0.13, None, "", ""),
+    ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
+     "each candidate light is re-rendered and re-measured at the reduced size; coarse-to-fine and "
+     "reuse of the depth stage's measurements not done"),
+    ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
+     "CG on the screened Poisson system: iterations grow with n"),
+    ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
+    ("lines", "lines", 0.05, None, "", ""),
+    ("encode", "Draco encode (.glb + .drc)", 2.19, 0.40, "≤ 5% larger than the session-3 default (2,190,992 B .glb)",
+     "the Draco encode itself is ≈ 0.4 s CPU (docs/format.md \"Encoder settings\"); the rest is validation, "
+     "one decode of our own stream (accessor counts, POSITION min/max) and, on a loaded machine, waiting"),
+    ("total", "total (report)", 8.15, 1.70, "< 1.7 s wall, 2 threads",
+     "the sum of the stage misses, most of it the depth objective"),
 ]
+BUDGET_RSS_KB_PER_TRIANGLE = 1.1
 
 
 def budget_bakes(suite, runs):
@@ -550,32 +572,65 @@ def budget_bakes(suite, runs):
     return rec, base
 
 
+def budget_verdict(after, target, why):
+    """'met', or by how much a target is missed and why."""
+    if after is None or target is None:
+        return ""
+    if after <= target:
+        return "met"
+    return "**missed ×%.1f** (+%.3g): %s" % (after / target, after - target, why or "not analysed")
+
+
 def table_budget(suite, runs):
     rec, base = budget_bakes(suite, runs)
-    rows = ["| stage | before: issue 20 (idle) | before: this run (baseline binary) | after: this run | share of after | target | note |",
-            "|---|---|---|---|---|---|---|"]
+    rows = ["| stage | before: issue 20 (idle) | before: this run (baseline binary) | after: this run | share of after | target | verdict | note |",
+            "|---|---|---|---|---|---|---|---|"]
     data = []
 
     def cell(r, key):
-        if not r or not r.get("timings_s") or key not in r["timings_s"]:
+        if not r or not r.get("timings_s") or key not in r["timings_s"] or r["timings_s"][key] is None:
             return None
         return r["timings_s"][key]["median"]
 
+    f = lambda v: "—" if v is None else "%.3f s" % v  # noqa: E731
     total_after = cell(rec, "total")
-    for key, label, before, target, note in BUDGET_STAGES:
+    for key, label, before, target, note, why in BUDGET_STAGES:
         a, b = cell(rec, key), cell(base, key)
+        if key == "offsets" and a is not None and a < 0.001 and cell(rec, "light_depth"):
+            # The depth objective computes the offsets of every candidate itself.
+            rows.append("| %s | %s | %s | inside the depth objective | | %s | not timed alone | %s |" % (
+                label, f(before), f(b), f(target), note))
+            data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": None,
+                         "target_s": target, "inside": "light_depth"})
+            continue
         share = "%.0f%%" % (100 * a / total_after) if a is not None and total_after and key != "total" else ""
-        f = lambda v: "—" if v is None else "%.3f s" % v  # noqa: E731
-        met = "" if a is None or target is None else (" (met)" if a <= target else " (missed ×%.1f)" % (a / target))
-        rows.append("| %s | %s | %s | %s | %s | %s%s | %s |" % (label, f(before), f(b), f(a), share, f(target), met, note))
+        rows.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            label, f(before), f(b), f(a), share, f(target), budget_verdict(a, target, why), note))
         data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": a, "target_s": target})
+
+    def rss(r):
+        if not r or not r.get("maxrss_kb") or not (r.get("summary") or {}).get("triangles"):
+            return None
+        return r["maxrss_kb"]["median"] * 1024 / 1000 / r["summary"]["triangles"]  # KB (10³ B) per triangle
+
+    ra, rb = rss(rec), rss(base)
+    fk = lambda v: "—" if v is None else "%.2f KB" % v  # noqa: E731
+    rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
+        fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
+        budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
+                       "the analysis keeps every stage record (mesh, curvature, G-buffers, "
+                       "keyframe records) until the bake is encoded")))
+    data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
+                 "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):
         if r and r.get("runs"):
-            rows.append("| process: wall / CPU (%s) | | %s | %s | | | load %.1f at start |" % (
+            rows.append("| process: wall / CPU (%s) | | %s | %s | | | | load %.1f at start; .glb %s B |" % (
                 name, "%.2f / %.2f s" % (r["wall_s"]["median"], r["cpu_s"]["median"]) if name == "baseline" else "",
                 "%.2f / %.2f s" % (r["wall_s"]["median"], r["cpu_s"]["median"]) if name == "after" else "",
-                statistics.median(x["load_1min"] for x in r["runs"] if "load_1min" in x) if any("load_1min" in x for x in r["runs"]) else float("nan")))
+                statistics.median(x["load_1min"] for x in r["runs"] if "load_1min" in x) if any("load_1min" in x for x in r["runs"]) else float("nan"),
+                "{:,}".format(r["glb_bytes"]) if r.get("glb_bytes") else "—"))
             data.append({"stage": "process_" + name, "wall_s": r["wall_s"], "cpu_s": r["cpu_s"],
+                         "maxrss_kb": r.get("maxrss_kb"),
                          "glb_bytes": r.get("glb_bytes"), "drc_bytes": r.get("drc_bytes")})
     return rows, data
 
@@ -1067,6 +1122,9 @@ def self_test():
     check(got == "\n".join(["# T", BEGIN, "Generated old", "### Table 1: x", "", "t1 old", "### Table 2: q", "",
                             "NOTE", "", "t2 new", "### Bake budget (issue 20)", "", "NOTE", "", "b new", "### Plots",
                             "", "p old", END, "tail"]), "--phases splices only what ran: " + repr(got))
+    check(budget_verdict(0.3, 0.4, "x") == "met" and budget_verdict(None, 0.4, "x") == "", "budget verdict met")
+    check(budget_verdict(0.8, 0.4, "slow") == "**missed ×2.0** (+0.4): slow", "budget verdict missed: %r" %
+          budget_verdict(0.8, 0.4, "slow"))
     j = merge_phases_json({"table1_thesis": 1, "table2_quality": 2, "bakes": [
         {"mesh": "m", "args": [], "solver": "s", "objective": "ratio", "draco": True, "v": 1}]},
         {"table1_thesis": 9, "table2_quality": 8, "bakes": [
@@ -1181,7 +1239,8 @@ def write_outputs(suite, st):
            "The default bake (`--objective depth`, 1024², `--threads 2`, .glb + .drc) of `spot.obj` after",
            "two Loop steps written as a 13.4 MB OBJ by `scripts/make-large-mesh.py` (184,498 vertices,",
            "368,992 triangles: the issue's 13 MB armadillo class), stage times from the bake report",
-           "(wall, per stage). \"before: issue 20\" is the issue's idle-machine measurement; \"before: this",
+           "(wall, per stage), the process' peak RSS from `wait4`; \"verdict\" says by how much a missed",
+           "target is missed and why. \"before: issue 20\" is the issue's idle-machine measurement; \"before: this",
            "run\" is the pre-session binary (`--baseline-exe`) timed beside the current one in the same run.",
            "**This machine is shared**: under load the wall times grow for both columns alike; compare the",
            "two \"this run\" columns with each other, and the process CPU times.", ""] + tb_rows + [""]
@@ -1286,7 +1345,8 @@ def main():
                                                        os.path.join(ROOT, "..", "shared", "assets", "meshes")))
     ap.add_argument("--baseline-exe", metavar="STEREOTOON", help="an older binary to time side by side in the "
                     "bake budget table (issue 20: the lead's pre-session build)")
-    ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use)")
+    ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use), spliced into the existing page "
+                    "like --phases \"Bake budget\": the other tables stay")
     ap.add_argument("--first-use", action="store_true", help="also time fresh clone → first .glb (clones, "
                     "builds the stereotoon target without ccache: minutes)")
     ap.add_argument("--phases", metavar="LIST", help="run only these comma-separated phases (names as logged: "
@@ -1298,6 +1358,8 @@ def main():
     ap.add_argument("--from-json", metavar="JSON", help="run nothing: rewrite benchmarks.md and the plots in "
                     "--out-dir (default docs/) from a benchmarks.json an earlier run wrote")
     args = ap.parse_args()
+    if args.budget_only and not args.phases:
+        args.phases = "Bake budget"  # splice only its section: the other tables stay
     if args.self_test:
         return self_test()
     if args.from_json:
