@@ -129,7 +129,8 @@ def build(args):
     out = subprocess.run(["ninja", "-C", bd, "-t", "targets", "all"], check=True,
                          capture_output=True, text=True).stdout
     have = {line.split(":")[0] for line in out.splitlines()}
-    targets += [g[0] for g in GBENCH if g[0] in have and not args.no_gbench]
+    gbench = not args.no_gbench and (not args.phases or "Google Benchmark programs" in args.phases)
+    targets += [g[0] for g in GBENCH if g[0] in have and gbench]  # --budget-only: stereotoon only
     log("building " + " ".join(targets))
     r = subprocess.run(["ninja", "-C", bd, "-j", str(args.jobs)] + targets, capture_output=True, text=True)
     if r.returncode != 0:

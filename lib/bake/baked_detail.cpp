@@ -3,13 +3,16 @@
 // we build ourselves, map attributes by Draco unique id).
 #include "bake/baked_detail.h"
 
+#include <draco/attributes/attribute_quantization_transform.h>
 #include <draco/compression/decode.h>
 #include <draco/compression/expert_encode.h>
 #include <draco/mesh/mesh.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace st::bake_detail {
 
@@ -272,13 +275,14 @@ int DracoPrediction(const std::string& name, int draco_speed) {
 
 std::vector<std::uint8_t> EncodeDracoMesh(const DracoBuild& b,
                                           const std::vector<AttributeRef>& attrs,
-                                          const BakeWriteOptions& o) {
+                                          const BakeWriteOptions& o, DracoCounts* counts) {
   draco::ExpertEncoder enc(*b.mesh);
   enc.SetSpeedOptions(o.draco_speed, o.draco_speed);
   enc.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
   // One connectivity for all attributes: every attribute maps point i to value i (no seams),
   // so Draco's per-attribute seam tables would only cost time.
   enc.options().SetGlobalBool("split_mesh_on_seams", true);
+  if (counts) enc.SetTrackEncodedProperties(true);
   for (std::size_t i = 0; i < attrs.size(); ++i) {
     if (attrs[i].bits > 0) enc.SetAttributeQuantization(b.attribute_ids[i], attrs[i].bits);
     const int scheme = DracoPrediction(attrs[i].name, o.draco_speed);
@@ -288,7 +292,42 @@ std::vector<std::uint8_t> EncodeDracoMesh(const DracoBuild& b,
   draco::EncoderBuffer buf;
   const draco::Status s = enc.EncodeToBuffer(&buf);
   if (!s.ok()) throw std::runtime_error("Draco encoder failed: " + s.error_msg_string());
+  if (counts) *counts = {enc.num_encoded_points(), enc.num_encoded_faces()};
   return std::vector<std::uint8_t>(buf.data(), buf.data() + buf.size());
+}
+
+void DecodedMinMax(const DracoBuild& b, const std::vector<AttributeRef>& attrs, std::size_t i,
+                   float* lo, float* hi) {
+  const draco::PointAttribute& pa = *b.mesh->attribute(b.attribute_ids[i]);
+  const int comps = attrs[i].components;
+  const std::size_t n = pa.size();
+  std::vector<float> values;
+  const float* v = attrs[i].data;
+  if (attrs[i].bits > 0) {
+    draco::AttributeQuantizationTransform q;
+    if (!q.ComputeParameters(pa, attrs[i].bits))
+      throw std::runtime_error("Draco quantization parameters of " + attrs[i].name);
+    std::vector<draco::PointIndex> ids(n);
+    for (std::size_t p = 0; p < n; ++p) ids[p] = draco::PointIndex(static_cast<std::uint32_t>(p));
+    const std::unique_ptr<draco::PointAttribute> quantized = q.InitTransformedAttribute(pa, n);
+    draco::PointAttribute back;
+    back.Init(pa.attribute_type(), static_cast<std::int8_t>(comps), draco::DT_FLOAT32, false, n);
+    if (!q.TransformAttribute(pa, ids, quantized.get()) ||
+        !q.InverseTransformAttribute(*quantized, &back))
+      throw std::runtime_error("Draco quantization of " + attrs[i].name);
+    values.resize(n * comps);
+    back.buffer()->Read(0, values.data(), values.size() * sizeof(float));
+    v = values.data();
+  }
+  for (int c = 0; c < comps; ++c) {
+    lo[c] = std::numeric_limits<float>::infinity();
+    hi[c] = -std::numeric_limits<float>::infinity();
+  }
+  for (std::size_t p = 0; p < n; ++p)
+    for (int c = 0; c < comps; ++c) {
+      lo[c] = std::min(lo[c], v[p * comps + c]);
+      hi[c] = std::max(hi[c], v[p * comps + c]);
+    }
 }
 
 std::unique_ptr<draco::Mesh> DecodeDracoMesh(const std::uint8_t* data, std::size_t size) {

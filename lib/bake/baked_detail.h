@@ -79,9 +79,20 @@ DracoBuild BuildDracoMesh(const BakedAsset& a, const std::vector<AttributeRef>& 
 int DracoPrediction(const std::string& name, int draco_speed);
 // Encodes with Edgebreaker, the bits in attrs and DracoPrediction's schemes (throws
 // std::runtime_error on failure).
+// `counts`, when given, receives the point and face counts a decoder will produce (Draco's
+// own figures: a non-manifold vertex may become several points).
+struct DracoCounts {
+  std::size_t points = 0, faces = 0;
+};
 std::vector<std::uint8_t> EncodeDracoMesh(const DracoBuild& b,
                                           const std::vector<AttributeRef>& attrs,
-                                          const BakeWriteOptions& o);
+                                          const BakeWriteOptions& o, DracoCounts* counts = nullptr);
+// Per-component min and max of attrs[i] as a decoder will return it: the values quantized
+// and dequantized by Draco's own transform with attrs[i].bits (the input when 0). Every
+// decoded point carries one of the input values, so these are the decoded data's bounds
+// without decoding (what glTF's POSITION min/max must hold).
+void DecodedMinMax(const DracoBuild& b, const std::vector<AttributeRef>& attrs, std::size_t i,
+                   float* lo, float* hi);
 // Decodes a Draco mesh bitstream (throws FormatError).
 std::unique_ptr<draco::Mesh> DecodeDracoMesh(const std::uint8_t* data, std::size_t size);
 // Copies the decoded positions, triangles and the attribute with unique id `uid` into `a`

@@ -152,8 +152,11 @@ struct Bin {
         lo[c] = std::min(lo[c], data[i * comps + c]);
         hi[c] = std::max(hi[c], data[i * comps + c]);
       }
-    // float -> double is exact, and nlohmann prints doubles so that they read back exactly:
-    // the validator's float32 comparison of min/max with the data then holds bit for bit.
+    SetMinMax(acc, lo.data(), hi.data(), comps);
+  }
+  // float -> double is exact, and nlohmann prints doubles so that they read back exactly:
+  // the validator's float32 comparison of min/max with the data then holds bit for bit.
+  static void SetMinMax(ordered_json& acc, const float* lo, const float* hi, int comps) {
     acc["min"] = ordered_json::array();
     acc["max"] = ordered_json::array();
     for (int c = 0; c < comps; ++c) {
@@ -191,12 +194,13 @@ ordered_json QuantizationJson(const std::vector<AttributeRef>& attrs) {
 
 namespace {
 
-// The .glb around an already encoded Draco stream of `a` (`build`/`drc_in` from
-// BuildDracoMesh/EncodeDracoMesh; both unused with o.draco false).
+// The .glb around an already encoded Draco stream of `a` (`build`/`drc_in`/`counts` from
+// BuildDracoMesh/EncodeDracoMesh; unused with o.draco false).
 Result<std::vector<std::uint8_t>> GlbAroundStream(const BakedAsset& a,
                                               const std::vector<AttributeRef>& attrs,
                                               const DracoBuild* build_in,
                                               const std::vector<std::uint8_t>* drc_in,
+                                              const DracoCounts* counts,
                                               const BakeWriteOptions& o) {
   Bin bin;
   ordered_json meshes = ordered_json::array();
@@ -204,31 +208,28 @@ Result<std::vector<std::uint8_t>> GlbAroundStream(const BakedAsset& a,
   ordered_json prim = {{"attributes", ordered_json::object()}};
   std::size_t mesh_bytes = 0;
   if (o.draco) {
-    std::unique_ptr<draco::Mesh> decoded;
     try {
       const DracoBuild& build = *build_in;
       const std::vector<std::uint8_t>& drc = *drc_in;
       // Accessor counts and POSITION min/max must describe the decoded data (the decoder may
-      // renumber and, on non-manifold input, split points): decode our own output once.
-      decoded = DecodeDracoMesh(drc.data(), drc.size());
+      // split points of non-manifold vertices): the encoder's counts, and the bounds of the
+      // values Draco's quantization turns the positions into (no decode of our own output).
       ordered_json ext = {{"bufferView", bin.AddView(drc.data(), drc.size(), 0)},
                           {"attributes", ordered_json::object()}};
-      const std::size_t np = decoded->num_points();
+      const std::size_t np = counts->points;
       for (std::size_t i = 0; i < attrs.size(); ++i) {
         ordered_json acc = {
             {"componentType", kFloat}, {"count", np}, {"type", TypeName(attrs[i].components)}};
         if (attrs[i].kind == AttrKind::kPosition) {
-          const draco::PointAttribute* pa = decoded->GetAttributeByUniqueId(build.unique_ids[i]);
-          std::vector<float> pos(np * 3);
-          for (std::uint32_t p = 0; p < np; ++p)
-            pa->ConvertValue<float>(pa->mapped_index(draco::PointIndex(p)), 3, &pos[p * 3]);
-          Bin::MinMax(acc, pos.data(), np, 3);
+          float lo[3], hi[3];
+          DecodedMinMax(build, attrs, i, lo, hi);
+          Bin::SetMinMax(acc, lo, hi, 3);
         }
         prim["attributes"][attrs[i].name] = bin.AddAccessor(std::move(acc));
         ext["attributes"][attrs[i].name] = build.unique_ids[i];
       }
       prim["indices"] = bin.AddAccessor({{"componentType", kUint32},
-                                         {"count", std::size_t(decoded->num_faces()) * 3},
+                                         {"count", counts->faces * 3},
                                          {"type", "SCALAR"}});
       prim["mode"] = 4;
       prim["extensions"] = {{"KHR_draco_mesh_compression", std::move(ext)}};
@@ -389,16 +390,17 @@ Result<BakedFiles> EncodeBakedFiles(const BakedAsset& in, const BakeWriteOptions
   const std::vector<AttributeRef> attrs = ListAttributes(a, o);
   BakedFiles files;
   DracoBuild build;
+  DracoCounts counts;
   std::vector<std::uint8_t> stream;
   if (o.draco || with_drc) {
     try {
       build = BuildDracoMesh(a, attrs);
-      stream = EncodeDracoMesh(build, attrs, o);
+      stream = EncodeDracoMesh(build, attrs, o, &counts);
     } catch (const std::exception& e) {
       return ProcessingError(std::string("encoding the mesh with Draco failed: ") + e.what());
     }
   }
-  Result<std::vector<std::uint8_t>> glb = GlbAroundStream(a, attrs, &build, &stream, o);
+  Result<std::vector<std::uint8_t>> glb = GlbAroundStream(a, attrs, &build, &stream, &counts, o);
   if (!glb.ok()) return glb.status();
   files.glb = std::move(*glb);
   if (!with_drc) return files;

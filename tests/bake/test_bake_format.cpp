@@ -441,6 +441,42 @@ TEST_F(BakeFormat, CurvatureBitsFollowTheMedian) {
   EXPECT_EQ(q["POSITION"], 14);
 }
 
+// The Draco primitive's accessor counts and POSITION min/max come from the encoder (no decode
+// of our own output): they must equal what a decoder returns, bit for bit, also where Draco
+// splits non-manifold vertices into several points (kuka) and at every quantization.
+TEST(BakeSharedMeshes, DracoAccessorsDescribeTheDecodedData) {
+  for (const char* name : {"spot.obj", "kuka-kr16-robot.obj"}) {
+    ST_REQUIRE_SHARED_MESH(name);
+    Result<LoadedMesh> loaded = LoadMesh(test::SharedMeshPath(name));
+    ASSERT_TRUE(loaded.ok());
+    BakedAsset a = BakedAssetFromMesh(loaded->mesh, ComputeCurvature(loaded->mesh));
+    for (int bits : {14, 7, 0}) {
+      SCOPED_TRACE(std::string(name) + " position bits " + std::to_string(bits));
+      BakeWriteOptions o;
+      if (bits == 0) o.lossless = true;
+      else o.position_bits = bits;
+      auto glb = EncodeGlb(a, o);
+      ASSERT_TRUE(glb.ok());
+      auto back = ReadBaked(View(*glb), name);
+      ASSERT_TRUE(back.ok()) << back.status().message();
+      std::uint32_t json_len;
+      std::memcpy(&json_len, glb->data() + 12, 4);
+      const auto j = nlohmann::json::parse(View(*glb).substr(20, json_len));
+      const auto& prim = j["meshes"][0]["primitives"][0];
+      const auto& pos = j["accessors"][prim["attributes"]["POSITION"].get<int>()];
+      EXPECT_EQ(pos["count"].get<std::size_t>(), back->vertex_count());
+      EXPECT_EQ(j["accessors"][prim["indices"].get<int>()]["count"].get<std::size_t>(),
+                3 * back->triangles.size());
+      for (int c = 0; c < 3; ++c) {
+        float lo = back->positions[0][c], hi = lo;
+        for (const auto& p : back->positions) lo = std::min(lo, p[c]), hi = std::max(hi, p[c]);
+        EXPECT_EQ(pos["min"][c].get<double>(), static_cast<double>(lo)) << "component " << c;
+        EXPECT_EQ(pos["max"][c].get<double>(), static_cast<double>(hi)) << "component " << c;
+      }
+    }
+  }
+}
+
 // The documented precision of the adaptive curvature bits (docs/format.md "Precision"): on
 // shared meshes every decoded k1, k2 is within curvature_rel_error × median |k1| of the
 // stored value, and every attribute within its one-step bound.
