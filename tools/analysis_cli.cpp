@@ -73,6 +73,10 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
                  "adaptive (cut a segment free only where smoothing keeps it out of range) | smooth | "
                  "cut (docs/shading.md)")
       ->capture_default_str();
+  sub.add_option("--offset-cut-band", s.offset_cut_band,
+                 "rings on each side of a cut border over which the offsets blend (0 = a step on one edge; "
+                 "docs/shading.md)")
+      ->capture_default_str();
   sub.add_option("--ridge-threshold", s.ridge_threshold,
                  "apparent-ridge threshold (rtsc units, divided by feature size²)")
       ->capture_default_str();
@@ -149,6 +153,8 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
     o->offset.borders = OffsetBorders::kCut;
   else
     return {Code::kUsage, "--offset-borders must be adaptive, smooth or cut"};
+  if (s.offset_cut_band < 0) return {Code::kUsage, "--offset-cut-band must be >= 0 (rings)"};
+  o->offset.cut_band = s.offset_cut_band;
   o->ridges.threshold = s.ridge_threshold;
   o->ridges.feature_size = s.feature_size;
   o->adaptive.strength = s.adaptive_strength;

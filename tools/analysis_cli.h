@@ -40,6 +40,7 @@ struct AnalysisSettings {
   std::string offset_method = "solve";
   double offset_smoothing = OffsetOptions{}.smoothing;
   std::string offset_borders = "adaptive";
+  int offset_cut_band = OffsetOptions{}.cut_band;
   double ridge_threshold = RidgeOptions{}.threshold;
   double feature_size = 0;
   double adaptive_strength = AdaptiveThresholdOptions{}.strength;

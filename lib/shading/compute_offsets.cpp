@@ -212,6 +212,9 @@ struct Problem {
   VertexGraph graph;
   std::vector<std::int32_t> vseg;    // per vertex segment, −1 none
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
+  std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
+  std::vector<std::uint8_t> blend;   // per vertex: in a band at a cut border (free in the blend)
+  std::vector<std::uint8_t> was_in;  // per segment: in range without offsets
   std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
   std::vector<double> edge_weight, data_weight, vtarget;
@@ -235,6 +238,68 @@ void SetEdgeWeights(Problem& P) {
   }
 }
 
+// The band of every cut segment s: its vertices fewer than band[s] rings (through s) from a
+// vertex of another segment, never s's deepest ring (a segment too thin for its band keeps
+// its innermost vertices held). Pinned vertices are never in a band.
+void MarkBands(Problem& P) {
+  const std::size_t nv = P.vseg.size(), ns = P.cut.size();
+  P.blend.assign(nv, 0);
+  std::vector<int> dist(nv, -1), depth(ns, 0);
+  std::vector<std::uint32_t> front, next;
+  auto banded = [&](std::int32_t s) { return s >= 0 && P.band[s] > 0; };
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::int32_t s = P.vseg[v];
+    if (!banded(s)) continue;
+    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
+      const std::int32_t b = P.vseg[P.graph.nbr[k]];
+      if (b >= 0 && b != s && (P.cut[s] || P.cut[b])) {
+        dist[v] = 0;
+        front.push_back(static_cast<std::uint32_t>(v));
+        break;
+      }
+    }
+  }
+  for (int d = 1; !front.empty(); ++d) {
+    next.clear();
+    for (std::uint32_t v : front)
+      for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
+        const std::uint32_t u = P.graph.nbr[k];
+        if (dist[u] < 0 && P.vseg[u] == P.vseg[v]) {
+          dist[u] = d;
+          depth[P.vseg[u]] = d;
+          next.push_back(u);
+        }
+      }
+    front.swap(next);
+  }
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::int32_t s = P.vseg[v];
+    if (banded(s) && dist[v] >= 0 && dist[v] < std::min(P.band[s], depth[s]) && !P.pinned[v])
+      P.blend[v] = 1;
+  }
+}
+
+// The blend of the cut borders: the band vertices are solved for the harmonic (uniform
+// graph Laplacian) interpolation between everything around them, held at the solution —
+// the segment's interior at its target, the neighbours' vertices where the solve put them.
+// The neighbours' vertices do not move; only what a cut segment's side shows changes.
+void BlendBands(Problem& P) {
+  if (std::find(P.blend.begin(), P.blend.end(), 1) == P.blend.end()) return;
+  const std::size_t nv = P.vseg.size();
+  std::vector<std::uint8_t> held(nv);
+  for (std::size_t v = 0; v < nv; ++v) held[v] = !P.blend[v];
+  const std::vector<double> unit(P.graph.nbr.size(), 1.0), none(nv, 0.0), around = P.x;
+  ScreenedPoissonProblem sp;
+  sp.graph = &P.graph;
+  sp.edge_weight = unit;
+  sp.data_weight = none;
+  sp.target = around;
+  sp.held = held;
+  ConjugateGradientOptions co;
+  co.tolerance = P.o.solver_tolerance;
+  P.iterations += SolveScreenedPoisson(sp, co, &P.x).iterations;
+}
+
 // Warm start: the last solution, moved by each vertex's change of target (inside a segment
 // the solution follows its target; only borders and unseen parts are left to iterate on).
 void Solve(Problem& P, const std::vector<double>& seg_target) {
@@ -255,6 +320,7 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   ConjugateGradientOptions co;
   co.tolerance = P.o.solver_tolerance;
   P.iterations += SolveScreenedPoisson(sp, co, &P.x).iterations;
+  BlendBands(P);
   for (double& v : P.x)
     if (!std::isfinite(v)) v = 0.0;
 }
@@ -306,6 +372,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   const std::size_t ns = target.size();
   std::vector<double> gain = OwnWeight(P), prev_target = target, prev_mean;
   std::vector<std::uint8_t> has_prev(ns, 0);
+  std::vector<int> since(ns, 0);  // rounds since the segment's borders last changed
   std::vector<float> scratch;
   int done = 0;
   for (int it = 0; it < rounds; ++it, ++done) {
@@ -317,13 +384,28 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
         gain[s] = std::clamp((mean[s] - prev_mean[s]) / (a * (target[s] - prev_target[s])), 0.05, 1.0);
       prev_target[s] = target[s];
       has_prev[s] = 1;
-      if (InRangeOne(now[s], o) || !active[s]) continue;
+      if (InRangeOne(now[s], o)) continue;
+      ++since[s];
+      if (!active[s]) {
+        // Out of range and not refined (too few vertices, or pinned): a segment that was in
+        // range stops lending its side to a neighbour's cut.
+        if (P.was_in[s] && P.band[s] > 0 && since[s] >= o.narrow_after)
+          --P.band[s], since[s] = 0, cuts = true;
+        continue;
+      }
       const bool capped = std::abs(target[s]) >= cap;
       if (o.borders == OffsetBorders::kAdaptive && (it >= o.cut_after || capped) && !P.cut[s]) {
         P.cut[s] = 1;
+        P.band[s] = o.cut_band;
         cuts = true;
         has_prev[s] = 0;  // the response changes with the cut
+        since[s] = 0;
         ++*cut_count;
+      } else if (P.band[s] > 0 && (since[s] >= o.narrow_after || capped)) {
+        --P.band[s];  // the blend costs this segment its range: narrow it
+        cuts = true;
+        has_prev[s] = 0;
+        since[s] = 0;
       }
       scratch.clear();
       for (auto i : P.seg_pixels[s]) scratch.push_back(P.px[i].dot + float(a) * PixelOffset(P.mesh, P.px[i], P.x));
@@ -336,7 +418,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
     }
     prev_mean = mean;
     if (!changed && !cuts) break;
-    if (cuts) SetEdgeWeights(P);
+    if (cuts) SetEdgeWeights(P), MarkBands(P);
     Solve(P, target);
   }
   return done;
@@ -360,7 +442,9 @@ std::string ValidateOffsetOptions(const OffsetOptions& o) {
   if (!(o.fade > 0)) return "offset fade must be > 0";
   if (o.bleed_iterations < 0) return "bleed iterations must be >= 0";
   if (!(o.visibility_tolerance > 0)) return "visibility tolerance must be > 0";
-  if (o.refine_iterations < 0 || o.cut_after < 0) return "refine iterations must be >= 0";
+  if (o.refine_iterations < 0 || o.cut_after < 0 || o.narrow_after < 0)
+    return "refine iterations must be >= 0";
+  if (o.cut_band < 0) return "--offset-cut-band must be >= 0 (rings)";
   if (o.min_vertices < 0) return "minimum vertices must be >= 0";
   if (!(o.max_offset > 0)) return "maximum offset must be > 0";
   if (!(o.solver_tolerance > 0 && o.solver_tolerance < 1)) return "solver tolerance must be in (0, 1)";
@@ -395,6 +479,8 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   r.in_range = InRange(r.ratio, o.ratio_lo, o.ratio_hi);
 
   P.vseg = AssignVertices(mesh, g, seg, eye, o.visibility_tolerance);
+  P.was_in.resize(ns);
+  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = InRangeOne(r.ratio[s], o);
   r.visible_vertices.assign(ns, 0);
   for (auto s : P.vseg)
     if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
@@ -435,8 +521,10 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
     P.pinned = FarFrom(P.graph, P.vseg, static_cast<int>(std::ceil(o.fade)));
     P.held.assign(nv, 0);
     P.cut.assign(ns, 0);
+    P.band.assign(ns, o.cut_band);
     if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
     SetEdgeWeights(P);
+    MarkBands(P);
     Solve(P, target);
     r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
     // Guarantee: a segment in range without offsets stays in range. One that the smoothing
@@ -454,6 +542,7 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
           any = true;
         }
       if (!any) break;
+      MarkBands(P);
       Solve(P, target);
       r.refine_rounds += Refine(P, active, 3, target, &r.cut_segments);
     }
@@ -462,6 +551,8 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   r.segment = P.vseg;
   r.segment_target = target;
   r.solver_iterations = P.iterations;
+  for (std::size_t s = 0; s < P.cut.size(); ++s)
+    if (P.cut[s] && P.band[s] == 0) ++r.hard_cut_segments;
 
   r.ratio_offsets = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, 1.0);
   r.ratio_offsets_default = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, a);

@@ -20,7 +20,10 @@
 //     re-measured on the G-buffer and each failing segment's target corrected by its
 //     measured gain; a segment that still fails (or reaches the cap) is cut free of its
 //     neighbours (OffsetBorders::kAdaptive: continuity kept only where it does not keep a
-//     segment out of range), its vertices held at its target;
+//     segment out of range), its vertices held at its target; the cut is then blended over
+//     `cut_band` rings on each side (a harmonic ramp instead of a step on one edge, which
+//     draws the toon boundary along triangle edges), narrowed for a segment the band
+//     keeps out of range;
 //  5. guarantee: a segment in range without offsets that is still pushed out is pinned (the
 //     vertices under its pixels held at 0), so it is in range after, exactly as before.
 //
@@ -68,6 +71,16 @@ struct OffsetOptions {
   double fade = 6.0;
   OffsetBorders borders = OffsetBorders::kAdaptive;
   int cut_after = 3;  // kAdaptive: refinement rounds before a failing segment is cut free
+  // A cut is not a step: on each side of a cut border, the vertices within `cut_band` rings
+  // (through their own segment) are re-solved as the harmonic interpolation between the
+  // two sides' solved values (the cut segment's interior held at its target, the
+  // neighbour's interior where the solve put it), so the offset ramps over up to
+  // 2·cut_band + 1 edges. A segment out of range with its band — a cut one that still
+  // fails, or a neighbour that was in range and is pushed out — narrows its own side by one
+  // ring (after `narrow_after` failing rounds; at once when its target is at the cap), down
+  // to no band; a segment's deepest ring is never in a band. 0 = hard cuts (one-edge steps).
+  int cut_band = 2;
+  int narrow_after = 2;
   int bleed_iterations = 8;  // kBleed: passes of one-ring averaging
   // A vertex is visible at its pixel when the pixel's triangle uses it, or when its depth is
   // within this fraction of the object's depth range of the G-buffer depth there.
@@ -100,6 +113,7 @@ struct OffsetResult {
   double in_range_offsets_reachable = 0;
   std::size_t reachable_segments = 0;
   std::size_t cut_segments = 0;     // segments whose borders the smoothing cut
+  std::size_t hard_cut_segments = 0;  // ... of which narrowed to no band (a step on one edge)
   std::size_t pinned_segments = 0;  // in-range segments held at exactly no offset
   int refine_rounds = 0;
   int solver_iterations = 0;  // conjugate-gradient iterations over all solves

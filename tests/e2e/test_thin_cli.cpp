@@ -86,6 +86,7 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"offset-method", {"--offset-method", "bleed"}},
       {"offset-smoothing", {"--offset-smoothing", "2"}},
       {"offset-borders", {"--offset-borders", "smooth"}},
+      {"offset-cut-band", {"--offset-cut-band", "0"}},
       {"ridge-threshold", {"--ridge-threshold", "0.2"}},
       {"feature-size", {"--feature-size", "0.05"}},
       {"adaptive-strength", {"--adaptive-strength", "5"}},

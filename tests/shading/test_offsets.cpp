@@ -167,6 +167,43 @@ TEST(Offsets, SmoothingBoundsTheJumpsAcrossEdges) {
   for (double x : b.offset) ASSERT_TRUE(std::isfinite(x));
 }
 
+// A cut is blended over a band of rings on each side (docs/shading.md "Borders"): with
+// every border cut, the band lowers the largest step of what a runtime adds across one edge
+// against hard cuts, keeps the segments that were in range in range, and reaches the range
+// where hard cuts do.
+TEST(Offsets, CutBordersBlendOverABand) {
+  const Scene& s = SharedScene();
+  OffsetOptions hard;
+  hard.borders = OffsetBorders::kCut;
+  hard.cut_band = 0;
+  OffsetOptions band = hard;
+  band.cut_band = 2;
+  const OffsetResult a =
+      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, hard);
+  const OffsetResult b =
+      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, band);
+  // Over the edges between two visible vertices, where the steps are seen.
+  auto visible_jump = [&](const OffsetResult& r) {
+    double m = 0;
+    for (const Tri& t : s.mesh.triangles)
+      for (int e = 0; e < 3; ++e) {
+        const auto u = t[e], v = t[(e + 1) % 3];
+        if (r.segment[u] >= 0 && r.segment[v] >= 0) m = std::max(m, std::abs(r.offset[u] - r.offset[v]));
+      }
+    return m;
+  };
+  ASSERT_GT(visible_jump(a), 0.2);  // hard cuts step
+  EXPECT_LT(visible_jump(b), 0.75 * visible_jump(a));
+  EXPECT_EQ(a.hard_cut_segments, a.cut_segments);
+  EXPECT_LT(b.hard_cut_segments, b.cut_segments);
+  EXPECT_GE(b.in_range_offsets_reachable, a.in_range_offsets_reachable);
+  for (std::size_t k = 0; k < b.ratio.size(); ++k)
+    if (b.ratio[k] >= band.ratio_lo && b.ratio[k] <= band.ratio_hi) {
+      EXPECT_GE(b.ratio_offsets_default[k], band.ratio_lo) << "segment " << k;
+      EXPECT_LE(b.ratio_offsets_default[k], band.ratio_hi) << "segment " << k;
+    }
+}
+
 TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
   const Scene& s = SharedScene();
   OffsetOptions bleed;
@@ -197,6 +234,9 @@ TEST(Offsets, OptionValidation) {
   EXPECT_FALSE(ValidateOffsetOptions(o).empty());
   o = {};
   o.smoothing = -1;
+  EXPECT_FALSE(ValidateOffsetOptions(o).empty());
+  o = {};
+  o.cut_band = -1;
   EXPECT_FALSE(ValidateOffsetOptions(o).empty());
 }
 

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/analyze_mesh.h"
+#include "shading/compute_offsets.h"
 #include "support/shapes.h"
 #include "support/test_util.h"
 
@@ -137,6 +138,105 @@ TEST(OffsetsShared, OracleViews) {
   for (const char* m : kMeshes)
     all.push_back(Analyze(m, test::SharedMeshPath(std::string(m) + ".obj"), WriteOracleViews(m, dir)));
   ExpectMedianReachable(all, "oracle views");
+}
+
+// The price of cuts (docs/shading.md "Borders", measured trade-off): per border variant, the
+// reachable share against how much the offset a runtime adds jumps across one mesh edge,
+// over the edges between two visible vertices — the jumps that draw a toon boundary along
+// triangle edges (stair steps). Run on demand (about two minutes):
+//   test_shading --gtest_also_run_disabled_tests --gtest_filter='*BorderTradeOff*'
+struct Variant {
+  const char* name;
+  OffsetBorders borders;
+  int band;
+};
+const Variant kVariants[] = {{"smooth", OffsetBorders::kSmooth, 0},
+                             {"cut", OffsetBorders::kCut, 0},
+                             {"adaptive, hard cuts (band 0)", OffsetBorders::kAdaptive, 0},
+                             {"adaptive, band 1", OffsetBorders::kAdaptive, 1},
+                             {"adaptive, band 2 (default)", OffsetBorders::kAdaptive, 2},
+                             {"adaptive, band 3", OffsetBorders::kAdaptive, 3}};
+constexpr double kStep = 0.1;  // a·|ΔO| above this on one edge counts as a step (L·N units)
+
+struct Jumps {
+  double reachable = 0, max_visible = 0;
+  std::size_t steps = 0, broken = 0;
+};
+
+Jumps Measure(const MeshAnalysis& m, const OffsetOptions& o) {
+  const KeyframeAnalysis& k = m.keyframes[0];
+  const OffsetResult r = ComputeOffsets(m.mesh, m.curvature.normal, k.gbuffer, k.segments,
+                                        k.center, k.light.light, o);
+  Jumps j;
+  j.reachable = r.in_range_offsets_reachable;
+  for (const Tri& t : m.mesh.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const std::uint32_t u = t[e], v = t[(e + 1) % 3];
+      if (u > v || r.segment[u] < 0 || r.segment[v] < 0) continue;  // each visible edge once
+      const double jump = o.aggressiveness * std::abs(r.offset[u] - r.offset[v]);
+      j.max_visible = std::max(j.max_visible, jump);
+      j.steps += jump > kStep;
+    }
+  auto in = [&](double x) { return x >= o.ratio_lo && x <= o.ratio_hi; };
+  for (std::size_t s = 0; s < r.ratio.size(); ++s)
+    j.broken += in(r.ratio[s]) && !in(r.ratio_offsets_default[s]);
+  return j;
+}
+
+TEST(OffsetsShared, DISABLED_BorderTradeOff) {
+  REQUIRE_SHARED();
+  const fs::path dir = test::MakeTempDir("offsets_tradeoff");
+  std::vector<std::pair<std::string, std::pair<fs::path, fs::path>>> cases;
+  for (const char* m : kMeshes)
+    cases.push_back({m, {test::SharedMeshPath(std::string(m) + ".obj"), {}}});
+  for (const char* m : kMeshes)
+    cases.push_back({std::string(m) + " (oracle view)",
+                     {test::SharedMeshPath(std::string(m) + ".obj"), WriteOracleViews(m, dir)}});
+  test::WriteObj(test::MultiDentSphere(5, 10, 7), dir / "multident.obj");
+  cases.push_back({"multi-dent sphere", {dir / "multident.obj", {}}});
+  constexpr std::size_t nv = std::size(kVariants);
+  std::vector<std::vector<Jumps>> all(nv);
+  std::string rows;
+  for (const auto& [name, paths] : cases) {
+    AnalysisOptions ao;
+    ao.width = ao.height = kSize;
+    ao.objective.objective = LightObjective::kRatio;
+    ao.last_stage = "light";
+    Result<MeshAnalysis> a = AnalyzeMesh(paths.first, paths.second, ao);
+    ASSERT_TRUE(a.ok()) << name << ": " << a.status().message();
+    rows += "| " + name;
+    for (std::size_t v = 0; v < nv; ++v) {
+      OffsetOptions o = ao.offset;
+      o.threshold = ao.light.threshold;
+      o.ratio_lo = ao.light.ratio_lo;
+      o.ratio_hi = ao.light.ratio_hi;
+      o.aggressiveness = ao.aggressiveness;
+      o.borders = kVariants[v].borders;
+      o.cut_band = kVariants[v].band;
+      const Jumps j = Measure(*a, o);
+      EXPECT_EQ(j.broken, 0u) << name << ", " << kVariants[v].name;
+      all[v].push_back(j);
+      char cell[96];
+      std::snprintf(cell, sizeof cell, " | %.3f / %.2f / %zu", j.reachable, j.max_visible, j.steps);
+      rows += cell;
+    }
+    rows += " |\n";
+  }
+  std::cout << "per mesh: reachable share / max a·|dO| over visible edges / edges with a·|dO| > "
+            << kStep << "\n" << rows << "\nsummary over " << cases.size() << " cases:\n";
+  for (std::size_t v = 0; v < nv; ++v) {
+    std::vector<double> reach, jump;
+    std::size_t steps = 0;
+    double lowest = 1;
+    for (const Jumps& j : all[v]) {
+      reach.push_back(j.reachable);
+      jump.push_back(j.max_visible);
+      steps += j.steps;
+      lowest = std::min(lowest, j.reachable);
+    }
+    std::printf("| %s | %.3f | %.3f | %.2f | %.2f | %zu |\n", kVariants[v].name, Median(reach),
+                lowest, Median(jump), *std::max_element(jump.begin(), jump.end()), steps);
+  }
 }
 
 TEST(OffsetsShared, GeneratedMultiDentSphere) {
