@@ -555,8 +555,8 @@ BUDGET_STAGES = [
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
     ("lines", "lines", 0.05, None, "", ""),
     ("encode", "Draco encode (.glb + .drc)", 2.19, 0.40, "≤ 5% larger than the session-3 default (2,190,992 B .glb)",
-     "the Draco encode itself is ≈ 0.4 s CPU (docs/format.md \"Encoder settings\"); the rest is validation, "
-     "one decode of our own stream (accessor counts, POSITION min/max) and, on a loaded machine, waiting"),
+     "the whole stage is 0.31–0.34 s CPU (docs/benchmarks.md \"Session 4\"): Draco's Edgebreaker and entropy "
+     "coding at speed 0 on one thread; above that, on a loaded machine, waiting for a core"),
     ("total", "total (report)", 8.15, 1.70, "< 1.7 s wall, 2 threads",
      "the sum of the stage misses, most of it the depth objective"),
 ]
@@ -619,8 +619,9 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "the analysis keeps every stage record (mesh, curvature, G-buffers, "
-                       "keyframe records) until the bake is encoded")))
+                       "the peak is at the end of the keyframe analysis, where the 1024² G-buffers "
+                       "(centre, stereo pair, matcher pair) are all alive; most of it does not grow "
+                       "with the mesh (docs/benchmarks.md \"Memory (session 4)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):
