@@ -1,12 +1,17 @@
 // `stereotoon render BAKED -o OUT.png [--mode anaglyph|sbs|left|right] [--keyframe K | --time T]`
+// `stereotoon render BAKED --frames N (-o OUT.gif | --out-pattern f_%04d.png)`
 // The reference renderer (issue 9; interfaces.md "render options"; docs/rendering.md).
+// Animated bakes (issue 22, gltf/pose_baked_file.h): each frame is posed on the CPU at its
+// time and drawn by the same GL path.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "bake/read_baked.h"
 #include "cli.h"
 #include "core/check_outputs.h"
-#include "gltf/read_enriched_gltf.h"
+#include "gltf/pose_baked_file.h"
+#include "image/gif_io.h"
 #include "image/pfm_io.h"
 #include "image/png_io.h"
 #include "render/frame_state.h"
@@ -60,8 +65,13 @@ int RunRender(const RenderSettings& s, const Io& io) {
         {Code::kUsage, "--depth-out is analysis output and needs exact pixels: drop --msaa"});
   if (s.keyframe >= 0 && !std::isnan(s.time))
     return io.Fail({Code::kUsage, "--keyframe and --time contradict each other: choose one"});
-  if (s.frames > 0 && s.out_pattern.empty())
-    return io.Fail({Code::kUsage, "--frames needs --out-pattern (e.g. out_%04d.png)"});
+  const bool gif = s.output.size() > 4 && s.output.substr(s.output.size() - 4) == ".gif";
+  if (s.frames > 0 && s.out_pattern.empty() && !gif)
+    return io.Fail({Code::kUsage,
+                    "--frames needs -o OUT.gif (an animated GIF) or --out-pattern (e.g. "
+                    "out_%04d.png)"});
+  if (gif && s.frames <= 0)
+    return io.Fail({Code::kUsage, "-o OUT.gif writes an animation: give --frames N (N >= 2)"});
   if (s.frames > 0 && (s.keyframe >= 0 || !std::isnan(s.time)))
     return io.Fail(
         {Code::kUsage, "--frames renders the whole keyframe range: drop --keyframe/--time"});
@@ -78,8 +88,9 @@ int RunRender(const RenderSettings& s, const Io& io) {
   ro.aggressiveness = s.aggressiveness;
   ro.line_width_px = s.line_width;
 
-  Result<BakedAsset> asset = ReadAnyBakedFile(s.input);  // baked file or enriched glTF
-  if (!asset.ok()) return io.Fail(asset.status());
+  Result<AnimatedBake> bake = ReadAnimatedBake(s.input);  // baked file or enriched glTF
+  if (!bake.ok()) return io.Fail(bake.status());
+  const BakedAsset* asset = &bake->asset;
   if (asset->keyframes.empty())
     return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
   if (s.keyframe >= static_cast<int>(asset->keyframes.size()))
@@ -92,16 +103,27 @@ int RunRender(const RenderSettings& s, const Io& io) {
                                 "_PRINCIPAL_DIR, _CURVATURE_DERIV) and the file has none"));
   Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset);
   if (!renderer.ok()) return io.Fail(renderer.status());
-  const Bounds bounds = AssetBounds(*asset);
+  const Bounds rest_bounds = AssetBounds(*asset);
 
-  auto render_frame = [&](const FrameState& f, const std::string& out_path,
-                          const std::string& depth_path) -> Status {
+  // One frame's image; an animated frame is drawn from its pose (a renderer per pose).
+  auto frame_image = [&](const FrameState& f, std::vector<float>* depth_out) -> Result<Image8> {
+    ToonRenderer* draw = renderer->get();
+    Bounds bounds = rest_bounds;
+    Result<std::unique_ptr<ToonRenderer>> posed_renderer = std::unique_ptr<ToonRenderer>();
+    if (f.animation >= 0) {
+      Result<BakedAsset> posed = PoseBake(*bake, f.animation, f.time);
+      if (!posed.ok()) return posed.status();
+      posed_renderer = ToonRenderer::Create(*posed);
+      if (!posed_renderer.ok()) return posed_renderer.status();
+      draw = posed_renderer->get();
+      bounds = AssetBounds(*posed);
+    }
     const StereoRig rig = FrameRig(f, bounds, s.ipd, s.convergence);
     const double aspect = static_cast<double>(ro.width) / ro.height;
     Eigen::Vector3d light = f.light;
     if (s.light == "initial") light = f.light_initial;
     if (light_fixed) light = Eigen::Vector3d(light_xyz[0], light_xyz[1], light_xyz[2]);
-    auto eye_image = [&](Eye e) { return (*renderer)->Render(f, rig.View(e, aspect), light, ro); };
+    auto eye_image = [&](Eye e) { return draw->Render(f, rig.View(e, aspect), light, ro); };
     Image8 out;
     std::vector<float> depth;
     if (s.mode == "left" || s.mode == "right") {
@@ -118,7 +140,15 @@ int RunRender(const RenderSettings& s, const Io& io) {
                                  : ComposeSideBySide(l->image, r->image);
       depth = std::move(l->depth);
     }
-    if (Status st = WritePng(out_path, out); !st.ok()) return st;
+    if (depth_out) *depth_out = std::move(depth);
+    return out;
+  };
+  auto render_frame = [&](const FrameState& f, const std::string& out_path,
+                          const std::string& depth_path) -> Status {
+    std::vector<float> depth;
+    Result<Image8> out = frame_image(f, depth_path.empty() ? nullptr : &depth);
+    if (!out.ok()) return out.status();
+    if (Status st = WritePng(out_path, *out); !st.ok()) return st;
     if (!depth_path.empty()) {
       if (Status st = WritePfm(depth_path, ro.width, ro.height, 1, depth); !st.ok()) return st;
     }
@@ -127,11 +157,28 @@ int RunRender(const RenderSettings& s, const Io& io) {
 
   if (s.frames > 0) {
     const double t0 = asset->keyframes.front().time, t1 = asset->keyframes.back().time;
+    std::vector<Image8> gif_frames;
     for (int i = 0; i < s.frames; ++i) {
       const double t = s.frames == 1 ? t0 : t0 + (t1 - t0) * i / (s.frames - 1);
-      const std::string path = FormatPattern(s.out_pattern, i);
-      if (Status st = render_frame(FrameAtTime(*asset, t), path, ""); !st.ok()) return io.Fail(st);
-      io.Verbose("frame " + std::to_string(i) + " t=" + std::to_string(t) + " -> " + path);
+      const FrameState f = FrameAtTime(*asset, t);
+      if (!s.out_pattern.empty()) {
+        const std::string path = FormatPattern(s.out_pattern, i);
+        if (Status st = render_frame(f, path, ""); !st.ok()) return io.Fail(st);
+        io.Verbose("frame " + std::to_string(i) + " t=" + std::to_string(t) + " -> " + path);
+      }
+      if (gif) {
+        Result<Image8> img = frame_image(f, nullptr);
+        if (!img.ok()) return io.Fail(img.status());
+        gif_frames.push_back(std::move(*img));
+      }
+    }
+    if (gif) {
+      // Real-time playback: the frames' time step as the delay (at least 2/100 s, GIF's floor).
+      GifOptions go;
+      if (s.frames > 1 && t1 > t0)
+        go.delay_cs = std::max(2, static_cast<int>(std::lround(100.0 * (t1 - t0) / (s.frames - 1))));
+      if (Status st = WriteAnimatedGif(s.output, gif_frames, go); !st.ok()) return io.Fail(st);
+      io.Verbose("wrote " + s.output);
     }
     io.Info("rendered " + std::to_string(s.frames) + " frames");
     return 0;
@@ -149,7 +196,8 @@ Registrar reg(
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<RenderSettings>();
       sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
-      sub.add_option("-o,--output", s->output, "output PNG");
+      sub.add_option("-o,--output", s->output,
+                     "output PNG; with --frames, OUT.gif writes an animated GIF");
       sub.add_option("--mode", s->mode, "anaglyph | sbs | left | right")->capture_default_str();
       sub.add_option("--size", s->size, "image size WxH")->capture_default_str();
       sub.add_option("--ipd", s->ipd, "interocular distance (default: baked)");
@@ -172,7 +220,8 @@ Registrar reg(
       sub.add_option("--time", s->time, "time to render (interpolated)");
       sub.add_option("--depth-out", s->depth_out,
                      "left eye's linear depth as float32 PFM (background 0)");
-      sub.add_option("--frames", s->frames, "render N frames over the keyframe range");
+      sub.add_option("--frames", s->frames,
+                     "render N frames over the keyframe range (animated bakes: posed per frame)");
       sub.add_option("--out-pattern", s->out_pattern, "printf pattern, e.g. f_%04d.png");
       AddCommonOptions(sub, common);
       return [s](const Io& io) { return RunRender(*s, io); };

@@ -3,9 +3,10 @@
 #include "bake/read_baked.h"
 #include "cli.h"
 #include "core/check_outputs.h"
-#include "gltf/read_enriched_gltf.h"
+#include "gltf/pose_baked_file.h"
 #include "core/atomic_file.h"
 #include "render/verify_baked.h"
+#include "render/verify_poses.h"
 
 namespace st::cli {
 namespace {
@@ -35,10 +36,16 @@ int RunVerify(VerifySettings s, const Io& io) {
     s.options.golden_name = std::filesystem::path(s.input).stem().string();
     if (s.options.update_golden) std::filesystem::create_directories(s.golden);
   }
-  Result<BakedAsset> asset = ReadAnyBakedFile(s.input);  // baked file or enriched glTF
-  if (!asset.ok()) return io.Fail(asset.status());
+  Result<AnimatedBake> bake = ReadAnimatedBake(s.input);  // baked file or enriched glTF
+  if (!bake.ok()) return io.Fail(bake.status());
+  const BakedAsset* asset = &bake->asset;
   if (asset->keyframes.empty()) return io.Fail(InvalidInput(s.input + ": the file has no keyframes"));
-  Result<Verification> v = VerifyBaked(*asset, s.options);
+  // Animated keyframes: each verified on its own pose (verify_poses.h).
+  const KeyframePoseFn pose = [&](std::size_t k) {
+    return PoseBake(*bake, asset->keyframes[k].animation, asset->keyframes[k].time);
+  };
+  Result<Verification> v =
+      bake->animated() ? VerifyBakedPoses(*asset, pose, s.options) : VerifyBaked(*asset, s.options);
   if (!v.ok()) return io.Fail(v.status());
   for (std::size_t k = 0; k < v->keyframes.size(); ++k) {
     const KeyframeVerification& kv = v->keyframes[k];

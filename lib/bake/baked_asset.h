@@ -58,6 +58,9 @@ struct BakedCamera {
 
 struct BakedKeyframe {
   double time = 0.0;
+  // The animation whose pose at `time` this keyframe was analysed on (index in the glTF
+  // asset's animations; -1: the rest pose). Issue 22, docs/animation.md.
+  int animation = -1;
   BakedCamera camera;
   double ipd = 0.0;             // world units between the eyes
   double convergence = 1.0;     // world units, center eye -> zero-disparity plane

@@ -141,6 +141,7 @@ ordered_json KeyframeJson(const BakedAsset& a, std::size_t k) {
   const BakedKeyframe& f = a.keyframes[k];
   ordered_json j;
   j["time"] = f.time;
+  if (f.animation >= 0) j["animation"] = f.animation;  // absent: the rest pose
   j["camera"] = {{"eye", Vec(f.camera.eye)},
                  {"target", Vec(f.camera.target)},
                  {"up", Vec(f.camera.up)},
@@ -170,6 +171,11 @@ ordered_json KeyframeJson(const BakedAsset& a, std::size_t k) {
 void ParseKeyframeJson(const json& j, std::size_t k, BakedKeyframe& f) {
   const std::string w = "keyframe " + std::to_string(k);
   f.time = AsNumber(Member(j, "time", w), w + " time");
+  if (const json* an = OptionalMember(j, "animation")) {
+    const std::uint64_t i = AsIndex(*an, w + " animation");
+    if (i > 1u << 20) throw FormatError(w + " animation index is too large");
+    f.animation = static_cast<int>(i);
+  }
   const json& cam = Member(j, "camera", w);
   f.camera.eye = ParseVec3(Member(cam, "eye", w + " camera"), w + " camera eye");
   f.camera.target = ParseVec3(Member(cam, "target", w + " camera"), w + " camera target");

@@ -14,9 +14,9 @@
 // Scene: the default scene (`scene`, else scenes[0], else every root node), walked depth
 // first from its root nodes in order; every node with a mesh is an instance with its world
 // matrix (node matrix, or T·R·S, times the parents'). Skins, animations and morph targets are
-// not applied (the bind pose / rest shape is analysed) but stay reachable: `model` has them,
-// `nodes` holds lib/anim's node records so a pose can be evaluated (issue 22),
-// `GltfPrimitive::targets` lists the morph-target accessors.
+// not applied here (the rest shape is the scene as authored); they are read into lib/anim's
+// records (`animations`, `skins`, `nodes`, each primitive's `influences` and `morph`) so
+// that pose_gltf_scene.h can pose the scene at an animation time (issue 22).
 //
 // Units are those of the file (glTF: metres), +Y up, counter-clockwise front faces; a world
 // matrix with negative determinant flips the winding (glTF 2.0 §3.7.4), which the scene mesh
@@ -72,6 +72,10 @@ struct GltfPrimitive {
   std::map<std::string, GltfAttribute> attributes;  // every attribute, by glTF name
   std::vector<Tri> triangles;  // in this primitive's vertex numbering (strips/fans triangulated)
   std::vector<std::map<std::string, int>> targets;  // morph targets: attribute -> accessor
+  // Issue 22 (read_gltf_animation.h): JOINTS_n/WEIGHTS_n (per_vertex 0: not skinned) and
+  // the morph targets' POSITION/NORMAL deltas, in this primitive's vertex order.
+  anim::SkinInfluences influences;
+  anim::MorphTargets morph;
 };
 
 // A mesh placed in the default scene by a node.
@@ -100,6 +104,12 @@ struct GltfAsset {
   std::vector<int> parents;
   std::vector<GltfInstance> instances;            // mesh instances of the default scene
   std::vector<std::vector<GltfPrimitive>> meshes;  // [mesh][primitive]
+  // Issue 22 (read_gltf_animation.h): animations, skins and each mesh's default morph
+  // weights as lib/anim records; notes for the user (e.g. skin weights normalised).
+  std::vector<anim::Animation> animations;
+  std::vector<anim::Skin> skins;
+  std::vector<std::vector<double>> mesh_weights;
+  std::vector<std::string> notes;
 };
 
 }  // namespace st

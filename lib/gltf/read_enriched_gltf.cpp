@@ -11,6 +11,21 @@
 #include "gltf/tiny_gltf_ns.h"
 
 namespace st {
+
+void ComputeAreaWeightedNormals(const Mesh& m, std::vector<Eigen::Vector3f>& out) {
+  std::vector<Eigen::Vector3d> n(m.vertex_count(), Eigen::Vector3d::Zero());
+  for (const Tri& t : m.triangles) {
+    const Eigen::Vector3d f =
+        (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    for (std::uint32_t v : t) n[v] += f;
+  }
+  out.resize(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double len = n[i].norm();
+    out[i] = len > 0 ? Eigen::Vector3f((n[i] / len).cast<float>()) : Eigen::Vector3f::UnitZ();
+  }
+}
+
 namespace {
 
 using nlohmann::ordered_json;
@@ -28,19 +43,6 @@ const ordered_json* Record(const ordered_json& j, int scene) {
   return r.contains("primitives") && r.contains("keyframes") ? &r : nullptr;
 }
 
-void ComputeNormals(const Mesh& m, std::vector<Eigen::Vector3f>& out) {
-  std::vector<Eigen::Vector3d> n(m.vertex_count(), Eigen::Vector3d::Zero());
-  for (const Tri& t : m.triangles) {
-    const Eigen::Vector3d f =
-        (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
-    for (std::uint32_t v : t) n[v] += f;
-  }
-  out.resize(n.size());
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const double len = n[i].norm();
-    out[i] = len > 0 ? Eigen::Vector3f((n[i] / len).cast<float>()) : Eigen::Vector3f::UnitZ();
-  }
-}
 
 BakedAsset Assemble(const GltfAsset& g, const ordered_json& rec, const ReadOptions& limits) {
   Result<SceneMesh> sm = BuildSceneMesh(g, limits);
@@ -62,7 +64,7 @@ BakedAsset Assemble(const GltfAsset& g, const ordered_json& rec, const ReadOptio
       a.normals[i] = v.norm() > 0 ? Eigen::Vector3f(v.normalized().cast<float>()) : Eigen::Vector3f::UnitZ();
     }
   } else {
-    ComputeNormals(m, a.normals);
+    ComputeAreaWeightedNormals(m, a.normals);
   }
   a.triangles = m.triangles;
   // Our attributes, range by range (allocated once for all vertices).

@@ -23,6 +23,10 @@ Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& n
                                     const std::filesystem::path& base_dir,
                                     const ReadOptions& limits = {});
 
+// Area-weighted vertex normals of `mesh` (unit; +Z where a vertex has no area): what the
+// reader uses when the document has no NORMAL.
+void ComputeAreaWeightedNormals(const Mesh& mesh, std::vector<Eigen::Vector3f>& out);
+
 // The one entry for commands that take a bake: an enriched glTF or a baked .glb/.drc
 // (bake/read_baked.h).
 Result<BakedAsset> ReadAnyBakedFile(const std::filesystem::path& path,

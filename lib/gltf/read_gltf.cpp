@@ -18,6 +18,7 @@
 #include "bake/read_baked.h"
 #include "core/atomic_file.h"
 #include "gltf/decode_gltf_accessor.h"
+#include "gltf/read_gltf_animation.h"
 #include "gltf/tiny_gltf_ns.h"
 
 namespace st {
@@ -504,6 +505,7 @@ Result<GltfAsset> ReadGltf(std::string_view bytes, const std::string& name,
     a.meshes.push_back(std::move(prims));
   }
   if (Status s = CollectInstances(a, *model); !s.ok()) return s;
+  if (Status s = ReadGltfAnimation(*model, &a, limits); !s.ok()) return s;
   a.model = std::move(model);
   return a;
 }

@@ -8,6 +8,7 @@
 #include "gltf/read_gltf.h"
 #include "lines/view_dependent_curvature.h"
 #include "mesh/subdivide_loop.h"
+#include "pipeline/analyze_poses.h"
 
 namespace st {
 namespace {
@@ -81,6 +82,18 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
                       (views_path.empty() ? std::string("the default views") : views_path.string()) +
                       " has " + std::to_string(a.views.keyframes.size()) +
                       " keyframe(s), numbered from 0"};
+  }
+  // Keyframes that name an animation (issue 22): each analysed on its own pose.
+  {
+    Result<std::vector<KeyframePose>> poses =
+        ResolveKeyframePoses(&a, views_path.empty() ? std::string("views") : views_path.string());
+    if (!poses.ok()) return poses.status();
+    if (AnyAnimated(*poses)) {
+      if (only_keyframe < 0)
+        return AnalyzePoses(std::move(a), *poses, mesh_path, views_path, o, progress);
+      if (Status s = PoseAnalysisInput(&a, (*poses)[only_keyframe], views_path, o); !s.ok())
+        return s;
+    }
   }
 
   t0 = std::chrono::steady_clock::now();

@@ -97,6 +97,11 @@ struct KeyframeAnalysis {
   ApparentRidges ridges;                   // with the adaptive one
   ContourLines contours;
   StrokeSet strokes;
+  // Animated keyframes (analyze_poses.h): the animation index (-1: rest pose), its clamped
+  // time, and the posed surface every result above refers to (null: MeshAnalysis::mesh).
+  int animation = -1;
+  double animation_time = 0;
+  std::shared_ptr<const Mesh> posed_mesh;
 };
 
 struct MeshAnalysis {

@@ -18,6 +18,9 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     const KeyframeAnalysis& ka = a.keyframes[i];
     // The keyframe's index in the views file (all keyframes are analysed by bake).
     BakedKeyframe f = BakedKeyframeFromViews(a.views, i);
+    f.animation = ka.animation;
+    // A posed keyframe's lines lie on its pose (analyze_poses.h).
+    const Mesh& surface = ka.posed_mesh ? *ka.posed_mesh : a.mesh;
     f.ipd = ka.rig.ipd;
     f.convergence = ka.rig.convergence;
     f.toon_threshold = o.light.threshold;
@@ -44,8 +47,8 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
       if (s.closed) pts.push_back(pts.front());
       f.strokes.Add(pts);
     }
-    AddEdges(f.contours, a.mesh, ka.contours.contours);
-    AddEdges(f.borders, a.mesh, ka.contours.borders);
+    AddEdges(f.contours, surface, ka.contours.contours);
+    AddEdges(f.borders, surface, ka.contours.borders);
     f.analysis_width = o.width;
     f.analysis_height = o.height;
     f.segment_depth_threshold = o.segment.depth_threshold;

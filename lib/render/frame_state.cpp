@@ -38,6 +38,7 @@ FrameState FrameAtKeyframe(const BakedAsset& asset, std::size_t k) {
   f.contours = &kf.contours;
   f.borders = &kf.borders;
   f.nearest_keyframe = static_cast<int>(k);
+  f.animation = kf.animation;
   return f;
 }
 

@@ -41,6 +41,9 @@ struct FrameState {
   const BakedPolylines* contours = nullptr;
   const BakedPolylines* borders = nullptr;
   int nearest_keyframe = 0;
+  // The animation whose pose the frame shows (issue 22, gltf/pose_baked_file.h): the nearest
+  // keyframe's, at `time`; -1: the rest pose.
+  int animation = -1;
 };
 
 // Precondition: 0 <= k < asset.keyframes.size().

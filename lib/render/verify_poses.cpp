@@ -1,0 +1,33 @@
+// `verify` on an animated bake (verify_poses.h).
+#include "render/verify_poses.h"
+
+namespace st {
+
+Result<Verification> VerifyBakedPoses(const BakedAsset& rest, const KeyframePoseFn& pose,
+                                      const VerifyOptions& o) {
+  Verification out;
+  for (std::size_t k = 0; k < rest.keyframes.size(); ++k) {
+    Result<BakedAsset> posed = pose(k);
+    if (!posed.ok()) return posed.status();
+    posed->keyframes = {rest.keyframes[k]};
+    VerifyOptions ok = o;
+    ok.golden_name = o.golden_name + "_k" + std::to_string(k) + "_posed";
+    Result<Verification> v = VerifyBaked(*posed, ok);
+    if (!v.ok()) return v.status();
+    const std::string from = "keyframe 0", to = "keyframe " + std::to_string(k);
+    for (KeyframeVerification& kv : v->keyframes) {
+      for (std::string& f : kv.failures)
+        if (f.rfind(from, 0) == 0) f = to + f.substr(from.size());
+      out.keyframes.push_back(std::move(kv));
+    }
+    if (k == 0) out.report = v->report;  // metric, size
+    else out.report["keyframes"].push_back(v->report["keyframes"][0]);
+    out.report["keyframes"].back()["failures"] = out.keyframes.back().failures;
+    out.passed = out.passed && v->passed;
+    out.written.insert(out.written.end(), v->written.begin(), v->written.end());
+  }
+  out.report["passed"] = out.passed;
+  return out;
+}
+
+}  // namespace st
