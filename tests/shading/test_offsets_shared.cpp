@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -38,21 +37,10 @@ fs::path OracleView(const std::string& name) {
 }
 
 // /work/shared is optional locally (skip, saying why), required under CI=true.
-bool SharedAvailable(std::string* why) {
-  const fs::path p = test::SharedMeshPath("spot.obj");
-  if (fs::exists(p) && fs::exists(OracleView("spot"))) return true;
-  *why = "shared meshes or oracle views not found beside the checkout (" + p.string() + ")";
-  return false;
-}
-
-#define REQUIRE_SHARED()                                        \
-  do {                                                          \
-    std::string why;                                            \
-    if (!SharedAvailable(&why)) {                               \
-      const char* ci = std::getenv("CI");                       \
-      if (ci != nullptr && std::string(ci) == "true") FAIL() << why; \
-      GTEST_SKIP() << why;                                      \
-    }                                                           \
+#define REQUIRE_SHARED()                    \
+  do {                                      \
+    ST_REQUIRE_SHARED_MESH("spot.obj");     \
+    ST_REQUIRE_FILE(OracleView("spot"));    \
   } while (0)
 
 // A views file for the oracle's view: its eye, looking at its center.
