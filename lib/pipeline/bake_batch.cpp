@@ -59,11 +59,15 @@ Status WriteOutputs(const BakeJob& job, std::string_view glb, std::string_view d
 Status WriteDepfile(const BakeBatchSettings& s, const BakeJob& job) {
   // Makefile syntax: every file this bake read, including the tool itself.
   std::string dep = EscapeDep(job.glb.string()) + ":";
-  for (const fs::path& f : BakeInputFiles(job.input))
-    dep += " " + EscapeDep(fs::absolute(f).string());
-  if (!s.views.empty()) dep += " " + EscapeDep(fs::absolute(s.views).string());
-  if (!s.tool.empty()) dep += " " + EscapeDep(s.tool.string());
-  return WriteFileAtomic(s.depfile, dep + "\n");
+  const auto add = [&dep](const std::string& file) {
+    dep += ' ';
+    dep += EscapeDep(file);
+  };
+  for (const fs::path& f : BakeInputFiles(job.input)) add(fs::absolute(f).string());
+  if (!s.views.empty()) add(fs::absolute(s.views).string());
+  if (!s.tool.empty()) add(s.tool.string());
+  dep += '\n';
+  return WriteFileAtomic(s.depfile, dep);
 }
 
 void LogAnalysis(const MeshAnalysis& a, const BakeJob& job, double encode_s, double total_s,
@@ -231,9 +235,15 @@ Result<BakeBatchResult> RunBakeBatch(const BakeBatchSettings& s, const BakeMessa
   r.codes.assign(n, -1);
   if (s.jobs == 1 || n == 1) {
     for (std::size_t i = 0; i < n; ++i) {
-      const std::string label =
-          (n > 1 ? "[" + std::to_string(i + 1) + "/" + std::to_string(n) + "] " : "") +
-          r.jobs[i].input.filename().string();
+      std::string label;
+      if (n > 1) {  // "[i/n] "; appended piecewise (GCC 12 -Wrestrict misfires on "[" + str)
+        label = '[';
+        label += std::to_string(i + 1);
+        label += '/';
+        label += std::to_string(n);
+        label += "] ";
+      }
+      label += r.jobs[i].input.filename().string();
       r.codes[i] = BakeOne(s, r.jobs[i], m, label, &entries[i]);
       if (r.codes[i] != 0) {
         entries[i] = FailedEntry(r.jobs[i], r.codes[i]);

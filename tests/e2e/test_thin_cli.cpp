@@ -140,8 +140,11 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
     EXPECT_NE(k, base) << "--" << name;
     EXPECT_TRUE(seen.insert(k).second) << "--" << name << " gives another option's key";
   }
-  for (const auto& [name, args] : same)
-    if (!args.empty()) EXPECT_EQ(key(args, mesh_), base) << "--" << name;
+  for (const auto& [name, args] : same) {
+    if (!args.empty()) {
+      EXPECT_EQ(key(args, mesh_), base) << "--" << name;
+    }
+  }
 
   // Content, not names: a copy of the mesh has the same key, one changed byte another.
   fs::copy_file(mesh_, dir_ / "copy.obj");
@@ -250,8 +253,10 @@ TEST_F(ThinCli, OneSizeSyntaxEverywhere) {
       {"compare", m, "-o", (dir_ / "c.png").string()},
       {"render", glb.string(), "-o", (dir_ / "r.png").string()},
       {"verify", glb.string()}};
-  for (const std::string& bad : {"12x12", "64", "64x", "x64", "64*64", "64x64x2", "9000x64"}) {
-    for (std::vector<std::string> c : commands) {
+  for (const char* bad_size : {"12x12", "64", "64x", "x64", "64*64", "64x64x2", "9000x64"}) {
+    const std::string bad = bad_size;
+    for (const std::vector<std::string>& command : commands) {
+      std::vector<std::string> c = command;
       c.insert(c.end(), {"--size", bad});
       const test::CliResult r = test::RunCli(c);
       EXPECT_EQ(r.code, 1) << c[0] << " --size " << bad;
