@@ -33,7 +33,7 @@ if(STEREOTOON_FUZZ)
                       -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
   # Only what the readers need.
-  set(STEREOTOON_SKIP_STAGES "image;gl;gbuffer;segment;light;shading;lines;depth;toon;pipeline;render"
+  set(STEREOTOON_SKIP_STAGES "image;gl;gbuffer;segment;depth;toon;shading;light;lines;pipeline;render"
       CACHE STRING "" FORCE)
   set(STEREOTOON_BUILD_TESTS OFF CACHE BOOL "" FORCE)
   set(STEREOTOON_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
@@ -52,7 +52,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/stereotoon/versi
 # Stages appear as their issues land; each folder defines its own target st_<stage>.
 # STEREOTOON_SKIP_STAGES (a ;-list) leaves stages out of a development build.
 set(STEREOTOON_SKIP_STAGES "" CACHE STRING "stages (lib/ and tests/ folders) to leave out")
-foreach(stage core image mesh anim curvature view gl gbuffer segment light shading lines depth toon pipeline bake gltf render)
+foreach(stage core image mesh anim curvature view gl gbuffer segment depth toon shading light lines pipeline bake gltf render)
   if(stage IN_LIST STEREOTOON_SKIP_STAGES)
     continue()
   endif()

@@ -52,7 +52,7 @@ void BM_Evaluate(benchmark::State& state) {
   st::LightEvaluation e;
   const Eigen::Vector3d light(0.4, -0.7, 2.5);
   for (auto _ : state) {
-    p.Evaluate(light, 0.5, &e, true);
+    p.Evaluate(light, &e, true);
     benchmark::DoNotOptimize(e.gradient.data());
   }
   state.counters["pixels"] = static_cast<double>(p.total_pixels());
@@ -67,7 +67,7 @@ void BM_EvaluateHardOnly(benchmark::State& state) {
   st::LightEvaluation e;
   const Eigen::Vector3d light(0.4, -0.7, 2.5);
   for (auto _ : state) {
-    p.Evaluate(light, 0.5, &e, false);
+    p.Evaluate(light, &e, false);
     benchmark::DoNotOptimize(e.bright.data());
   }
   state.counters["pixels"] = static_cast<double>(p.total_pixels());
@@ -80,7 +80,7 @@ void BM_EvaluateSmooth(benchmark::State& state) {
   st::SmoothLightEvaluation e;
   const Eigen::Vector3d light(0.4, -0.7, 2.5);
   for (auto _ : state) {
-    p.EvaluateSmooth(light, 0.5, 0.1, &e, true);
+    p.EvaluateSmooth(light, 0.1, &e, true);
     benchmark::DoNotOptimize(e.d_fraction.data());
   }
   state.counters["pixels"] = static_cast<double>(p.total_pixels());
@@ -93,14 +93,14 @@ void BM_Solve(benchmark::State& state) {
   st::SetThreadCount(2);
   const st::LightProblem& p = Problem(static_cast<int>(state.range(1)));
   st::LightOptions o;
-  o.solver = kSolvers[state.range(0)];
+  st::ParseLightSolver(kSolvers[state.range(0)], &o.solver);
   o.weight = state.range(2) ? st::SegmentWeight::kArea : st::SegmentWeight::kConstant;
   // The mesh-level scale the CLI passes: bounding sphere of the analytic scene.
   o.scene_center = state.range(1) == 2 ? Eigen::Vector3d(-0.15, 0, 0) : Eigen::Vector3d::Zero();
   o.scene_radius = state.range(1) == 2 ? 1.05 : 1.0;
   st::LightSolution s;
   for (auto _ : state) s = st::OptimizeLight(p, o);
-  state.SetLabel(std::string(o.solver) + "/" + kSceneNames[state.range(1)] + "/" +
+  state.SetLabel(std::string(st::LightSolverName(o.solver)) + "/" + kSceneNames[state.range(1)] + "/" +
                  (state.range(2) ? "area" : "constant"));
   state.counters["segments"] = static_cast<double>(s.segments.size());
   state.counters["iterations"] = s.iterations;
@@ -163,14 +163,14 @@ void BM_SolveMesh(benchmark::State& state) {
     return;
   }
   st::LightOptions o;
-  o.solver = kSolvers[state.range(1)];
+  st::ParseLightSolver(kSolvers[state.range(1)], &o.solver);
   o.weight = state.range(2) ? st::SegmentWeight::kArea : st::SegmentWeight::kConstant;
   o.scene_center = m.bounds.center();
   o.scene_radius = m.bounds.radius();
   o.start_light = m.keyframe.light;
   st::LightSolution s;
   for (auto _ : state) s = st::OptimizeLight(*m.problem, o);
-  state.SetLabel(std::string(kMeshes[state.range(0)]) + "/" + o.solver + "/" +
+  state.SetLabel(std::string(kMeshes[state.range(0)]) + "/" + st::LightSolverName(o.solver) + "/" +
                  (state.range(2) ? "area" : "constant"));
   state.counters["segments"] = static_cast<double>(s.segments.size());
   state.counters["pixels"] = static_cast<double>(m.problem->total_pixels());

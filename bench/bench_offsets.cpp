@@ -45,15 +45,11 @@ void BM_Offsets(benchmark::State& state) {
   st::SetThreadCount(static_cast<int>(state.range(1)));
   const st::KeyframeAnalysis& ka = a->keyframes[0];
   st::AnalysisOptions defaults;
-  st::OffsetOptions oo = defaults.offset;
-  oo.threshold = defaults.light.threshold;
-  oo.ratio_lo = defaults.light.ratio_lo;
-  oo.ratio_hi = defaults.light.ratio_hi;
-  oo.aggressiveness = defaults.aggressiveness;
+  const st::OffsetOptions oo = st::WithToonParams(defaults.offset, defaults.toon);
   st::OffsetResult r;
   for (auto _ : state) {
     r = st::ComputeOffsets(a->mesh, a->curvature.normal, ka.gbuffer, ka.segments, ka.center,
-                           ka.light.light, oo);
+                           ka.final_light().light, oo);
     benchmark::DoNotOptimize(r.offset.data());
   }
   state.SetLabel(std::string(kCases[state.range(0)].mesh) + " x" +

@@ -32,7 +32,7 @@ declare -A FILTER=(
   [test_e2e]='Cli.*'
   [test_curvature]='Curvature.*:SubdivideLoop.*:CurvatureCli.Errors:CurvatureCli.CsvContract*'
 )
-SKIP_STAGES="gl;gbuffer;segment;light;shading;lines;depth;toon;pipeline;render"
+SKIP_STAGES="gl;gbuffer;segment;depth;toon;light;shading;lines;pipeline;render"
 SKIP_COMMANDS="bake;compare;light;lines;render;ridges;segments;verify;view"
 start=$(date +%s)
 # -O1: ASan's recommended level (fast enough, keeps frames); -g1: line tables for reports.

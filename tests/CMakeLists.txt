@@ -27,7 +27,7 @@ function(st_add_test name)
     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endfunction()
 
-foreach(stage core image mesh anim curvature view gl gbuffer segment light shading lines depth toon pipeline bake gltf render cli e2e cmake_package bazel golden web robustness)
+foreach(stage core image mesh anim curvature view gl gbuffer segment depth toon shading light lines pipeline bake gltf render cli e2e cmake_package bazel golden web robustness)
   if(stage IN_LIST STEREOTOON_SKIP_STAGES)
     continue()
   endif()

@@ -98,7 +98,7 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
 Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   if (Status st = ParseSize("--size", s.size, &o->width, &o->height); !st.ok()) return st;
   char tail = 0;
-  if (std::sscanf(s.ratio.c_str(), "%lf,%lf%c", &o->light.ratio_lo, &o->light.ratio_hi, &tail) != 2)
+  if (std::sscanf(s.ratio.c_str(), "%lf,%lf%c", &o->toon.ratio_lo, &o->toon.ratio_hi, &tail) != 2)
     return {Code::kUsage, "--ratio '" + s.ratio + "': expected LO,HI (e.g. 0.375,0.625)"};
   if (s.weight == "constant")
     o->light.weight = SegmentWeight::kConstant;
@@ -112,12 +112,14 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->objective.weight = s.objective_weight;
   o->objective.size = s.objective_size;
   o->objective.max_evaluations = s.objective_evaluations;
-  o->light.solver = s.solver;
-  o->light.threshold = s.threshold;
+  if (!ParseLightSolver(s.solver, &o->light.solver))
+    return {Code::kUsage,
+            "--solver '" + s.solver + "': expected thesis, ceres, anneal or random (docs/light.md)"};
+  o->toon.threshold = s.threshold;
   o->light.seed = s.seed;
   o->light.prior_weight = s.prior_weight;
   o->light.return_best = !s.last;
-  o->aggressiveness = s.aggressiveness;
+  o->toon.aggressiveness = s.aggressiveness;
   o->subdivide = s.subdivide;
   o->curvature.smooth_iterations = s.smooth_iterations;
   if (!ParseCornerAreas(s.areas, o->curvature.areas))

@@ -1,7 +1,7 @@
 // `stereotoon compare MESH [--views V.json] -o OUT.png`: a side-by-side picture for people
 // (issue 13). One analysis with the depth objective gives three lights per keyframe: the
 // initial (front) light, the ratio solver's solution and the depth objective's choice, each
-// with the offsets computed for it (lib/pipeline/refine_light_depth.h). Each is rendered with
+// with the offsets computed for it (lib/light/optimize_light_depth.h). Each is rendered with
 // and without offsets by the reference renderer (lib/render, its public API) as an anaglyph
 // (top row) and the left eye's toon image (bottom row), with both perceived-depth metrics of
 // the center-eye render (nearest feature, thesis §4.4; harmonic fill-in, docs/depth.md) and
@@ -130,7 +130,7 @@ int RunCompare(const CompareSettings& s, const Io& io) {
   if (a->keyframes.size() != 1 || !a->keyframes[0].refinement)
     return io.Fail({Code::kProcessing, "internal: the analysis has no depth refinement"});
   const KeyframeAnalysis& ka = a->keyframes[0];
-  const DepthRefinement& rf = *ka.refinement;
+  const DepthLightSolution& rf = *ka.refinement;
 
   const BakedAsset asset = BakedAssetFromAnalysis(*a, o);
   Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(asset);
@@ -138,7 +138,7 @@ int RunCompare(const CompareSettings& s, const Io& io) {
   const FrameState base = FrameAtKeyframe(asset, 0);
   const StereoRig rig = FrameRig(base, AssetBounds(asset));
 
-  const std::string solver = o.light.solver;
+  const std::string solver = LightSolverName(o.light.solver);
   const std::string depth_label =
       std::string(LightObjectiveName(rf.objective)) + " (" + rf.best().name + ")";
   std::vector<Variant> variants = {{"front", &rf.candidates[0], false},

@@ -44,7 +44,7 @@ int RunLight(const LightSettings& s, const Io& io) {
         s.max_iterations;
     o.light.ceres_iterations = std::max(1, s.max_iterations);
   }
-  if (o.coherent_weight > 0 && o.light.solver != "ceres")
+  if (o.coherent_weight > 0 && o.light.solver != LightSolver::kCeres)
     io.Warn("--coherent needs --solver ceres; keyframes are solved one by one");
   o.last_stage = "light";
   const auto t0 = std::chrono::steady_clock::now();
@@ -56,7 +56,7 @@ int RunLight(const LightSettings& s, const Io& io) {
 
   std::ostringstream out;
   for (std::size_t k = 0; k < a->keyframes.size(); ++k) {
-    const LightSolution& r = a->keyframes[k].light;
+    const LightSolution& r = a->keyframes[k].final_light();
     out << "keyframe " << k << " (time " << a->keyframes[k].keyframe.time << "): solver "
         << r.solver << ", " << r.iterations << " iterations, " << r.evaluations << " evaluations, "
         << r.segments.size() << " segments\n";
@@ -65,7 +65,7 @@ int RunLight(const LightSettings& s, const Io& io) {
     for (std::size_t i = 0; i < r.segments.size(); ++i) {
       const auto& g = r.segments[i];
       char line[128];
-      const bool in = g.ratio >= o.light.ratio_lo && g.ratio <= o.light.ratio_hi;
+      const bool in = RatioInRange(g.ratio, o.toon);
       std::snprintf(line, sizeof line, "%5zu %9lld  %12.3f -> %.3f%s\n", i,
                     static_cast<long long>(g.pixels), g.ratio_initial, g.ratio, in ? "" : "  *");
       out << line;
@@ -94,13 +94,13 @@ int RunLight(const LightSettings& s, const Io& io) {
     // The light stage alone has no offsets, depth or lines: keep only what it computed.
     for (std::size_t k = 0; k < a->keyframes.size(); ++k) {
       input["keyframes"][k] =
-          LightSolutionToJson(a->keyframes[k].light, a->keyframes[k].keyframe.time, s.trace);
+          LightSolutionToJson(a->keyframes[k].final_light(), a->keyframes[k].keyframe.time, s.trace);
       AddObjectiveJson(a->keyframes[k], o, &input["keyframes"][k]);
     }
-    input["options"] = {{"solver", o.light.solver},
-                        {"ratio", {o.light.ratio_lo, o.light.ratio_hi}},
+    input["options"] = {{"solver", LightSolverName(o.light.solver)},
+                        {"ratio", {o.toon.ratio_lo, o.toon.ratio_hi}},
                         {"weight", s.analysis.weight},
-                        {"threshold", o.light.threshold},
+                        {"threshold", o.toon.threshold},
                         {"coherent", o.coherent_weight},
                         {"size", {o.width, o.height}},
                         {"seed", o.light.seed},

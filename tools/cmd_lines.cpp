@@ -19,7 +19,7 @@
 #include "analysis_cli.h"
 #include "cli.h"
 #include "depth/depth_error.h"
-#include "depth/toon_image.h"
+#include "toon/toon_evaluator.h"
 #include "image/png_io.h"
 #include "lines/apparent_ridges.h"
 #include "lines/cluster_strokes.h"
@@ -114,12 +114,12 @@ int RunLines(const LinesSettings& s, const Io& io) {
 
   // The final toon image (solved light + offsets) and its feature pixels, for the pictures;
   // the same inputs as the pipeline's depth_field.
-  ToonImageOptions to;
-  to.threshold = ao.light.threshold;
-  to.aggressiveness = ao.offsets ? ao.aggressiveness : 0.0;
-  const Image8 toon = RenderToonImage(g, mesh, ka.light.light, ka.offsets.offset, to);
-  const std::vector<std::uint8_t> object = ObjectMask(g);
-  const std::vector<std::uint8_t> features = FindFeaturePixels(toon, object);
+  const ToonEvaluator& ev = *ka.toon;
+  const std::vector<std::uint8_t> shade = ev.Shade(ka.final_light().light, ka.offsets.offset,
+                                                   ao.offsets ? ao.toon.aggressiveness : 0.0);
+  const Image8 toon = ev.ToonImage(shade);
+  const std::span<const std::uint8_t> object = ev.object();
+  const std::vector<std::uint8_t> features = ev.FeatureMask(shade);
   const DepthErrorField& field = ka.depth_field;
   const ContourLines& contours = ka.contours;
   const StrokeSet& strokes = ka.strokes;
@@ -165,8 +165,8 @@ int RunLines(const LinesSettings& s, const Io& io) {
                 ka.ridges.feature_size, ka.ridges.T, ka.ridge_threshold.vertices_lowered,
                 ka.ridge_threshold.vertices_visible);
   io.Verbose(buf);
-  std::snprintf(buf, sizeof buf, "light: %.9g,%.9g,%.9g\n", ka.light.light.x(), ka.light.light.y(),
-                ka.light.light.z());
+  const Eigen::Vector3d& light = ka.final_light().light;
+  std::snprintf(buf, sizeof buf, "light: %.9g,%.9g,%.9g\n", light.x(), light.y(), light.z());
   io.out << buf;
   io.out << "object_pixels: " << field.object_pixels << "\n"
          << "feature_pixels: " << field.feature_pixels << "\n";

@@ -16,6 +16,7 @@ struct VerifySettings {
   std::string report;
   VerifyOptions options;
   std::string size = "512x512";
+  std::string metric = "harmonic";
   std::string golden;
 };
 
@@ -27,8 +28,8 @@ int RunVerify(VerifySettings s, const Io& io) {
   if (Status st = ParseSize("--size", s.size, &w, &h); !st.ok()) return io.Fail(st);
   s.options.width = w;
   s.options.height = h;
-  if (s.options.metric != "harmonic" && s.options.metric != "nearest")
-    return io.Fail({Code::kUsage, "--metric must be harmonic or nearest"});
+  if (!ParseVerifyMetric(s.metric, &s.options.metric))
+    return io.Fail({Code::kUsage, "--metric '" + s.metric + "': expected harmonic or nearest"});
   if (s.options.update_golden && s.golden.empty())
     return io.Fail({Code::kUsage, "--update-golden needs --golden DIR"});
   s.options.golden_dir = s.golden;
@@ -54,12 +55,12 @@ int RunVerify(VerifySettings s, const Io& io) {
                   "keyframe %zu: depth MSE %s baked %.5f vs initial %.5f (center eye); stereo "
                   "matcher %.3f px vs %.3f px (%.3f px with lines); lines "
                   "matched %.3f/%.3f; segments %d%s",
-                  k, s.options.metric.c_str(),
-                  s.options.metric == "harmonic" ? kv.center_baked.mse_harmonic : kv.center_baked.mse_nearest,
-                  s.options.metric == "harmonic" ? kv.center_initial.mse_harmonic : kv.center_initial.mse_nearest,
+                  k, VerifyMetricName(s.options.metric),
+                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_baked.mse_harmonic : kv.center_baked.mse_nearest,
+                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_initial.mse_harmonic : kv.center_initial.mse_nearest,
                   kv.matcher_baked.rmse_px, kv.matcher_initial.rmse_px, kv.matcher_lines.rmse_px,
                   kv.line_match_left, kv.line_match_right, kv.segments,
-                  kv.ratios_compared ? (", ratios within " + std::to_string(kv.max_ratio_difference)).c_str() : "");
+                  kv.ratios_compared ? (", ratios compared (" + kv.ratio_check + "), within " + std::to_string(kv.max_ratio_difference)).c_str() : (", ratios " + kv.ratio_check).c_str());
     io.out << line << "\n";
     for (const auto& f : kv.failures) io.err << "verify: " << f << "\n";
   }
@@ -77,7 +78,7 @@ Registrar reg("verify", "render every keyframe and check the stereo metrics (exi
                 sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
                 sub.add_option("--report", s->report, "metrics as JSON");
                 sub.add_option("--size", s->size, "render size WxH")->capture_default_str();
-                sub.add_option("--metric", s->options.metric, "gating metric: harmonic | nearest")
+                sub.add_option("--metric", s->metric, "gating metric: harmonic | nearest")
                     ->capture_default_str();
                 sub.add_option("--mse-tolerance", s->options.mse_tolerance,
                                "baked may be this much worse than the initial light (relative)")

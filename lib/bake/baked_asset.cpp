@@ -71,6 +71,22 @@ Status CheckPolylines(const BakedPolylines& p, const std::string& what) {
 
 }  // namespace
 
+std::string MissingAnalysisFields(const BakedKeyframe& f) {
+  std::string missing;
+  auto need = [&](bool known, const char* name) {
+    if (known) return;
+    if (!missing.empty()) missing += ", ";
+    missing += name;
+  };
+  need(f.analysis_width > 0 && f.analysis_height > 0, "analysis_size");
+  need(f.segment_depth_threshold > 0 || f.segment_depth_threshold_world > 0,
+       "segment_depth_threshold");
+  need(f.segment_min_pixels > 0, "segment_min_pixels");
+  need(f.segment_flat_k >= 0, "segment_flat_k");
+  need(!f.segment_rule.empty(), "segment_rule");
+  return missing;
+}
+
 Status ValidateBakedAsset(const BakedAsset& a) {
   if (a.format_version != kBakedFormatVersion)
     return ProcessingError("baked asset: format version " + std::to_string(a.format_version) +
@@ -112,8 +128,12 @@ Status ValidateBakedAsset(const BakedAsset& a) {
     for (float r : f.segment_ratio)
       if (!std::isfinite(r))
         return ProcessingError("baked asset: " + kf + "has a non-finite segment ratio");
-    if (f.analysis_width < 0 || f.analysis_height < 0 || !std::isfinite(f.segment_depth_threshold))
-      return ProcessingError("baked asset: " + kf + "analysis size or depth threshold is invalid");
+    if (f.analysis_width < 0 || f.analysis_height < 0 || !std::isfinite(f.segment_depth_threshold) ||
+        !std::isfinite(f.segment_depth_threshold_world) || f.segment_min_pixels < 0 ||
+        !std::isfinite(f.segment_flat_k))
+      return ProcessingError("baked asset: " + kf + "analysis record has an invalid value");
+    if (!f.segment_rule.empty() && f.segment_rule != "mesh" && f.segment_rule != "depth_only")
+      return ProcessingError("baked asset: " + kf + "unknown segment_rule '" + f.segment_rule + "'");
     if (k > 0 && !(f.time > a.keyframes[k - 1].time))
       return ProcessingError("baked asset: " + kf + "time is not after the previous keyframe's");
     if (Status s = CheckPerVertex(f.shading_offset, n, kf + "shading offset", false); !s.ok())

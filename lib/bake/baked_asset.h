@@ -77,13 +77,23 @@ struct BakedKeyframe {
   BakedPolylines strokes;              // clustered apparent ridges (§4.2.1)
   BakedPolylines contours;             // silhouette/contour edges (§4.2.2)
   BakedPolylines borders;              // boundary edges of open meshes
-  // What the bake measured, so `verify` can re-measure and compare (docs/format.md): the
-  // analysis resolution, the segmentation's depth threshold (fraction of the depth range) and
-  // each segment's bright fraction with the solved light and the offsets at the default
-  // aggressiveness. Empty / 0 when unknown.
-  int analysis_width = 0;
+  // The analysis record: every parameter a reader needs to reproduce the analysis of this
+  // keyframe, and what it measured (docs/format.md "Analysis record"), so `verify` can
+  // re-measure and compare. The toon parameters are the fields above (toon_threshold,
+  // ratio_min/max, aggressiveness, colours). Zero / empty when unknown (files written before
+  // the record existed): `verify` then fails with the reason instead of skipping.
+  int analysis_width = 0;   // center-eye G-buffer size
   int analysis_height = 0;
-  double segment_depth_threshold = 0;
+  double segment_depth_threshold = 0;        // SegmentOptions::depth_threshold (fraction)
+  double segment_depth_threshold_world = 0;  // SegmentOptions::depth_threshold_world (0: relative)
+  std::int64_t segment_min_pixels = 0;       // SegmentOptions::min_segment_pixels (0: unknown)
+  double segment_flat_k = -1;                // SegmentOptions::flat_k (< 0: unknown)
+  std::string segment_rule;    // "mesh" (through mesh adjacency) | "depth_only" | "" unknown
+  std::string objective;       // light objective: "ratio" | "depth" | "both" | "" unknown
+  std::string solver;          // ratio solver: "random" | "anneal" | "thesis" | "ceres"
+  bool offsets = true;         // offsets were computed (false: --no-offsets, zeros stored)
+  // Each segment's bright fraction with the solved light and the offsets at the default
+  // aggressiveness, as the bake measured it (the toon evaluator on the G-buffer).
   std::vector<float> segment_ratio;
 };
 
@@ -104,6 +114,11 @@ struct BakedAsset {
 
   std::size_t vertex_count() const { return positions.size(); }
 };
+
+// The analysis record of a keyframe is complete: every field `verify` needs to reproduce the
+// segmentation and re-measure the ratios is known. Empty when complete, else the names of
+// the missing fields (for the message).
+std::string MissingAnalysisFields(const BakedKeyframe& keyframe);
 
 // Attribute names in the files (docs/format.md "Attributes"). Per-keyframe names carry the
 // keyframe index: "_SHADING_OFFSET_0".

@@ -162,10 +162,53 @@ ordered_json KeyframeJson(const BakedAsset& a, std::size_t k) {
   // What the bake measured, for `verify` (optional on reading: absent = unknown).
   j["analysis_size"] = {f.analysis_width, f.analysis_height};
   j["segment_depth_threshold"] = f.segment_depth_threshold;
+  j["segment_depth_threshold_world"] = f.segment_depth_threshold_world;
+  j["segment_min_pixels"] = f.segment_min_pixels;
+  j["segment_flat_k"] = f.segment_flat_k;
+  j["segment_rule"] = f.segment_rule;
+  j["objective"] = f.objective;
+  j["solver"] = f.solver;
+  j["offsets"] = f.offsets;
   ordered_json ratios = ordered_json::array();
   for (float r : f.segment_ratio) ratios.push_back(static_cast<double>(r));
   j["segment_ratio"] = std::move(ratios);
   return j;
+}
+
+namespace {
+std::string AsText(const json& j, const std::string& what) {
+  if (!j.is_string()) throw FormatError(what + " must be a string, got " + j.dump());
+  return j.get<std::string>();
+}
+}  // namespace
+
+// The analysis record (docs/format.md "Analysis record"): the one reader of the parameters
+// `verify` reproduces the analysis with. Every member is optional (absent = unknown, as in
+// files written before it existed); a present member of the wrong type is an error.
+void ParseAnalysisRecord(const json& j, const std::string& w, BakedKeyframe& f) {
+  if (const json* t = OptionalMember(j, "segment_depth_threshold"))
+    f.segment_depth_threshold = AsNumber(*t, w + " segment_depth_threshold");
+  if (const json* t = OptionalMember(j, "segment_depth_threshold_world"))
+    f.segment_depth_threshold_world = AsNumber(*t, w + " segment_depth_threshold_world");
+  if (const json* t = OptionalMember(j, "segment_min_pixels")) {
+    const std::uint64_t v = AsIndex(*t, w + " segment_min_pixels");
+    if (v > (1ull << 40)) throw FormatError(w + " segment_min_pixels is too large");
+    f.segment_min_pixels = static_cast<std::int64_t>(v);
+  }
+  if (const json* t = OptionalMember(j, "segment_flat_k"))
+    f.segment_flat_k = AsNumber(*t, w + " segment_flat_k");
+  if (const json* t = OptionalMember(j, "segment_rule")) {
+    f.segment_rule = AsText(*t, w + " segment_rule");
+    if (!f.segment_rule.empty() && f.segment_rule != "mesh" && f.segment_rule != "depth_only")
+      throw FormatError(w + " segment_rule must be \"mesh\" or \"depth_only\", got \"" +
+                        f.segment_rule + "\"");
+  }
+  if (const json* t = OptionalMember(j, "objective")) f.objective = AsText(*t, w + " objective");
+  if (const json* t = OptionalMember(j, "solver")) f.solver = AsText(*t, w + " solver");
+  if (const json* t = OptionalMember(j, "offsets")) {
+    if (!t->is_boolean()) throw FormatError(w + " offsets must be true or false");
+    f.offsets = t->get<bool>();
+  }
 }
 
 void ParseKeyframeJson(const json& j, std::size_t k, BakedKeyframe& f) {
@@ -201,8 +244,7 @@ void ParseKeyframeJson(const json& j, std::size_t k, BakedKeyframe& f) {
     f.analysis_width = static_cast<int>(aw);
     f.analysis_height = static_cast<int>(ah);
   }
-  if (const json* t = OptionalMember(j, "segment_depth_threshold"))
-    f.segment_depth_threshold = AsNumber(*t, w + " segment_depth_threshold");
+  ParseAnalysisRecord(j, w, f);
   if (const json* r = OptionalMember(j, "segment_ratio")) {
     if (!r->is_array()) throw FormatError(w + " segment_ratio must be an array");
     f.segment_ratio.clear();

@@ -53,6 +53,9 @@ BakedPolylines& LineKind(BakedKeyframe& f, int kind);
 nlohmann::ordered_json KeyframeJson(const BakedAsset& a, std::size_t k);
 // Parses the scalar part of a keyframe record into f (throws FormatError).
 void ParseKeyframeJson(const nlohmann::json& j, std::size_t k, BakedKeyframe& f);
+// The keyframe's analysis record members (part of ParseKeyframeJson); `where` names the
+// keyframe in messages.
+void ParseAnalysisRecord(const nlohmann::json& j, const std::string& where, BakedKeyframe& f);
 // Polyline offsets array of a line record (throws FormatError), checked against the point
 // count.
 std::vector<std::uint32_t> ParseOffsets(const nlohmann::json& j, std::size_t points,

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "view/camera.h"
+
 namespace st {
 
 AdaptiveThreshold ComputeAdaptiveThreshold(const Mesh& mesh, const DepthErrorField& field,
@@ -28,9 +30,9 @@ AdaptiveThreshold ComputeAdaptiveThreshold(const Mesh& mesh, const DepthErrorFie
   for (std::int64_t v = 0; v < nv; ++v) {
     const Eigen::Vector4d p(mesh.positions[v].x(), mesh.positions[v].y(), mesh.positions[v].z(),
                             1.0);
-    const Eigen::Vector4d c = vp * p;
-    if (!(c.w() > 0)) continue;
-    const double fx = (c.x() / c.w() + 1.0) * 0.5 * w, fy = (1.0 - c.y() / c.w()) * 0.5 * h;
+    Eigen::Vector2d f;
+    if (!ProjectToPixels(vp, w, h, mesh.positions[v], f)) continue;
+    const double fx = f.x(), fy = f.y();
     if (!(fx >= 0 && fx < w && fy >= 0 && fy < h)) continue;
     const int x = static_cast<int>(fx), y = static_cast<int>(fy);
     const std::size_t i = static_cast<std::size_t>(y) * w + x;

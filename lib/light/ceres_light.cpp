@@ -17,13 +17,13 @@ LightSegmentsCost::LightSegmentsCost(const LightProblem& problem, const LightOpt
                                      const Eigen::Vector3d& center, double radius,
                                      std::vector<double> weights)
     : problem_(problem),
-      threshold_(o.threshold),
       center_(center),
       radius_(radius),
       saturation_(o.ceres_saturation) {
-  const double m = o.ceres_margin * (o.ratio_hi - o.ratio_lo);
-  lo_ = o.ratio_lo + m;
-  hi_ = o.ratio_hi - m;
+  const ToonParams& t = problem.toon();
+  const double m = o.ceres_margin * (t.ratio_hi - t.ratio_lo);
+  lo_ = t.ratio_lo + m;
+  hi_ = t.ratio_hi - m;
   assert(static_cast<int>(weights.size()) == problem.segment_count());
   sqrt_w_.resize(weights.size());
   for (std::size_t s = 0; s < weights.size(); ++s) sqrt_w_[s] = std::sqrt(weights[s]);
@@ -37,7 +37,7 @@ bool LightSegmentsCost::Evaluate(double const* const* parameters, double* residu
   const Eigen::Vector3d light = center_ + radius_ * x;
   const bool jac = jacobians != nullptr && jacobians[0] != nullptr;
   if (CachedAt(x) == nullptr) {
-    problem_.EvaluateSmooth(light, threshold_, width_, &eval_, true);
+    problem_.EvaluateSmooth(light, width_, &eval_, true);
     ++evaluations_;
     cached_ = true;
     cached_x_ = x;
@@ -151,11 +151,13 @@ class TraceCallback : public ceres::IterationCallback {
         last_[k] = light;
       }
       const std::vector<double>& ratio = ratio_[k];
-      const LightOptions& o = c.options();
-      const double m = o.ceres_margin * (o.ratio_hi - o.ratio_lo);
+      const ToonParams& t = c.problem().toon();
+      ToonParams shrunk = t;  // the range shrunk by the margin on each side
+      const double m = c.options().ceres_margin * (t.ratio_hi - t.ratio_lo);
+      shrunk.ratio_lo += m;
+      shrunk.ratio_hi -= m;
       for (std::size_t s = 0; s < ratio.size(); ++s)
-        if (c.weights()[s] > 0 && RangeDistance(ratio[s], o.ratio_lo + m, o.ratio_hi - m) > 0)
-          all_inside = false;
+        if (c.weights()[s] > 0 && RatioRangeDistance(ratio[s], shrunk) > 0) all_inside = false;
     }
     if (!all_inside) return ceres::SOLVER_CONTINUE;
     done_ = true;

@@ -46,7 +46,7 @@ class LightSegmentsCost : public ceres::CostFunction {
 
  private:
   const LightProblem& problem_;
-  double threshold_, lo_, hi_;
+  double lo_, hi_;
   Eigen::Vector3d center_;
   double radius_;
   double saturation_;

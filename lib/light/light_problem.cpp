@@ -6,77 +6,37 @@
 #include <cmath>
 #include <limits>
 
+#include "toon/toon_rule.h"
+
 namespace st {
 namespace {
 
-// Fixed chunk length: large enough to amortize the per-chunk bookkeeping, small enough to
-// give two cores many chunks on a 1024² buffer. Chunks never depend on the thread count.
-constexpr std::int64_t kChunk = 8192;
+// Float sums over blocks of kBlock pixels (so the loops vectorize), double across blocks.
 constexpr std::int64_t kBlock = 256;
-
-// The toon rule L·N > t with L = l/|l|, written without sqrt or division (ln = l·n,
-// ll = l·l): for t ≥ 0, ln > 0 and ln² > t²·ll; for t < 0, ln ≥ 0 or ln² < t²·ll. Every
-// loop uses this one predicate, so hard counts agree bit for bit between passes.
-inline int Bright(float ln, float ll, float t) {
-  const float a = ln * ln, b = t * t * ll;
-  return t >= 0 ? (ln > 0 && a > b ? 1 : 0) : (ln >= 0 || a < b ? 1 : 0);
-}
 
 struct Partial {
   std::int64_t bright = 0;
   double gx = 0, gy = 0, gz = 0;
 };
 
+Mesh NoMesh() { return Mesh{}; }
+
 }  // namespace
 
-LightProblem::LightProblem(const GBuffer& g, const Segmentation& seg) {
-  assert(seg.width == g.width && seg.height == g.height);
-  assert(seg.label.size() == g.pixel_count());
-  eye_ = g.eye;
-  const int n_seg = static_cast<int>(seg.count());
-  pixels_.assign(n_seg, 0);
-  for (std::size_t i = 0; i < seg.label.size(); ++i) {
-    const int s = seg.label[i];
-    if (s < 0 || !g.covered(i)) continue;
-    assert(s < n_seg);
-    ++pixels_[s];
-  }
-  // Counting sort into segment order, pixels of one segment in row-major order.
-  std::vector<std::int64_t> offset(n_seg + 1, 0);
-  for (int s = 0; s < n_seg; ++s) offset[s + 1] = offset[s] + pixels_[s];
-  const std::int64_t total = offset[n_seg];
-  for (auto* v : {&px_, &py_, &pz_, &nx_, &ny_, &nz_}) v->resize(total);
-  std::vector<std::int64_t> cursor(offset.begin(), offset.end() - 1);
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Vector3f hi = -lo;
-  for (std::size_t i = 0; i < seg.label.size(); ++i) {
-    const int s = seg.label[i];
-    if (s < 0 || !g.covered(i)) continue;
-    const std::int64_t k = cursor[s]++;
-    const Eigen::Vector3f& p = g.position[i];
-    const Eigen::Vector3f& n = g.normal[i];
-    px_[k] = p.x(), py_[k] = p.y(), pz_[k] = p.z();
-    nx_[k] = n.x(), ny_[k] = n.y(), nz_[k] = n.z();
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  if (total > 0) {
-    center_ = (0.5f * (lo + hi)).cast<double>();
-    radius_ = std::max(0.5 * static_cast<double>((hi - lo).norm()), 1e-12);
-  }
-  for (int s = 0; s < n_seg; ++s)
-    for (std::int64_t b = offset[s]; b < offset[s + 1]; b += kChunk)
-      chunks_.push_back({b, std::min(b + kChunk, offset[s + 1]), s});
-}
+LightProblem::LightProblem(const ToonEvaluator& evaluator) : ev_(&evaluator) {}
 
-void LightProblem::Evaluate(const Eigen::Vector3d& light, double threshold, LightEvaluation* out,
+LightProblem::LightProblem(const GBuffer& g, const Segmentation& seg, const ToonParams& toon)
+    : owned_(std::make_unique<ToonEvaluator>(NoMesh(), g, seg, toon)), ev_(owned_.get()) {}
+
+void LightProblem::Evaluate(const Eigen::Vector3d& light, LightEvaluation* out,
                             bool with_gradient) const {
+  const std::span<const ToonEvaluator::Chunk> chunks_ = ev_->chunks();
   const int n_chunks = static_cast<int>(chunks_.size());
   std::vector<Partial> part(n_chunks);
   const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
-              lz = static_cast<float>(light.z()), t = static_cast<float>(threshold);
-  const float *px = px_.data(), *py = py_.data(), *pz = pz_.data();
-  const float *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+              lz = static_cast<float>(light.z()), t = static_cast<float>(toon().threshold);
+  const float *px = ev_->px(), *py = ev_->py(), *pz = ev_->pz();
+  const float *nx = ev_->nx(), *ny = ev_->ny(), *nz = ev_->nz();
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < n_chunks; ++c) {
     const std::int64_t b = chunks_[c].begin, e = chunks_[c].end;
@@ -85,8 +45,7 @@ void LightProblem::Evaluate(const Eigen::Vector3d& light, double threshold, Ligh
 #pragma omp simd reduction(+ : bright)
       for (std::int64_t i = b; i < e; ++i) {
         const float dx = lx - px[i], dy = ly - py[i], dz = lz - pz[i];
-        const float ln = dx * nx[i] + dy * ny[i] + dz * nz[i];
-        bright += Bright(ln, dx * dx + dy * dy + dz * dz, t);
+        bright += ToonBright(ToonDot(dx, dy, dz, nx[i], ny[i], nz[i]), 0.f, t) ? 1 : 0;
       }
       part[c].bright = bright;
       continue;
@@ -103,7 +62,7 @@ void LightProblem::Evaluate(const Eigen::Vector3d& light, double threshold, Ligh
         const float ll = dx * dx + dy * dy + dz * dz;
         const float len = std::sqrt(ll);
         const float ln = dx * nx[i] + dy * ny[i] + dz * nz[i];
-        bright += Bright(ln, ll, t);
+        bright += ToonBright(ToonDot(dx, dy, dz, nx[i], ny[i], nz[i]), 0.f, t) ? 1 : 0;
         // Eq. 4.2: (n − (l·n)/(l·l)·l) / |l|; one sqrt and one division per pixel.
         const float inv = 1.0f / len, k = ln * inv * inv;
         fx += (nx[i] - k * dx) * inv;
@@ -124,12 +83,13 @@ void LightProblem::Evaluate(const Eigen::Vector3d& light, double threshold, Ligh
     if (with_gradient) out->gradient[s] += Eigen::Vector3d(part[c].gx, part[c].gy, part[c].gz);
   }
   for (int s = 0; s < n_seg; ++s)
-    out->ratio[s] = pixels_[s] > 0 ? static_cast<double>(out->bright[s]) / pixels_[s] : 0.0;
+    out->ratio[s] = pixels(s) > 0 ? static_cast<double>(out->bright[s]) / pixels(s) : 0.0;
 }
 
-void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double threshold, double width,
+void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double width,
                                   SmoothLightEvaluation* out, bool with_derivative) const {
   assert(width > 0);
+  const std::span<const ToonEvaluator::Chunk> chunks_ = ev_->chunks();
   struct SmoothPartial {
     std::int64_t bright = 0;
     double f = 0, gx = 0, gy = 0, gz = 0;
@@ -137,10 +97,10 @@ void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double threshold
   const int n_chunks = static_cast<int>(chunks_.size());
   std::vector<SmoothPartial> part(n_chunks);
   const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
-              lz = static_cast<float>(light.z()), t = static_cast<float>(threshold),
+              lz = static_cast<float>(light.z()), t = static_cast<float>(toon().threshold),
               inv_w = static_cast<float>(1.0 / width);
-  const float *px = px_.data(), *py = py_.data(), *pz = pz_.data();
-  const float *nx = nx_.data(), *ny = ny_.data(), *nz = nz_.data();
+  const float *px = ev_->px(), *py = ev_->py(), *pz = ev_->pz();
+  const float *nx = ev_->nx(), *ny = ev_->ny(), *nz = ev_->nz();
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < n_chunks; ++c) {
     const std::int64_t b = chunks_[c].begin, e = chunks_[c].end;
@@ -155,7 +115,8 @@ void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double threshold
         const float ll = dx * dx + dy * dy + dz * dz;
         const float len = std::sqrt(ll), inv = 1.0f / len;
         const float ln = dx * nx[i] + dy * ny[i] + dz * nz[i];
-        bright += Bright(ln, ll, t);  // the same predicate as Evaluate: identical counts
+        // The one toon rule, as in Evaluate: identical counts.
+        bright += ToonBright(ToonDot(dx, dy, dz, nx[i], ny[i], nz[i]), 0.f, t) ? 1 : 0;
         // Algebraic sigmoid S(x) = ½ + ½ x/√(1+x²): no exp (vectorizes) and heavy tails, so
         // even a fully bright or dark segment still has a gradient pointing toward the range.
         const float x = (ln * inv - t) * inv_w;
@@ -184,10 +145,11 @@ void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double threshold
     if (with_derivative) out->d_fraction[s] += Eigen::Vector3d(part[c].gx, part[c].gy, part[c].gz);
   }
   for (int s = 0; s < n_seg; ++s) {
-    if (pixels_[s] == 0) continue;
-    out->ratio[s] = static_cast<double>(out->bright[s]) / pixels_[s];
-    out->fraction[s] /= static_cast<double>(pixels_[s]);
-    if (with_derivative) out->d_fraction[s] /= static_cast<double>(pixels_[s]);
+    const double np = static_cast<double>(pixels(s));
+    if (np == 0) continue;
+    out->ratio[s] = static_cast<double>(out->bright[s]) / np;
+    out->fraction[s] /= np;
+    if (with_derivative) out->d_fraction[s] /= np;
   }
 }
 

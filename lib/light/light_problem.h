@@ -1,11 +1,13 @@
 #pragma once
-// The light stage's cached evaluation (thesis §4.1, §4.5.2): the covered pixels of every
-// segment of one keyframe's center-eye G-buffer, packed once into contiguous float arrays
-// (structure of arrays, segment after segment), so that evaluating a light position never
-// re-renders and the per-pixel loop vectorizes.
+// The light stage's cached evaluation (thesis §4.1, §4.5.2) on the keyframe's toon evaluator
+// (lib/toon/toon_evaluator.h): the covered pixels of every segment of the center-eye
+// G-buffer, packed once there into contiguous float arrays (structure of arrays, segment
+// after segment), so that evaluating a light position never re-renders and the per-pixel
+// loop vectorizes.
 //
-// Toon rule (thesis §3.3, §4.1): a pixel is bright when L·N > t, L the unit vector from
-// the pixel's world position to the point light. Per segment the stage needs the bright
+// Toon rule: lib/toon/toon_rule.h, the one function (bright when L·N > t here: the light
+// stage works without offsets), L the unit vector from the pixel's world position to the
+// point light. Per segment the stage needs the bright
 // fraction and the sum over its pixels of the brightness gradient with respect to the
 // light position, Eq. 4.2 / Listing 4.5:  ∂(L·N)/∂light = (−(l·n)/(l·l)·l + n)/|l|,
 // l = light − position.
@@ -19,8 +21,11 @@
 #include <cstdint>
 #include <vector>
 
+#include <memory>
+
 #include "gbuffer/gbuffer.h"
 #include "segment/segmentation.h"
+#include "toon/toon_evaluator.h"
 
 namespace st {
 
@@ -43,37 +48,35 @@ struct SmoothLightEvaluation {
 
 class LightProblem {
  public:
-  // Packs the pixels with label ≥ 0 of `seg` (same size as `gbuffer`; labels < seg.count()).
-  // Segments with zero covered pixels keep an entry with 0 pixels (ratio 0).
-  LightProblem(const GBuffer& gbuffer, const Segmentation& seg);
+  // The segment samples of `evaluator` (which must outlive this problem): the toon params
+  // (threshold, ratio range) are the evaluator's.
+  explicit LightProblem(const ToonEvaluator& evaluator);
+  // Convenience for callers without a mesh (tests, benchmarks): owns an evaluator of
+  // (gbuffer, seg) without triangles, i.e. without offsets.
+  LightProblem(const GBuffer& gbuffer, const Segmentation& seg, const ToonParams& toon = {});
+  LightProblem(LightProblem&&) = default;
 
-  int segment_count() const { return static_cast<int>(pixels_.size()); }
-  std::int64_t pixels(int s) const { return pixels_[s]; }
-  std::int64_t total_pixels() const { return static_cast<std::int64_t>(px_.size()); }
-  const Eigen::Vector3d& eye() const { return eye_; }
+  const ToonEvaluator& evaluator() const { return *ev_; }
+  const ToonParams& toon() const { return ev_->toon(); }
+  int segment_count() const { return ev_->segment_count(); }
+  std::int64_t pixels(int s) const { return ev_->pixels(s); }
+  std::int64_t total_pixels() const { return ev_->segment_samples(); }
+  const Eigen::Vector3d& eye() const { return ev_->eye(); }
   // Bounding box center and half diagonal of the packed positions (the scene scale the
   // solvers use when the options give none). Radius 1 for an empty problem.
-  const Eigen::Vector3d& center() const { return center_; }
-  double radius() const { return radius_; }
+  const Eigen::Vector3d& center() const { return ev_->center(); }
+  double radius() const { return ev_->radius(); }
 
-  // Hard toon rule at `light`; `gradient` is filled only when `with_gradient`.
-  void Evaluate(const Eigen::Vector3d& light, double threshold, LightEvaluation* out,
+  // Hard toon rule at `light` (no offsets); `gradient` is filled only when `with_gradient`.
+  void Evaluate(const Eigen::Vector3d& light, LightEvaluation* out,
                 bool with_gradient = true) const;
   // Smooth surrogate (width > 0); `d_fraction` is filled only when `with_derivative`.
-  void EvaluateSmooth(const Eigen::Vector3d& light, double threshold, double width,
-                      SmoothLightEvaluation* out, bool with_derivative = true) const;
+  void EvaluateSmooth(const Eigen::Vector3d& light, double width, SmoothLightEvaluation* out,
+                      bool with_derivative = true) const;
 
  private:
-  struct Chunk {
-    std::int64_t begin, end;
-    int segment;
-  };
-  std::vector<float> px_, py_, pz_, nx_, ny_, nz_;  // SoA, segment after segment
-  std::vector<std::int64_t> pixels_;
-  std::vector<Chunk> chunks_;
-  Eigen::Vector3d eye_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
-  double radius_ = 1.0;
+  std::unique_ptr<ToonEvaluator> owned_;
+  const ToonEvaluator* ev_ = nullptr;
 };
 
 }  // namespace st

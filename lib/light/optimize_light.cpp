@@ -10,6 +10,7 @@
 
 #include "light/ceres_light.h"
 #include "light/solve_context.h"
+#include "view/camera.h"
 
 namespace st {
 namespace light_internal {
@@ -38,7 +39,7 @@ SolveContext::SolveContext(const LightProblem& problem, const LightOptions& opti
                       ? 1.0
                       : static_cast<double>(problem.pixels(s)) * used / static_cast<double>(total);
   }
-  solution_.solver = options.solver;
+  solution_.solver = LightSolverName(options.solver);
   solution_.light_initial = start_;
 }
 
@@ -46,18 +47,18 @@ Score SolveContext::ScoreOf(const std::vector<double>& ratio) const {
   Score sc;
   for (std::size_t s = 0; s < ratio.size(); ++s) {
     if (weights_[s] == 0) continue;
-    const double d = RangeDistance(ratio[s], options_.ratio_lo, options_.ratio_hi);
+    const ToonParams& t = problem_.toon();
+    const double d = RatioRangeDistance(ratio[s], t);
     if (d == 0) ++sc.in_range;
     sc.distance += weights_[s] * d;
-    sc.off_center +=
-        weights_[s] * std::abs(ratio[s] - 0.5 * (options_.ratio_lo + options_.ratio_hi));
+    sc.off_center += weights_[s] * std::abs(ratio[s] - 0.5 * (t.ratio_lo + t.ratio_hi));
   }
   return sc;
 }
 
 const LightEvaluation& SolveContext::Visit(const Eigen::Vector3d& light, bool with_gradient,
                                            bool record) {
-  problem_.Evaluate(light, options_.threshold, &eval_, with_gradient);
+  problem_.Evaluate(light, &eval_, with_gradient);
   ++solution_.evaluations;
   Accept(light, eval_.ratio, record);
   return eval_;
@@ -84,20 +85,16 @@ LightSolution SolveContext::Finish(bool use_best) {
   sol.light_last = last_;
   sol.light = use_best && has_best_ ? best_light_ : last_;
   LightEvaluation e0, e1, e2;
-  problem_.Evaluate(sol.light_initial, options_.threshold, &e0, false);
-  problem_.Evaluate(sol.light, options_.threshold, &e1, false);
-  problem_.Evaluate(sol.light_last, options_.threshold, &e2, false);
+  problem_.Evaluate(sol.light_initial, &e0, false);
+  problem_.Evaluate(sol.light, &e1, false);
+  problem_.Evaluate(sol.light_last, &e2, false);
   const int n = problem_.segment_count();
-  int used = 0;
-  for (int s = 0; s < n; ++s) used += weights_[s] > 0 ? 1 : 0;
   sol.segments.resize(n);
   for (int s = 0; s < n; ++s) sol.segments[s] = {problem_.pixels(s), e0.ratio[s], e1.ratio[s]};
-  auto share = [&](const LightEvaluation& e) {
-    return used > 0 ? static_cast<double>(ScoreOf(e.ratio).in_range) / used : 0.0;
-  };
-  sol.in_range_initial = share(e0);
-  sol.in_range = share(e1);
-  sol.in_range_last = share(e2);
+  const ToonEvaluator& ev = problem_.evaluator();
+  sol.in_range_initial = ev.InRange(e0.ratio);
+  sol.in_range = ev.InRange(e1.ratio);
+  sol.in_range_last = ev.InRange(e2.ratio);
   return sol;
 }
 
@@ -169,10 +166,10 @@ void SolveThesis(SolveContext& c) {
     const LightEvaluation& e = c.last_evaluation();
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     for (int s = 0; s < c.problem().segment_count(); ++s) {
-      const double dist = RangeDistance(e.ratio[s], o.ratio_lo, o.ratio_hi);
+      const double dist = RatioRangeDistance(e.ratio[s], c.problem().toon());
       const double g = e.gradient[s].norm();
       if (dist == 0 || g == 0 || c.weights()[s] == 0) continue;
-      const double sign = e.ratio[s] < o.ratio_lo ? 1.0 : -1.0;
+      const double sign = e.ratio[s] < c.problem().toon().ratio_lo ? 1.0 : -1.0;
       d += sign * c.weights()[s] * dist * e.gradient[s] / g;
     }
     if (d.norm() == 0) break;  // every segment in range: nothing moves the light
@@ -187,14 +184,38 @@ void SolveThesis(SolveContext& c) {
 }  // namespace
 }  // namespace light_internal
 
+bool ParseLightSolver(const std::string& t, LightSolver* out) {
+  static const std::pair<const char*, LightSolver> kNames[] = {{"random", LightSolver::kRandom},
+                                                               {"anneal", LightSolver::kAnneal},
+                                                               {"thesis", LightSolver::kThesis},
+                                                               {"ceres", LightSolver::kCeres}};
+  for (const auto& [name, value] : kNames)
+    if (t == name) {
+      *out = value;
+      return true;
+    }
+  return false;
+}
+
+const char* LightSolverName(LightSolver s) {
+  switch (s) {
+    case LightSolver::kRandom:
+      return "random";
+    case LightSolver::kAnneal:
+      return "anneal";
+    case LightSolver::kThesis:
+      return "thesis";
+    case LightSolver::kCeres:
+      return "ceres";
+  }
+  return "unknown";
+}
+
 std::string ValidateLightOptions(const LightOptions& o) {
   std::ostringstream m;
-  if (o.solver != "random" && o.solver != "anneal" && o.solver != "thesis" && o.solver != "ceres")
-    m << "unknown solver '" << o.solver << "' (use random, anneal, thesis or ceres)";
-  else if (!(o.ratio_lo >= 0 && o.ratio_lo < o.ratio_hi && o.ratio_hi <= 1))
-    m << "ratio range " << o.ratio_lo << "," << o.ratio_hi << " must satisfy 0 <= LO < HI <= 1";
-  else if (!(o.threshold > -1 && o.threshold < 1))
-    m << "threshold " << o.threshold << " must lie in (-1, 1)";
+  if (o.solver != LightSolver::kRandom && o.solver != LightSolver::kAnneal &&
+      o.solver != LightSolver::kThesis && o.solver != LightSolver::kCeres)
+    m << "unknown solver " << static_cast<int>(o.solver) << " (use random, anneal, thesis or ceres)";
   else if (o.random_iterations < 0 || o.anneal_iterations < 0 || o.thesis_iterations < 0 ||
            o.ceres_iterations < 1)
     m << "iteration caps must be >= 0 (ceres >= 1)";
@@ -211,13 +232,8 @@ std::string ValidateLightOptions(const LightOptions& o) {
 
 CameraFrame CameraFrame::LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                 const Eigen::Vector3d& up) {
-  const Eigen::Vector3d f = (target - eye).normalized();
-  const Eigen::Vector3d r = f.cross(up).normalized();
-  const Eigen::Vector3d u = r.cross(f);
   CameraFrame c;
-  c.rotation.row(0) = r;
-  c.rotation.row(1) = u;
-  c.rotation.row(2) = -f;
+  c.rotation = MakeLookAt(eye, target, up).Rotation();
   c.eye = eye;
   return c;
 }
@@ -233,12 +249,12 @@ std::vector<LightSolution> OptimizeLightKeyframes(const std::vector<const LightP
   using light_internal::SolveContext;
   assert(problems.size() == frames.size() && problems.size() == options.size());
   assert(ValidateLightOptions(options.front()).empty());
-  const std::string& solver = options.front().solver;
+  const LightSolver solver = options.front().solver;
   std::vector<SolveContext> ctx;
   ctx.reserve(problems.size());
   for (std::size_t k = 0; k < problems.size(); ++k) ctx.emplace_back(*problems[k], options[k]);
   std::vector<LightSolution> out;
-  if (solver == "ceres") {
+  if (solver == LightSolver::kCeres) {
     const bool joint = coherent_weight > 0 && problems.size() > 1;
     std::vector<SolveContext*> group;
     for (std::size_t k = 0; k < ctx.size(); ++k) {
@@ -257,9 +273,9 @@ std::vector<LightSolution> OptimizeLightKeyframes(const std::vector<const LightP
     return out;
   }
   for (std::size_t k = 0; k < ctx.size(); ++k) {
-    if (solver == "random") light_internal::SolveRandom(ctx[k]);
-    if (solver == "anneal") light_internal::SolveAnneal(ctx[k]);
-    if (solver == "thesis") light_internal::SolveThesis(ctx[k]);
+    if (solver == LightSolver::kRandom) light_internal::SolveRandom(ctx[k]);
+    if (solver == LightSolver::kAnneal) light_internal::SolveAnneal(ctx[k]);
+    if (solver == LightSolver::kThesis) light_internal::SolveThesis(ctx[k]);
     out.push_back(ctx[k].Finish(options[k].return_best));
   }
   return out;

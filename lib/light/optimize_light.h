@@ -26,12 +26,17 @@ namespace st {
 
 enum class SegmentWeight { kConstant, kArea };
 
+// The ratio solvers (see above). Parse/Name convert to and from the command line's words.
+enum class LightSolver { kRandom, kAnneal, kThesis, kCeres };
+// "random" | "anneal" | "thesis" | "ceres"; false for anything else.
+bool ParseLightSolver(const std::string& text, LightSolver* out);
+const char* LightSolverName(LightSolver s);
+
 struct LightOptions {
-  std::string solver = "ceres";  // random | anneal | thesis | ceres
-  double ratio_lo = 0.375;       // acceptable bright fraction [ratio_lo, ratio_hi] (--ratio)
-  double ratio_hi = 0.625;
+  // The toon threshold and the acceptable ratio range are the problem's (LightProblem::toon(),
+  // lib/toon/toon_params.h): defined once, not repeated here.
+  LightSolver solver = LightSolver::kCeres;
   SegmentWeight weight = SegmentWeight::kConstant;  // --weight constant|area (thesis §5.0.3)
-  double threshold = 0.5;                           // toon rule: bright when L·N > threshold
   // Scene scale: the light moves in units of the scene's bounding radius around its center.
   // radius <= 0: the bounding box of the G-buffer's covered positions (LightProblem).
   double scene_radius = 0;

@@ -26,11 +26,6 @@ struct Score {
   }
 };
 
-// Distance of a ratio from [lo, hi]; zero inside.
-inline double RangeDistance(double r, double lo, double hi) {
-  return r < lo ? lo - r : (r > hi ? r - hi : 0.0);
-}
-
 class SolveContext {
  public:
   SolveContext(const LightProblem& problem, const LightOptions& options);

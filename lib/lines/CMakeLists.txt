@@ -2,4 +2,4 @@
 # Pure CPU numerics on the mesh and the curvature field; no GL.
 add_library(st_lines STATIC view_dependent_curvature.cpp apparent_ridges.cpp contours.cpp
   cluster_strokes.cpp)
-target_link_libraries(st_lines PUBLIC st_curvature st_mesh)
+target_link_libraries(st_lines PUBLIC st_curvature st_mesh st_view)

@@ -95,14 +95,6 @@ class EndGrid {
 
 }  // namespace
 
-bool ProjectToPixels(const Eigen::Matrix4d& vp, int width, int height, const Vector3d& p,
-                     Vector2d& px) {
-  const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
-  if (!(c.w() > 0)) return false;
-  px = Vector2d((c.x() / c.w() + 1.0) * 0.5 * width, (1.0 - c.y() / c.w()) * 0.5 * height);
-  return std::isfinite(px.x()) && std::isfinite(px.y());
-}
-
 StrokeSet ClusterStrokes(std::span<const RidgeSegment> segments, const StrokeOptions& o) {
   assert(o.join_distance_px >= 0 && o.smooth_iterations >= 0);
   const double r = o.join_distance_px;

@@ -26,6 +26,8 @@
 
 #include "lines/apparent_ridges.h"
 
+#include "view/camera.h"  // ProjectToPixels
+
 namespace st {
 
 struct StrokeOptions {
@@ -50,9 +52,5 @@ struct StrokeSet {
 };
 
 StrokeSet ClusterStrokes(std::span<const RidgeSegment> segments, const StrokeOptions& options);
-
-// Pixel coordinates of a world point (see above); false when behind the eye.
-bool ProjectToPixels(const Eigen::Matrix4d& view_projection, int width, int height,
-                     const Eigen::Vector3d& p, Eigen::Vector2d& px);
 
 }  // namespace st

@@ -5,15 +5,18 @@
 namespace st {
 
 void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohmann::json* jp) {
-  // The light objective (--objective; refine_light_depth.h). Every field below is additive.
+  // The light objective (--objective; light/optimize_light_depth.h). Every field below is additive.
   (*jp)["objective"] = LightObjectiveName(o.objective.objective);
   if (ka.refinement) {
-    const DepthRefinement& r = *ka.refinement;
+    const DepthLightSolution& r = *ka.refinement;
     auto vec = [](const Eigen::Vector3d& v) {
       return nlohmann::json::array({v.x(), v.y(), v.z()});
     };
     if (r.objective == LightObjective::kBoth) (*jp)["objective_weight"] = o.objective.weight;
     (*jp)["light_ratio"] = vec(r.candidates[1].light);
+    // The ratio solver's own record (its iterations, evaluations, trace); the keyframe's
+    // top-level light fields are the depth solver's.
+    (*jp)["ratio_solution"] = LightSolutionToJson(ka.light, ka.keyframe.time, false);
     (*jp)["objective_chosen"] = r.best().name;
     nlohmann::json values = nlohmann::json::object();
     nlohmann::json cands = nlohmann::json::array();
@@ -52,7 +55,7 @@ nlohmann::json OffsetsJson(const OffsetResult& r, const Segmentation& seg,
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t s = 0; s < r.ratio_offsets_default.size(); ++s) {
     const double x = r.ratio_offsets_default[s];
-    if (x >= o.light.ratio_lo && x <= o.light.ratio_hi) continue;
+    if (RatioInRange(x, o.toon)) continue;
     const int verts = s < r.visible_vertices.size() ? r.visible_vertices[s] : 0;
     out.push_back({{"id", s},
                    {"pixels", s < seg.sizes.size() ? seg.sizes[s] : 0},
@@ -98,7 +101,8 @@ void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohma
 
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o,
                                   bool trace) {
-  nlohmann::json j = LightSolutionToJson(ka.light, ka.keyframe.time, trace);
+  const LightSolution& light = ka.final_light();
+  nlohmann::json j = LightSolutionToJson(light, ka.keyframe.time, trace);
   const bool offsets = !ka.offsets.ratio_offsets_default.empty();
   if (j.contains("segments")) {
     for (std::size_t s = 0; s < j["segments"].size(); ++s) {
@@ -106,14 +110,14 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
       // the stored default aggressiveness (what a runtime shows); _full at aggressiveness 1.
       j["segments"][s]["ratio_offsets"] = offsets && s < ka.offsets.ratio_offsets_default.size()
                                               ? ka.offsets.ratio_offsets_default[s]
-                                              : ka.light.segments[s].ratio;
+                                              : light.segments[s].ratio;
       if (offsets && s < ka.offsets.ratio_offsets.size())
         j["segments"][s]["ratio_offsets_full"] = ka.offsets.ratio_offsets[s];
       if (offsets && s < ka.offsets.visible_vertices.size())
         j["segments"][s]["visible_vertices"] = ka.offsets.visible_vertices[s];
     }
   }
-  j["in_range_offsets"] = offsets ? ka.offsets.in_range_offsets_default : ka.light.in_range;
+  j["in_range_offsets"] = offsets ? ka.offsets.in_range_offsets_default : light.in_range;
   if (offsets) {
     j["in_range_offsets_reachable"] = ka.offsets.in_range_offsets_reachable;
     j["in_range_offsets_full"] = ka.offsets.in_range_offsets;

@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,15 +25,16 @@
 #include "gltf/gltf_scene_mesh.h"
 #include "gbuffer/gbuffer.h"
 #include "light/optimize_light.h"
+#include "light/optimize_light_depth.h"
 #include "lines/apparent_ridges.h"
 #include "lines/cluster_strokes.h"
 #include "lines/contours.h"
 #include "mesh/load_mesh.h"
-#include "pipeline/measure_depth.h"
 #include "pipeline/measure_matcher.h"
-#include "pipeline/refine_light_depth.h"
 #include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
+#include "toon/toon_evaluator.h"
+#include "toon/toon_params.h"
 #include "view/camera.h"
 #include "view/views_file.h"
 
@@ -46,14 +48,16 @@ struct AnalysisOptions {
   int height = 1024;
   SegmentOptions segment;
   bool segment_by_depth_only = false;  // thesis rule: no mesh adjacency (docs/segmentation.md)
-  LightOptions light;                  // start_light is taken from each keyframe
+  // The toon model (threshold, ratio range, aggressiveness = the stored default strength of
+  // the offsets, colours): the one copy every stage's evaluator is built with.
+  ToonParams toon;
+  LightOptions light;  // start_light is taken from each keyframe
   double coherent_weight = 0;          // --coherent W
-  // What the light optimizes (--objective, refine_light_depth.h): ratio = the light solver
-  // alone; depth / both refine its solution per keyframe on the perceived-depth error.
+  // What the light optimizes (--objective, light/optimize_light_depth.h): ratio = the light
+  // solver alone; depth / both then run the depth solver from its solution per keyframe.
   DepthObjectiveOptions objective;
   bool offsets = true;  // compute per-vertex offsets
   OffsetOptions offset;
-  double aggressiveness = 0.5;        // stored default (--aggressiveness)
   RidgeOptions ridges;                // threshold (--ridge-threshold), feature size
   AdaptiveThresholdOptions adaptive;  // strength 0 disables the depth-adaptive threshold
   StrokeOptions strokes;              // join distance, smoothing, minimum vertices
@@ -82,10 +86,17 @@ struct KeyframeAnalysis {
   EyeView center;
   GBuffer gbuffer;
   Segmentation segments;
-  LightSolution light;  // the final light (after the depth objective's refinement, if any)
-  // --objective depth|both: the refinement, its candidates (initial, ratio, refined) with
-  // their full-size metrics and offsets; the ratio solver's light is candidates[1].light.
-  std::optional<DepthRefinement> refinement;
+  // The keyframe's toon evaluator of (mesh, gbuffer, segments, options.toon): every light,
+  // offsets and depth measurement of this keyframe goes through it. Shared so that its
+  // address survives moves of the keyframe (the light problem refers to it).
+  std::shared_ptr<const ToonEvaluator> toon;
+  LightSolution light;  // the ratio solver's record (never modified afterwards)
+  // --objective depth|both: the depth solver's own record, its candidates (initial, ratio,
+  // refined) with their full-size metrics and offsets; the ratio light is candidates[1].
+  std::optional<DepthLightSolution> refinement;
+  // The keyframe's final light record: the depth solver's when it ran, else the ratio
+  // solver's. Every later stage (offsets, depth, lines, bake, report) reads this one.
+  const LightSolution& final_light() const { return refinement ? refinement->solution : light; }
   OffsetResult offsets;
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
   // Stereo-matcher model (AnalysisOptions::matcher), same three shadings; all 0 when off.

@@ -23,12 +23,14 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     const Mesh& surface = ka.posed_mesh ? *ka.posed_mesh : a.mesh;
     f.ipd = ka.rig.ipd;
     f.convergence = ka.rig.convergence;
-    f.toon_threshold = o.light.threshold;
-    f.ratio_min = o.light.ratio_lo;
-    f.ratio_max = o.light.ratio_hi;
-    f.aggressiveness = o.aggressiveness;
-    f.light_initial = ka.light.light_initial;
-    f.light = ka.light.light;
+    f.toon_threshold = o.toon.threshold;
+    f.ratio_min = o.toon.ratio_lo;
+    f.ratio_max = o.toon.ratio_hi;
+    f.aggressiveness = o.toon.aggressiveness;
+    f.bright_color = o.toon.bright;
+    f.dark_color = o.toon.dark;
+    f.light_initial = ka.final_light().light_initial;
+    f.light = ka.final_light().light;
     f.shading_offset.assign(a.mesh.vertex_count(), 0.f);
     if (ka.offsets.offset.size() == a.mesh.vertex_count())
       for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
@@ -52,12 +54,19 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     f.analysis_width = o.width;
     f.analysis_height = o.height;
     f.segment_depth_threshold = o.segment.depth_threshold;
+    f.segment_depth_threshold_world = o.segment.depth_threshold_world;
+    f.segment_min_pixels = o.segment.min_segment_pixels;
+    f.segment_flat_k = o.segment.flat_k;
+    f.segment_rule = o.segment_by_depth_only ? "depth_only" : "mesh";
+    f.objective = LightObjectiveName(o.objective.objective);
+    f.solver = LightSolverName(o.light.solver);
+    f.offsets = o.offsets;
     const std::vector<double>& r =
         ka.offsets.ratio_offsets_default.empty() ? std::vector<double>() : ka.offsets.ratio_offsets_default;
     if (!r.empty()) {
       f.segment_ratio.assign(r.begin(), r.end());
     } else {
-      for (const auto& s : ka.light.segments) f.segment_ratio.push_back(static_cast<float>(s.ratio));
+      for (const auto& s : ka.final_light().segments) f.segment_ratio.push_back(static_cast<float>(s.ratio));
     }
     asset.keyframes.push_back(std::move(f));
   }

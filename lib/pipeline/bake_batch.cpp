@@ -87,10 +87,10 @@ void LogAnalysis(const MeshAnalysis& a, const BakeJob& job, double encode_s, dou
                   "keyframe %zu: %zu segments, in range %.2f -> %.2f (light) -> %.2f (offsets, "
                   "%.2f of reachable); "
                   "depth MSE harmonic %.5f -> %.5f -> %.5f; %zu strokes, %zu contour segments",
-                  k, ka.segments.count(), ka.light.in_range_initial, ka.light.in_range,
-                  ka.offsets.ratio_offsets_default.empty() ? ka.light.in_range
+                  k, ka.segments.count(), ka.final_light().in_range_initial, ka.final_light().in_range,
+                  ka.offsets.ratio_offsets_default.empty() ? ka.final_light().in_range
                                                            : ka.offsets.in_range_offsets_default,
-                  ka.offsets.ratio_offsets_default.empty() ? ka.light.in_range
+                  ka.offsets.ratio_offsets_default.empty() ? ka.final_light().in_range
                                                            : ka.offsets.in_range_offsets_reachable,
                   ka.depth_initial.mse_harmonic, ka.depth_light.mse_harmonic,
                   ka.depth_offsets.mse_harmonic, ka.strokes.strokes.size(),

@@ -4,18 +4,13 @@
 #include <algorithm>
 #include <cassert>
 
+#include "view/camera.h"
+
 namespace st {
 
 Eigen::Matrix3d LookAtRotation(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                                const Eigen::Vector3d& up) {
-  const Eigen::Vector3d f = (target - eye).normalized();
-  const Eigen::Vector3d r = f.cross(up).normalized();
-  const Eigen::Vector3d u = r.cross(f);
-  Eigen::Matrix3d R;
-  R.row(0) = r.transpose();
-  R.row(1) = u.transpose();
-  R.row(2) = -f.transpose();
-  return R;
+  return MakeLookAt(eye, target, up).Rotation();
 }
 
 FrameState FrameAtKeyframe(const BakedAsset& asset, std::size_t k) {

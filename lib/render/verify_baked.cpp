@@ -11,7 +11,7 @@
 #include "render/frame_state.h"
 #include "render/toon_renderer.h"
 #include "segment/segment_gbuffer.h"
-#include "shading/compute_offsets.h"
+#include "toon/toon_evaluator.h"
 
 namespace st {
 namespace {
@@ -86,213 +86,302 @@ Image8 DiffImage(const Image8& a, const Image8& b, int tol, double* bad_fraction
   return d;
 }
 
+// What every step of one keyframe's check shares.
+struct KeyframeContext {
+  const BakedAsset& asset;
+  const VerifyOptions& o;
+  ToonRenderer& renderer;
+  std::size_t k;
+  FrameState f;
+  StereoRig rig;
+  double aspect;
+  Result<RenderedEye> Render(Eye e, const Eigen::Vector3d& light, const RenderOptions& ro) const {
+    return renderer.Render(f, rig.View(e, aspect), light, ro);
+  }
+  RenderOptions Options(bool lines, bool offsets) const {
+    RenderOptions ro;
+    ro.width = o.width;
+    ro.height = o.height;
+    ro.lines = lines;
+    ro.offsets = offsets;
+    return ro;
+  }
+  std::string Where() const { return "keyframe " + std::to_string(k); }
+};
+
+// Step 1: both perceived-depth models of the center and both eyes without lines, baked light
+// and offsets against the initial light without offsets; the gating metric's bound.
+// The eyes' renders are kept for the matcher: left baked, left initial, right baked, right
+// initial.
+Status CheckDepth(const KeyframeContext& c, KeyframeVerification& kv,
+                  std::vector<RenderedEye>* eyes) {
+  struct Pair {
+    EyeMetrics* baked;
+    EyeMetrics* init;
+    Eye eye;
+    const char* name;
+  } pairs[] = {{&kv.center_baked, &kv.center_initial, Eye::kCenter, "center"},
+               {&kv.left_baked, &kv.left_initial, Eye::kLeft, "left"},
+               {&kv.right_baked, &kv.right_initial, Eye::kRight, "right"}};
+  const bool harmonic = c.o.metric == VerifyMetric::kHarmonic;
+  for (const Pair& p : pairs) {
+    Result<RenderedEye> b = c.Render(p.eye, c.f.light, c.Options(false, true));
+    if (!b.ok()) return b.status();
+    Result<RenderedEye> i = c.Render(p.eye, c.f.light_initial, c.Options(false, false));
+    if (!i.ok()) return i.status();
+    *p.baked = Measure(*b);
+    *p.init = Measure(*i);
+    if (p.eye != Eye::kCenter) {
+      eyes->push_back(std::move(*b));
+      eyes->push_back(std::move(*i));
+    }
+    const double vb = harmonic ? p.baked->mse_harmonic : p.baked->mse_nearest;
+    const double vi = harmonic ? p.init->mse_harmonic : p.init->mse_nearest;
+    if (vb > vi * (1 + c.o.mse_tolerance) + 1e-12)
+      kv.failures.push_back(c.Where() + ", " + p.name + " eye: baked " + VerifyMetricName(c.o.metric) +
+                            " depth MSE " + std::to_string(vb) +
+                            " is worse than the initial light's " + std::to_string(vi));
+  }
+  return Status::Ok();
+}
+
+// Step 2: left/right consistency of the lines within the disparity range of the object.
+// The lined renders are handed to the matcher step.
+Status CheckLines(const KeyframeContext& c, KeyframeVerification& kv, RenderedEye* left,
+                  RenderedEye* right) {
+  Result<RenderedEye> ll = c.Render(Eye::kLeft, c.f.light, c.Options(true, true));
+  if (!ll.ok()) return ll.status();
+  Result<RenderedEye> rl = c.Render(Eye::kRight, c.f.light, c.Options(true, true));
+  if (!rl.ok()) return rl.status();
+  float dmin = INFINITY, dmax = 0;
+  for (float d : ll->depth)
+    if (d > 0) {
+      dmin = std::min(dmin, d);
+      dmax = std::max(dmax, d);
+    }
+  if (dmax > 0) {
+    // Screen disparity, right minus left (camera.h): the matcher's formula, negated.
+    auto disp = [&](double z) { return -StereoDisparityPx(c.rig, c.o.height, z); };
+    const double d0 = disp(dmin), d1 = disp(dmax);
+    kv.line_match_left = LineMatch(*ll, *rl, std::min(d0, d1), std::max(d0, d1),
+                                   c.o.line_slack_px, &kv.line_pixels_left);
+    kv.line_match_right = LineMatch(*rl, *ll, -std::max(d0, d1), -std::min(d0, d1),
+                                    c.o.line_slack_px, &kv.line_pixels_right);
+  }
+  if (kv.line_match_left < c.o.line_match_min || kv.line_match_right < c.o.line_match_min)
+    kv.failures.push_back(c.Where() + ": only " +
+                          std::to_string(std::min(kv.line_match_left, kv.line_match_right)) +
+                          " of the line pixels have a partner in the other eye");
+  *left = std::move(*ll);
+  *right = std::move(*rl);
+  return Status::Ok();
+}
+
+// Step 3: the stereo matcher on the left/right pairs: baked, initial, baked with lines; the
+// baked pair without lines must not be worse than the initial beyond the tolerance.
+void CheckMatcher(const KeyframeContext& c, const std::vector<RenderedEye>& eyes,
+                  const RenderedEye& ll, const RenderedEye& rl, KeyframeVerification& kv) {
+  const StereoPair mp[] = {{&eyes[0].image, &eyes[2].image, eyes[0].depth, eyes[2].depth},
+                           {&eyes[1].image, &eyes[3].image, eyes[1].depth, eyes[3].depth},
+                           {&ll.image, &rl.image, eyes[0].depth, eyes[2].depth}};
+  const std::vector<StereoMatchScore> m = MatchStereoBatch(mp, c.rig);
+  kv.matcher_baked = m[0];
+  kv.matcher_initial = m[1];
+  kv.matcher_lines = m[2];
+  if (c.o.matcher_tolerance >= 0 &&
+      m[0].rmse_px > m[1].rmse_px * (1 + c.o.matcher_tolerance) + c.o.matcher_slack_px)
+    kv.failures.push_back(c.Where() + ": baked stereo-matcher RMS " + std::to_string(m[0].rmse_px) +
+                          " px is worse than the initial light's " + std::to_string(m[1].rmse_px) +
+                          " px");
+}
+
+// Step 4: the bake's per-segment ratios, reproduced: the center-eye G-buffer at the analysis
+// size, the segmentation with the stored parameters and rule, the toon evaluator with the
+// stored toon parameters, the stored light and offsets at the stored aggressiveness. When the
+// file's record cannot reproduce the analysis, a failure says why (never a silent skip).
+Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
+  const BakedAsset& asset = c.asset;
+  const BakedKeyframe& bk = asset.keyframes[c.k];
+  auto cannot = [&](const std::string& why) {
+    kv.ratio_check = "not compared: " + why;
+    kv.failures.push_back(c.Where() + ": cannot re-measure the segment ratios: " + why);
+    return Status::Ok();
+  };
+  if (const std::string missing = MissingAnalysisFields(bk); !missing.empty())
+    return cannot("the file's analysis record lacks " + missing +
+                  " (baked by an older version? re-bake it)");
+  if (asset.gauss_smooth.size() != asset.vertex_count())
+    return cannot("the file has no _GAUSS_SMOOTH attribute to segment with");
+  Mesh mesh;
+  mesh.positions.reserve(asset.positions.size());
+  for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
+  mesh.triangles = asset.triangles;
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> ks;
+  for (std::size_t v = 0; v < asset.positions.size(); ++v) {
+    normals.push_back(asset.normals[v].cast<double>());
+    ks.push_back(asset.gauss_smooth[v]);
+  }
+  const int aw = bk.analysis_width, ah = bk.analysis_height;
+  Result<GBuffer> g =
+      RenderGBuffer(mesh, normals, ks, c.rig.View(Eye::kCenter, double(aw) / ah), aw, ah);
+  if (!g.ok()) return g.status();
+  SegmentOptions so;
+  so.depth_threshold = bk.segment_depth_threshold;
+  so.depth_threshold_world = bk.segment_depth_threshold_world;
+  so.min_segment_pixels = bk.segment_min_pixels;
+  so.flat_k = bk.segment_flat_k;
+  const Segmentation seg = bk.segment_rule == "depth_only"
+                               ? SegmentGBuffer(*g, so)
+                               : SegmentGBuffer(*g, so, mesh.triangles);
+  kv.segments = static_cast<int>(seg.count());
+  if (seg.count() != bk.segment_ratio.size())
+    return cannot("the segmentation of the baked data has " + std::to_string(seg.count()) +
+                  " segments, the bake stored " + std::to_string(bk.segment_ratio.size()));
+  std::vector<double> offsets(asset.positions.size(), 0.0);
+  if (bk.shading_offset.size() == offsets.size())
+    for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
+  ToonParams toon;
+  toon.threshold = bk.toon_threshold;
+  toon.ratio_lo = bk.ratio_min;
+  toon.ratio_hi = bk.ratio_max;
+  toon.aggressiveness = bk.aggressiveness;
+  toon.bright = bk.bright_color;
+  toon.dark = bk.dark_color;
+  const ToonEvaluator ev(mesh, *g, seg, toon);
+  const std::vector<double> ratio = ev.Ratios(bk.light, offsets, bk.aggressiveness).ratio;
+  kv.ratios_compared = true;
+  for (std::size_t s = 0; s < seg.count(); ++s)
+    kv.max_ratio_difference =
+        std::max(kv.max_ratio_difference, std::abs(ratio[s] - bk.segment_ratio[s]));
+  kv.ratio_check = std::to_string(seg.count()) + " segments at " + std::to_string(aw) + "x" +
+                   std::to_string(ah) + " (" + bk.segment_rule + ", min " +
+                   std::to_string(bk.segment_min_pixels) + " pixels)";
+  if (kv.max_ratio_difference > c.o.ratio_tolerance)
+    kv.failures.push_back(c.Where() + ": a segment's bright ratio differs by " +
+                          std::to_string(kv.max_ratio_difference) + " from the bake's");
+  return Status::Ok();
+}
+
+// Step 5: the anaglyph against DIR/<name>_k<K>.png (or written with update_golden).
+Status CheckGolden(const KeyframeContext& c, KeyframeVerification& kv, Verification& out) {
+  const VerifyOptions& o = c.o;
+  Result<RenderedEye> la = c.Render(Eye::kLeft, c.f.light, c.Options(true, true));
+  Result<RenderedEye> ra = c.Render(Eye::kRight, c.f.light, c.Options(true, true));
+  if (!la.ok()) return la.status();
+  if (!ra.ok()) return ra.status();
+  const Image8 ana = ComposeAnaglyph(la->image, ra->image);
+  const std::filesystem::path gp =
+      o.golden_dir / (o.golden_name + "_k" + std::to_string(c.k) + ".png");
+  if (o.update_golden) {
+    if (Status s = WritePng(gp, ana); !s.ok()) return s;
+    out.written.push_back(gp.string());
+    return Status::Ok();
+  }
+  Result<Image8> gold = ReadPng(gp);
+  if (!gold.ok())
+    return InvalidInput(gp.string() + ": golden image missing or unreadable (create it with "
+                        "--update-golden): " + gold.status().message());
+  if (gold->width != ana.width || gold->height != ana.height || gold->channels != 3) {
+    kv.golden_bad_fraction = 1.0;
+  } else {
+    double bad = 0;
+    Image8 diff = DiffImage(ana, *gold, o.golden_channel_tolerance, &bad);
+    kv.golden_bad_fraction = bad;
+    if (bad > o.golden_max_bad_fraction) {
+      std::filesystem::path dp = gp;
+      dp.replace_extension(".diff.png");
+      std::filesystem::path ap = gp;
+      ap.replace_extension(".actual.png");
+      if (Status s = WritePng(dp, diff); !s.ok()) return s;
+      if (Status s = WritePng(ap, ana); !s.ok()) return s;
+      out.written.push_back(dp.string());
+      out.written.push_back(ap.string());
+    }
+  }
+  if (kv.golden_bad_fraction > o.golden_max_bad_fraction)
+    kv.failures.push_back(c.Where() + ": " + std::to_string(100 * kv.golden_bad_fraction) +
+                          "% of the pixels differ from " + gp.string());
+  return Status::Ok();
+}
+
+nlohmann::ordered_json KeyframeReport(const KeyframeVerification& kv, bool golden) {
+  nlohmann::ordered_json j;
+  j["time"] = kv.time;
+  j["center"] = {{"baked", MetricsJson(kv.center_baked)}, {"initial", MetricsJson(kv.center_initial)}};
+  j["left"] = {{"baked", MetricsJson(kv.left_baked)}, {"initial", MetricsJson(kv.left_initial)}};
+  j["right"] = {{"baked", MetricsJson(kv.right_baked)}, {"initial", MetricsJson(kv.right_initial)}};
+  auto mj = [](const StereoMatchScore& m) {
+    return nlohmann::ordered_json{{"rmse_px", m.rmse_px},
+                                  {"within_1px", m.within_1px},
+                                  {"rmse_normalized", m.rmse_normalized},
+                                  {"missing", m.missing}};
+  };
+  j["matcher"] = {{"baked", mj(kv.matcher_baked)},
+                  {"initial", mj(kv.matcher_initial)},
+                  {"baked_lines", mj(kv.matcher_lines)}};
+  j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
+                {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
+  j["segments"] = kv.segments;
+  j["ratios_compared"] = kv.ratios_compared;
+  j["ratio_check"] = kv.ratio_check;
+  j["max_ratio_difference"] = kv.max_ratio_difference;
+  if (golden) j["golden_bad_fraction"] = kv.golden_bad_fraction;
+  j["failures"] = kv.failures;
+  return j;
+}
+
 }  // namespace
 
+bool ParseVerifyMetric(const std::string& t, VerifyMetric* out) {
+  if (t == "harmonic")
+    *out = VerifyMetric::kHarmonic;
+  else if (t == "nearest")
+    *out = VerifyMetric::kNearest;
+  else
+    return false;
+  return true;
+}
+
+const char* VerifyMetricName(VerifyMetric m) {
+  return m == VerifyMetric::kNearest ? "nearest" : "harmonic";
+}
+
+std::string ValidateVerifyOptions(const VerifyOptions& o) {
+  if (o.metric != VerifyMetric::kHarmonic && o.metric != VerifyMetric::kNearest)
+    return "unknown --metric (use harmonic or nearest)";
+  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
+    return "--size must be between 16x16 and 8192x8192";
+  if (!(o.mse_tolerance >= 0) || !(o.ratio_tolerance >= 0) || !(o.line_slack_px >= 0) ||
+      !(o.line_match_min >= 0 && o.line_match_min <= 1))
+    return "verify tolerances must be >= 0 (line match share in [0, 1])";
+  return {};
+}
+
 Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o) {
+  if (std::string e = ValidateVerifyOptions(o); !e.empty()) return Status(Code::kUsage, e);
   Verification out;
   Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(asset);
   if (!renderer.ok()) return renderer.status();
   const Bounds bounds = AssetBounds(asset);
-  const double aspect = static_cast<double>(o.width) / o.height;
-  RenderOptions shade;
-  shade.width = o.width;
-  shade.height = o.height;
-  shade.lines = false;
-  RenderOptions initial = shade;
-  initial.offsets = false;
-  RenderOptions lined = shade;
-  lined.lines = true;
-
-  out.report["metric"] = o.metric;
+  out.report["metric"] = VerifyMetricName(o.metric);
   out.report["size"] = {o.width, o.height};
   out.report["keyframes"] = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < asset.keyframes.size(); ++k) {
     const FrameState f = FrameAtKeyframe(asset, k);
-    const StereoRig rig = FrameRig(f, bounds);
+    const KeyframeContext c{asset, o, **renderer, k, f, FrameRig(f, bounds),
+                            static_cast<double>(o.width) / o.height};
     KeyframeVerification kv;
     kv.time = f.time;
-    auto render = [&](Eye e, const Eigen::Vector3d& light, const RenderOptions& ro) {
-      return (*renderer)->Render(f, rig.View(e, aspect), light, ro);
-    };
-    struct Pair {
-      EyeMetrics* baked;
-      EyeMetrics* init;
-      Eye eye;
-    } pairs[] = {{&kv.center_baked, &kv.center_initial, Eye::kCenter},
-                 {&kv.left_baked, &kv.left_initial, Eye::kLeft},
-                 {&kv.right_baked, &kv.right_initial, Eye::kRight}};
-    std::vector<RenderedEye> eyes;  // left baked, left initial, right baked, right initial
-    for (const Pair& p : pairs) {
-      Result<RenderedEye> b = render(p.eye, f.light, shade);
-      if (!b.ok()) return b.status();
-      Result<RenderedEye> i = render(p.eye, f.light_initial, initial);
-      if (!i.ok()) return i.status();
-      *p.baked = Measure(*b);
-      *p.init = Measure(*i);
-      if (p.eye != Eye::kCenter) {
-        eyes.push_back(std::move(*b));
-        eyes.push_back(std::move(*i));
-      }
-    }
-    const bool harmonic = o.metric == "harmonic";
-    for (const Pair& p : pairs) {
-      const double b = harmonic ? p.baked->mse_harmonic : p.baked->mse_nearest;
-      const double i = harmonic ? p.init->mse_harmonic : p.init->mse_nearest;
-      if (b > i * (1 + o.mse_tolerance) + 1e-12) {
-        const char* name = p.eye == Eye::kCenter ? "center" : (p.eye == Eye::kLeft ? "left" : "right");
-        kv.failures.push_back("keyframe " + std::to_string(k) + ", " + name + " eye: baked " +
-                              o.metric + " depth MSE " + std::to_string(b) +
-                              " is worse than the initial light's " + std::to_string(i));
-      }
-    }
-
-    // Lines: left/right consistency within the disparity range of the object.
-    Result<RenderedEye> ll = render(Eye::kLeft, f.light, lined);
-    if (!ll.ok()) return ll.status();
-    Result<RenderedEye> rl = render(Eye::kRight, f.light, lined);
-    if (!rl.ok()) return rl.status();
-    {
-      float dmin = INFINITY, dmax = 0;
-      for (float d : ll->depth)
-        if (d > 0) {
-          dmin = std::min(dmin, d);
-          dmax = std::max(dmax, d);
-        }
-      if (dmax > 0) {
-        // Screen disparity, right minus left (camera.h): the matcher's formula, negated.
-        auto disp = [&](double z) { return -StereoDisparityPx(rig, o.height, z); };
-        const double d0 = disp(dmin), d1 = disp(dmax);
-        kv.line_match_left = LineMatch(*ll, *rl, std::min(d0, d1), std::max(d0, d1), o.line_slack_px,
-                                       &kv.line_pixels_left);
-        kv.line_match_right = LineMatch(*rl, *ll, -std::max(d0, d1), -std::min(d0, d1),
-                                        o.line_slack_px, &kv.line_pixels_right);
-      }
-      if (kv.line_match_left < o.line_match_min || kv.line_match_right < o.line_match_min)
-        kv.failures.push_back("keyframe " + std::to_string(k) + ": only " +
-                              std::to_string(std::min(kv.line_match_left, kv.line_match_right)) +
-                              " of the line pixels have a partner in the other eye");
-    }
-
-    // Stereo matcher on the left/right pairs: baked, initial, baked with lines.
-    {
-      const StereoPair mp[] = {
-          {&eyes[0].image, &eyes[2].image, eyes[0].depth, eyes[2].depth},
-          {&eyes[1].image, &eyes[3].image, eyes[1].depth, eyes[3].depth},
-          {&ll->image, &rl->image, eyes[0].depth, eyes[2].depth}};
-      const std::vector<StereoMatchScore> m = MatchStereoBatch(mp, rig);
-      kv.matcher_baked = m[0];
-      kv.matcher_initial = m[1];
-      kv.matcher_lines = m[2];
-      if (o.matcher_tolerance >= 0 &&
-          m[0].rmse_px > m[1].rmse_px * (1 + o.matcher_tolerance) + o.matcher_slack_px)
-        kv.failures.push_back("keyframe " + std::to_string(k) + ": baked stereo-matcher RMS " +
-                              std::to_string(m[0].rmse_px) +
-                              " px is worse than the initial light's " +
-                              std::to_string(m[1].rmse_px) + " px");
-    }
-
-    // Ratios re-measured on a fresh segmentation of the baked data.
-    if (!asset.keyframes[k].segment_ratio.empty() && !asset.gauss_smooth.empty()) {
-      Mesh mesh;
-      mesh.positions.reserve(asset.positions.size());
-      for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
-      mesh.triangles = asset.triangles;
-      std::vector<Eigen::Vector3d> normals;
-      std::vector<double> ks;
-      for (std::size_t v = 0; v < asset.positions.size(); ++v) {
-        normals.push_back(asset.normals[v].cast<double>());
-        ks.push_back(asset.gauss_smooth[v]);
-      }
-      const BakedKeyframe& bk = asset.keyframes[k];
-      const int aw = bk.analysis_width > 0 ? bk.analysis_width : o.width;
-      const int ah = bk.analysis_height > 0 ? bk.analysis_height : o.height;
-      Result<GBuffer> g = RenderGBuffer(mesh, normals, ks, rig.View(Eye::kCenter, double(aw) / ah), aw, ah);
-      if (!g.ok()) return g.status();
-      SegmentOptions so;
-      so.depth_threshold = bk.segment_depth_threshold > 0 ? bk.segment_depth_threshold : so.depth_threshold;
-      const Segmentation seg = SegmentGBuffer(*g, so, mesh.triangles);
-      kv.segments = static_cast<int>(seg.count());
-      if (seg.count() == bk.segment_ratio.size()) {
-        kv.ratios_compared = true;
-        // Bright fraction per segment with the baked light and offsets at the default
-        // aggressiveness: the toon rule on the G-buffer, measured as the bake measured it.
-        std::vector<double> offsets(asset.positions.size(), 0.0);
-        if (bk.shading_offset.size() == offsets.size())
-          for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
-        const std::vector<double> ratio = MeasureRatiosWithOffsets(
-            mesh, *g, seg, bk.light, bk.toon_threshold, offsets, bk.aggressiveness);
-        for (std::size_t s = 0; s < seg.count(); ++s)
-          kv.max_ratio_difference =
-              std::max(kv.max_ratio_difference, std::abs(ratio[s] - bk.segment_ratio[s]));
-        if (kv.max_ratio_difference > o.ratio_tolerance)
-          kv.failures.push_back("keyframe " + std::to_string(k) + ": a segment's bright ratio differs by " +
-                                std::to_string(kv.max_ratio_difference) + " from the bake's");
-      }
-    }
-
-    // Golden image of the anaglyph.
-    if (!o.golden_dir.empty()) {
-      Result<RenderedEye> la = render(Eye::kLeft, f.light, lined);
-      Result<RenderedEye> ra = render(Eye::kRight, f.light, lined);
-      if (!la.ok()) return la.status();
-      if (!ra.ok()) return ra.status();
-      const Image8 ana = ComposeAnaglyph(la->image, ra->image);
-      const std::filesystem::path gp =
-          o.golden_dir / (o.golden_name + "_k" + std::to_string(k) + ".png");
-      if (o.update_golden) {
-        if (Status s = WritePng(gp, ana); !s.ok()) return s;
-        out.written.push_back(gp.string());
-      } else {
-        Result<Image8> gold = ReadPng(gp);
-        if (!gold.ok())
-          return InvalidInput(gp.string() + ": golden image missing or unreadable (create it with "
-                              "--update-golden): " + gold.status().message());
-        if (gold->width != ana.width || gold->height != ana.height || gold->channels != 3) {
-          kv.golden_bad_fraction = 1.0;
-        } else {
-          double bad = 0;
-          Image8 diff = DiffImage(ana, *gold, o.golden_channel_tolerance, &bad);
-          kv.golden_bad_fraction = bad;
-          if (bad > o.golden_max_bad_fraction) {
-            std::filesystem::path dp = gp;
-            dp.replace_extension(".diff.png");
-            std::filesystem::path ap = gp;
-            ap.replace_extension(".actual.png");
-            if (Status s = WritePng(dp, diff); !s.ok()) return s;
-            if (Status s = WritePng(ap, ana); !s.ok()) return s;
-            out.written.push_back(dp.string());
-            out.written.push_back(ap.string());
-          }
-        }
-        if (kv.golden_bad_fraction > o.golden_max_bad_fraction)
-          kv.failures.push_back("keyframe " + std::to_string(k) + ": " +
-                                std::to_string(100 * kv.golden_bad_fraction) +
-                                "% of the pixels differ from " + gp.string());
-      }
-    }
-
-    nlohmann::ordered_json j;
-    j["time"] = kv.time;
-    j["center"] = {{"baked", MetricsJson(kv.center_baked)}, {"initial", MetricsJson(kv.center_initial)}};
-    j["left"] = {{"baked", MetricsJson(kv.left_baked)}, {"initial", MetricsJson(kv.left_initial)}};
-    j["right"] = {{"baked", MetricsJson(kv.right_baked)}, {"initial", MetricsJson(kv.right_initial)}};
-    auto mj = [](const StereoMatchScore& m) {
-      return nlohmann::ordered_json{{"rmse_px", m.rmse_px},
-                                    {"within_1px", m.within_1px},
-                                    {"rmse_normalized", m.rmse_normalized},
-                                    {"missing", m.missing}};
-    };
-    j["matcher"] = {{"baked", mj(kv.matcher_baked)},
-                    {"initial", mj(kv.matcher_initial)},
-                    {"baked_lines", mj(kv.matcher_lines)}};
-    j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
-                  {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
-    j["segments"] = kv.segments;
-    j["ratios_compared"] = kv.ratios_compared;
-    j["max_ratio_difference"] = kv.max_ratio_difference;
-    if (!o.golden_dir.empty()) j["golden_bad_fraction"] = kv.golden_bad_fraction;
-    j["failures"] = kv.failures;
-    out.report["keyframes"].push_back(j);
+    std::vector<RenderedEye> eyes;
+    RenderedEye left_lines, right_lines;
+    if (Status s = CheckDepth(c, kv, &eyes); !s.ok()) return s;
+    if (Status s = CheckLines(c, kv, &left_lines, &right_lines); !s.ok()) return s;
+    CheckMatcher(c, eyes, left_lines, right_lines, kv);
+    if (Status s = CheckRatios(c, kv); !s.ok()) return s;
+    if (!o.golden_dir.empty())
+      if (Status s = CheckGolden(c, kv, out); !s.ok()) return s;
+    out.report["keyframes"].push_back(KeyframeReport(kv, !o.golden_dir.empty()));
     if (!kv.failures.empty()) out.passed = false;
     out.keyframes.push_back(std::move(kv));
   }

@@ -7,8 +7,11 @@
 // - left/right consistency of the lines: the share of line pixels of each eye that have a
 //   line pixel in the same row of the other eye within the disparity range the object's
 //   depth range allows (off-axis formula, docs/views.md) ± a slack;
-// - per-segment bright ratios re-measured on a fresh segmentation of the baked data, against
-//   the ratios stored in the file (when it has them);
+// - per-segment bright ratios re-measured on a fresh segmentation of the baked data with the
+//   file's analysis record (size, segmentation parameters and rule, toon parameters; lib/bake
+//   MissingAnalysisFields), with the toon evaluator, against the ratios stored in the file. A
+//   file whose record is incomplete, or whose segmentation does not reproduce, FAILS with
+//   the reason (exit 5 at the CLI): the check is never skipped;
 // - optionally, golden images: the anaglyph of each keyframe against DIR/<name>_k<K>.png.
 // - the stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right pair: baked and
 //   initial without lines, baked with lines (reported separately: lines are what players see);
@@ -28,10 +31,16 @@
 
 namespace st {
 
+// The gating perceived-depth model (docs/depth.md).
+enum class VerifyMetric { kHarmonic, kNearest };
+// "harmonic" | "nearest"; false for anything else (an unknown metric is an error).
+bool ParseVerifyMetric(const std::string& text, VerifyMetric* out);
+const char* VerifyMetricName(VerifyMetric m);
+
 struct VerifyOptions {
   int width = 512;
   int height = 512;
-  std::string metric = "harmonic";  // harmonic | nearest: the gating metric
+  VerifyMetric metric = VerifyMetric::kHarmonic;  // the gating metric
   double mse_tolerance = 0.05;      // baked <= initial · (1 + tolerance)
   double line_match_min = 0.9;      // share of line pixels with a partner in the other eye
   double line_slack_px = 2.0;
@@ -62,8 +71,11 @@ struct KeyframeVerification {
   double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
   int segments = 0;
-  double max_ratio_difference = 0;  // over segments, when the file stores ratios
+  double max_ratio_difference = 0;  // over segments
+  // True when the ratios were re-measured and compared; false only with a failure saying why
+  // (an incomplete analysis record, a different segment count): never silently skipped.
   bool ratios_compared = false;
+  std::string ratio_check;  // what was compared, or why it could not be
   double golden_bad_fraction = 0;
   std::vector<std::string> failures;
 };
@@ -75,7 +87,10 @@ struct Verification {
   std::vector<std::string> written;  // golden or diff images written
 };
 
-// Code::kProcessing when GL fails, kOutput when a golden/diff image cannot be written,
+// Empty when valid, else what is wrong (naming the option).
+std::string ValidateVerifyOptions(const VerifyOptions& options);
+
+// Code::kUsage for invalid options, Code::kProcessing when GL fails, kOutput when a golden/diff image cannot be written,
 // kInvalidInput when a golden image is missing or unreadable.
 Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& options);
 

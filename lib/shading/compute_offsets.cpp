@@ -433,6 +433,14 @@ void Pin(Problem& P, std::size_t s) {
 
 }  // namespace
 
+OffsetOptions WithToonParams(OffsetOptions options, const ToonParams& toon) {
+  options.threshold = toon.threshold;
+  options.ratio_lo = toon.ratio_lo;
+  options.ratio_hi = toon.ratio_hi;
+  options.aggressiveness = toon.aggressiveness;
+  return options;
+}
+
 std::string ValidateOffsetOptions(const OffsetOptions& o) {
   if (!(o.ratio_lo >= 0 && o.ratio_hi <= 1 && o.ratio_lo <= o.ratio_hi))
     return "ratio range must satisfy 0 <= LO <= HI <= 1";

@@ -40,6 +40,7 @@
 #include "gbuffer/gbuffer.h"
 #include "mesh/mesh.h"
 #include "segment/segmentation.h"
+#include "toon/toon_params.h"
 #include "view/camera.h"
 
 namespace st {
@@ -121,6 +122,10 @@ struct OffsetResult {
 };
 
 std::string ValidateOffsetOptions(const OffsetOptions& o);
+
+// `options` with the toon threshold, the ratio range and the aggressiveness of `toon` (the
+// pipeline's one ToonParams, lib/toon/toon_params.h): callers fill them from there only.
+OffsetOptions WithToonParams(OffsetOptions options, const ToonParams& toon);
 
 OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
                             const GBuffer& gbuffer, const Segmentation& segmentation,

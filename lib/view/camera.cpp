@@ -43,12 +43,38 @@ Eigen::Matrix4d Camera::ProjectionMatrix(double aspect) const {
   return Frustum(-aspect * t, aspect * t, -t, t, near, far);
 }
 
+LookAtFrame MakeLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up) {
+  LookAtFrame f;
+  f.forward = (target - eye).normalized();
+  f.right = f.forward.cross(up).normalized();
+  f.up = f.right.cross(f.forward);
+  return f;
+}
+
+Eigen::Matrix3d LookAtFrame::Rotation() const {
+  Eigen::Matrix3d r;
+  r.row(0) = right.transpose();
+  r.row(1) = up.transpose();
+  r.row(2) = -forward.transpose();
+  return r;
+}
+
+bool ProjectToPixels(const Eigen::Matrix4d& vp, int width, int height, const Eigen::Vector3d& p,
+                     Eigen::Vector2d& px) {
+  const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  if (!(c.w() > 0)) return false;
+  px = Eigen::Vector2d((c.x() / c.w() + 1.0) * 0.5 * width, (1.0 - c.y() / c.w()) * 0.5 * height);
+  return std::isfinite(px.x()) && std::isfinite(px.y());
+}
+
 Camera MakeCamera(const Keyframe& k, const Bounds& bounds) {
   Camera c;
   c.eye = k.eye;
-  c.forward = (k.target - k.eye).normalized();
-  c.right = c.forward.cross(k.up).normalized();
-  c.up = c.right.cross(c.forward);
+  const LookAtFrame f = MakeLookAt(k.eye, k.target, k.up);
+  c.forward = f.forward;
+  c.right = f.right;
+  c.up = f.up;
   c.fov_y_deg = k.fov_y_deg;
   assert(std::isfinite(c.right.x()) && k.fov_y_deg > 0 && k.fov_y_deg < 180);
   const double radius = std::max(bounds.radius(), 1e-12);

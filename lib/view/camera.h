@@ -41,6 +41,25 @@ struct Keyframe {
   std::optional<AnimationRef> animation;              // none: the rest pose
 };
 
+// The look-at frame, the one definition every camera-like frame uses (MakeCamera, the light
+// stage's keyframe frames, the renderer's frame interpolation): forward = unit(target − eye),
+// right = unit(forward × up), up = right × forward (the given up made orthogonal).
+// Precondition: eye != target, up not parallel to the view direction.
+struct LookAtFrame {
+  Eigen::Vector3d forward, right, up;
+  // World → camera rotation: rows right, up, backward (−forward).
+  Eigen::Matrix3d Rotation() const;
+};
+LookAtFrame MakeLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& up);
+
+// Pixel coordinates of a world point in a width × height image rendered with
+// `view_projection` (= projection · view): x to the right, y down from the TOP row, pixel
+// (i, j) covering [i, i+1) × [j, j+1) (gbuffer.h layout). False when the point is behind the
+// eye (clip w <= 0) or the result is not finite. The one world→pixel projection.
+bool ProjectToPixels(const Eigen::Matrix4d& view_projection, int width, int height,
+                     const Eigen::Vector3d& p, Eigen::Vector2d& px);
+
 // A perspective camera with near/far planes. Build it with MakeCamera.
 struct Camera {
   Eigen::Vector3d eye = Eigen::Vector3d(0, 0, 3);

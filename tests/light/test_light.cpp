@@ -23,7 +23,7 @@ const std::vector<const ceres::Manifold*>* const kNoManifolds = nullptr;
 // The mesh-level scene scale the CLI passes (bounding sphere of the unit sphere).
 LightOptions SphereOptions(const std::string& solver) {
   LightOptions o;
-  o.solver = solver;
+  EXPECT_TRUE(ParseLightSolver(solver, &o.solver)) << solver;
   o.scene_center = Eigen::Vector3d::Zero();
   o.scene_radius = 1.0;
   return o;
@@ -42,9 +42,9 @@ const CpuScene& ThreeSpheres() {
   return s;
 }
 
-int InRangeCount(const LightSolution& s, const LightOptions& o) {
+int InRangeCount(const LightSolution& s, const ToonParams& t = {}) {
   int n = 0;
-  for (const auto& g : s.segments) n += g.ratio >= o.ratio_lo && g.ratio <= o.ratio_hi ? 1 : 0;
+  for (const auto& g : s.segments) n += RatioInRange(g.ratio, t) ? 1 : 0;
   return n;
 }
 
@@ -94,7 +94,7 @@ TEST(LightProblem, GradientIsEquation42) {
   LightProblem p(g, seg);
   const Eigen::Vector3d light(0.7, 1.1, 2.3);
   LightEvaluation e;
-  p.Evaluate(light, 0.5, &e);
+  p.Evaluate(light, &e);
   auto sum_ln = [&](const Eigen::Vector3d& l) {
     double s = 0;
     for (int i = 0; i < 2; ++i)
@@ -111,7 +111,7 @@ TEST(LightProblem, GradientIsEquation42) {
 TEST(LightProblem, SphereLitFromCameraIsMostlyBright) {
   LightProblem p(Sphere().gbuffer, Sphere().segmentation);
   LightEvaluation e;
-  p.Evaluate(Sphere().gbuffer.eye, 0.5, &e);
+  p.Evaluate(Sphere().gbuffer.eye, &e);
   // Light at the eye (0,0,3): a point at polar angle θ is bright while
   // 3cosθ − 1 > 0.5·√(10 − 6cosθ), i.e. cosθ > 0.73, of the visible cap cosθ > 1/3: the
   // projected share is 0.726 (measured 0.7264).
@@ -121,7 +121,7 @@ TEST(LightProblem, SphereLitFromCameraIsMostlyBright) {
   EXPECT_LT(std::hypot(e.gradient[0].x(), e.gradient[0].y()), 1e-3 * std::abs(e.gradient[0].z()));
   // Smooth pass: same hard count, and a fraction approaching the hard one as width shrinks.
   SmoothLightEvaluation s;
-  p.EvaluateSmooth(Sphere().gbuffer.eye, 0.5, 0.01, &s);
+  p.EvaluateSmooth(Sphere().gbuffer.eye, 0.01, &s);
   EXPECT_EQ(s.bright[0], e.bright[0]);
   EXPECT_NEAR(s.fraction[0], e.ratio[0], 0.02);
 }
@@ -132,11 +132,11 @@ TEST(LightProblem, BitIdenticalForAnyThreadCount) {
   LightEvaluation a, b;
   SmoothLightEvaluation sa, sb;
   SetThreadCount(1);
-  p.Evaluate(light, 0.5, &a);
-  p.EvaluateSmooth(light, 0.5, 0.1, &sa);
+  p.Evaluate(light, &a);
+  p.EvaluateSmooth(light, 0.1, &sa);
   SetThreadCount(2);
-  p.Evaluate(light, 0.5, &b);
-  p.EvaluateSmooth(light, 0.5, 0.1, &sb);
+  p.Evaluate(light, &b);
+  p.EvaluateSmooth(light, 0.1, &sb);
   SetThreadCount(0);
   EXPECT_EQ(a.bright, b.bright);
   for (std::size_t s = 0; s < a.gradient.size(); ++s) {
@@ -157,8 +157,8 @@ TEST_P(SphereSolver, EndsInRangeAndKeepsTheStartSide) {
   ASSERT_EQ(s.segments.size(), 1u);
   EXPECT_EQ(s.in_range_initial, 0.0);
   EXPECT_NEAR(s.segments[0].ratio_initial, 0.726, 0.01);
-  EXPECT_GE(s.segments[0].ratio, o.ratio_lo);
-  EXPECT_LE(s.segments[0].ratio, o.ratio_hi);
+  EXPECT_GE(s.segments[0].ratio, ToonParams{}.ratio_lo);
+  EXPECT_LE(s.segments[0].ratio, ToonParams{}.ratio_hi);
   EXPECT_EQ(s.in_range, 1.0);
   // Artist control: the light stays on the side of the sphere it started on.
   EXPECT_GT(s.light.dot(s.light_initial), 0.0);
@@ -186,10 +186,11 @@ TEST(Solvers, ThesisStepScheduleIsOneEighthTimes31Over32) {
   // With a range no point light can reach (the rim is never lit at L·N > 0.5), the walk
   // takes all 64 steps; consecutive recorded lights are radius/8·(31/32)^i apart.
   LightOptions o = SphereOptions("thesis");
-  o.ratio_lo = 0.99;
-  o.ratio_hi = 1.0;
+  ToonParams t;
+  t.ratio_lo = 0.99;
+  t.ratio_hi = 1.0;
   o.return_best = false;
-  LightProblem p(Sphere().gbuffer, Sphere().segmentation);
+  LightProblem p(Sphere().gbuffer, Sphere().segmentation, t);
   const LightSolution s = OptimizeLight(p, o);
   ASSERT_EQ(s.iterations, 64);
   ASSERT_EQ(s.trace_light.size(), 65u);
@@ -224,7 +225,7 @@ TEST(Solvers, SeedChangesRandomButNotThesis) {
   o.seed = 2;
   const LightSolution b = OptimizeLight(p, o);
   EXPECT_NE(a.trace_light[1], b.trace_light[1]);
-  o.solver = "thesis";
+  o.solver = LightSolver::kThesis;
   const LightSolution c = OptimizeLight(p, o);
   o.seed = 1;
   EXPECT_EQ(c.light, OptimizeLight(p, o).light);
@@ -242,8 +243,8 @@ TEST(Solvers, DentEndsInRangeWithConstantWeights) {
     EXPECT_GT(s.segments[1].ratio_initial, 0.9) << solver;
     EXPECT_GT(s.segments[2].ratio_initial, 0.9) << solver;
     for (int seg : {1, 2}) {
-      EXPECT_GE(s.segments[seg].ratio, o.ratio_lo) << solver << " segment " << seg;
-      EXPECT_LE(s.segments[seg].ratio, o.ratio_hi) << solver << " segment " << seg;
+      EXPECT_GE(s.segments[seg].ratio, ToonParams{}.ratio_lo) << solver << " segment " << seg;
+      EXPECT_LE(s.segments[seg].ratio, ToonParams{}.ratio_hi) << solver << " segment " << seg;
     }
     EXPECT_GT(s.light.dot(s.light_initial), 0.0) << solver;
   }
@@ -265,11 +266,11 @@ TEST(Solvers, CeresPutsAtLeastAsManySegmentsInRangeAsThesis) {
     for (SegmentWeight w : {SegmentWeight::kConstant, SegmentWeight::kArea}) {
       LightOptions o;  // scene scale from the G-buffer, as for an unknown mesh
       o.weight = w;
-      o.solver = "thesis";
+      o.solver = LightSolver::kThesis;
       const LightSolution t = OptimizeLight(p, o);
-      o.solver = "ceres";
+      o.solver = LightSolver::kCeres;
       const LightSolution c = OptimizeLight(p, o);
-      EXPECT_GE(InRangeCount(c, o), InRangeCount(t, o)) << "scene " << i;
+      EXPECT_GE(InRangeCount(c), InRangeCount(t)) << "scene " << i;
       EXPECT_EQ(c.in_range, 1.0) << "scene " << i;
     }
   }
@@ -287,7 +288,7 @@ TEST(Solvers, StartLightIsTheArtistsChoice) {
   EXPECT_EQ(s.in_range, 1.0);
   EXPECT_GE(s.light.normalized().dot(o.start_light->normalized()), 0.5 - 1e-9);
   // The thesis walk follows the gradient from the start and stays closer to it.
-  o.solver = "thesis";
+  o.solver = LightSolver::kThesis;
   const LightSolution t = OptimizeLight(p, o);
   EXPECT_EQ(t.in_range, 1.0);
   EXPECT_GT(t.light.normalized().dot(o.start_light->normalized()), 0.5);
@@ -296,11 +297,21 @@ TEST(Solvers, StartLightIsTheArtistsChoice) {
 TEST(Solvers, ValidateRejectsBadOptions) {
   LightOptions o;
   EXPECT_EQ(ValidateLightOptions(o), "");
-  o.solver = "newton";
-  EXPECT_NE(ValidateLightOptions(o).find("newton"), std::string::npos);
+  LightSolver solver;
+  EXPECT_FALSE(ParseLightSolver("newton", &solver));
+  EXPECT_TRUE(ParseLightSolver("anneal", &solver));
+  EXPECT_EQ(solver, LightSolver::kAnneal);
+  EXPECT_STREQ(LightSolverName(solver), "anneal");
+  o.solver = static_cast<LightSolver>(11);
+  EXPECT_NE(ValidateLightOptions(o).find("unknown solver"), std::string::npos);
   o = {};
-  o.ratio_lo = 0.7;
-  EXPECT_NE(ValidateLightOptions(o), "");
+  ToonParams t;
+  EXPECT_EQ(ValidateToonParams(t), "");
+  t.ratio_lo = 0.7;
+  EXPECT_NE(ValidateToonParams(t).find("--ratio"), std::string::npos);
+  t = {};
+  t.threshold = 1.0;
+  EXPECT_NE(ValidateToonParams(t).find("--threshold"), std::string::npos);
   o = {};
   o.ceres_widths = {0.1, 0.0};
   EXPECT_NE(ValidateLightOptions(o), "");

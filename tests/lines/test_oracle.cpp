@@ -105,7 +105,7 @@ class Oracle : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Oracle, CurvatureMatchesTrimesh2) {
   const std::string name = GetParam();
-  ST_REQUIRE_SHARED_FILE(OraclePath(name + ".curv.csv.gz"));
+  ST_REQUIRE_FILE(OraclePath(name + ".curv.csv.gz"));
   Case c;
   ASSERT_TRUE(LoadCase(name, c)) << name;
   ASSERT_EQ(c.ref.size(), c.mesh.vertex_count());
@@ -199,7 +199,7 @@ RidgeRun CompareRidges(const Case& c, const CurvatureField& curv, const test::Or
 
 TEST_P(Oracle, ApparentRidgesMatchRtsc) {
   const std::string name = GetParam();
-  ST_REQUIRE_SHARED_FILE(OraclePath(name + ".ridges.csv.gz"));
+  ST_REQUIRE_FILE(OraclePath(name + ".ridges.csv.gz"));
   Case c;
   ASSERT_TRUE(LoadCase(name, c)) << name;
   const auto view = test::ReadOracleView(OraclePath("views/" + name + ".json"));
@@ -225,7 +225,7 @@ TEST_P(Oracle, ApparentRidgesMatchRtsc) {
 
 TEST_P(Oracle, FeatureSizeMatchesRtsc) {
   const std::string name = GetParam();
-  ST_REQUIRE_SHARED_FILE(OraclePath("views/" + name + ".json"));
+  ST_REQUIRE_FILE(OraclePath("views/" + name + ".json"));
   Case c;
   ASSERT_TRUE(LoadCase(name, c)) << name;
   const auto view = test::ReadOracleView(OraclePath("views/" + name + ".json"));

@@ -1,9 +1,10 @@
 // `bake --objective ratio|depth|both` end to end on shared meshes (small analysis size to
-// keep CI short): the depth objective is never worse than its start (initial light and ratio
-// solution) on its own objective, the report names what was used, outputs are byte-identical
-// for 1 and 2 threads, and bad values are usage errors (exit 1).
+// keep CI short): the depth bake's raw harmonic error against an independent ratio bake's,
+// the report names what was used, outputs are byte-identical for 1 and 2 threads, and bad
+// values are usage errors (exit 1).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -27,33 +28,54 @@ class CliObjective : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(CliObjective, DepthIsNeverWorseThanItsStartOnSharedMeshes) {
+// Raw metrics from two independent runs: the depth bake's final harmonic error (its chosen
+// light with that light's own offsets) against the ratio bake's (the ratio solution with its
+// own offsets, measured by a pipeline that never ran the depth solver). The depth objective
+// trades error against the direction prior λ·|d − d₀|², so the bound allows exactly the prior
+// the chosen light saves: E_depth / E_ratio <= 1 + prior(ratio) − prior(chosen).
+TEST_F(CliObjective, DepthBeatsTheRatioBakeOnRawHarmonicErrorOnSharedMeshes) {
   for (const char* name : {"spot.obj", "fandisk.obj", "knot1.obj"}) {
     ST_REQUIRE_SHARED_MESH(name);
     const fs::path mesh = test::SharedMeshPath(name);
-    const fs::path glb = dir_ / "out.glb", report = dir_ / "report.json";
-    const test::CliResult r =
-        test::RunCli({"bake", mesh.string(), "-o", glb.string(), "--size", "256x256", "--objective",
-                      "depth", "--objective-size", "128", "--report", report.string(), "-q"});
-    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
-    const nlohmann::json k = ReadJson(report)["inputs"][0]["keyframes"][0];
-    EXPECT_EQ(k["objective"], "depth");
-    const nlohmann::json& v = k["objective_values"];
-    const std::string chosen = k["objective_chosen"];
-    ASSERT_TRUE(v.contains(chosen)) << v.dump();
-    const double best = v[chosen];
-    EXPECT_LE(best, v["initial"].get<double>()) << name;
-    EXPECT_LE(best, v["ratio"].get<double>()) << name;
-    // The reported final metric is the chosen candidate's; it is not worse than the ratio
-    // solution's harmonic error with offsets (the depth objective's term, prior aside).
-    const double h = k["depth_mse_harmonic_offsets"];
-    for (const auto& c : k["objective_candidates"]) {
-      if (c["name"] == chosen) {
-        EXPECT_DOUBLE_EQ(c["depth_mse_harmonic_offsets"].get<double>(), h);
+    ASSERT_TRUE(fs::exists(mesh)) << mesh;
+    nlohmann::json k[2];
+    const char* objectives[2] = {"depth", "ratio"};
+    for (int i = 0; i < 2; ++i) {
+      const fs::path glb = dir_ / "out.glb", report = dir_ / "report.json";
+      const test::CliResult r = test::RunCli(
+          {"bake", mesh.string(), "-o", glb.string(), "--size", "256x256", "--objective",
+           objectives[i], "--objective-size", "128", "--report", report.string(), "-q"});
+      ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+      k[i] = ReadJson(report)["inputs"][0]["keyframes"][0];
+    }
+    EXPECT_EQ(k[0]["objective"], "depth");
+    EXPECT_EQ(k[1]["objective"], "ratio");
+    // The two runs agree on the ratio solver's light (the depth solver never patches it).
+    EXPECT_EQ(k[0]["light_ratio"], k[1]["light"]) << name;
+    const double e_depth = k[0]["depth_mse_harmonic_offsets"];
+    const double e_ratio = k[1]["depth_mse_harmonic_offsets"];
+    double prior_ratio = 0, prior_chosen = 0;
+    for (const auto& c : k[0]["objective_candidates"]) {
+      if (c["name"] == "ratio") prior_ratio = c["prior"];
+      if (c["name"] == k[0]["objective_chosen"]) prior_chosen = c["prior"];
+    }
+    std::printf("%s: harmonic with own offsets, depth %.6f (%s) vs ratio %.6f\n", name, e_depth,
+                k[0]["objective_chosen"].get<std::string>().c_str(), e_ratio);
+    EXPECT_LE(e_depth, e_ratio * (1 + prior_ratio - prior_chosen) + 1e-12) << name;
+    // When the depth solver keeps the ratio light, both pipelines measured the same light with
+    // the same offsets: the numbers must be equal, not merely close.
+    if (k[0]["objective_chosen"] == "ratio") {
+      EXPECT_EQ(e_depth, e_ratio) << name;
+    }
+    // The report's light fields are the depth solver's own record: its light is the chosen
+    // candidate's, its trace starts at the search's start.
+    for (const auto& c : k[0]["objective_candidates"]) {
+      if (c["name"] == k[0]["objective_chosen"]) {
+        EXPECT_EQ(c["light"], k[0]["light"]) << name;
       }
     }
-    EXPECT_GT(k["objective_search"]["evaluations"].get<int>(), 0);
-    EXPECT_EQ(k["light_ratio"].size(), 3u);
+    EXPECT_EQ(k[0]["ratio_solution"]["light"], k[1]["light"]) << name;
+    EXPECT_GT(k[0]["objective_search"]["evaluations"].get<int>(), 0);
   }
 }
 

@@ -3,6 +3,8 @@
 // no longer match.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 
 #include "bake/read_baked.h"
@@ -75,6 +77,63 @@ TEST_F(Verify, StoredRatiosThatNoLongerMatchFail) {
   ASSERT_FALSE(v->keyframes.empty());
   EXPECT_TRUE(v->keyframes[0].ratios_compared);
   EXPECT_GT(v->keyframes[0].max_ratio_difference, 0.3);
+}
+
+TEST_F(Verify, MinSegmentPixelsAndDepthOnlyBakeComparesRatios) {
+  const std::string src = STEREOTOON_SOURCE_DIR;
+  const fs::path glb = *dir_ / "depth_only.glb", report = *dir_ / "depth_only.json";
+  auto b = test::RunBinary({"bake", src + "/assets/spot.obj", "--size", "256x256",
+                            "--min-segment-pixels", "200", "--depth-only", "-o", glb.string(),
+                            "-q"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  Result<BakedAsset> a = ReadBakedFile(glb);
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->keyframes[0].segment_min_pixels, 200);
+  EXPECT_EQ(a->keyframes[0].segment_rule, "depth_only");
+  EXPECT_EQ(MissingAnalysisFields(a->keyframes[0]), "");
+  auto r = test::RunBinary(
+      {"verify", glb.string(), "--size", "256x256", "--report", report.string()});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& k = j["keyframes"][0];
+  EXPECT_TRUE(k["ratios_compared"].get<bool>()) << k.dump();
+  const std::string check = k["ratio_check"];
+  EXPECT_NE(check.find("depth_only"), std::string::npos) << check;
+  EXPECT_NE(check.find("min 200"), std::string::npos) << check;
+  EXPECT_LE(k["max_ratio_difference"].get<double>(), 0.05);
+}
+
+TEST_F(Verify, AnIncompleteAnalysisRecordFailsWithTheReasonInsteadOfSkipping) {
+  Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
+  ASSERT_TRUE(a.ok());
+  for (auto& k : a->keyframes) k.segment_min_pixels = 0;  // as a file without the record
+  VerifyOptions o;
+  o.width = o.height = 256;
+  Result<Verification> v = VerifyBaked(*a, o);
+  ASSERT_TRUE(v.ok());
+  EXPECT_FALSE(v->passed);
+  ASSERT_FALSE(v->keyframes.empty());
+  EXPECT_FALSE(v->keyframes[0].ratios_compared);
+  bool said = false;
+  for (const std::string& f : v->keyframes[0].failures)
+    said = said || f.find("lacks segment_min_pixels") != std::string::npos;
+  EXPECT_TRUE(said);
+  Write(*a, *dir_ / "norecord.glb");
+  auto r = test::RunBinary({"verify", (*dir_ / "norecord.glb").string(), "--size", "256x256"});
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.err.find("cannot re-measure the segment ratios"), std::string::npos) << r.err;
+}
+
+TEST_F(Verify, AnUnknownMetricIsAnError) {
+  auto r = test::RunBinary({"verify", (*dir_ / "spot.glb").string(), "--metric", "closest"});
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("closest"), std::string::npos) << r.err;
+  VerifyMetric m;
+  EXPECT_FALSE(ParseVerifyMetric("closest", &m));
+  VerifyOptions o;
+  o.metric = static_cast<VerifyMetric>(5);
+  EXPECT_NE(ValidateVerifyOptions(o), "");
 }
 
 }  // namespace

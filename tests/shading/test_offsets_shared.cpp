@@ -70,7 +70,7 @@ Outcome Analyze(const std::string& name, const fs::path& mesh, const fs::path& v
   Outcome out{name};
   if (!a.ok()) return out;
   const OffsetResult& r = a->keyframes[0].offsets;
-  EXPECT_EQ(r.aggressiveness, o.aggressiveness) << name;
+  EXPECT_EQ(r.aggressiveness, o.toon.aggressiveness) << name;
   out.in_range = r.in_range;
   out.in_range_offsets = r.in_range_offsets_default;
   out.reachable = r.in_range_offsets_reachable;
@@ -78,7 +78,7 @@ Outcome Analyze(const std::string& name, const fs::path& mesh, const fs::path& v
   out.segments = r.ratio.size();
   out.cut = r.cut_segments;
   out.pinned = r.pinned_segments;
-  auto in = [&](double x) { return x >= o.light.ratio_lo && x <= o.light.ratio_hi; };
+  auto in = [&](double x) { return RatioInRange(x, o.toon); };
   for (std::size_t s = 0; s < r.ratio.size(); ++s)
     if (in(r.ratio[s]) && !in(r.ratio_offsets_default[s])) {
       ++out.broken;

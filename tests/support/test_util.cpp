@@ -76,6 +76,7 @@ std::filesystem::path SharedMeshPath(const std::string& name) {
 }
 
 std::filesystem::path SharedPath(const std::string& relative) {
+  if (const char* env = std::getenv("STEREOTOON_SHARED")) return std::filesystem::path(env) / relative;
   return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / relative;
 }
 

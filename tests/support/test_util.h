@@ -27,7 +27,8 @@ std::filesystem::path DataPath(const std::string& name);
 // licence allows it: Spot, public domain, is assets/spot.obj), so tests on them run for
 // someone who cloned the project alone.
 std::filesystem::path SharedMeshPath(const std::string& name);
-// ../shared/<relative> beside the source tree (the oracle data, the textured assets...).
+// ../shared/<relative> beside the source tree, or $STEREOTOON_SHARED/<relative> (the oracle
+// data, the textured assets...).
 std::filesystem::path SharedPath(const std::string& relative);
 // tests/data/textured/<name>: the textured Spot (public domain; tests/data/textured/SOURCES.md),
 // copied from ../shared/assets/textured so that glTF tests run without the shared folder.

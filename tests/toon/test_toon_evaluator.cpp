@@ -2,13 +2,15 @@
 // a unit quad seen head-on with a linear offset field, whose bright share with offsets is
 // known in closed form (what `verify` relies on to re-measure a bake's ratios); the in-range
 // share's convention; the feature mask against lib/depth's FindFeaturePixels of the toon
-// image; thread invariance.
+// image; the light stage's counts against the evaluator's (one rule); thread invariance.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/parallel.h"
 #include "depth/depth_error.h"
+#include "light/light_problem.h"
+#include "shading/compute_offsets.h"
 #include "support/cpu_gbuffer.h"
 #include "toon/toon_evaluator.h"
 
@@ -73,6 +75,30 @@ TEST(ToonEvaluator, MeasureRatiosWithOffsetsMatchesTheLinearFieldByHand) {
   EXPECT_EQ(ev.InRange(ev.Ratios(kHighLight, offsets, 0.9).ratio), 1.0);
 }
 
+// lib/shading's MeasureRatiosWithOffsets (the offsets stage's own pixel pass) against the same
+// hand count, and against the evaluator: the two implementations of Eq. 4.3 must agree.
+TEST(MeasureRatiosWithOffsets, MatchesTheLinearFieldByHandAndTheEvaluator) {
+  const QuadScene q(32);
+  const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
+  const std::vector<double> offsets = {0, -1, -1, 0};
+  for (double a : {0.0, 0.25, 0.6, 0.9}) {
+    std::vector<std::int64_t> want(2, 0);
+    for (std::size_t i = 0; i < q.g.pixel_count(); ++i)
+      if (a == 0 || q.U(i) < 0.5 / a) ++want[q.seg.label[i]];
+    const std::vector<double> r =
+        MeasureRatiosWithOffsets(q.mesh, q.g, q.seg, kHighLight, 0.5, offsets, a);
+    ASSERT_EQ(r.size(), 2u);
+    const ToonRatios e = ev.Ratios(kHighLight, offsets, a);
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_DOUBLE_EQ(r[s], double(want[s]) / q.seg.sizes[s]) << "a " << a << " segment " << s;
+      EXPECT_DOUBLE_EQ(r[s], e.ratio[s]) << "a " << a << " segment " << s;
+    }
+  }
+  // A threshold the light cannot reach: nothing is bright, offsets or not.
+  for (double r : MeasureRatiosWithOffsets(q.mesh, q.g, q.seg, kHighLight, 1.5, offsets, 0.6))
+    EXPECT_EQ(r, 0.0);
+}
+
 TEST(ToonEvaluator, OffsetsInterpolateOverEachPixelsOwnTriangle) {
   const QuadScene q(16);
   const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
@@ -121,6 +147,23 @@ TEST(ToonEvaluator, FeatureMaskIsFindFeaturePixelsOfTheToonImage) {
       if (shade[i] == static_cast<std::uint8_t>(ToonShade::kDark)) {
         EXPECT_EQ(img.pixels[3 * i], 89);  // 0.35 · 255 = 89.25
       }
+  }
+}
+
+TEST(ToonEvaluator, LightProblemCountsAreTheEvaluatorsRatios) {
+  const test::CpuScene s = test::DentedSphereScene(128);
+  ToonParams t;
+  t.threshold = 0.3;
+  const ToonEvaluator ev(Mesh{}, s.gbuffer, s.segmentation, t);
+  const LightProblem p(ev);
+  for (const Eigen::Vector3d& light : {Eigen::Vector3d(0, 0, 3), Eigen::Vector3d(1.5, 2, 1)}) {
+    LightEvaluation e;
+    p.Evaluate(light, &e, true);
+    SmoothLightEvaluation se;
+    p.EvaluateSmooth(light, 0.1, &se, true);
+    const ToonRatios r = ev.Ratios(light, {}, 0.0);
+    EXPECT_EQ(e.bright, r.bright);
+    EXPECT_EQ(se.bright, r.bright);
   }
 }
 

@@ -1,8 +1,12 @@
 #pragma once
-// The depth-aware light objective (issue 13; `--objective depth|both`). The thesis optimizes
-// a proxy, each segment's bright fraction (§4.1), and proposes the perceived-depth error of
-// §4.4 only as a metric. This refines the ratio solver's light so that the harmonic
-// perceived-depth error (docs/depth.md) of the center-eye toon render is small:
+// The depth-objective light solver (issue 13, issue 18; `--objective depth|both`). The thesis
+// optimizes a proxy, each segment's bright fraction (§4.1), and proposes the perceived-depth
+// error of §4.4 only as a metric. This solver starts from the ratio solver's solution (a
+// LightSolution, read only) and returns its OWN record, DepthLightSolution: the chosen light
+// with its per-segment ratios in the light stage's format, the candidates it compared, its
+// evaluations and objective values. Nothing is patched into the ratio solver's record; later
+// stages read the final light from KeyframeAnalysis::final_light(). It minimizes the harmonic
+// perceived-depth error (docs/depth.md) of the center-eye toon render:
 //
 //   depth:  J(x) = E_h(x) / E_h(x_ratio) + λ·|d(x) − d₀|²
 //   both:   J(x) = (1 − w)·C_r(x) + w·E_h(x) / E_h(x_ratio) + λ·|d(x) − d₀|²
@@ -23,28 +27,31 @@
 // image, hence E_h, is piecewise constant in the light, so gradients are useless; the poll
 // turns the direction by ±θ along two tangent axes (camera up projected, and its cross
 // product) and scales the distance by f^±1, moves to the best improving poll point, and
-// halves θ (f → √f) when none improves. Evaluations run at a reduced resolution (`size`, the
-// longest side of a second G-buffer of the same camera) with the offsets of the ratio solution
-// held fixed (recomputing offsets costs a sparse factorization on the mesh per evaluation);
-// each harmonic solve is warm-started from the current point's perceived depth.
+// halves θ (f → √f) when none improves. Evaluations run at a reduced resolution: the keyframe's
+// own toon evaluator subsampled by an integer stride (ToonEvaluator::Subsampled, longest side
+// about `size`; no second G-buffer render), with the offsets of the ratio solution held fixed
+// (recomputing offsets costs a sparse solve on the mesh per evaluation); each harmonic solve is
+// warm-started from the current point's perceived depth.
 //
 // Safety: at full resolution the initial light, the ratio solution and the refined light are
-// measured (each with offsets recomputed for it when offsets are enabled) and the one with the
-// smallest J is returned, so the result is never worse than the initial or the ratio light on
-// the objective. Deterministic: fixed poll order, strict improvement, every stage called is
+// measured on the keyframe's evaluator (each with offsets computed for it when offsets are
+// enabled) and the one with the smallest J is returned, so the result is never worse than the
+// initial or the ratio light on the objective. These full-resolution measurements ARE the
+// depth stage's numbers for the chosen light (the pipeline hands them forward, never
+// re-measures). Deterministic: fixed poll order, strict improvement, every stage called is
 // thread-count invariant.
 
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
-#include "gbuffer/gbuffer.h"
 #include "light/light_problem.h"
 #include "light/optimize_light.h"
 #include "mesh/mesh.h"
-#include "pipeline/measure_depth.h"
 #include "segment/segmentation.h"
 #include "shading/compute_offsets.h"
+#include "toon/toon_evaluator.h"
 #include "view/camera.h"
 
 namespace st {
@@ -58,7 +65,7 @@ const char* LightObjectiveName(LightObjective o);
 struct DepthObjectiveOptions {
   LightObjective objective = LightObjective::kRatio;
   double weight = 0.5;          // both: w, the depth term's share, in [0, 1]
-  int size = 256;               // reduced resolution: longest side of the evaluation G-buffer
+  int size = 256;               // reduced resolution: about the longest side of the search image
   int max_evaluations = 40;     // reduced-resolution evaluations (start candidates included)
   double step_deg = 16;         // first poll angle θ
   double min_step_deg = 1;      // stop when θ falls below
@@ -78,59 +85,62 @@ struct DepthCandidate {
   std::string name;  // "initial" | "ratio" | "refined"
   Eigen::Vector3d light = Eigen::Vector3d::Zero();
   DepthMetrics plain;          // without offsets
-  DepthMetrics offsets;        // with offsets recomputed for this light (= plain when disabled)
+  DepthMetrics offsets;        // with offsets computed for this light (= plain when disabled)
   double ratio_cost = 0;       // C_r
   double prior = 0;            // λ·|d − d₀|²
   double objective = 0;        // J
   OffsetResult offset_result;  // empty when offsets are disabled
 };
 
-struct DepthRefinement {
-  LightObjective objective = LightObjective::kRatio;
-  Eigen::Vector3d light = Eigen::Vector3d::Zero();  // the chosen light
-  int chosen = 0;                                   // index into candidates
-  std::vector<DepthCandidate> candidates;           // initial, ratio[, refined]
-  int evaluations = 0;                              // reduced-resolution evaluations
-  int harmonic_iterations = 0;                      // PCG iterations summed over them
+// The depth solver's record.
+struct DepthLightSolution {
+  LightObjective objective = LightObjective::kDepth;
+  // The chosen light in the light stage's format: solver = the ratio solver's name (the start
+  // of the search), light_initial, light (chosen), light_last (the search's last point),
+  // iterations (accepted search moves), evaluations (reduced-resolution evaluations),
+  // per-segment ratio_initial / ratio at the chosen light, in_range*, and the trace of the
+  // search (start, then every accepted point; hard ratios per segment, full resolution).
+  LightSolution solution;
+  int chosen = 0;                          // index into candidates
+  std::vector<DepthCandidate> candidates;  // initial, ratio[, refined]
+  int evaluations = 0;                     // reduced-resolution evaluations
+  int harmonic_iterations = 0;             // PCG iterations summed over them
   int reduced_width = 0, reduced_height = 0;
   double objective_reduced_start = 0;  // J at the search's start, reduced resolution
   double objective_reduced_end = 0;    // J at its end
   std::string search_start;            // "ratio" | "initial"
   double seconds_search = 0, seconds_check = 0;
+  // The chosen candidate's final image (its light with its offsets) nearest-feature field:
+  // handed forward to the lines stage's depth-adaptive threshold, never re-measured.
+  DepthErrorField field;
+  const Eigen::Vector3d& light() const { return solution.light; }
   const DepthCandidate& best() const { return candidates[chosen]; }
 };
 
-struct DepthProblem {
+struct DepthLightProblem {
   const Mesh* mesh = nullptr;
   std::span<const Eigen::Vector3d> normals;     // per vertex (ComputeOffsets)
-  const GBuffer* gbuffer = nullptr;             // full resolution
-  const GBuffer* reduced = nullptr;             // reduced resolution (may equal gbuffer)
+  const GBuffer* gbuffer = nullptr;             // full resolution (ComputeOffsets)
   const Segmentation* segments = nullptr;       // of gbuffer
-  const LightProblem* light_problem = nullptr;  // of gbuffer + segments (C_r)
-  EyeView center;                               // the eye both G-buffers were rendered from
+  const LightProblem* light_problem = nullptr;  // on the keyframe's evaluator (C_r, metrics)
+  EyeView center;                               // the eye the G-buffer was rendered from
   Eigen::Vector3d camera_up = Eigen::Vector3d::UnitY();
   Eigen::Vector3d scene_center = Eigen::Vector3d::Zero();
   double scene_radius = 1.0;
-  LightOptions light;   // threshold, ratio range, weight
-  bool offsets = true;  // compute offsets (options below) and apply them × aggressiveness
+  SegmentWeight weight = SegmentWeight::kConstant;  // of C_r, as the ratio solvers'
+  bool offsets = true;  // compute offsets (options below), applied × toon().aggressiveness
   OffsetOptions offset;
-  double aggressiveness = 0.5;
 };
 
 // `ratio`: the ratio solver's solution of this keyframe (light_initial = the artist's start).
 // `ratio_offsets`: offsets already computed at ratio.light (moved in; empty: computed here).
 // Precondition: ValidateDepthObjectiveOptions(o) is empty and o.objective != kRatio.
-DepthRefinement RefineLightForDepth(const DepthProblem& problem, const LightSolution& ratio,
-                                    OffsetResult ratio_offsets, const DepthObjectiveOptions& o);
+DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& problem,
+                                         const LightSolution& ratio, OffsetResult ratio_offsets,
+                                         const DepthObjectiveOptions& o);
 
 // C_r of a light: segments-out-of-range share + mean distance from [lo, hi] (weighted as
-// `options.weight`; empty segments ignored).
-double RatioCost(const LightProblem& problem, const LightOptions& options,
-                 const Eigen::Vector3d& light);
-
-// Sets `solution->light` to `light` and re-measures its per-segment ratios and in_range
-// (the hard toon rule on the cached pixels, as the ratio solvers report them).
-void ApplyLight(const LightProblem& problem, const LightOptions& options,
-                const Eigen::Vector3d& light, LightSolution* solution);
+// `weight`; empty segments ignored).
+double RatioCost(const LightProblem& problem, SegmentWeight weight, const Eigen::Vector3d& light);
 
 }  // namespace st

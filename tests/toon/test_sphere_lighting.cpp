@@ -7,10 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "depth/depth_error.h"
-#include "depth/harmonic_depth.h"
-#include "depth/toon_image.h"
 #include "support/cpu_gbuffer.h"
+#include "toon/toon_evaluator.h"
 
 namespace st {
 namespace {
@@ -41,14 +39,11 @@ struct Both {
   double nearest, harmonic;
 };
 
-Both Measure(const GBuffer& g, const Eigen::Vector3d& light) {
-  const Mesh none;
-  const Image8 img = RenderToonImage(g, none, light, {});
-  const std::vector<std::uint8_t> object = ObjectMask(g);
-  const std::vector<std::uint8_t> feat = FindFeaturePixels(img, object);
-  const DepthErrorField f = ComputeDepthError(g.width, g.height, g.depth, object, feat);
-  const HarmonicDepth h = ComputeHarmonicDepth(g.width, g.height, g.depth, object, feat, f);
-  return {f.normalized_mse, h.normalized_mse};
+// Both metrics through the toon evaluator (lib/toon), the path every stage measures with.
+Both Measure(const test::CpuScene& scene, const Eigen::Vector3d& light) {
+  const ToonEvaluator ev(Mesh{}, scene.gbuffer, scene.segmentation, ToonParams{});
+  const DepthMetrics m = ev.Depth(light, {}, 0.0);
+  return {m.mse, m.mse_harmonic};
 }
 
 TEST(SphereLighting, ConcentricRingBeatsSideLightUnderBothModels) {
@@ -63,7 +58,7 @@ TEST(SphereLighting, ConcentricRingBeatsSideLightUnderBothModels) {
   });
   ASSERT_NEAR(BrightShare(g, ring), 0.50, 0.01);
   ASSERT_NEAR(BrightShare(g, side), 0.35, 0.01);
-  const Both r = Measure(g, ring), s = Measure(g, side);
+  const Both r = Measure(scene, ring), s = Measure(scene, side);
   std::printf("ring: nearest %.4f harmonic %.4f; side: nearest %.4f harmonic %.4f\n", r.nearest,
               r.harmonic, s.nearest, s.harmonic);
   // Approximately the numbers (a different rasterization and feature rule).

@@ -1,0 +1,323 @@
+// The depth-objective light solver: compass search on the harmonic perceived-depth error
+// (issue 13, issue 18; thesis §4.4 for the metric, §4.1.2 for keeping the artist's direction).
+// See the header.
+#include "light/optimize_light_depth.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace st {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a) {
+  return std::chrono::duration<double>(Clock::now() - a).count();
+}
+
+Eigen::Vector3d Direction(const Eigen::Vector3d& v) {
+  const double n = v.norm();
+  return n > 1e-12 ? Eigen::Vector3d(v / n) : Eigen::Vector3d(0, 0, 1);
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+// What every step of one solve shares: the scene frame, the objective's terms, the held
+// offsets of the search.
+struct Setup {
+  const DepthLightProblem& P;
+  const DepthObjectiveOptions& o;
+  const ToonEvaluator& full;
+  Eigen::Vector3d c, d0;
+  double radius, w, cone, min_dist, aggressiveness;
+  bool both;
+  OffsetResult ratio_offsets;
+  std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
+
+  Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
+        const DepthObjectiveOptions& opt)
+      : P(p), o(opt), full(p.light_problem->evaluator()) {
+    c = P.scene_center;
+    radius = P.scene_radius > 0 ? P.scene_radius : 1.0;
+    d0 = Direction(ratio.light_initial - c);
+    both = o.objective == LightObjective::kBoth;
+    w = both ? o.weight : 1.0;
+    // The cone: never tighter than where the ratio solution already is.
+    cone = std::max(o.cone_deg, AngleDeg(Direction(ratio.light - c), d0) + 1e-9);
+    min_dist = o.min_distance * radius;
+    aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
+    ratio_offsets = std::move(given);
+    if (P.offsets && ratio_offsets.offset.size() != P.mesh->vertex_count())
+      ratio_offsets = OffsetsAt(ratio.light);
+    if (P.offsets) held = ratio_offsets.offset;
+  }
+  OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
+    return ComputeOffsets(*P.mesh, P.normals, *P.gbuffer, *P.segments, P.center, light,
+                          WithToonParams(P.offset, full.toon()));
+  }
+  double Prior(const Eigen::Vector3d& light) const {
+    return o.prior_weight * (Direction(light - c) - d0).squaredNorm();
+  }
+  double RatioTerm(const Eigen::Vector3d& light) const {
+    return both ? (1 - w) * RatioCost(*P.light_problem, P.weight, light) : 0.0;
+  }
+  bool Allowed(const Eigen::Vector3d& q) const {
+    return (q - c).norm() >= min_dist && AngleDeg(Direction(q - c), d0) <= cone;
+  }
+};
+
+// The search's result.
+struct Search {
+  Eigen::Vector3d x;
+  std::vector<Eigen::Vector3d> accepted;  // start, then every accepted move
+};
+
+// Compass search at the reduced resolution, offsets held at the ratio solution's.
+Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolution& R) {
+  const DepthObjectiveOptions& o = S.o;
+  const int side = std::max(S.full.width(), S.full.height());
+  const int stride = std::max(1, side / std::max(o.size, 1));
+  const ToonEvaluator reduced = S.full.Subsampled(stride);
+  R.reduced_width = reduced.width();
+  R.reduced_height = reduced.height();
+  HarmonicWorkspace workspace;  // reused by every evaluation
+  auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field) {
+    ++R.evaluations;
+    DepthScratch scratch;
+    scratch.perceived = field;
+    scratch.workspace = &workspace;
+    const DepthMetrics m = reduced.Depth(light, S.held, S.aggressiveness, scratch);
+    R.harmonic_iterations += m.harmonic_iterations;
+    return m.mse_harmonic;
+  };
+  std::vector<float> current_field;  // harmonic perceived depth at the current point
+  const double e_ratio = raw_eval(ratio.light, &current_field);
+  const double e_ref = e_ratio > 1e-12 ? e_ratio : 1.0;
+  auto J = [&](const Eigen::Vector3d& light, double e) {
+    return S.w * e / e_ref + S.RatioTerm(light) + S.Prior(light);
+  };
+  Search out{ratio.light, {}};
+  double jx = J(out.x, e_ratio);
+  R.search_start = "ratio";
+  const bool initial_ok = (ratio.light_initial - S.c).norm() >= S.min_dist;
+  if (o.start_from_better && initial_ok && R.evaluations < o.max_evaluations &&
+      (ratio.light_initial - ratio.light).norm() > 1e-9 * S.radius) {
+    std::vector<float> initial_field = current_field;
+    const double ji = J(ratio.light_initial, raw_eval(ratio.light_initial, &initial_field));
+    if (ji < jx) {
+      out.x = ratio.light_initial;
+      jx = ji;
+      current_field = std::move(initial_field);
+      R.search_start = "initial";
+    }
+  }
+  out.accepted.push_back(out.x);
+  R.objective_reduced_start = jx;
+
+  double theta = o.step_deg * M_PI / 180.0;
+  double f = o.distance_step;
+  while (theta >= o.min_step_deg * M_PI / 180.0 && R.evaluations < o.max_evaluations) {
+    const Eigen::Vector3d rel = out.x - S.c;
+    const double r = rel.norm();
+    const Eigen::Vector3d d = Direction(rel);
+    Eigen::Vector3d t1 = S.P.camera_up - S.P.camera_up.dot(d) * d;
+    if (t1.norm() < 1e-6) t1 = d.unitOrthogonal();
+    t1.normalize();
+    const Eigen::Vector3d t2 = d.cross(t1);
+    // Fixed poll order: up, down, right, left, farther, nearer.
+    const Eigen::Vector3d polls[6] = {S.c + r * (std::cos(theta) * d + std::sin(theta) * t1),
+                                      S.c + r * (std::cos(theta) * d - std::sin(theta) * t1),
+                                      S.c + r * (std::cos(theta) * d + std::sin(theta) * t2),
+                                      S.c + r * (std::cos(theta) * d - std::sin(theta) * t2),
+                                      S.c + r * f * d,
+                                      S.c + (r / f) * d};
+    int best = -1;
+    double jbest = jx;
+    std::vector<float> best_field;
+    for (int k = 0; k < 6 && R.evaluations < o.max_evaluations; ++k) {
+      const Eigen::Vector3d& q = polls[k];
+      if (!S.Allowed(q)) continue;
+      if (k >= 4 && f <= 1.0 + 1e-12) continue;
+      std::vector<float> field = current_field;  // warm start from the current point
+      const double jq = J(q, raw_eval(q, &field));
+      if (jq < jbest) {
+        jbest = jq;
+        best = k;
+        best_field = std::move(field);
+      }
+    }
+    if (best >= 0) {
+      out.x = polls[best];
+      jx = jbest;
+      current_field = std::move(best_field);
+      out.accepted.push_back(out.x);
+    } else {
+      theta *= 0.5;
+      f = std::sqrt(f);
+    }
+  }
+  R.objective_reduced_end = jx;
+  return out;
+}
+
+// Full resolution: initial, ratio[, refined], each with offsets computed for it; the one
+// with the smallest J is chosen (ties: the ratio solution, then the earlier candidate). The
+// chosen candidate's nearest-feature field is kept in the record for the lines stage.
+void CheckCandidates(Setup& S, const LightSolution& ratio, const Eigen::Vector3d& x,
+                     DepthLightSolution& R) {
+  // Cold harmonic solves (no warm start): a light's full-size numbers are then the same
+  // whatever else was measured before it, so they equal what a pipeline that never ran this
+  // solver reports for that light (the PCG result depends on its start within its tolerance).
+  HarmonicWorkspace workspace;
+  std::vector<DepthErrorField> fields;
+  auto measure = [&](const std::string& name, const Eigen::Vector3d& light, OffsetResult* given) {
+    DepthCandidate cand;
+    cand.name = name;
+    cand.light = light;
+    DepthScratch scratch;
+    scratch.workspace = &workspace;
+    fields.emplace_back();
+    scratch.field = &fields.back();
+    cand.plain = S.full.Depth(light, {}, 0.0, scratch);
+    if (S.P.offsets) {
+      cand.offset_result = given != nullptr ? std::move(*given) : S.OffsetsAt(light);
+      cand.offsets = S.full.Depth(light, cand.offset_result.offset, S.aggressiveness, scratch);
+    } else {
+      cand.offsets = cand.plain;
+    }
+    cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, light);
+    cand.prior = S.Prior(light);
+    return cand;
+  };
+  R.candidates.push_back(measure("initial", ratio.light_initial, nullptr));
+  R.candidates.push_back(measure("ratio", ratio.light, &S.ratio_offsets));
+  const bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
+                     (x - ratio.light_initial).norm() > 1e-12 * S.radius;
+  if (moved) R.candidates.push_back(measure("refined", x, nullptr));
+  const double ref_full = R.candidates[1].offsets.mse_harmonic;
+  const double e_full = ref_full > 1e-12 ? ref_full : 1.0;
+  for (DepthCandidate& cand : R.candidates)
+    cand.objective = S.w * cand.offsets.mse_harmonic / e_full +
+                     (S.both ? (1 - S.w) * cand.ratio_cost : 0.0) + cand.prior;
+  R.chosen = 1;
+  for (int k : {2, 0})
+    if (k < static_cast<int>(R.candidates.size()) &&
+        R.candidates[k].objective < R.candidates[R.chosen].objective)
+      R.chosen = k;
+  R.field = std::move(fields[R.chosen]);
+}
+
+// The chosen light's record in the light stage's format.
+void FillSolution(const Setup& S, const LightSolution& ratio, const Search& search,
+                  DepthLightSolution& R) {
+  LightSolution& s = R.solution;
+  s.solver = ratio.solver;
+  s.light_initial = ratio.light_initial;
+  s.light = R.best().light;
+  s.light_last = search.x;
+  s.iterations = static_cast<int>(search.accepted.size()) - 1;
+  s.evaluations = R.evaluations;
+  const ToonEvaluator& ev = S.full;
+  const ToonRatios r0 = ev.Ratios(s.light_initial, {}, 0.0);
+  const ToonRatios r1 = ev.Ratios(s.light, {}, 0.0);
+  s.segments.resize(ev.segment_count());
+  for (int k = 0; k < ev.segment_count(); ++k)
+    s.segments[k] = {ev.pixels(k), r0.ratio[k], r1.ratio[k]};
+  s.in_range_initial = ev.InRange(r0.ratio);
+  s.in_range = ev.InRange(r1.ratio);
+  s.in_range_last = ev.InRange(ev.Ratios(s.light_last, {}, 0.0).ratio);
+  for (const Eigen::Vector3d& l : search.accepted) {
+    s.trace.push_back(ev.Ratios(l, {}, 0.0).ratio);
+    s.trace_light.push_back(l);
+  }
+}
+
+}  // namespace
+
+bool ParseLightObjective(const std::string& t, LightObjective* out) {
+  if (t == "ratio")
+    *out = LightObjective::kRatio;
+  else if (t == "depth")
+    *out = LightObjective::kDepth;
+  else if (t == "both")
+    *out = LightObjective::kBoth;
+  else
+    return false;
+  return true;
+}
+
+const char* LightObjectiveName(LightObjective o) {
+  switch (o) {
+    case LightObjective::kDepth:
+      return "depth";
+    case LightObjective::kBoth:
+      return "both";
+    default:
+      return "ratio";
+  }
+}
+
+std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
+  std::ostringstream m;
+  if (o.objective != LightObjective::kRatio && o.objective != LightObjective::kDepth &&
+      o.objective != LightObjective::kBoth)
+    m << "unknown light objective (use ratio, depth or both)";
+  else if (!(o.weight >= 0 && o.weight <= 1))
+    m << "--objective-weight must be in [0, 1]";
+  else if (o.size < 16 || o.size > 8192)
+    m << "--objective-size must be between 16 and 8192";
+  else if (o.max_evaluations < 1 || o.max_evaluations > 100000)
+    m << "--objective-evaluations must be between 1 and 100000";
+  else if (!(o.step_deg > 0) || !(o.min_step_deg > 0) || !(o.distance_step >= 1) ||
+           !(o.cone_deg > 0 && o.cone_deg <= 180) || !(o.prior_weight >= 0) ||
+           !(o.min_distance >= 0))
+    m << "depth objective: steps must be > 0, distance_step >= 1, cone in (0, 180], "
+         "prior_weight and min_distance >= 0";
+  return m.str();
+}
+
+double RatioCost(const LightProblem& p, SegmentWeight weight, const Eigen::Vector3d& light) {
+  LightEvaluation e;
+  p.Evaluate(light, &e, false);
+  double wsum = 0, out = 0, dist = 0;
+  std::int64_t mean_pixels = 0;
+  int nonempty = 0;
+  for (int s = 0; s < p.segment_count(); ++s)
+    if (p.pixels(s) > 0) {
+      mean_pixels += p.pixels(s);
+      ++nonempty;
+    }
+  if (nonempty == 0) return 0;
+  const double mean = double(mean_pixels) / nonempty;
+  for (int s = 0; s < p.segment_count(); ++s) {
+    if (p.pixels(s) == 0) continue;
+    const double wt = weight == SegmentWeight::kArea ? double(p.pixels(s)) / mean : 1.0;
+    const double d = RatioRangeDistance(e.ratio[s], p.toon());
+    wsum += wt;
+    out += d > 0 ? wt : 0.0;
+    dist += wt * d;
+  }
+  return (out + dist) / wsum;
+}
+
+DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const LightSolution& ratio,
+                                         OffsetResult ratio_offsets,
+                                         const DepthObjectiveOptions& o) {
+  DepthLightSolution R;
+  R.objective = o.objective;
+  const auto t0 = Clock::now();
+  Setup S(P, ratio, std::move(ratio_offsets), o);
+  const Search search = CompassSearch(S, ratio, R);
+  R.seconds_search = Seconds(t0);
+  const auto t1 = Clock::now();
+  CheckCandidates(S, ratio, search.x, R);
+  FillSolution(S, ratio, search, R);
+  R.seconds_check = Seconds(t1);
+  return R;
+}
+
+}  // namespace st

@@ -1,0 +1,189 @@
+// The depth-objective light solver (lib/light/optimize_light_depth.h). Every assertion is on
+// raw metrics measured HERE, independently of the solver's own candidate values: the
+// harmonic error of the chosen light, the initial light and the ratio light, each with its
+// own offsets where the scene has a mesh, re-measured on a fresh G-buffer of another size.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "core/parallel.h"
+#include "curvature/curvature.h"
+#include "gbuffer/render_gbuffer.h"
+#include "light/optimize_light_depth.h"
+#include "segment/segment_gbuffer.h"
+#include "support/cpu_gbuffer.h"
+#include "support/shapes.h"
+
+namespace st {
+namespace {
+
+LightSolution StartAt(const Eigen::Vector3d& light) {
+  LightSolution s;
+  s.solver = "none";
+  s.light_initial = s.light = s.light_last = light;
+  return s;
+}
+
+Eigen::Vector3d SideLight(double angle_deg) {
+  const double a = angle_deg * M_PI / 180;
+  return Eigen::Vector3d(3 * std::sin(a), 0, 3 * std::cos(a));
+}
+
+// An analytic sphere (CPU ray cast, no mesh: no offsets).
+struct SphereFixture {
+  test::CpuScene scene;
+  Mesh mesh;
+  ToonEvaluator toon;
+  LightProblem problem;
+  explicit SphereFixture(int size)
+      : scene(test::SphereScene(size)),
+        toon(mesh, scene.gbuffer, scene.segmentation, ToonParams{}),
+        problem(toon) {}
+  DepthLightProblem Problem() const {
+    DepthLightProblem p;
+    p.mesh = &mesh;
+    p.gbuffer = &scene.gbuffer;
+    p.segments = &scene.segmentation;
+    p.light_problem = &problem;
+    p.offsets = false;
+    return p;
+  }
+  double Harmonic(const Eigen::Vector3d& light) const {
+    return toon.Depth(light, {}, 0.0).mse_harmonic;
+  }
+};
+
+TEST(OptimizeLightForDepth, TurnsASideLightTowardTheRingOnRawMetrics) {
+  const SphereFixture f(128);
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 0;  // J ∝ the harmonic error alone: the raw metric must improve
+  const Eigen::Vector3d side = SideLight(70);
+  const DepthLightSolution r = OptimizeLightForDepth(f.Problem(), StartAt(side), {}, o);
+  ASSERT_EQ(r.best().name, "refined");
+  EXPECT_LE(r.evaluations, o.max_evaluations);
+  // Re-measured on a ray cast at another size (not the solver's image, not its numbers).
+  const SphereFixture check(200);
+  const double chosen = check.Harmonic(r.light()), start = check.Harmonic(side);
+  EXPECT_LT(chosen, 0.7 * start) << chosen << " vs " << start;
+  EXPECT_LT(std::abs(r.light().x() / r.light().norm()), std::sin(70 * M_PI / 180) - 0.1);
+  // The record is the depth solver's own, in the light stage's format.
+  EXPECT_EQ(r.solution.light, r.light());
+  EXPECT_EQ(r.solution.light_initial, side);
+  EXPECT_EQ(r.solution.trace.size(), r.solution.trace_light.size());
+  EXPECT_EQ(r.solution.trace_light.front(), side);
+  EXPECT_EQ(r.solution.iterations + 1, static_cast<int>(r.solution.trace.size()));
+  ASSERT_EQ(r.solution.segments.size(), 1u);
+  EXPECT_EQ(r.solution.segments[0].ratio, f.toon.Ratios(r.light(), {}, 0.0).ratio[0]);
+}
+
+TEST(OptimizeLightForDepth, KeepsTheStartWhenNothingIsBetter) {
+  // Start at the side light with a direction prior so strong that every poll of the search
+  // (the smallest turn, 1°, costs 1e4 · |Δd|² ≈ 3 > any gain of the normalized error, and the
+  // distance steps are off) is worse: the start must come back, exactly.
+  const SphereFixture f(128);
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 1e4;
+  o.distance_step = 1.0;
+  const Eigen::Vector3d start = SideLight(30);
+  SetThreadCount(1);
+  const DepthLightSolution a = OptimizeLightForDepth(f.Problem(), StartAt(start), {}, o);
+  SetThreadCount(2);
+  const DepthLightSolution b = OptimizeLightForDepth(f.Problem(), StartAt(start), {}, o);
+  SetThreadCount(0);
+  EXPECT_EQ(a.light(), start);
+  EXPECT_EQ(a.solution.light_last, start);
+  EXPECT_EQ(a.solution.iterations, 0);
+  EXPECT_EQ(a.candidates.size(), 2u);  // initial and ratio, both the start: nothing refined
+  EXPECT_EQ(f.Harmonic(a.light()), f.Harmonic(start));
+  // Thread invariance of the whole record.
+  EXPECT_EQ(a.light(), b.light());
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  ASSERT_EQ(a.candidates.size(), b.candidates.size());
+  for (std::size_t k = 0; k < a.candidates.size(); ++k)
+    EXPECT_EQ(a.candidates[k].objective, b.candidates[k].objective);
+}
+
+// A dented sphere through the GL G-buffer, with offsets: the chosen light's harmonic error
+// with ITS offsets against the initial light's and the ratio light's, each with its own
+// offsets, all recomputed here at another resolution.
+TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithTheirs) {
+  const Mesh mesh = test::DentedSphere(
+      1.0, 4,
+      {{Eigen::Vector3d(0.5, 0.45, 1), 0.42, 0.12}, {Eigen::Vector3d(-0.6, -0.35, 1), 0.42, 0.12}});
+  const CurvatureField curv = ComputeCurvature(mesh);
+  Keyframe kf;
+  kf.eye = {0, 0, 3.2};
+  StereoRig rig;
+  rig.center = MakeCamera(kf, ComputeBounds(mesh));
+  const EyeView eye = rig.View(Eye::kCenter, 1.0);
+  struct View {
+    GBuffer g;
+    Segmentation seg;
+    std::unique_ptr<ToonEvaluator> toon;
+  };
+  auto view = [&](int size) {
+    View v;
+    Result<GBuffer> g = RenderGBuffer(mesh, curv.normal, curv.K_smooth, eye, size, size);
+    EXPECT_TRUE(g.ok()) << g.status().message();
+    v.g = std::move(*g);
+    v.seg = SegmentGBuffer(v.g, {}, mesh.triangles);
+    v.toon = std::make_unique<ToonEvaluator>(mesh, v.g, v.seg, ToonParams{});
+    return v;
+  };
+  const View a = view(160);
+  const LightProblem problem(*a.toon);
+  DepthLightProblem p;
+  p.mesh = &mesh;
+  p.normals = curv.normal;
+  p.gbuffer = &a.g;
+  p.segments = &a.seg;
+  p.light_problem = &problem;
+  p.center = eye;
+  p.scene_radius = 1.0;
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 0;
+  o.size = 80;
+  LightSolution ratio = StartAt(kf.eye);         // front light: the initial
+  ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);  // a ratio solution off to the side
+  const DepthLightSolution r = OptimizeLightForDepth(p, ratio, {}, o);
+
+  const View b = view(224);
+  auto harmonic_with_own_offsets = [&](const Eigen::Vector3d& light) {
+    const OffsetResult off = ComputeOffsets(mesh, curv.normal, b.g, b.seg, eye, light,
+                                            WithToonParams({}, b.toon->toon()));
+    return b.toon->Depth(light, off.offset, b.toon->toon().aggressiveness).mse_harmonic;
+  };
+  const double chosen = harmonic_with_own_offsets(r.light());
+  const double initial = harmonic_with_own_offsets(ratio.light_initial);
+  const double side = harmonic_with_own_offsets(ratio.light);
+  std::printf("harmonic with own offsets: chosen %.5f (%s), initial %.5f, ratio %.5f\n", chosen,
+              r.best().name.c_str(), initial, side);
+  // 3% for the change of resolution (the solver compared at 160², this is 224²).
+  EXPECT_LE(chosen, 1.03 * initial);
+  EXPECT_LE(chosen, 1.03 * side);
+}
+
+TEST(OptimizeLightForDepth, ValidatesOptions) {
+  DepthObjectiveOptions o;
+  EXPECT_EQ(ValidateDepthObjectiveOptions(o), "");
+  o.weight = 1.5;
+  EXPECT_NE(ValidateDepthObjectiveOptions(o).find("--objective-weight"), std::string::npos);
+  o = {};
+  o.size = 8;
+  EXPECT_NE(ValidateDepthObjectiveOptions(o).find("--objective-size"), std::string::npos);
+  o = {};
+  o.objective = static_cast<LightObjective>(7);
+  EXPECT_NE(ValidateDepthObjectiveOptions(o).find("unknown light objective"), std::string::npos);
+  LightObjective obj;
+  EXPECT_TRUE(ParseLightObjective("both", &obj));
+  EXPECT_EQ(obj, LightObjective::kBoth);
+  EXPECT_FALSE(ParseLightObjective("Depth", &obj));
+}
+
+}  // namespace
+}  // namespace st
