@@ -14,7 +14,7 @@
 #include "bench_util.h"
 #include "curvature/curvature.h"
 #include "depth/stereo_matcher.h"
-#include "depth/toon_image.h"
+#include "toon/toon_evaluator.h"
 #include "gbuffer/render_gbuffer.h"
 #include "mesh/load_mesh.h"
 #include "view/views_file.h"
@@ -44,9 +44,18 @@ const Pair* GetPair(int n) {
   const Eigen::Vector3d front = views.keyframes[0].light;
   const Eigen::Vector3d side = b.center() + 3 * b.radius() * Eigen::Vector3d(0.6, 0.5, 0.6);
   const Eigen::Vector3d top = b.center() + 3 * b.radius() * Eigen::Vector3d(-0.3, 0.8, 0.5);
+  // Each eye's toon images through the one toon model (lib/toon), as the pipeline makes them.
+  auto evaluator = [&](const st::GBuffer& g) {
+    st::Segmentation none;
+    none.width = g.width;
+    none.height = g.height;
+    none.label.assign(g.pixel_count(), -1);
+    return st::ToonEvaluator(loaded->mesh, g, none, st::ToonParams{});
+  };
+  const st::ToonEvaluator left = evaluator(p->left), right = evaluator(p->right);
   for (const Eigen::Vector3d& light : {front, side, top}) {
-    p->images.push_back(st::RenderToonImage(p->left, loaded->mesh, light, {}));
-    p->images.push_back(st::RenderToonImage(p->right, loaded->mesh, light, {}));
+    p->images.push_back(left.ToonImage(left.Shade(light, {}, 0.0)));
+    p->images.push_back(right.ToonImage(right.Shade(light, {}, 0.0)));
   }
   return (cache[n] = std::move(p)).get();
 }

@@ -9,7 +9,7 @@ find_path(STEREOTOON_OPENCV_INCLUDE opencv2/calib3d.hpp PATH_SUFFIXES opencv4 RE
 find_library(STEREOTOON_OPENCV_CALIB3D opencv_calib3d REQUIRED)
 find_library(STEREOTOON_OPENCV_CORE opencv_core REQUIRED)
 add_library(st_depth STATIC distance_transform.cpp depth_error.cpp adaptive_threshold.cpp
-  toon_image.cpp harmonic_depth.cpp stereo_matcher.cpp)
+  harmonic_depth.cpp stereo_matcher.cpp)
 target_link_libraries(st_depth PUBLIC st_image st_mesh st_view
   PRIVATE ${STEREOTOON_OPENCV_CALIB3D} ${STEREOTOON_OPENCV_CORE})
 target_include_directories(st_depth SYSTEM PRIVATE ${STEREOTOON_OPENCV_INCLUDE})

@@ -189,7 +189,7 @@ Status DepthStep(const AnalysisOptions& o, GBufferRenderer& renderer, MeshAnalys
   const MatcherShading shadings[] = {
       {l.light_initial, {}, 0.0}, {l.light, {}, 0.0}, {l.light, offsets, aggr}};
   const std::vector<StereoMatchScore> m =
-      MeasureMatcher(eyes, a.mesh, shadings, o.toon.threshold, o.matcher_options);
+      MeasureMatcher(eyes, a.mesh, shadings, o.toon, o.matcher_options);
   ka.matcher_initial = m[0];
   ka.matcher_light = m[1];
   ka.matcher_offsets = o.offsets ? m[2] : m[1];

@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "core/parallel.h"
-#include "depth/toon_image.h"
 #include "curvature/curvature.h"
 #include "gbuffer/render_gbuffer.h"
 #include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
 #include "support/shapes.h"
+#include "toon/toon_evaluator.h"
 
 namespace st {
 namespace {
@@ -80,8 +80,9 @@ TEST(Offsets, FrontLightFailsOffsetsFix) {
   EXPECT_GT(r.assigned_vertices, s.mesh.positions.size() / 4);
 }
 
-// The runtime's view of the result: an independent implementation of the toon rule (the
-// toon image, lib/depth) at the baked aggressiveness gives the ratios the solver reported.
+// The runtime's view of the result: an independent implementation of the toon rule (the toon
+// evaluator's image shade, lib/toon) at the baked aggressiveness gives the ratios the solver
+// reported.
 TEST(Offsets, ToonImageAtTheBakedAggressivenessShowsWhatWasSolved) {
   const Scene& s = SharedScene();
   for (double a : {0.5, 1.0}) {
@@ -89,17 +90,18 @@ TEST(Offsets, ToonImageAtTheBakedAggressivenessShowsWhatWasSolved) {
     o.aggressiveness = a;
     const OffsetResult r =
         ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
-    ToonImageOptions to;
-    to.threshold = o.threshold;
-    to.aggressiveness = a;
-    const Image8 img = RenderToonImage(s.g, s.mesh, s.center.position, r.offset, to);
+    ToonParams toon;
+    toon.threshold = o.threshold;
+    const ToonEvaluator ev(s.mesh, s.g, s.seg, toon);
+    const std::vector<std::uint8_t> shade = ev.Shade(s.center.position, r.offset, a);
     std::vector<double> bright(s.seg.count(), 0), total(s.seg.count(), 0);
     for (int y = 0; y < s.g.height; ++y)
       for (int x = 0; x < s.g.width; ++x) {
         const std::int32_t l = s.seg.label[static_cast<std::size_t>(y) * s.g.width + x];
         if (l < 0) continue;
         ++total[l];
-        bright[l] += img.at(x, y)[0] == to.bright[0];
+        bright[l] += shade[static_cast<std::size_t>(y) * s.g.width + x] ==
+                     static_cast<std::uint8_t>(ToonShade::kBright);
       }
     for (std::size_t k = 0; k < s.seg.count(); ++k) {
       if (r.visible_vertices[k] < 30) continue;

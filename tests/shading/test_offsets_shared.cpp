@@ -154,7 +154,7 @@ struct Jumps {
 Jumps Measure(const MeshAnalysis& m, const OffsetOptions& o) {
   const KeyframeAnalysis& k = m.keyframes[0];
   const OffsetResult r = ComputeOffsets(m.mesh, m.curvature.normal, k.gbuffer, k.segments,
-                                        k.center, k.light.light, o);
+                                        k.center, k.final_light().light, o);
   Jumps j;
   j.reachable = r.in_range_offsets_reachable;
   for (const Tri& t : m.mesh.triangles)
@@ -194,11 +194,7 @@ TEST(OffsetsShared, DISABLED_BorderTradeOff) {
     ASSERT_TRUE(a.ok()) << name << ": " << a.status().message();
     rows += "| " + name;
     for (std::size_t v = 0; v < nv; ++v) {
-      OffsetOptions o = ao.offset;
-      o.threshold = ao.light.threshold;
-      o.ratio_lo = ao.light.ratio_lo;
-      o.ratio_hi = ao.light.ratio_hi;
-      o.aggressiveness = ao.aggressiveness;
+      OffsetOptions o = WithToonParams(ao.offset, ao.toon);
       o.borders = kVariants[v].borders;
       o.cut_band = kVariants[v].band;
       const Jumps j = Measure(*a, o);
