@@ -5,7 +5,7 @@
 
 Builds the skinned Spot of tests/anim/skinned_spot.cpp (assets/spot.obj, public domain; two
 joints, the head nods 30 degrees about +X around the neck over 1 s, LINEAR keys at 0, 0.5,
-1 s; head weight = smoothstep of z over [0.45, 0.65]) as OUT/../spot_nod.glb in a temporary
+1 s; Spot faces -Z; head weight = smoothstep of -z over the neck, z from -0.15 to -0.35) as OUT/../spot_nod.glb in a temporary
 folder, bakes it with three "Nod" keyframes seen from the side, and renders
 `render --frames 25 -o OUT/spot_nod.gif` (anaglyph, 320x320). Deterministic: same
 stereotoon, same GIF bytes.
@@ -20,7 +20,7 @@ import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-PIVOT = (0.0, 0.35, 0.55)
+PIVOT = (0.0, 0.45, -0.25)
 NOD_DEG = 30.0
 
 
@@ -40,7 +40,7 @@ def read_obj(path):
 
 
 def head_weight(p):
-    u = min(max((p[2] - 0.45) / 0.2, 0.0), 1.0)
+    u = min(max((-0.15 - p[2]) / 0.2, 0.0), 1.0)
     return u * u * (3 - 2 * u)
 
 
@@ -125,7 +125,7 @@ def skinned_spot_glb(obj):
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--stereotoon", default=str(ROOT / "build" / "stereotoon"))
+    ap.add_argument("--stereotoon", default=str(ROOT / "build" / "tools" / "stereotoon"))
     ap.add_argument("--out", default=str(ROOT / "docs" / "images"))
     a = ap.parse_args(argv)
     out = pathlib.Path(a.out)
@@ -138,7 +138,7 @@ def main(argv):
             "keyframes": [{"time": t, "animation": "Nod"} for t in (0.0, 0.5, 1.0)]}))
         run = lambda *args: subprocess.run([a.stereotoon, *args], check=True)
         run("bake", str(tmp / "spot_nod.glb"), "--views", str(tmp / "nod.json"),
-            "-o", str(tmp / "spot_nod.baked.glb"), "--size", "512")
+            "-o", str(tmp / "spot_nod.baked.glb"), "--size", "512x512")
         run("render", str(tmp / "spot_nod.baked.glb"), "--frames", "25", "--size", "320x320",
             "-o", str(out / "spot_nod.gif"))
     print(f"wrote {out / 'spot_nod.gif'}")

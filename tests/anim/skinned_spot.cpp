@@ -21,7 +21,7 @@ Eigen::Affine3d HeadRotation(double t) {
 }
 
 double HeadWeight(const Eigen::Vector3d& p) {
-  const double u = std::clamp((p.z() - 0.45) / 0.2, 0.0, 1.0);
+  const double u = std::clamp((-0.15 - p.z()) / 0.2, 0.0, 1.0);
   return u * u * (3 - 2 * u);
 }
 

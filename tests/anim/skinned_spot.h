@@ -1,8 +1,9 @@
 #pragma once
 // Test asset of issue 22: Spot (tests' repository copy, public domain) as a skinned glTF.
 // Two joints: joint 0 the body (root, at the origin), joint 1 the head, a child of the body
-// at the neck pivot. Skin weights: the head's weight is a smoothstep of z over the neck
-// (z in [0.45, 0.65]), the body's 1 − that. One animation "Nod": the head joint rotates about
+// at the neck pivot. Spot faces −Z (head and horns at z < −0.3, rump and tail at +Z). Skin
+// weights: the head's weight is a smoothstep of −z over the neck (z from −0.15 to −0.35),
+// the body's 1 − that. One animation "Nod": the head joint rotates about
 // +X by NodAngle(t) — keys 0, 0.5, 1 s with angles 0, kNodDeg, 0 (LINEAR, i.e. slerp).
 // Written with GlbBuilder; the test knows the pose in closed form (HeadRotation).
 
@@ -13,7 +14,7 @@
 namespace st::test {
 
 inline constexpr double kNodDeg = 30.0;
-inline const Eigen::Vector3d kNeckPivot(0.0, 0.35, 0.55);
+inline const Eigen::Vector3d kNeckPivot(0.0, 0.45, -0.25);
 
 struct SkinnedSpotOptions {
   double weight_scale = 1.0;      // scales every weight (≠ 1: weights that do not sum to 1)

@@ -484,11 +484,11 @@ TEST(AnimGltf, RuntimeRidgesFromRestCurvatureAgreement) {
     };
     const std::vector<RidgeSegment> ref = ridges(pc), sk = ridges(skinned), st = ridges(stored);
     const double tol = edge;
-    // The head alone (posed z > 0.5), where the pose differs from the rest.
+    // The head alone (posed z < -0.35), where the pose differs from the rest.
     auto head = [](const std::vector<RidgeSegment>& in) {
       std::vector<RidgeSegment> out;
       for (const RidgeSegment& r : in)
-        if (r.p0.z() > 0.5 && r.p1.z() > 0.5) out.push_back(r);
+        if (r.p0.z() < -0.35 && r.p1.z() < -0.35) out.push_back(r);
       return out;
     };
     const std::vector<RidgeSegment> href = head(ref), hsk = head(sk);
