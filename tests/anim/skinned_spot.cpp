@@ -76,11 +76,11 @@ std::vector<Eigen::Vector3d> WriteSkinnedSpot(const std::filesystem::path& path,
   b.j["scenes"] = J::array({J::object({{"nodes", o.cycle ? J::array({0}) : J::array({0, 1})}})});
   b.j["scene"] = 0;
   const std::vector<float> times = {0.f, 0.5f, 1.f};
-  std::vector<float> rot;
-  for (double t : {0.0, 0.5, 1.0}) {
-    const double a = NodAngle(t) * M_PI / 180.0;
-    rot.insert(rot.end(), {static_cast<float>(std::sin(a / 2)), 0.f, 0.f,
-                           static_cast<float>(std::cos(a / 2))});
+  std::vector<float> rot(12, 0.f);  // x, y, z, w per key: a rotation about +X
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double a = NodAngle(times[k]) * M_PI / 180.0;
+    rot[4 * k] = static_cast<float>(std::sin(a / 2));
+    rot[4 * k + 3] = static_cast<float>(std::cos(a / 2));
   }
   const int in = b.Floats(times, "SCALAR", true), out = b.Floats(rot, "VEC4");
   J sampler = J::object({{"input", in}, {"output", out}, {"interpolation", "LINEAR"}});
