@@ -351,7 +351,10 @@ TEST(AnimGltf, BakedAnimationRendersContinuouslyAndVerifiesPerPose) {
   EXPECT_GT(moved, 0.05);
 
   auto render = [&](double t) {
-    const fs::path png = dir / ("t" + std::to_string(t) + ".png");
+    std::string name = "t";  // appended piecewise: GCC 12 -Wrestrict misfires on "t" + string
+    name += std::to_string(t);
+    name += ".png";
+    const fs::path png = dir / name;
     const test::CliResult rr = test::RunCli({"render", out.string(), "-o", png.string(), "--time",
                                              std::to_string(t), "--size", "160x160", "--mode",
                                              "left"});
