@@ -3,6 +3,7 @@
 # Idempotent: a second run installs nothing. Retries while the apt/dpkg lock is held.
 # chromium: the web viewer's browser test (tests/web, headless through playwright-core).
 # libgif-dev: animated GIF previews (render --frames).
+# libjpeg62-turbo-dev: JPEG base-colour textures of glTF assets (the renderers' albedo).
 # libssl-dev: SHA-256 (libcrypto) for the bake cache's keys and entry checks.
 # python3: scripts/readme-figures.py (the main job's README figures) and the bench scripts.
 # ccache: optional compiler cache (scripts/build.sh uses it when present).
@@ -24,7 +25,7 @@ PKGS=(
   libdraco-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libpng-dev zlib1g-dev libgif-dev
+  libpng-dev zlib1g-dev libgif-dev libjpeg62-turbo-dev
   libssl-dev python3
   clang libclang-rt-14-dev
   chromium

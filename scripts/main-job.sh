@@ -28,6 +28,15 @@ echo "== render -> $OUT/${NAME}_anaglyph.png, ${NAME}_sbs.png, ${NAME}_before.pn
 "$BIN" render "$OUT/$NAME.glb" -o "$OUT/${NAME}_t05.png" --time 0.5 --size 768x768 --lines runtime
 echo "== verify"
 "$BIN" verify "$OUT/$NAME.glb" --report "$OUT/${NAME}_verify.json"
+# glTF in, glTF out (issue 21): the textured Spot, its material kept, albedo in the toon rule;
+# README's textured before/after pictures are these two renders.
+TEXTURED="$HERE/../shared/assets/textured/spot_textured.glb"
+if [ "$NAME" = spot ] && [ -f "$TEXTURED" ]; then
+  echo "== textured glTF -> $OUT/spot_textured.glb, spot_textured_before.png, spot_textured_after.png"
+  "$BIN" bake "$TEXTURED" --views "$VIEWS" -o "$OUT/spot_textured.glb" --report "$OUT/spot_textured_report.json" -q
+  "$BIN" render "$OUT/spot_textured.glb" -o "$OUT/spot_textured_before.png" --mode left --light initial --no-offsets --size 768x768
+  "$BIN" render "$OUT/spot_textured.glb" -o "$OUT/spot_textured_after.png" --mode left --size 768x768
+fi
 if [ "$NAME" = spot ]; then
   # README's figures come from this bake (scripts/readme-figures.py --splice README.md).
   python3 "$HERE/scripts/readme-figures.py" "$OUT" --write "$OUT/readme_figures.md"

@@ -13,16 +13,29 @@ bool toonBright(vec3 light, vec3 position, vec3 normal, float offsetTerm, float 
 }
 // --- end toon rule ---
 
+// --- albedo rule (the GLSL port of lib/toon/surface_albedo.h ToonShown; web/src/materials.js
+// holds the same function, tests/web checks the text, tests/toon/test_albedo_gl.cpp the CPU
+// image): shown colour = tone × albedo, albedo = colour × texel, all as stored (no sRGB). ---
+vec3 toonShown(vec3 tone, vec3 albedo) {
+  return tone * albedo;
+}
+// --- end albedo rule ---
+
 in vec3 v_position;
 in vec3 v_normal;
 in float v_offset;
 in float v_depth;
+in vec2 v_uv;
+in vec3 v_colour;
 
 uniform vec3 u_light;  // relative to origin
 uniform float u_threshold;
 uniform float u_aggressiveness;
 uniform vec3 u_bright;
 uniform vec3 u_dark;
+// baseColorTexture: bilinear, no mipmaps, the sampler's wrap modes (surface_albedo.h).
+uniform sampler2D u_albedo_map;
+uniform bool u_has_albedo_map;
 
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out float o_depth;
@@ -31,6 +44,8 @@ void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   bool bright = toonBright(u_light, v_position, n, u_aggressiveness * v_offset, u_threshold);
-  o_color = vec4(bright ? u_bright : u_dark, 1.0);
+  vec3 albedo = v_colour;
+  if (u_has_albedo_map) albedo *= texture(u_albedo_map, v_uv).rgb;
+  o_color = vec4(toonShown(bright ? u_bright : u_dark, albedo), 1.0);
   o_depth = v_depth;
 }

@@ -101,7 +101,7 @@ int RunRender(const RenderSettings& s, const Io& io) {
     return io.Fail(InvalidInput(s.input +
                                 ": --lines runtime needs the curvature attributes (_CURVATURE, "
                                 "_PRINCIPAL_DIR, _CURVATURE_DERIV) and the file has none"));
-  Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset);
+  Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset, &bake->albedo);
   if (!renderer.ok()) return io.Fail(renderer.status());
   const Bounds rest_bounds = AssetBounds(*asset);
 
@@ -113,7 +113,7 @@ int RunRender(const RenderSettings& s, const Io& io) {
     if (f.animation >= 0) {
       Result<BakedAsset> posed = PoseBake(*bake, f.animation, f.time);
       if (!posed.ok()) return posed.status();
-      posed_renderer = ToonRenderer::Create(*posed);
+      posed_renderer = ToonRenderer::Create(*posed, &bake->albedo);
       if (!posed_renderer.ok()) return posed_renderer.status();
       draw = posed_renderer->get();
       bounds = AssetBounds(*posed);

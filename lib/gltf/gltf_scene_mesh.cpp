@@ -1,9 +1,22 @@
 #include "gltf/gltf_scene_mesh.h"
 
+#include "gltf/gltf_albedo.h"
 #include "gltf/gltf_from_obj.h"
 #include "gltf/read_gltf.h"
 
 namespace st {
+namespace {
+
+// The albedo of a glTF input for its analysed mesh (gltf_albedo.h), null when it has none.
+Status AttachAlbedo(LoadedInput& in, const std::vector<Tri>& scene) {
+  Result<SurfaceAlbedo> a = BuildSceneAlbedo(*in.gltf, in.ranges, scene);
+  if (!a.ok()) return a.status();
+  if (!a->empty())
+    in.albedo = std::make_shared<const SurfaceAlbedo>(AlbedoForLoadedMesh(*a, scene, in.loaded));
+  return {};
+}
+
+}  // namespace
 
 Result<SceneMesh> BuildSceneMesh(const GltfAsset& a, const ReadOptions& limits) {
   SceneMesh s;
@@ -91,9 +104,12 @@ Result<LoadedInput> LoadInput(const std::filesystem::path& path, const LoadOptio
         in.ranges.push_back({0, 0, 0, 0, static_cast<std::uint32_t>(read->vertex_count()), 0,
                              static_cast<std::uint32_t>(read->triangle_count())});
     }
+    const std::vector<Tri> scene = in.gltf ? read->triangles : std::vector<Tri>{};
     Result<LoadedMesh> m = PrepareLoadedMesh(std::move(*read), std::move(info), path.string(), options);
     if (!m.ok()) return m.status();
     in.loaded = std::move(*m);
+    if (in.gltf)
+      if (Status st = AttachAlbedo(in, scene); !st.ok()) return st;
     return in;
   }
   Result<GltfAsset> a = ReadGltfFile(path, options.read);
@@ -111,11 +127,13 @@ Result<LoadedInput> LoadInput(const std::filesystem::path& path, const LoadOptio
       info.notes.push_back("file normals ignored: a zero-length NORMAL; normals are computed");
       break;
     }
+  const std::vector<Tri> scene = s->mesh.triangles;
   Result<LoadedMesh> m = PrepareLoadedMesh(std::move(s->mesh), std::move(info), path.string(), options);
   if (!m.ok()) return m.status();
   in.loaded = std::move(*m);
   in.ranges = std::move(s->ranges);
   in.gltf = std::make_shared<const GltfAsset>(std::move(*a));
+  if (Status st = AttachAlbedo(in, scene); !st.ok()) return st;
   return in;
 }
 

@@ -16,6 +16,7 @@
 #include "gltf/gltf_asset.h"
 #include "mesh/load_mesh.h"
 #include "mesh/read_mesh.h"
+#include "toon/surface_albedo.h"
 
 namespace st {
 
@@ -38,10 +39,13 @@ Result<SceneMesh> BuildSceneMesh(const GltfAsset& asset, const ReadOptions& limi
 // Any input the pipeline takes: a mesh file (load_mesh.h) or a glTF document, whose scene
 // mesh is welded, measured and repaired the same way (PrepareLoadedMesh). `gltf` is null for
 // mesh files.
+// `albedo`: the model colour per triangle of loaded.mesh (gltf_albedo.h), null when the input
+// has none (mesh files, untextured white glTF).
 struct LoadedInput {
   LoadedMesh loaded;
   std::shared_ptr<const GltfAsset> gltf;
   std::vector<ScenePrimitiveRange> ranges;
+  std::shared_ptr<const SurfaceAlbedo> albedo;
 };
 Result<LoadedInput> LoadInput(const std::filesystem::path& path, const LoadOptions& options = {});
 

@@ -17,7 +17,7 @@ bool AnimatedBake::animated() const {
 
 Result<AnimatedBake> ReadAnimatedBake(const std::filesystem::path& path, const ReadOptions& limits) {
   AnimatedBake b;
-  Result<BakedAsset> a = ReadAnyBakedFile(path, limits);
+  Result<BakedAsset> a = ReadAnyBakedFile(path, limits, &b.albedo);
   if (!a.ok()) return a.status();
   b.asset = std::move(*a);
   if (!b.animated()) return b;

@@ -18,12 +18,14 @@
 #include "core/status.h"
 #include "gltf/gltf_asset.h"
 #include "mesh/read_mesh.h"
+#include "toon/surface_albedo.h"
 
 namespace st {
 
 struct AnimatedBake {
   BakedAsset asset;                      // at rest (read_enriched_gltf.h)
   std::shared_ptr<const GltfAsset> gltf;  // the document (null: a baked .glb/.drc, never posed)
+  SurfaceAlbedo albedo;  // the document's model colour per triangle (gltf_albedo.h), or empty
   bool animated() const;                  // some keyframe names an animation
 };
 

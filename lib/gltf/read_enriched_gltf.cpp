@@ -6,6 +6,7 @@
 #include "bake/read_baked.h"
 #include "core/atomic_file.h"
 #include "gltf/decode_gltf_accessor.h"
+#include "gltf/gltf_albedo.h"
 #include "gltf/gltf_scene_mesh.h"
 #include "gltf/read_gltf.h"
 #include "gltf/tiny_gltf_ns.h"
@@ -44,9 +45,15 @@ const ordered_json* Record(const ordered_json& j, int scene) {
 }
 
 
-BakedAsset Assemble(const GltfAsset& g, const ordered_json& rec, const ReadOptions& limits) {
+BakedAsset Assemble(const GltfAsset& g, const ordered_json& rec, const ReadOptions& limits,
+                    SurfaceAlbedo* albedo) {
   Result<SceneMesh> sm = BuildSceneMesh(g, limits);
   if (!sm.ok()) throw FormatError(sm.status().message());
+  if (albedo != nullptr) {
+    Result<SurfaceAlbedo> al = BuildSceneAlbedo(g, sm->ranges, sm->mesh.triangles);
+    if (!al.ok()) throw FormatError(al.status().message());
+    *albedo = std::move(*al);
+  }
   const Mesh& m = sm->mesh;
   const std::size_t n = m.vertex_count();
   BakedAsset a;
@@ -142,7 +149,7 @@ bool LooksLikeEnrichedGltf(std::string_view bytes) {
 
 Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& name,
                                     const std::filesystem::path& base_dir,
-                                    const ReadOptions& limits) {
+                                    const ReadOptions& limits, SurfaceAlbedo* albedo) {
   Result<GltfAsset> g = ReadGltf(bytes, name, base_dir, limits);
   if (!g.ok()) return g.status();
   const ordered_json* rec = Record(g->json, g->scene);
@@ -151,7 +158,7 @@ Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& n
     return InvalidInput(name + ": no extras.stereotoon record in the default scene: not an "
                         "output of stereotoon bake (bake it first)");
   try {
-    BakedAsset a = Assemble(*g, *rec, limits);
+    BakedAsset a = Assemble(*g, *rec, limits, albedo);
     if (Status s = ValidateBakedAsset(a); !s.ok()) return InvalidInput(name + ": " + s.message());
     return a;
   } catch (const std::exception& e) {
@@ -159,11 +166,13 @@ Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& n
   }
 }
 
-Result<BakedAsset> ReadAnyBakedFile(const std::filesystem::path& path, const ReadOptions& limits) {
+Result<BakedAsset> ReadAnyBakedFile(const std::filesystem::path& path, const ReadOptions& limits,
+                                    SurfaceAlbedo* albedo) {
+  if (albedo != nullptr) *albedo = {};
   Result<std::string> bytes = ReadFileBytes(path);
   if (!bytes.ok()) return bytes.status();
   if (LooksLikeEnrichedGltf(*bytes))
-    return ReadEnrichedGltf(*bytes, path.string(), path.parent_path(), limits);
+    return ReadEnrichedGltf(*bytes, path.string(), path.parent_path(), limits, albedo);
   return ReadBaked(*bytes, path.string(), nullptr, limits);
 }
 

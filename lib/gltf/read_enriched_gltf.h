@@ -4,7 +4,9 @@
 // the default scene in world space (gltf_scene_mesh.h), our attributes from each primitive
 // (a mesh used by several nodes repeats its first instance's values), NORMAL transformed
 // to world space (area-weighted normals where a primitive has none), the keyframes and
-// their lines from the scene extras (docs/gltf.md "Output").
+// their lines from the scene extras (docs/gltf.md "Output"). `albedo`, when given, receives
+// the document's model colour per triangle of the asset (gltf_albedo.h; empty when it has
+// none, and always for our own baked files, which carry no material).
 
 #include <filesystem>
 #include <string>
@@ -13,6 +15,7 @@
 #include "bake/baked_asset.h"
 #include "core/status.h"
 #include "mesh/read_mesh.h"
+#include "toon/surface_albedo.h"
 
 namespace st {
 
@@ -21,7 +24,8 @@ bool LooksLikeEnrichedGltf(std::string_view bytes);
 
 Result<BakedAsset> ReadEnrichedGltf(std::string_view bytes, const std::string& name,
                                     const std::filesystem::path& base_dir,
-                                    const ReadOptions& limits = {});
+                                    const ReadOptions& limits = {},
+                                    SurfaceAlbedo* albedo = nullptr);
 
 // Area-weighted vertex normals of `mesh` (unit; +Z where a vertex has no area): what the
 // reader uses when the document has no NORMAL.
@@ -30,6 +34,7 @@ void ComputeAreaWeightedNormals(const Mesh& mesh, std::vector<Eigen::Vector3f>& 
 // The one entry for commands that take a bake: an enriched glTF or a baked .glb/.drc
 // (bake/read_baked.h).
 Result<BakedAsset> ReadAnyBakedFile(const std::filesystem::path& path,
-                                    const ReadOptions& limits = {});
+                                    const ReadOptions& limits = {},
+                                    SurfaceAlbedo* albedo = nullptr);
 
 }  // namespace st

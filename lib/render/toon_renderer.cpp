@@ -16,6 +16,16 @@ struct ToonRenderer::Impl {
   std::unique_ptr<gl::Context> context;
   gl::Program toon, lines;
   GLuint vao = 0, vbo = 0, offset_vbo = 0, ibo = 0;
+  // Albedo (surface_albedo.h): uv + colour per vertex, one GL texture per albedo texture, and
+  // the toon pass's index ranges by texture (−1: untextured), in triangle order otherwise.
+  GLuint albedo_vbo = 0;
+  bool has_albedo = false;
+  std::vector<GLuint> textures;
+  struct DrawRange {
+    std::int32_t texture;
+    GLsizei first, count;  // in indices
+  };
+  std::vector<DrawRange> ranges;
   GLuint line_vao = 0, line_vbo = 0;
   GLsizei index_count = 0;
   std::size_t vertex_count = 0;
@@ -57,7 +67,8 @@ struct ToonRenderer::Impl {
     ridges_vertex = gl::Program();
     GLuint bufs[] = {vbo,          offset_vbo,      ibo,      line_vbo,     curv_vbo,
                      threshold_vbo, adj_ibo,        feedback_vbo, fan_offset_ssbo, fan_ssbo,
-                     feedback2_vbo};
+                     feedback2_vbo, albedo_vbo};
+    if (!textures.empty()) glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
     for (GLuint b : bufs)
       if (b) glDeleteBuffers(1, &b);
     if (vao) glDeleteVertexArrays(1, &vao);
@@ -94,7 +105,68 @@ StereoRig FrameRig(const FrameState& f, const Bounds& bounds, double ipd, double
   return rig;
 }
 
-Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& asset) {
+namespace {
+
+GLint GlWrap(TextureWrap w) { return static_cast<GLint>(w); }  // the glTF values are GL's
+
+// Uploads the albedo (per-vertex uv and colour at locations 3 and 4 of the bound vertex
+// array, the textures) and orders the indices by texture into draw ranges.
+void UploadAlbedo(const BakedAsset& asset, const SurfaceAlbedo& a,
+                  GLuint* vbo, std::vector<GLuint>* textures,
+                  std::vector<std::uint32_t>* index,
+                  std::vector<std::pair<std::int32_t, std::pair<GLsizei, GLsizei>>>* ranges) {
+  const std::size_t nv = asset.positions.size();
+  std::vector<float> data(nv * 5, 0.f);
+  for (std::size_t v = 0; v < nv; ++v) data[v * 5 + 2] = data[v * 5 + 3] = data[v * 5 + 4] = 1.f;
+  for (std::size_t t = 0; t < asset.triangles.size(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      float* d = &data[asset.triangles[t][c] * 5];
+      if (!a.uv.empty()) d[0] = a.uv[3 * t + c].x(), d[1] = a.uv[3 * t + c].y();
+      for (int k = 0; k < 3; ++k) d[2 + k] = a.colour[3 * t + c][k];
+    }
+  glGenBuffers(1, vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, *vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float),
+                        reinterpret_cast<void*>(2 * sizeof(float)));
+  textures->assign(a.textures.size(), 0);
+  if (!a.textures.empty()) glGenTextures(static_cast<GLsizei>(textures->size()), textures->data());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (std::size_t i = 0; i < a.textures.size(); ++i) {
+    const AlbedoTexture& tex = a.textures[i];
+    glBindTexture(GL_TEXTURE_2D, (*textures)[i]);
+    // Row 0 of the image (its top, v = 0 in glTF) at GL's t = 0: uv is used unflipped.
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, tex.rgba.width, tex.rgba.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, tex.rgba.pixels.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GlWrap(tex.wrap_s));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GlWrap(tex.wrap_t));
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  // Triangles grouped by texture (stable: one texture keeps the triangle order).
+  std::vector<std::uint32_t> order(asset.triangles.size());
+  for (std::uint32_t t = 0; t < order.size(); ++t) order[t] = t;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return a.texture[x] < a.texture[y]; });
+  index->clear();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::int32_t tex = a.texture[order[k]];
+    if (ranges->empty() || ranges->back().first != tex)
+      ranges->push_back({tex, {static_cast<GLsizei>(index->size()), 0}});
+    for (int c = 0; c < 3; ++c) index->push_back(asset.triangles[order[k]][c]);
+    ranges->back().second.second += 3;
+  }
+}
+
+}  // namespace
+
+Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& asset,
+                                                           const SurfaceAlbedo* albedo) {
   std::unique_ptr<ToonRenderer> r(new ToonRenderer);
   Impl& m = *r->impl_;
   Result<std::unique_ptr<gl::Context>> ctx = gl::Context::Create();
@@ -143,6 +215,15 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
                GL_DYNAMIC_DRAW);
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+  m.has_albedo = albedo != nullptr && !albedo->empty() &&
+                 albedo->triangle_count() == asset.triangles.size();
+  if (m.has_albedo) {
+    std::vector<std::pair<std::int32_t, std::pair<GLsizei, GLsizei>>> ranges;
+    UploadAlbedo(asset, *albedo, &m.albedo_vbo, &m.textures, &index, &ranges);
+    for (const auto& [tex, range] : ranges) m.ranges.push_back({tex, range.first, range.second});
+  } else {
+    m.ranges.push_back({-1, 0, m.index_count});
+  }
   glGenBuffers(1, &m.ibo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER,
@@ -329,7 +410,20 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
   glUniform3f(m.toon.Uniform("u_bright"), br.x(), br.y(), br.z());
   glUniform3f(m.toon.Uniform("u_dark"), dk.x(), dk.y(), dk.z());
   glBindVertexArray(m.vao);
-  glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+  if (!m.has_albedo) {  // constant uv and colour: the two tones as they are
+    glVertexAttrib2f(3, 0.f, 0.f);
+    glVertexAttrib3f(4, 1.f, 1.f, 1.f);
+  }
+  glUniform1i(m.toon.Uniform("u_albedo_map"), 0);
+  glActiveTexture(GL_TEXTURE0);
+  for (const Impl::DrawRange& dr : m.ranges) {
+    const bool textured = dr.texture >= 0;
+    glUniform1i(m.toon.Uniform("u_has_albedo_map"), textured ? 1 : 0);
+    glBindTexture(GL_TEXTURE_2D, textured ? m.textures[dr.texture] : 0);
+    glDrawElements(GL_TRIANGLES, dr.count, GL_UNSIGNED_INT,
+                   reinterpret_cast<void*>(static_cast<std::size_t>(dr.first) * sizeof(std::uint32_t)));
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
   if (Status s = gl::CheckGl("drawing the toon pass"); !s.ok()) return s;
 
   RenderedEye out;

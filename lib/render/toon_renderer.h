@@ -22,6 +22,7 @@
 #include "core/status.h"
 #include "image/image.h"
 #include "render/frame_state.h"
+#include "toon/surface_albedo.h"
 #include "view/camera.h"
 
 namespace st {
@@ -62,8 +63,12 @@ struct RenderedEye {
 class ToonRenderer {
  public:
   // Creates a context, compiles the programs, uploads positions, normals and indices.
-  // Code::kProcessing when GL fails.
-  static Result<std::unique_ptr<ToonRenderer>> Create(const BakedAsset& asset);
+  // Code::kProcessing when GL fails. `albedo` (issue 21; surface_albedo.h), when given and not
+  // empty: per triangle of `asset`; the toon pass then shows tone × albedo. Its corner values
+  // are uploaded per vertex of the asset (an enriched glTF has one vertex record per
+  // position-and-uv, so the corners of a vertex agree); its textures bilinear, no mipmaps.
+  static Result<std::unique_ptr<ToonRenderer>> Create(const BakedAsset& asset,
+                                                      const SurfaceAlbedo* albedo = nullptr);
   ~ToonRenderer();
 
   // Renders `frame` seen from `eye`. `light` overrides frame.light.

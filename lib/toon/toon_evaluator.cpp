@@ -18,8 +18,14 @@ std::uint8_t Channel(double c) {
 }  // namespace
 
 ToonEvaluator::ToonEvaluator(const Mesh& mesh, const GBuffer& g, const Segmentation& seg,
-                             const ToonParams& toon)
+                             const ToonParams& toon, const AlbedoImage* albedo)
     : width_(g.width), height_(g.height), toon_(toon), eye_(g.eye) {
+  if (albedo != nullptr && !albedo->empty()) {
+    assert(albedo->width == g.width && albedo->height == g.height);
+    albedo_ = albedo->rgb;
+    texture_edge_ = albedo->texture_edge;
+    edge_contrast_ = albedo->edge_contrast;
+  }
   assert(seg.width == g.width && seg.height == g.height);
   assert(seg.label.size() == g.pixel_count());
   const std::size_t n_px = g.pixel_count();
@@ -123,6 +129,17 @@ ToonEvaluator ToonEvaluator::Subsampled(int stride) const {
       r.v0_.push_back(v0_[k]), r.v1_.push_back(v1_[k]), r.v2_.push_back(v2_[k]);
       r.pixel_.push_back(static_cast<std::uint32_t>(i));
     }
+  if (!albedo_.empty()) {  // the albedo at the sampled pixels, edges of the coarse image
+    r.albedo_.assign(3 * r.object_.size(), 1.f);
+    for (std::int64_t k = 0; k < r.samples(); ++k) {
+      const std::size_t i = r.pixel_[k];
+      const std::size_t full = static_cast<std::size_t>((i / w) * stride + stride / 2) * width_ +
+                               (i % w) * stride + stride / 2;
+      std::copy_n(&albedo_[3 * full], 3, &r.albedo_[3 * i]);
+    }
+    r.edge_contrast_ = edge_contrast_;
+    r.texture_edge_ = FindTextureEdges(w, h, r.albedo_, r.object_, edge_contrast_);
+  }
   return r;
 }
 
@@ -219,6 +236,15 @@ Image8 ToonEvaluator::ToonImage(std::span<const std::uint8_t> shade) const {
       {Channel(toon_.bright.x()), Channel(toon_.bright.y()), Channel(toon_.bright.z())}};
   for (std::size_t i = 0; i < shade.size(); ++i)
     std::copy_n(colours[std::min<int>(shade[i], 2)], 3, &img.pixels[3 * i]);
+  if (!albedo_.empty()) {  // tone × albedo (surface_albedo.h), float as the GPU
+    const Eigen::Vector3f tones[2] = {toon_.dark.cast<float>(), toon_.bright.cast<float>()};
+    for (std::size_t i = 0; i < shade.size(); ++i) {
+      if (shade[i] == static_cast<std::uint8_t>(ToonShade::kBackground)) continue;
+      const Eigen::Vector3f a(albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]);
+      const Eigen::Vector3f c = ToonShown(tones[shade[i] == 2 ? 1 : 0], a);
+      for (int ch = 0; ch < 3; ++ch) img.pixels[3 * i + ch] = Channel(c[ch]);
+    }
+  }
   return img;
 }
 
@@ -236,7 +262,8 @@ std::vector<std::uint8_t> ToonEvaluator::FeatureMask(std::span<const std::uint8_
     };
     for (int x = 0; x < w; ++x) {
       if (!object_[base + x]) continue;
-      feature[base + x] = (x > 0 && differs(x, x - 1)) || (x + 1 < w && differs(x, x + 1));
+      feature[base + x] = (x > 0 && differs(x, x - 1)) || (x + 1 < w && differs(x, x + 1)) ||
+                          (!texture_edge_.empty() && texture_edge_[base + x]);
     }
   }
   return feature;

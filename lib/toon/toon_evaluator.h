@@ -29,6 +29,11 @@
 // whose triangle ids do not index `mesh` (e.g. an analytic CPU scene with an empty mesh) has
 // no triangles to interpolate over: offsets then contribute 0 (has_triangles() is false).
 // Units: world units of the G-buffer; offsets and the rule's value dimensionless.
+//
+// Albedo (issue 21, optional): with an AlbedoImage of the G-buffer (albedo_image.h),
+// ToonImage shows tone × albedo (surface_albedo.h ToonShown) and FeatureMask adds the
+// texture edges, so both perceived-depth metrics see them; Shade, Ratios and InRange stay on
+// shading alone.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -41,6 +46,7 @@
 #include "image/image.h"
 #include "mesh/mesh.h"
 #include "segment/segmentation.h"
+#include "toon/albedo_image.h"
 #include "toon/toon_params.h"
 
 namespace st {
@@ -83,8 +89,9 @@ class ToonEvaluator {
   };
 
   // Preconditions: seg of the same size as gbuffer, labels < seg.count(); toon valid.
+  // `albedo`, when given: of the G-buffer's size (ComputeAlbedoImage of the same G-buffer).
   ToonEvaluator(const Mesh& mesh, const GBuffer& gbuffer, const Segmentation& seg,
-                const ToonParams& toon);
+                const ToonParams& toon, const AlbedoImage* albedo = nullptr);
 
   // The evaluator of every `stride`-th pixel in x and y (pixel (x, y) samples the full pixel
   // (x·s + s/2, y·s + s/2)), width/s × height/s, for coarse searches: the same samples as a
@@ -98,6 +105,9 @@ class ToonEvaluator {
   const Eigen::Vector3d& eye() const { return eye_; }
   bool has_triangles() const { return has_triangles_; }
   std::size_t vertex_count() const { return vertex_count_; }
+  bool has_albedo() const { return !albedo_.empty(); }
+  // 1 where the albedo has a texture edge (albedo_image.h); empty without albedo.
+  std::span<const std::uint8_t> texture_edges() const { return texture_edge_; }
 
   int segment_count() const { return static_cast<int>(pixels_.size()); }
   std::int64_t pixels(int s) const { return pixels_[s]; }
@@ -152,10 +162,11 @@ class ToonEvaluator {
   std::vector<std::uint8_t> Shade(const Eigen::Vector3d& light, std::span<const double> offsets,
                                   double aggressiveness) const;
   // The two-tone RGB image of a shade: ToonParams colours (value·255 rounded, as the GL
-  // renderer stores them), background white.
+  // renderer stores them), times the albedo when there is one; background white.
   Image8 ToonImage(std::span<const std::uint8_t> shade) const;
   // Feature pixels (0/1) of a shade: object pixels whose left or right neighbour is
-  // background or has the other shade (FindFeaturePixels of depth_error.h on the toon image).
+  // background or has the other shade (FindFeaturePixels of depth_error.h on the toon image),
+  // and the texture edges when there is an albedo.
   std::vector<std::uint8_t> FeatureMask(std::span<const std::uint8_t> shade) const;
   // Both perceived-depth metrics of the toon image of (light, offsets, a).
   DepthMetrics Depth(const Eigen::Vector3d& light, std::span<const double> offsets,
@@ -179,6 +190,9 @@ class ToonEvaluator {
   std::vector<float> depth_;
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   double radius_ = 1.0;
+  std::vector<float> albedo_;              // 3 per image pixel, or empty
+  std::vector<std::uint8_t> texture_edge_;  // 1 per image pixel, or empty
+  double edge_contrast_ = 0.1;
 };
 
 }  // namespace st

@@ -3,12 +3,14 @@
 // bad files exit 2 with nothing written.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 
 #include "gltf/decode_gltf_accessor.h"
 #include "gltf/read_gltf.h"
 #include "gltf/tiny_gltf_ns.h"
+#include "image/png_io.h"
 #include "gltf_test_util.h"
 #include "support/test_util.h"
 
@@ -256,6 +258,46 @@ TEST_F(GltfBake, SkinsAndMorphsPassThrough) {
           EXPECT_FALSE(res->meshes[m][p].draco) << rel;
           EXPECT_EQ(res->meshes[m][p].targets.size(), src->meshes[m][p].targets.size());
         }
+  }
+}
+
+// Albedo through the CLI (issue 21): BoxTextured (a coloured logo texture on a grey-free
+// ground) baked, then rendered by the reference renderer. Without albedo every object pixel
+// is one of the two grey tones (r = g = b); with it, the logo's colours show. The Spot's
+// texture is a grey-on-cream pattern: its dark patches must be darker than the ground.
+TEST_F(GltfBake, RenderShowsTheBaseColourTexture) {
+  struct Case {
+    fs::path in;
+    const char* name;
+  } cases[] = {{test::AssimpModel("BoxTextured-glTF-Binary/BoxTextured.glb"), "box"},
+               {Textured("spot_textured.glb"), "spot"}};
+  for (const Case& c : cases) {
+    if (c.in.empty()) {
+      std::printf("%s: assimp-testmodels not installed, skipped\n", c.name);
+      continue;
+    }
+    const fs::path out = dir_ / (std::string(c.name) + ".glb");
+    auto r = test::RunCli(Bake(c.in, out, true));
+    ASSERT_EQ(r.code, 0) << c.name << ": " << r.err;
+    const fs::path png = dir_ / (std::string(c.name) + ".png");
+    r = test::RunCli({"render", out.string(), "-o", png.string(), "--mode", "left", "--size",
+                      "256x256", "--lines", "off"});
+    ASSERT_EQ(r.code, 0) << c.name << ": " << r.err;
+    Result<Image8> img = ReadPng(png);
+    ASSERT_TRUE(img.ok()) << img.status().message();
+    std::size_t object = 0, coloured = 0, other = 0;
+    for (std::size_t i = 0; i + 2 < img->pixels.size(); i += img->channels) {
+      const std::uint8_t* p = &img->pixels[i];
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) continue;  // background or bright white
+      ++object;
+      coloured += p[0] != p[1] || p[1] != p[2];
+      other += !(p[0] == p[1] && p[1] == p[2] && (p[0] == 89 || p[0] == 255));
+    }
+    std::printf("%s: %zu non-white pixels, %zu coloured, %zu not a toon tone\n", c.name, object,
+                coloured, other);
+    ASSERT_GT(object, 1000u) << c.name;
+    EXPECT_GT(coloured, object / 10) << c.name << ": the texture's colours are not in the render";
+    EXPECT_GT(other, object / 2) << c.name;
   }
 }
 

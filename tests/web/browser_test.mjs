@@ -248,7 +248,57 @@ async function main() {
   await page.waitForFunction(settled, 'dropped.glb', { timeout: 60000 });
   const dropped = await page.evaluate(() => ({ ready: window.stereotoon.ready, name: window.stereotoon.file && window.stereotoon.file.name, error: window.stereotoon.error }));
   check('a dropped file replaces the error by the view', dropped.ready && dropped.name === 'dropped.glb' && !(await page.locator('#error').isVisible()), JSON.stringify(dropped));
+
+  // 5. A textured glTF (issue 21): the enriched Spot loads with its material, and the page
+  // shows tone × albedo as the reference renderer does (lib/toon/surface_albedo.h).
+  const textured = path.join(SRC, '../shared/assets/textured/spot_textured.glb');
+  if (fs.existsSync(textured)) {
+    const tglb = path.join(work, 'spot_textured.glb');
+    run('bake', textured, '-o', tglb, '-q');
+    run('render', tglb, '-o', path.join(work, 'textured.png'), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
+        '--ipd', '1e-9', '--lines', 'off', '--depth-out', path.join(work, 'textured.pfm'));
+    const tref = { image: readPngFile(path.join(work, 'textured.png')), depth: readPfm(path.join(work, 'textured.pfm')) };
+    await open(`mode=mono&size=${SIZE}&lines=off&keyframe=0&bg=ff00ff`);
+    await page.evaluate(async (b64) => {
+      const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+      await window.stereotoon.loadBuffer(bin.buffer, 'spot_textured.glb');
+    }, fs.readFileSync(tglb).toString('base64'));
+    await page.waitForFunction(settled, 'spot_textured.glb', { timeout: 120000 });
+    const tfile = await page.evaluate(() => ({ error: window.stereotoon.error, albedo: window.stereotoon.file && window.stereotoon.file.albedo }));
+    check('textured glTF: loads with its base colour texture', !tfile.error && tfile.albedo && tfile.albedo.texture === true,
+          JSON.stringify(tfile));
+    await after('window.stereotoon.set({ keyframe: 0, light: "baked", offsets: true, lines: false })');
+    const timg = await shot();
+    fs.writeFileSync(path.join(work, 'page_textured.png'), await page.locator('#view').screenshot());
+    const t = compareColour(timg, tref);
+    check('textured glTF: the page shows the reference colours (tone x albedo)', t.within >= 0.97 && t.darkRef > 0.02,
+          `${(100 * t.within).toFixed(2)}% of ${t.count} object pixels within 8/255 per channel; dark texture (< 100) on ${(100 * t.darkRef).toFixed(1)}% of the reference, ${(100 * t.darkPage).toFixed(1)}% of the page`);
+  } else {
+    console.log('textured glTF: ../shared/assets/textured/spot_textured.glb missing, skipped');
+  }
   check('nothing fetched from outside the server', external.length === 0, external.slice(0, 3).join(' '));
+}
+
+// Object pixels of the reference (depth > 0) whose page colour is within 8/255 per channel of
+// the reference's, and the share of dark pixels (all channels < 100: the texture's patches
+// under either tone) in both.
+function compareColour(img, ref) {
+  let count = 0, within = 0, darkRef = 0, darkPage = 0;
+  for (let i = 0; i < SIZE * SIZE; i++) {
+    if (!(ref.depth.data[i] > 0)) continue;
+    count++;
+    const o = i * img.channels;
+    let worst = 0, refMax = 0, pageMax = 0;
+    for (let c = 0; c < 3; c++) {
+      worst = Math.max(worst, Math.abs(img.data[o + c] - ref.image.data[3 * i + c]));
+      refMax = Math.max(refMax, ref.image.data[3 * i + c]);
+      pageMax = Math.max(pageMax, img.data[o + c]);
+    }
+    if (worst <= 8) within++;
+    if (refMax < 100) darkRef++;
+    if (pageMax < 100) darkPage++;
+  }
+  return { count, within: count ? within / count : 0, darkRef: darkRef / Math.max(count, 1), darkPage: darkPage / Math.max(count, 1) };
 }
 
 // In the page: the file `name` was opened (drawn) or refused (its error shown).

@@ -373,21 +373,36 @@ TEST(JsPort, FrameStateAndStereoRigMatchTheReference) {
 // The toon rule has one GLSL port (shaders/toon.frag) and one three.js port
 // (web/src/materials.js): the same function text, so the viewer cannot drift from the
 // reference renderer (tests/toon/test_toon_gl.cpp holds the GL image equal to the CPU one).
+// The text of the function starting with `signature` (up to its closing brace at a line
+// start), whitespace removed; empty when absent.
+std::string PortedFunction(const std::string& text, const std::string& signature) {
+  const std::size_t a = text.find(signature);
+  if (a == std::string::npos) return std::string();
+  const std::size_t b = text.find("\n}", a);
+  std::string f = text.substr(a, b + 2 - a), out;
+  for (char c : f)  // whitespace-insensitive
+    if (c != ' ' && c != '\n' && c != '\r' && c != '\t') out += c;
+  return out;
+}
+
 TEST(JsPort, ToonRuleIsTheSameFunctionAsTheReferenceShader) {
-  auto rule = [](const std::string& text) {
-    const std::size_t a = text.find("bool toonBright(");
-    if (a == std::string::npos) return std::string();
-    const std::size_t b = text.find("\n}", a);
-    std::string f = text.substr(a, b + 2 - a), out;
-    for (char c : f)  // whitespace-insensitive
-      if (c != ' ' && c != '\n' && c != '\r' && c != '\t') out += c;
-    return out;
-  };
+  auto rule = [](const std::string& text) { return PortedFunction(text, "bool toonBright("); };
   const std::string frag = rule(test::ReadAll(kSource / "shaders/toon.frag"));
   const std::string js = rule(test::ReadAll(kSource / "web/src/materials.js"));
   ASSERT_FALSE(frag.empty()) << "shaders/toon.frag has no toonBright";
   EXPECT_EQ(frag, js);
   EXPECT_NE(frag.find("normalize(light-position)"), std::string::npos) << frag;
+}
+
+// The albedo rule (lib/toon/surface_albedo.h ToonShown, issue 21) likewise: one GLSL port, one
+// three.js port, the same text (tests/gltf/test_gltf_albedo.cpp holds GL equal to the CPU).
+TEST(JsPort, AlbedoRuleIsTheSameFunctionAsTheReferenceShader) {
+  auto rule = [](const std::string& text) { return PortedFunction(text, "vec3 toonShown("); };
+  const std::string frag = rule(test::ReadAll(kSource / "shaders/toon.frag"));
+  const std::string js = rule(test::ReadAll(kSource / "web/src/materials.js"));
+  ASSERT_FALSE(frag.empty()) << "shaders/toon.frag has no toonShown";
+  EXPECT_EQ(frag, js);
+  EXPECT_NE(frag.find("returntone*albedo;"), std::string::npos) << frag;
 }
 
 }  // namespace

@@ -12,7 +12,7 @@ import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { frameAtTime, frameAtKeyframe } from './frame_state.js';
 import { frameRig, eyeView } from './stereo.js';
-import { makeToonMaterial, makeLineMaterial, makeSegmentsGeometry, makeAnaglyphMaterial } from './materials.js';
+import { makeToonMaterial, makeLineMaterial, makeSegmentsGeometry, makeAnaglyphMaterial, applyAlbedo } from './materials.js';
 
 const SUPPORTED_FORMAT_VERSION = 1;
 const MODES = ['mono', 'anaglyph', 'sbs', 'left', 'right'];
@@ -193,6 +193,15 @@ function beginLoad(name) {
   $('filename').textContent = name;
 }
 
+// GLTFLoader's names of the glTF attributes (custom ones lowercased: _CURVATURE -> _curvature).
+function threeAttributeName(gltfName) {
+  const fixed = { POSITION: 'position', NORMAL: 'normal', TANGENT: 'tangent', COLOR_0: 'color',
+    TEXCOORD_0: 'uv', JOINTS_0: 'skinIndex', WEIGHTS_0: 'skinWeight' };
+  if (fixed[gltfName]) return fixed[gltfName];
+  const uv = /^TEXCOORD_([1-9][0-9]*)$/.exec(gltfName);
+  return uv ? `uv${uv[1]}` : gltfName.toLowerCase();
+}
+
 function parseGltf(buffer) {
   return new Promise((resolve, reject) => gltfLoader.parse(buffer, './', resolve, reject));
 }
@@ -252,7 +261,7 @@ async function openBuffer(buffer, name) {
   const prim = json.meshes[meshIndex].primitives[0];
   const attributes = {};
   for (const gltfName of Object.keys(prim.attributes)) {
-    const threeName = gltfName === 'POSITION' ? 'position' : gltfName === 'NORMAL' ? 'normal' : gltfName.toLowerCase();
+    const threeName = threeAttributeName(gltfName);
     const a = geometry.attributes[threeName];
     if (!a) throw new Error(`attribute ${gltfName} was not decoded`);
     if (a.count !== n) throw new Error(`attribute ${gltfName}: ${a.count} values for ${n} vertices`);
@@ -288,6 +297,8 @@ async function openBuffer(buffer, name) {
     if (asset.lineMesh) asset.lineMesh.geometry.dispose();
   }
   geometry.setAttribute('a_offset', new THREE.BufferAttribute(new Float32Array(n), 1).setUsage(THREE.DynamicDrawUsage));
+  // The model colour (issue 21): the primitive's material, texture and COLOR_0.
+  const albedo = applyAlbedo(toonMaterial, triangleMesh, (json.materials || [])[prim.material]);
   const mesh = new THREE.Mesh(geometry, toonMaterial);
   mesh.frustumCulled = false;
   scene.add(mesh);
@@ -295,7 +306,7 @@ async function openBuffer(buffer, name) {
   api.attributes = attributes;
   api.file = {
     name, vertices: n, triangles: geometry.index.count / 3, keyframes: root.keyframes.length,
-    root, attributes: Object.keys(attributes), draco: !!(json.extensionsUsed || []).includes('KHR_draco_mesh_compression'),
+    root, attributes: Object.keys(attributes), albedo, draco: !!(json.extensionsUsed || []).includes('KHR_draco_mesh_compression'),
   };
   orbited = false;
   buildControls();

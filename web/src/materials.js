@@ -7,6 +7,10 @@
 //   aggressiveness, t the baked threshold; back faces lit with the normal flipped toward
 //   the eye. Colours are written as they are (linear values, no sRGB encoding), as the
 //   reference writes them to its 8-bit buffer.
+// - albedo (issue 21, lib/toon/surface_albedo.h): shown colour = tone × albedo, albedo =
+//   baseColorFactor × COLOR_0 × the baseColorTexture sampled bilinearly (no mipmaps, no sRGB
+//   decode) at its TEXCOORD_n with KHR_texture_transform; the bright/dark decision is the
+//   toon rule's alone.
 // - lines (thesis §4.2): every segment a screen-space quad of constant pixel width, extended
 //   by half the width along the segment so consecutive segments join, pulled toward the eye
 //   by a small NDC depth bias so the surface under it does not hide it. lines.geom emits the
@@ -16,13 +20,21 @@ import * as THREE from 'three';
 
 const TOON_VERTEX = /* glsl */ `
 attribute float a_offset;  // shading offset at full strength (frame's, interpolated)
+attribute vec2 a_uv;       // the base colour texture's TEXCOORD_n (albedo)
+attribute vec3 a_colour;   // COLOR_0 (albedo)
+uniform mat3 u_uv_transform;        // KHR_texture_transform (identity without)
+uniform bool u_has_vertex_colour;
 varying vec3 v_position;   // world space (the mesh node has no transform)
 varying vec3 v_normal;
 varying float v_offset;
+varying vec2 v_uv;
+varying vec3 v_colour;
 void main() {
   v_position = position;
   v_normal = normal;
   v_offset = a_offset;
+  v_uv = (u_uv_transform * vec3(a_uv, 1.0)).xy;
+  v_colour = u_has_vertex_colour ? a_colour : vec3(1.0);
   gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
 }`;
 
@@ -34,20 +46,36 @@ bool toonBright(vec3 light, vec3 position, vec3 normal, float offsetTerm, float 
 }`;
 // --- end toon rule ---
 
+// --- albedo rule (the GLSL port of lib/toon/surface_albedo.h ToonShown; shaders/toon.frag
+// holds the same function, tests/web checks the text) ---
+export const ALBEDO_RULE = /* glsl */ `
+vec3 toonShown(vec3 tone, vec3 albedo) {
+  return tone * albedo;
+}`;
+// --- end albedo rule ---
+
 const TOON_FRAGMENT = /* glsl */ `${TOON_RULE}
+${ALBEDO_RULE}
 uniform vec3 u_light;
 uniform float u_threshold;
 uniform float u_aggressiveness;
 uniform vec3 u_bright;
 uniform vec3 u_dark;
+uniform vec3 u_base_colour;
+uniform sampler2D u_albedo_map;
+uniform bool u_has_albedo_map;
 varying vec3 v_position;
 varying vec3 v_normal;
 varying float v_offset;
+varying vec2 v_uv;
+varying vec3 v_colour;
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   bool bright = toonBright(u_light, v_position, n, u_aggressiveness * v_offset, u_threshold);
-  gl_FragColor = vec4(bright ? u_bright : u_dark, 1.0);
+  vec3 albedo = u_base_colour * v_colour;
+  if (u_has_albedo_map) albedo *= texture2D(u_albedo_map, v_uv).rgb;
+  gl_FragColor = vec4(toonShown(bright ? u_bright : u_dark, albedo), 1.0);
 }`;
 
 export function makeToonMaterial() {
@@ -58,6 +86,11 @@ export function makeToonMaterial() {
       u_aggressiveness: { value: 0.0 },
       u_bright: { value: new THREE.Vector3(1, 1, 1) },
       u_dark: { value: new THREE.Vector3(0.35, 0.35, 0.35) },
+      u_base_colour: { value: new THREE.Vector3(1, 1, 1) },
+      u_albedo_map: { value: null },
+      u_has_albedo_map: { value: false },
+      u_has_vertex_colour: { value: false },
+      u_uv_transform: { value: new THREE.Matrix3() },
     },
     vertexShader: TOON_VERTEX,
     fragmentShader: TOON_FRAGMENT,
@@ -143,4 +176,46 @@ void main() {
     depthTest: false,
     depthWrite: false,
   });
+}
+
+// The albedo of a loaded glTF triangle mesh for the toon material (surface_albedo.h): the
+// material's baseColorFactor, its baseColorTexture (bilinear, no mipmaps, raw values: no sRGB
+// decode, as the reference) at the TEXCOORD_n the JSON names, KHR_texture_transform as the
+// extension defines it (uv' = T·R·S·uv), COLOR_0. `materialJson` is the glTF JSON of the
+// material (or undefined), `mesh` the THREE.Mesh GLTFLoader built for the primitive.
+// Sets the uniforms and the a_uv / a_colour attributes; returns a summary for the file panel.
+export function applyAlbedo(material, mesh, materialJson) {
+  const u = material.uniforms;
+  const geometry = mesh.geometry;
+  const pbr = (materialJson && materialJson.pbrMetallicRoughness) || {};
+  const f = pbr.baseColorFactor || [1, 1, 1, 1];
+  u.u_base_colour.value.set(f[0], f[1], f[2]);
+  const colour = geometry.attributes.color;
+  u.u_has_vertex_colour.value = !!colour;
+  if (colour) geometry.setAttribute('a_colour', colour);
+  const info = pbr.baseColorTexture;
+  const map = mesh.material && mesh.material.map;
+  u.u_has_albedo_map.value = false;
+  u.u_albedo_map.value = null;
+  u.u_uv_transform.value.identity();
+  if (!info || !map) return { texture: false, vertex_colour: !!colour, factor: f.slice(0, 3) };
+  const tt = (info.extensions || {}).KHR_texture_transform || {};
+  const set = tt.texCoord ?? info.texCoord ?? 0;
+  const uv = geometry.attributes[set === 0 ? 'uv' : `uv${set}`];
+  if (!uv) throw new Error(`the material's baseColorTexture uses TEXCOORD_${set}, which the mesh does not have`);
+  geometry.setAttribute('a_uv', uv);
+  const [ox, oy] = tt.offset || [0, 0];
+  const [sx, sy] = tt.scale || [1, 1];
+  const r = tt.rotation || 0, c = Math.cos(r), s = Math.sin(r);
+  u.u_uv_transform.value.set(c * sx, s * sy, ox, -s * sx, c * sy, oy, 0, 0, 1);
+  const tex = map.clone();
+  tex.colorSpace = THREE.NoColorSpace;
+  tex.generateMipmaps = false;
+  tex.minFilter = THREE.LinearFilter;
+  tex.magFilter = THREE.LinearFilter;
+  tex.matrixAutoUpdate = false; // our own transform above
+  tex.needsUpdate = true;
+  u.u_albedo_map.value = tex;
+  u.u_has_albedo_map.value = true;
+  return { texture: true, tex_coord: set, vertex_colour: !!colour, factor: f.slice(0, 3) };
 }
