@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "curvature/curvature.h"
 #include "lines/apparent_ridges.h"
+#include "gltf/gltf_scene_mesh.h"
 #include "mesh/load_mesh.h"
 
 namespace st::cli {
@@ -57,8 +58,9 @@ int RunRidges(const RidgesSettings& s, const Io& io) {
     return io.Fail(
         {Code::kUsage, "--feature-size must be > 0 (or omitted for the rtsc default), got " +
                            std::to_string(s.feature_size)});
-  Result<LoadedMesh> loaded = LoadMesh(s.input);
-  if (!loaded.ok()) return io.Fail(loaded.status());
+  Result<LoadedInput> in = LoadInput(s.input);  // mesh file or glTF scene (welded)
+  if (!in.ok()) return io.Fail(in.status());
+  const LoadedMesh* loaded = &in->loaded;
   for (const auto& r : loaded->repair.repairs) io.Info(s.input + ": repaired: " + r);
   const Mesh& mesh = loaded->mesh;
   if (mesh.triangle_count() == 0)
@@ -81,7 +83,7 @@ Registrar reg(
     "ridges", "apparent-ridge segments seen from an eye position (CSV)", 30,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<RidgesSettings>();
-      sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+      sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")->required();
       sub.add_option("--eye", s->eye, "center-eye position X,Y,Z (world units)")->required();
       sub.add_option("--csv", s->csv, "output CSV (interfaces.md \"Ridges CSV\")")->required();
       // --ridge-threshold as in bake and lines; --threshold is this command's name for it in

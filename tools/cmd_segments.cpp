@@ -69,7 +69,7 @@ int RunSegments(const SegmentsSettings& s, const Io& io) {
 Registrar reg("segments", "debug images of the curvature-sign segmentation of one keyframe", 35,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<SegmentsSettings>();
-                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();
+                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")->required();
                 sub.add_option("--keyframe", s->keyframe, "keyframe to segment (default 0)");
                 sub.add_option("--out-dir", s->out_dir, "folder for the PNGs")->required();
                 AddAnalysisOptions(sub, s->analysis);

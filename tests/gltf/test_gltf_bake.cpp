@@ -301,6 +301,31 @@ TEST_F(GltfBake, RenderShowsTheBaseColourTexture) {
   }
 }
 
+// `ridges` and `segments` take glTF like bake (issue 21): the welded textured Spot gives the
+// same raw ridges as the same surface read from its OBJ (one vertex record per position and
+// uv there too; welded alike), and a segmentation.
+TEST_F(GltfBake, RidgesAndSegmentsTakeGltf) {
+  const fs::path glb_csv = dir_ / "glb.csv", obj_csv = dir_ / "obj.csv";
+  auto r = test::RunCli({"ridges", Textured("spot_textured.glb").string(), "--eye", "0,0.2,3",
+                         "--csv", glb_csv.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = test::RunCli({"ridges", Textured("spot_uv.obj").string(), "--eye", "0,0.2,3", "--csv",
+                    obj_csv.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto lines = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::size_t n = 0;
+    for (std::string l; std::getline(f, l);) ++n;
+    return n;
+  };
+  EXPECT_GT(lines(glb_csv), 10u);
+  EXPECT_NEAR(double(lines(glb_csv)), double(lines(obj_csv)), 0.02 * lines(obj_csv));
+  r = test::RunCli({"segments", Textured("spot_textured.glb").string(), "--out-dir",
+                    (dir_ / "seg").string(), "--size", "128x128"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::is_empty(dir_ / "seg"));
+}
+
 TEST_F(GltfBake, BadFilesExitTwoAndWriteNothing) {
   std::vector<fs::path> bad;
   for (const char* rel : {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb",
