@@ -29,11 +29,13 @@ Status LoadStep(const std::filesystem::path& mesh_path, const std::filesystem::p
     a.loaded = std::move(in->loaded);
     a.gltf = std::move(in->gltf);
     a.gltf_ranges = std::move(in->ranges);
+    a.albedo = std::move(in->albedo);
   }
   if (a.gltf && o.subdivide > 0 && !IsGltfPath(mesh_path)) {
     // An OBJ's UVs and material (gltf_from_obj.h) belong to its own vertices.
     a.gltf.reset();
     a.gltf_ranges.clear();
+    a.albedo.reset();
     a.loaded.read_info.notes.push_back(
         "texture coordinates and material not carried: --subdivide makes new vertices");
   }
@@ -82,7 +84,12 @@ Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& re
     if (progress) progress("segments", static_cast<int>(k));
     ka.segments = o.segment_by_depth_only ? SegmentGBuffer(ka.gbuffer, o.segment)
                                           : SegmentGBuffer(ka.gbuffer, o.segment, a.mesh.triangles);
-    ka.toon = std::make_shared<const ToonEvaluator>(a.mesh, ka.gbuffer, ka.segments, o.toon);
+    // The model colour (issue 21, albedo_image.h): toon images and texture-edge features.
+    AlbedoImage albedo;
+    if (a.albedo && a.albedo->triangle_count() == a.mesh.triangle_count())
+      albedo = ComputeAlbedoImage(a.mesh, ka.gbuffer, *a.albedo);
+    ka.toon = std::make_shared<const ToonEvaluator>(a.mesh, ka.gbuffer, ka.segments, o.toon,
+                                                    albedo.empty() ? nullptr : &albedo);
     a.timings.segments += Seconds(t0);
     a.keyframes.push_back(std::move(ka));
   }

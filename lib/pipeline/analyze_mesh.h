@@ -121,6 +121,9 @@ struct MeshAnalysis {
   // null / empty for mesh files.
   std::shared_ptr<const GltfAsset> gltf;
   std::vector<ScenePrimitiveRange> gltf_ranges;
+  // Its model colour per triangle of `mesh` (gltf_albedo.h), null when none: every keyframe's
+  // evaluator shows tone × albedo and counts texture edges as depth features.
+  std::shared_ptr<const SurfaceAlbedo> albedo;
   Mesh mesh;          // what was processed (after subdivision)
   Bounds bounds;
   CurvatureField curvature;
