@@ -500,18 +500,30 @@ TEST_F(FileSafety, SigkillAnywhereInABatchThenARerunGivesTheSameBytes) {
   std::uniform_int_distribution<int> delay(0, std::max(50, full_ms));
   const fs::path out = dir_ / "out", cache = dir_ / "cache";
   fs::create_directories(out);
+  // A run that finishes before its kill fills the cache, and every later run would then be too
+  // fast to kill: such a round starts the next one from nothing (outputs and cache removed), so
+  // the kills keep landing in the middle of real work however loaded the machine is.
   int killed = 0;
-  for (int round = 0; round < 6; ++round) {
+  for (int round = 0; round < 16 && killed < 4; ++round) {
     SpawnOptions o;
     o.own_group = true;
     const pid_t p = Spawn(batch(out, cache), o);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay(rng)));
     killpg(p, SIGKILL);
-    if (Wait(p).signal == SIGKILL) ++killed;
+    const bool was_killed = Wait(p).signal == SIGKILL;
     // Every output present is complete (the previous file or none).
-    for (const auto& e : fs::directory_iterator(out))
-      if (e.path().extension() == ".glb")
+    for (const auto& e : fs::directory_iterator(out)) {
+      if (e.path().extension() == ".glb") {
         EXPECT_TRUE(ReadBakedFile(e.path()).ok()) << e.path() << " after round " << round;
+      }
+    }
+    if (was_killed) {
+      ++killed;
+    } else {
+      fs::remove_all(out);
+      fs::remove_all(cache);
+      fs::create_directories(out);
+    }
   }
   EXPECT_GE(killed, 3);
   const Ran rerun = RunBin(batch(out, cache));
