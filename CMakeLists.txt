@@ -32,8 +32,9 @@ if(STEREOTOON_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
-  # Only what the readers need.
-  set(STEREOTOON_SKIP_STAGES "image;gl;gbuffer;segment;depth;toon;shading;light;lines;pipeline;render"
+  # Only what the readers need (the glTF reader decodes textures: image; toon/surface_albedo.h is
+  # header-only, so st_gltf links no toon stage).
+  set(STEREOTOON_SKIP_STAGES "gl;gbuffer;segment;depth;toon;shading;light;lines;pipeline;render"
       CACHE STRING "" FORCE)
   set(STEREOTOON_BUILD_TESTS OFF CACHE BOOL "" FORCE)
   set(STEREOTOON_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)

@@ -7,7 +7,7 @@ add_library(st_gltf STATIC
   gltf_from_obj.cpp read_gltf_animation.cpp pose_gltf_scene.cpp pose_baked_file.cpp
   gltf_albedo.cpp)
 target_link_libraries(st_gltf
-  PUBLIC st_core st_mesh st_anim st_bake st_toon st_image nlohmann_json::nlohmann_json
+  PUBLIC st_core st_mesh st_anim st_bake st_image nlohmann_json::nlohmann_json
   PRIVATE draco::draco)
 # tinygltf's own code is not ours to keep -Wextra clean.
 set_source_files_properties(tiny_gltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
