@@ -46,7 +46,8 @@ int RunVerify(VerifySettings s, const Io& io) {
     return PoseBake(*bake, asset->keyframes[k].animation, asset->keyframes[k].time);
   };
   Result<Verification> v =
-      bake->animated() ? VerifyBakedPoses(*asset, pose, s.options) : VerifyBaked(*asset, s.options);
+      bake->animated() ? VerifyBakedPoses(*asset, pose, s.options, &bake->albedo)
+                       : VerifyBaked(*asset, s.options, &bake->albedo);
   if (!v.ok()) return io.Fail(v.status());
   for (std::size_t k = 0; k < v->keyframes.size(); ++k) {
     const KeyframeVerification& kv = v->keyframes[k];

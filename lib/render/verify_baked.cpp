@@ -358,10 +358,11 @@ std::string ValidateVerifyOptions(const VerifyOptions& o) {
   return {};
 }
 
-Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o) {
+Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o,
+                                 const SurfaceAlbedo* albedo) {
   if (std::string e = ValidateVerifyOptions(o); !e.empty()) return Status(Code::kUsage, e);
   Verification out;
-  Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(asset);
+  Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(asset, albedo);
   if (!renderer.ok()) return renderer.status();
   const Bounds bounds = AssetBounds(asset);
   out.report["metric"] = VerifyMetricName(o.metric);

@@ -28,6 +28,7 @@
 #include "core/status.h"
 #include "depth/stereo_matcher.h"
 #include "image/image.h"
+#include "toon/surface_albedo.h"
 
 namespace st {
 
@@ -91,7 +92,10 @@ struct Verification {
 std::string ValidateVerifyOptions(const VerifyOptions& options);
 
 // Code::kUsage for invalid options, Code::kProcessing when GL fails, kOutput when a golden/diff image cannot be written,
-// kInvalidInput when a golden image is missing or unreadable.
-Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& options);
+// kInvalidInput when a golden image is missing or unreadable. `albedo` (the enriched glTF's base
+// colour, surface_albedo.h; null or empty: the two tones alone) is drawn by every GL render of the
+// check, as `render` draws it, so the golden images of a textured asset show its texture.
+Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& options,
+                                 const SurfaceAlbedo* albedo = nullptr);
 
 }  // namespace st

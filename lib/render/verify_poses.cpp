@@ -4,7 +4,7 @@
 namespace st {
 
 Result<Verification> VerifyBakedPoses(const BakedAsset& rest, const KeyframePoseFn& pose,
-                                      const VerifyOptions& o) {
+                                      const VerifyOptions& o, const SurfaceAlbedo* albedo) {
   Verification out;
   for (std::size_t k = 0; k < rest.keyframes.size(); ++k) {
     Result<BakedAsset> posed = pose(k);
@@ -12,7 +12,7 @@ Result<Verification> VerifyBakedPoses(const BakedAsset& rest, const KeyframePose
     posed->keyframes = {rest.keyframes[k]};
     VerifyOptions ok = o;
     ok.golden_name = o.golden_name + "_k" + std::to_string(k) + "_posed";
-    Result<Verification> v = VerifyBaked(*posed, ok);
+    Result<Verification> v = VerifyBaked(*posed, ok, albedo);
     if (!v.ok()) return v.status();
     const std::string from = "keyframe 0", to = "keyframe " + std::to_string(k);
     for (KeyframeVerification& kv : v->keyframes) {

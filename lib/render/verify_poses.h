@@ -16,7 +16,9 @@ namespace st {
 // pose.
 using KeyframePoseFn = std::function<Result<BakedAsset>(std::size_t keyframe)>;
 
+// `albedo` as in VerifyBaked (per rest triangle: posing keeps the triangles).
 Result<Verification> VerifyBakedPoses(const BakedAsset& rest, const KeyframePoseFn& pose,
-                                      const VerifyOptions& options);
+                                      const VerifyOptions& options,
+                                      const SurfaceAlbedo* albedo = nullptr);
 
 }  // namespace st
