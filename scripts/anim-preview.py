@@ -8,7 +8,8 @@ joints, the head nods 30 degrees about +X around the neck over 1 s, LINEAR keys 
 1 s; Spot faces -Z; head weight = smoothstep of -z over the neck, z from -0.15 to -0.35) as OUT/../spot_nod.glb in a temporary
 folder, bakes it with three "Nod" keyframes seen from the side, and renders
 `render --frames 25 -o OUT/spot_nod.gif` (anaglyph, 320x320). Deterministic: same
-stereotoon, same GIF bytes.
+stereotoon, same GIF bytes. `--asset GLB` writes only the skinned Spot (the web viewer's
+animation test bakes it itself).
 """
 import argparse
 import json
@@ -127,7 +128,12 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--stereotoon", default=str(ROOT / "build" / "tools" / "stereotoon"))
     ap.add_argument("--out", default=str(ROOT / "docs" / "images"))
+    ap.add_argument("--asset", metavar="GLB",
+                    help="only write the skinned Spot (unbaked) to GLB (tests/web/anim_browser_test.mjs)")
     a = ap.parse_args(argv)
+    if a.asset:
+        pathlib.Path(a.asset).write_bytes(skinned_spot_glb(ROOT / "assets" / "spot.obj"))
+        return 0
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:

@@ -32,6 +32,7 @@
 #include <thread>
 
 #include "bake/read_baked.h"
+#include "gltf/pose_baked_file.h"
 #include "cli.h"
 #include "core/atomic_file.h"
 
@@ -322,8 +323,9 @@ int RunView(const ViewSettings& s, const Io& io) {
   if (!web.ok()) return io.Fail(web.status());
   Result<std::string> bytes = ReadFileBytes(s.input);
   if (!bytes.ok()) return io.Fail(bytes.status());
-  // A file our reader rejects is still served: the page then shows the error itself.
-  if (Result<BakedAsset> a = ReadBaked(*bytes, s.input); !a.ok())
+  // A file our reader rejects is still served: the page then shows the error itself. Read
+  // as `render` reads it (a baked .glb, or an enriched glTF with its animations).
+  if (Result<AnimatedBake> a = ReadAnimatedBake(s.input); !a.ok())
     io.Warn(a.status().message() + " (serving it anyway: the viewer will show its error)");
 
   Server server;

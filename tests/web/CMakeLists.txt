@@ -13,4 +13,10 @@ if(STEREOTOON_NODE)
            COMMAND ${STEREOTOON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.mjs
                    $<TARGET_FILE:stereotoon> ${PROJECT_SOURCE_DIR})
   set_tests_properties(web_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  # web_anim_browser (issue 22): the viewer plays the skinned Spot (AnimationMixer, skinning
+  # in the toon shader); mid-animation frames against `render --time t` (anim_browser_test.mjs).
+  add_test(NAME web_anim_browser
+           COMMAND ${STEREOTOON_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/anim_browser_test.mjs
+                   $<TARGET_FILE:stereotoon> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(web_anim_browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

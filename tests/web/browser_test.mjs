@@ -19,38 +19,22 @@
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
-import { readPng, readPngFile, readPfm } from './images.mjs';
+import { readPngFile, readPfm, compareMono } from './images.mjs';
+import { requireBrowser, startView, launchChromium, pageHelpers, runChecks } from './browser.mjs';
 
 const [BIN, SRC] = process.argv.slice(2).map((p) => p && path.resolve(p));
 const SIZE = 512;
-const CHROMIUM = process.env.STEREOTOON_CHROMIUM || '/usr/bin/chromium';
-const inCi = process.env.CI === 'true';
 const t0 = Date.now();
 const seconds = () => ((Date.now() - t0) / 1000).toFixed(1);
 
-function skipOrFail(message) {
-  if (inCi) {
-    console.error(`web browser test: FAIL ${message} (CI=true: required)`);
-    process.exit(1);
-  }
-  console.log(`web browser test: SKIP ${message}`);
-  process.exit(77);
-}
 if (!BIN || !SRC) {
   console.error('usage: node browser_test.mjs STEREOTOON_BINARY SOURCE_DIR');
   process.exit(1);
 }
-if (!fs.existsSync(CHROMIUM)) skipOrFail(`${CHROMIUM} not found (Debian package chromium: scripts/install-deps.sh)`);
-const webDir = path.join(SRC, 'web');
 const npmDir = path.join(SRC, 'tests/npm');
-for (const p of [path.join(webDir, 'node_modules/playwright-core'), path.join(webDir, 'node_modules/three'),
-                 path.join(npmDir, 'node_modules/@gltf-transform/core')])
-  if (!fs.existsSync(p)) skipOrFail(`${p} missing (scripts/install-npm.sh)`);
-
-const webRequire = createRequire(path.join(webDir, 'package.json'));
-const { chromium } = webRequire('playwright-core');
+const playwright = requireBrowser('web browser test', SRC, [path.join(npmDir, 'node_modules/@gltf-transform/core')]);
 
 const results = [];
 function check(name, ok, detail) {
@@ -60,7 +44,7 @@ function check(name, ok, detail) {
 
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'stereotoon-web-'));
 const run = (...args) => execFileSync(BIN, args, { cwd: work, stdio: ['ignore', 'pipe', 'inherit'] }).toString();
-let server = null, browser = null;
+const state = { server: null, browser: null };
 
 async function main() {
   // ---- the bake and the reference images ------------------------------------------------
@@ -86,52 +70,18 @@ async function main() {
   console.log(`reference renders done at ${seconds()} s`);
 
   // ---- the server -------------------------------------------------------------------------
-  server = spawn(BIN, ['view', glb, '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const url = await new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = /^(http:\/\/127\.0\.0\.1:\d+\/\?src=\S+)$/m.exec(out);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`stereotoon view exited with ${code}`)));
-    setTimeout(() => reject(new Error('stereotoon view printed no URL within 20 s')), 20000);
-  });
+  let url;
+  ({ server: state.server, url } = await startView(BIN, glb));
   check('view prints a loopback URL', url.startsWith('http://127.0.0.1:'), url);
 
   // ---- the browser ------------------------------------------------------------------------
   const launched = Date.now();
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-dev-shm-usage',
-           ...(process.env.STEREOTOON_CHROMIUM_FLAGS || '--enable-unsafe-swiftshader').split(' ').filter(Boolean)],
-  });
+  const browser = (state.browser = await launchChromium(playwright));
   const context = await browser.newContext({ viewport: { width: 1500, height: 800 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
-  const consoleLines = [];
-  page.on('console', (m) => consoleLines.push(`${m.type()}: ${m.text()}`));
-  page.on('pageerror', (e) => consoleLines.push(`pageerror: ${e.message}`));
+  const { consoleLines, open, shot, after } = pageHelpers(page, url);
   const external = [];
   page.on('request', (r) => { if (!r.url().startsWith(new URL(url).origin) && !r.url().startsWith('blob:') && !r.url().startsWith('data:')) external.push(r.url()); });
-
-  const open = async (query) => {
-    await page.goto(`${url}&${query}`);
-    await page.waitForFunction(() => window.stereotoon && (window.stereotoon.ready || window.stereotoon.error), null, { timeout: 120000 });
-    const err = await page.evaluate(() => window.stereotoon.error);
-    if (err) throw new Error(`the page shows an error: ${err}\n${consoleLines.join('\n')}`);
-  };
-  // Two animation frames after the draw, so the compositor shows what was drawn.
-  const settle = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const shot = async () => {
-    await settle();
-    return readPng(await page.locator('#view').screenshot());
-  };
-  const after = async (fn, arg) => {
-    const frames = await page.evaluate(() => window.stereotoon.frames);
-    await page.evaluate(fn, arg);
-    await page.waitForFunction((n) => window.stereotoon.frames > n, frames);
-  };
 
   // 1. Mono toon view on a magenta background (so bright is told from background).
   await open(`mode=mono&size=${SIZE}&lines=off&keyframe=0&bg=ff00ff`);
@@ -318,25 +268,6 @@ function zeroDraco(good) {
   return out;
 }
 
-// Classes: 0 background, 1 bright, 2 dark. Reference: background where depth is 0, dark
-// where red < 172 (dark 89, bright 255). Page: background magenta (255, 0, 255).
-function compareMono(img, ref) {
-  const n = SIZE * SIZE;
-  let union = 0, agree = 0, refDark = 0, pageDark = 0, refObj = 0;
-  for (let i = 0; i < n; i++) {
-    const r = ref.depth.data[i] > 0 ? (ref.image.data[3 * i] < 172 ? 2 : 1) : 0;
-    const o = i * img.channels;
-    const p = img.data[o + 1] > 44 ? (img.data[o] < 172 ? 2 : 1) : 0;
-    if (r === 0 && p === 0) continue;
-    union++;
-    if (r === p) agree++;
-    if (r) refObj++;
-    if (r === 2) refDark++;
-    if (p === 2) pageDark++;
-  }
-  return { agreement: union ? agree / union : 0, union, refDark: refDark / Math.max(refObj, 1), pageDark: pageDark / Math.max(refObj, 1) };
-}
-
 // Dark (< 172) in channel c of the page's anaglyph against dark in the eye's reference, over
 // the pixels the eye's object covers or the page has dark.
 function channelAgreement(img, c, eye) {
@@ -389,17 +320,4 @@ async function decodeWithGltfTransform(file) {
   return out;
 }
 
-try {
-  await main();
-} catch (e) {
-  check('browser test ran to the end', false, e.stack || String(e));
-} finally {
-  if (browser) await browser.close().catch(() => {});
-  if (server) server.kill('SIGTERM');
-  if (process.env.STEREOTOON_KEEP_WEB_TEST) console.log(`outputs kept in ${work}`);
-  else fs.rmSync(work, { recursive: true, force: true });
-}
-const failed = results.filter((r) => !r.ok).length;
-console.log(`web browser test took ${seconds()} s`);
-console.log(`${results.length - failed} passed, ${failed} failed`);
-process.exit(failed ? 1 : 0);
+await runChecks('browser test', work, state, main, results, check);

@@ -55,6 +55,7 @@ for (const c of cases) {
     same(`${t} ${k}`, f[k], c[k], 1e-12);
   for (const k of ['bright_color', 'dark_color', 'light', 'light_initial']) same(`${t} ${k}`, f[k], c[k], 1e-12);
   if (f.nearest_keyframe !== c.nearest_keyframe) errors.push(`${t}: nearest keyframe ${f.nearest_keyframe}, expected ${c.nearest_keyframe}`);
+  if (f.animation !== c.animation) errors.push(`${t}: pose animation ${f.animation}, expected ${c.animation}`);
   // float32 lerp, as the C++: bit-identical.
   same(`${t} shading_offset`, f.shading_offset || [], c.shading_offset, 0, 'a');
   same(`${t} ridge_threshold`, f.ridge_threshold || [], c.ridge_threshold, 0, 'a');

@@ -80,3 +80,33 @@ export function readPfm(path) {
     }
   return { width, height, data: out };
 }
+
+// Toon classes of a pixel: 0 background, 1 bright, 2 dark. A reference render (`render`
+// PNG + `--depth-out` PFM): background where depth is 0, dark where red < 172 (dark 89,
+// bright 255). A page screenshot on a magenta background (255, 0, 255): background where
+// green <= 44.
+export const referenceClass = (ref, i) => (ref.depth.data[i] > 0 ? (ref.image.data[3 * i] < 172 ? 2 : 1) : 0);
+export const pageClass = (img, i) => {
+  const o = i * img.channels;
+  return img.data[o + 1] > 44 ? (img.data[o] < 172 ? 2 : 1) : 0;
+};
+
+// Agreement of the classes over the pixels either image covers (`a`, `b`: functions of the
+// pixel index), with the dark shares relative to the first one's object.
+export function compareClasses(n, a, b) {
+  let union = 0, agree = 0, aDark = 0, bDark = 0, aObj = 0;
+  for (let i = 0; i < n; i++) {
+    const r = a(i), p = b(i);
+    if (r === 0 && p === 0) continue;
+    union++;
+    if (r === p) agree++;
+    if (r) aObj++;
+    if (r === 2) aDark++;
+    if (p === 2) bDark++;
+  }
+  return { agreement: union ? agree / union : 0, union, refDark: aDark / Math.max(aObj, 1), pageDark: bDark / Math.max(aObj, 1) };
+}
+
+// A page screenshot against a reference render of the same size.
+export const compareMono = (img, ref) =>
+  compareClasses(img.width * img.height, (i) => referenceClass(ref, i), (i) => pageClass(img, i));

@@ -311,6 +311,9 @@ TEST(JsPort, FrameStateAndStereoRigMatchTheReference) {
   a.keyframes[3].camera.eye *= 1.7;
   a.keyframes[3].camera.target = Eigen::Vector3d(0.1, -0.2, 0.05);
   a.keyframes[3].ipd *= 2;
+  // Keyframes 1 and 2 on an animation's pose (issue 22): the frame's pose is the nearer one's.
+  a.keyframes[1].animation = 0;
+  a.keyframes[2].animation = 1;
   BakeWriteOptions o;
   o.draco = false;  // node reads the accessors directly; same vertex order as the asset
   Result<std::vector<std::uint8_t>> bytes = EncodeGlb(a, o);
@@ -342,6 +345,7 @@ TEST(JsPort, FrameStateAndStereoRigMatchTheReference) {
     j["light"] = Vec(f.light);
     j["light_initial"] = Vec(f.light_initial);
     j["nearest_keyframe"] = f.nearest_keyframe;
+    j["animation"] = f.animation;
     j["shading_offset"] = f.shading_offset;
     j["ridge_threshold"] = f.ridge_threshold;
     const StereoRig rig = FrameRig(f, bounds);

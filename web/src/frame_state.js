@@ -8,7 +8,7 @@
 // the two agree to rounding), eye–target distance lerp, eye = target − forward·distance; fov, ipd, convergence, threshold,
 // colours, aggressiveness lerp; the light lerped in each keyframe's camera frame and taken
 // back to world with the interpolated camera; per-vertex offsets and ridge thresholds
-// lerped in float32 as the C++ does; lines of the nearer keyframe (w < 0.5: k). Outside
+// lerped in float32 as the C++ does; lines and pose animation of the nearer keyframe (w < 0.5: k). Outside
 // the range: clamped to the first/last keyframe. At a keyframe's time: that keyframe.
 
 const f32 = Math.fround;
@@ -127,6 +127,9 @@ export function frameAtKeyframe(root, k, attribute = () => null) {
     ridge_threshold: keyframeArray(kf, 'ridge_threshold', attribute),
     nearest_keyframe: k,
     weight: 0,
+    // The animation whose pose the frame shows (issue 22): the nearest keyframe's, at `time`
+    // (-1: the rest pose), as FrameState::animation.
+    animation: Number.isInteger(kf.animation) ? kf.animation : -1,
   };
 }
 

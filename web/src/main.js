@@ -4,7 +4,8 @@
 //
 // URL parameters (all optional): src=URL of a .glb; mode=mono|anaglyph|sbs|left|right;
 // keyframe=K or time=T; size=N or WxH (fixed canvas size in CSS pixels, pixel ratio 1 — for
-// tests); lines=on|off; offsets=on|off; light=baked|initial; bg=RRGGBB (background).
+// tests); lines=on|off; offsets=on|off; light=baked|initial; bg=RRGGBB (background);
+// play=on (animated bakes: start playing).
 // State for tests and scripts: window.stereotoon (see docs/viewer.md).
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
@@ -35,6 +36,8 @@ const api = {
   setTime: (t) => update({ time: Number(t), keyframe: null }),
   setKeyframe: (k) => update({ keyframe: Number(k) }),
   setLines: (on) => update({ lines: !!on }),
+  play: (on = true) => setPlaying(!!on),
+  animation: null,    // animated bakes: { clips: [names], playing, bounds: posed min/max of the frame }
   set: (changes) => update(changes), // any of settings: mode, keyframe, time, lines, offsets, light
 
   loadUrl,
@@ -90,9 +93,10 @@ const settings = {
   light: params.get('light') === 'initial' ? 'initial' : 'baked',
   background: parseColor(params.get('bg')) || [1, 1, 1],
   lineWidth: 2,
+  playing: params.get('play') === 'on',
 };
 
-let asset = null; // { root, geometry, mesh, bounds, attr(name), lines: [per keyframe segments Float32Array] }
+let asset = null; // { root, geometry, mesh, bounds, attr(name), lines: [per keyframe segments Float32Array], posed }
 let frame = null;
 
 function parseSize(s) {
@@ -126,14 +130,8 @@ function showError(message) {
   $('hint').hidden = true;
   canvas.classList.add('failed');
   // The previous file is dropped too: the panel must not show data of another file.
-  if (asset) {
-    scene.remove(asset.mesh);
-    if (asset.lineMesh) scene.remove(asset.lineMesh);
-    asset.geometry.dispose();
-    if (asset.lineMesh) asset.lineMesh.geometry.dispose();
-    asset = null;
-    frame = null;
-  }
+  dropAsset();
+  frame = null;
   api.file = null;
   api.attributes = {};
   api.frame = null;
@@ -248,7 +246,7 @@ async function openBuffer(buffer, name) {
   for (let k = 1; k < root.keyframes.length; k++)
     if (!(root.keyframes[k].time > root.keyframes[k - 1].time))
       throw new Error(`keyframe ${k}: times must strictly increase`);
-  const meshIndex = root.mesh ?? 0;
+  const meshIndex = root.mesh ?? (root.primitives && root.primitives[0] ? root.primitives[0].mesh : 0);
   const meshObject = await gltf.parser.getDependency('mesh', meshIndex);
   const triangleMesh = meshObject.isMesh ? meshObject : meshObject.children.find((c) => c.isMesh);
   if (!triangleMesh) throw new Error(`meshes[${meshIndex}] has no triangle primitive`);
@@ -289,20 +287,27 @@ async function openBuffer(buffer, name) {
   const lines = [];
   for (const kf of root.keyframes) lines.push(await keyframeSegments(gltf.parser, json, kf));
 
+  // Animations (issue 22): keyframes that name one are drawn on its pose.
+  const clips = gltf.animations || [];
+  for (const [k, kf] of root.keyframes.entries())
+    if (kf.animation !== undefined && !(Number.isInteger(kf.animation) && kf.animation >= 0 && kf.animation < clips.length))
+      throw new Error(`keyframe ${k}: animation ${kf.animation} does not exist (the file has ${clips.length} animations)`);
+  const animated = root.keyframes.some((kf) => kf.animation !== undefined);
+
   // Replace the previous asset.
-  if (asset) {
-    scene.remove(asset.mesh);
-    if (asset.lineMesh) scene.remove(asset.lineMesh);
-    asset.geometry.dispose();
-    if (asset.lineMesh) asset.lineMesh.geometry.dispose();
-  }
+  dropAsset();
   geometry.setAttribute('a_offset', new THREE.BufferAttribute(new Float32Array(n), 1).setUsage(THREE.DynamicDrawUsage));
   // The model colour (issue 21): the primitive's material, texture and COLOR_0.
   const albedo = applyAlbedo(toonMaterial, triangleMesh, (json.materials || [])[prim.material]);
+  // The rest pose: the file's positions as they are (no node transform, no skin), as the
+  // reference renderer reads them.
   const mesh = new THREE.Mesh(geometry, toonMaterial);
   mesh.frustumCulled = false;
   scene.add(mesh);
-  asset = { root, geometry, mesh, bounds, attr, lines, lineMesh: null, lineKeyframe: -1, name };
+  const posed = animated ? makePosedScene(gltf, meshIndex, root, toonMaterial) : null;
+  if (posed) scene.add(posed.root);
+  asset = { root, geometry, mesh, bounds, attr, lines, lineMesh: null, lineKeyframe: -1, name, posed };
+  api.animation = posed ? { clips: clips.map((c) => c.name), playing: settings.playing, bounds: null } : null;
   api.attributes = attributes;
   api.file = {
     name, vertices: n, triangles: geometry.index.count / 3, keyframes: root.keyframes.length,
@@ -335,6 +340,137 @@ async function keyframeSegments(parser, json, kf) {
         for (const e of [k, k + 1]) out.push(p[3 * e], p[3 * e + 1], p[3 * e + 2]);
   }
   return new Float32Array(out);
+}
+
+function dropAsset() {
+  if (!asset) return;
+  scene.remove(asset.mesh);
+  if (asset.posed) {
+    scene.remove(asset.posed.root);
+    asset.posed.mixer.stopAllAction();
+  }
+  if (asset.lineMesh) scene.remove(asset.lineMesh);
+  asset.geometry.dispose();
+  if (asset.lineMesh) asset.lineMesh.geometry.dispose();
+  asset = null;
+  api.animation = null;
+}
+
+// ---- animation (issue 22, docs/animation.md "Web viewer") ---------------------------------
+// The glTF scene with its skeleton, drawn only for frames on an animation's pose: the
+// analysed primitive's object (a SkinnedMesh when skinned) gets the toon material, every
+// other mesh is hidden (the reference draws the analysed object alone). One LoopOnce action
+// per clip, driven by time (never by the mixer's own clock).
+function makePosedScene(gltf, meshIndex, root, material) {
+  const wantNode = root.primitives && root.primitives[0] ? root.primitives[0].node : undefined;
+  let object = null;
+  gltf.scene.traverse((o) => {
+    const a = gltf.parser.associations.get(o);
+    if (!o.isMesh || !a || a.meshes !== meshIndex || (a.primitives ?? 0) !== 0) return;
+    if (!object || a.nodes === wantNode) object = o;
+  });
+  if (!object) throw new Error(`meshes[${meshIndex}] is not in the scene: its animation cannot be played`);
+  gltf.scene.traverse((o) => { if (o.isMesh && o !== object) o.visible = false; });
+  object.material = material;
+  object.frustumCulled = false;
+  // The authored state of every node (and morph weights), restored when the clip changes so a
+  // property one clip animates and another does not is at rest, as lib/anim poses it.
+  const authored = [];
+  gltf.scene.traverse((o) => authored.push([o, o.position.clone(), o.quaternion.clone(), o.scale.clone(),
+                                            o.morphTargetInfluences ? o.morphTargetInfluences.slice() : null]));
+  const mixer = new THREE.AnimationMixer(gltf.scene);
+  return { root: gltf.scene, object, mixer, clips: gltf.animations, authored, current: -1 };
+}
+
+// Poses the scene for frame f: animation f.animation at f.time clamped into the clip (each
+// track holds its first/last key outside its own keys, as lib/anim's samplers), or the rest
+// mesh for -1. Returns the bounds near/far are taken from (the posed mesh's, as the reference
+// renderer's AssetBounds of the pose).
+function applyPose(f) {
+  const p = asset.posed;
+  if (!p || f.animation < 0) {
+    asset.mesh.visible = true;
+    if (p) p.root.visible = false;
+    return asset.bounds;
+  }
+  asset.mesh.visible = false;
+  p.root.visible = true;
+  const clip = p.clips[f.animation];
+  if (p.current !== f.animation) {
+    // The mixer skips writing values equal to those it wrote last: forget its bindings
+    // before touching the nodes.
+    p.mixer.stopAllAction();
+    p.mixer.uncacheRoot(p.root);
+    for (const [o, pos, q, sc, w] of p.authored) {
+      o.position.copy(pos);
+      o.quaternion.copy(q);
+      o.scale.copy(sc);
+      if (w) o.morphTargetInfluences.splice(0, w.length, ...w);
+    }
+    const action = p.mixer.clipAction(clip);
+    action.setLoop(THREE.LoopOnce, 1);
+    action.clampWhenFinished = true;
+    action.play();
+    p.current = f.animation;
+  }
+  const action = p.mixer.clipAction(clip);
+  action.time = Math.min(Math.max(f.time, 0), clip.duration);
+  p.mixer.update(0);
+  p.root.updateMatrixWorld(true);
+  if (p.object.isSkinnedMesh) p.object.skeleton.update();
+  return posedBounds(p.object);
+}
+
+// Bounds of the posed object in world space, the vertex shader's pose (materials.js) on the CPU.
+const _v = new THREE.Vector3(), _s = new THREE.Vector3(), _p = new THREE.Vector3();
+function posedBounds(object) {
+  const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
+  const g = object.geometry;
+  const n = g.attributes.position.count;
+  const bones = object.isSkinnedMesh ? object.skeleton.bones.map((b, j) => new THREE.Matrix4().multiplyMatrices(b.matrixWorld, object.skeleton.boneInverses[j])) : null;
+  const si = bones && g.attributes.skinIndex, sw = bones && g.attributes.skinWeight;
+  for (let i = 0; i < n; i++) {
+    THREE.Mesh.prototype.getVertexPosition.call(object, i, _v); // with the morph deltas
+    if (bones) {
+      _s.set(0, 0, 0);
+      for (let c = 0; c < 4; c++) {
+        const w = sw.getComponent(i, c);
+        if (w !== 0) _s.addScaledVector(_p.copy(_v).applyMatrix4(bones[si.getComponent(i, c)]), w);
+      }
+      _v.copy(_s);
+    } else {
+      _v.applyMatrix4(object.matrixWorld);
+    }
+    for (let c = 0; c < 3; c++) {
+      const x = _v.getComponent(c);
+      if (x < min[c]) min[c] = x;
+      if (x > max[c]) max[c] = x;
+    }
+  }
+  return { min, max };
+}
+
+// Playback: the time slider follows the animation clock (real time over the keyframe range,
+// looping).
+let lastTick = null;
+function setPlaying(on) {
+  settings.playing = on;
+  if (api.animation) api.animation.playing = on;
+  $('play').textContent = on ? 'pause' : 'play';
+  lastTick = null;
+  if (on) requestAnimationFrame(tick);
+}
+function tick(now) {
+  if (!settings.playing || !asset) return;
+  const ks = asset.root.keyframes;
+  const t0 = ks[0].time, t1 = ks[ks.length - 1].time;
+  if (lastTick !== null && t1 > t0) {
+    let t = (settings.keyframe !== null ? ks[settings.keyframe].time : settings.time) + (now - lastTick) / 1000;
+    if (t > t1) t = t0 + ((t - t0) % (t1 - t0));
+    update({ time: t, keyframe: null });
+  }
+  lastTick = now;
+  requestAnimationFrame(tick);
 }
 
 function sample(gltfName, indices) {
@@ -373,6 +509,8 @@ function update(changes) {
   u.u_bright.value.fromArray(frame.bright_color);
   u.u_dark.value.fromArray(frame.dark_color);
   setLineKeyframe(frame.nearest_keyframe);
+  asset.frameBounds = applyPose(frame);
+  if (api.animation) api.animation.bounds = asset.frameBounds;
   if (!orbited) resetOrbit();
   api.frame = { ...frame, shading_offset: !!frame.shading_offset, ridge_threshold: !!frame.ridge_threshold };
   api.settings = { ...settings };
@@ -441,7 +579,7 @@ function setEye(view, viewportW, viewportH) {
 // One eye into a render target (whole target) or into a rectangle of the canvas; x, y, w, h
 // in device pixels.
 function drawEye(which, target, x, y, w, h) {
-  const rig = frameRig(centerCamera(), frame.ipd, frame.convergence, asset.bounds);
+  const rig = frameRig(centerCamera(), frame.ipd, frame.convergence, asset.frameBounds || asset.bounds);
   setEye(eyeView(rig, which, w / h), w, h);
   if (asset.lineMesh) asset.lineMesh.visible = settings.lines;
   renderer.setRenderTarget(target);
@@ -518,6 +656,8 @@ function buildControls() {
   slider.max = String(ks[ks.length - 1].time);
   slider.step = String(ks.length > 1 ? (ks[ks.length - 1].time - ks[0].time) / 1000 : 1);
   slider.disabled = ks.length < 2;
+  $('play').disabled = ks.length < 2;
+  setPlaying(settings.playing && ks.length > 1);
 }
 
 function syncControls() {
@@ -564,6 +704,7 @@ function fillFramePanel() {
     ['up', cam.up], ['fov_y_deg', cam.fov_y_deg], ['ipd', f.ipd], ['convergence', f.convergence],
     ['toon_threshold', f.toon_threshold], ['aggressiveness', f.aggressiveness], ['light', f.light],
     ['light_initial', f.light_initial], ['offsets', f.shading_offset ? 'yes' : 'none'], ['camera', orbited ? 'orbited' : 'frame'],
+    ['pose', f.animation >= 0 ? `animation ${f.animation} '${asset.posed.clips[f.animation].name}' at ${f.time.toFixed(3)} s` : 'rest'],
   ]);
   // The nearest keyframe's record: what the bake measured (metrics) and its lines.
   const kf = asset.root.keyframes[f.nearest_keyframe];
@@ -588,6 +729,7 @@ $('lines').addEventListener('change', (e) => update({ lines: e.target.checked })
 $('offsets').addEventListener('change', (e) => update({ offsets: e.target.checked }));
 $('light').addEventListener('change', (e) => update({ light: e.target.value }));
 $('reset').addEventListener('click', () => { orbited = false; update({}); });
+$('play').addEventListener('click', () => setPlaying(!settings.playing));
 $('file').addEventListener('change', async (e) => {
   const f = e.target.files && e.target.files[0];
   if (f) await loadBuffer(await f.arrayBuffer(), f.name);

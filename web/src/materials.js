@@ -18,24 +18,58 @@
 //   4-vertex quad whose corners the vertex shader places the same way.
 import * as THREE from 'three';
 
+// --- skin normal rule (the GLSL port of lib/anim/pose_vertices.cpp's normal transform:
+// det(A)·A^{-T} by the cofactor matrix, the sign of det kept so a mirroring blend keeps the
+// outward side; shaders/toon.vert holds the same function, tests/web checks the text) ---
+export const SKIN_NORMAL_RULE = /* glsl */ `
+vec3 skinNormal(mat3 a, vec3 n) {
+  vec3 c0 = cross(a[1], a[2]);
+  vec3 c1 = cross(a[2], a[0]);
+  vec3 c2 = cross(a[0], a[1]);
+  float s = dot(a[0], c0) < 0.0 ? -1.0 : 1.0;
+  return s * (mat3(c0, c1, c2) * n);
+}`;
+// --- end skin normal rule ---
+
+// Posing (issue 22, docs/animation.md "Web viewer"), as lib/anim/pose_vertices.h: morph
+// deltas first (three's morph chunks: p + Σ w_k Δ_k), then linear-blend skinning in world
+// space, p = Σ_j w_j · (joint global · inverse bind) · p — three's bone matrices, without its
+// bindMatrix (the glTF spec ignores the skinned mesh node's transform, as the C++ does); an
+// unskinned mesh is placed by its node (modelMatrix; identity for the rest pose).
 const TOON_VERTEX = /* glsl */ `
+#include <morphtarget_pars_vertex>
+#include <skinning_pars_vertex>
+${SKIN_NORMAL_RULE}
 attribute float a_offset;  // shading offset at full strength (frame's, interpolated)
 attribute vec2 a_uv;       // the base colour texture's TEXCOORD_n (albedo)
 attribute vec3 a_colour;   // COLOR_0 (albedo)
 uniform mat3 u_uv_transform;        // KHR_texture_transform (identity without)
 uniform bool u_has_vertex_colour;
-varying vec3 v_position;   // world space (the mesh node has no transform)
+varying vec3 v_position;   // world space
 varying vec3 v_normal;
 varying float v_offset;
 varying vec2 v_uv;
 varying vec3 v_colour;
 void main() {
-  v_position = position;
-  v_normal = normal;
+  vec3 objectNormal = vec3(normal);
+  #include <morphnormal_vertex>
+  vec3 transformed = vec3(position);
+  #include <morphtarget_vertex>
+#ifdef USE_SKINNING
+  #include <skinbase_vertex>
+  mat4 skin = skinWeight.x * boneMatX + skinWeight.y * boneMatY + skinWeight.z * boneMatZ +
+              skinWeight.w * boneMatW;
+  vec3 world = (skin * vec4(transformed, 1.0)).xyz;
+  v_normal = skinNormal(mat3(skin), objectNormal);
+#else
+  vec3 world = (modelMatrix * vec4(transformed, 1.0)).xyz;
+  v_normal = skinNormal(mat3(modelMatrix), objectNormal);
+#endif
+  v_position = world;
   v_offset = a_offset;
   v_uv = (u_uv_transform * vec3(a_uv, 1.0)).xy;
   v_colour = u_has_vertex_colour ? a_colour : vec3(1.0);
-  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+  gl_Position = projectionMatrix * viewMatrix * vec4(world, 1.0);
 }`;
 
 // --- toon rule (the GLSL port of lib/toon/toon_rule.h; shaders/toon.frag holds the same

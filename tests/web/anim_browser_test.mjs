@@ -1,0 +1,105 @@
+// The web viewer plays an animated bake (issue 22, docs/animation.md "Web viewer"):
+//   node tests/web/anim_browser_test.mjs STEREOTOON_BINARY SOURCE_DIR
+// Writes the skinned Spot (scripts/anim-preview.py --asset: two joints, the head nods 30°
+// over 1 s), bakes it at 256² with three "Nod" keyframes (0, 0.5, 1 s), renders reference
+// center-eye images with the OSMesa renderer (`render --time t --ipd 1e-9`), serves the bake
+// with `stereotoon view` and drives Debian's Chromium through playwright-core:
+//  1. mid-animation frames (t = 0.25 and 0.8, between keyframes: pose by three's
+//     AnimationMixer + skinning in the toon shader, offsets and threshold blended by time)
+//     and a keyframe (t = 0.5): bright/dark/background agree with `render --time t` on
+//     >= 98% of the pixels either image covers, and better than with the reference of
+//     another pose (the check can tell poses apart);
+//  2. playback: play() advances the time slider with the clock, the frame's pose follows it.
+// Exit 0 passed, 1 a check failed, 77 skipped (Chromium or web/node_modules missing outside
+// CI; with CI=true they are required).
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { readPngFile, readPfm, compareMono, compareClasses, referenceClass } from './images.mjs';
+import { requireBrowser, startView, launchChromium, pageHelpers, runChecks } from './browser.mjs';
+
+const [BIN, SRC] = process.argv.slice(2).map((p) => p && path.resolve(p));
+const SIZE = 256;
+if (!BIN || !SRC) {
+  console.error('usage: node anim_browser_test.mjs STEREOTOON_BINARY SOURCE_DIR');
+  process.exit(1);
+}
+const playwright = requireBrowser('web animation test', SRC);
+const t0 = Date.now();
+const seconds = () => ((Date.now() - t0) / 1000).toFixed(1);
+const results = [];
+function check(name, ok, detail) {
+  results.push({ name, ok });
+  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ': ' + detail : ''}`);
+}
+const pct = (x) => `${(100 * x).toFixed(2)}%`;
+
+const work = fs.mkdtempSync(path.join(os.tmpdir(), 'stereotoon-web-anim-'));
+const run = (...args) => execFileSync(BIN, args, { cwd: work, stdio: ['ignore', 'pipe', 'inherit'] }).toString();
+const state = { server: null, browser: null };
+
+async function main() {
+  const asset = path.join(work, 'spot_nod.glb');
+  execFileSync('python3', [path.join(SRC, 'scripts/anim-preview.py'), '--asset', asset], { stdio: 'inherit' });
+  fs.writeFileSync(path.join(work, 'nod.json'), JSON.stringify({
+    camera: { eye: [3.0, 0.4, 0.6], target: [0, 0.2, 0.1] },
+    keyframes: [0, 0.5, 1].map((time) => ({ time, animation: 'Nod' })),
+  }));
+  const glb = path.join(work, 'spot_nod.baked.glb');
+  run('bake', asset, '--views', path.join(work, 'nod.json'), '-o', glb, '--size', `${SIZE}x${SIZE}`, '-q');
+  console.log(`baked in ${seconds()} s`);
+  const times = [0, 0.25, 0.5, 0.8];
+  const refs = {};
+  for (const t of times) {
+    const name = `ref_${t}`;
+    run('render', glb, '-o', path.join(work, `${name}.png`), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
+        '--ipd', '1e-9', '--lines', 'off', '--time', String(t), '--depth-out', path.join(work, `${name}.pfm`));
+    refs[t] = { image: readPngFile(path.join(work, `${name}.png`)), depth: readPfm(path.join(work, `${name}.pfm`)) };
+  }
+  console.log(`reference renders done at ${seconds()} s`);
+
+  let url;
+  ({ server: state.server, url } = await startView(BIN, glb));
+  const browser = (state.browser = await launchChromium(playwright));
+  const context = await browser.newContext({ viewport: { width: 1000, height: 700 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  const { consoleLines, open, shot, after } = pageHelpers(page, url);
+  await open(`mode=mono&size=${SIZE}&lines=off&time=0.25&bg=ff00ff`);
+  const info = await page.evaluate(() => ({ animation: window.stereotoon.animation, frame: window.stereotoon.frame }));
+  check('the page sees the animation', info.animation && info.animation.clips.length === 1 && info.animation.clips[0] === 'Nod' &&
+        info.frame.animation === 0, JSON.stringify(info.animation));
+
+  // 1. Frames against the reference renderer (0.8: nearest keyframe 2, the second interval).
+  const other = { 0.25: 0, 0.5: 0.25, 0.8: 0.5 };
+  for (const t of [0.25, 0.5, 0.8]) {
+    await after((time) => window.stereotoon.setTime(time), t);
+    const img = await shot();
+    fs.writeFileSync(path.join(work, `page_${t}.png`), await page.locator('#view').screenshot());
+    const m = compareMono(img, refs[t]);
+    const wrong = compareMono(img, refs[other[t]]);
+    const refs2 = compareClasses(SIZE * SIZE, (i) => referenceClass(refs[t], i), (i) => referenceClass(refs[other[t]], i));
+    check(`t = ${t}: toon masks agree with render --time ${t}`, m.agreement >= 0.98 && m.agreement > wrong.agreement,
+          `${pct(m.agreement)} of ${m.union} pixels (reference dark ${pct(m.refDark)}, page dark ${pct(m.pageDark)}); ` +
+          `against render --time ${other[t]}: ${pct(wrong.agreement)} (the two references agree on ${pct(refs2.agreement)})`);
+  }
+
+  // 2. Playback: the clock moves the time slider and the pose.
+  await page.evaluate(() => window.stereotoon.setTime(0.1));
+  const before = await page.evaluate(() => window.stereotoon.frames);
+  await page.evaluate(() => window.stereotoon.play(true));
+  await page.waitForFunction((n) => window.stereotoon.frames > n + 3, before, { timeout: 60000 });
+  await page.evaluate(() => window.stereotoon.play(false));
+  const played = await page.evaluate(() => ({
+    time: window.stereotoon.settings.time, slider: Number(document.getElementById('time').value),
+    frameTime: window.stereotoon.frame.time, animation: window.stereotoon.frame.animation,
+    playing: window.stereotoon.animation.playing,
+  }));
+  check('play() advances the time slider with the clock', played.time > 0.1 && Math.abs(played.slider - played.time) < 1e-3 &&
+        played.frameTime === played.time && played.animation === 0 && !played.playing, JSON.stringify(played));
+
+  const errors = consoleLines.filter((l) => l.startsWith('error:') || l.startsWith('pageerror:'));
+  check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
+}
+
+await runChecks('web animation test', work, state, main, results, check);
