@@ -45,11 +45,10 @@ void BM_Offsets(benchmark::State& state) {
   st::SetThreadCount(static_cast<int>(state.range(1)));
   const st::KeyframeAnalysis& ka = a->keyframes[0];
   st::AnalysisOptions defaults;
-  const st::OffsetOptions oo = st::WithToonParams(defaults.offset, defaults.toon);
+  const st::OffsetOptions& oo = defaults.offset;
   st::OffsetResult r;
   for (auto _ : state) {
-    r = st::ComputeOffsets(a->mesh, a->curvature.normal, ka.gbuffer, ka.segments, ka.center,
-                           ka.final_light().light, oo);
+    r = st::ComputeOffsets(a->mesh, *ka.toon, ka.center, ka.final_light().light, oo);
     benchmark::DoNotOptimize(r.offset.data());
   }
   state.SetLabel(std::string(kCases[state.range(0)].mesh) + " x" +

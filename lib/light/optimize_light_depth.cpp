@@ -56,8 +56,7 @@ struct Setup {
     if (P.offsets) held = ratio_offsets.offset;
   }
   OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
-    return ComputeOffsets(*P.mesh, P.normals, *P.gbuffer, *P.segments, P.center, light,
-                          WithToonParams(P.offset, full.toon()));
+    return ComputeOffsets(*P.mesh, full, P.center, light, P.offset);
   }
   double Prior(const Eigen::Vector3d& light) const {
     return o.prior_weight * (Direction(light - c) - d0).squaredNorm();

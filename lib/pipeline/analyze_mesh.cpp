@@ -156,8 +156,7 @@ void OffsetsStep(const AnalysisOptions& o, const ProgressFn& progress, MeshAnaly
       ka.offsets = ka.refinement->best().offset_result;  // computed by the refinement
       continue;
     }
-    ka.offsets = ComputeOffsets(a.mesh, a.curvature.normal, ka.gbuffer, ka.segments, ka.center,
-                                ka.final_light().light, WithToonParams(o.offset, o.toon));
+    ka.offsets = ComputeOffsets(a.mesh, *ka.toon, ka.center, ka.final_light().light, o.offset);
   }
   a.timings.offsets = Seconds(t0);
 }

@@ -4,7 +4,6 @@
 
 #include "shading/build_vertex_graph.h"
 #include "shading/solve_screened_poisson.h"
-#include "toon/toon_rule.h"
 
 #include <algorithm>
 #include <cassert>
@@ -13,94 +12,28 @@
 namespace st {
 namespace {
 
-// Per covered pixel: its triangle, barycentric weights and L·N at the light. Computed once;
-// every measurement after that is a gather over three vertex offsets.
-struct PixelSample {
-  std::int32_t tri;
-  float b0, b1, b2;
-  float dot;
-  std::int32_t segment;
-};
-
-std::vector<PixelSample> SamplePixels(const Mesh& mesh, const GBuffer& g,
-                                      const Segmentation& seg, const Eigen::Vector3d& light) {
-  const std::int64_t n = static_cast<std::int64_t>(g.pixel_count());
-  std::vector<PixelSample> out(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    PixelSample s{-1, 0, 0, 0, 0, -1};
-    const std::int32_t t = g.triangle[i];
-    if (t >= 0 && static_cast<std::size_t>(t) < mesh.triangles.size()) {
-      const Tri& tr = mesh.triangles[t];
-      const Eigen::Vector3d p = g.position[i].cast<double>();
-      const Eigen::Vector3d a = mesh.positions[tr[0]], b = mesh.positions[tr[1]],
-                            c = mesh.positions[tr[2]];
-      // The one barycentric rule (lib/toon/toon_rule.h, header-only).
-      const Eigen::Vector3d w = BarycentricInTriangle(p, a, b, c);
-      const Eigen::Vector3d l = (light - p).normalized();
-      s.tri = t;
-      s.b0 = static_cast<float>(w[0]);
-      s.b1 = static_cast<float>(w[1]);
-      s.b2 = static_cast<float>(w[2]);
-      s.dot = static_cast<float>(l.dot(g.normal[i].cast<double>()));
-      s.segment = seg.label[i];
-    }
-    out[static_cast<std::size_t>(i)] = s;
-  }
-  return out;
-}
-
-float PixelOffset(const Mesh& mesh, const PixelSample& s, std::span<const double> off) {
-  const Tri& tr = mesh.triangles[s.tri];
-  return static_cast<float>(s.b0 * off[tr[0]] + s.b1 * off[tr[1]] + s.b2 * off[tr[2]]);
-}
-
-// Pixels of each segment, in row-major order.
-std::vector<std::vector<std::uint32_t>> SegmentPixels(const std::vector<PixelSample>& px,
-                                                      std::size_t ns) {
-  std::vector<std::vector<std::uint32_t>> out(ns);
-  for (std::size_t i = 0; i < px.size(); ++i)
-    if (px[i].segment >= 0) out[px[i].segment].push_back(static_cast<std::uint32_t>(i));
-  return out;
-}
+// The pixel pass is the keyframe's toon evaluator (lib/toon/toon_evaluator.h): its samples
+// are the covered pixels, segment after segment (row-major inside), each with its triangle's
+// vertices and barycentric weights; L·N at the light is computed once (ToonEvaluator::Dots,
+// the one toon rule's first term) and every measurement after that gathers three vertex
+// offsets (ToonEvaluator::Offset).
 
 // Bright fraction per segment: the toon rule L·N + a·O > t (Eq. 4.3) on every pixel, with O
-// interpolated over the pixel's triangle. One segment per iteration: exact counts for any
-// thread count.
-std::vector<double> Ratios(const Mesh& mesh, const std::vector<PixelSample>& px,
-                           const std::vector<std::vector<std::uint32_t>>& seg_pixels, double t,
+// interpolated over the pixel's triangle (exact integer counts for any thread count).
+std::vector<double> Ratios(const ToonEvaluator& ev, std::span<const float> dot,
                            std::span<const double> x, double a) {
-  const std::int64_t ns = static_cast<std::int64_t>(seg_pixels.size());
-  std::vector<double> r(seg_pixels.size(), 0.0);
-  const bool use = !x.empty() && a != 0;
-  const float af = static_cast<float>(a);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (std::int64_t s = 0; s < ns; ++s) {
-    std::int64_t bright = 0;
-    for (auto i : seg_pixels[s]) {
-      float v = px[i].dot;
-      if (use) v += af * PixelOffset(mesh, px[i], x);
-      if (v > t) ++bright;
-    }
-    if (!seg_pixels[s].empty()) r[s] = double(bright) / double(seg_pixels[s].size());
-  }
-  return r;
-}
-
-double InRange(const std::vector<double>& r, double lo, double hi) {
-  if (r.empty()) return 1.0;
-  std::size_t n = 0;
-  for (double x : r)
-    if (x >= lo && x <= hi) ++n;
-  return static_cast<double>(n) / static_cast<double>(r.size());
+  if (x.empty() || a == 0) return ev.RatiosFrom(dot, {}).ratio;
+  std::vector<float> term;
+  ev.OffsetTerms(x, a, &term);
+  return ev.RatiosFrom(dot, term).ratio;
 }
 
 // Desired bright fraction for a segment whose current fraction is r.
-double Desired(double r, const OffsetOptions& o) {
-  const double w = o.ratio_hi - o.ratio_lo;
-  if (o.target == OffsetTarget::kMid) return 0.5 * (o.ratio_lo + o.ratio_hi);
-  if (r < o.ratio_lo) return o.ratio_lo + o.inset * w;
-  return o.ratio_hi - o.inset * w;
+double Desired(double r, const OffsetOptions& o, const ToonParams& t) {
+  const double w = t.ratio_hi - t.ratio_lo;
+  if (o.target == OffsetTarget::kMid) return 0.5 * (t.ratio_lo + t.ratio_hi);
+  if (r < t.ratio_lo) return t.ratio_lo + o.inset * w;
+  return t.ratio_hi - o.inset * w;
 }
 
 // The offset c such that a fraction `want` of `values` (+c) lies above t: c = t − q with q
@@ -126,20 +59,26 @@ double QuantileOffset(std::vector<float>& values, double want, double t) {
   return t - 0.5 * (static_cast<double>(lo) + static_cast<double>(hi));
 }
 
-bool InRangeOne(double r, const OffsetOptions& o) { return r >= o.ratio_lo && r <= o.ratio_hi; }
-
 // Step 2: the segment of each vertex's pixel through the center eye, when the vertex is
 // visible there; −1 otherwise.
-std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const GBuffer& g,
-                                         const Segmentation& seg, const EyeView& eye,
-                                         double visibility_tolerance) {
+std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const ToonEvaluator& ev,
+                                         const EyeView& eye, double visibility_tolerance) {
   const std::size_t nv = mesh.positions.size();
+  const int w = ev.width(), h = ev.height();
   std::vector<std::int32_t> out(nv, -1);
+  // Pixel → its sample, for the pixels of a segment (−1 elsewhere).
+  std::vector<std::int32_t> sample_of(ev.object().size(), -1);
+  for (std::int64_t k = 0; k < ev.segment_samples(); ++k)
+    sample_of[ev.pixel(k)] = static_cast<std::int32_t>(k);
+  std::vector<std::int32_t> label(ev.object().size(), -1);
+  for (int s = 0; s < ev.segment_count(); ++s)
+    for (std::int64_t k = ev.segment_begin(s); k < ev.segment_end(s); ++k) label[ev.pixel(k)] = s;
   double dmin = INFINITY, dmax = -INFINITY;
-  for (std::size_t i = 0; i < g.pixel_count(); ++i)
-    if (g.covered(i)) {
-      dmin = std::min(dmin, static_cast<double>(g.depth[i]));
-      dmax = std::max(dmax, static_cast<double>(g.depth[i]));
+  const std::span<const float> depth = ev.depth();
+  for (std::size_t i = 0; i < depth.size(); ++i)
+    if (ev.object()[i]) {
+      dmin = std::min(dmin, static_cast<double>(depth[i]));
+      dmax = std::max(dmax, static_cast<double>(depth[i]));
     }
   const double tol = visibility_tolerance * std::max(dmax - dmin, 1e-12);
   const Eigen::Matrix4d vp = eye.projection * eye.view;
@@ -149,16 +88,18 @@ std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const GBuffer& g,
     const Eigen::Vector3d& p = mesh.positions[v];
     const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
     if (!(c.w() > 0)) continue;
-    const double fx = (c.x() / c.w() + 1) * 0.5 * g.width, fy = (1 - c.y() / c.w()) * 0.5 * g.height;
-    if (!(fx >= 0 && fx < g.width && fy >= 0 && fy < g.height)) continue;
-    const std::size_t i = static_cast<std::size_t>(static_cast<int>(fy)) * g.width +
+    const double fx = (c.x() / c.w() + 1) * 0.5 * w, fy = (1 - c.y() / c.w()) * 0.5 * h;
+    if (!(fx >= 0 && fx < w && fy >= 0 && fy < h)) continue;
+    const std::size_t i = static_cast<std::size_t>(static_cast<int>(fy)) * w +
                           static_cast<std::size_t>(static_cast<int>(fx));
-    if (!g.covered(i) || seg.label[i] < 0) continue;
-    const Tri& tr = mesh.triangles[g.triangle[i]];
-    const bool touches = tr[0] == v || tr[1] == v || tr[2] == v;
-    const double depth = (p - eye.position).dot(eye.forward);
-    if (!touches && std::abs(depth - g.depth[i]) > tol) continue;
-    out[v] = seg.label[i];
+    const std::int32_t k = sample_of[i];
+    if (k < 0) continue;
+    const auto tri = ev.vertices(k);
+    const std::uint32_t u = static_cast<std::uint32_t>(v);
+    const bool touches = tri[0] == u || tri[1] == u || tri[2] == u;
+    const double d = (p - eye.position).dot(eye.forward);
+    if (!touches && std::abs(d - depth[i]) > tol) continue;
+    out[v] = label[i];
   }
   return out;
 }
@@ -202,13 +143,13 @@ std::vector<std::uint8_t> FarFrom(const VertexGraph& g, const std::vector<std::i
 
 // Everything the refinement works on: the pixels, the vertex graph and the linear system.
 struct Problem {
-  Problem(const Mesh& m, const Segmentation& s, const OffsetOptions& opt)
-      : mesh(m), seg(s), o(opt) {}
+  Problem(const Mesh& m, const ToonEvaluator& e, const OffsetOptions& opt)
+      : mesh(m), ev(e), toon(e.toon()), o(opt) {}
   const Mesh& mesh;
-  const Segmentation& seg;
+  const ToonEvaluator& ev;
+  const ToonParams& toon;  // t, the ratio range and a: the evaluator's, nowhere else
   const OffsetOptions& o;
-  std::vector<PixelSample> px;
-  std::vector<std::vector<std::uint32_t>> seg_pixels;
+  std::vector<float> dot;  // per sample L·N at the light (ToonEvaluator::Dots)
   VertexGraph graph;
   std::vector<std::int32_t> vseg;    // per vertex segment, −1 none
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
@@ -327,13 +268,15 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
 
 // Mean of a·O over each segment's pixels.
 std::vector<double> MeanPixelOffsets(const Problem& P) {
-  std::vector<double> m(P.seg_pixels.size(), 0.0);
+  std::vector<double> m(static_cast<std::size_t>(P.ev.segment_count()), 0.0);
   const std::int64_t ns = static_cast<std::int64_t>(m.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
-    for (auto i : P.seg_pixels[s]) sum += PixelOffset(P.mesh, P.px[i], P.x);
-    m[s] = P.seg_pixels[s].empty() ? 0 : P.o.aggressiveness * sum / double(P.seg_pixels[s].size());
+    for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k)
+      sum += P.ev.Offset(k, P.x);
+    const std::int64_t n = P.ev.pixels(s);
+    m[s] = n == 0 ? 0 : P.toon.aggressiveness * sum / double(n);
   }
   return m;
 }
@@ -341,19 +284,19 @@ std::vector<double> MeanPixelOffsets(const Problem& P) {
 // A segment's a-priori gain: the share of its pixels' interpolation weight that comes from
 // its own vertices (a target change reaches the rest of a pixel only through smoothing).
 std::vector<double> OwnWeight(const Problem& P) {
-  std::vector<double> gain(P.seg_pixels.size(), 1.0);
+  std::vector<double> gain(static_cast<std::size_t>(P.ev.segment_count()), 1.0);
   const std::int64_t ns = static_cast<std::int64_t>(gain.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
-    for (auto i : P.seg_pixels[s]) {
-      const PixelSample& q = P.px[i];
-      const Tri& t = P.mesh.triangles[q.tri];
-      const float b[3] = {q.b0, q.b1, q.b2};
-      for (int k = 0; k < 3; ++k)
-        if (P.vseg[t[k]] == static_cast<std::int32_t>(s)) sum += b[k];
+    for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k) {
+      const auto t = P.ev.vertices(k);
+      const auto b = P.ev.weights(k);
+      for (int j = 0; j < 3; ++j)
+        if (P.vseg[t[j]] == static_cast<std::int32_t>(s)) sum += b[j];
     }
-    gain[s] = P.seg_pixels[s].empty() ? 1.0 : std::clamp(sum / double(P.seg_pixels[s].size()), 0.1, 1.0);
+    const std::int64_t n = P.ev.pixels(s);
+    gain[s] = n == 0 ? 1.0 : std::clamp(sum / double(n), 0.1, 1.0);
   }
   return gain;
 }
@@ -367,7 +310,8 @@ std::vector<double> OwnWeight(const Problem& P) {
 int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
            std::vector<double>& target, std::size_t* cut_count) {
   const OffsetOptions& o = P.o;
-  const double a = o.aggressiveness;
+  const ToonParams& toon = P.toon;
+  const double a = toon.aggressiveness;
   const double cap = o.max_offset / a;
   const std::size_t ns = target.size();
   std::vector<double> gain = OwnWeight(P), prev_target = target, prev_mean;
@@ -376,7 +320,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   std::vector<float> scratch;
   int done = 0;
   for (int it = 0; it < rounds; ++it, ++done) {
-    const auto now = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, P.x, a);
+    const auto now = Ratios(P.ev, P.dot, P.x, a);
     const auto mean = MeanPixelOffsets(P);
     bool changed = false, cuts = false;
     for (std::size_t s = 0; s < ns; ++s) {
@@ -384,7 +328,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
         gain[s] = std::clamp((mean[s] - prev_mean[s]) / (a * (target[s] - prev_target[s])), 0.05, 1.0);
       prev_target[s] = target[s];
       has_prev[s] = 1;
-      if (InRangeOne(now[s], o)) continue;
+      if (RatioInRange(now[s], toon)) continue;
       ++since[s];
       if (!active[s]) {
         // Out of range and not refined (too few vertices, or pinned): a segment that was in
@@ -408,8 +352,9 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
         since[s] = 0;
       }
       scratch.clear();
-      for (auto i : P.seg_pixels[s]) scratch.push_back(P.px[i].dot + float(a) * PixelOffset(P.mesh, P.px[i], P.x));
-      const double need = QuantileOffset(scratch, Desired(now[s], o), o.threshold);
+      for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k)
+        scratch.push_back(P.dot[k] + float(a) * P.ev.Offset(k, P.x));
+      const double need = QuantileOffset(scratch, Desired(now[s], o, toon), toon.threshold);
       const double next = std::clamp(target[s] + need / (a * gain[s]), -cap, cap);
       if (next != target[s]) {
         target[s] = next;
@@ -427,24 +372,13 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
 // Holds every vertex of the triangles under segment s's pixels at exactly 0, so s shows
 // its ratio without offsets.
 void Pin(Problem& P, std::size_t s) {
-  for (auto i : P.seg_pixels[s])
-    for (std::uint32_t v : P.mesh.triangles[P.px[i].tri]) P.pinned[v] = 1;
+  for (std::int64_t k = P.ev.segment_begin(static_cast<int>(s)); k < P.ev.segment_end(static_cast<int>(s)); ++k)
+    for (std::uint32_t v : P.ev.vertices(k)) P.pinned[v] = 1;
 }
 
 }  // namespace
 
-OffsetOptions WithToonParams(OffsetOptions options, const ToonParams& toon) {
-  options.threshold = toon.threshold;
-  options.ratio_lo = toon.ratio_lo;
-  options.ratio_hi = toon.ratio_hi;
-  options.aggressiveness = toon.aggressiveness;
-  return options;
-}
-
 std::string ValidateOffsetOptions(const OffsetOptions& o) {
-  if (!(o.ratio_lo >= 0 && o.ratio_hi <= 1 && o.ratio_lo <= o.ratio_hi))
-    return "ratio range must satisfy 0 <= LO <= HI <= 1";
-  if (!(o.aggressiveness >= 0 && o.aggressiveness <= 1)) return "--aggressiveness must be in [0, 1]";
   if (!(o.inset >= 0 && o.inset <= 0.5)) return "offset inset must be in [0, 0.5]";
   if (!(o.smoothing >= 0 && std::isfinite(o.smoothing))) return "--offset-smoothing must be >= 0";
   if (!(o.fade > 0)) return "offset fade must be > 0";
@@ -459,36 +393,25 @@ std::string ValidateOffsetOptions(const OffsetOptions& o) {
   return {};
 }
 
-std::vector<double> MeasureRatiosWithOffsets(const Mesh& mesh, const GBuffer& gbuffer,
-                                             const Segmentation& segmentation,
-                                             const Eigen::Vector3d& light, double threshold,
-                                             std::span<const double> offsets,
-                                             double aggressiveness) {
-  const auto px = SamplePixels(mesh, gbuffer, segmentation, light);
-  return Ratios(mesh, px, SegmentPixels(px, segmentation.count()), threshold, offsets,
-                aggressiveness);
-}
-
-OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
-                            const GBuffer& g, const Segmentation& seg, const EyeView& eye,
+OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& o) {
   assert(ValidateOffsetOptions(o).empty());
-  assert(normals.size() == mesh.positions.size());
-  (void)normals;
+  assert(ev.vertex_count() == mesh.positions.size());
+  assert(ev.has_triangles() || ev.segment_samples() == 0);
+  const ToonParams& toon = ev.toon();
   const std::size_t nv = mesh.positions.size();
-  const std::size_t ns = seg.count();
-  const double a = o.aggressiveness;
+  const std::size_t ns = static_cast<std::size_t>(ev.segment_count());
+  const double a = toon.aggressiveness;
   OffsetResult r;
   r.aggressiveness = a;
-  Problem P(mesh, seg, o);
-  P.px = SamplePixels(mesh, g, seg, light);
-  P.seg_pixels = SegmentPixels(P.px, ns);
-  r.ratio = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, {}, 0);
-  r.in_range = InRange(r.ratio, o.ratio_lo, o.ratio_hi);
+  Problem P(mesh, ev, o);
+  ev.Dots(light, &P.dot);
+  r.ratio = Ratios(ev, P.dot, {}, 0);
+  r.in_range = ev.InRange(r.ratio);
 
-  P.vseg = AssignVertices(mesh, g, seg, eye, o.visibility_tolerance);
+  P.vseg = AssignVertices(mesh, ev, eye, o.visibility_tolerance);
   P.was_in.resize(ns);
-  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = InRangeOne(r.ratio[s], o);
+  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = RatioInRange(r.ratio[s], toon);
   r.visible_vertices.assign(ns, 0);
   for (auto s : P.vseg)
     if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
@@ -505,10 +428,10 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   std::vector<double> target(ns, 0.0);
   std::vector<float> scratch;
   for (std::size_t s = 0; s < ns && a > 0; ++s) {
-    if (InRangeOne(r.ratio[s], o) || !reachable[s]) continue;
-    scratch.clear();
-    for (auto i : P.seg_pixels[s]) scratch.push_back(P.px[i].dot);
-    target[s] = std::clamp(QuantileOffset(scratch, Desired(r.ratio[s], o), o.threshold) / a,
+    if (RatioInRange(r.ratio[s], toon) || !reachable[s]) continue;
+    const int si = static_cast<int>(s);
+    scratch.assign(P.dot.begin() + ev.segment_begin(si), P.dot.begin() + ev.segment_end(si));
+    target[s] = std::clamp(QuantileOffset(scratch, Desired(r.ratio[s], o, toon), toon.threshold) / a,
                            -o.max_offset / a, o.max_offset / a);
   }
 
@@ -539,10 +462,10 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
     // still pushes out is pinned (its pixels show exactly no offset) and the rest refined
     // again; pinned segments can never fail again, so this ends.
     for (;;) {
-      const auto now = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, P.x, a);
+      const auto now = Ratios(ev, P.dot, P.x, a);
       bool any = false;
       for (std::size_t s = 0; s < ns; ++s)
-        if (InRangeOne(r.ratio[s], o) && !InRangeOne(now[s], o)) {
+        if (RatioInRange(r.ratio[s], toon) && !RatioInRange(now[s], toon)) {
           Pin(P, s);
           active[s] = 0;
           target[s] = 0;
@@ -562,15 +485,15 @@ OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> n
   for (std::size_t s = 0; s < P.cut.size(); ++s)
     if (P.cut[s] && P.band[s] == 0) ++r.hard_cut_segments;
 
-  r.ratio_offsets = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, 1.0);
-  r.ratio_offsets_default = Ratios(P.mesh, P.px, P.seg_pixels, P.o.threshold, r.offset, a);
-  r.in_range_offsets = InRange(r.ratio_offsets, o.ratio_lo, o.ratio_hi);
-  r.in_range_offsets_default = InRange(r.ratio_offsets_default, o.ratio_lo, o.ratio_hi);
+  r.ratio_offsets = Ratios(ev, P.dot, r.offset, 1.0);
+  r.ratio_offsets_default = Ratios(ev, P.dot, r.offset, a);
+  r.in_range_offsets = ev.InRange(r.ratio_offsets);
+  r.in_range_offsets_default = ev.InRange(r.ratio_offsets_default);
   std::size_t ok = 0;
   for (std::size_t s = 0; s < ns; ++s)
     if (reachable[s]) {
       ++r.reachable_segments;
-      if (InRangeOne(r.ratio_offsets_default[s], o)) ++ok;
+      if (RatioInRange(r.ratio_offsets_default[s], toon)) ++ok;
     }
   r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
   for (std::size_t v = 0; v < nv; ++v)

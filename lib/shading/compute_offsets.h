@@ -27,9 +27,15 @@
 //  5. guarantee: a segment in range without offsets that is still pushed out is pinned (the
 //     vertices under its pixels held at 0), so it is in range after, exactly as before.
 //
-// Preconditions: a repaired mesh; `normals` one per vertex (the G-buffer's normals came from
-// them); gbuffer/segmentation of the same keyframe; `eye` the center-eye matrices the
-// G-buffer was rendered with. Units: offsets are in L·N units (dimensionless).
+// Every pixel measurement is the keyframe's toon evaluator (lib/toon/toon_evaluator.h: the one
+// toon rule, the one barycentric interpolation, L·N in float as the GPU evaluates it), so the
+// ratios this stage solves for are the ratios the report, `verify` and the renderer show.
+// The toon threshold t, the ratio range and the aggressiveness a are the evaluator's
+// ToonParams (the pipeline's one copy); OffsetOptions holds only how the offsets are solved.
+//
+// Preconditions: a repaired mesh; `toon` built from this mesh and the keyframe's G-buffer and
+// segmentation (ToonEvaluator(mesh, gbuffer, segmentation, params)); `eye` the center-eye
+// matrices the G-buffer was rendered with. Units: offsets are in L·N units (dimensionless).
 // Deterministic for any thread count (fixed-order sums; parallel loops gather).
 
 #include <Eigen/Core>
@@ -37,10 +43,8 @@
 #include <string>
 #include <vector>
 
-#include "gbuffer/gbuffer.h"
 #include "mesh/mesh.h"
-#include "segment/segmentation.h"
-#include "toon/toon_params.h"
+#include "toon/toon_evaluator.h"
 #include "view/camera.h"
 
 namespace st {
@@ -53,13 +57,10 @@ enum class OffsetMethod { kSolve, kBleed };
 // (or a neighbour that was in range is pushed out): then that segment's borders are cut.
 enum class OffsetBorders { kSmooth, kAdaptive, kCut };
 
+// How the offsets are solved. The toon threshold, ratio range and the aggressiveness a the
+// offsets are solved for come from the evaluator's ToonParams only: every ratio is measured
+// with L·N + a·O, which is what a runtime applying the baked aggressiveness shows.
 struct OffsetOptions {
-  double threshold = 0.5;  // toon threshold t on L·N
-  double ratio_lo = 0.375;
-  double ratio_hi = 0.625;
-  // The aggressiveness a the offsets are solved for: every ratio below is measured with
-  // L·N + a·O, which is what a runtime applying the baked aggressiveness shows.
-  double aggressiveness = 0.5;
   // kNearest: the nearest end of the range, moved inside by `inset` of the range's width so
   // that pixel rounding and smoothing keep the segment in range; kMid: the middle.
   OffsetTarget target = OffsetTarget::kNearest;
@@ -123,21 +124,10 @@ struct OffsetResult {
 
 std::string ValidateOffsetOptions(const OffsetOptions& o);
 
-// `options` with the toon threshold, the ratio range and the aggressiveness of `toon` (the
-// pipeline's one ToonParams, lib/toon/toon_params.h): callers fill them from there only.
-OffsetOptions WithToonParams(OffsetOptions options, const ToonParams& toon);
-
-OffsetResult ComputeOffsets(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
-                            const GBuffer& gbuffer, const Segmentation& segmentation,
-                            const EyeView& eye, const Eigen::Vector3d& light,
-                            const OffsetOptions& options = {});
-
-// Bright fraction per segment for per-vertex offsets scaled by `aggressiveness`, on the
-// G-buffer (offsets interpolated barycentrically over each pixel's triangle).
-std::vector<double> MeasureRatiosWithOffsets(const Mesh& mesh, const GBuffer& gbuffer,
-                                             const Segmentation& segmentation,
-                                             const Eigen::Vector3d& light, double threshold,
-                                             std::span<const double> offsets,
-                                             double aggressiveness);
+// The offsets at `light` for the toon params of `toon` (threshold, range, aggressiveness).
+// Ratios of the result are the evaluator's (ToonEvaluator::Ratios of the same light, offsets
+// and aggressiveness), in_range* its InRange shares.
+OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
+                            const Eigen::Vector3d& light, const OffsetOptions& options = {});
 
 }  // namespace st

@@ -36,6 +36,7 @@
 // shading alone.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -135,6 +136,11 @@ class ToonEvaluator {
   // the light solvers use when given none); radius 1 when there is no segment sample.
   const Eigen::Vector3d& center() const { return center_; }
   double radius() const { return radius_; }
+
+  // The mesh vertices of sample k's triangle and its barycentric weights there (what Offset
+  // interpolates with); meaningful only when has_triangles().
+  std::array<std::uint32_t, 3> vertices(std::int64_t k) const { return {v0_[k], v1_[k], v2_[k]}; }
+  std::array<float, 3> weights(std::int64_t k) const { return {b0_[k], b1_[k], b2_[k]}; }
 
   // O at sample k: the barycentric interpolation of the per-vertex `offsets` (a = 1).
   // 0 when `offsets` is empty or the G-buffer has no triangles of the mesh.

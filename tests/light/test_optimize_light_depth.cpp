@@ -154,8 +154,7 @@ TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithThe
 
   const View b = view(224);
   auto harmonic_with_own_offsets = [&](const Eigen::Vector3d& light) {
-    const OffsetResult off = ComputeOffsets(mesh, curv.normal, b.g, b.seg, eye, light,
-                                            WithToonParams({}, b.toon->toon()));
+    const OffsetResult off = ComputeOffsets(mesh, *b.toon, eye, light);
     return b.toon->Depth(light, off.offset, b.toon->toon().aggressiveness).mse_harmonic;
   };
   const double chosen = harmonic_with_own_offsets(r.light());

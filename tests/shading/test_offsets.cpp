@@ -43,6 +43,13 @@ Scene MakeMultiDentScene(int size = 1024) {
   return s;
 }
 
+// The offsets at the front light, through the scene's toon evaluator for `toon` (the toon
+// threshold, ratio range and aggressiveness come from there only).
+OffsetResult Offsets(const Scene& s, const OffsetOptions& o = {}, const ToonParams& toon = {}) {
+  const ToonEvaluator ev(s.mesh, s.g, s.seg, toon);
+  return ComputeOffsets(s.mesh, ev, s.center, s.center.position, o);
+}
+
 const Scene& SharedScene() {
   static const Scene s = MakeMultiDentScene();
   return s;
@@ -56,8 +63,8 @@ TEST(Offsets, SceneHasSeveralSegments) {
 
 TEST(Offsets, FrontLightFailsOffsetsFix) {
   const Scene& s = SharedScene();
-  OffsetOptions o;
-  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+  const ToonParams o;
+  OffsetResult r = Offsets(s);
   EXPECT_EQ(r.aggressiveness, o.aggressiveness);
   // Front light: mostly bright, so some segment is out of range without offsets.
   EXPECT_LT(r.in_range, 1.0);
@@ -80,29 +87,40 @@ TEST(Offsets, FrontLightFailsOffsetsFix) {
   EXPECT_GT(r.assigned_vertices, s.mesh.positions.size() / 4);
 }
 
-// The runtime's view of the result: an independent implementation of the toon rule (the toon
-// evaluator's image shade, lib/toon) at the baked aggressiveness gives the ratios the solver
-// reported.
-TEST(Offsets, ToonImageAtTheBakedAggressivenessShowsWhatWasSolved) {
+// The runtime's view of the result, measured independently of lib/toon: per G-buffer pixel,
+// L·N in double from the pixel's position and normal, O interpolated with the pixel's own
+// barycentric weights (area ratios of the sub-triangles, not the evaluator's projection), and
+// the rule L·N + a·O > t at the baked aggressiveness gives the ratios the solver reported
+// (up to pixels on the very boundary, where float and double round differently).
+TEST(Offsets, IndependentToonRuleAtTheBakedAggressivenessShowsWhatWasSolved) {
   const Scene& s = SharedScene();
+  const Eigen::Vector3d light = s.center.position;
   for (double a : {0.5, 1.0}) {
-    OffsetOptions o;
+    ToonParams o;
     o.aggressiveness = a;
-    const OffsetResult r =
-        ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
-    ToonParams toon;
-    toon.threshold = o.threshold;
-    const ToonEvaluator ev(s.mesh, s.g, s.seg, toon);
-    const std::vector<std::uint8_t> shade = ev.Shade(s.center.position, r.offset, a);
+    const OffsetResult r = Offsets(s, {}, o);
     std::vector<double> bright(s.seg.count(), 0), total(s.seg.count(), 0);
-    for (int y = 0; y < s.g.height; ++y)
-      for (int x = 0; x < s.g.width; ++x) {
-        const std::int32_t l = s.seg.label[static_cast<std::size_t>(y) * s.g.width + x];
-        if (l < 0) continue;
-        ++total[l];
-        bright[l] += shade[static_cast<std::size_t>(y) * s.g.width + x] ==
-                     static_cast<std::uint8_t>(ToonShade::kBright);
+    for (std::size_t i = 0; i < s.g.pixel_count(); ++i) {
+      const std::int32_t l = s.seg.label[i];
+      if (l < 0) continue;
+      const Tri& t = s.mesh.triangles[s.g.triangle[i]];
+      const Eigen::Vector3d p = s.g.position[i].cast<double>();
+      const Eigen::Vector3d& A = s.mesh.positions[t[0]];
+      const Eigen::Vector3d& B = s.mesh.positions[t[1]];
+      const Eigen::Vector3d& C = s.mesh.positions[t[2]];
+      const Eigen::Vector3d n = (B - A).cross(C - A);
+      const double area = n.squaredNorm();
+      double w[3] = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+      if (area > 0) {
+        w[0] = (C - B).cross(p - B).dot(n) / area;
+        w[1] = (A - C).cross(p - C).dot(n) / area;
+        w[2] = 1 - w[0] - w[1];
       }
+      const double off = w[0] * r.offset[t[0]] + w[1] * r.offset[t[1]] + w[2] * r.offset[t[2]];
+      const double dot = (light - p).normalized().dot(s.g.normal[i].cast<double>());
+      ++total[l];
+      bright[l] += dot + a * off > o.threshold;
+    }
     for (std::size_t k = 0; k < s.seg.count(); ++k) {
       if (r.visible_vertices[k] < 30) continue;
       const double ratio = bright[k] / total[k];
@@ -119,12 +137,12 @@ TEST(Offsets, SegmentsInRangeStayInRange) {
     OffsetOptions o;
     o.borders = b;
     o.smoothing = 6;  // wide smoothing: neighbours' targets reach far into each segment
-    const OffsetResult r =
-        ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+    const OffsetResult r = Offsets(s, o);
+    const ToonParams t;
     for (std::size_t k = 0; k < r.ratio.size(); ++k)
-      if (r.ratio[k] >= o.ratio_lo && r.ratio[k] <= o.ratio_hi) {
-        EXPECT_GE(r.ratio_offsets_default[k], o.ratio_lo) << int(b) << " segment " << k;
-        EXPECT_LE(r.ratio_offsets_default[k], o.ratio_hi) << int(b) << " segment " << k;
+      if (r.ratio[k] >= t.ratio_lo && r.ratio[k] <= t.ratio_hi) {
+        EXPECT_GE(r.ratio_offsets_default[k], t.ratio_lo) << int(b) << " segment " << k;
+        EXPECT_LE(r.ratio_offsets_default[k], t.ratio_hi) << int(b) << " segment " << k;
       }
     EXPECT_GE(r.in_range_offsets_default, r.in_range);
   }
@@ -132,17 +150,16 @@ TEST(Offsets, SegmentsInRangeStayInRange) {
 
 TEST(Offsets, ZeroAggressivenessStoresNoOffsets) {
   const Scene& s = SharedScene();
-  OffsetOptions o;
+  ToonParams o;
   o.aggressiveness = 0;
-  const OffsetResult r =
-      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, o);
+  const OffsetResult r = Offsets(s, {}, o);
   for (double x : r.offset) ASSERT_EQ(x, 0.0);
   EXPECT_EQ(r.ratio_offsets_default, r.ratio);
 }
 
 TEST(Offsets, FarSideVerticesAreNeverAssigned) {
   const Scene& s = SharedScene();
-  OffsetResult r = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetResult r = Offsets(s);
   std::size_t far = 0;
   for (std::size_t v = 0; v < s.mesh.positions.size(); ++v) {
     if (s.mesh.positions[v].z() < -0.05) {  // the hemisphere facing away from the eye
@@ -159,8 +176,8 @@ TEST(Offsets, SmoothingBoundsTheJumpsAcrossEdges) {
   sharp.smoothing = 0;
   sharp.refine_iterations = 0;
   OffsetOptions smooth;
-  OffsetResult a = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, sharp);
-  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, smooth);
+  OffsetResult a = Offsets(s, sharp);
+  OffsetResult b = Offsets(s, smooth);
   double max_abs = 0;
   for (double x : b.offset) max_abs = std::max(max_abs, std::abs(x));
   ASSERT_GT(a.max_edge_jump, 0.05);
@@ -181,9 +198,9 @@ TEST(Offsets, CutBordersBlendOverABand) {
   OffsetOptions band = hard;
   band.cut_band = 2;
   const OffsetResult a =
-      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, hard);
+      Offsets(s, hard);
   const OffsetResult b =
-      ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, band);
+      Offsets(s, band);
   // Over the edges between two visible vertices, where the steps are seen.
   auto visible_jump = [&](const OffsetResult& r) {
     double m = 0;
@@ -200,9 +217,8 @@ TEST(Offsets, CutBordersBlendOverABand) {
   EXPECT_LT(b.hard_cut_segments, b.cut_segments);
   EXPECT_GE(b.in_range_offsets_reachable, a.in_range_offsets_reachable);
   for (std::size_t k = 0; k < b.ratio.size(); ++k)
-    if (b.ratio[k] >= band.ratio_lo && b.ratio[k] <= band.ratio_hi) {
-      EXPECT_GE(b.ratio_offsets_default[k], band.ratio_lo) << "segment " << k;
-      EXPECT_LE(b.ratio_offsets_default[k], band.ratio_hi) << "segment " << k;
+    if (RatioInRange(b.ratio[k], ToonParams{})) {
+      EXPECT_TRUE(RatioInRange(b.ratio_offsets_default[k], ToonParams{})) << "segment " << k;
     }
 }
 
@@ -210,8 +226,8 @@ TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
   const Scene& s = SharedScene();
   OffsetOptions bleed;
   bleed.method = OffsetMethod::kBleed;
-  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position, bleed);
-  OffsetResult p = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetResult b = Offsets(s, bleed);
+  OffsetResult p = Offsets(s);
   EXPECT_GT(b.in_range_offsets_default, b.in_range);  // bleeding helps ...
   EXPECT_GE(p.in_range_offsets_default, b.in_range_offsets_default);  // ... the solve more
 }
@@ -219,10 +235,10 @@ TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
 TEST(Offsets, DeterministicAcrossRunsAndThreads) {
   const Scene& s = SharedScene();
   SetThreadCount(1);
-  OffsetResult a = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetResult a = Offsets(s);
   SetThreadCount(2);
-  OffsetResult b = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
-  OffsetResult c = ComputeOffsets(s.mesh, s.curv.normal, s.g, s.seg, s.center, s.center.position);
+  OffsetResult b = Offsets(s);
+  OffsetResult c = Offsets(s);
   SetThreadCount(0);
   EXPECT_EQ(a.offset, b.offset);
   EXPECT_EQ(b.offset, c.offset);
@@ -232,7 +248,7 @@ TEST(Offsets, DeterministicAcrossRunsAndThreads) {
 TEST(Offsets, OptionValidation) {
   OffsetOptions o;
   EXPECT_TRUE(ValidateOffsetOptions(o).empty());
-  o.ratio_lo = 0.7;
+  o.inset = 0.7;
   EXPECT_FALSE(ValidateOffsetOptions(o).empty());
   o = {};
   o.smoothing = -1;

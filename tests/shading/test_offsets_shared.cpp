@@ -153,19 +153,19 @@ struct Jumps {
 
 Jumps Measure(const MeshAnalysis& m, const OffsetOptions& o) {
   const KeyframeAnalysis& k = m.keyframes[0];
-  const OffsetResult r = ComputeOffsets(m.mesh, m.curvature.normal, k.gbuffer, k.segments,
-                                        k.center, k.final_light().light, o);
+  const OffsetResult r = ComputeOffsets(m.mesh, *k.toon, k.center, k.final_light().light, o);
+  const ToonParams& toon = k.toon->toon();
   Jumps j;
   j.reachable = r.in_range_offsets_reachable;
   for (const Tri& t : m.mesh.triangles)
     for (int e = 0; e < 3; ++e) {
       const std::uint32_t u = t[e], v = t[(e + 1) % 3];
       if (u > v || r.segment[u] < 0 || r.segment[v] < 0) continue;  // each visible edge once
-      const double jump = o.aggressiveness * std::abs(r.offset[u] - r.offset[v]);
+      const double jump = toon.aggressiveness * std::abs(r.offset[u] - r.offset[v]);
       j.max_visible = std::max(j.max_visible, jump);
       j.steps += jump > kStep;
     }
-  auto in = [&](double x) { return x >= o.ratio_lo && x <= o.ratio_hi; };
+  auto in = [&](double x) { return RatioInRange(x, toon); };
   for (std::size_t s = 0; s < r.ratio.size(); ++s)
     j.broken += in(r.ratio[s]) && !in(r.ratio_offsets_default[s]);
   return j;
@@ -194,7 +194,7 @@ TEST(OffsetsShared, DISABLED_BorderTradeOff) {
     ASSERT_TRUE(a.ok()) << name << ": " << a.status().message();
     rows += "| " + name;
     for (std::size_t v = 0; v < nv; ++v) {
-      OffsetOptions o = WithToonParams(ao.offset, ao.toon);
+      OffsetOptions o = ao.offset;
       o.borders = kVariants[v].borders;
       o.cut_band = kVariants[v].band;
       const Jumps j = Measure(*a, o);

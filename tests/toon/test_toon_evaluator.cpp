@@ -10,7 +10,6 @@
 #include "core/parallel.h"
 #include "depth/depth_error.h"
 #include "light/light_problem.h"
-#include "shading/compute_offsets.h"
 #include "support/cpu_gbuffer.h"
 #include "toon/toon_evaluator.h"
 
@@ -50,7 +49,7 @@ struct QuadScene {
 // Far above the quad's center: L·N is 1 to within 1e-6 everywhere.
 const Eigen::Vector3d kHighLight(0.5, 0.5, 1e3);
 
-TEST(ToonEvaluator, MeasureRatiosWithOffsetsMatchesTheLinearFieldByHand) {
+TEST(ToonEvaluator, RatiosWithOffsetsMatchTheLinearFieldByHand) {
   const QuadScene q(32);
   const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
   ASSERT_TRUE(ev.has_triangles());
@@ -73,30 +72,6 @@ TEST(ToonEvaluator, MeasureRatiosWithOffsetsMatchesTheLinearFieldByHand) {
   EXPECT_EQ(ev.InRange(ev.Ratios(kHighLight, offsets, 0.6).ratio), 0.0);
   // a = 0.9: u < 0.5556 → 18 of 32 columns, 0.5625: both segments in range.
   EXPECT_EQ(ev.InRange(ev.Ratios(kHighLight, offsets, 0.9).ratio), 1.0);
-}
-
-// lib/shading's MeasureRatiosWithOffsets (the offsets stage's own pixel pass) against the same
-// hand count, and against the evaluator: the two implementations of Eq. 4.3 must agree.
-TEST(MeasureRatiosWithOffsets, MatchesTheLinearFieldByHandAndTheEvaluator) {
-  const QuadScene q(32);
-  const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
-  const std::vector<double> offsets = {0, -1, -1, 0};
-  for (double a : {0.0, 0.25, 0.6, 0.9}) {
-    std::vector<std::int64_t> want(2, 0);
-    for (std::size_t i = 0; i < q.g.pixel_count(); ++i)
-      if (a == 0 || q.U(i) < 0.5 / a) ++want[q.seg.label[i]];
-    const std::vector<double> r =
-        MeasureRatiosWithOffsets(q.mesh, q.g, q.seg, kHighLight, 0.5, offsets, a);
-    ASSERT_EQ(r.size(), 2u);
-    const ToonRatios e = ev.Ratios(kHighLight, offsets, a);
-    for (int s = 0; s < 2; ++s) {
-      EXPECT_DOUBLE_EQ(r[s], double(want[s]) / q.seg.sizes[s]) << "a " << a << " segment " << s;
-      EXPECT_DOUBLE_EQ(r[s], e.ratio[s]) << "a " << a << " segment " << s;
-    }
-  }
-  // A threshold the light cannot reach: nothing is bright, offsets or not.
-  for (double r : MeasureRatiosWithOffsets(q.mesh, q.g, q.seg, kHighLight, 1.5, offsets, 0.6))
-    EXPECT_EQ(r, 0.0);
 }
 
 TEST(ToonEvaluator, OffsetsInterpolateOverEachPixelsOwnTriangle) {
