@@ -55,6 +55,26 @@ struct ToonRenderer::Impl {
   std::vector<float> feedback_threshold;
   GLsizei adj_count = 0;
   double uniform_T = 0;
+
+  // The steps of Render, in order (each one GL pass or buffer step; see Render).
+  struct Matrices {
+    Eigen::Matrix4f view, projection;  // the eye's, relative to `origin`
+  };
+  Status PrepareFramebuffers(const RenderOptions& o);
+  const gl::Framebuffer& DrawTarget(const RenderOptions& o) const { return o.msaa > 1 ? ms : fb; }
+  void ResolveSamples(const RenderOptions& o) {
+    if (o.msaa > 1) ms.ResolveInto(fb);  // colour and depth drawn so far, into fb
+  }
+  void BeginFrame(const RenderOptions& o);
+  Status DrawToonPass(const FrameState& f, const Matrices& mx, const Eigen::Vector3d& light,
+                      const RenderOptions& o);
+  void ReadColourBeforeLines(const RenderOptions& o);
+  Status LinkRuntimeLinePrograms();
+  Status ComputeViewDependentCurvature(const FrameState& f, const RenderOptions& o);
+  Status DrawRuntimeLines(const FrameState& f, const Matrices& mx, const RenderOptions& o);
+  Status DrawBakedLines(const FrameState& f, const Matrices& mx, const RenderOptions& o);
+  Result<RenderedEye> ReadBack(const RenderOptions& o);
+
   ~Impl() {
     if (!context) return;
     context->MakeCurrent();
@@ -341,206 +361,220 @@ void AppendSegments(const BakedPolylines* p, const Eigen::Vector3d& origin,
 
 }  // namespace
 
-Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye,
-                                         const Eigen::Vector3d& light, const RenderOptions& o) {
-  Impl& m = *impl_;
-  if (Status s = m.context->MakeCurrent(); !s.ok()) return s;
-  if (m.fb_width != o.width || m.fb_height != o.height) {
-    Result<gl::Framebuffer> fb =
+// Step 1: the single-sample framebuffer of the requested size (colour + linear depth), and
+// its multisampled twin when `msaa` asks for one (presentation only).
+Status ToonRenderer::Impl::PrepareFramebuffers(const RenderOptions& o) {
+  if (fb_width != o.width || fb_height != o.height) {
+    Result<gl::Framebuffer> created =
         gl::Framebuffer::Create(o.width, o.height, {gl::Target::kRgba8, gl::Target::kR32f});
-    if (!fb.ok()) return fb.status();
-    m.fb = std::move(*fb);
-    m.fb_width = o.width;
-    m.fb_height = o.height;
-    m.ms = gl::Framebuffer();
-    m.ms_samples = 0;
+    if (!created.ok()) return created.status();
+    fb = std::move(*created);
+    fb_width = o.width;
+    fb_height = o.height;
+    ms = gl::Framebuffer();
+    ms_samples = 0;
   }
-  const bool msaa = o.msaa > 1;
-  if (msaa && m.ms_samples != o.msaa) {
-    Result<gl::Framebuffer> ms = gl::Framebuffer::CreateMultisample(
+  if (o.msaa > 1 && ms_samples != o.msaa) {
+    Result<gl::Framebuffer> created = gl::Framebuffer::CreateMultisample(
         o.width, o.height, {gl::Target::kRgba8, gl::Target::kR32f}, o.msaa);
-    if (!ms.ok()) return ms.status();
-    m.ms = std::move(*ms);
-    m.ms_samples = o.msaa;
+    if (!created.ok()) return created.status();
+    ms = std::move(*created);
+    ms_samples = o.msaa;
   }
-  const gl::Framebuffer& draw = msaa ? m.ms : m.fb;
-  // Colour and depth of what was drawn so far, read from the single-sample framebuffer.
-  auto resolve = [&]() {
-    if (msaa) m.ms.ResolveInto(m.fb);
-  };
-  if (o.lines && o.runtime_lines && !m.has_curvature)
-    return ProcessingError(
-        "runtime lines need the baked curvature attributes (_CURVATURE, _PRINCIPAL_DIR, "
-        "_CURVATURE_DERIV); this asset has none: bake it with curvature, or use the baked lines");
-  draw.Bind();
+  return Status::Ok();
+}
+
+// Step 2: a transparent clear and the fixed state of every pass.
+void ToonRenderer::Impl::BeginFrame(const RenderOptions& o) {
+  DrawTarget(o).Bind();
   glClearColor(0, 0, 0, 0);
-  draw.Clear(0);
+  DrawTarget(o).Clear(0);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
+}
 
-  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
-  shift.block<3, 1>(0, 3) = m.origin;
-  const Eigen::Matrix4f view = (eye.view * shift).cast<float>();
-  const Eigen::Matrix4f proj = eye.projection.cast<float>();
-
-  // Offsets for this frame (zeros when disabled or absent).
-  const bool use_offsets = o.offsets && f.shading_offset.size() == m.vertex_count;
-  glBindBuffer(GL_ARRAY_BUFFER, m.offset_vbo);
+// Step 3: the toon pass (shaders/toon.*): the frame's offsets (zeros when disabled or absent)
+// × the aggressiveness, the light, threshold and tones; one draw per albedo texture range.
+Status ToonRenderer::Impl::DrawToonPass(const FrameState& f, const Matrices& mx,
+                                        const Eigen::Vector3d& light, const RenderOptions& o) {
+  const bool use_offsets = o.offsets && f.shading_offset.size() == vertex_count;
+  glBindBuffer(GL_ARRAY_BUFFER, offset_vbo);
   if (use_offsets) {
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_count * sizeof(float)),
                     f.shading_offset.data());
   } else {
-    std::vector<float> zeros(m.vertex_count, 0.f);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
+    std::vector<float> zeros(vertex_count, 0.f);
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_count * sizeof(float)),
                     zeros.data());
   }
   const double aggr =
       use_offsets ? (o.aggressiveness >= 0 ? o.aggressiveness : f.aggressiveness) : 0.0;
-  const Eigen::Vector3f l = (light - m.origin).cast<float>();
+  const Eigen::Vector3f l = (light - origin).cast<float>();
 
-  m.toon.Use();
-  glUniformMatrix4fv(m.toon.Uniform("u_view"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(m.toon.Uniform("u_projection"), 1, GL_FALSE, proj.data());
-  glUniform3f(m.toon.Uniform("u_light"), l.x(), l.y(), l.z());
-  glUniform1f(m.toon.Uniform("u_threshold"), static_cast<float>(f.toon_threshold));
-  glUniform1f(m.toon.Uniform("u_aggressiveness"), static_cast<float>(aggr));
+  toon.Use();
+  glUniformMatrix4fv(toon.Uniform("u_view"), 1, GL_FALSE, mx.view.data());
+  glUniformMatrix4fv(toon.Uniform("u_projection"), 1, GL_FALSE, mx.projection.data());
+  glUniform3f(toon.Uniform("u_light"), l.x(), l.y(), l.z());
+  glUniform1f(toon.Uniform("u_threshold"), static_cast<float>(f.toon_threshold));
+  glUniform1f(toon.Uniform("u_aggressiveness"), static_cast<float>(aggr));
   const Eigen::Vector3f br = f.bright_color.cast<float>(), dk = f.dark_color.cast<float>();
-  glUniform3f(m.toon.Uniform("u_bright"), br.x(), br.y(), br.z());
-  glUniform3f(m.toon.Uniform("u_dark"), dk.x(), dk.y(), dk.z());
-  glBindVertexArray(m.vao);
-  if (!m.has_albedo) {  // constant uv and colour: the two tones as they are
+  glUniform3f(toon.Uniform("u_bright"), br.x(), br.y(), br.z());
+  glUniform3f(toon.Uniform("u_dark"), dk.x(), dk.y(), dk.z());
+  glBindVertexArray(vao);
+  if (!has_albedo) {  // constant uv and colour: the two tones as they are
     glVertexAttrib2f(3, 0.f, 0.f);
     glVertexAttrib3f(4, 1.f, 1.f, 1.f);
   }
-  glUniform1i(m.toon.Uniform("u_albedo_map"), 0);
+  glUniform1i(toon.Uniform("u_albedo_map"), 0);
   glActiveTexture(GL_TEXTURE0);
-  for (const Impl::DrawRange& dr : m.ranges) {
+  for (const DrawRange& dr : ranges) {
     const bool textured = dr.texture >= 0;
-    glUniform1i(m.toon.Uniform("u_has_albedo_map"), textured ? 1 : 0);
-    glBindTexture(GL_TEXTURE_2D, textured ? m.textures[dr.texture] : 0);
+    glUniform1i(toon.Uniform("u_has_albedo_map"), textured ? 1 : 0);
+    glBindTexture(GL_TEXTURE_2D, textured ? textures[dr.texture] : 0);
     glDrawElements(GL_TRIANGLES, dr.count, GL_UNSIGNED_INT,
                    reinterpret_cast<void*>(static_cast<std::size_t>(dr.first) * sizeof(std::uint32_t)));
   }
   glBindTexture(GL_TEXTURE_2D, 0);
-  if (Status s = gl::CheckGl("drawing the toon pass"); !s.ok()) return s;
+  return gl::CheckGl("drawing the toon pass");
+}
 
-  RenderedEye out;
+// Step 4 (with lines): the colour before any line, so that ReadBack can tell the object
+// from the lines drawn over it. Readbacks go into buffers the renderer keeps (GL order, row
+// 0 = bottom): fresh 4 MB vectors per read cost more in first-touch page faults than the
+// readback itself (gl/framebuffer.h ReadRaw).
+void ToonRenderer::Impl::ReadColourBeforeLines(const RenderOptions& o) {
+  before_raw.resize(static_cast<std::size_t>(o.width) * o.height * 4);
+  ResolveSamples(o);
+  fb.ReadRaw(0, before_raw.data());
+  DrawTarget(o).Bind();
+}
+
+// The runtime-lines programs (docs/rendering.md "Runtime apparent ridges"), linked on first use.
+Status ToonRenderer::Impl::LinkRuntimeLinePrograms() {
+  if (ridges.id()) return Status::Ok();
+  Result<gl::Program> v = gl::LinkEmbeddedFeedbackProgram(
+      "ridges.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
+  if (!v.ok()) return v.status();
+  ridges_vertex = std::move(*v);
+  Result<gl::Program> d = gl::LinkEmbeddedFeedbackProgram(
+      "ridges_dq1.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
+  if (!d.ok()) return d.status();
+  ridges_dq1 = std::move(*d);
+  Result<gl::Program> p = gl::LinkEmbeddedProgram("ridges_pass.vert", "ridges.geom", "lines.frag");
+  if (!p.ok()) return p.status();
+  ridges = std::move(*p);
+  return Status::Ok();
+}
+
+// Step 5a (runtime lines): the view-dependent curvature of every vertex for the frame's
+// center eye and thresholds (interpolated like the offsets, or the uniform fallback), by
+// transform feedback: ridges.vert into feedback_vbo, then rtsc's finite-difference Dt1q1
+// from the neighbours' q1 (ridges_dq1.vert) into feedback2_vbo. Kept for the second eye of a
+// stereo pair when the eye and thresholds did not change.
+Status ToonRenderer::Impl::ComputeViewDependentCurvature(const FrameState& f,
+                                                         const RenderOptions& o) {
+  const Eigen::Vector3f ce = (f.camera.eye - origin).cast<float>();
+  std::vector<float> T = f.ridge_threshold;
+  if (T.size() != vertex_count)
+    T.assign(vertex_count, static_cast<float>(uniform_T * (o.runtime_uniform_threshold / 0.1)));
+  if (feedback_valid && ce == feedback_eye && T == feedback_threshold) return Status::Ok();
+  glBindBuffer(GL_ARRAY_BUFFER, threshold_vbo);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertex_count * sizeof(float)),
+                  T.data());
+  ridges_vertex.Use();
+  glUniform3f(ridges_vertex.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
+  glBindVertexArray(ridge_vao);
+  glEnable(GL_RASTERIZER_DISCARD);
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback_vbo);
+  glBeginTransformFeedback(GL_POINTS);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(vertex_count));
+  glEndTransformFeedback();
+  ridges_dq1.Use();
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, feedback_vbo);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, fan_offset_ssbo);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, fan_ssbo);
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, feedback2_vbo);
+  glBeginTransformFeedback(GL_POINTS);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(vertex_count));
+  glEndTransformFeedback();
+  for (GLuint i = 0; i < 3; ++i) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, 0);
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+  glDisable(GL_RASTERIZER_DISCARD);
+  if (Status s = gl::CheckGl("computing the view-dependent curvature"); !s.ok()) return s;
+  feedback_valid = true;
+  feedback_eye = ce;
+  feedback_threshold = std::move(T);
+  return Status::Ok();
+}
+
+// Step 5b (runtime lines): ridges and contours of the computed curvature, drawn for this eye
+// as thick lines with the depth bias (ridges_pass.vert + ridges.geom over the adjacency).
+Status ToonRenderer::Impl::DrawRuntimeLines(const FrameState& f, const Matrices& mx,
+                                            const RenderOptions& o) {
+  const Eigen::Vector3f ce = (f.camera.eye - origin).cast<float>();
+  ridges.Use();
+  glUniformMatrix4fv(ridges.Uniform("u_view"), 1, GL_FALSE, mx.view.data());
+  glUniformMatrix4fv(ridges.Uniform("u_projection"), 1, GL_FALSE, mx.projection.data());
+  glUniform3f(ridges.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
+  glUniform2f(ridges.Uniform("u_viewport"), static_cast<float>(o.width),
+              static_cast<float>(o.height));
+  glUniform1f(ridges.Uniform("u_width"), static_cast<float>(o.line_width_px));
+  glUniform1f(ridges.Uniform("u_depth_bias"), static_cast<float>(o.line_depth_bias));
+  glUniform1i(ridges.Uniform("u_ridges"), 1);
+  glUniform1i(ridges.Uniform("u_contours"), 1);
+  const Eigen::Vector3f lc = o.line_color.cast<float>();
+  glUniform3f(ridges.Uniform("u_color"), lc.x(), lc.y(), lc.z());
+  glBindVertexArray(pass_vao);
+  glDrawElements(GL_TRIANGLES_ADJACENCY, adj_count, GL_UNSIGNED_INT, nullptr);
+  return gl::CheckGl("drawing the runtime lines");
+}
+
+// Step 6: the frame's baked polylines as thick lines (lines.*): strokes and contours unless
+// the runtime drew them, and the borders always.
+Status ToonRenderer::Impl::DrawBakedLines(const FrameState& f, const Matrices& mx,
+                                          const RenderOptions& o) {
+  std::vector<float> seg;
+  if (!o.runtime_lines) {
+    AppendSegments(f.strokes, origin, seg);
+    AppendSegments(f.contours, origin, seg);
+  }
+  AppendSegments(f.borders, origin, seg);
+  if (seg.empty()) return Status::Ok();
+  glBindVertexArray(line_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(seg.size() * sizeof(float)), seg.data(),
+               GL_STREAM_DRAW);
+  lines.Use();
+  glUniformMatrix4fv(lines.Uniform("u_view"), 1, GL_FALSE, mx.view.data());
+  glUniformMatrix4fv(lines.Uniform("u_projection"), 1, GL_FALSE, mx.projection.data());
+  glUniform2f(lines.Uniform("u_viewport"), static_cast<float>(o.width),
+              static_cast<float>(o.height));
+  glUniform1f(lines.Uniform("u_width"), static_cast<float>(o.line_width_px));
+  glUniform1f(lines.Uniform("u_depth_bias"), static_cast<float>(o.line_depth_bias));
+  const Eigen::Vector3f lc = o.line_color.cast<float>();
+  glUniform3f(lines.Uniform("u_color"), lc.x(), lc.y(), lc.z());
+  glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(seg.size() / 3));
+  return gl::CheckGl("drawing the lines");
+}
+
+// Step 7: colour and depth read back and flipped to row 0 = top; the object mask from the
+// colour before the lines, the line mask where the lines changed it; the premultiplied
+// colour composited over the background (without MSAA alpha is 0 or 255: either the colour
+// or the background).
+Result<RenderedEye> ToonRenderer::Impl::ReadBack(const RenderOptions& o) {
   const std::size_t n = static_cast<std::size_t>(o.width) * o.height;
-  // Readbacks go into buffers the renderer keeps (GL order, row 0 = bottom): fresh 4 MB
-  // vectors per read cost more in first-touch page faults than the readback itself
-  // (gl/framebuffer.h ReadRaw).
-  m.rgba_raw.resize(n * 4);
-  m.depth_raw.resize(n);
-  if (o.lines) {
-    m.before_raw.resize(n * 4);
-    resolve();
-    m.fb.ReadRaw(0, m.before_raw.data());
-    draw.Bind();
-  }
-
-  if (o.lines && o.runtime_lines) {
-    // Runtime ridges and contours for this frame's center eye (docs/rendering.md).
-    if (!m.ridges.id()) {
-      Result<gl::Program> v = gl::LinkEmbeddedFeedbackProgram(
-          "ridges.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
-      if (!v.ok()) return v.status();
-      m.ridges_vertex = std::move(*v);
-      Result<gl::Program> d = gl::LinkEmbeddedFeedbackProgram(
-          "ridges_dq1.vert", {"v_position", "v_ndotv", "v_q1", "v_t1", "v_dq1", "v_threshold"});
-      if (!d.ok()) return d.status();
-      m.ridges_dq1 = std::move(*d);
-      Result<gl::Program> p =
-          gl::LinkEmbeddedProgram("ridges_pass.vert", "ridges.geom", "lines.frag");
-      if (!p.ok()) return p.status();
-      m.ridges = std::move(*p);
-    }
-    const Eigen::Vector3f ce = (f.camera.eye - m.origin).cast<float>();
-    // The frame's thresholds (interpolated like the offsets), or the uniform fallback.
-    std::vector<float> T = f.ridge_threshold;
-    if (T.size() != m.vertex_count)
-      T.assign(m.vertex_count,
-               static_cast<float>(m.uniform_T * (o.runtime_uniform_threshold / 0.1)));
-    if (!m.feedback_valid || ce != m.feedback_eye || T != m.feedback_threshold) {
-      glBindBuffer(GL_ARRAY_BUFFER, m.threshold_vbo);
-      glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
-                      T.data());
-      m.ridges_vertex.Use();
-      glUniform3f(m.ridges_vertex.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
-      glBindVertexArray(m.ridge_vao);
-      glEnable(GL_RASTERIZER_DISCARD);
-      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, m.feedback_vbo);
-      glBeginTransformFeedback(GL_POINTS);
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.vertex_count));
-      glEndTransformFeedback();
-      // Second pass: Dt1q1 from the neighbours' q1 (rtsc's finite difference).
-      m.ridges_dq1.Use();
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, m.feedback_vbo);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, m.fan_offset_ssbo);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, m.fan_ssbo);
-      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, m.feedback2_vbo);
-      glBeginTransformFeedback(GL_POINTS);
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(m.vertex_count));
-      glEndTransformFeedback();
-      for (GLuint i = 0; i < 3; ++i) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, i, 0);
-      glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
-      glDisable(GL_RASTERIZER_DISCARD);
-      if (Status s = gl::CheckGl("computing the view-dependent curvature"); !s.ok()) return s;
-      m.feedback_valid = true;
-      m.feedback_eye = ce;
-      m.feedback_threshold = std::move(T);
-    }
-    m.ridges.Use();
-    glUniformMatrix4fv(m.ridges.Uniform("u_view"), 1, GL_FALSE, view.data());
-    glUniformMatrix4fv(m.ridges.Uniform("u_projection"), 1, GL_FALSE, proj.data());
-    glUniform3f(m.ridges.Uniform("u_eye"), ce.x(), ce.y(), ce.z());
-    glUniform2f(m.ridges.Uniform("u_viewport"), static_cast<float>(o.width),
-                static_cast<float>(o.height));
-    glUniform1f(m.ridges.Uniform("u_width"), static_cast<float>(o.line_width_px));
-    glUniform1f(m.ridges.Uniform("u_depth_bias"), static_cast<float>(o.line_depth_bias));
-    glUniform1i(m.ridges.Uniform("u_ridges"), 1);
-    glUniform1i(m.ridges.Uniform("u_contours"), 1);
-    const Eigen::Vector3f lc = o.line_color.cast<float>();
-    glUniform3f(m.ridges.Uniform("u_color"), lc.x(), lc.y(), lc.z());
-    glBindVertexArray(m.pass_vao);
-    glDrawElements(GL_TRIANGLES_ADJACENCY, m.adj_count, GL_UNSIGNED_INT, nullptr);
-    if (Status s = gl::CheckGl("drawing the runtime lines"); !s.ok()) return s;
-  }
-
-  if (o.lines) {
-    std::vector<float> seg;
-    if (!o.runtime_lines) {
-      AppendSegments(f.strokes, m.origin, seg);
-      AppendSegments(f.contours, m.origin, seg);
-    }
-    AppendSegments(f.borders, m.origin, seg);
-    if (!seg.empty()) {
-      glBindVertexArray(m.line_vao);
-      glBindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(seg.size() * sizeof(float)), seg.data(),
-                   GL_STREAM_DRAW);
-      m.lines.Use();
-      glUniformMatrix4fv(m.lines.Uniform("u_view"), 1, GL_FALSE, view.data());
-      glUniformMatrix4fv(m.lines.Uniform("u_projection"), 1, GL_FALSE, proj.data());
-      glUniform2f(m.lines.Uniform("u_viewport"), static_cast<float>(o.width),
-                  static_cast<float>(o.height));
-      glUniform1f(m.lines.Uniform("u_width"), static_cast<float>(o.line_width_px));
-      glUniform1f(m.lines.Uniform("u_depth_bias"), static_cast<float>(o.line_depth_bias));
-      const Eigen::Vector3f lc = o.line_color.cast<float>();
-      glUniform3f(m.lines.Uniform("u_color"), lc.x(), lc.y(), lc.z());
-      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(seg.size() / 3));
-      if (Status s = gl::CheckGl("drawing the lines"); !s.ok()) return s;
-    }
-  }
-
-  resolve();
-  m.fb.ReadRaw(0, m.rgba_raw.data());
-  m.fb.ReadRaw(1, m.depth_raw.data());
+  rgba_raw.resize(n * 4);
+  depth_raw.resize(n);
+  ResolveSamples(o);
+  fb.ReadRaw(0, rgba_raw.data());
+  fb.ReadRaw(1, depth_raw.data());
   if (Status s = gl::CheckGl("reading the render back"); !s.ok()) return s;
-  const std::uint8_t* rgba_gl = m.rgba_raw.data();
-  const std::uint8_t* before_gl = o.lines ? m.before_raw.data() : rgba_gl;
-  const float* depth_gl = m.depth_raw.data();
+  const std::uint8_t* rgba_gl = rgba_raw.data();
+  const std::uint8_t* before_gl = o.lines ? before_raw.data() : rgba_gl;
+  const float* depth_gl = depth_raw.data();
+  RenderedEye out;
   out.image.width = o.width;
   out.image.height = o.height;
   out.image.channels = 3;
@@ -562,8 +596,6 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
     if (o.lines && covered &&
         (!obj || rgba[0] != before[0] || rgba[1] != before[1] || rgba[2] != before[2]))
       out.lines[i] = 1;
-    // The framebuffer holds premultiplied colour over a transparent clear: composite over
-    // the background. Without MSAA alpha is 0 or 255, i.e. either the colour or background.
     for (int c = 0; c < 3; ++c)
       out.image.pixels[3 * i + c] =
           alpha == 255 ? rgba[c]
@@ -573,6 +605,34 @@ Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye
     out.depth[i] = covered ? depth_gl[gi] : 0.f;
   }
   return out;
+}
+
+// The steps above, in order: framebuffers, clear, toon pass, (lines: colour before lines,
+// runtime ridges and contours or none, baked polylines), read back.
+Result<RenderedEye> ToonRenderer::Render(const FrameState& f, const EyeView& eye,
+                                         const Eigen::Vector3d& light, const RenderOptions& o) {
+  Impl& m = *impl_;
+  if (Status s = m.context->MakeCurrent(); !s.ok()) return s;
+  if (Status s = m.PrepareFramebuffers(o); !s.ok()) return s;
+  if (o.lines && o.runtime_lines && !m.has_curvature)
+    return ProcessingError(
+        "runtime lines need the baked curvature attributes (_CURVATURE, _PRINCIPAL_DIR, "
+        "_CURVATURE_DERIV); this asset has none: bake it with curvature, or use the baked lines");
+  m.BeginFrame(o);
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift.block<3, 1>(0, 3) = m.origin;
+  const Impl::Matrices mx{(eye.view * shift).cast<float>(), eye.projection.cast<float>()};
+  if (Status s = m.DrawToonPass(f, mx, light, o); !s.ok()) return s;
+  if (o.lines) {
+    m.ReadColourBeforeLines(o);
+    if (o.runtime_lines) {
+      if (Status s = m.LinkRuntimeLinePrograms(); !s.ok()) return s;
+      if (Status s = m.ComputeViewDependentCurvature(f, o); !s.ok()) return s;
+      if (Status s = m.DrawRuntimeLines(f, mx, o); !s.ok()) return s;
+    }
+    if (Status s = m.DrawBakedLines(f, mx, o); !s.ok()) return s;
+  }
+  return m.ReadBack(o);
 }
 
 Image8 ComposeAnaglyph(const Image8& left, const Image8& right) {
