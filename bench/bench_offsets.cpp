@@ -11,7 +11,11 @@
 
 #include "bench_util.h"
 #include "core/parallel.h"
+#include "mesh/load_mesh.h"
+#include "mesh/subdivide_loop.h"
 #include "pipeline/analyze_mesh.h"
+#include "shading/build_vertex_graph.h"
+#include "shading/solve_screened_poisson.h"
 
 namespace {
 
@@ -64,6 +68,108 @@ void BM_Offsets(benchmark::State& state) {
 }
 BENCHMARK(BM_Offsets)
     ->ArgsProduct({{0, 1, 2, 3}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// The linear solve alone (SolveScreenedPoisson) on a problem shaped like the offsets': the
+// mesh's front half (z above the median) has data weight 1 and piecewise-constant targets
+// (cells of 1/4 of the bounding box: "segments"), the harmonic fill reaches 6 rings
+// beyond it, the rest is held at 0; λ = 3² on every edge, cut around one cell. Meshes: spot
+// ×2 / ×3 Loop steps (369k / 1.48M triangles), stanford-dragon-res2 ×2 (3.2M). Case 0–2,
+// threads, warm (1: started from the solution of targets 0.02 lower in one cell, as a
+// refinement round is).
+struct SolveCase {
+  st::Mesh mesh;
+  st::VertexGraph graph;
+  std::vector<double> edge, data, target, shifted;
+  std::vector<std::uint8_t> held;
+};
+
+const SolveCase* MakeSolveCase(int which) {
+  static std::map<int, std::unique_ptr<SolveCase>> cache;
+  auto& c = cache[which];
+  if (c) return c.get();
+  const Case k = kCases[which + 1];
+  auto loaded = st::LoadMesh(st::bench::MeshPath(k.mesh));
+  if (!loaded.ok()) return nullptr;
+  c = std::make_unique<SolveCase>();
+  c->mesh = st::SubdivideLoop(loaded->mesh, k.subdivide);
+  c->graph = st::BuildVertexGraph(c->mesh);
+  const std::size_t n = c->mesh.positions.size();
+  Eigen::Vector3d lo = c->mesh.positions[0], hi = lo;
+  for (const auto& p : c->mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d cell = (hi - lo) / 4;
+  auto cell_of = [&](std::size_t v) {
+    const Eigen::Vector3d q = (c->mesh.positions[v] - lo).cwiseQuotient(cell);
+    return int(q.x()) + 5 * int(q.y()) + 25 * int(q.z());
+  };
+  const double zmid = 0.5 * (lo.z() + hi.z());
+  c->data.resize(n);
+  c->target.resize(n);
+  c->shifted.resize(n);
+  std::vector<int> dist(n, -1);
+  std::vector<std::uint32_t> front, next;
+  for (std::size_t v = 0; v < n; ++v) {
+    const bool seen = c->mesh.positions[v].z() > zmid;
+    c->data[v] = seen ? 1.0 : 0.0;
+    const int id = cell_of(v);
+    c->target[v] = seen ? 0.1 * ((id * 7) % 11) - 0.5 : 0.0;
+    c->shifted[v] = c->target[v] - (seen && id == 56 ? 0.02 : 0.0);
+    if (seen) dist[v] = 0, front.push_back(static_cast<std::uint32_t>(v));
+  }
+  for (int d = 1; d <= 6 && !front.empty(); ++d) {
+    next.clear();
+    for (auto v : front)
+      for (auto kk = c->graph.begin[v]; kk < c->graph.begin[v + 1]; ++kk)
+        if (dist[c->graph.nbr[kk]] < 0) dist[c->graph.nbr[kk]] = d, next.push_back(c->graph.nbr[kk]);
+    front.swap(next);
+  }
+  c->held.resize(n);
+  for (std::size_t v = 0; v < n; ++v) c->held[v] = dist[v] < 0;
+  c->edge.resize(c->graph.nbr.size());
+  for (std::size_t v = 0; v < n; ++v)
+    for (auto kk = c->graph.begin[v]; kk < c->graph.begin[v + 1]; ++kk) {
+      const bool a = cell_of(v) == 56, b = cell_of(c->graph.nbr[kk]) == 56;
+      c->edge[kk] = a != b ? 0.0 : 9.0;
+    }
+  return c.get();
+}
+
+void BM_ScreenedPoisson(benchmark::State& state) {
+  const SolveCase* c = MakeSolveCase(static_cast<int>(state.range(0)));
+  if (c == nullptr) {
+    state.SkipWithError("shared mesh not found");
+    return;
+  }
+  st::SetThreadCount(static_cast<int>(state.range(1)));
+  const bool warm = state.range(2) != 0;
+  st::ScreenedPoissonProblem p{&c->graph, c->edge, c->data, c->target, c->held};
+  std::vector<double> start;
+  if (warm) {
+    st::ScreenedPoissonProblem before = p;
+    before.target = c->shifted;
+    st::SolveScreenedPoisson(before, {}, &start);
+  }
+  std::vector<double> x;
+  st::ConjugateGradientStats st;
+  for (auto _ : state) {
+    x = start;
+    st = st::SolveScreenedPoisson(p, {}, &x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.SetLabel(std::string(kCases[state.range(0) + 1].mesh) + " x" +
+                 std::to_string(kCases[state.range(0) + 1].subdivide) + (warm ? " warm" : " cold"));
+  state.counters["triangles"] = static_cast<double>(c->mesh.triangle_count());
+  state.counters["free_rows"] = static_cast<double>(st.free_rows);
+  state.counters["cg_iterations"] = st.iterations;
+  state.counters["ns_per_row_iter"] = benchmark::Counter(
+      static_cast<double>(st.free_rows) * std::max(st.iterations, 1),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st::SetThreadCount(0);
+}
+BENCHMARK(BM_ScreenedPoisson)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);

@@ -9,153 +9,273 @@ namespace st {
 namespace {
 
 constexpr std::int64_t kBlock = 4096;
-// Below this many vertices one thread does it all: a parallel region costs more than the
+// Below this many free rows one thread does it all: a parallel region costs more than the
 // work (and much more on a loaded machine).
 constexpr std::int64_t kParallelMin = 32768;
 
-// f(begin, end) → partial sum, over fixed blocks; the partials are added in block order, so
-// the sum has the same bits for any thread count.
+// Per-block partials of up to three sums (and a max), added in block order: the same bits
+// for any thread count (a max is exact in any order).
+struct Partial {
+  double a = 0, b = 0, c = 0;
+};
+
 template <typename F>
-double Blocks(std::int64_t n, std::vector<double>& partial, F f) {
+Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
   const std::int64_t nb = (n + kBlock - 1) / kBlock;
   partial.resize(static_cast<std::size_t>(nb));
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (std::int64_t b = 0; b < nb; ++b)
     partial[static_cast<std::size_t>(b)] = f(b * kBlock, std::min(n, (b + 1) * kBlock));
-  double s = 0;
-  for (double p : partial) s += p;
+  Partial s;
+  for (const Partial& p : partial) {
+    s.a += p.a;
+    s.b += p.b;
+    s.c = std::max(s.c, p.c);  // c is a max
+  }
   return s;
 }
 
-// Two sums in one pass, the same way.
-template <typename F>
-std::pair<double, double> Blocks2(std::int64_t n, std::vector<double>& partial, F f) {
-  const std::int64_t nb = (n + kBlock - 1) / kBlock;
-  partial.resize(2 * static_cast<std::size_t>(nb));
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t b = 0; b < nb; ++b) {
-    const auto [u, v] = f(b * kBlock, std::min(n, (b + 1) * kBlock));
-    partial[2 * static_cast<std::size_t>(b)] = u;
-    partial[2 * static_cast<std::size_t>(b) + 1] = v;
+// The free rows as their own system: rows renumbered 0..m in vertex order, only edges
+// between free rows with a weight > 0, the fixed neighbours' share moved into b.
+struct Compact {
+  std::vector<std::uint32_t> vertex;      // compact row → vertex
+  std::vector<std::uint32_t> begin, col;  // CSR over compact rows
+  std::vector<float> weight;              // λ_ij of each entry (symmetric); empty: all `uniform`
+  float uniform = 0;
+  std::vector<double> diag, b;           // w_i + Σ_j λ_ij over all j; right-hand side
+  std::vector<float> inv_diag;           // the Jacobi preconditioner 1 / diag
+  double lo = INFINITY, hi = -INFINITY;  // range of the values the solution mixes
+};
+
+// Row i's diagonal w_i + Σ λ_ij (all neighbours, fixed ones included).
+double Diagonal(const ScreenedPoissonProblem& P, std::int64_t i) {
+  const VertexGraph& g = *P.graph;
+  double d = P.data_weight[i];
+  for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) d += P.edge_weight[k];
+  return d;
+}
+
+// Fixed rows get their value in x (held: the target; no weight at all: 0); returns the
+// compact index of every vertex (−1 = fixed).
+std::vector<std::int32_t> FixRows(const ScreenedPoissonProblem& P, std::vector<double>& x,
+                                  std::vector<Partial>& partial, Compact& c) {
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  std::vector<std::int32_t> index(static_cast<std::size_t>(n));
+  // Per block: mark the free rows (0) and set the fixed ones; then number in vertex order.
+  Blocks(n, partial, [&](std::int64_t lo, std::int64_t hi) {
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const bool held = !P.held.empty() && P.held[i];
+      if (!(Diagonal(P, i) > 0)) {
+        x[i] = 0;
+        index[i] = -1;
+      } else if (held) {
+        x[i] = P.target[i];
+        index[i] = -1;
+      } else {
+        index[i] = 0;
+      }
+    }
+    return Partial{};
+  });
+  std::int32_t m = 0;
+  for (std::int64_t i = 0; i < n; ++i)
+    if (index[i] >= 0) index[i] = m++;
+  c.vertex.resize(static_cast<std::size_t>(m));
+  for (std::int64_t i = 0; i < n; ++i)
+    if (index[i] >= 0) c.vertex[static_cast<std::size_t>(index[i])] = static_cast<std::uint32_t>(i);
+  return index;
+}
+
+// The compact system of the free rows (see Compact), and the range of what the solution
+// is a weighted mean of: the data rows' targets and the fixed neighbours' values (discrete
+// maximum principle: every free value lies inside it).
+void Assemble(const ScreenedPoissonProblem& P, const std::vector<double>& x,
+              const std::vector<std::int32_t>& index, std::vector<Partial>& partial, Compact& c) {
+  const VertexGraph& g = *P.graph;
+  const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
+  c.begin.assign(static_cast<std::size_t>(m) + 1, 0);
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::int64_t r = 0; r < m; ++r) {
+    const std::uint32_t i = c.vertex[r];
+    std::uint32_t count = 0;
+    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k)
+      count += index[g.nbr[k]] >= 0 && P.edge_weight[k] > 0;
+    c.begin[r + 1] = count;
   }
-  double su = 0, sv = 0;
-  for (std::int64_t b = 0; b < nb; ++b) {
-    su += partial[2 * static_cast<std::size_t>(b)];
-    sv += partial[2 * static_cast<std::size_t>(b) + 1];
+  for (std::int64_t r = 0; r < m; ++r) c.begin[r + 1] += c.begin[r];
+  c.col.resize(c.begin[m]);
+  c.weight.resize(c.begin[m]);
+  c.diag.resize(static_cast<std::size_t>(m));
+  c.inv_diag.resize(static_cast<std::size_t>(m));
+  c.b.resize(static_cast<std::size_t>(m));
+  std::vector<Partial> lo_hi;
+  const std::int64_t nb = (m + kBlock - 1) / kBlock;
+  lo_hi.resize(static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::int64_t blk = 0; blk < nb; ++blk) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::int64_t r = blk * kBlock; r < std::min(m, (blk + 1) * kBlock); ++r) {
+      const std::uint32_t i = c.vertex[r];
+      double b = P.data_weight[i] * P.target[i];
+      if (P.data_weight[i] > 0) lo = std::min(lo, P.target[i]), hi = std::max(hi, P.target[i]);
+      std::uint32_t out = c.begin[r];
+      for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
+        const std::uint32_t j = g.nbr[k];
+        const double w = P.edge_weight[k];
+        if (!(w > 0)) continue;
+        if (index[j] >= 0) {
+          c.col[out] = static_cast<std::uint32_t>(index[j]);
+          c.weight[out++] = static_cast<float>(w);
+        } else {
+          b += w * x[j];
+          lo = std::min(lo, x[j]), hi = std::max(hi, x[j]);
+        }
+      }
+      c.diag[r] = Diagonal(P, i);
+      c.inv_diag[r] = static_cast<float>(1.0 / c.diag[r]);
+      c.b[r] = b;
+    }
+    lo_hi[static_cast<std::size_t>(blk)] = {lo, hi, 0};
   }
-  return {su, sv};
+  for (const Partial& p : lo_hi) c.lo = std::min(c.lo, p.a), c.hi = std::max(c.hi, p.b);
+  // One weight on every edge (the offsets' λ, the blend's 1): no weight array to stream.
+  if (!c.weight.empty()) {
+    const float w0 = c.weight[0];
+    const Partial other = Blocks(static_cast<std::int64_t>(c.weight.size()), partial,
+                                 [&](std::int64_t lo, std::int64_t hi) {
+                                   Partial t;
+                                   for (std::int64_t k = lo; k < hi; ++k) t.a += c.weight[k] != w0;
+                                   return t;
+                                 });
+    if (other.a == 0) {
+      c.uniform = w0;
+      c.weight.clear();
+    }
+  }
+}
+
+// (A v)_r of the compact system: the diagonal times v_r minus the free neighbours.
+template <bool kUniform>
+inline double Row(const Compact& c, const std::vector<double>& v, std::int64_t r) {
+  if constexpr (kUniform) {
+    double s = 0;
+    for (std::uint32_t k = c.begin[r]; k < c.begin[r + 1]; ++k) s += v[c.col[k]];
+    return c.diag[r] * v[r] - c.uniform * s;
+  } else {
+    double s = c.diag[r] * v[r];
+    for (std::uint32_t k = c.begin[r]; k < c.begin[r + 1]; ++k) s -= c.weight[k] * v[c.col[k]];
+    return s;
+  }
+}
+
+// Jacobi-preconditioned CG on the compact system from x until max |z| ≤ stop (z = D⁻¹ r)
+// or ‖r‖₂² ≤ rr_stop. Three passes per iteration: q = A p with p·q; x, r with r·z, r·r
+// and max |z|; p = z + β p.
+template <bool kUniform>
+void Iterate(const Compact& c, double stop, double rr_stop, int max_iterations,
+             std::vector<double>& x, ConjugateGradientStats& st) {
+  const std::int64_t m = static_cast<std::int64_t>(x.size());
+  std::vector<double> r(x.size()), p(x.size()), q(x.size());
+  std::vector<Partial> partial;
+  Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+    Partial t;
+    for (std::int64_t k = lo; k < hi; ++k) {
+      r[k] = c.b[k] - Row<kUniform>(c, x, k);
+      p[k] = r[k] * c.inv_diag[k];
+      t.a += r[k] * p[k];
+      t.b += r[k] * r[k];
+      t.c = std::max(t.c, std::abs(p[k]));
+    }
+    return t;
+  });
+  auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
+  double rz = s.a;
+  while (!done() && st.iterations < max_iterations) {
+    const double pq = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+                        Partial t;
+                        for (std::int64_t k = lo; k < hi; ++k) {
+                          q[k] = Row<kUniform>(c, p, k);
+                          t.a += p[k] * q[k];
+                        }
+                        return t;
+                      }).a;
+    if (!(pq > 0)) break;
+    const double alpha = rz / pq;
+    s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+      Partial t;
+      for (std::int64_t k = lo; k < hi; ++k) {
+        x[k] += alpha * p[k];
+        r[k] -= alpha * q[k];
+        const double z = r[k] * c.inv_diag[k];
+        t.a += r[k] * z;
+        t.b += r[k] * r[k];
+        t.c = std::max(t.c, std::abs(z));
+      }
+      return t;
+    });
+    ++st.iterations;
+    if (done()) break;
+    const double beta = s.a / rz;
+    rz = s.a;
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+    for (std::int64_t k = 0; k < m; ++k) p[k] = r[k] * c.inv_diag[k] + beta * p[k];
+  }
+  st.max_correction = s.c;
+  st.relative_residual = s.b;  // ‖r‖₂², normalized by the caller
 }
 
 }  // namespace
+
+double SolutionQuantum(double lo, double hi, int bits) {
+  if (!(hi > lo)) return 0;
+  return (hi - lo) / static_cast<double>((std::uint64_t(1) << bits) - 1);
+}
 
 ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
                                             const ConjugateGradientOptions& o,
                                             std::vector<double>* xp) {
   assert(P.graph != nullptr);
-  const VertexGraph& g = *P.graph;
-  const std::int64_t n = static_cast<std::int64_t>(g.vertex_count());
-  assert(P.edge_weight.size() == g.nbr.size());
-  assert(P.data_weight.size() == static_cast<std::size_t>(n));
-  assert(P.target.size() == static_cast<std::size_t>(n));
-  assert(P.held.empty() || P.held.size() == static_cast<std::size_t>(n));
-  std::vector<double>& x = *xp;
-  if (x.size() != static_cast<std::size_t>(n)) x.assign(static_cast<std::size_t>(n), 0.0);
-  const std::size_t un = static_cast<std::size_t>(n);
+  const std::size_t nv = P.graph->vertex_count();
+  assert(P.edge_weight.size() == P.graph->nbr.size());
+  assert(P.data_weight.size() == nv);
+  assert(P.target.size() == nv);
+  assert(P.held.empty() || P.held.size() == nv);
+  assert(o.quantum_bits > 0 && o.quantum_bits < 53 && o.quantum_fraction > 0);
+  std::vector<double>& xv = *xp;
+  if (xv.size() != nv) xv.assign(nv, 0.0);
 
-  // Inverse diagonal; 0 marks a fixed row (held, or nothing holds it: then at 0). A fixed
-  // row's column moves to the right-hand side, which keeps the system symmetric.
-  std::vector<double> inv(un), b(un), r(un), z(un), p(un), q(un), partial;
-  std::vector<float> w(g.nbr.size());
-  auto inverse_diagonal = [&](std::int64_t i) {
-    double d = P.data_weight[i];
-    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) d += P.edge_weight[k];
-    if (!(d > 0)) {
-      x[i] = 0;
-      return 0.0;
-    }
-    if (!P.held.empty() && P.held[i]) {
-      x[i] = P.target[i];
-      return 0.0;
-    }
-    return 1.0 / d;
-  };
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) inv[i] = inverse_diagonal(i);
-  // Free rows: float edge weights toward free columns; b = W t + the fixed columns' share.
-  auto spmv_row = [&](const std::vector<double>& v, std::int64_t i) {
-    double s = v[i] / inv[i];
-    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) s -= w[k] * v[g.nbr[k]];
-    return s;
-  };
-  const double bb = Blocks(n, partial, [&](std::int64_t lo, std::int64_t hi) {
-    double s = 0;
-    for (std::int64_t i = lo; i < hi; ++i) {
-      b[i] = 0;
-      if (inv[i] == 0) {
-        for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) w[k] = 0.f;
-        continue;
-      }
-      b[i] = P.data_weight[i] * P.target[i];
-      for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
-        const std::uint32_t j = g.nbr[k];
-        w[k] = inv[j] > 0 ? static_cast<float>(P.edge_weight[k]) : 0.f;
-        if (inv[j] == 0) b[i] += P.edge_weight[k] * x[j];
-      }
-      s += b[i] * b[i];
-    }
-    return s;
-  });
+  std::vector<Partial> partial;
+  Compact c;
+  const std::vector<std::int32_t> index = FixRows(P, xv, partial, c);
+  Assemble(P, xv, index, partial, c);
+  const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
   ConjugateGradientStats st;
-  const double bnorm = std::sqrt(bb);
-  if (!(bnorm > 0)) {
-    for (std::int64_t i = 0; i < n; ++i)
-      if (inv[i] > 0) x[i] = 0.0;
+  st.free_rows = static_cast<std::size_t>(m);
+  st.quantum = SolutionQuantum(c.lo, c.hi, o.quantum_bits);
+  if (m == 0) return st;
+  if (!(st.quantum > 0)) {
+    // Nothing to mix: every free value is the one value in range (all targets and fixed
+    // neighbours equal), or 0 where nothing reaches the free rows at all.
+    const double v = c.lo <= c.hi ? c.lo : 0.0;
+    for (std::uint32_t i : c.vertex) xv[i] = v;
     return st;
   }
-  auto [rz, rr] = Blocks2(n, partial, [&](std::int64_t lo, std::int64_t hi) {
-    double s = 0, t = 0;
-    for (std::int64_t i = lo; i < hi; ++i) {
-      r[i] = inv[i] > 0 ? b[i] - spmv_row(x, i) : 0.0;
-      z[i] = r[i] * inv[i];
-      p[i] = z[i];
-      s += r[i] * z[i];
-      t += r[i] * r[i];
-    }
-    return std::pair<double, double>(s, t);
-  });
-  const double stop = o.tolerance * bnorm;
-  while (std::sqrt(rr) > stop && st.iterations < o.max_iterations) {
-    // q = A p and p·q in one pass.
-    const double pq = Blocks(n, partial, [&](std::int64_t lo, std::int64_t hi) {
-      double s = 0;
-      for (std::int64_t i = lo; i < hi; ++i) {
-        q[i] = inv[i] > 0 ? spmv_row(p, i) : 0.0;
-        s += p[i] * q[i];
-      }
-      return s;
-    });
-    if (!(pq > 0)) break;
-    const double alpha = rz / pq;
-    // x, r, z updated and r·z, r·r summed in one pass.
-    const auto [rz_next, rr_next] = Blocks2(n, partial, [&](std::int64_t lo, std::int64_t hi) {
-      double s = 0, t = 0;
-      for (std::int64_t i = lo; i < hi; ++i) {
-        x[i] += alpha * p[i];
-        r[i] -= alpha * q[i];
-        z[i] = r[i] * inv[i];
-        s += r[i] * z[i];
-        t += r[i] * r[i];
-      }
-      return std::pair<double, double>(s, t);
-    });
-    rr = rr_next;
-    const double beta = rz_next / rz;
-    rz = rz_next;
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-    for (std::int64_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
-    ++st.iterations;
-  }
-  st.relative_residual = std::sqrt(rr) / bnorm;
+  const double bb = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+                      Partial t;
+                      for (std::int64_t k = lo; k < hi; ++k) t.a += c.b[k] * c.b[k];
+                      return t;
+                    }).a;
+  std::vector<double> x(static_cast<std::size_t>(m));
+  for (std::int64_t k = 0; k < m; ++k) x[k] = xv[c.vertex[k]];
+  const double stop = o.quantum_fraction * st.quantum;
+  const double rr_stop = o.tolerance * o.tolerance * bb;
+  if (c.weight.empty())
+    Iterate<true>(c, stop, rr_stop, o.max_iterations, x, st);
+  else
+    Iterate<false>(c, stop, rr_stop, o.max_iterations, x, st);
+  st.relative_residual = bb > 0 ? std::sqrt(st.relative_residual / bb) : 0.0;
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::int64_t k = 0; k < m; ++k) xv[c.vertex[k]] = x[k];
   return st;
 }
 

@@ -8,14 +8,18 @@
 // t the per-vertex targets. Held vertices keep exactly their target (Dirichlet); a vertex
 // with no data weight and no weighted edge is held at 0, so the system is always definite.
 //
-// Matrix-free conjugate gradients with a Jacobi preconditioner, warm-started from the
-// caller's x: one iteration is O(edges), and the iteration count is set by the ratio of the
+// Conjugate gradients with a Jacobi preconditioner on the free rows only: held rows, rows
+// without any weight and zero-weight edges are dropped into a compact CSR system (vertex
+// order kept; fixed neighbours move to the right-hand side), so a small free set (the cut
+// borders' bands) costs only its size per iteration. Warm-started from the caller's x.
+// One iteration is O(free edges), and the iteration count is set by the ratio of the
 // largest edge weight to the smallest data weight (the smoothing radius in edges), not by
 // the vertex count, so the solve is linear in the mesh size for a fixed radius (measured in
-// docs/benchmarks.md). Replaces a sparse Cholesky factorization, which grew ≈ n^2.1.
+// docs/benchmarks.md "Offsets scaling"). Replaced a sparse Cholesky factorization (session
+// 3), which grew ≈ n^2.1.
 //
 // Deterministic for any thread count: each row is gathered by one iteration, and dot
-// products are summed over fixed 4096-entry blocks in block order.
+// products are summed over fixed 4096-row blocks in block order (maxima are exact).
 
 #include <cstdint>
 #include <span>
@@ -27,21 +31,44 @@ namespace st {
 
 struct ScreenedPoissonProblem {
   const VertexGraph* graph = nullptr;
-  std::span<const double> edge_weight;   // one per graph.nbr entry, symmetric (λ_ij = λ_ji)
-  std::span<const double> data_weight;   // w, one per vertex
-  std::span<const double> target;        // t, one per vertex
-  std::span<const std::uint8_t> held;    // 1 = x is its target exactly; empty = none
+  std::span<const double> edge_weight;  // one per graph.nbr entry, symmetric (λ_ij = λ_ji)
+  std::span<const double> data_weight;  // w, one per vertex
+  std::span<const double> target;       // t, one per vertex
+  std::span<const std::uint8_t> held;   // 1 = x is its target exactly; empty = none
 };
 
 struct ConjugateGradientOptions {
-  double tolerance = 1e-6;  // stop when ‖r‖₂ ≤ tolerance · ‖W t‖₂
+  // Stopping rule, tied to what the solution is for: the offsets are stored at
+  // `quantum_bits` over their range (docs/format.md), so the solve stops when every free
+  // row's Jacobi correction |r_i| / A_ii is at most quantum_fraction · q, with
+  // q = (hi − lo) / (2^bits − 1) and [lo, hi] the range of the values the solution is a
+  // weighted mean of (data rows' targets, fixed neighbours' values; the discrete maximum
+  // principle keeps every free value inside it). The error left is e = A⁻¹ r. When every
+  // free row has a data weight, A being a diagonally dominant M-matrix gives
+  // ‖e‖∞ ≤ max_i(A_ii / w_i) · ‖D⁻¹ r‖∞, i.e. 1 + Σ_j λ_ij / w_i ≈ 55 corrections for
+  // λ = 9, w = 1, valence 6: the default fraction 1/64 keeps e below one quantum there.
+  // Rows without data weight (harmonic fill, blend bands) have no such bound; measured:
+  // ≤ 0.2 q on the offsets of Spot ×2 (docs/benchmarks.md "Offsets scaling"), 0.02–0.15 q
+  // against the direct solve in tests/shading/test_solve_screened_poisson.cpp, which holds
+  // it below q / 2.
+  int quantum_bits = 10;
+  double quantum_fraction = 1.0 / 64;
+  // Also stop when ‖r‖₂ ≤ tolerance · ‖b‖₂ (0 = only the rule above; ComputeOffsets passes
+  // its solver_tolerance, 1e-4, which on the shared meshes is reached after the rule above).
+  double tolerance = 0;
   int max_iterations = 1000;
 };
 
 struct ConjugateGradientStats {
   int iterations = 0;
-  double relative_residual = 0;
+  std::size_t free_rows = 0;     // unknowns of the compact system
+  double quantum = 0;            // q of the stopping rule (0: nothing to mix)
+  double max_correction = 0;     // max_i |r_i| / A_ii at the end
+  double relative_residual = 0;  // ‖r‖₂ / ‖b‖₂ at the end (b of the compact system)
 };
+
+// q = (hi − lo) / (2^bits − 1): the step of `bits`-bit quantization over [lo, hi].
+double SolutionQuantum(double lo, double hi, int bits);
 
 // `x`: the warm start on entry (resized to the vertex count and zero-filled when its size
 // differs), the solution on return. Preconditions: spans sized as documented above.

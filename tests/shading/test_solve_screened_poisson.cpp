@@ -1,7 +1,9 @@
 // The offsets' linear solve (lib/shading/solve_screened_poisson.h) against an independent
 // reference: Eigen's sparse Cholesky on the same assembled matrix, with data weights, cut
-// edges and pinned vertices; the iteration count does not grow with the mesh (what makes
-// the solve linear in n); warm starts; thread invariance; the vertex graph.
+// edges and pinned vertices — to solver precision when asked, and within half a quantum of
+// the 10-bit storage with the default stopping rule; a small free set (a band) among many
+// fixed rows; the iteration count does not grow with the mesh (what makes the solve linear
+// in n); warm starts; thread invariance; the vertex graph.
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
@@ -103,9 +105,9 @@ TEST(SolveScreenedPoisson, MatchesSparseCholesky) {
   const System s = MakeSystem(m, 9.0);
   std::vector<double> x;
   ConjugateGradientOptions o;
-  o.tolerance = 1e-10;
+  o.quantum_fraction = 1e-9;  // far below the storage quantum: to solver precision
   const ConjugateGradientStats st = SolveScreenedPoisson(s.Problem(), o, &x);
-  EXPECT_LE(st.relative_residual, 1e-10);
+  EXPECT_LE(st.max_correction, 1e-9 * st.quantum);
   const std::vector<double> ref = Reference(s);
   double err = 0, mag = 0;
   for (std::size_t v = 0; v < x.size(); ++v) {
@@ -117,6 +119,65 @@ TEST(SolveScreenedPoisson, MatchesSparseCholesky) {
   }
   EXPECT_GT(mag, 0.1);
   EXPECT_LT(err, 1e-7 * mag);
+}
+
+// The default stopping rule: within half a quantum of 10 bits over the solution's range
+// (what the bake stores) of the direct solve, at a fraction of the iterations to precision.
+TEST(SolveScreenedPoisson, DefaultStopIsWithinHalfAStorageQuantum) {
+  for (double lambda : {1.0, 9.0, 36.0}) {
+    const System s = MakeSystem(test::Icosphere(1.0, 5), lambda);
+    const std::vector<double> ref = Reference(s);
+    std::vector<double> x, tight;
+    const ConjugateGradientStats st = SolveScreenedPoisson(s.Problem(), {}, &x);
+    ConjugateGradientOptions o;
+    o.quantum_fraction = 1e-9;
+    const int precise = SolveScreenedPoisson(s.Problem(), o, &tight).iterations;
+    double lo = INFINITY, hi = -INFINITY, err = 0;
+    for (std::size_t v = 0; v < x.size(); ++v) {
+      lo = std::min(lo, ref[v]);
+      hi = std::max(hi, ref[v]);
+      err = std::max(err, std::abs(x[v] - ref[v]));
+    }
+    const double q = SolutionQuantum(lo, hi, 10);  // what the bake's 10 bits resolve
+    ASSERT_GT(q, 0);
+    EXPECT_LE(st.quantum, 1.0001 * SolutionQuantum(-1.0, 1.5, 10));  // inputs' range
+    EXPECT_LT(err, 0.5 * q) << "lambda " << lambda;
+    EXPECT_LT(st.iterations, precise) << "lambda " << lambda;
+  }
+}
+
+// A band of free rows between held ones (the offsets' blend of a cut border): only the
+// band is solved, and it matches the direct solve of the whole system.
+TEST(SolveScreenedPoisson, SmallFreeSetAmongFixedRows) {
+  const Mesh m = test::Icosphere(1.0, 5);
+  System s = MakeSystem(m, 1.0);
+  std::size_t free_rows = 0;
+  for (std::size_t v = 0; v < s.held.size(); ++v) {
+    s.held[v] = std::abs(m.positions[v].z()) > 0.05;
+    s.data[v] = 0;
+    free_rows += !s.held[v];
+  }
+  std::vector<double> x;
+  ConjugateGradientOptions o;
+  o.quantum_fraction = 1e-9;
+  const ConjugateGradientStats st = SolveScreenedPoisson(s.Problem(), o, &x);
+  EXPECT_EQ(st.free_rows, free_rows);
+  EXPECT_LT(free_rows, s.held.size() / 10);
+  const std::vector<double> ref = Reference(s);
+  for (std::size_t v = 0; v < x.size(); ++v) EXPECT_NEAR(x[v], ref[v], 1e-7) << v;
+}
+
+TEST(SolveScreenedPoisson, QuantumOfTheStorage) {
+  EXPECT_DOUBLE_EQ(SolutionQuantum(-0.5, 0.5, 10), 1.0 / 1023);
+  EXPECT_EQ(SolutionQuantum(0.3, 0.3, 10), 0.0);
+  // Everything the free rows mix is one value: the solution is that value, no iterations.
+  const System base = MakeSystem(test::Icosphere(1.0, 3), 9.0);
+  System s = base;
+  for (double& t : s.target) t = 0.25;
+  std::vector<double> x;
+  const ConjugateGradientStats st = SolveScreenedPoisson(s.Problem(), {}, &x);
+  EXPECT_EQ(st.iterations, 0);
+  for (double v : x) EXPECT_EQ(v, 0.25);
 }
 
 TEST(SolveScreenedPoisson, IterationsDoNotGrowWithTheMesh) {
@@ -145,7 +206,8 @@ TEST(SolveScreenedPoisson, WarmStartFromTheSolutionNeedsNoIterations) {
 }
 
 TEST(SolveScreenedPoisson, SameBitsForAnyThreadCount) {
-  const System s = MakeSystem(test::Icosphere(1.0, 5), 9.0);
+  // 40,962 vertices: above the solver's parallel threshold (32,768 free rows).
+  const System s = MakeSystem(test::Icosphere(1.0, 6), 9.0);
   ConjugateGradientOptions o;
   std::vector<double> a, b;
   SetThreadCount(1);
