@@ -1,9 +1,14 @@
-# The consumer side: frame interpolation (no GL), the toon renderer (GL), verification.
-# Producer stages linked, and only for `verify`'s re-measurement: gbuffer (the analysis
-# G-buffer at the stored size), segment (the stored segmentation rule), toon (the evaluator's
-# ratios), depth (both perceived-depth models of the GL renders); lines only for the runtime
-# ridge helpers (view-dependent curvature); toon also for the albedo rule (surface_albedo.h).
-# No curvature, light, shading or pipeline.
-add_library(st_render STATIC frame_state.cpp toon_renderer.cpp runtime_lines.cpp verify_baked.cpp
-  verify_poses.cpp)
-target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_gbuffer st_segment st_toon st_depth st_lines)
+# The consumer side, rendering only: frame interpolation (no GL), the toon renderer (GL) and
+# the runtime-lines helpers. No producer stage, except lines' feature size for the runtime
+# ridge threshold of frames without a baked one (UniformRidgeT: the bake's own rule, so the
+# two never drift); toon/surface_albedo.h (the albedo rule) is header-only.
+add_library(st_render STATIC frame_state.cpp toon_renderer.cpp runtime_lines.cpp)
+target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st_lines)
+
+# `verify` (verify_baked.h, verify_poses.h): re-renders a bake with st_render and re-measures
+# it with the producer stages it needs, in its own target so that a renderer-only consumer
+# links none of them: gbuffer (the analysis G-buffer at the stored size), segment (the stored
+# segmentation rule), toon (the evaluator's ratios), depth (both perceived-depth models of
+# the GL renders). No curvature, light, shading or pipeline.
+add_library(st_verify STATIC verify_baked.cpp verify_poses.cpp)
+target_link_libraries(st_verify PUBLIC st_render st_gbuffer st_segment st_toon st_depth)
