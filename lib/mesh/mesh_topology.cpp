@@ -1,5 +1,7 @@
 #include "mesh/mesh_topology.h"
 
+#include "mesh/mesh_adjacency.h"
+
 #include <algorithm>
 
 namespace st::detail {
@@ -28,7 +30,7 @@ void SortBucket(T* b, T* e, Less less) {
 // Linear time: a counting sort of the half-edges by their lower vertex (stable, so each
 // bucket is in (tri, corner) order), then a stable sort of each small bucket by the upper
 // vertex. The result is the order of a full sort by (key, tri, corner).
-std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles) {
+std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles, bool keep_self_edges) {
   std::size_t nv = 0;  // buckets for every vertex index in use
   for (const Tri& tr : triangles)
     for (std::uint32_t v : tr) nv = std::max<std::size_t>(nv, std::size_t(v) + 1);
@@ -36,7 +38,7 @@ std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles) {
   for (const Tri& tr : triangles)
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
-      if (a != b) ++start[std::min(a, b) + 1];
+      if (a != b || keep_self_edges) ++start[std::min(a, b) + 1];
     }
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   std::vector<HalfEdge> he(start[nv]);
@@ -45,12 +47,14 @@ std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles) {
     const Tri& tr = triangles[t];
     for (std::uint8_t k = 0; k < 3; ++k) {
       const std::uint32_t a = tr[k], b = tr[(k + 1) % 3];
-      if (a == b) continue;
+      if (a == b && !keep_self_edges) continue;
       const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
       he[fill[lo]++] = {(std::uint64_t{lo} << 32) | hi, t, k, a == lo};
     }
   }
-  for (std::size_t v = 0; v < nv; ++v)
+  const std::int64_t n = static_cast<std::int64_t>(nv);
+#pragma omp parallel for schedule(dynamic, 8192) if (he.size() > (1u << 18))
+  for (std::int64_t v = 0; v < n; ++v)
     SortBucket(he.data() + start[v], he.data() + start[v + 1],
                [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
   return he;
@@ -173,26 +177,25 @@ void UnionFind::Union(std::uint32_t a, std::uint32_t b) {
 }
 
 VertexTriangles BuildVertexTriangles(const Mesh& mesh) {
+  VertexCorners vc = BuildVertexCorners(mesh);
+  // Corner 3t + k → triangle t, merging the corners of one triangle (adjacent: a vertex's
+  // corners are in increasing order), compacted in place (the write index never passes the
+  // read index).
   VertexTriangles vt;
+  vt.offset = std::move(vc.offset);
+  vt.tri = std::move(vc.corner);
   const std::size_t nv = mesh.positions.size();
-  vt.offset.assign(nv + 1, 0);
-  for (const Tri& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      if (k > 0 && t[k] == t[0]) continue;
-      if (k == 2 && t[2] == t[1]) continue;
-      ++vt.offset[t[k] + 1];
-    }
-  for (std::size_t i = 0; i < nv; ++i) vt.offset[i + 1] += vt.offset[i];
-  vt.tri.resize(vt.offset[nv]);
-  std::vector<std::uint32_t> fill(vt.offset.begin(), vt.offset.end() - 1);
-  for (std::uint32_t ti = 0; ti < mesh.triangles.size(); ++ti) {
-    const Tri& t = mesh.triangles[ti];
-    for (int k = 0; k < 3; ++k) {
-      if (k > 0 && t[k] == t[0]) continue;
-      if (k == 2 && t[2] == t[1]) continue;
-      vt.tri[fill[t[k]]++] = ti;
+  std::uint32_t w = 0, read = 0;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::uint32_t end = vt.offset[v + 1], first = w;
+    vt.offset[v] = w;
+    for (; read < end; ++read) {
+      const std::uint32_t t = vt.tri[read] / 3;
+      if (w == first || vt.tri[w - 1] != t) vt.tri[w++] = t;
     }
   }
+  vt.offset[nv] = w;
+  vt.tri.resize(w);
   return vt;
 }
 

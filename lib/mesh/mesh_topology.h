@@ -1,7 +1,10 @@
 #pragma once
-// Shared topology helpers of the mesh stage (statistics and repair): undirected edges with
-// the triangles that use them, found by bucketing half-edges by vertex (no hash maps and no
-// global sort: linear time, deterministic and cache-friendly for millions of triangles).
+// Shared topology helpers of the mesh stage: THE edge builder (undirected edges with the
+// triangles that use them, found by bucketing half-edges by vertex: no hash maps and no
+// global sort, linear time, deterministic and cache-friendly for millions of triangles) that
+// repair, statistics, Loop subdivision, contours (lib/lines) and the runtime-lines adjacency
+// (lib/render) use; and the vertex→triangle view of the one vertex→corner builder
+// (mesh_adjacency.h BuildVertexCorners).
 
 #include <cstdint>
 #include <utility>
@@ -18,9 +21,14 @@ struct HalfEdge {
   bool forward;          // traversed min -> max
 };
 
-// All half-edges of non-self edges (a != b), sorted by (key, tri, corner): the project's one
-// edge builder (repair, statistics, contours, the runtime-lines adjacency indices).
-std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles);
+// All half-edges sorted by (key, tri, corner): the project's one edge builder. The half-edges
+// of one undirected edge are consecutive, in increasing corner order 3·tri + corner (so the
+// first is the edge's first appearance when scanning triangles and their edges in order).
+// Self edges (a == b, in a triangle that repeats a vertex) are left out unless
+// `keep_self_edges` (Loop subdivision numbers every corner's edge). The per-vertex bucket
+// sorts run in parallel (each bucket alone: the same result for any thread count).
+std::vector<HalfEdge> SortedHalfEdges(const std::vector<Tri>& triangles,
+                                      bool keep_self_edges = false);
 inline std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh) {
   return SortedHalfEdges(mesh.triangles);
 }
@@ -41,7 +49,9 @@ class UnionFind {
   std::vector<std::uint32_t> parent_;
 };
 
-// Vertex -> incident triangles in CSR form (triangles in increasing order).
+// Vertex -> incident triangles in CSR form (triangles in increasing order, each once even
+// when it repeats the vertex): BuildVertexCorners (mesh_adjacency.h) with the corners of one
+// triangle merged, in place.
 struct VertexTriangles {
   std::vector<std::uint32_t> offset;  // size V+1
   std::vector<std::uint32_t> tri;

@@ -1,7 +1,9 @@
 // Loop subdivision: see subdivide_loop.h for the rules and the numbering contract.
-// Serial and deterministic: edges are found by sorting corner keys, then numbered by first
-// appearance; every accumulation runs in that fixed order.
+// Deterministic: edges come from the one edge builder (mesh_topology.h SortedHalfEdges), then
+// are numbered by first appearance; every accumulation runs in that fixed order.
 #include "mesh/subdivide_loop.h"
+
+#include "mesh/mesh_topology.h"
 
 #include <algorithm>
 #include <cassert>
@@ -19,28 +21,20 @@ Mesh SubdivideOnce(const Mesh& in) {
   const auto& P = in.positions;
   const auto& T = in.triangles;
 
-  // Corner c = 3f + k stands for the edge (T[f][k], T[f][k+1]).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(3 * nf);
-  for (std::size_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      std::uint64_t a = T[f][k], b = T[f][(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      keys[3 * f + k] = {(a << 32) | b, static_cast<std::uint32_t>(3 * f + k)};
-    }
-  std::sort(keys.begin(), keys.end());
-  std::vector<std::uint32_t> group_of_corner(3 * nf);
-  std::vector<std::uint32_t> group_size;
-  for (std::size_t i = 0; i < keys.size();) {
-    std::size_t j = i;
-    while (j < keys.size() && keys[j].first == keys[i].first) ++j;
-    for (std::size_t x = i; x < j; ++x)
-      group_of_corner[keys[x].second] = static_cast<std::uint32_t>(group_size.size());
-    group_size.push_back(static_cast<std::uint32_t>(j - i));
-    i = j;
-  }
-  const std::size_t ne = group_size.size();
-  // Edge ids by first appearance; per edge its endpoints, face count, opposite corners.
+  // Corner c = 3f + k stands for the edge (T[f][k], T[f][k+1]). The one edge builder
+  // (mesh_topology.h) groups the corners of each edge, in increasing corner order; a corner
+  // that starts its edge's group is the edge's first appearance.
+  const std::vector<detail::HalfEdge> he = detail::SortedHalfEdges(T, /*keep_self_edges=*/true);
+  assert(he.size() == 3 * nf);
   constexpr std::uint32_t kNone = ~0u;
+  std::vector<std::uint32_t> group_of_corner(3 * nf);
+  std::uint32_t groups = 0;
+  for (std::size_t i = 0; i < he.size(); ++i) {
+    if (i > 0 && he[i].key != he[i - 1].key) ++groups;
+    group_of_corner[3 * he[i].tri + he[i].corner] = groups;
+  }
+  const std::size_t ne = he.empty() ? 0 : groups + 1;
+  // Edge ids by first appearance; per edge its endpoints, face count, opposite corners.
   std::vector<std::uint32_t> edge_id(ne, kNone), edge_of_corner(3 * nf);
   std::vector<std::uint32_t> ea(ne), eb(ne), ecount(ne, 0);
   std::vector<Eigen::Vector3d> eopp(ne, Eigen::Vector3d::Zero());

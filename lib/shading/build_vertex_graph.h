@@ -17,7 +17,8 @@ struct VertexGraph {
   std::size_t vertex_count() const { return begin.empty() ? 0 : begin.size() - 1; }
 };
 
-// O(triangles), parallel over vertices.
+// O(triangles), parallel over vertices: the one-rings of lib/mesh's vertex adjacency
+// (mesh_adjacency.h BuildVertexCorners, GatherOneRing) packed into CSR.
 VertexGraph BuildVertexGraph(const Mesh& mesh);
 
 }  // namespace st
