@@ -1,5 +1,6 @@
 // `bake --objective ratio|depth|both` end to end on shared meshes (small analysis size to
 // keep CI short): the depth bake's raw harmonic error against an independent ratio bake's,
+// its chosen, initial and ratio lights re-measured in-process, each with its own offsets,
 // the report names what was used, outputs are byte-identical for 1 and 2 threads, and bad
 // values are usage errors (exit 1).
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "image/png_io.h"
+#include "pipeline/analyze_mesh.h"
+#include "shading/compute_offsets.h"
 #include "support/test_util.h"
 
 namespace st {
@@ -76,6 +79,65 @@ TEST_F(CliObjective, DepthBeatsTheRatioBakeOnRawHarmonicErrorOnSharedMeshes) {
     }
     EXPECT_EQ(k[0]["ratio_solution"]["light"], k[1]["light"]) << name;
     EXPECT_GT(k[0]["objective_search"]["evaluations"].get<int>(), 0);
+  }
+}
+
+Eigen::Vector3d Vec(const nlohmann::json& j) {
+  return Eigen::Vector3d(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+}
+
+// The depth bake's three lights — the one it chose, the artist's initial light and the ratio
+// solution — re-measured here, independently of the depth solver's own numbers: a fresh
+// pipeline run that never ran the depth solver (objective ratio) gives the keyframe's
+// evaluator at the bake's size; each light gets its OWN offsets (ComputeOffsets at that light)
+// and a cold harmonic solve. Raw metric claims that can fail:
+//  - the chosen light's harmonic error is never worse than the initial light's (the depth
+//    objective must not make the depth read worse than the artist's start; its prior is 0
+//    there), nor than the ratio light's beyond the prior the chosen light saves;
+//  - the report's numbers for each candidate are these re-measured ones (a candidate
+//    measured with another light's offsets, or warm-started into another value, fails).
+TEST_F(CliObjective, ChosenLightReMeasuredBeatsTheInitialAndTheRatioLightWithTheirOwnOffsets) {
+  for (const char* name : {"spot.obj", "fandisk.obj", "knot1.obj"}) {
+    ST_REQUIRE_SHARED_MESH(name);
+    const fs::path mesh = test::SharedMeshPath(name);
+    const fs::path glb = dir_ / "out.glb", report = dir_ / "report.json";
+    const test::CliResult r = test::RunCli(
+        {"bake", mesh.string(), "-o", glb.string(), "--size", "256x256", "--objective", "depth",
+         "--objective-size", "128", "--report", report.string(), "-q"});
+    ASSERT_EQ(r.code, 0) << name << ": " << r.err;
+    const nlohmann::json k = ReadJson(report)["inputs"][0]["keyframes"][0];
+
+    AnalysisOptions ao;
+    ao.width = ao.height = 256;
+    ao.objective.objective = LightObjective::kRatio;
+    ao.last_stage = "light";
+    Result<MeshAnalysis> a = AnalyzeMesh(mesh, {}, ao);
+    ASSERT_TRUE(a.ok()) << name << ": " << a.status().message();
+    const KeyframeAnalysis& ka = a->keyframes[0];
+    // The same analysis as the bake's (same defaults, same size): the same ratio solution.
+    ASSERT_EQ(ka.light.light, Vec(k["light_ratio"])) << name;
+    ASSERT_EQ(ka.light.light_initial, Vec(k["light_initial"])) << name;
+    auto harmonic = [&](const Eigen::Vector3d& light) {
+      const OffsetResult off = ComputeOffsets(a->mesh, *ka.toon, ka.center, light, ao.offset);
+      return ka.toon->Depth(light, off.offset, ao.toon.aggressiveness).mse_harmonic;
+    };
+    const std::string chosen = k["objective_chosen"];
+    const double e_chosen = harmonic(Vec(k["light"]));
+    const double e_initial = harmonic(Vec(k["light_initial"]));
+    const double e_ratio = harmonic(Vec(k["light_ratio"]));
+    double prior_ratio = 0, prior_chosen = 0;
+    for (const auto& c : k["objective_candidates"]) {
+      const double e = harmonic(Vec(c["light"]));
+      const double reported = c["depth_mse_harmonic_offsets"];
+      EXPECT_NEAR(reported, e, 1e-9 * e) << name << ", candidate " << c["name"];
+      if (c["name"] == "ratio") prior_ratio = c["prior"];
+      if (c["name"] == chosen) prior_chosen = c["prior"];
+    }
+    std::printf("%s: harmonic with own offsets, re-measured: chosen (%s) %.6f, initial %.6f, "
+                "ratio %.6f\n",
+                name, chosen.c_str(), e_chosen, e_initial, e_ratio);
+    EXPECT_LE(e_chosen, e_initial * (1 + 1e-9)) << name << ": worse than the initial light";
+    EXPECT_LE(e_chosen, e_ratio * (1 + prior_ratio - prior_chosen) * (1 + 1e-9)) << name;
   }
 }
 
