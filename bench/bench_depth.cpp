@@ -13,36 +13,15 @@
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 #include <vector>
 
 #include "core/parallel.h"
 #include "depth/distance_transform.h"
-#include "depth/harmonic_depth.h"
+#include "bench_util.h"
 
 namespace {
 
-const std::vector<std::uint8_t>& Features(int n) {
-  static std::map<int, std::vector<std::uint8_t>> cache;
-  auto it = cache.find(n);
-  if (it != cache.end()) return it->second;
-  std::vector<std::uint8_t> f(std::size_t(n) * n, 0);
-  const double R = n * std::sqrt(0.4 / M_PI), c = 0.5 * n;
-  std::mt19937 rng(5);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const double dx = x - c, dy = y - c, r = std::hypot(dx, dy);
-      if (r > R) continue;
-      bool feat = r > R - 1.0;
-      for (int k = 1; k <= 3; ++k) {
-        const double line = c + (k - 2) * 0.3 * R + 0.08 * R * std::sin(6.0 * dy / R + k);
-        feat = feat || std::abs(x - line) < 0.5;
-      }
-      feat = feat || rng() % 2000 == 0;
-      f[std::size_t(y) * n + x] = feat;
-    }
-  return cache.emplace(n, std::move(f)).first->second;
-}
+const std::vector<std::uint8_t>& Features(int n) { return st::bench::SyntheticFeatures(n); }
 
 void BM_EdtStereotoon(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -119,57 +98,6 @@ void BM_EdtOpenCvLabelsError(benchmark::State& state) {
   state.counters["max_err_px"] = worst;
 }
 
-// Harmonic fill-in (issue 13) on the same image: object = the disc (40% coverage), depth of a
-// sphere cap, features as above; PCG + multigrid V-cycle from the nearest-feature start to
-// a relative residual of 1e-5 (the default), and the Jacobi-preconditioned CG for reference.
-// Args: side, multigrid, threads, workspace reuse.
-void BM_Harmonic(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const bool mg = state.range(1) != 0;
-  // range(3) == 1: one workspace and result reused across calls (what an optimizer does).
-  const bool reuse = state.range(3) != 0;
-  st::SetThreadCount(static_cast<int>(state.range(2)));
-  const auto& f = Features(n);
-  const double R = n * std::sqrt(0.4 / M_PI), c = 0.5 * n;
-  std::vector<std::uint8_t> object(std::size_t(n) * n, 0);
-  std::vector<float> depth(object.size(), 0.f);
-  for (int y = 0; y < n; ++y)
-    for (int x = 0; x < n; ++x) {
-      const double r = std::hypot(x - c, y - c);
-      if (r > R) continue;
-      object[std::size_t(y) * n + x] = 1;
-      depth[std::size_t(y) * n + x] = static_cast<float>(3.0 - std::sqrt(R * R - r * r) / R);
-    }
-  const st::DepthErrorField nf = st::ComputeDepthError(n, n, depth, object, f);
-  st::HarmonicOptions o;
-  o.multigrid = mg;
-  o.max_iterations = 5000;
-  int iterations = 0;
-  st::HarmonicWorkspace ws;
-  st::HarmonicDepth kept;
-  for (auto _ : state) {
-    if (reuse) {
-      st::ComputeHarmonicDepth(n, n, depth, object, f, nf, o, {}, ws, kept);
-      iterations = kept.iterations;
-      benchmark::DoNotOptimize(kept.perceived.data());
-    } else {
-      auto h = st::ComputeHarmonicDepth(n, n, depth, object, f, nf, o);
-      iterations = h.iterations;
-      benchmark::DoNotOptimize(h.perceived.data());
-    }
-  }
-  state.counters["cg_iterations"] = iterations;
-}
-
-BENCHMARK(BM_Harmonic)
-    ->Args({1024, 1, 1, 0})
-    ->Args({1024, 1, 2, 0})
-    ->Args({1024, 1, 1, 1})
-    ->Args({1024, 1, 2, 1})
-    ->Args({256, 1, 1, 1})
-    ->Args({1024, 0, 2, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
 BENCHMARK(BM_EdtStereotoon)
     ->ArgsProduct({{1024, 2048}, {1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)

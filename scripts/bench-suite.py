@@ -69,8 +69,9 @@ GBENCH = [
     ("bench_gbuffer", "BM_FirstRender|BM_Render|BM_Segment/mesh_adjacency:1", "BM_Segment/mesh_adjacency:1"),
     ("bench_light", "BM_Evaluate", "BM_EvaluateHardOnly/1/"),
     ("bench_lines", "BM_Keyframe|BM_BuildMeshEdges", "BM_Keyframe/1/"),
-    ("bench_depth", "BM_EdtStereotoon/|BM_EdtOpenCvLabels/|BM_EdtOpenCvPrecise/|BM_Harmonic/1024/1/./1/",
+    ("bench_depth", "BM_EdtStereotoon/|BM_EdtOpenCvLabels/|BM_EdtOpenCvPrecise/",
      "BM_EdtStereotoon/1024/1/1/|BM_EdtOpenCvPrecise/1024/1/"),
+    ("bench_harmonic", "BM_Harmonic/1024/1/./1/", "BM_Harmonic/256/1/1/1"),
     ("bench_bake", "BM_EncodeGlb/(0|6|7)/1/-1/|BM_DecodeGlb/(0|6|7)/", "BM_EncodeGlb/3/1/-1/"),
     ("bench_render", "BM_StereoPair", "BM_StereoPair/0/"),
     ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch", "BM_MatchStereo/size:512/hh4:0"),
@@ -716,7 +717,7 @@ def table3(suite, gres, render, bakes_for_stage):
                 "`bench_depth`")
     for t in (1, 2):
         add("harmonic perceived depth (CG + multigrid, workspace reused)", "1024² synthetic, sphere cap", t,
-            gb(gres, "bench_depth", "BM_Harmonic/1024/1/%d/1/real_time" % t), "`bench_depth`")
+            gb(gres, "bench_harmonic", "BM_Harmonic/1024/1/%d/1/real_time" % t), "`bench_harmonic`")
     for n in (512, 1024):
         for hh4, what in ((0, "full 8-path MODE_HH (the report's)"), (1, "4-path MODE_HH4 (proxy)")):
             add("stereo matcher (OpenCV SGBM, %s, crop + scoring)" % what, "Spot front, toon pair, %d²" % n,

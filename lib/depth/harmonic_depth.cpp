@@ -25,19 +25,32 @@ constexpr std::size_t kParallelCells = std::size_t(1) << 16;
 struct Level {
   int w = 0, h = 0;
   std::vector<float> wr, wd, g, diag;  // edge to the right / below, ground, diagonal
+  std::vector<float> inv;              // 1 / diag at active cells, 0 elsewhere
   std::vector<float> x, b;
+  // Per row, the span [lo, hi) holding every active cell (diag > 0): the passes skip the
+  // background around the object (a compact index that keeps the 5-point structure).
+  std::vector<int> lo, hi;
   std::size_t n() const { return std::size_t(w) * h; }
   void Finish() {
     diag.assign(n(), 0.0);
+    inv.assign(n(), 0.0);
+    lo.assign(h, 0);
+    hi.assign(h, 0);
 #pragma omp parallel for schedule(static) if (n() >= kParallelCells)
-    for (int y = 0; y < h; ++y)
+    for (int y = 0; y < h; ++y) {
+      int first = w, last = -1;
       for (int xx = 0; xx < w; ++xx) {
         const std::size_t i = std::size_t(y) * w + xx;
         float d = g[i] + wr[i] + wd[i];
         if (xx > 0) d += wr[i - 1];
         if (y > 0) d += wd[i - w];
         diag[i] = d;
+        inv[i] = d > 0 ? 1.f / d : 0.f;
+        if (d > 0) first = std::min(first, xx), last = xx;
       }
+      lo[y] = last >= 0 ? first : 0;
+      hi[y] = last + 1;
+    }
     x.assign(n(), 0.f);
     b.assign(n(), 0.f);
   }
@@ -45,12 +58,21 @@ struct Level {
   template <typename T>
   T Apply(const std::vector<T>& v, int xx, int y) const {
     const std::size_t i = std::size_t(y) * w + xx;
+    if (y > 0 && y + 1 < h) return ApplyInterior(v.data(), i);
     T s = diag[i] * v[i];
     if (xx + 1 < w) s -= wr[i] * v[i + 1];
     if (xx > 0) s -= wr[i - 1] * v[i - 1];
     if (y + 1 < h) s -= wd[i] * v[i + w];
     if (y > 0) s -= wd[i - w] * v[i - w];
     return s;
+  }
+  // The same on a row with rows above and below: no bounds checks. The weight to a cell
+  // beyond the row's end is 0 (wr = 0 in the last column), and the cell read there is the
+  // next or previous row's, so the product is 0 as the checked form's missing term.
+  template <typename T>
+  T ApplyInterior(const T* v, std::size_t i) const {
+    return diag[i] * v[i] - wr[i] * v[i + 1] - wr[i - 1] * v[i - 1] - wd[i] * v[i + w] -
+           wd[i - w] * v[i - w];
   }
 };
 
@@ -111,24 +133,51 @@ void Coarsen(const Level& f, Level& c) {
   c.Finish();
 }
 
-// Red-black Gauss–Seidel sweep of one colour on A x = b.
-void Sweep(Level& L, int colour) {
+// Row sums of r·x over each row's span, in x order: the preconditioned residual's dot,
+// fused into the V-cycle's last sweep (the row is final once its last colour is done).
+struct RowDot {
+  const std::vector<double>* r = nullptr;
+  std::vector<double>* rows = nullptr;
+};
+
+// Red-black Gauss–Seidel sweep of one colour on A x = b (each row's span only); with `dot`,
+// also the row's r·x after the sweep.
+void Sweep(Level& L, int colour, RowDot dot = {}) {
 #pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
-  for (int y = 0; y < L.h; ++y)
-    for (int x = (y + colour) & 1; x < L.w; x += 2) {
-      const std::size_t i = std::size_t(y) * L.w + x;
-      if (!(L.diag[i] > 0)) continue;
-      float s = L.b[i];
-      if (x + 1 < L.w) s += L.wr[i] * L.x[i + 1];
-      if (x > 0) s += L.wr[i - 1] * L.x[i - 1];
-      if (y + 1 < L.h) s += L.wd[i] * L.x[i + L.w];
-      if (y > 0) s += L.wd[i - L.w] * L.x[i - L.w];
-      L.x[i] = s / L.diag[i];
+  for (int y = 0; y < L.h; ++y) {
+    const int x0 = L.lo[y] + ((y + L.lo[y] + colour) & 1);
+    if (y > 0 && y + 1 < L.h) {
+      // Interior row: branch-free (inactive cells have b = 0, zero weights and inv = 0).
+      float* X = L.x.data();
+      const float *B = L.b.data(), *R = L.wr.data(), *D = L.wd.data(), *I = L.inv.data();
+      const std::size_t w = L.w;
+      for (std::size_t i = std::size_t(y) * w + x0, e = std::size_t(y) * w + L.hi[y]; i < e; i += 2)
+        X[i] =
+            (B[i] + R[i] * X[i + 1] + R[i - 1] * X[i - 1] + D[i] * X[i + w] + D[i - w] * X[i - w]) *
+            I[i];
+    } else {
+      for (int x = x0; x < L.hi[y]; x += 2) {
+        const std::size_t i = std::size_t(y) * L.w + x;
+        float s = L.b[i];
+        if (x + 1 < L.w) s += L.wr[i] * L.x[i + 1];
+        if (x > 0) s += L.wr[i - 1] * L.x[i - 1];
+        if (y + 1 < L.h) s += L.wd[i] * L.x[i + L.w];
+        if (y > 0) s += L.wd[i - L.w] * L.x[i - L.w];
+        L.x[i] = s * L.inv[i];
+      }
     }
+    if (dot.rows) {
+      double t = 0;
+      const std::size_t base = std::size_t(y) * L.w;
+      for (int x = L.lo[y]; x < L.hi[y]; ++x) t += (*dot.r)[base + x] * L.x[base + x];
+      (*dot.rows)[y] = t;
+    }
+  }
 }
 
 // Symmetric V-cycle from x = 0 on levels[l] (its b already set); levels[0..count) are used.
-void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
+// `dot`: the row dots of the result (level l's last sweep).
+void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count, RowDot dot = {}) {
   Level& L = levels[l];
   std::fill(L.x.begin(), L.x.end(), 0.f);
   if (l + 1 == count) {
@@ -136,7 +185,7 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
       Sweep(L, 0);
       Sweep(L, 1);
       Sweep(L, 1);
-      Sweep(L, 0);
+      Sweep(L, 0, k == 19 ? dot : RowDot{});
     }
     return;
   }
@@ -147,8 +196,19 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
   Level& C = levels[l + 1];
 #pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int Y = 0; Y < C.h; ++Y)
-    for (int X = 0; X < C.w; ++X) {
+    for (int X = C.lo[Y]; X < C.hi[Y]; ++X) {
       float s = 0;
+      if (Y >= 1 && 2 * Y + 2 < L.h && 2 * X + 1 < L.w) {
+        // Both child rows interior: no checks (an inactive cell's residual is exactly 0).
+        const std::size_t i = std::size_t(2 * Y) * L.w + 2 * X, j = i + L.w;
+        const float* v = L.x.data();
+        s = L.b[i] - L.ApplyInterior(v, i);
+        s += L.b[i + 1] - L.ApplyInterior(v, i + 1);
+        s += L.b[j] - L.ApplyInterior(v, j);
+        s += L.b[j + 1] - L.ApplyInterior(v, j + 1);
+        C.b[std::size_t(Y) * C.w + X] = s;
+        continue;
+      }
       for (int dy = 0; dy < 2; ++dy)
         for (int dx = 0; dx < 2; ++dx) {
           const int x = 2 * X + dx, y = 2 * Y + dy;
@@ -161,12 +221,12 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count) {
   VCycle(levels, l + 1, count);
 #pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int y = 0; y < L.h; ++y)
-    for (int x = 0; x < L.w; ++x) {
-      const std::size_t i = std::size_t(y) * L.w + x;
-      if (L.diag[i] > 0) L.x[i] += kOverCorrection * C.x[std::size_t(y / 2) * C.w + x / 2];
+    for (int x = L.lo[y]; x < L.hi[y]; ++x) {
+      // Inactive cells in the span get a value too; the two sweeps below reset them to 0.
+      L.x[std::size_t(y) * L.w + x] += kOverCorrection * C.x[std::size_t(y / 2) * C.w + x / 2];
     }
   Sweep(L, 1);
-  Sweep(L, 0);
+  Sweep(L, 0, dot);
 }
 
 std::uint32_t Find(std::vector<std::uint32_t>& p, std::uint32_t a) {
@@ -288,21 +348,28 @@ void Solve(int width, int height, std::span<const float> depth,
     for (int y = 0; y < height; ++y) t += partial[y];
     return t;
   };
-  // z = M⁻¹ F.b into F.x (Jacobi: diagonal scaling).
-  auto precondition = [&]() {
+  // z = M⁻¹ F.b into F.x (Jacobi: diagonal scaling) and the row sums of r·z into `dot_rows`.
+  auto precondition = [&](std::vector<double>& dot_rows) {
     if (o.multigrid) {
-      VCycle(levels, 0, count);
+      VCycle(levels, 0, count, RowDot{&r, &dot_rows});
     } else {
 #pragma omp parallel for schedule(static) if (par)
-      for (std::int64_t i = 0; i < std::int64_t(n); ++i)
-        F.x[i] = is_free[i] ? F.b[i] / F.diag[i] : 0.f;
+      for (int y = 0; y < height; ++y) {
+        double t = 0;
+        for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
+          const std::size_t i = std::size_t(y) * width + xx;
+          F.x[i] = is_free[i] ? F.b[i] / F.diag[i] : 0.f;
+          t += r[i] * F.x[i];
+        }
+        dot_rows[y] = t;
+      }
     }
   };
   // r = rhs − A x, its float copy and the norms of rhs and r.
 #pragma omp parallel for schedule(static) if (par)
   for (int y = 0; y < height; ++y) {
     double bb = 0, rr = 0;
-    for (int xx = 0; xx < width; ++xx) {
+    for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
       const std::size_t i = std::size_t(y) * width + xx;
       const double ri = is_free[i] ? rhs[i] - F.Apply(x, xx, y) : 0.0;
       r[i] = ri;
@@ -317,29 +384,34 @@ void Solve(int width, int height, std::span<const float> depth,
   double rnorm = std::sqrt(row_sum(rows2));
   const double goal = o.tolerance * (bnorm > 0 ? bnorm : 1.0);
   if (out.free_pixels > 0 && rnorm > goal) {
-    precondition();
-    // r·z and p = z.
-#pragma omp parallel for schedule(static) if (par)
-    for (int y = 0; y < height; ++y) {
-      double rz = 0;
-      for (int xx = 0; xx < width; ++xx) {
-        const std::size_t i = std::size_t(y) * width + xx;
-        p[i] = F.x[i];
-        rz += r[i] * F.x[i];
-      }
-      rows[y] = rz;
-    }
+    precondition(rows);  // z and r·z
     double rz = row_sum(rows);
+#pragma omp parallel for schedule(static) if (par)
+    for (int y = 0; y < height; ++y)
+      for (int xx = F.lo[y]; xx < F.hi[y]; ++xx)
+        p[std::size_t(y) * width + xx] = F.x[std::size_t(y) * width + xx];
     for (int it = 1; it <= o.max_iterations; ++it) {
       // (2) Ap and p·Ap.
 #pragma omp parallel for schedule(static) if (par)
       for (int y = 0; y < height; ++y) {
         double s = 0;
-        for (int xx = 0; xx < width; ++xx) {
-          const std::size_t i = std::size_t(y) * width + xx;
-          const double a = is_free[i] ? F.Apply(p, xx, y) : 0.0;
-          Ap[i] = a;
-          s += p[i] * a;
+        if (y > 0 && y + 1 < height) {
+          // Interior row: branch-free (a non-free cell has zero weights and p = 0: Ap = 0).
+          const double* P = p.data();
+          for (std::size_t i = std::size_t(y) * width + F.lo[y],
+                           e = std::size_t(y) * width + F.hi[y];
+               i < e; ++i) {
+            const double a = F.ApplyInterior(P, i);
+            Ap[i] = a;
+            s += P[i] * a;
+          }
+        } else {
+          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
+            const std::size_t i = std::size_t(y) * width + xx;
+            const double a = is_free[i] ? F.Apply(p, xx, y) : 0.0;
+            Ap[i] = a;
+            s += p[i] * a;
+          }
         }
         rows[y] = s;
       }
@@ -350,7 +422,7 @@ void Solve(int width, int height, std::span<const float> depth,
 #pragma omp parallel for schedule(static) if (par)
       for (int y = 0; y < height; ++y) {
         double rr = 0, rzo = 0;
-        for (int xx = 0; xx < width; ++xx) {
+        for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
           const std::size_t i = std::size_t(y) * width + xx;
           x[i] += alpha * p[i];
           const double ri = r[i] - alpha * Ap[i];
@@ -368,20 +440,17 @@ void Solve(int width, int height, std::span<const float> depth,
       // Flexible (Polak–Ribière) β = r·(z_new − z_old) / (r_old·z_old): robust to the float
       // V-cycle's rounding, which makes the preconditioner very slightly non-constant.
       const double r_zold = row_sum(rows2);
-      precondition();
-      // (4) r·z_new, then (1) p = z + βp.
-#pragma omp parallel for schedule(static) if (par)
-      for (int y = 0; y < height; ++y) {
-        double s = 0;
-        const std::size_t base = std::size_t(y) * width;
-        for (int xx = 0; xx < width; ++xx) s += r[base + xx] * F.x[base + xx];
-        rows3[y] = s;
-      }
+      precondition(rows3);  // (4) z_new and r·z_new, fused into the last sweep
       const double rz_new = row_sum(rows3);
       const double beta = (rz_new - r_zold) / rz;
       rz = rz_new;
+      // (1) p = z + βp.
 #pragma omp parallel for schedule(static) if (par)
-      for (std::int64_t i = 0; i < std::int64_t(n); ++i) p[i] = F.x[i] + beta * p[i];
+      for (int y = 0; y < height; ++y)
+        for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
+          const std::size_t i = std::size_t(y) * width + xx;
+          p[i] = F.x[i] + beta * p[i];
+        }
     }
   }
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;
