@@ -1,16 +1,19 @@
 // `stereotoon render BAKED -o OUT.png [--mode anaglyph|sbs|left|right] [--keyframe K | --time T]`
 // `stereotoon render BAKED --frames N (-o OUT.gif | --out-pattern f_%04d.png)`
 // The reference renderer (issue 9; interfaces.md "render options"; docs/rendering.md).
-// Animated bakes (issue 22, gltf/pose_baked_file.h): each frame is posed on the CPU at its
-// time and drawn by the same GL path.
+// Animated bakes (issue 22, docs/animation.md): each frame is posed at its time on the GPU
+// (gltf/scene_skinning.h + ToonRenderer::SetPose) or, with --pose cpu, on the CPU
+// (gltf/pose_baked_file.h, the reference) and drawn by the same GL path.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "bake/read_baked.h"
 #include "cli.h"
 #include "core/check_outputs.h"
 #include "gltf/pose_baked_file.h"
+#include "gltf/scene_skinning.h"
 #include "image/gif_io.h"
 #include "image/pfm_io.h"
 #include "image/png_io.h"
@@ -39,6 +42,7 @@ struct RenderSettings {
   std::string out_pattern;
   double line_width = 2.0;
   int msaa = 0;
+  std::string pose = "gpu";
 };
 
 std::string FormatPattern(const std::string& pattern, int i) {
@@ -77,6 +81,7 @@ int RunRender(const RenderSettings& s, const Io& io) {
         {Code::kUsage, "--frames renders the whole keyframe range: drop --keyframe/--time"});
   if (s.frames <= 0 && s.output.empty()) return io.Fail({Code::kUsage, "-o OUT.png is required"});
   if (s.aggressiveness > 1) return io.Fail({Code::kUsage, "--aggressiveness must be in [0, 1]"});
+  if (s.pose != "gpu" && s.pose != "cpu") return io.Fail({Code::kUsage, "--pose must be gpu or cpu"});
   double light_xyz[3];
   const bool light_fixed = s.light != "baked" && s.light != "initial";
   if (light_fixed && !ParseVec3(s.light, light_xyz))
@@ -105,12 +110,38 @@ int RunRender(const RenderSettings& s, const Io& io) {
   if (!renderer.ok()) return io.Fail(renderer.status());
   const Bounds rest_bounds = AssetBounds(*asset);
 
-  // One frame's image; an animated frame is drawn from its pose (a renderer per pose).
+  // GPU posing: the scene's skinning data, uploaded on the first animated frame.
+  const bool gpu_pose = s.pose == "gpu" && bake->animated();
+  std::optional<GltfSceneSkinning> skinning;
+  bool gpu_posed = false;  // the renderer's surface is a GPU pose (SetPose(nullptr) for rest)
+  auto pose_on_gpu = [&](const FrameState& f) -> Result<Bounds> {
+    if (!skinning) {
+      Result<GltfSceneSkinning> sk = BuildSceneSkinning(*bake->gltf);
+      if (!sk.ok()) return sk.status();
+      if (Status st = (*renderer)->EnableGpuPose(sk->data); !st.ok()) return st;
+      skinning = std::move(*sk);
+    }
+    gpu_posed = true;
+    const anim::SkinningPose pose = SceneSkinningPose(*bake->gltf, *skinning, f.animation, f.time);
+    return (*renderer)->SetPose(&pose);
+  };
+
+  // One frame's image; an animated frame is drawn from its pose (GPU: the one renderer
+  // posed; CPU: a renderer per pose).
   auto frame_image = [&](const FrameState& f, std::vector<float>* depth_out) -> Result<Image8> {
     ToonRenderer* draw = renderer->get();
     Bounds bounds = rest_bounds;
     Result<std::unique_ptr<ToonRenderer>> posed_renderer = std::unique_ptr<ToonRenderer>();
-    if (f.animation >= 0) {
+    if (f.animation >= 0 && gpu_pose) {
+      Result<Bounds> b = pose_on_gpu(f);
+      if (!b.ok()) return b.status();
+      bounds = *b;
+    } else if (gpu_posed) {
+      Result<Bounds> b = (*renderer)->SetPose(nullptr);
+      if (!b.ok()) return b.status();
+      gpu_posed = false;
+    }
+    if (f.animation >= 0 && !gpu_pose) {
       Result<BakedAsset> posed = PoseBake(*bake, f.animation, f.time);
       if (!posed.ok()) return posed.status();
       posed_renderer = ToonRenderer::Create(*posed, &bake->albedo);
@@ -223,6 +254,10 @@ Registrar reg(
       sub.add_option("--frames", s->frames,
                      "render N frames over the keyframe range (animated bakes: posed per frame)");
       sub.add_option("--out-pattern", s->out_pattern, "printf pattern, e.g. f_%04d.png");
+      sub.add_option("--pose", s->pose,
+                     "animated bakes: gpu (skinning and morphs in a shader) | cpu (the "
+                     "reference posing of the analysis)")
+          ->capture_default_str();
       AddCommonOptions(sub, common);
       return [s](const Io& io) { return RunRender(*s, io); };
     });

@@ -4,7 +4,7 @@ find_package(draco CONFIG REQUIRED)
 add_library(st_gltf STATIC
   tiny_gltf_impl.cpp read_gltf.cpp decode_gltf_accessor.cpp gltf_scene_mesh.cpp
   write_enriched_gltf.cpp inspect_gltf.cpp read_enriched_gltf.cpp
-  gltf_from_obj.cpp read_gltf_animation.cpp pose_gltf_scene.cpp pose_baked_file.cpp
+  gltf_from_obj.cpp read_gltf_animation.cpp pose_gltf_scene.cpp pose_baked_file.cpp scene_skinning.cpp
   gltf_albedo.cpp)
 target_link_libraries(st_gltf
   PUBLIC st_core st_mesh st_anim st_bake st_image nlohmann_json::nlohmann_json

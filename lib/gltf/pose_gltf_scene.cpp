@@ -3,6 +3,7 @@
 
 #include "anim/pose_nodes.h"
 #include "anim/pose_vertices.h"
+#include "gltf/scene_skinning.h"
 
 namespace st {
 namespace {
@@ -23,20 +24,13 @@ Result<SceneMesh> BuildPosedSceneMesh(const GltfAsset& a, int animation, double 
       anim::PoseNodes(a.nodes, a.parents, &a.animations.at(static_cast<std::size_t>(animation)), time);
   const bool normals = s->mesh.has_normals();
   for (const ScenePrimitiveRange& r : s->ranges) {
-    const GltfInstance& inst = a.instances[static_cast<std::size_t>(r.instance)];
-    const GltfPrimitive& p = a.meshes[static_cast<std::size_t>(r.mesh)][static_cast<std::size_t>(r.primitive)];
-    const anim::Node& node = a.nodes[static_cast<std::size_t>(inst.node)];
-    std::vector<double> weights = pose.weights[static_cast<std::size_t>(inst.node)];
-    if (weights.empty()) weights = a.mesh_weights[static_cast<std::size_t>(r.mesh)];
-    const bool skinned = node.skin >= 0 && p.influences.per_vertex > 0;
-    std::vector<Eigen::Matrix4d> joints;
-    if (skinned) joints = anim::JointMatrices(a.skins[static_cast<std::size_t>(node.skin)], pose);
+    const PrimitivePoseInputs in = PoseInputsOf(a, pose, r);
+    const GltfPrimitive& p = *in.primitive;
     const std::vector<Eigen::Vector3f> rest_n =
         normals ? Vec3f(p.attributes.at("NORMAL").values) : std::vector<Eigen::Vector3f>();
     const anim::PosedVertices posed = anim::PoseVertices(
-        Vec3f(p.attributes.at("POSITION").values), rest_n, p.morph, weights,
-        skinned ? &p.influences : nullptr, skinned ? &joints : nullptr,
-        pose.global[static_cast<std::size_t>(inst.node)]);
+        Vec3f(p.attributes.at("POSITION").values), rest_n, p.morph, in.weights,
+        in.skinned ? &p.influences : nullptr, in.skinned ? &in.joints : nullptr, in.node_global);
     for (std::uint32_t v = 0; v < r.vertex_count; ++v) {
       const Eigen::Vector3d q = posed.positions[v].cast<double>();
       if (!q.allFinite())

@@ -1,9 +1,10 @@
-# The consumer side, rendering only: frame interpolation (no GL), the toon renderer (GL) and
-# the runtime-lines helpers. No producer stage, except lines' feature size for the runtime
+# The consumer side, rendering only: frame interpolation (no GL), the toon renderer (GL), the
+# runtime-lines helpers and GPU posing (gpu_skinning.h, over st_anim's plain skinning
+# records). No producer stage, except lines' feature size for the runtime
 # ridge threshold of frames without a baked one (UniformRidgeT: the bake's own rule, so the
 # two never drift); toon/surface_albedo.h (the albedo rule) is header-only.
-add_library(st_render STATIC frame_state.cpp toon_renderer.cpp runtime_lines.cpp)
-target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st_lines)
+add_library(st_render STATIC frame_state.cpp toon_renderer.cpp runtime_lines.cpp gpu_skinning.cpp)
+target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st_lines st_anim)
 
 # `verify` (verify_baked.h, verify_poses.h): re-renders a bake with st_render and re-measures
 # it with the producer stages it needs, in its own target so that a renderer-only consumer

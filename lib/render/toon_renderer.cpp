@@ -8,6 +8,7 @@
 #include "gl/framebuffer.h"
 #include "gl/gl.h"
 #include "gl/program.h"
+#include "render/gpu_skinning.h"
 #include "render/runtime_lines.h"
 
 namespace st {
@@ -55,6 +56,11 @@ struct ToonRenderer::Impl {
   std::vector<float> feedback_threshold;
   GLsizei adj_count = 0;
   double uniform_T = 0;
+  // GPU posing (gpu_skinning.h): the posed surface (posed_vbo, laid out as vbo) that the toon
+  // and ridge vertex arrays read instead of vbo while a pose is set.
+  Bounds rest_bounds;
+  std::unique_ptr<GpuSkinning> skinning;
+  GLuint posed_vbo = 0;
 
   // The steps of Render, in order (each one GL pass or buffer step; see Render).
   struct Matrices {
@@ -78,6 +84,8 @@ struct ToonRenderer::Impl {
   ~Impl() {
     if (!context) return;
     context->MakeCurrent();
+    skinning.reset();
+    if (posed_vbo) glDeleteBuffers(1, &posed_vbo);
     fb = gl::Framebuffer();
     ms = gl::Framebuffer();
     toon = gl::Program();
@@ -200,7 +208,8 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
   m.lines = std::move(*lines);
 
   // Float data relative to the bounds center, as the G-buffer does.
-  m.origin = AssetBounds(asset).center();
+  m.rest_bounds = AssetBounds(asset);
+  m.origin = m.rest_bounds.center();
   m.vertex_count = asset.positions.size();
   std::vector<float> vertex(m.vertex_count * 6);
   for (std::size_t v = 0; v < m.vertex_count; ++v) {
@@ -660,6 +669,51 @@ Image8 ComposeSideBySide(const Image8& left, const Image8& right) {
                 &out.pixels[(static_cast<std::size_t>(y) * out.width + left.width) * out.channels]);
   }
   return out;
+}
+
+Status ToonRenderer::EnableGpuPose(const anim::SceneSkinning& skinning) {
+  Impl& m = *impl_;
+  if (skinning.vertex_count() != m.vertex_count)
+    return InvalidInput("GPU posing: the scene has " + std::to_string(skinning.vertex_count()) +
+                        " vertices, the baked asset " + std::to_string(m.vertex_count));
+  if (Status s = m.context->MakeCurrent(); !s.ok()) return s;
+  Result<std::unique_ptr<GpuSkinning>> g = GpuSkinning::Create(skinning);
+  if (!g.ok()) return g.status();
+  m.skinning = std::move(*g);
+  if (!m.posed_vbo) glGenBuffers(1, &m.posed_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, m.posed_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 6 * sizeof(float)),
+               nullptr, GL_DYNAMIC_COPY);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  return gl::CheckGl("allocating the posed vertex buffer");
+}
+
+Result<Bounds> ToonRenderer::SetPose(const anim::SkinningPose* pose) {
+  Impl& m = *impl_;
+  if (Status s = m.context->MakeCurrent(); !s.ok()) return s;
+  Bounds bounds = m.rest_bounds;
+  GLuint surface = m.vbo;
+  if (pose) {
+    if (!m.skinning) return ProcessingError("GPU posing: EnableGpuPose was not called");
+    Result<Bounds> b = m.skinning->Run(*pose, m.origin, m.posed_vbo);
+    if (!b.ok()) return b.status();
+    bounds = *b;
+    surface = m.posed_vbo;
+  }
+  // Positions and normals (locations 0, 1) of the toon and ridge vertex arrays.
+  const GLsizei stride = 6 * sizeof(float);
+  for (GLuint vao : {m.vao, m.ridge_vao}) {
+    if (!vao) continue;
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, surface);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<void*>(3 * sizeof(float)));
+  }
+  glBindVertexArray(0);
+  m.feedback_valid = false;  // the runtime ridges' per-vertex pass read the old surface
+  if (Status s = gl::CheckGl("setting the pose"); !s.ok()) return s;
+  return bounds;
 }
 
 }  // namespace st

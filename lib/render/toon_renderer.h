@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "anim/scene_skinning.h"
 #include "bake/baked_asset.h"
 #include "core/status.h"
 #include "image/image.h"
@@ -70,6 +71,15 @@ class ToonRenderer {
   static Result<std::unique_ptr<ToonRenderer>> Create(const BakedAsset& asset,
                                                       const SurfaceAlbedo* albedo = nullptr);
   ~ToonRenderer();
+
+  // GPU posing (issue 22, gpu_skinning.h, docs/animation.md "GPU posing"): uploads the
+  // scene's posing data (its vertices in the asset's order; Code::kInvalidInput when the
+  // count differs). SetPose(&pose) then poses the surface of the following Render calls on
+  // the GPU (toon pass and runtime lines; baked lines are their keyframe's polylines),
+  // SetPose(nullptr) returns to the asset's own positions. Both return the bounds of the
+  // surface drawn (FrameRig's near/far).
+  Status EnableGpuPose(const anim::SceneSkinning& skinning);
+  Result<Bounds> SetPose(const anim::SkinningPose* pose);
 
   // Renders `frame` seen from `eye`. `light` overrides frame.light.
   Result<RenderedEye> Render(const FrameState& frame, const EyeView& eye,

@@ -350,14 +350,15 @@ TEST(AnimGltf, BakedAnimationRendersContinuouslyAndVerifiesPerPose) {
     moved = std::max(moved, double((posed->positions[v] - bake->asset.positions[v]).norm()));
   EXPECT_GT(moved, 0.05);
 
-  auto render = [&](double t) {
+  auto render = [&](double t, const std::string& pose = "gpu") {
     std::string name = "t";  // appended piecewise: GCC 12 -Wrestrict misfires on "t" + string
     name += std::to_string(t);
+    name += pose;
     name += ".png";
     const fs::path png = dir / name;
     const test::CliResult rr = test::RunCli({"render", out.string(), "-o", png.string(), "--time",
                                              std::to_string(t), "--size", "160x160", "--mode",
-                                             "left"});
+                                             "left", "--pose", pose});
     EXPECT_EQ(rr.code, 0) << rr.err;
     Result<Image8> img = ReadPng(png);
     return img.ok() ? *img : Image8{};
@@ -368,6 +369,9 @@ TEST(AnimGltf, BakedAnimationRendersContinuouslyAndVerifiesPerPose) {
   EXPECT_LT(small, 0.01);
   EXPECT_GT(large, 3 * small);
   EXPECT_GT(DiffShare(rest, render(0.5)), 0.01);  // the head nodded
+  // `render` poses on the GPU by default; the CPU reference pose draws the same image
+  // (tests/anim/test_gpu_pose.cpp compares them pixel by pixel on three assets).
+  EXPECT_LT(DiffShare(a, render(0.25, "cpu")), 0.001);
 
   // --frames N -o X.gif: an animated GIF of N frames.
   r = test::RunCli({"render", out.string(), "--frames", "5", "-o", (dir / "a.gif").string(),

@@ -409,5 +409,17 @@ TEST(JsPort, AlbedoRuleIsTheSameFunctionAsTheReferenceShader) {
   EXPECT_NE(frag.find("returntone*albedo;"), std::string::npos) << frag;
 }
 
+// The skin normal rule (lib/anim/pose_vertices.cpp, issue 22): the reference renderer's GPU
+// pose (shaders/skin.vert) and the viewer's (web/src/materials.js) share one text;
+// tests/anim/test_gpu_pose.cpp holds the GPU render equal to the CPU pose.
+TEST(JsPort, SkinNormalRuleIsTheSameFunctionAsTheReferenceShader) {
+  auto rule = [](const std::string& text) { return PortedFunction(text, "vec3 skinNormal("); };
+  const std::string vert = rule(test::ReadAll(kSource / "shaders/skin.vert"));
+  const std::string js = rule(test::ReadAll(kSource / "web/src/materials.js"));
+  ASSERT_FALSE(vert.empty()) << "shaders/skin.vert has no skinNormal";
+  EXPECT_EQ(vert, js);
+  EXPECT_NE(vert.find("cross(a[1],a[2])"), std::string::npos) << vert;
+}
+
 }  // namespace
 }  // namespace st
