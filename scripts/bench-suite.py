@@ -76,6 +76,12 @@ GBENCH = [
     ("bench_render", "BM_StereoPair", "BM_StereoPair/0/"),
     ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch", "BM_MatchStereo/size:512/hh4:0"),
 ]
+# Kernels timed by the Bake budget table itself (issue 20's solver rows, 1 thread, CPU time):
+# (program, filter, quick filter); built by --budget-only too.
+BUDGET_GBENCH = [
+    ("bench_offsets", "BM_ScreenedPoisson/[0-2]/1/0/|BM_Offsets/1/1/", "BM_ScreenedPoisson/0/1/0/"),
+    ("bench_harmonic", "BM_Harmonic/1024/1/1/1", "BM_Harmonic/1024/1/1/1"),
+]
 
 
 def log(msg):
@@ -131,7 +137,9 @@ def build(args):
                          capture_output=True, text=True).stdout
     have = {line.split(":")[0] for line in out.splitlines()}
     gbench = not args.no_gbench and (not args.phases or "Google Benchmark programs" in args.phases)
-    targets += [g[0] for g in GBENCH if g[0] in have and gbench]  # --budget-only: stereotoon only
+    targets += [g[0] for g in GBENCH if g[0] in have and gbench]
+    if not args.phases or "Bake budget" in args.phases:  # --budget-only: + the budget's kernels
+        targets += [g[0] for g in BUDGET_GBENCH if g[0] in have and g[0] not in targets]
     log("building " + " ".join(targets))
     r = subprocess.run(["ninja", "-C", bd, "-j", str(args.jobs)] + targets, capture_output=True, text=True)
     if r.returncode != 0:
@@ -364,9 +372,9 @@ class Suite:
                 res[mode] = {"wall_s": stats([t[0] for t in times]), "cpu_s": stats([t[1] for t in times])}
         return res
 
-    def gbench(self, quick):
+    def gbench(self, quick, programs=None):
         results = {}
-        for prog, full, qf in GBENCH:
+        for prog, full, qf in programs or GBENCH:
             exe = os.path.join(self.args.build_dir, "bench", prog)
             if not os.path.exists(exe):
                 log("%s not built: skipped" % prog)
@@ -552,7 +560,7 @@ BUDGET_STAGES = [
      "each candidate light is re-rendered and re-measured at the reduced size; coarse-to-fine and "
      "reuse of the depth stage's measurements not done"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
-     "CG on the screened Poisson system: iterations grow with n"),
+     "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
     ("lines", "lines", 0.05, None, "", ""),
     ("encode", "Draco encode (.glb + .drc)", 2.19, 0.40, "≤ 5% larger than the session-3 default (2,190,992 B .glb)",
@@ -583,6 +591,53 @@ def budget_verdict(after, target, why):
     return "**missed ×%.1f** (+%.3g): %s" % (after / target, after - target, why or "not analysed")
 
 
+# The solver kernels (bench_offsets, bench_harmonic; 1 thread, CPU time median): issue 20's
+# "offsets ≤ 0.15 s at 346k and linear in n to 3M" and "harmonic ≤ 50 ms at 1024²".
+BUDGET_OFFSETS_SCALING = [(1, "spot ×3, 1.48M"), (2, "stanford-dragon-res2 ×2, 3.2M")]
+
+
+def budget_kernel_rows(suite, rows, data):
+    gres = suite.gbench(suite.args.quick, BUDGET_GBENCH)
+    cpu = lambda b: b["cpu_s"]["median"] if b else None  # noqa: E731
+    f = lambda v: "—" if v is None else "%.3f s" % v  # noqa: E731
+    solve = lambda k: gb(gres, "bench_offsets", "BM_ScreenedPoisson/%d/1/0/iterations:3/real_time" % k)  # noqa: E731
+    s0 = solve(0)
+    it = lambda b: "%d CG iterations" % b["counters"]["cg_iterations"] if b else ""  # noqa: E731
+    rows.append("| offsets solve alone (CPU, 1 thread; Spot ×2, 369k, cold) | — | — | %s | | %s | %s | "
+                "`bench_offsets` BM_ScreenedPoisson, offsets-shaped problem; %s |" % (
+                    f(cpu(s0)), f(0.15), budget_verdict(cpu(s0), 0.15, "not analysed"), it(s0)))
+    data.append({"stage": "offsets_solve", "after_s": cpu(s0), "target_s": 0.15})
+    if s0:
+        cells, worst = [], 1.0
+        for k, label in BUDGET_OFFSETS_SCALING:
+            b = solve(k)
+            if not b:
+                continue
+            per_tri = (cpu(b) / b["counters"]["triangles"]) / (cpu(s0) / s0["counters"]["triangles"])
+            worst = max(worst, per_tri)
+            cells.append("%s: %.3f s, ×%.2f per triangle, %s" % (label, cpu(b), per_tri, it(b)))
+            data.append({"stage": "offsets_solve_scaling", "case": label, "after_s": cpu(b),
+                         "per_triangle_vs_369k": per_tri})
+        rows.append("| offsets solve scaling to 3M (CPU per triangle vs 369k) | ≈ n^2.1 (LDLT) | — | ×%.2f | | ×1 (linear) | %s | %s |" % (
+            worst, "met (iterations flat)" if worst <= 1.25 else
+            "iterations flat, time per triangle ×%.2f: the vectors leave the shared L3 above ~1M triangles" % worst,
+            "; ".join(cells)))
+    st = gb(gres, "bench_offsets", "BM_Offsets/1/1/iterations:3/real_time")
+    rows.append("| offsets stage alone (ComputeOffsets, CPU, 1 thread; Spot ×2) | 0.48 s (session 4) | — | %s | | %s | %s | "
+                "`bench_offsets` BM_Offsets: sampling, assignment, graph, refinement rounds with their solves |" % (
+                    f(cpu(st)), f(0.15), budget_verdict(cpu(st), 0.15,
+                                                         "the front end's own passes (ratios, graph, sampling, bands) "
+                                                         "are ≈ 0.15 s by themselves; the solves are the rest")))
+    data.append({"stage": "offsets_stage", "after_s": cpu(st), "target_s": 0.15})
+    h = gb(gres, "bench_harmonic", "BM_Harmonic/1024/1/1/1/real_time")
+    rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | — | %s | | %s | %s | "
+                "`bench_harmonic`, synthetic disc image; %s |" % (
+                    f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
+                                                       "10 PCG iterations of a V-cycle with stride-2 red-black "
+                                                       "sweeps (not vectorized), double CG vectors"), it(h)))
+    data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
+
+
 def table_budget(suite, runs):
     rec, base = budget_bakes(suite, runs)
     rows = ["| stage | before: issue 20 (idle) | before: this run (baseline binary) | after: this run | share of after | target | verdict | note |",
@@ -609,6 +664,8 @@ def table_budget(suite, runs):
         rows.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
             label, f(before), f(b), f(a), share, f(target), budget_verdict(a, target, why), note))
         data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": a, "target_s": target})
+
+    budget_kernel_rows(suite, rows, data)
 
     def rss(r):
         if not r or not r.get("maxrss_kb") or not (r.get("summary") or {}).get("triangles"):
