@@ -1,11 +1,25 @@
 // Mesh readers (lib/mesh/read_*.cpp): parse speed in bytes/s from memory (no disk), on an
 // icosphere of 20·4^7 = 327,680 triangles written in every format. The brief asks >= 10 MB/s.
+//
+// Files named with --mesh-files=A,B,... (issue 20's reader rows; scripts/bench-suite.py passes
+// spot.obj after two Loop steps as OBJ, binary PLY and binary STL) add, per file:
+//   BM_InspectFile/<name>: what `stereotoon inspect` computes (read from the page cache,
+//     statistics, weld, statistics of the welded mesh when something was welded);
+//   BM_LoadFile/<name>: LoadMesh, what every command that processes a mesh does (read,
+//     statistics, weld, checks and repair).
+// bytes_per_second is the file size over the wall time.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <string>
+#include <vector>
 
+#include "mesh/load_mesh.h"
+#include "mesh/mesh_stats.h"
 #include "mesh/read_mesh.h"
+#include "mesh/weld_vertices.h"
 #include "support/shapes.h"
 
 namespace {
@@ -137,6 +151,73 @@ BENCHMARK(BM_ReadOff)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadStlAscii)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadStlBinary)->Unit(benchmark::kMillisecond);
 
+void InspectFile(benchmark::State& state, const std::string& path) {
+  for (auto _ : state) {
+    st::ReadInfo info;
+    st::Result<st::Mesh> mesh = st::ReadMesh(path, {}, &info);
+    if (!mesh.ok()) {
+      state.SkipWithError(mesh.status().message().c_str());
+      break;
+    }
+    st::MeshStats stats = st::ComputeMeshStats(*mesh);
+    const st::WeldResult weld = st::WeldVertices(*mesh, st::WeldOptions{});
+    if (weld.copies_joined) stats = st::ComputeMeshStats(*mesh);
+    benchmark::DoNotOptimize(stats);
+  }
+  const auto bytes = std::filesystem::file_size(path);
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+
+void LoadFile(benchmark::State& state, const std::string& path) {
+  for (auto _ : state) {
+    st::Result<st::LoadedMesh> m = st::LoadMesh(path);
+    if (!m.ok()) {
+      state.SkipWithError(m.status().message().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(m);
+  }
+  const auto bytes = std::filesystem::file_size(path);
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+
+// Takes --mesh-files=A,B,... out of argv and registers the per-file benchmarks.
+void RegisterFileBenchmarks(int* argc, char** argv) {
+  constexpr const char* kFlag = "--mesh-files=";
+  int out = 1;
+  for (int i = 1; i < *argc; ++i) {
+    if (std::strncmp(argv[i], kFlag, std::strlen(kFlag)) != 0) {
+      argv[out++] = argv[i];
+      continue;
+    }
+    std::string list = argv[i] + std::strlen(kFlag);
+    for (std::size_t b = 0; b <= list.size();) {
+      std::size_t e = list.find(',', b);
+      if (e == std::string::npos) e = list.size();
+      const std::string path = list.substr(b, e - b);
+      b = e + 1;
+      if (path.empty()) continue;
+      const std::string name = std::filesystem::path(path).filename().string();
+      benchmark::RegisterBenchmark(("BM_InspectFile/" + name).c_str(), InspectFile, path)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+      benchmark::RegisterBenchmark(("BM_LoadFile/" + name).c_str(), LoadFile, path)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
+  *argc = out;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  RegisterFileBenchmarks(&argc, argv);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -157,4 +157,13 @@ inline void AdoptFileNormals(Mesh& mesh, std::vector<Eigen::Vector3d>&& normals,
   info->normals_from_file = true;
 }
 
+// The OBJ reader's two paths (read_obj.cpp; ReadObj tries the first, then the second).
+// ReadObjPlain: a file of plain v/f lines only, read in `chunks` parallel chunks of whole
+// lines; false (and *mesh untouched) when the file is anything else. ReadObjGeneral: every
+// OBJ the reader accepts, and every message. Both give the same mesh on a plain file.
+bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_t chunks,
+                  Mesh* mesh, ReadInfo* info);
+Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
+                            const ReadOptions& options, ReadInfo* info);
+
 }  // namespace st::read_detail

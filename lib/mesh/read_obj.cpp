@@ -2,14 +2,20 @@
 // Supported: `v x y z [w]`, `vn`, `vt`, `f` with v, v/vt, v//vn, v/vt/vn corners, negative
 // (relative) indices, polygons (fan-triangulated from the first corner), and `o`, `g`,
 // `usemtl`, `mtllib`, `s`, `l`, `p`, `vp` accepted and ignored. Line continuation with a
-// trailing backslash is honoured.
+// trailing backslash is honoured. Plain files (v and f lines only) are read in parallel
+// chunks (ReadPlainObj below), with the same result.
 // Normals: kept only when every corner of every face names a `vn` and each vertex is
 // always paired with the same `vn` (one normal per vertex); otherwise they are dropped
 // with a note and computed later.
 
+#include <omp.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -55,12 +61,49 @@ inline const char* SkipBlank(const char* p, const char* end) {
   return p;
 }
 
+// A plain decimal token "[-]ddd[.ddd]" of at most 18 digits, converted exactly as
+// std::from_chars would: the digits as an integer m <= 2^53 and at most 22 decimals k, so
+// m and 10^k are exact doubles and m / 10^k is one correctly rounded division (Clinger
+// 1990's fast path), which is the correctly rounded value of the decimal. False, having
+// read nothing, for anything else (exponents, long mantissas, inf/nan): the caller then
+// asks std::from_chars. What most exporters write ("%.6f") takes this path.
+inline bool FastDecimal(const char*& p, const char* end, double* out) {
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* s = p;
+  const bool neg = s < end && *s == '-';
+  if (neg) ++s;
+  std::uint64_t m = 0;
+  int digits = 0, decimals = 0;
+  while (s < end && static_cast<unsigned>(*s - '0') < 10) {
+    m = 10 * m + static_cast<unsigned>(*s++ - '0');
+    ++digits;
+  }
+  if (s < end && *s == '.') {
+    ++s;
+    while (s < end && static_cast<unsigned>(*s - '0') < 10) {
+      m = 10 * m + static_cast<unsigned>(*s++ - '0');
+      ++digits;
+      ++decimals;
+    }
+  }
+  if (digits == 0 || digits > 18 || m > (std::uint64_t{1} << 53) || decimals > 22 ||
+      !EndOfToken(s, end))
+    return false;
+  const double v = static_cast<double>(m) / kPow10[decimals];
+  *out = neg ? -v : v;
+  p = s;
+  return true;
+}
+
 // "v x y z [...]" after the key: three finite numbers (whatever follows is ignored, as in
 // the general code).
 inline bool FastVertex(const char* p, const char* end, double xyz[3]) {
   for (int k = 0; k < 3; ++k) {
     p = SkipBlank(p, end);
     if (p == end || *p == '+') return false;
+    if (FastDecimal(p, end, &xyz[k])) continue;
     auto [q, ec] = std::from_chars(p, end, xyz[k]);
     if (ec != std::errc() || !EndOfToken(q, end) || !std::isfinite(xyz[k])) return false;
     p = q;
@@ -121,10 +164,150 @@ inline bool FastFace(const char* p, const char* end, long long nv, long long nt,
   return fv.size() >= 3;
 }
 
+// ---- The plain path: files made only of "v x y z" and "f a b c ..." statements with
+// positive indices (what most exporters write for a bare triangle mesh), plus comments,
+// blank lines, "vt" and the grouping statements o/g/s/usemtl/mtllib, are read in parallel
+// chunks of whole lines and concatenated in file order. Anything else anywhere in the file
+// (vn, slashes, relative indices, a continuation, a bad number, an index out of range, a
+// budget exceeded, no faces) makes the whole file go through the general reader below, so
+// every message and every accepted input stays the general code's, and the mesh is the one
+// the general code builds, for any thread count.
+
+struct PlainChunk {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Tri> triangles;             // 0-based (OBJ's positive indices are absolute)
+  std::vector<std::uint32_t> source;      // line numbers within the chunk (1-based)
+  std::size_t lines = 0;
+  std::size_t polygons = 0;               // faces with more than 3 corners
+  // The largest (index - vertices before the line in this chunk) of any face: the chunk's
+  // faces are in range when the earlier chunks define at least this many vertices.
+  long long need = 0;
+  bool plain = true;
+};
+
+inline bool IsKey(const char* b, const char* e, const char* key, std::size_t n) {
+  return static_cast<std::size_t>(e - b) == n && std::memcmp(b, key, n) == 0;
+}
+
+void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
+  std::vector<std::uint32_t> fv;
+  while (p < end) {
+    const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
+    if (!eol) eol = end;
+    const char* line_end = eol;
+    // A continuation (even of a comment or a blank line) is the general code's.
+    const std::size_t len = static_cast<std::size_t>(line_end - p);
+    if (len > 0 && (line_end[-1] == '\\' || (len >= 2 && line_end[-1] == '\r' && line_end[-2] == '\\'))) {
+      c.plain = false;
+      return;
+    }
+    const char* q = SkipBlank(p, line_end);
+    p = eol < end ? eol + 1 : end;
+    ++c.lines;
+    if (q == line_end || *q == '#') continue;
+    const char* kb = q;
+    while (q < line_end && !IsSpace(*q)) ++q;
+    if (IsKey(kb, q, "v", 1)) {
+      double xyz[3];
+      if (!FastVertex(q, line_end, xyz)) {
+        c.plain = false;
+        return;
+      }
+      c.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+    } else if (IsKey(kb, q, "f", 1)) {
+      fv.clear();
+      const long long before = static_cast<long long>(c.positions.size());
+      while (true) {
+        q = SkipBlank(q, line_end);
+        if (q == line_end) break;
+        long long v = 0;
+        const char* b = q;
+        while (q < line_end && static_cast<unsigned>(*q - '0') < 10 && q - b < 10)
+          v = 10 * v + (*q++ - '0');
+        if (q == b || v < 1 || v > 0xffffffffLL || !EndOfToken(q, line_end)) {
+          c.plain = false;  // relative, zero, slashed or not an index
+          return;
+        }
+        c.need = std::max(c.need, v - before);
+        fv.push_back(static_cast<std::uint32_t>(v - 1));
+      }
+      if (fv.size() < 3) {
+        c.plain = false;
+        return;
+      }
+      if (fv.size() > 3) ++c.polygons;
+      for (std::size_t k = 1; k + 1 < fv.size(); ++k) {
+        c.triangles.push_back({fv[0], fv[k], fv[k + 1]});
+        c.source.push_back(static_cast<std::uint32_t>(c.lines));
+      }
+    } else if (!(IsKey(kb, q, "vt", 2) || IsKey(kb, q, "o", 1) || IsKey(kb, q, "g", 1) ||
+                 IsKey(kb, q, "s", 1) || IsKey(kb, q, "usemtl", 6) || IsKey(kb, q, "mtllib", 6))) {
+      c.plain = false;
+      return;
+    }
+  }
+}
+
 }  // namespace
 
-Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
-                     ReadInfo* info) {
+namespace read_detail {
+
+bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_t chunks,
+                  Mesh* mesh, ReadInfo* info) {
+  const std::size_t n = std::clamp<std::size_t>(chunks, 1, std::max<std::size_t>(bytes.size(), 1));
+  // Chunk boundaries just after a '\n' (a chunk may be empty when a line is very long).
+  std::vector<const char*> cut(n + 1);
+  const char* b = bytes.data();
+  const char* e = b + bytes.size();
+  cut[0] = b;
+  cut[n] = e;
+  for (std::size_t i = 1; i < n; ++i) {
+    const char* at = std::max(cut[i - 1], b + bytes.size() / n * i);
+    const char* nl = at < e ? static_cast<const char*>(std::memchr(at, '\n', static_cast<size_t>(e - at))) : nullptr;
+    cut[i] = nl ? nl + 1 : e;
+  }
+  std::vector<PlainChunk> chunk(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Closed meshes: ~28 bytes per "v" line and twice as many ~20-byte "f" lines.
+    const std::size_t guess = static_cast<std::size_t>(cut[i + 1] - cut[i]) / 68 + 16;
+    chunk[i].positions.reserve(guess);
+    chunk[i].triangles.reserve(2 * guess);
+    chunk[i].source.reserve(2 * guess);
+  }
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(n)) if (n > 1)
+  for (std::size_t i = 0; i < n; ++i) ReadPlainChunk(cut[i], cut[i + 1], chunk[i]);
+
+  std::size_t nv = 0, nt = 0, polygons = 0;
+  for (const PlainChunk& c : chunk) {
+    if (!c.plain || c.need > static_cast<long long>(nv)) return false;
+    nv += c.positions.size();
+    nt += c.triangles.size();
+    polygons += c.polygons;
+  }
+  if (nv == 0 || nt == 0 || nv > options.max_vertices || nt > options.max_faces) return false;
+  if (n == 1) {
+    mesh->positions = std::move(chunk[0].positions);
+    mesh->triangles = std::move(chunk[0].triangles);
+    mesh->triangle_source = std::move(chunk[0].source);
+  } else {
+    mesh->positions.reserve(nv);
+    mesh->triangles.reserve(nt);
+    mesh->triangle_source.reserve(nt);
+    std::size_t line0 = 0;
+    for (const PlainChunk& c : chunk) {
+      mesh->positions.insert(mesh->positions.end(), c.positions.begin(), c.positions.end());
+      mesh->triangles.insert(mesh->triangles.end(), c.triangles.begin(), c.triangles.end());
+      for (std::uint32_t l : c.source)
+        mesh->triangle_source.push_back(static_cast<std::uint32_t>(line0 + l));
+      line0 += c.lines;
+    }
+  }
+  info->polygons_triangulated = polygons;
+  return true;
+}
+
+Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
+                            const ReadOptions& options, ReadInfo* info) {
   ReadInfo local_info;
   if (!info) info = &local_info;
   Mesh mesh;
@@ -377,6 +560,22 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
     }
   }
   return mesh;
+}
+
+}  // namespace read_detail
+
+Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
+                     ReadInfo* info) {
+  ReadInfo local_info;
+  if (!info) info = &local_info;
+  // One chunk per thread, at least 1 MB each.
+  constexpr std::size_t kMinChunk = std::size_t{1} << 20;
+  const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
+  Mesh mesh;
+  if (read_detail::ReadObjPlain(bytes, options, std::min(threads, bytes.size() / kMinChunk),
+                                &mesh, info))
+    return mesh;
+  return read_detail::ReadObjGeneral(bytes, name, options, info);
 }
 
 }  // namespace st

@@ -24,6 +24,7 @@
 #include <cstring>
 #include <vector>
 
+#include "mesh/exact_position_table.h"
 #include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
 
@@ -36,63 +37,24 @@ using read_detail::ParseDouble;
 using read_detail::Printable;
 using read_detail::Where;
 
-// Open-addressing table from exact coordinates to vertex index; grows at half load.
-// (std::unordered_map costs one allocation per vertex; this costs none in the loop.)
+// Corners to vertices: exact coordinates, first appearance first (exact_position_table.h).
 class Welder {
  public:
-  explicit Welder(std::size_t expected_vertices) {
-    std::size_t cap = 64;
-    while (cap < 2 * expected_vertices) cap *= 2;
-    slots_.assign(cap, kEmpty);
-  }
+  explicit Welder(std::size_t expected_vertices) : table_(expected_vertices) {}
 
   // Index of the vertex at p, appending it to `positions` on first sight.
   std::uint32_t Add(Eigen::Vector3d p, std::vector<Eigen::Vector3d>& positions) {
     for (int k = 0; k < 3; ++k)
       if (p[k] == 0.0) p[k] = 0.0;  // -0.0 and 0.0 are the same point
-    if (2 * (positions.size() + 1) > slots_.size()) Grow(positions);
-    const std::size_t mask = slots_.size() - 1;
-    std::size_t h = Hash(p) & mask;
-    while (true) {
-      const std::uint32_t s = slots_[h];
-      if (s == kEmpty) {
-        const auto idx = static_cast<std::uint32_t>(positions.size());
-        slots_[h] = idx;
-        positions.push_back(p);
-        return idx;
-      }
-      const Eigen::Vector3d& q = positions[s];
-      if (Bits(q[0]) == Bits(p[0]) && Bits(q[1]) == Bits(p[1]) && Bits(q[2]) == Bits(p[2])) {
-        return s;
-      }
-      h = (h + 1) & mask;
-    }
+    const auto idx = static_cast<std::uint32_t>(positions.size());
+    positions.push_back(p);
+    const std::uint32_t found = table_.FindOrAdd(idx, positions);
+    if (found != idx) positions.pop_back();
+    return found;
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = 0xffffffffu;
-  static std::uint64_t Bits(double d) { return std::bit_cast<std::uint64_t>(d); }
-  static std::size_t Hash(const Eigen::Vector3d& p) {
-    std::uint64_t h = Bits(p[0]) * 0x9e3779b97f4a7c15ull;
-    h ^= Bits(p[1]) + 0x7f4a7c159e3779b9ull + (h << 6) + (h >> 2);
-    h ^= Bits(p[2]) + 0x94d049bb133111ebull + (h << 6) + (h >> 2);
-    h ^= h >> 31;
-    h *= 0xbf58476d1ce4e5b9ull;
-    h ^= h >> 29;
-    return static_cast<std::size_t>(h);
-  }
-  void Grow(const std::vector<Eigen::Vector3d>& positions) {
-    std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
-    old.swap(slots_);
-    const std::size_t mask = slots_.size() - 1;
-    for (std::uint32_t s : old) {
-      if (s == kEmpty) continue;
-      std::size_t h = Hash(positions[s]) & mask;
-      while (slots_[h] != kEmpty) h = (h + 1) & mask;
-      slots_[h] = s;
-    }
-  }
-  std::vector<std::uint32_t> slots_;
+  detail::ExactPositionTable table_;
 };
 
 std::string Quoted(std::string_view s) {

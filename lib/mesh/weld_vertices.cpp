@@ -1,36 +1,39 @@
 #include "mesh/weld_vertices.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
+#include "mesh/exact_position_table.h"
 #include "mesh/mesh_topology.h"
 
 namespace st {
 namespace {
 
-bool LessXyz(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  if (a.x() != b.x()) return a.x() < b.x();
-  if (a.y() != b.y()) return a.y() < b.y();
-  return a.z() < b.z();
-}
-
-// Exact: sort by position, groups of equal positions; the representative is the lowest index.
+// Exact: hash tables of positions filled in index order, so each vertex finds the lowest
+// index with its position (exact_position_table.h), the representative; linear time. Equal
+// positions have equal hashes, so the vertices are split by hash among the threads, each
+// with its own table and each visiting its vertices in index order: the same groups and
+// representatives for any thread count.
 void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
-  std::vector<std::uint32_t> order(mesh.positions.size());
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    const auto& pa = mesh.positions[a];
-    const auto& pb = mesh.positions[b];
-    if (pa != pb) return LessXyz(pa, pb);
-    return a < b;
-  });
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i + 1;
-    while (j < order.size() && mesh.positions[order[j]] == mesh.positions[order[i]]) ++j;
-    for (std::size_t k = i; k < j; ++k) rep[order[k]] = order[i];  // order[i] is the lowest
-    i = j;
+  using detail::ExactPositionTable;
+  const auto n = static_cast<std::int64_t>(mesh.positions.size());
+  std::vector<std::size_t> hash(mesh.positions.size());
+  const bool parallel = n >= 50000;
+#pragma omp parallel if (parallel)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) hash[i] = ExactPositionTable::Hash(mesh.positions[i]);
+    const auto parts = static_cast<std::size_t>(omp_get_num_threads());
+    const auto part = static_cast<std::size_t>(omp_get_thread_num());
+    ExactPositionTable table(mesh.positions.size() / parts + 16);
+    for (std::int64_t i = 0; i < n; ++i)
+      if ((hash[i] >> 40) % parts == part)
+        rep[i] = table.FindOrAdd(static_cast<std::uint32_t>(i), mesh.positions, hash[i]);
   }
 }
 

@@ -1,0 +1,81 @@
+#pragma once
+// Internal to the mesh stage (read_stl.cpp, weld_vertices.cpp): the one lookup of vertices by
+// exactly equal position. Open addressing over indices into the caller's position array,
+// grown at half load; no allocation per vertex (std::unordered_map costs one) and O(1)
+// expected per lookup, so welding is linear in the vertex count instead of a sort.
+//
+// Equality is `==` on each coordinate: -0.0 and 0.0 are the same point (the hash sees -0.0
+// as 0.0), and a NaN coordinate never equals anything (readers refuse non-finite input).
+// Deterministic: the result depends only on the order of the calls, never on the hash.
+
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace st::detail {
+
+class ExactPositionTable {
+ public:
+  explicit ExactPositionTable(std::size_t expected_vertices) {
+    std::size_t cap = 64;
+    while (cap < 2 * expected_vertices) cap *= 2;
+    slots_.assign(cap, kEmpty);
+  }
+
+  // The first index (of those passed before) whose position equals positions[i]; i itself,
+  // now recorded, when there is none. positions[0..i] must be unchanged since their calls.
+  std::uint32_t FindOrAdd(std::uint32_t i, const std::vector<Eigen::Vector3d>& positions) {
+    return FindOrAdd(i, positions, Hash(positions[i]));
+  }
+  // The same with hash = Hash(positions[i]) computed by the caller.
+  std::uint32_t FindOrAdd(std::uint32_t i, const std::vector<Eigen::Vector3d>& positions,
+                          std::size_t hash) {
+    if (2 * (count_ + 1) > slots_.size()) Grow(positions);
+    const Eigen::Vector3d& p = positions[i];
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t h = hash & mask;
+    while (true) {
+      const std::uint32_t s = slots_[h];
+      if (s == kEmpty) {
+        slots_[h] = i;
+        ++count_;
+        return i;
+      }
+      const Eigen::Vector3d& q = positions[s];
+      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;
+      h = (h + 1) & mask;
+    }
+  }
+
+  // Equal positions have equal hashes (-0.0 hashes as 0.0).
+  static std::size_t Hash(const Eigen::Vector3d& p) {
+    std::uint64_t h = Bits(p[0]) * 0x9e3779b97f4a7c15ull;
+    h ^= Bits(p[1]) + 0x7f4a7c159e3779b9ull + (h << 6) + (h >> 2);
+    h ^= Bits(p[2]) + 0x94d049bb133111ebull + (h << 6) + (h >> 2);
+    h ^= h >> 31;
+    h *= 0xbf58476d1ce4e5b9ull;
+    h ^= h >> 29;
+    return static_cast<std::size_t>(h);
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  static std::uint64_t Bits(double d) { return std::bit_cast<std::uint64_t>(d + 0.0); }  // -0 → 0
+  void Grow(const std::vector<Eigen::Vector3d>& positions) {
+    std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
+    old.swap(slots_);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::uint32_t s : old) {
+      if (s == kEmpty) continue;
+      std::size_t h = Hash(positions[s]) & mask;
+      while (slots_[h] != kEmpty) h = (h + 1) & mask;
+      slots_[h] = s;
+    }
+  }
+  std::vector<std::uint32_t> slots_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace st::detail

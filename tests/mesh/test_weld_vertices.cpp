@@ -1,0 +1,70 @@
+// Exact welding (weld_vertices.h, issue 20's linear-time version): the groups and
+// representatives of an independent reference (every vertex against every earlier one, by
+// sorting on the coordinates), for one and two threads, on a mesh large enough to run in
+// parallel, with -0.0 joining 0.0.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "mesh/weld_vertices.h"
+
+namespace st {
+namespace {
+
+// Reference: the lowest index with an equal position (== per coordinate), by a stable sort.
+std::vector<std::uint32_t> ReferenceRepresentatives(const std::vector<Eigen::Vector3d>& p) {
+  std::vector<std::uint32_t> order(p.size()), rep(p.size());
+  std::iota(order.begin(), order.end(), 0u);
+  auto less = [&](std::uint32_t a, std::uint32_t b) {
+    for (int k = 0; k < 3; ++k)
+      if (p[a][k] != p[b][k]) return p[a][k] < p[b][k];
+    return false;
+  };
+  std::stable_sort(order.begin(), order.end(), less);
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j < order.size() && p[order[j]] == p[order[i]]) rep[order[j++]] = order[i];
+    i = j;
+  }
+  return rep;
+}
+
+TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
+  std::mt19937 rng(7);
+  Mesh m;
+  const std::size_t n = 120000;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Coordinates from a small set, so that many vertices coincide; some zeros negative.
+    Eigen::Vector3d q;
+    for (int k = 0; k < 3; ++k) {
+      const int c = static_cast<int>(rng() % 20) - 10;
+      q[k] = c == 0 && rng() % 2 ? -0.0 : 0.125 * c;
+    }
+    m.positions.push_back(q);
+  }
+  for (std::uint32_t i = 0; i + 2 < n; i += 3) m.triangles.push_back({i, i + 1, i + 2});
+  const std::vector<std::uint32_t> want = ReferenceRepresentatives(m.positions);
+  const std::size_t joined = n - static_cast<std::size_t>(std::count_if(
+                                     want.begin(), want.end(), [i = 0u](std::uint32_t r) mutable {
+                                       return r == i++;
+                                     }));
+  ASSERT_GT(joined, n / 2);
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    Mesh w = m;
+    const WeldResult r = WeldVertices(w, {});
+    EXPECT_EQ(r.representative, want) << threads << " threads";
+    EXPECT_EQ(r.copies_joined, joined);
+    for (std::size_t t = 0; t < w.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(w.triangles[t][k], want[m.triangles[t][k]]);
+  }
+  omp_set_num_threads(saved);
+}
+
+}  // namespace
+}  // namespace st
