@@ -1,6 +1,7 @@
 #include "gbuffer/render_gbuffer.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cassert>
 
 #include "gl/context.h"
@@ -11,7 +12,7 @@
 namespace st {
 
 struct GBufferRenderer::Impl {
-  gl::Context* context = nullptr;       // the process's shared context (gl/context.h)
+  gl::Context* context = nullptr;        // the process's shared context (gl/context.h)
   const gl::Program* program = nullptr;  // compiled once per process
   GLuint vao = 0, vbo = 0, ibo = 0;
   GLsizei index_count = 0;
@@ -19,8 +20,9 @@ struct GBufferRenderer::Impl {
   int fb_width = 0, fb_height = 0;
   gl::Framebuffer fb;
   // Readback buffers, kept across renders (fresh 16 MB buffers cost page faults each time).
-  std::vector<float> pos, nrm, kd;
-  std::vector<std::int32_t> tri;
+  // One read-back buffer, 4 floats per pixel, reused for each attachment in turn (the
+  // triangle ids are read straight into the G-buffer): 16 B per pixel instead of 44.
+  std::vector<float> staging;
 
   ~Impl() {
     if (!context) return;
@@ -106,11 +108,7 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
     m.fb = std::move(*fb);
     m.fb_width = width;
     m.fb_height = height;
-    const std::size_t n = std::size_t(width) * height;
-    m.pos.resize(4 * n);
-    m.nrm.resize(4 * n);
-    m.kd.resize(2 * n);
-    m.tri.resize(n);
+    m.staging.resize(4 * std::size_t(width) * height);
   }
   m.fb.Bind();
   m.fb.Clear(-1);
@@ -132,12 +130,6 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
   glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
   if (Status s = gl::CheckGl("drawing the G-buffer"); !s.ok()) return s;
 
-  m.fb.ReadRaw(0, m.pos.data());
-  m.fb.ReadRaw(1, m.nrm.data());
-  m.fb.ReadRaw(2, m.kd.data());
-  m.fb.ReadRaw(3, m.tri.data());
-  if (Status s = gl::CheckGl("reading the G-buffer back"); !s.ok()) return s;
-
   GBuffer& g = *out;
   if (g.width != width || g.height != height || g.triangle.size() != g.pixel_count() ||
       g.back_facing.size() != g.pixel_count())
@@ -145,28 +137,51 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
   g.eye = eye.position;
   g.view = eye.view;
   g.projection = eye.projection;
-  // GL rows are bottom-up; gbuffer.h wants row 0 = top.
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const std::size_t i = std::size_t(y) * width + x;
-      const std::size_t j = std::size_t(height - 1 - y) * width + x;
-      g.triangle[i] = m.tri[j];
-      if (m.tri[j] < 0) {  // background: zeros
-        g.position[i].setZero();
+  // GL rows are bottom-up; gbuffer.h wants row 0 = top. Triangle ids first (in place, rows
+  // swapped), then each float attachment through the staging buffer.
+  m.fb.ReadRaw(3, g.triangle.data());
+  for (int y = 0; y < height / 2; ++y)
+    std::swap_ranges(g.triangle.begin() + std::ptrdiff_t(y) * width,
+                     g.triangle.begin() + std::ptrdiff_t(y + 1) * width,
+                     g.triangle.begin() + std::ptrdiff_t(height - 1 - y) * width);
+  const float* st = m.staging.data();
+  // f(i, j): pixel i of the G-buffer from pixel j of the staging buffer; background zeros.
+  auto each = [&](auto f, auto background) {
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const std::size_t i = std::size_t(y) * width + x;
+        const std::size_t j = std::size_t(height - 1 - y) * width + x;
+        if (g.triangle[i] < 0)
+          background(i);
+        else
+          f(i, j);
+      }
+  };
+  m.fb.ReadRaw(0, m.staging.data());
+  each(
+      [&](std::size_t i, std::size_t j) {
+        g.position[i] =
+            (Eigen::Vector3d(st[4 * j], st[4 * j + 1], st[4 * j + 2]) + m.origin).cast<float>();
+      },
+      [&](std::size_t i) { g.position[i].setZero(); });
+  m.fb.ReadRaw(1, m.staging.data());
+  each(
+      [&](std::size_t i, std::size_t j) {
+        g.normal[i] = Eigen::Vector3f(st[4 * j], st[4 * j + 1], st[4 * j + 2]);
+        g.back_facing[i] = st[4 * j + 3] > 0.5f ? 1 : 0;
+      },
+      [&](std::size_t i) {
         g.normal[i].setZero();
         g.back_facing[i] = 0;
-        g.k_smooth[i] = g.depth[i] = 0.f;
-        continue;
-      }
-      const float* p = &m.pos[4 * j];
-      const float* nn = &m.nrm[4 * j];
-      g.position[i] = (Eigen::Vector3d(p[0], p[1], p[2]) + m.origin).cast<float>();
-      g.normal[i] = Eigen::Vector3f(nn[0], nn[1], nn[2]);
-      g.back_facing[i] = nn[3] > 0.5f ? 1 : 0;
-      g.k_smooth[i] = m.kd[2 * j];
-      g.depth[i] = m.kd[2 * j + 1];
-    }
-  }
+      });
+  m.fb.ReadRaw(2, m.staging.data());
+  each(
+      [&](std::size_t i, std::size_t j) {
+        g.k_smooth[i] = st[2 * j];
+        g.depth[i] = st[2 * j + 1];
+      },
+      [&](std::size_t i) { g.k_smooth[i] = g.depth[i] = 0.f; });
+  if (Status s = gl::CheckGl("reading the G-buffer back"); !s.ok()) return s;
   return Status::Ok();
 }
 
