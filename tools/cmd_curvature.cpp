@@ -1,9 +1,11 @@
 // `stereotoon curvature MESH --csv OUT.csv [--smooth-iterations N] [--subdivide N]
 // [--areas trimesh2|meyer] [--strict]`:
 // the per-vertex curvature dump of interfaces.md ("Curvature CSV"); docs/curvature.md.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 #include "cli.h"
@@ -40,11 +42,11 @@ void AppendNumber(std::string& s, double x) {
 // input's vertices first (docs/curvature.md).
 // Row v holds vertex rep[v]'s values (welded copies repeat their welded vertex: docs/input.md
 // "Seams").
-std::string CurvatureCsv(const CurvatureField& c, std::size_t rows,
-                         const std::vector<std::uint32_t>& rep) {
-  std::string s = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
-  s.reserve(s.size() + rows * 200);
-  for (std::size_t v = 0; v < rows; ++v) {
+// Rows [b, e) appended to s.
+void AppendCsvRows(const CurvatureField& c, std::size_t b, std::size_t e,
+                   const std::vector<std::uint32_t>& rep, std::string& s) {
+  s.reserve(s.size() + (e - b) * 200);
+  for (std::size_t v = b; v < e; ++v) {
     s += std::to_string(v);
     const std::size_t u = v < rep.size() ? rep[v] : v;
     auto num = [&](double x) {
@@ -62,6 +64,25 @@ std::string CurvatureCsv(const CurvatureField& c, std::size_t rows,
     num(c.K_smooth[u]);
     s += '\n';
   }
+}
+
+// Formatting the numbers is most of the command's time on large meshes: blocks of rows are
+// formatted in parallel and joined in row order (the same bytes for any thread count).
+std::string CurvatureCsv(const CurvatureField& c, std::size_t rows,
+                         const std::vector<std::uint32_t>& rep) {
+  constexpr std::size_t kBlock = 8192;
+  const std::size_t blocks = (rows + kBlock - 1) / kBlock;
+  std::vector<std::string> part(blocks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(blocks); ++i) {
+    const std::size_t b = static_cast<std::size_t>(i) * kBlock;
+    AppendCsvRows(c, b, std::min(rows, b + kBlock), rep, part[static_cast<std::size_t>(i)]);
+  }
+  std::string s = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
+  std::size_t size = s.size();
+  for (const std::string& p : part) size += p.size();
+  s.reserve(size);
+  for (const std::string& p : part) s += p;
   return s;
 }
 

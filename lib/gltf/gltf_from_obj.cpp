@@ -140,6 +140,9 @@ Result<std::shared_ptr<const GltfAsset>> GltfFromObj(const fs::path& obj_path, c
   if (!fs::is_regular_file(obj_path, ec)) return std::shared_ptr<const GltfAsset>();
   Result<std::string> text = ReadFileBytes(obj_path);
   if (!text.ok()) return text.status();
+  // No "vt" anywhere (most large meshes): no texture coordinates, so nothing to carry; this
+  // skips tokenizing every line a second time (issue 20: a share of every OBJ load).
+  if (text->find("vt") == std::string::npos) return std::shared_ptr<const GltfAsset>();
   const ObjMaterialScan s = Scan(*text, mesh.vertex_count());
   const std::size_t n = mesh.vertex_count();
   if (s.vt.empty() || !s.all_corners_have_vt) return std::shared_ptr<const GltfAsset>();
