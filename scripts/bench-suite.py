@@ -139,7 +139,7 @@ def build(args):
     gbench = not args.no_gbench and (not args.phases or "Google Benchmark programs" in args.phases)
     targets += [g[0] for g in GBENCH if g[0] in have and gbench]
     if not args.phases or "Bake budget" in args.phases:  # --budget-only: + the budget's kernels
-        targets += [g[0] for g in BUDGET_GBENCH if g[0] in have and g[0] not in targets]
+        targets += [g[0] for g in BUDGET_GBENCH + [(BUDGET_READ_PROGRAM,)] if g[0] in have and g[0] not in targets]
     log("building " + " ".join(targets))
     r = subprocess.run(["ninja", "-C", bd, "-j", str(args.jobs)] + targets, capture_output=True, text=True)
     if r.returncode != 0:
@@ -246,6 +246,8 @@ class Suite:
         self.bakes = {}  # key -> record
         self.dry = False
         self.failures = []
+        self.gcache = {}  # (program, filter, arguments) -> results: formatting (dry) runs nothing
+        self.load_bakes = {}  # the Bake budget's bakes under synthetic load
 
     def mesh_path(self, mesh):
         if mesh == "dented-sphere":
@@ -374,13 +376,21 @@ class Suite:
 
     def gbench(self, quick, programs=None):
         results = {}
-        for prog, full, qf in programs or GBENCH:
+        for entry in programs or GBENCH:
+            prog, full, qf = entry[:3]
+            extra = list(entry[3]) if len(entry) > 3 else []  # program arguments (bench_read_mesh's files)
             exe = os.path.join(self.args.build_dir, "bench", prog)
             if not os.path.exists(exe):
                 log("%s not built: skipped" % prog)
                 continue
+            ckey = (prog, qf if quick else full, tuple(extra))
+            if ckey in self.gcache:
+                results[prog] = self.gcache[ckey]
+                continue
+            if self.dry:
+                continue
             out = os.path.join(self.tmp, prog + ".json")
-            cmd = [exe, "--benchmark_filter=" + (qf if quick else full),
+            cmd = [exe] + extra + ["--benchmark_filter=" + (qf if quick else full),
                    "--benchmark_repetitions=%d" % self.args.runs, "--benchmark_out=" + out,
                    "--benchmark_out_format=json"]
             if quick:
@@ -415,6 +425,7 @@ class Suite:
                                    "label": e["label"],
                                    "counters": {c: statistics.median(v) for c, v in e["counters"].items()}}
                                 for n, e in by.items()}}
+            self.gcache[ckey] = results[prog]
         return results
 
 
@@ -638,6 +649,111 @@ def budget_kernel_rows(suite, rows, data):
     data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
 
 
+# Issue 20's mesh readers: OBJ >= 300 MB/s, binary PLY/STL >= 1 GB/s, `inspect` and `load`
+# apart (bench_read_mesh --mesh-files: BM_InspectFile = read + statistics + weld, what
+# `stereotoon inspect` computes; BM_LoadFile = LoadMesh: read, statistics, weld, checks and
+# repair), on the budget mesh written as OBJ, binary PLY and binary STL by make-large-mesh.py;
+# wall time median, the program's default 2 OpenMP threads, files in the page cache.
+BUDGET_READ_PROGRAM = "bench_read_mesh"
+# (extension, format label, target MB/s, issue 20's "before" for load / inspect)
+BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s)"),
+                       ("ply", "binary PLY", 1000, "—", "—"),
+                       ("stl", "binary STL", 1000, "—", "—")]
+BUDGET_READ_WHY = ("the parse is about a third of the work (OBJ, callgrind); the topology checks of 369k "
+                   "triangles (half-edges, fans, duplicates, components) and the weld are the rest: four "
+                   "passes of random access over the triangles, two of them serial")
+
+
+def budget_reader_rows(suite, rows, data):
+    stem = os.path.splitext(BUDGET_MESH)[0]
+    paths = [suite.mesh_path(BUDGET_MESH)]
+    for ext, *_ in BUDGET_READ_FORMATS[1:]:
+        path = os.path.join(suite.tmp, stem + "." + ext)
+        if not os.path.exists(path):
+            subprocess.check_call([sys.executable, os.path.join(HERE, "make-large-mesh.py"),
+                                   os.path.join(suite.args.meshes, "spot.obj"), "2", path])
+        paths.append(path)
+    prog = [(BUDGET_READ_PROGRAM, "BM_(Inspect|Load)File/", "BM_(Inspect|Load)File/",
+             ["--mesh-files=" + ",".join(paths)])]
+    gres = suite.gbench(suite.args.quick, prog)
+    for (ext, label, target, before_load, before_inspect), path in zip(BUDGET_READ_FORMATS, paths):
+        mb = os.path.getsize(path) / 1e6
+        for kind, before in (("Load", before_load), ("Inspect", before_inspect)):
+            b = gb(gres, BUDGET_READ_PROGRAM, "BM_%sFile/%s/real_time" % (kind, os.path.basename(path)))
+            wall = b["real_s"]["median"] if b else None
+            rate = mb / wall if wall else None
+            if rate is None:
+                verdict = ""
+            elif rate >= target:
+                verdict = "met"
+            else:
+                verdict = "**missed ×%.1f** (%.0f of %d MB/s): %s" % (target / rate, rate, target, BUDGET_READ_WHY)
+            rows.append("| %s %s, %.1f MB `%s` | %s | — | %s | | %d MB/s | %s | `bench_read_mesh` BM_%sFile, wall, 2 threads |" % (
+                label, "load (read + checks + weld + repair)" if kind == "Load" else "inspect (read + statistics + weld)",
+                mb, os.path.basename(path), before,
+                "—" if wall is None else "%.3f s = %.0f MB/s" % (wall, rate), target, verdict, kind))
+            data.append({"stage": "read_%s_%s" % (ext, kind.lower()), "after_s": wall, "mb": mb,
+                         "mb_per_s": rate, "target_mb_per_s": target})
+
+
+# "The default thread count never makes a run slower than 1 thread on a loaded machine":
+# the default bake of spot.obj with as many busy-loop processes as cores running beside it,
+# default thread count against --threads 1 (wall medians). The busy loops start 2 s before
+# the first bake; the 1-minute load average lags behind them, so the default count is mostly
+# still 2 here: the row checks that OpenMP's waits are passive (lib/core/parallel.h).
+BUDGET_LOAD_MESH = "spot.obj"
+
+
+def budget_threads_rows(suite, rows, data, runs):
+    n = os.cpu_count() or 2
+    if not suite.dry and not suite.load_bakes:
+        busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
+        saved, suite.bakes = suite.bakes, {}  # not the unloaded records of other phases
+        try:
+            time.sleep(2)
+            suite.load_bakes["default"] = suite.bake(BUDGET_LOAD_MESH, [], "ceres", objective="depth", runs=runs)
+            suite.load_bakes["one"] = suite.bake(BUDGET_LOAD_MESH, ["--threads", "1"], "ceres", objective="depth",
+                                                 runs=runs)
+        finally:
+            suite.bakes = saved
+            for p in busy:  # our own children, by their id
+                p.kill()
+                p.wait()
+    default, one = suite.load_bakes.get("default"), suite.load_bakes.get("one")
+    w = lambda r: r["wall_s"]["median"] if r and r.get("wall_s") else None  # noqa: E731
+    wd, w1 = w(default), w(one)
+    if wd is None or w1 is None:
+        verdict = ""
+    elif wd <= 1.05 * w1:
+        verdict = "met (default / 1 thread = %.2f)" % (wd / w1)
+    else:
+        verdict = "**missed ×%.2f**: the default count is slower than 1 thread under this load" % (wd / w1)
+    loads = [x["load_1min"] for r in (default, one) if r for x in r.get("runs", [])]
+    rows.append("| default threads under load (%d busy loops; %s default bake) | 2 threads slower than 1 (OpenMP spinning) | — | "
+                "default %s / 1 thread %s wall | | default ≤ 1 thread | %s | load %.1f–%.1f during the runs |" % (
+                    n, BUDGET_LOAD_MESH, "—" if wd is None else "%.2f s" % wd, "—" if w1 is None else "%.2f s" % w1,
+                    verdict, min(loads) if loads else float("nan"), max(loads) if loads else float("nan")))
+    data.append({"stage": "threads_under_load", "busy_loops": n, "default_wall_s": wd, "one_thread_wall_s": w1})
+
+
+# Fresh clone → first .glb (scripts/first-use.sh: clone, build the stereotoon target without
+# ccache, bake the default asset; install time excluded). Issue 20's before: 9 min 24 s with
+# every target built; target: under half of that.
+FIRST_USE_BEFORE_S = 564
+
+
+def budget_first_use_row(first):
+    if not first:
+        return ("| fresh clone → first .glb | 9 min 24 s (178 targets) | — | not measured in this run "
+                "(`--no-first-use`, or it failed) | | < 4 min 42 s | | `scripts/first-use.sh` |")
+    t = first["first_use_s"]
+    return ("| fresh clone → first .glb (clone, `stereotoon` target without ccache, bake Spot) | 9 min 24 s (178 targets) | — | "
+            "%d min %02d s (build %.0f s, %d compile steps; bake %.1f s) | | < 4 min 42 s | %s | `scripts/first-use.sh`, 2 jobs; load %s → %s |" % (
+                t // 60, t % 60, first["build_s"], first["compile_steps"], first["bake_s"],
+                budget_verdict(t, FIRST_USE_BEFORE_S / 2, "the build alone; this machine was loaded (see the load)"),
+                first["load_before"], first["load_after"]))
+
+
 def table_budget(suite, runs):
     rec, base = budget_bakes(suite, runs)
     rows = ["| stage | before: issue 20 (idle) | before: this run (baseline binary) | after: this run | share of after | target | verdict | note |",
@@ -666,6 +782,8 @@ def table_budget(suite, runs):
         data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": a, "target_s": target})
 
     budget_kernel_rows(suite, rows, data)
+    budget_reader_rows(suite, rows, data)
+    budget_threads_rows(suite, rows, data, runs)
 
     def rss(r):
         if not r or not r.get("maxrss_kb") or not (r.get("summary") or {}).get("triangles"):
@@ -696,23 +814,20 @@ def table_budget(suite, runs):
 
 
 def first_use(args, tmp):
-    """Fresh clone → first .glb: clone the checkout, build only the main job's target without
-    ccache, run the main job's inspect + bake. Seconds, or None when something failed."""
-    src = os.path.join(tmp, "fresh-clone")
-    t0 = time.perf_counter()
+    """Fresh clone → first .glb by scripts/first-use.sh: a dict of its figures (seconds), or
+    None when something failed."""
+    log("first use: fresh clone, build without ccache, bake (minutes)")
     try:
-        subprocess.check_call(["git", "clone", "-q", "--no-hardlinks", ROOT, src])
-        env = dict(os.environ, CCACHE="0", TARGETS="stereotoon", JOBS=str(args.jobs), BUILD_DIR="build")
-        subprocess.check_call(["bash", "scripts/build.sh"], cwd=src, env=env, stdout=subprocess.DEVNULL)
-        exe = os.path.join(src, "build", "tools", "stereotoon")
-        subprocess.check_call([exe, "bake", os.path.join(src, "assets", "spot.obj"), "--views",
-                               os.path.join(src, "assets", "spot_views.json"), "-o",
-                               os.path.join(tmp, "first.glb"), "-q"])
-    except (subprocess.CalledProcessError, OSError) as e:
-        log("first use failed: %s" % e)
+        r = subprocess.run(["bash", os.path.join(HERE, "first-use.sh"), str(args.jobs)], capture_output=True,
+                           text=True, timeout=7200)
+    except subprocess.TimeoutExpired:
+        log("first use timed out")
         return None
-    return time.perf_counter() - t0
-
+    if r.returncode != 0:
+        log("first use failed: " + r.stderr.strip()[-500:])
+        return None
+    fig = dict(kv.split("=", 1) for kv in r.stdout.split())
+    return {k: (float(v) if k.endswith("_s") else int(v) if k == "compile_steps" else v) for k, v in fig.items()}
 
 def gb(results, prog, name):
     return results.get(prog, {}).get("benchmarks", {}).get(name)
@@ -1216,6 +1331,8 @@ def write_outputs(suite, st):
                                                          ("spot.obj", ("--subdivide", "2")), ("knot1.obj", ()))]
     t3_rows, t3_data = table3(suite, st["gres"], st["render"], stage_bakes)
     tb_rows, tb_data = table_budget(suite, args.runs)
+    tb_rows.append(budget_first_use_row(st.get("first_use")))
+    tb_data.append({"stage": "first_use", **(st.get("first_use") or {})})
     suite.dry = False
 
     images = {}
@@ -1303,12 +1420,11 @@ def write_outputs(suite, st):
            "target is missed and why. \"before: issue 20\" is the issue's idle-machine measurement; \"before: this",
            "run\" is the pre-session binary (`--baseline-exe`) timed beside the current one in the same run.",
            "**This machine is shared**: under load the wall times grow for both columns alike; compare the",
-           "two \"this run\" columns with each other, and the process CPU times.", ""] + tb_rows + [""]
-    if st.get("first_use_s"):
-        md += ["Fresh clone → first .glb (`git clone`, `scripts/build.sh` with `TARGETS=stereotoon`, no",
-               "ccache, 2 jobs, then the main job's bake): %.0f s (%.1f min), install time excluded; before:" % (
-                   st["first_use_s"], st["first_use_s"] / 60),
-               "9 min 24 s (issue 20, all targets built). Load average at the end: %.1f." % os.getloadavg()[0], ""]
+           "two \"this run\" columns with each other, and the process CPU times. The reader rows time",
+           "`bench_read_mesh --mesh-files` on that mesh as OBJ, binary PLY and binary STL (in-process, page",
+           "cache); the load row runs the default bake of `spot.obj` beside one busy-loop process per core,",
+           "default thread count against `--threads 1`; the first-use row is `scripts/first-use.sh` (run last;",
+           "`--no-first-use` skips it).", ""] + tb_rows + [""]
     md += ["### Table 1: the thesis' Table 5.1 next to ours", "",
            "The thesis' figures: its Table 5.1 (GPU, its own renderer, 64 solver iterations with a re-render",
            "each). Ours: 2-core CPU, OSMesa llvmpipe, the pixels rendered once and re-evaluated on the CPU.",
@@ -1407,7 +1523,9 @@ def main():
                     "bake budget table (issue 20: the lead's pre-session build)")
     ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use), spliced into the existing page "
                     "like --phases \"Bake budget\": the other tables stay")
-    ap.add_argument("--first-use", action="store_true", help="also time fresh clone → first .glb (clones, "
+    ap.add_argument("--no-first-use", dest="first_use", action="store_false", help="skip the Bake budget's fresh clone → "
+                    "first .glb row (scripts/first-use.sh: clones, builds the stereotoon target without ccache: minutes)")
+    ap.add_argument("--first-use", action="store_true", default=True, help="(default) time fresh clone → first .glb (clones, "
                     "builds the stereotoon target without ccache: minutes)")
     ap.add_argument("--phases", metavar="LIST", help="run only these comma-separated phases (names as logged: "
                     "\"Bake budget\", \"Table 1\", \"Table 2\", \"Table 4\", \"convergence traces\", "
@@ -1483,8 +1601,9 @@ def main():
 
         def budget():
             st["budget"] = table_budget(suite, args.runs)
-            if args.first_use:
-                st["first_use_s"] = first_use(args, tmp)
+            # Last: its build loads the machine for minutes (and the load-aware thread default).
+            st["first_use"] = first_use(args, tmp) if args.first_use and not args.quick else None
+            st["first_use_s"] = st["first_use"]["first_use_s"] if st["first_use"] else None
 
         phases = [
             ("Bake budget", budget),
