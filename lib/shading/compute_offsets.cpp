@@ -393,112 +393,138 @@ std::string ValidateOffsetOptions(const OffsetOptions& o) {
   return {};
 }
 
+namespace {
+
+// Step 2 and the reachable segments: the vertex assignment, per segment its visible vertices
+// and whether it was in range without offsets. `reachable[s]`: covered by enough visible
+// vertices for a target.
+std::vector<std::uint8_t> AssignStep(const Mesh& mesh, const EyeView& eye, Problem& P,
+                                     OffsetResult& r) {
+  const std::size_t ns = static_cast<std::size_t>(P.ev.segment_count());
+  P.vseg = AssignVertices(mesh, P.ev, eye, P.o.visibility_tolerance);
+  P.was_in.resize(ns);
+  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = RatioInRange(r.ratio[s], P.toon);
+  r.visible_vertices.assign(ns, 0);
+  for (auto s : P.vseg)
+    if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
+  std::vector<std::uint8_t> reachable(ns);
+  for (std::size_t s = 0; s < ns; ++s) reachable[s] = r.visible_vertices[s] >= P.o.min_vertices;
+  return reachable;
+}
+
+// Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset
+// is the difference between the threshold and the dot product of the percentile"), in
+// stored units: the runtime adds a·O. Segments in range, or not reachable, get 0.
+std::vector<double> TargetStep(const Problem& P, const OffsetResult& r,
+                               const std::vector<std::uint8_t>& reachable) {
+  const std::size_t ns = reachable.size();
+  const double a = P.toon.aggressiveness, cap = P.o.max_offset / a;
+  std::vector<double> target(ns, 0.0);
+  std::vector<float> scratch;
+  for (std::size_t s = 0; s < ns && a > 0; ++s) {
+    if (RatioInRange(r.ratio[s], P.toon) || !reachable[s]) continue;
+    const int si = static_cast<int>(s);
+    scratch.assign(P.dot.begin() + P.ev.segment_begin(si), P.dot.begin() + P.ev.segment_end(si));
+    const double q = QuantileOffset(scratch, Desired(r.ratio[s], P.o, P.toon), P.toon.threshold);
+    target[s] = std::clamp(q / a, -cap, cap);
+  }
+  return target;
+}
+
+// Steps 3–5 with the solve (OffsetMethod::kSolve): screened Poisson (W + λL) O = W·target,
+// W = 1 on assigned vertices, 0 elsewhere (harmonic fill); offsets fade to 0 over `fade`
+// rings beyond what was seen (vertices farther from every assigned vertex are held at 0 and
+// cost the solver nothing); refinement; then the guarantee: a segment in range without
+// offsets that the smoothing still pushes out is pinned (its pixels show exactly no offset)
+// and the rest refined again; pinned segments can never fail again, so this ends.
+void SolveStep(Problem& P, std::vector<std::uint8_t> active, std::vector<double>& target,
+               OffsetResult& r) {
+  const std::size_t nv = P.vseg.size(), ns = target.size();
+  const OffsetOptions& o = P.o;
+  P.data_weight.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : 0.0;
+  P.vtarget.assign(nv, 0.0);
+  P.pinned = FarFrom(P.graph, P.vseg, static_cast<int>(std::ceil(o.fade)));
+  P.held.assign(nv, 0);
+  P.cut.assign(ns, 0);
+  P.band.assign(ns, o.cut_band);
+  if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
+  SetEdgeWeights(P);
+  MarkBands(P);
+  Solve(P, target);
+  r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
+  for (;;) {
+    const auto now = Ratios(P.ev, P.dot, P.x, P.toon.aggressiveness);
+    bool any = false;
+    for (std::size_t s = 0; s < ns; ++s)
+      if (RatioInRange(r.ratio[s], P.toon) && !RatioInRange(now[s], P.toon)) {
+        Pin(P, s);
+        active[s] = 0;
+        target[s] = 0;
+        ++r.pinned_segments;
+        any = true;
+      }
+    if (!any) break;
+    MarkBands(P);
+    Solve(P, target);
+    r.refine_rounds += Refine(P, active, 3, target, &r.cut_segments);
+  }
+}
+
+// The result's measurements of the final offsets: ratios at a = 1 and at the baked a, the
+// in-range shares, the reachable share, the largest jump across an edge.
+void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, OffsetResult& r) {
+  const double a = P.toon.aggressiveness;
+  for (std::size_t s = 0; s < P.cut.size(); ++s)
+    if (P.cut[s] && P.band[s] == 0) ++r.hard_cut_segments;
+  r.ratio_offsets = Ratios(P.ev, P.dot, r.offset, 1.0);
+  r.ratio_offsets_default = Ratios(P.ev, P.dot, r.offset, a);
+  r.in_range_offsets = P.ev.InRange(r.ratio_offsets);
+  r.in_range_offsets_default = P.ev.InRange(r.ratio_offsets_default);
+  std::size_t ok = 0;
+  for (std::size_t s = 0; s < reachable.size(); ++s)
+    if (reachable[s]) {
+      ++r.reachable_segments;
+      if (RatioInRange(r.ratio_offsets_default[s], P.toon)) ++ok;
+    }
+  r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
+  const std::size_t nv = r.offset.size();
+  for (std::size_t v = 0; v < nv; ++v)
+    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k)
+      r.max_edge_jump = std::max(r.max_edge_jump, std::abs(r.offset[v] - r.offset[P.graph.nbr[k]]));
+}
+
+}  // namespace
+
 OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& o) {
   assert(ValidateOffsetOptions(o).empty());
   assert(ev.vertex_count() == mesh.positions.size());
   assert(ev.has_triangles() || ev.segment_samples() == 0);
-  const ToonParams& toon = ev.toon();
-  const std::size_t nv = mesh.positions.size();
-  const std::size_t ns = static_cast<std::size_t>(ev.segment_count());
-  const double a = toon.aggressiveness;
+  const double a = ev.toon().aggressiveness;
   OffsetResult r;
   r.aggressiveness = a;
   Problem P(mesh, ev, o);
   ev.Dots(light, &P.dot);
   r.ratio = Ratios(ev, P.dot, {}, 0);
   r.in_range = ev.InRange(r.ratio);
-
-  P.vseg = AssignVertices(mesh, ev, eye, o.visibility_tolerance);
-  P.was_in.resize(ns);
-  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = RatioInRange(r.ratio[s], toon);
-  r.visible_vertices.assign(ns, 0);
-  for (auto s : P.vseg)
-    if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
-  // Segments that may get a target: out of range, covered by enough visible vertices.
-  std::vector<std::uint8_t> reachable(ns), active(ns);
-  for (std::size_t s = 0; s < ns; ++s) {
-    reachable[s] = r.visible_vertices[s] >= o.min_vertices;
-    active[s] = reachable[s];
-  }
-
-  // Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset
-  // is the difference between the threshold and the dot product of the percentile"), in
-  // stored units: the runtime adds a·O.
-  std::vector<double> target(ns, 0.0);
-  std::vector<float> scratch;
-  for (std::size_t s = 0; s < ns && a > 0; ++s) {
-    if (RatioInRange(r.ratio[s], toon) || !reachable[s]) continue;
-    const int si = static_cast<int>(s);
-    scratch.assign(P.dot.begin() + ev.segment_begin(si), P.dot.begin() + ev.segment_end(si));
-    target[s] = std::clamp(QuantileOffset(scratch, Desired(r.ratio[s], o, toon), toon.threshold) / a,
-                           -o.max_offset / a, o.max_offset / a);
-  }
-
+  const std::vector<std::uint8_t> reachable = AssignStep(mesh, eye, P, r);
+  std::vector<double> target = TargetStep(P, r, reachable);
   P.graph = BuildVertexGraph(mesh);
-  P.x.assign(nv, 0.0);
+  P.x.assign(mesh.positions.size(), 0.0);
   if (a > 0 && o.method == OffsetMethod::kBleed) {
-    std::vector<double> t(nv, 0.0);
-    for (std::size_t v = 0; v < nv; ++v)
+    std::vector<double> t(mesh.positions.size(), 0.0);
+    for (std::size_t v = 0; v < t.size(); ++v)
       if (P.vseg[v] >= 0) t[v] = target[P.vseg[v]];
     P.x = Bleed(P.graph, std::move(t), o.bleed_iterations);
   } else if (a > 0) {
-    // Screened Poisson: (W + λL) O = W·target, W = 1 on assigned vertices, 0 elsewhere
-    // (harmonic fill); offsets fade to 0 over `fade` rings beyond what was seen: vertices
-    // farther from every assigned vertex are held at 0 (and cost the solver nothing).
-    P.data_weight.resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : 0.0;
-    P.vtarget.assign(nv, 0.0);
-    P.pinned = FarFrom(P.graph, P.vseg, static_cast<int>(std::ceil(o.fade)));
-    P.held.assign(nv, 0);
-    P.cut.assign(ns, 0);
-    P.band.assign(ns, o.cut_band);
-    if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
-    SetEdgeWeights(P);
-    MarkBands(P);
-    Solve(P, target);
-    r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
-    // Guarantee: a segment in range without offsets stays in range. One that the smoothing
-    // still pushes out is pinned (its pixels show exactly no offset) and the rest refined
-    // again; pinned segments can never fail again, so this ends.
-    for (;;) {
-      const auto now = Ratios(ev, P.dot, P.x, a);
-      bool any = false;
-      for (std::size_t s = 0; s < ns; ++s)
-        if (RatioInRange(r.ratio[s], toon) && !RatioInRange(now[s], toon)) {
-          Pin(P, s);
-          active[s] = 0;
-          target[s] = 0;
-          ++r.pinned_segments;
-          any = true;
-        }
-      if (!any) break;
-      MarkBands(P);
-      Solve(P, target);
-      r.refine_rounds += Refine(P, active, 3, target, &r.cut_segments);
-    }
+    SolveStep(P, reachable, target, r);
   }
   r.offset = P.x;
   r.segment = P.vseg;
   r.segment_target = target;
   r.solver_iterations = P.iterations;
-  for (std::size_t s = 0; s < P.cut.size(); ++s)
-    if (P.cut[s] && P.band[s] == 0) ++r.hard_cut_segments;
-
-  r.ratio_offsets = Ratios(ev, P.dot, r.offset, 1.0);
-  r.ratio_offsets_default = Ratios(ev, P.dot, r.offset, a);
-  r.in_range_offsets = ev.InRange(r.ratio_offsets);
-  r.in_range_offsets_default = ev.InRange(r.ratio_offsets_default);
-  std::size_t ok = 0;
-  for (std::size_t s = 0; s < ns; ++s)
-    if (reachable[s]) {
-      ++r.reachable_segments;
-      if (RatioInRange(r.ratio_offsets_default[s], toon)) ++ok;
-    }
-  r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
-  for (std::size_t v = 0; v < nv; ++v)
-    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k)
-      r.max_edge_jump = std::max(r.max_edge_jump, std::abs(r.offset[v] - r.offset[P.graph.nbr[k]]));
+  MeasureStep(P, reachable, r);
   return r;
 }
 
