@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 namespace st {
@@ -163,11 +164,10 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   return out;
 }
 
-// Full resolution: initial, ratio[, refined], each with offsets computed for it; the one
-// with the smallest J is chosen (ties: the ratio solution, then the earlier candidate). The
-// chosen candidate's nearest-feature field is kept in the record for the lines stage.
-void CheckCandidates(Setup& S, const LightSolution& ratio, const Eigen::Vector3d& x,
-                     DepthLightSolution& R) {
+// Full resolution: initial, ratio[, refined], each with offsets computed for it, and J.
+// Returns each candidate's nearest-feature field (the chosen one's is kept for the lines).
+std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& ratio,
+                                             const Eigen::Vector3d& x, DepthLightSolution& R) {
   // Cold harmonic solves (no warm start): a light's full-size numbers are then the same
   // whatever else was measured before it, so they equal what a pipeline that never ran this
   // solver reports for that light (the PCG result depends on its start within its tolerance).
@@ -188,6 +188,7 @@ void CheckCandidates(Setup& S, const LightSolution& ratio, const Eigen::Vector3d
     } else {
       cand.offsets = cand.plain;
     }
+    cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
     cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, light);
     cand.prior = S.Prior(light);
     return cand;
@@ -202,12 +203,103 @@ void CheckCandidates(Setup& S, const LightSolution& ratio, const Eigen::Vector3d
   for (DepthCandidate& cand : R.candidates)
     cand.objective = S.w * cand.offsets.mse_harmonic / e_full +
                      (S.both ? (1 - S.w) * cand.ratio_cost : 0.0) + cand.prior;
-  R.chosen = 1;
-  for (int k : {2, 0})
-    if (k < static_cast<int>(R.candidates.size()) &&
-        R.candidates[k].objective < R.candidates[R.chosen].objective)
+  return fields;
+}
+
+// The candidates by increasing J (ties: the ratio solution, then the refined light, then the
+// initial one).
+std::vector<int> RankCandidates(const DepthLightSolution& R) {
+  std::vector<int> order;
+  for (int k : {1, 2, 0})
+    if (k < static_cast<int>(R.candidates.size())) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return R.candidates[a].objective < R.candidates[b].objective;
+  });
+  return order;
+}
+
+// The matcher scores of candidates[k] and the start (when not yet measured), at full
+// resolution and on the subsampled eyes.
+void MatchCandidate(const Setup& S, const StereoEyes& coarse, int k, DepthLightSolution& R) {
+  std::vector<int> todo;
+  for (int i : {R.start, k})
+    if (!R.candidates[i].matched && (todo.empty() || todo.back() != i)) todo.push_back(i);
+  if (todo.empty()) return;
+  std::vector<MatcherShading> shadings;
+  for (int i : todo) {
+    const DepthCandidate& c = R.candidates[i];
+    shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness});
+  }
+  const std::vector<StereoMatchScore> full = MatchToonStereo(*S.P.eyes, shadings, S.P.matcher);
+  const std::vector<StereoMatchScore> low =
+      coarse.empty() ? full : MatchToonStereo(coarse, shadings, S.P.matcher);
+  for (std::size_t j = 0; j < todo.size(); ++j) {
+    DepthCandidate& c = R.candidates[todo[j]];
+    c.matched = true;
+    c.matcher = full[j];
+    c.matcher_coarse = low[j];
+  }
+}
+
+// E_h of a candidate (its light, offsets, aggressiveness) on the center evaluator subsampled
+// by check_stride (cold solve; measured once per candidate).
+double CoarseHarmonic(const Setup& S, std::optional<ToonEvaluator>& coarse, DepthCandidate& c) {
+  if (c.harmonic_coarse >= 0) return c.harmonic_coarse;
+  if (S.o.check_stride <= 1) return c.harmonic_coarse = c.offsets.mse_harmonic;
+  if (!coarse) coarse.emplace(S.full.Subsampled(S.o.check_stride));
+  c.harmonic_coarse =
+      coarse->Depth(c.light, c.offset_result.offset, c.aggressiveness).mse_harmonic;
+  return c.harmonic_coarse;
+}
+
+// The acceptance rule (header): the first candidate by J that is no worse than the start on
+// both models; the start always passes.
+void AcceptCandidate(const Setup& S, DepthLightSolution& R) {
+  const std::vector<int> order = RankCandidates(R);
+  R.acceptance = S.o.objective == LightObjective::kDepth;
+  if (!R.acceptance) {
+    R.chosen = order.front();
+    R.candidates[R.chosen].verdict = "argmin";
+    return;
+  }
+  R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
+  StereoEyes coarse;
+  if (R.matcher_checked) {
+    R.matcher_width = S.P.eyes->width();
+    R.matcher_height = S.P.eyes->height();
+    if (S.o.check_stride > 1) coarse = SubsampleEyes(*S.P.eyes, S.o.check_stride);
+    R.matcher_coarse_width = coarse.empty() ? R.matcher_width : coarse.width();
+    R.matcher_coarse_height = coarse.empty() ? R.matcher_height : coarse.height();
+  }
+  R.candidates[R.start].verdict = "start";
+  std::optional<ToonEvaluator> coarse_center;  // built when first needed
+  const DepthCandidate& start = R.candidates[R.start];
+  const double keep = 1 - S.o.matcher_margin;
+  for (int k : order) {
+    DepthCandidate& c = R.candidates[k];
+    if (k == R.start) {  // nothing better passed: the start, measured for the record
       R.chosen = k;
-  R.field = std::move(fields[R.chosen]);
+      if (R.matcher_checked) MatchCandidate(S, coarse, k, R);
+      return;
+    }
+    if (!(c.offsets.mse_harmonic <= (1 - S.o.harmonic_margin) * start.offsets.mse_harmonic) ||
+        !(CoarseHarmonic(S, coarse_center, c) <=
+          (1 - S.o.harmonic_margin) * CoarseHarmonic(S, coarse_center, R.candidates[R.start]))) {
+      c.verdict = "rejected: harmonic";
+      continue;
+    }
+    if (R.matcher_checked) {
+      MatchCandidate(S, coarse, k, R);
+      if (!(c.matcher.rmse_px <= keep * start.matcher.rmse_px) ||
+          !(c.matcher_coarse.rmse_px <= keep * start.matcher_coarse.rmse_px)) {
+        c.verdict = "rejected: matcher";
+        continue;
+      }
+    }
+    c.verdict = "accepted";
+    R.chosen = k;
+    return;
+  }
 }
 
 // The chosen light's record in the light stage's format.
@@ -276,6 +368,11 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
            !(o.min_distance >= 0))
     m << "depth objective: steps must be > 0, distance_step >= 1, cone in (0, 180], "
          "prior_weight and min_distance >= 0";
+  else if (!(o.harmonic_margin >= 0 && o.harmonic_margin < 1) ||
+           !(o.matcher_margin >= 0 && o.matcher_margin < 1) || o.check_stride < 1 ||
+           o.check_stride > 16)
+    m << "depth objective acceptance: harmonic_margin and matcher_margin in [0, 1), "
+         "check_stride in [1, 16]";
   return m.str();
 }
 
@@ -313,9 +410,13 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   const Search search = CompassSearch(S, ratio, R);
   R.seconds_search = Seconds(t0);
   const auto t1 = Clock::now();
-  CheckCandidates(S, ratio, search.x, R);
-  FillSolution(S, ratio, search, R);
+  std::vector<DepthErrorField> fields = CheckCandidates(S, ratio, search.x, R);
   R.seconds_check = Seconds(t1);
+  const auto t2 = Clock::now();
+  AcceptCandidate(S, R);
+  R.field = std::move(fields[R.chosen]);
+  R.seconds_accept = Seconds(t2);
+  FillSolution(S, ratio, search, R);
   return R;
 }
 

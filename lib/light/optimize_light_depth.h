@@ -33,20 +33,45 @@
 // (recomputing offsets costs a sparse solve on the mesh per evaluation); each harmonic solve is
 // warm-started from the current point's perceived depth.
 //
-// Safety: at full resolution the initial light, the ratio solution and the refined light are
+// Full-resolution check: the initial light, the ratio solution and the refined light are
 // measured on the keyframe's evaluator (each with offsets computed for it when offsets are
-// enabled) and the one with the smallest J is returned, so the result is never worse than the
-// initial or the ratio light on the objective. These full-resolution measurements ARE the
-// depth stage's numbers for the chosen light (the pipeline hands them forward, never
-// re-measures). Deterministic: fixed poll order, strict improvement, every stage called is
-// thread-count invariant.
+// enabled) and ranked by J. These full-resolution measurements ARE the depth stage's numbers
+// for the chosen light (the pipeline hands them forward, never re-measures).
+//
+// Acceptance (issue 23; `depth` only, docs/depth.md "Acceptance rule"): the START is the
+// initial light with its own offsets (at the stored aggressiveness). Walking the candidates by
+// increasing J, the first one that is no worse than the start on BOTH independent depth models
+// is chosen; the start itself always passes, so the result falls back to it. "No worse" is
+// asked with margins in the start's favour, so that the verdict survives an independent
+// re-measurement (another matcher run, another resolution, another PCG start):
+//   harmonic:  E_h(c) <= (1 − harmonic_margin) · E_h(start), both with their own offsets, at
+//              the full resolution AND on the evaluator subsampled by check_stride (the PCG
+//              tolerance moves E_h by ~0.2 %; a change of resolution by 3 % to 50 % measured:
+//              which toon boundaries are row features changes with the pixel grid);
+//   matcher:   RMSE(c) <= (1 − matcher_margin) · RMSE(start) at the full resolution AND with
+//              the eyes subsampled by check_stride (e.g. 512² for a 1024² bake): the
+//              matcher's verdict flips with the resolution (which estimates its uniqueness and
+//              left-right tests reject, each costing the full disparity range), so a move must
+//              be a gain at two resolutions, by the issue's own 2 % bar. OpenCV's 1/16-px
+//              sub-pixel step needs no absolute margin: it adds a floor of 1/(16·√12) ≈ 0.018 px
+//              in quadrature to BOTH RMSEs, whose fluctuation over the ≥ 10³ scored pixels is
+//              ≈ 0.018/√N px (docs/depth.md).
+// The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view stage:
+// this solver renders nothing); without them only the harmonic test is applied (the record
+// says so). Cost: the harmonic values are the check's own; the matcher runs for the start and
+// the candidates tested (start + chosen in the common case, 2 pairs at each of 2 sizes).
+// `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
+// Deterministic: fixed poll order, strict improvement, every stage called is thread-count
+// invariant.
 
 #include <Eigen/Core>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "depth/stereo_matcher.h"
 #include "light/light_problem.h"
+#include "light/match_toon_stereo.h"
 #include "light/optimize_light.h"
 #include "mesh/mesh.h"
 #include "segment/segmentation.h"
@@ -76,6 +101,10 @@ struct DepthObjectiveOptions {
   // Start the search from the initial light instead of the ratio solution when it scores
   // better at the reduced resolution (both are start candidates).
   bool start_from_better = true;
+  // The acceptance rule (above; `depth` only).
+  double harmonic_margin = 0.01;  // share of the start's E_h a candidate must gain, [0, 1)
+  double matcher_margin = 0.02;   // share of the start's matcher RMSE, at each check size
+  int check_stride = 2;  // the second check of both models at resolution / stride (1: none)
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
@@ -90,6 +119,15 @@ struct DepthCandidate {
   double prior = 0;            // λ·|d − d₀|²
   double objective = 0;        // J
   OffsetResult offset_result;  // empty when offsets are disabled
+  double aggressiveness = 0;   // the strength `offsets` was measured at (0 without offsets)
+  // Acceptance (above): the stereo matcher on the eyes at full resolution and subsampled,
+  // with this candidate's offsets (measured only for the start and the candidates tested).
+  bool matched = false;
+  StereoMatchScore matcher, matcher_coarse;
+  double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
+  // "start" | "accepted" | "rejected: harmonic" | "rejected: matcher" | "not tested" (ranked
+  // after the chosen one) | "argmin" (no acceptance rule: `both`).
+  std::string verdict = "not tested";
 };
 
 // The depth solver's record.
@@ -103,6 +141,12 @@ struct DepthLightSolution {
   LightSolution solution;
   int chosen = 0;                          // index into candidates
   std::vector<DepthCandidate> candidates;  // initial, ratio[, refined]
+  int start = 0;                           // the acceptance's start: candidates[0], initial
+  bool acceptance = false;                 // the acceptance rule ran (`depth`)
+  bool matcher_checked = false;            // ... with the matcher (the problem had eyes)
+  int matcher_width = 0, matcher_height = 0;                // full-resolution eyes
+  int matcher_coarse_width = 0, matcher_coarse_height = 0;  // subsampled eyes
+  double seconds_accept = 0;
   int evaluations = 0;                     // reduced-resolution evaluations
   int harmonic_iterations = 0;             // PCG iterations summed over them
   int reduced_width = 0, reduced_height = 0;
@@ -130,6 +174,10 @@ struct DepthLightProblem {
   SegmentWeight weight = SegmentWeight::kConstant;  // of C_r, as the ratio solvers'
   bool offsets = true;  // compute offsets (options below), applied × toon().aggressiveness
   OffsetOptions offset;
+  // The keyframe's stereo eyes at the bake's resolution (view stage; match_toon_stereo.h), for
+  // the acceptance rule's matcher test; null: harmonic test only.
+  const StereoEyes* eyes = nullptr;
+  StereoMatcherOptions matcher;
 };
 
 // `ratio`: the ratio solver's solution of this keyframe (light_initial = the artist's start).

@@ -4,6 +4,37 @@
 
 namespace st {
 
+namespace {
+
+// The acceptance rule's values (optimize_light_depth.h): the start's and the chosen
+// candidate's harmonic error (with their offsets, full resolution) and matcher RMSE (full
+// resolution and subsampled eyes), with the rule's margins and sizes.
+nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveOptions& o) {
+  auto values = [&](const DepthCandidate& c) {
+    nlohmann::json v = {{"name", c.name}, {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic}};
+    if (c.harmonic_coarse >= 0) v["depth_mse_harmonic_offsets_coarse"] = c.harmonic_coarse;
+    if (c.matched) {
+      v["depth_matcher_offsets"] = c.matcher.rmse_px;
+      v["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
+    }
+    return v;
+  };
+  nlohmann::json j = {{"start", values(r.candidates[r.start])},
+                      {"chosen", values(r.best())},
+                      {"harmonic_margin", o.harmonic_margin},
+                      {"check_stride", o.check_stride},
+                      {"matcher_checked", r.matcher_checked},
+                      {"time", r.seconds_accept}};
+  if (r.matcher_checked) {
+    j["matcher_margin"] = o.matcher_margin;
+    j["matcher_size"] = {r.matcher_width, r.matcher_height};
+    j["coarse_size"] = {r.matcher_coarse_width, r.matcher_coarse_height};
+  }
+  return j;
+}
+
+}  // namespace
+
 void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohmann::json* jp) {
   // The light objective (--objective; light/optimize_light_depth.h). Every field below is additive.
   (*jp)["objective"] = LightObjectiveName(o.objective.objective);
@@ -22,18 +53,26 @@ void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nloh
     nlohmann::json cands = nlohmann::json::array();
     for (const DepthCandidate& c : r.candidates) {
       values[c.name] = c.objective;
-      cands.push_back({{"name", c.name},
-                       {"light", vec(c.light)},
-                       {"objective", c.objective},
-                       {"ratio_cost", c.ratio_cost},
-                       {"prior", c.prior},
-                       {"depth_mse", c.plain.mse},
-                       {"depth_mse_harmonic", c.plain.mse_harmonic},
-                       {"depth_mse_offsets", c.offsets.mse},
-                       {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic}});
+      nlohmann::json cj = {{"name", c.name},
+                           {"light", vec(c.light)},
+                           {"objective", c.objective},
+                           {"ratio_cost", c.ratio_cost},
+                           {"prior", c.prior},
+                           {"aggressiveness", c.aggressiveness},
+                           {"depth_mse", c.plain.mse},
+                           {"depth_mse_harmonic", c.plain.mse_harmonic},
+                           {"depth_mse_offsets", c.offsets.mse},
+                           {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic},
+                           {"verdict", c.verdict}};
+      if (c.matched) {
+        cj["depth_matcher_offsets"] = c.matcher.rmse_px;
+        cj["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
+      }
+      cands.push_back(std::move(cj));
     }
     (*jp)["objective_values"] = std::move(values);
     (*jp)["objective_candidates"] = std::move(cands);
+    if (r.acceptance) (*jp)["objective_acceptance"] = AcceptanceJson(r, o.objective);
     (*jp)["objective_search"] = {{"evaluations", r.evaluations},
                                  {"size", {r.reduced_width, r.reduced_height}},
                                  {"start", r.search_start},
@@ -78,7 +117,7 @@ nlohmann::json OffsetsJson(const OffsetResult& r, const Segmentation& seg,
 }  // namespace
 
 void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohmann::json* jp) {
-  // The stereo-matcher model (measure_matcher.h; interfaces.md "Additions"): RMS disparity
+  // The stereo-matcher model (match_toon_stereo.h; interfaces.md "Additions"): RMS disparity
   // error in px for the initial light, the solved light and the solved light + offsets, and
   // the rest of each score under depth_matcher_detail.
   if (!o.matcher) return;

@@ -63,8 +63,14 @@ Status LoadStep(const std::filesystem::path& mesh_path, const std::filesystem::p
   return Status::Ok();
 }
 
+// Whether the keyframes need their stereo eyes (the matcher report, the acceptance rule).
+bool NeedsEyes(const AnalysisOptions& o) {
+  return o.matcher || o.objective.objective == LightObjective::kDepth;
+}
+
 // Step 2, per keyframe: stereo rig, center-eye G-buffer, segments, and the keyframe's toon
-// evaluator (built once; every later measurement of the keyframe uses it).
+// evaluator (built once; every later measurement of the keyframe uses it); the left/right
+// eyes when needed (their render counts as matcher time).
 Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& renderer,
                 const ProgressFn& progress, MeshAnalysis& a) {
   const double aspect = static_cast<double>(o.width) / o.height;
@@ -91,6 +97,14 @@ Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& re
     ka.toon = std::make_shared<const ToonEvaluator>(a.mesh, ka.gbuffer, ka.segments, o.toon,
                                                     albedo.empty() ? nullptr : &albedo);
     a.timings.segments += Seconds(t0);
+    if (NeedsEyes(o) && o.last_stage != "segments") {
+      t0 = Clock::now();
+      Result<StereoEyes> eyes =
+          RenderStereoEyes(renderer, ka.rig, o.width, o.height, a.mesh, o.toon, a.albedo.get());
+      if (!eyes.ok()) return eyes.status();
+      ka.eyes = std::make_shared<const StereoEyes>(std::move(*eyes));
+      a.timings.matcher += Seconds(t0);
+    }
     a.keyframes.push_back(std::move(ka));
   }
   return Status::Ok();
@@ -139,6 +153,8 @@ void DepthObjectiveStep(const AnalysisOptions& o, const std::vector<LightProblem
     dp.weight = o.light.weight;
     dp.offsets = o.offsets;
     dp.offset = o.offset;
+    dp.eyes = ka.eyes.get();
+    dp.matcher = o.matcher_options;
     ka.refinement = OptimizeLightForDepth(dp, ka.light, OffsetResult{}, o.objective);
   }
   a.timings.light_depth = Seconds(t0);
@@ -164,9 +180,9 @@ void OffsetsStep(const AnalysisOptions& o, const ProgressFn& progress, MeshAnaly
 // Step 6, per keyframe: both perceived-depth metrics of the initial light, the solved light
 // and the solved light + offsets (handed forward from the depth solver's record when it ran);
 // the final image's nearest-feature field for the lines; the stereo-matcher model of the same
-// three shadings (both eyes rendered, measure_matcher.h).
-Status DepthStep(const AnalysisOptions& o, GBufferRenderer& renderer, MeshAnalysis& a,
-                 KeyframeAnalysis& ka) {
+// three shadings on the view stage's eyes (match_toon_stereo.h; the solved light + offsets
+// handed forward from the acceptance rule when it matched them).
+void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) {
   const ToonEvaluator& ev = *ka.toon;
   const std::span<const double> offsets =
       o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>();
@@ -187,20 +203,16 @@ Status DepthStep(const AnalysisOptions& o, GBufferRenderer& renderer, MeshAnalys
     ka.depth_light = ev.Depth(l.light, {}, 0.0, o.offsets ? DepthScratch{} : keep);
     ka.depth_offsets = o.offsets ? ev.Depth(l.light, offsets, aggr, keep) : ka.depth_light;
   }
-  if (!o.matcher) return Status::Ok();
+  if (!o.matcher || !ka.eyes) return;
   const auto tm = Clock::now();
-  StereoGBuffers eyes;
-  if (Status s = RenderStereoGBuffers(renderer, ka.rig, o.width, o.height, &eyes); !s.ok())
-    return s;
-  const MatcherShading shadings[] = {
-      {l.light_initial, {}, 0.0}, {l.light, {}, 0.0}, {l.light, offsets, aggr}};
-  const std::vector<StereoMatchScore> m =
-      MeasureMatcher(eyes, a.mesh, shadings, o.toon, o.matcher_options);
+  const bool given = ka.refinement && ka.refinement->best().matched;
+  std::vector<MatcherShading> shadings = {{l.light_initial, {}, 0.0}, {l.light, {}, 0.0}};
+  if (o.offsets && !given) shadings.push_back({l.light, offsets, aggr});
+  const std::vector<StereoMatchScore> m = MatchToonStereo(*ka.eyes, shadings, o.matcher_options);
   ka.matcher_initial = m[0];
   ka.matcher_light = m[1];
-  ka.matcher_offsets = o.offsets ? m[2] : m[1];
+  ka.matcher_offsets = given ? ka.refinement->best().matcher : o.offsets ? m[2] : m[1];
   a.timings.matcher += Seconds(tm);
-  return Status::Ok();
 }
 
 // Step 7, per keyframe: depth-adaptive ridge threshold, apparent ridges, contours, strokes.
@@ -297,7 +309,8 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
     t0 = Clock::now();
     report("depth", static_cast<int>(k));
-    if (Status s = DepthStep(o, **renderer, a, a.keyframes[k]); !s.ok()) return s;
+    DepthStep(o, a, a.keyframes[k]);
+    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     report("lines", static_cast<int>(k));

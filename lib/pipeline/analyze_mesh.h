@@ -30,7 +30,7 @@
 #include "lines/cluster_strokes.h"
 #include "lines/contours.h"
 #include "mesh/load_mesh.h"
-#include "pipeline/measure_matcher.h"
+#include "pipeline/render_stereo_eyes.h"
 #include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
 #include "toon/toon_evaluator.h"
@@ -61,9 +61,11 @@ struct AnalysisOptions {
   RidgeOptions ridges;                // threshold (--ridge-threshold), feature size
   AdaptiveThresholdOptions adaptive;  // strength 0 disables the depth-adaptive threshold
   StrokeOptions strokes;              // join distance, smoothing, minimum vertices
-  // The stereo-matcher depth model (measure_matcher.h) in the depth stage: both eyes'
-  // G-buffers, toon-shaded without lines, matched for the initial light, the solved light and
-  // the solved light + offsets (report `depth_matcher*`).
+  // The stereo-matcher depth model (match_toon_stereo.h) in the depth stage: both eyes'
+  // G-buffers (rendered by the view stage, render_stereo_eyes.h), toon-shaded without lines,
+  // matched for the initial light, the solved light and the solved light + offsets (report
+  // `depth_matcher*`). The depth objective's acceptance rule matches on the same eyes (they
+  // are rendered for it even with matcher = false).
   bool matcher = true;
   StereoMatcherOptions matcher_options;
   // Stop after this stage (for the debug commands): "segments" skips everything after the
@@ -90,6 +92,9 @@ struct KeyframeAnalysis {
   // offsets and depth measurement of this keyframe goes through it. Shared so that its
   // address survives moves of the keyframe (the light problem refers to it).
   std::shared_ptr<const ToonEvaluator> toon;
+  // The keyframe's left/right eyes at the analysis size (view stage, render_stereo_eyes.h),
+  // when the matcher or the depth objective needs them; released after the depth stage.
+  std::shared_ptr<const StereoEyes> eyes;
   LightSolution light;  // the ratio solver's record (never modified afterwards)
   // --objective depth|both: the depth solver's own record, its candidates (initial, ratio,
   // refined) with their full-size metrics and offsets; the ratio light is candidates[1].

@@ -1,0 +1,64 @@
+#pragma once
+// The stereo-matcher depth model of a toon shading (issue 23; lib/depth/stereo_matcher.h) on a
+// keyframe's two EYE evaluators: the left- and right-eye G-buffers of the keyframe's off-axis
+// rig, each turned into a ToonEvaluator (lib/toon/toon_evaluator.h) without segments, so that
+// any (light, offsets, aggressiveness) is shaded by the one toon rule, shown in the ToonParams
+// colours × the albedo (texture edges included, issue 21) as the baked file and the GL
+// renderer show it, without lines, and matched by OpenCV's semi-global matcher against the
+// rig's true disparity.
+//
+// Who uses it: the view stage renders the eyes once per keyframe (GL, lib/pipeline
+// render_stereo_eyes.h) and hands this plain record forward; the depth objective's acceptance
+// rule (optimize_light_depth.h) and the depth stage's report (`depth_matcher*`) both measure
+// their shadings with MatchToonStereo on it, so their numbers agree by construction. The
+// eyes do not depend on the light. CPU only (no GL). Deterministic for any thread count
+// (stereo_matcher.h; the shadings are matched in parallel, one serial match per thread).
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "depth/stereo_matcher.h"
+#include "gbuffer/gbuffer.h"
+#include "mesh/mesh.h"
+#include "toon/albedo_image.h"
+#include "toon/toon_evaluator.h"
+#include "view/camera.h"
+
+namespace st {
+
+// A keyframe's two eyes at one resolution. Shared pointers: the record is handed forward
+// (and subsampled) without copying the evaluators.
+struct StereoEyes {
+  StereoRig rig;
+  std::shared_ptr<const ToonEvaluator> left, right;
+  int width() const { return left ? left->width() : 0; }
+  int height() const { return left ? left->height() : 0; }
+  bool empty() const { return !left || !right; }
+};
+
+// An eye's evaluator: its G-buffer with no segment (every sample unlabeled), `albedo` the
+// albedo image of that G-buffer or null.
+ToonEvaluator EyeToonEvaluator(const Mesh& mesh, const GBuffer& g, const ToonParams& toon,
+                               const AlbedoImage* albedo = nullptr);
+
+// Both eyes at every `stride`-th pixel (ToonEvaluator::Subsampled: the same samples as a
+// render at width/stride × height/stride up to half a full pixel, identical in both eyes, so
+// the disparity of a sample is unchanged in world terms and halves in pixels with the image).
+StereoEyes SubsampleEyes(const StereoEyes& eyes, int stride);
+
+// One shading to measure: a light, optional per-vertex offsets (a = 1 scale) × aggressiveness.
+struct MatcherShading {
+  Eigen::Vector3d light = Eigen::Vector3d::Zero();
+  std::span<const double> offsets;
+  double aggressiveness = 0;
+};
+
+// Scores of each shading, in order (the stereo matcher on the two eyes' toon images).
+// Precondition: !eyes.empty().
+std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
+                                              std::span<const MatcherShading> shadings,
+                                              const StereoMatcherOptions& options = {});
+
+}  // namespace st

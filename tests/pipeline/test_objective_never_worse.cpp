@@ -1,0 +1,134 @@
+// The depth objective's acceptance rule (issue 23, light/optimize_light_depth.h) end to end:
+// `bake` (default objective, depth) on shared meshes, then an INDEPENDENT re-measurement of the
+// baked file against the start — the initial light with its own offsets:
+//  - the start's offsets computed here (ComputeOffsets on a G-buffer of the BAKED mesh, with
+//    the file's analysis record), not taken from the bake;
+//  - every image rendered by the GL reference renderer (lib/render ToonRenderer, the shaders a
+//    runtime uses), not by the toon evaluator the objective measures with;
+//  - the harmonic model solved here on those renders (ComputeHarmonicDepth), the stereo matcher
+//    run here on the left/right renders (MatchStereo), at the bake's size.
+// Raw values only: nothing the code took an argmin of is asserted.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "bake/read_baked.h"
+#include "depth/depth_error.h"
+#include "depth/harmonic_depth.h"
+#include "depth/stereo_matcher.h"
+#include "gbuffer/render_gbuffer.h"
+#include "render/frame_state.h"
+#include "render/toon_renderer.h"
+#include "segment/segment_gbuffer.h"
+#include "shading/compute_offsets.h"
+#include "support/test_util.h"
+#include "toon/toon_evaluator.h"
+
+namespace st {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Models {
+  double harmonic = 0, nearest = 0, matcher = 0;
+};
+
+// Both depth models of one shading (a frame with its light and offsets) at size × size, on
+// GL renders: harmonic and nearest-feature MSE of the center eye, the matcher on the eyes.
+Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig, int size) {
+  RenderOptions ro;
+  ro.width = ro.height = size;
+  ro.lines = false;
+  ro.offsets = true;
+  Models m;
+  Result<RenderedEye> c = renderer.Render(f, rig.View(Eye::kCenter, 1.0), f.light, ro);
+  EXPECT_TRUE(c.ok()) << c.status().message();
+  const std::vector<std::uint8_t> feat = FindFeaturePixels(c->image, c->object);
+  const DepthErrorField nearest = ComputeDepthError(size, size, c->depth, c->object, feat);
+  m.nearest = nearest.normalized_mse;
+  m.harmonic =
+      ComputeHarmonicDepth(size, size, c->depth, c->object, feat, nearest).normalized_mse;
+  Result<RenderedEye> l = renderer.Render(f, rig.View(Eye::kLeft, 1.0), f.light, ro);
+  Result<RenderedEye> r = renderer.Render(f, rig.View(Eye::kRight, 1.0), f.light, ro);
+  EXPECT_TRUE(l.ok() && r.ok());
+  m.matcher = MatchStereo({&l->image, &r->image, l->depth, r->depth}, rig).rmse_px;
+  return m;
+}
+
+// The initial light's own offsets on the baked mesh, from the file's analysis record.
+std::vector<float> StartOffsets(const BakedAsset& asset, const BakedKeyframe& bk,
+                                const StereoRig& rig) {
+  Mesh mesh;
+  for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
+  mesh.triangles = asset.triangles;
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> ks;
+  for (std::size_t v = 0; v < asset.positions.size(); ++v) {
+    normals.push_back(asset.normals[v].cast<double>());
+    ks.push_back(asset.gauss_smooth[v]);
+  }
+  const int w = bk.analysis_width, h = bk.analysis_height;
+  const EyeView eye = rig.View(Eye::kCenter, double(w) / h);
+  Result<GBuffer> g = RenderGBuffer(mesh, normals, ks, eye, w, h);
+  EXPECT_TRUE(g.ok()) << g.status().message();
+  SegmentOptions so;
+  so.depth_threshold = bk.segment_depth_threshold;
+  so.depth_threshold_world = bk.segment_depth_threshold_world;
+  so.min_segment_pixels = bk.segment_min_pixels;
+  so.flat_k = bk.segment_flat_k;
+  const Segmentation seg = SegmentGBuffer(*g, so, mesh.triangles);
+  ToonParams toon;
+  toon.threshold = bk.toon_threshold;
+  toon.ratio_lo = bk.ratio_min;
+  toon.ratio_hi = bk.ratio_max;
+  toon.aggressiveness = bk.aggressiveness;
+  const ToonEvaluator ev(mesh, *g, seg, toon);
+  const OffsetResult off = ComputeOffsets(mesh, ev, eye, bk.light_initial);
+  return std::vector<float>(off.offset.begin(), off.offset.end());
+}
+
+TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasurements) {
+  const fs::path dir = test::MakeTempDir("never_worse");
+  const int bake_size = 256;
+  for (const char* name : {"spot.obj", "knot1.obj", "fandisk.obj"}) {
+    ST_REQUIRE_SHARED_MESH(name);
+    const fs::path glb = dir / (std::string(name) + ".glb");
+    const test::CliResult r =
+        test::RunCli({"bake", test::SharedMeshPath(name).string(), "-o", glb.string(), "--size",
+                      std::to_string(bake_size) + "x" + std::to_string(bake_size), "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    Result<BakedAsset> asset = ReadBakedFile(glb);
+    ASSERT_TRUE(asset.ok()) << asset.status().message();
+    ASSERT_EQ(asset->keyframes[0].objective, "depth");
+    Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset);
+    ASSERT_TRUE(renderer.ok()) << renderer.status().message();
+    for (std::size_t k = 0; k < asset->keyframes.size(); ++k) {
+      const BakedKeyframe& bk = asset->keyframes[k];
+      const FrameState baked = FrameAtKeyframe(*asset, k);
+      const StereoRig rig = FrameRig(baked, AssetBounds(*asset));
+      FrameState start = baked;
+      start.light = bk.light_initial;
+      start.shading_offset = StartOffsets(*asset, bk, rig);
+      // At the bake's size. Other sizes are NOT claimed at this CI size (docs/depth.md
+      // "Acceptance rule": knot1 and fandisk baked at 256² flip at 192² and 384²).
+      for (const int size : {bake_size}) {
+        const Models b = Measure(**renderer, baked, rig, size);
+        const Models s = Measure(**renderer, start, rig, size);
+        std::printf("%s k%zu %d²: harmonic %.6f vs start %.6f, matcher %.4f vs %.4f px, "
+                    "nearest %.6f vs %.6f\n",
+                    name, k, size, b.harmonic, s.harmonic, b.matcher, s.matcher, b.nearest,
+                    s.nearest);
+        // The rule keeps a move only with 1 % less harmonic error and 2 % less matcher RMSE
+        // (at two sizes) than the start: independently, it must at least not be worse, up
+        // to the two renderers' pixel differences and the change of size (3 % harmonic;
+        // matcher 2 %, the issue's bar, + 0.01 px).
+        EXPECT_LE(b.harmonic, 1.03 * s.harmonic) << name << " k" << k << " at " << size;
+        EXPECT_LE(b.matcher, 1.02 * s.matcher + 0.01) << name << " k" << k << " at " << size;
+      }
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace st
