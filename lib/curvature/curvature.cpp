@@ -208,14 +208,20 @@ struct Work {
   std::size_t nv, nf;
   VertexCorners vc;
   std::size_t ring_cap = 0;  // room for any vertex's one-ring in GatherOneRing
+  // One-rings, gathered once (FindBoundaryVertices) for the smoothing: vertex v's at
+  // ring[2·vc.offset[v] ...] (room for 2 entries per corner), ring_len[v] of them.
+  std::unique_ptr<std::uint32_t[]> ring, ring_len;
   std::unique_ptr<std::uint8_t[]> boundary, referenced, vertex_ok, face_ok, face_c_ok;
   std::unique_ptr<FaceFrame[]> frame;
   std::unique_ptr<std::array<double, 3>[]> corner_area;
   // Per-face tensor: II (first three entries) until the derivative step overwrites it with
   // the cubic C (which needs only the vertex tensors): one array instead of two.
   std::unique_ptr<Eigen::Vector4d[]> ften;
-  // Per corner: the vertex↔face frame map (AverageVertexCurvature).
+  // Per corner: the vertex↔face frame map (AverageVertexCurvature), in vertex order (slot i
+  // of vc.corner, so that both per-vertex passes stream it); corner_slot[3·f + k] is the
+  // slot of corner k of face f (for the per-face pass; set for faces with a fit only).
   std::unique_ptr<FrameMap[]> cmap;
+  std::unique_ptr<std::uint32_t[]> corner_slot;
 
   Work(const Mesh& m)
       : mesh(m), P(m.positions), T(m.triangles), nv(m.positions.size()), nf(m.triangles.size()),
@@ -226,18 +232,17 @@ struct Work {
   std::uint32_t Corner(std::uint32_t i) const { return vc.corner[i] % 3; }
 };
 
-// Boundary flags: a vertex with a neighbour across an edge of a single triangle.
+// Boundary flags: a vertex with a neighbour across an edge of a single triangle; and the
+// one-rings, kept for the smoothing.
 void FindBoundaryVertices(Work& w) {
   w.boundary = Uninit<std::uint8_t>(w.nv);
-#pragma omp parallel
-  {
-    std::vector<std::uint32_t> buf(w.ring_cap);
-#pragma omp for schedule(static)
-    for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
-      bool b = false;
-      GatherOneRing(w.vc, w.T, vi, buf.data(), &b);
-      w.boundary[vi] = b;
-    }
+  w.ring = Uninit<std::uint32_t>(2 * std::size_t{w.vc.offset[w.nv]});
+  w.ring_len = Uninit<std::uint32_t>(w.nv);
+#pragma omp parallel for schedule(static)
+  for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
+    bool b = false;
+    w.ring_len[vi] = GatherOneRing(w.vc, w.T, vi, w.ring.get() + 2 * std::size_t{w.vc.offset[vi]}, &b);
+    w.boundary[vi] = b;
   }
 }
 
@@ -474,6 +479,7 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
   Prepare(out.d2, w.nv);
   w.vertex_ok = Uninit<std::uint8_t>(w.nv);
   w.cmap = Uninit<FrameMap>(3 * w.nf);
+  w.corner_slot = Uninit<std::uint32_t>(3 * w.nf);
 #pragma omp parallel for schedule(static)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.k1[vi] = out.k2[vi] = 0;
@@ -499,7 +505,8 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
       const double wt = w.corner_area[f][k];
       const FaceFrame& fr = w.frame[f];
       const FrameMap map = MapFrame(u, v, n, fr.t, fr.b(), fr.n);
-      w.cmap[w.vc.corner[i]] = map;
+      w.cmap[i] = map;
+      w.corner_slot[w.vc.corner[i]] = i;
       double a, b, c;
       MapTensor(map, w.ften[f][0], w.ften[f][1], w.ften[f][2], a, b, c);
       su += wt * a;
@@ -539,7 +546,7 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
     w.vertex_ok[vi] = 1;
     for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
       if (!w.face_ok[w.Face(i)]) continue;
-      FrameMap& m = w.cmap[w.vc.corner[i]];
+      FrameMap& m = w.cmap[i];
       const FrameMap o = m;
       m = {al * o.u1 + be * o.u2, al * o.v1 + be * o.v2, -be * o.u1 + al * o.u2,
            -be * o.v1 + al * o.v2};
@@ -567,7 +574,7 @@ void FitFaceDerivatives(Work& w, const CurvatureField& out) {
       const std::uint32_t v = t[k];
       // The vertex tensor k1 d1⊗d1 + k2 d2⊗d2 seen from the face: the transpose of the
       // corner's map (face frame rotated into the vertex plane, in (d1, d2) coordinates).
-      const FrameMap& c = w.cmap[3 * fi + k];
+      const FrameMap& c = w.cmap[w.corner_slot[3 * fi + k]];
       const FrameMap map = {c.u1, c.u2, c.v1, c.v2};
       MapTensor(map, out.k1[v], 0, out.k2[v], vt[k][0], vt[k][1], vt[k][2]);
     }
@@ -611,7 +618,7 @@ void AverageVertexDerivatives(const Work& w, CurvatureField& out) {
       const std::uint32_t f = w.Face(i), k = w.Corner(i);
       if (!w.face_c_ok[f]) continue;
       const double wt = w.corner_area[f][k];
-      s += wt * MapCubic(w.cmap[w.vc.corner[i]], w.ften[f]);
+      s += wt * MapCubic(w.cmap[i], w.ften[f]);
       wsum += wt;
     }
     if (wsum > 0) out.dcurv[vi] = s / wsum;
@@ -629,19 +636,15 @@ void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out)
   std::vector<double> next;
   if (iterations > 0) Prepare(next, w.nv);
   for (int it = 0; it < iterations; ++it) {
-#pragma omp parallel
-    {
-      std::vector<std::uint32_t> buf(w.ring_cap);
-#pragma omp for schedule(static)
-      for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
-        double s = out.area[vi] * out.K_smooth[vi], sw = out.area[vi];
-        const std::uint32_t len = GatherOneRing(w.vc, w.T, vi, buf.data());
-        for (std::uint32_t i = 0; i < len; ++i) {
-          s += out.area[buf[i]] * out.K_smooth[buf[i]];
-          sw += out.area[buf[i]];
-        }
-        next[vi] = sw > 0 ? s / sw : out.K_smooth[vi];
+#pragma omp parallel for schedule(static)
+    for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
+      double s = out.area[vi] * out.K_smooth[vi], sw = out.area[vi];
+      const std::uint32_t* ring = w.ring.get() + 2 * std::size_t{w.vc.offset[vi]};
+      for (std::uint32_t i = 0; i < w.ring_len[vi]; ++i) {
+        s += out.area[ring[i]] * out.K_smooth[ring[i]];
+        sw += out.area[ring[i]];
       }
+      next[vi] = sw > 0 ? s / sw : out.K_smooth[vi];
     }
     out.K_smooth.swap(next);
   }
