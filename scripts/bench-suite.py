@@ -696,6 +696,30 @@ def budget_reader_rows(suite, rows, data):
                          "mb_per_s": rate, "target_mb_per_s": target})
 
 
+# Issue 20: "`curvature` command whole-process <= 0.5 s on the 13 MB file" (read, checks,
+# curvature, CSV of 184k rows written through a temp file and fsync; default threads).
+def budget_curvature_command_row(suite, rows, data, runs):
+    if not suite.dry and "curvature_command" not in suite.load_bakes:
+        mesh, csv = suite.mesh_path(BUDGET_MESH), os.path.join(suite.tmp, "budget-curvature.csv")
+        times = []
+        for _ in range(runs):
+            rc, wall, cpu, err = run_timed([suite.exe, "curvature", mesh, "--csv", csv, "-q"], timeout=suite.args.timeout)
+            if rc != 0:
+                suite.failures.append("curvature command: exit %d %s" % (rc, err.strip()[-200:]))
+                break
+            times.append((wall, cpu, os.getloadavg()[0]))
+        suite.load_bakes["curvature_command"] = times
+    times = suite.load_bakes.get("curvature_command") or []
+    wall = statistics.median(t[0] for t in times) if times else None
+    cpu = statistics.median(t[1] for t in times) if times else None
+    rows.append("| `curvature` command, whole process (%s → CSV) | 1.78 s | — | %s | | 0.500 s | %s | CPU %s; trimesh2's whole process 0.99 s (issue 20) |" % (
+        BUDGET_MESH, "—" if wall is None else "%.3f s" % wall, budget_verdict(
+            wall, 0.5, ("the CPU time splits about equally between read + checks, curvature and formatting 3.5 M "
+                                 "numbers as %.9g (parallel blocks); the 34 MB CSV then goes through a temp file and fsync")),
+        "—" if cpu is None else "%.3f s" % cpu))
+    data.append({"stage": "curvature_command", "after_s": wall, "cpu_s": cpu, "target_s": 0.5})
+
+
 # "The default thread count never makes a run slower than 1 thread on a loaded machine":
 # the default bake of spot.obj with as many busy-loop processes as cores running beside it,
 # default thread count against --threads 1 (wall medians). The busy loops start 2 s before
@@ -783,6 +807,7 @@ def table_budget(suite, runs):
 
     budget_kernel_rows(suite, rows, data)
     budget_reader_rows(suite, rows, data)
+    budget_curvature_command_row(suite, rows, data, runs)
     budget_threads_rows(suite, rows, data, runs)
 
     def rss(r):
