@@ -36,12 +36,7 @@ namespace {
 
 using st::bench::MeshPath;
 
-double ProcessCpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
+using st::bench::ProcessCpuSeconds;
 
 void AddLines(st::BakedPolylines& out, const std::vector<st::Stroke>& strokes) {
   for (const st::Stroke& s : strokes) {

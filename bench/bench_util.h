@@ -9,8 +9,18 @@
 #include <vector>
 #include <filesystem>
 #include <string>
+#include <sys/resource.h>
 
 namespace st::bench {
+
+// The whole process' CPU time (user + system, every thread; getrusage): the benchmark's own
+// CPU column counts the main thread only.
+inline double ProcessCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 // ../shared/assets/meshes beside the checkout, or $STEREOTOON_SHARED_MESHES (as the tests).
 inline std::filesystem::path MeshPath(const std::string& name) {

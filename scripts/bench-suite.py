@@ -75,6 +75,7 @@ GBENCH = [
     ("bench_bake", "BM_EncodeGlb/(0|6|7)/1/-1/|BM_DecodeGlb/(0|6|7)/", "BM_EncodeGlb/3/1/-1/"),
     ("bench_render", "BM_StereoPair", "BM_StereoPair/0/"),
     ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch", "BM_MatchStereo/size:512/hh4:0"),
+    ("bench_anim", "BM_BakeKeyframes", "BM_BakeKeyframes/skinned:./threads:1/"),
 ]
 # Kernels timed by the Bake budget table itself (issue 20's solver rows, 1 thread, CPU time):
 # (program, filter, quick filter); built by --budget-only too.
@@ -928,6 +929,19 @@ def table3(suite, gres, render, bakes_for_stage):
             gb(gres, "bench_bake", "BM_EncodeGlb/%d/1/-1/min_time:0.200" % i), "`bench_bake`")
         add("Draco decode (`ReadBaked`)", name, 1, gb(gres, "bench_bake", "BM_DecodeGlb/%d/min_time:0.200" % i),
             "`bench_bake`")
+    # Issue 22: `bake` per keyframe, skinned (each keyframe posed, welded, analysed) vs the same
+    # mesh static; the benchmark bakes 3 keyframes per iteration.
+    for skinned in (0, 1):
+        for t in (1, 2):
+            b = gb(gres, "bench_anim", "BM_BakeKeyframes/skinned:%d/threads:%d/iterations:1/real_time" % (skinned, t))
+            if b is None:
+                continue
+            per = dict(b, real_s={k: (v / 3 if k != "n" else v) for k, v in b["real_s"].items()},
+                       cpu_s={k: (v / 3 if k != "n" else v) for k, v in b["cpu_s"].items()})
+            cpu = b["counters"].get("process_cpu_s_per_keyframe")
+            add("bake per keyframe (whole `bake`, 3 keyframes, 512²)",
+                "skinned Spot, 3 Nod poses" if skinned else "the same mesh static, 3 rest keyframes", t, per,
+                "`bench_anim`", "; whole-process CPU %.0f ms per keyframe" % (1e3 * cpu) if cpu is not None else "")
     modes = {0: "no lines", 1: "baked strokes + contours", 2: "runtime lines (GPU ridges + contours)",
              3: "runtime lines at t = 0.5 between keyframes", 4: "baked lines, MSAA 4"}
     for name, b in sorted(gres.get("bench_render", {}).get("benchmarks", {}).items()):

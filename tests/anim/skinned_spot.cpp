@@ -55,10 +55,19 @@ std::vector<Eigen::Vector3d> WriteSkinnedSpot(const std::filesystem::path& path,
   GlbBuilder b;
   nlohmann::ordered_json attrs = {{"POSITION", b.Floats(pos, "VEC3", true)}};
   if (o.normals) attrs["NORMAL"] = b.Floats(nrm, "VEC3");
+  using J = nlohmann::ordered_json;
+  if (o.rigid) {  // the static twin: same vertices, normals and triangles (bench_anim)
+    J prim = J::object({{"attributes", attrs}, {"indices", b.Indices(idx)}});
+    b.j["meshes"] = J::array({J::object({{"primitives", J::array({prim})}})});
+    b.j["nodes"] = J::array({J::object({{"name", "spot"}, {"mesh", 0}})});
+    b.j["scenes"] = J::array({J::object({{"nodes", J::array({0})}})});
+    b.j["scene"] = 0;
+    b.Write(path);
+    return m.positions;
+  }
   attrs["JOINTS_0"] = b.Accessor(joints.data(), joints.size() * 2, 5123, m.vertex_count(), "VEC4");
   attrs["WEIGHTS_0"] = b.Floats(weights, "VEC4");
   const int ind = b.Indices(idx);
-  using J = nlohmann::ordered_json;
   J prim = J::object({{"attributes", attrs}, {"indices", ind}});
   b.j["meshes"] = J::array({J::object({{"primitives", J::array({prim})}})});
   // Inverse bind matrices: body at the origin (identity), head at the pivot.
@@ -78,7 +87,7 @@ std::vector<Eigen::Vector3d> WriteSkinnedSpot(const std::filesystem::path& path,
   const std::vector<float> times = {0.f, 0.5f, 1.f};
   std::vector<float> rot(12, 0.f);  // x, y, z, w per key: a rotation about +X
   for (std::size_t k = 0; k < times.size(); ++k) {
-    const double a = NodAngle(times[k]) * M_PI / 180.0;
+    const double a = NodAngle(times[k]) * (o.nod_deg / kNodDeg) * M_PI / 180.0;
     rot[4 * k] = static_cast<float>(std::sin(a / 2));
     rot[4 * k + 3] = static_cast<float>(std::cos(a / 2));
   }

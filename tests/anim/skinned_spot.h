@@ -20,6 +20,8 @@ struct SkinnedSpotOptions {
   double weight_scale = 1.0;      // scales every weight (≠ 1: weights that do not sum to 1)
   bool cycle = false;             // head joint lists the body as its child (a cycle)
   bool normals = false;           // write NORMAL (area-weighted) as well
+  bool rigid = false;             // the same mesh without skin, joints, weights or animation
+  double nod_deg = kNodDeg;       // the head's angle at the 0.5 s key (HeadRotation: kNodDeg)
 };
 
 // The angle (degrees) of the head at time t (clamped to [0, 1]).

@@ -436,14 +436,22 @@ double MatchedShare(const std::vector<RidgeSegment>& a, const std::vector<RidgeS
 }
 
 // Issue 22 measurement: runtime ridges between keyframes from rest-pose curvature (what the
-// bake stores) against ridges from the posed mesh's own curvature, at mid-keyframe poses of
-// the nodding Spot. Two ways of carrying rest curvature to the pose: principal directions
-// skinned with the vertex (what a skinning runtime can do), and as stored (rest world frame).
-TEST(AnimGltf, RuntimeRidgesFromRestCurvatureAgreement) {
-  const fs::path dir = test::MakeTempDir("anim_ridges");
-  ASSERT_FALSE(WriteSkinnedSpot(dir / "spot.glb", {.normals = false}).empty());
-  Result<LoadedInput> in = LoadInput(dir / "spot.glb");
-  ASSERT_TRUE(in.ok()) << in.status().message();
+// bake stores) against ridges from the posed mesh's own curvature, at a pose of the nodding
+// Spot. Two ways of carrying rest curvature to the pose: principal directions skinned with
+// the vertex (what a skinning runtime can do), and as stored (rest world frame). Precision /
+// recall by segment length within one mean edge; also on the neck (triangles in the skin's
+// blend band, where linear-blend skinning bends the surface) and on the rigid head.
+struct RidgeAgreement {
+  std::size_t posed = 0, skinned = 0, stored = 0;
+  double sk_p = 0, sk_r = 0, st_p = 0, st_r = 0;  // whole mesh
+  double neck_p = 0, neck_r = 0, head_p = 0, head_r = 0;  // d1 skinned
+};
+
+RidgeAgreement MeasureRidgeAgreement(const fs::path& glb, double t) {
+  RidgeAgreement out;
+  Result<LoadedInput> in = LoadInput(glb);
+  EXPECT_TRUE(in.ok()) << in.status().message();
+  if (!in.ok()) return out;
   const GltfAsset& g = *in->gltf;
   const Mesh& rest = in->loaded.mesh;
   const CurvatureField rc = ComputeCurvature(rest);
@@ -451,7 +459,7 @@ TEST(AnimGltf, RuntimeRidgesFromRestCurvatureAgreement) {
   ro.feature_size = DefaultFeatureSize(rest, rc);
   const Eigen::Vector3d eye(3.0, 0.4, 0.6);
   double edge = 0;
-  for (const Tri& t : rest.triangles) edge += (rest.positions[t[0]] - rest.positions[t[1]]).norm();
+  for (const Tri& tr : rest.triangles) edge += (rest.positions[tr[0]] - rest.positions[tr[1]]).norm();
   edge /= rest.triangle_count();
   const GltfPrimitive& p = g.meshes[0][0];
   auto vec3f = [](const std::vector<Eigen::Vector3d>& v) {
@@ -459,60 +467,105 @@ TEST(AnimGltf, RuntimeRidgesFromRestCurvatureAgreement) {
     for (const auto& x : v) o.push_back(x.cast<float>());
     return o;
   };
-  for (double t : {0.0, 0.25, 0.75}) {
-    const anim::NodePose pose = anim::PoseNodes(g.nodes, g.parents, &g.animations[0], t);
-    const std::vector<Eigen::Matrix4d> joints = anim::JointMatrices(g.skins[0], pose);
-    // Rest mesh vertices are the primitive's (one primitive, identity node, no weld here).
-    ASSERT_EQ(rest.vertex_count(), p.vertex_count);
-    std::vector<Eigen::Vector3d> tip(rest.vertex_count());
-    for (std::size_t v = 0; v < tip.size(); ++v) tip[v] = rest.positions[v] + rc.d1[v];
-    const anim::PosedVertices a = anim::PoseVertices(vec3f(rest.positions), vec3f(rc.normal), p.morph,
-                                                     {}, &p.influences, &joints, Eigen::Matrix4d::Identity());
-    const anim::PosedVertices b = anim::PoseVertices(vec3f(tip), {}, p.morph, {}, &p.influences,
-                                                     &joints, Eigen::Matrix4d::Identity());
-    Mesh posed = rest;
-    for (std::size_t v = 0; v < posed.vertex_count(); ++v) posed.positions[v] = a.positions[v].cast<double>();
-    const CurvatureField pc = ComputeCurvature(posed);
-    CurvatureField skinned = rc, stored = rc;
-    for (std::size_t v = 0; v < posed.vertex_count(); ++v) {
-      const Eigen::Vector3d n = pc.normal[v];
-      Eigen::Vector3d d = (b.positions[v] - a.positions[v]).cast<double>();
-      d = (d - d.dot(n) * n).normalized();
-      skinned.normal[v] = stored.normal[v] = n;
-      skinned.d1[v] = d;
-      skinned.d2[v] = n.cross(d);
-      Eigen::Vector3d ds = rc.d1[v] - rc.d1[v].dot(n) * n;
-      ds = ds.norm() > 1e-12 ? ds.normalized() : d;
-      stored.d1[v] = ds;
-      stored.d2[v] = n.cross(ds);
+  const anim::NodePose pose = anim::PoseNodes(g.nodes, g.parents, &g.animations[0], t);
+  const std::vector<Eigen::Matrix4d> joints = anim::JointMatrices(g.skins[0], pose);
+  // Rest mesh vertices are the primitive's (one primitive, identity node, no weld here).
+  EXPECT_EQ(rest.vertex_count(), p.vertex_count);
+  std::vector<Eigen::Vector3d> tip(rest.vertex_count());
+  for (std::size_t v = 0; v < tip.size(); ++v) tip[v] = rest.positions[v] + rc.d1[v];
+  const anim::PosedVertices a = anim::PoseVertices(vec3f(rest.positions), vec3f(rc.normal), p.morph,
+                                                   {}, &p.influences, &joints, Eigen::Matrix4d::Identity());
+  const anim::PosedVertices b = anim::PoseVertices(vec3f(tip), {}, p.morph, {}, &p.influences,
+                                                   &joints, Eigen::Matrix4d::Identity());
+  Mesh posed = rest;
+  for (std::size_t v = 0; v < posed.vertex_count(); ++v) posed.positions[v] = a.positions[v].cast<double>();
+  const CurvatureField pc = ComputeCurvature(posed);
+  CurvatureField skinned = rc, stored = rc;
+  for (std::size_t v = 0; v < posed.vertex_count(); ++v) {
+    const Eigen::Vector3d n = pc.normal[v];
+    Eigen::Vector3d d = (b.positions[v] - a.positions[v]).cast<double>();
+    d = (d - d.dot(n) * n).normalized();
+    skinned.normal[v] = stored.normal[v] = n;
+    skinned.d1[v] = d;
+    skinned.d2[v] = n.cross(d);
+    Eigen::Vector3d ds = rc.d1[v] - rc.d1[v].dot(n) * n;
+    ds = ds.norm() > 1e-12 ? ds.normalized() : d;
+    stored.d1[v] = ds;
+    stored.d2[v] = n.cross(ds);
+  }
+  const auto ridges = [&](const CurvatureField& c) {
+    return FindApparentRidges(posed, c, ComputeViewDependentCurvature(posed, c, eye), ro).segments;
+  };
+  const std::vector<RidgeSegment> ref = ridges(pc), sk = ridges(skinned), st = ridges(stored);
+  const double tol = edge;
+  // By the segment's triangle on the rest mesh: the neck = a corner in the skin's blend band
+  // (head weight strictly between 0.02 and 0.98), the head = every corner rigidly on the head.
+  auto only = [&](const std::vector<RidgeSegment>& v, auto keep) {
+    std::vector<RidgeSegment> o;
+    for (const RidgeSegment& r : v) {
+      double lo = 1, hi = 0;
+      for (std::uint32_t c : rest.triangles[r.triangle]) {
+        const double w = test::HeadWeight(rest.positions[c]);
+        lo = std::min(lo, w);
+        hi = std::max(hi, w);
+      }
+      if (keep(lo, hi)) o.push_back(r);
     }
-    const auto ridges = [&](const CurvatureField& c) {
-      return FindApparentRidges(posed, c, ComputeViewDependentCurvature(posed, c, eye), ro).segments;
-    };
-    const std::vector<RidgeSegment> ref = ridges(pc), sk = ridges(skinned), st = ridges(stored);
-    const double tol = edge;
-    // The head alone (posed z < -0.35), where the pose differs from the rest.
-    auto head = [](const std::vector<RidgeSegment>& in) {
-      std::vector<RidgeSegment> out;
-      for (const RidgeSegment& r : in)
-        if (r.p0.z() < -0.35 && r.p1.z() < -0.35) out.push_back(r);
-      return out;
-    };
-    const std::vector<RidgeSegment> href = head(ref), hsk = head(sk);
-    std::printf("t=%.2f head: posed %zu segments, rest-curvature (d1 skinned) %zu: precision %.3f "
-                "recall %.3f\n", t, href.size(), hsk.size(), MatchedShare(hsk, href, tol),
-                MatchedShare(href, hsk, tol));
-    const double sk_p = MatchedShare(sk, ref, tol), sk_r = MatchedShare(ref, sk, tol);
-    const double st_p = MatchedShare(st, ref, tol), st_r = MatchedShare(ref, st, tol);
-    std::printf("t=%.2f nod %.1f deg: posed-curvature ridges %zu segments; rest curvature, d1 skinned: "
-                "%zu segments, precision %.3f recall %.3f; d1 as stored: %zu, precision %.3f recall %.3f\n",
-                t, test::NodAngle(t), ref.size(), sk.size(), sk_p, sk_r, st.size(), st_p, st_r);
-    EXPECT_GT(ref.size(), 100u);
+    return o;
+  };
+  auto neck = [](double lo, double hi) { return hi > 0.02 && lo < 0.98 && !(lo <= 0.02 && hi >= 0.98); };
+  auto head = [](double lo, double) { return lo >= 0.98; };
+  const std::vector<RidgeSegment> nref = only(ref, neck), nsk = only(sk, neck);
+  const std::vector<RidgeSegment> href = only(ref, head), hsk = only(sk, head);
+  out.posed = ref.size();
+  out.skinned = sk.size();
+  out.stored = st.size();
+  out.sk_p = MatchedShare(sk, ref, tol);
+  out.sk_r = MatchedShare(ref, sk, tol);
+  out.st_p = MatchedShare(st, ref, tol);
+  out.st_r = MatchedShare(ref, st, tol);
+  out.neck_p = MatchedShare(nsk, nref, tol);
+  out.neck_r = MatchedShare(nref, nsk, tol);
+  out.head_p = MatchedShare(hsk, href, tol);
+  out.head_r = MatchedShare(href, hsk, tol);
+  std::printf("t=%.2f: posed-curvature ridges %zu segments; rest curvature, d1 skinned: %zu, "
+              "precision %.3f recall %.3f (neck %zu/%zu: %.3f %.3f; head %zu/%zu: %.3f %.3f); "
+              "d1 as stored: %zu, precision %.3f recall %.3f\n",
+              t, ref.size(), sk.size(), out.sk_p, out.sk_r, nsk.size(), nref.size(), out.neck_p,
+              out.neck_r, hsk.size(), href.size(), out.head_p, out.head_r, st.size(), out.st_p, out.st_r);
+  return out;
+}
+
+TEST(AnimGltf, RuntimeRidgesFromRestCurvatureAgreement) {
+  const fs::path dir = test::MakeTempDir("anim_ridges");
+  ASSERT_FALSE(WriteSkinnedSpot(dir / "spot.glb", {.normals = false}).empty());
+  for (double t : {0.0, 0.25, 0.75}) {
+    std::printf("nod %.1f deg ", test::NodAngle(t));
+    const RidgeAgreement r = MeasureRidgeAgreement(dir / "spot.glb", t);
+    EXPECT_GT(r.posed, 100u);
     if (t == 0.0) {  // the rest pose: the two curvatures are one (the method's sanity)
-      EXPECT_GT(sk_p, 0.99);
-      EXPECT_GT(sk_r, 0.99);
+      EXPECT_GT(r.sk_p, 0.99);
+      EXPECT_GT(r.sk_r, 0.99);
+    } else {  // the premise of not baking per-keyframe curvature (docs/animation.md)
+      EXPECT_GE(r.sk_p, 0.9);
+      EXPECT_GE(r.sk_r, 0.9);
     }
   }
+}
+
+// The strong bend (issue 22: "a rig with strong bends would lose more at its joints"): the
+// head nodded 90° at the mid-keyframe time (180° at the 0.5 s key), where linear-blend
+// skinning folds the neck. docs/animation.md has the numbers and the decision (per-keyframe
+// curvature not baked): it holds while the whole mesh agrees to >= 0.9.
+TEST(AnimGltf, RuntimeRidgesAtAStrongBend) {
+  const fs::path dir = test::MakeTempDir("anim_ridges90");
+  ASSERT_FALSE(WriteSkinnedSpot(dir / "spot.glb", {.normals = false, .nod_deg = 180.0}).empty());
+  std::printf("nod 90 deg ");
+  const RidgeAgreement r = MeasureRidgeAgreement(dir / "spot.glb", 0.25);
+  EXPECT_GT(r.posed, 100u);
+  EXPECT_GE(r.sk_p, 0.9);
+  EXPECT_GE(r.sk_r, 0.9);
+  fs::remove_all(dir);
 }
 
 }  // namespace
