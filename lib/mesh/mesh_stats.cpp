@@ -115,12 +115,15 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   s.oriented = edge_part.oriented;
   s.nonmanifold_vertices = vertex_part.nonmanifold_vertices;
 
-  std::vector<std::uint32_t> comp_of(nv, UINT32_MAX);
+  // Components numbered in order of their lowest used vertex; `comp` holds every used
+  // vertex's number (one Find per vertex; the genus below only looks numbers up).
+  std::vector<std::uint32_t> comp_of(nv, UINT32_MAX), comp(nv, UINT32_MAX);
   std::size_t ncomp = 0;
   for (std::size_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
     std::uint32_t r = uf.Find(static_cast<std::uint32_t>(v));
     if (comp_of[r] == UINT32_MAX) comp_of[r] = static_cast<std::uint32_t>(ncomp++);
+    comp[v] = comp_of[r];
   }
   s.components = ncomp;
 
@@ -129,12 +132,12 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
       s.degenerate_triangles == 0) {
     std::vector<long long> V(ncomp, 0), E(ncomp, 0), F(ncomp, 0);
     for (std::size_t v = 0; v < nv; ++v)
-      if (used[v]) ++V[comp_of[uf.Find(static_cast<std::uint32_t>(v))]];
-    for (const Tri& t : mesh.triangles) ++F[comp_of[uf.Find(t[0])]];
+      if (used[v]) ++V[comp[v]];
+    for (const Tri& t : mesh.triangles) ++F[comp[t[0]]];
     for (std::size_t i = 0; i < he.size();) {
       std::size_t j = i;
       while (j < he.size() && he[j].key == he[i].key) ++j;
-      ++E[comp_of[uf.Find(detail::KeyLo(he[i].key))]];
+      ++E[comp[detail::KeyLo(he[i].key)]];
       i = j;
     }
     long long g = 0;
