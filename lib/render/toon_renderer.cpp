@@ -62,6 +62,12 @@ struct ToonRenderer::Impl {
   std::unique_ptr<GpuSkinning> skinning;
   GLuint posed_vbo = 0;
 
+  // The steps of Create, in order.
+  Status LinkPrograms();
+  void UploadMesh(const BakedAsset& asset, const SurfaceAlbedo* albedo);
+  void UploadRuntimeLines(const BakedAsset& asset);
+  void CreateLineBuffer();
+
   // The steps of Render, in order (each one GL pass or buffer step; see Render).
   struct Matrices {
     Eigen::Matrix4f view, projection;  // the eye's, relative to `origin`
@@ -191,29 +197,42 @@ void UploadAlbedo(const BakedAsset& asset, const SurfaceAlbedo& a,
   }
 }
 
+// Attributes 0 (position) and 1 (normal) of the bound vertex array from the bound `vbo`
+// (6 floats per vertex).
+void PositionNormalAttributes() {
+  const GLsizei stride = 6 * sizeof(float);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(3 * sizeof(float)));
+}
+
 }  // namespace
 
-Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& asset,
-                                                           const SurfaceAlbedo* albedo) {
-  std::unique_ptr<ToonRenderer> r(new ToonRenderer);
-  Impl& m = *r->impl_;
+// Create, step 1: the shared GL context and the toon and line programs.
+Status ToonRenderer::Impl::LinkPrograms() {
   Result<std::unique_ptr<gl::Context>> ctx = gl::Context::Create();
   if (!ctx.ok()) return ctx.status();
-  m.context = std::move(*ctx);
-  Result<gl::Program> toon = gl::LinkEmbeddedProgram("toon.vert", "toon.frag");
-  if (!toon.ok()) return toon.status();
-  m.toon = std::move(*toon);
-  Result<gl::Program> lines = gl::LinkEmbeddedProgram("lines.vert", "lines.geom", "lines.frag");
-  if (!lines.ok()) return lines.status();
-  m.lines = std::move(*lines);
+  context = std::move(*ctx);
+  Result<gl::Program> t = gl::LinkEmbeddedProgram("toon.vert", "toon.frag");
+  if (!t.ok()) return t.status();
+  toon = std::move(*t);
+  Result<gl::Program> l = gl::LinkEmbeddedProgram("lines.vert", "lines.geom", "lines.frag");
+  if (!l.ok()) return l.status();
+  lines = std::move(*l);
+  return Status::Ok();
+}
 
-  // Float data relative to the bounds center, as the G-buffer does.
-  m.rest_bounds = AssetBounds(asset);
-  m.origin = m.rest_bounds.center();
-  m.vertex_count = asset.positions.size();
-  std::vector<float> vertex(m.vertex_count * 6);
-  for (std::size_t v = 0; v < m.vertex_count; ++v) {
-    const Eigen::Vector3d p = asset.positions[v].cast<double>() - m.origin;
+// Create, step 2: positions (relative to the bounds center, as the G-buffer does) and
+// normals, the per-frame offsets buffer (zeros), the albedo (uv + colour, textures, draw
+// ranges by texture) and the indices.
+void ToonRenderer::Impl::UploadMesh(const BakedAsset& asset, const SurfaceAlbedo* albedo) {
+  rest_bounds = AssetBounds(asset);
+  origin = rest_bounds.center();
+  vertex_count = asset.positions.size();
+  std::vector<float> vertex(vertex_count * 6);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    const Eigen::Vector3d p = asset.positions[v].cast<double>() - origin;
     for (int c = 0; c < 3; ++c) {
       vertex[v * 6 + c] = static_cast<float>(p[c]);
       vertex[v * 6 + 3 + c] = asset.normals[v][c];
@@ -222,131 +241,138 @@ Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& ass
   std::vector<std::uint32_t> index(asset.triangles.size() * 3);
   for (std::size_t t = 0; t < asset.triangles.size(); ++t)
     for (int c = 0; c < 3; ++c) index[t * 3 + c] = asset.triangles[t][c];
-  m.index_count = static_cast<GLsizei>(index.size());
+  index_count = static_cast<GLsizei>(index.size());
 
-  glGenVertexArrays(1, &m.vao);
-  glBindVertexArray(m.vao);
-  glGenBuffers(1, &m.vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glGenBuffers(1, &vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertex.size() * sizeof(float)),
                vertex.data(), GL_STATIC_DRAW);
-  const GLsizei stride = 6 * sizeof(float);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(3 * sizeof(float)));
+  PositionNormalAttributes();
   // Offsets change per frame: their own buffer, re-uploaded in Render.
-  glGenBuffers(1, &m.offset_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.offset_vbo);
-  std::vector<float> zeros(m.vertex_count, 0.f);
+  glGenBuffers(1, &offset_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, offset_vbo);
+  std::vector<float> zeros(vertex_count, 0.f);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(),
                GL_DYNAMIC_DRAW);
   glEnableVertexAttribArray(2);
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
-  m.has_albedo = albedo != nullptr && !albedo->empty() &&
-                 albedo->triangle_count() == asset.triangles.size();
-  if (m.has_albedo) {
-    std::vector<std::pair<std::int32_t, std::pair<GLsizei, GLsizei>>> ranges;
-    UploadAlbedo(asset, *albedo, &m.albedo_vbo, &m.textures, &index, &ranges);
-    for (const auto& [tex, range] : ranges) m.ranges.push_back({tex, range.first, range.second});
+  has_albedo = albedo != nullptr && !albedo->empty() &&
+               albedo->triangle_count() == asset.triangles.size();
+  if (has_albedo) {
+    std::vector<std::pair<std::int32_t, std::pair<GLsizei, GLsizei>>> by_texture;
+    UploadAlbedo(asset, *albedo, &albedo_vbo, &textures, &index, &by_texture);
+    for (const auto& [tex, range] : by_texture) ranges.push_back({tex, range.first, range.second});
   } else {
-    m.ranges.push_back({-1, 0, m.index_count});
+    ranges.push_back({-1, 0, index_count});
   }
-  glGenBuffers(1, &m.ibo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
+  glGenBuffers(1, &ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(index.size() * sizeof(std::uint32_t)), index.data(),
                GL_STATIC_DRAW);
+}
 
-  // Runtime lines: a second vertex array over the same positions and normals plus the
-  // curvature attributes, drawn with the adjacency indices (runtime_lines.h).
-  m.has_curvature = HasRuntimeCurvature(asset);
-  if (m.has_curvature) {
-    std::vector<float> curv(m.vertex_count * 9);
-    for (std::size_t v = 0; v < m.vertex_count; ++v) {
-      float* c = &curv[v * 9];
-      c[0] = asset.curvature[v].x();
-      c[1] = asset.curvature[v].y();
-      for (int i = 0; i < 3; ++i) c[2 + i] = asset.principal_dir[v][i];
-      for (int i = 0; i < 4; ++i) c[5 + i] = asset.curvature_deriv[v][i];
-    }
-    const std::vector<std::uint32_t> adj = TrianglesAdjacencyIndices(asset.triangles);
-    m.adj_count = static_cast<GLsizei>(adj.size());
-    m.uniform_T = UniformRidgeT(asset);
-    glGenVertexArrays(1, &m.ridge_vao);
-    glBindVertexArray(m.ridge_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                          reinterpret_cast<void*>(3 * sizeof(float)));
-    glGenBuffers(1, &m.curv_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.curv_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(curv.size() * sizeof(float)), curv.data(),
-                 GL_STATIC_DRAW);
-    const GLsizei cs = 9 * sizeof(float);
-    glEnableVertexAttribArray(3);
-    glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, cs, nullptr);
-    glEnableVertexAttribArray(4);
-    glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(2 * sizeof(float)));
-    glEnableVertexAttribArray(5);
-    glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(5 * sizeof(float)));
-    glGenBuffers(1, &m.threshold_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.threshold_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * sizeof(float)),
-                 zeros.data(), GL_DYNAMIC_DRAW);
-    glEnableVertexAttribArray(6);
-    glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
-    // The fans of rtsc's finite-difference Dt1q1 (ridges_dq1.vert).
-    const VertexFans fans = BuildVertexFans(asset.triangles, m.vertex_count);
-    glGenBuffers(1, &m.fan_offset_ssbo);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, m.fan_offset_ssbo);
-    glBufferData(GL_SHADER_STORAGE_BUFFER,
-                 static_cast<GLsizeiptr>(fans.offset.size() * sizeof(std::uint32_t)),
-                 fans.offset.data(), GL_STATIC_DRAW);
-    glGenBuffers(1, &m.fan_ssbo);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, m.fan_ssbo);
-    glBufferData(GL_SHADER_STORAGE_BUFFER,
-                 static_cast<GLsizeiptr>(std::max<std::size_t>(fans.pairs.size(), 2) *
-                                         sizeof(std::uint32_t)),
-                 fans.pairs.empty() ? nullptr : fans.pairs.data(), GL_STATIC_DRAW);
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-    glGenBuffers(1, &m.feedback_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.feedback_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 10 * sizeof(float)),
-                 nullptr, GL_DYNAMIC_COPY);
-    // Per-eye pass: the captured per-vertex values (with Dt1q1), drawn with the adjacency
-    // indices.
-    glGenVertexArrays(1, &m.pass_vao);
-    glBindVertexArray(m.pass_vao);
-    glGenBuffers(1, &m.feedback2_vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.feedback2_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertex_count * 10 * sizeof(float)),
-                 nullptr, GL_DYNAMIC_COPY);
-    const GLsizei fs = 10 * sizeof(float);
-    const int sizes[6] = {3, 1, 1, 3, 1, 1};  // position, ndotv, q1, t1, Dt1q1, T
-    int offset = 0;
-    for (int i = 0; i < 6; ++i) {
-      glEnableVertexAttribArray(i);
-      glVertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, fs,
-                            reinterpret_cast<void*>(offset * sizeof(float)));
-      offset += sizes[i];
-    }
-    glGenBuffers(1, &m.adj_ibo);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.adj_ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(adj.size() * sizeof(std::uint32_t)), adj.data(),
-                 GL_STATIC_DRAW);
+// Create, step 3 (assets with the curvature attributes): the runtime-lines buffers — a
+// second vertex array over the same positions and normals plus the curvature attributes and
+// the per-vertex threshold, the fans of rtsc's Dt1q1, the transform-feedback buffers and the
+// adjacency indices (runtime_lines.h).
+void ToonRenderer::Impl::UploadRuntimeLines(const BakedAsset& asset) {
+  const std::vector<float> zeros(vertex_count, 0.f);
+  std::vector<float> curv(vertex_count * 9);
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    float* c = &curv[v * 9];
+    c[0] = asset.curvature[v].x();
+    c[1] = asset.curvature[v].y();
+    for (int i = 0; i < 3; ++i) c[2 + i] = asset.principal_dir[v][i];
+    for (int i = 0; i < 4; ++i) c[5 + i] = asset.curvature_deriv[v][i];
   }
+  const std::vector<std::uint32_t> adj = TrianglesAdjacencyIndices(asset.triangles);
+  adj_count = static_cast<GLsizei>(adj.size());
+  uniform_T = UniformRidgeT(asset);
+  glGenVertexArrays(1, &ridge_vao);
+  glBindVertexArray(ridge_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  PositionNormalAttributes();
+  glGenBuffers(1, &curv_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, curv_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(curv.size() * sizeof(float)), curv.data(),
+               GL_STATIC_DRAW);
+  const GLsizei cs = 9 * sizeof(float);
+  glEnableVertexAttribArray(3);
+  glVertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, cs, nullptr);
+  glEnableVertexAttribArray(4);
+  glVertexAttribPointer(4, 3, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(2 * sizeof(float)));
+  glEnableVertexAttribArray(5);
+  glVertexAttribPointer(5, 4, GL_FLOAT, GL_FALSE, cs, reinterpret_cast<void*>(5 * sizeof(float)));
+  glGenBuffers(1, &threshold_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, threshold_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertex_count * sizeof(float)),
+               zeros.data(), GL_DYNAMIC_DRAW);
+  glEnableVertexAttribArray(6);
+  glVertexAttribPointer(6, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+  // The fans of rtsc's finite-difference Dt1q1 (ridges_dq1.vert).
+  const VertexFans fans = BuildVertexFans(asset.triangles, vertex_count);
+  glGenBuffers(1, &fan_offset_ssbo);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, fan_offset_ssbo);
+  glBufferData(GL_SHADER_STORAGE_BUFFER,
+               static_cast<GLsizeiptr>(fans.offset.size() * sizeof(std::uint32_t)),
+               fans.offset.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &fan_ssbo);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, fan_ssbo);
+  glBufferData(GL_SHADER_STORAGE_BUFFER,
+               static_cast<GLsizeiptr>(std::max<std::size_t>(fans.pairs.size(), 2) *
+                                       sizeof(std::uint32_t)),
+               fans.pairs.empty() ? nullptr : fans.pairs.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+  glGenBuffers(1, &feedback_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, feedback_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertex_count * 10 * sizeof(float)),
+               nullptr, GL_DYNAMIC_COPY);
+  // Per-eye pass: the captured per-vertex values (with Dt1q1), drawn with the adjacency
+  // indices.
+  glGenVertexArrays(1, &pass_vao);
+  glBindVertexArray(pass_vao);
+  glGenBuffers(1, &feedback2_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, feedback2_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertex_count * 10 * sizeof(float)),
+               nullptr, GL_DYNAMIC_COPY);
+  const GLsizei fs = 10 * sizeof(float);
+  const int sizes[6] = {3, 1, 1, 3, 1, 1};  // position, ndotv, q1, t1, Dt1q1, T
+  int offset = 0;
+  for (int i = 0; i < 6; ++i) {
+    glEnableVertexAttribArray(i);
+    glVertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, fs,
+                          reinterpret_cast<void*>(offset * sizeof(float)));
+    offset += sizes[i];
+  }
+  glGenBuffers(1, &adj_ibo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, adj_ibo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(adj.size() * sizeof(std::uint32_t)), adj.data(),
+               GL_STATIC_DRAW);
+}
 
-  glGenVertexArrays(1, &m.line_vao);
-  glBindVertexArray(m.line_vao);
-  glGenBuffers(1, &m.line_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.line_vbo);
+// Create, step 4: the stream buffer of the baked polylines.
+void ToonRenderer::Impl::CreateLineBuffer() {
+  glGenVertexArrays(1, &line_vao);
+  glBindVertexArray(line_vao);
+  glGenBuffers(1, &line_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+}
+
+Result<std::unique_ptr<ToonRenderer>> ToonRenderer::Create(const BakedAsset& asset,
+                                                           const SurfaceAlbedo* albedo) {
+  std::unique_ptr<ToonRenderer> r(new ToonRenderer);
+  Impl& m = *r->impl_;
+  if (Status s = m.LinkPrograms(); !s.ok()) return s;
+  m.UploadMesh(asset, albedo);
+  m.has_curvature = HasRuntimeCurvature(asset);
+  if (m.has_curvature) m.UploadRuntimeLines(asset);
+  m.CreateLineBuffer();
   if (Status s = gl::CheckGl("uploading the baked mesh"); !s.ok()) return s;
   return r;
 }
