@@ -106,7 +106,8 @@ struct KeyframeContext {
     ro.offsets = offsets;
     return ro;
   }
-  std::string Where() const { return "keyframe " + std::to_string(k); }
+  std::size_t Number() const { return k + o.keyframe_number; }  // as the user counts it
+  std::string Where() const { return "keyframe " + std::to_string(Number()); }
 };
 
 // Step 1: both perceived-depth models of the center and both eyes without lines, baked light
@@ -272,7 +273,7 @@ Status CheckGolden(const KeyframeContext& c, KeyframeVerification& kv, Verificat
   if (!ra.ok()) return ra.status();
   const Image8 ana = ComposeAnaglyph(la->image, ra->image);
   const std::filesystem::path gp =
-      o.golden_dir / (o.golden_name + "_k" + std::to_string(c.k) + ".png");
+      o.golden_dir / (o.golden_name + "_k" + std::to_string(c.Number()) + ".png");
   if (o.update_golden) {
     if (Status s = WritePng(gp, ana); !s.ok()) return s;
     out.written.push_back(gp.string());

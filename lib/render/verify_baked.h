@@ -56,6 +56,9 @@ struct VerifyOptions {
   bool update_golden = false;       // write the goldens instead of comparing
   int golden_channel_tolerance = 2; // per-channel difference allowed
   double golden_max_bad_fraction = 0.002;  // share of pixels allowed beyond it
+  // Added to the keyframe numbers of messages and golden names (VerifyBakedPoses verifies
+  // keyframe k of an animated bake as a one-keyframe asset: its number is k, not 0).
+  std::size_t keyframe_number = 0;
 };
 
 struct EyeMetrics {

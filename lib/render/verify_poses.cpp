@@ -11,15 +11,10 @@ Result<Verification> VerifyBakedPoses(const BakedAsset& rest, const KeyframePose
     if (!posed.ok()) return posed.status();
     posed->keyframes = {rest.keyframes[k]};
     VerifyOptions ok = o;
-    ok.golden_name = o.golden_name + "_k" + std::to_string(k) + "_posed";
+    ok.keyframe_number = k;  // messages and golden names DIR/<name>_k<K>.png as for a static bake
     Result<Verification> v = VerifyBaked(*posed, ok, albedo);
     if (!v.ok()) return v.status();
-    const std::string from = "keyframe 0", to = "keyframe " + std::to_string(k);
-    for (KeyframeVerification& kv : v->keyframes) {
-      for (std::string& f : kv.failures)
-        if (f.rfind(from, 0) == 0) f = to + f.substr(from.size());
-      out.keyframes.push_back(std::move(kv));
-    }
+    for (KeyframeVerification& kv : v->keyframes) out.keyframes.push_back(std::move(kv));
     if (k == 0) out.report = v->report;  // metric, size
     else out.report["keyframes"].push_back(v->report["keyframes"][0]);
     out.report["keyframes"].back()["failures"] = out.keyframes.back().failures;

@@ -3,8 +3,8 @@
 // own pose — the asset posed at the keyframe's animation and time (gltf/pose_baked_file.h,
 // passed in as `pose` so this stage stays free of glTF) — with every check of VerifyBaked
 // (verify_baked.h). Each keyframe is verified as a one-keyframe asset; results, report
-// entries and failure messages keep the keyframe's own index. Golden images of keyframe k
-// are DIR/<name>_k<K>_posed_k0.png.
+// entries and failure messages keep the keyframe's own index (VerifyOptions::keyframe_number).
+// Golden images of keyframe k are DIR/<name>_k<K>.png, the names of a static bake.
 
 #include <functional>
 

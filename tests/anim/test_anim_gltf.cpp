@@ -183,6 +183,28 @@ TEST(AnimGltf, SimpleSkinBendsOnlyWhereWeighted) {
     }
   }
   EXPECT_GT(moved, 0.1);  // the animated joint bends the others
+
+  // Rest pose vs bind pose (docs/animation.md "Rest pose and bind pose"): a keyframe without
+  // animation is the mesh as authored (POSITION as stored), not the skin applied at the nodes'
+  // own transforms; for simple_skin the two differ.
+  Result<SceneMesh> rest = BuildSceneMesh(*a);
+  ASSERT_TRUE(rest.ok());
+  const std::vector<float>& raw = p.attributes.at("POSITION").values;
+  double authored = 0, bind = 0;
+  const anim::NodePose at_rest = anim::PoseNodes(a->nodes, a->parents, nullptr, 0.0);
+  const std::vector<Eigen::Matrix4d> joints = anim::JointMatrices(a->skins[0], at_rest);
+  std::vector<Eigen::Vector3f> rp(p.vertex_count);
+  for (std::size_t v = 0; v < p.vertex_count; ++v) rp[v] = {raw[3 * v], raw[3 * v + 1], raw[3 * v + 2]};
+  const anim::PosedVertices bound = anim::PoseVertices(rp, {}, p.morph, {}, &p.influences, &joints,
+                                                       Eigen::Matrix4d::Identity());
+  for (std::size_t v = 0; v < p.vertex_count; ++v) {
+    authored = std::max(authored, (rest->mesh.positions[v] - rp[v].cast<double>()).norm());
+    bind = std::max(bind, (bound.positions[v] - rp[v]).cast<double>().norm());
+  }
+  std::printf("simple_skin: rest scene vs POSITION %.3g; bind pose (skin at the nodes' own TRS) vs POSITION %.3g\n",
+              authored, bind);
+  EXPECT_EQ(authored, 0.0);
+  EXPECT_GT(bind, 0.1);
 }
 
 // The analysis options of these tests: small, ratio objective, no matcher (speed).
@@ -407,6 +429,15 @@ TEST(AnimGltf, BakedAnimationRendersContinuouslyAndVerifiesPerPose) {
       << v->keyframes[1].segments;
   r = test::RunCli({"verify", out.string(), "--size", "128x128"});
   EXPECT_NE(r.out.find("keyframe 2"), std::string::npos) << r.out << r.err;
+  // Golden images of the posed keyframes are named as a static bake's: out_k<K>.png.
+  r = test::RunCli({"verify", out.string(), "--size", "64x64", "--golden", (dir / "g").string(),
+                    "--update-golden"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(fs::exists(dir / "g" / ("out_k" + std::to_string(k) + ".png"))) << k;
+  EXPECT_FALSE(fs::exists(dir / "g" / "out_k0_posed_k0.png"));
+  r = test::RunCli({"verify", out.string(), "--size", "64x64", "--golden", (dir / "g").string()});
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
 }
 
 // Share of the length of `a`'s segments (sampled at 5 points each) within `tol` of a segment
