@@ -24,24 +24,20 @@ class ExactPositionTable {
     slots_.assign(cap, kEmpty);
   }
 
-  // The first index (of those passed before) whose position equals positions[i]; i itself,
-  // now recorded, when there is none. positions[0..i] must be unchanged since their calls.
-  std::uint32_t FindOrAdd(std::uint32_t i, const std::vector<Eigen::Vector3d>& positions) {
-    return FindOrAdd(i, positions, Hash(positions[i]));
-  }
-  // The same with hash = Hash(positions[i]) computed by the caller.
-  std::uint32_t FindOrAdd(std::uint32_t i, const std::vector<Eigen::Vector3d>& positions,
-                          std::size_t hash) {
+  // The first index (of those recorded before) whose position equals p; `index` itself, now
+  // recorded for p, when there is none: the caller must then have p at positions[index]
+  // before the next call. hash = Hash(p).
+  std::uint32_t FindOrAdd(const Eigen::Vector3d& p, std::uint32_t index,
+                          const std::vector<Eigen::Vector3d>& positions, std::size_t hash) {
     if (2 * (count_ + 1) > slots_.size()) Grow(positions);
-    const Eigen::Vector3d& p = positions[i];
     const std::size_t mask = slots_.size() - 1;
     std::size_t h = hash & mask;
     while (true) {
       const std::uint32_t s = slots_[h];
       if (s == kEmpty) {
-        slots_[h] = i;
+        slots_[h] = index;
         ++count_;
-        return i;
+        return index;
       }
       const Eigen::Vector3d& q = positions[s];
       if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;

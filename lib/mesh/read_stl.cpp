@@ -47,9 +47,9 @@ class Welder {
     for (int k = 0; k < 3; ++k)
       if (p[k] == 0.0) p[k] = 0.0;  // -0.0 and 0.0 are the same point
     const auto idx = static_cast<std::uint32_t>(positions.size());
-    positions.push_back(p);
-    const std::uint32_t found = table_.FindOrAdd(idx, positions);
-    if (found != idx) positions.pop_back();
+    const std::uint32_t found =
+        table_.FindOrAdd(p, idx, positions, detail::ExactPositionTable::Hash(p));
+    if (found == idx) positions.push_back(p);
     return found;
   }
 
