@@ -13,3 +13,27 @@ target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st
 # the GL renders). No curvature, light, shading or pipeline.
 add_library(st_verify STATIC verify_baked.cpp verify_poses.cpp)
 target_link_libraries(st_verify PUBLIC st_render st_gbuffer st_segment st_toon st_depth)
+
+# Guard (issue 18): the renderer's whole link closure holds no analysis stage; configuring
+# fails when an edit makes st_render (not st_verify) pull one in.
+function(st_link_closure target out)
+  set(seen ${${out}})
+  get_target_property(deps ${target} INTERFACE_LINK_LIBRARIES)
+  foreach(d IN LISTS deps)
+    if(TARGET ${d} AND NOT d IN_LIST seen AND d MATCHES "^st_")
+      list(APPEND seen ${d})
+      set(${out} ${seen})
+      st_link_closure(${d} ${out})
+      set(seen ${${out}})
+    endif()
+  endforeach()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
+set(ST_RENDER_CLOSURE "")
+st_link_closure(st_render ST_RENDER_CLOSURE)
+foreach(stage st_gbuffer st_segment st_toon st_depth st_light st_shading st_pipeline st_verify)
+  if(stage IN_LIST ST_RENDER_CLOSURE)
+    message(FATAL_ERROR "st_render links ${stage} (through ${ST_RENDER_CLOSURE}): the renderer "
+                        "links rendering only; put what needs ${stage} in st_verify")
+  endif()
+endforeach()
