@@ -283,7 +283,6 @@ async function openBuffer(buffer, name) {
     for (const key of ['shading_offset', 'ridge_threshold'])
       if (kf[key] && !attributes[kf[key]]) throw new Error(`keyframe ${k}: ${key} names ${kf[key]}, which is not in the mesh`);
 
-  const bounds = { min: attributes.POSITION.min.slice(), max: attributes.POSITION.max.slice() };
   const lines = [];
   for (const kf of root.keyframes) lines.push(await keyframeSegments(gltf.parser, json, kf));
 
@@ -299,12 +298,17 @@ async function openBuffer(buffer, name) {
   geometry.setAttribute('a_offset', new THREE.BufferAttribute(new Float32Array(n), 1).setUsage(THREE.DynamicDrawUsage));
   // The model colour (issue 21): the primitive's material, texture and COLOR_0.
   const albedo = applyAlbedo(toonMaterial, triangleMesh, (json.materials || [])[prim.material]);
-  // The rest pose: the file's positions as they are (no node transform, no skin), as the
-  // reference renderer reads them.
+  // The rest pose: the file's positions placed by their node's world transform (no skin), as
+  // the reference renderer's scene mesh (gltf_scene_mesh.h); its bounds give near/far.
+  const object = findSceneObject(gltf, meshIndex, root);
   const mesh = new THREE.Mesh(geometry, toonMaterial);
   mesh.frustumCulled = false;
+  mesh.matrixAutoUpdate = false;
+  if (object) mesh.matrix.copy(object.matrixWorld);
+  mesh.updateMatrixWorld(true);
+  const bounds = posedBounds(mesh);
   scene.add(mesh);
-  const posed = animated ? makePosedScene(gltf, meshIndex, root, toonMaterial) : null;
+  const posed = animated ? makePosedScene(gltf, object, toonMaterial) : null;
   if (posed) scene.add(posed.root);
   asset = { root, geometry, mesh, bounds, attr, lines, lineMesh: null, lineKeyframe: -1, name, posed };
   api.animation = posed ? { clips: clips.map((c) => c.name), playing: settings.playing, bounds: null } : null;
@@ -361,15 +365,22 @@ function dropAsset() {
 // analysed primitive's object (a SkinnedMesh when skinned) gets the toon material, every
 // other mesh is hidden (the reference draws the analysed object alone). One LoopOnce action
 // per clip, driven by time (never by the mixer's own clock).
-function makePosedScene(gltf, meshIndex, root, material) {
+// The scene's object of the analysed primitive (the record's node when several instance it),
+// world matrices at rest; null when the scene does not use the mesh.
+function findSceneObject(gltf, meshIndex, root) {
   const wantNode = root.primitives && root.primitives[0] ? root.primitives[0].node : undefined;
   let object = null;
+  gltf.scene.updateMatrixWorld(true);
   gltf.scene.traverse((o) => {
     const a = gltf.parser.associations.get(o);
     if (!o.isMesh || !a || a.meshes !== meshIndex || (a.primitives ?? 0) !== 0) return;
     if (!object || a.nodes === wantNode) object = o;
   });
-  if (!object) throw new Error(`meshes[${meshIndex}] is not in the scene: its animation cannot be played`);
+  return object;
+}
+
+function makePosedScene(gltf, object, material) {
+  if (!object) throw new Error('the analysed mesh is not in the scene: its animation cannot be played');
   gltf.scene.traverse((o) => { if (o.isMesh && o !== object) o.visible = false; });
   object.material = material;
   object.frustumCulled = false;
@@ -421,7 +432,8 @@ function applyPose(f) {
   return posedBounds(p.object);
 }
 
-// Bounds of the posed object in world space, the vertex shader's pose (materials.js) on the CPU.
+// Bounds of an object in world space as the vertex shader places it (materials.js): skinned,
+// or by its matrixWorld, with the morph deltas.
 const _v = new THREE.Vector3(), _s = new THREE.Vector3(), _p = new THREE.Vector3();
 function posedBounds(object) {
   const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
