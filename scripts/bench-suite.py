@@ -1560,7 +1560,7 @@ def main():
                                                        os.path.join(ROOT, "..", "shared", "assets", "meshes")))
     ap.add_argument("--baseline-exe", metavar="STEREOTOON", help="an older binary to time side by side in the "
                     "bake budget table (issue 20: the lead's pre-session build)")
-    ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (and --first-use), spliced into the existing page "
+    ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (with its first-use row unless --no-first-use), spliced into the existing page "
                     "like --phases \"Bake budget\": the other tables stay")
     ap.add_argument("--no-first-use", dest="first_use", action="store_false", help="skip the Bake budget's fresh clone → "
                     "first .glb row (scripts/first-use.sh: clones, builds the stereotoon target without ccache: minutes)")
