@@ -561,9 +561,11 @@ BUDGET_MESH = "spot-loop2.obj"
 # (key, stage, before (issue 20, idle), target, note, why a miss is a miss)
 BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
-     "the parse alone is 384 MB/s; the topology checks of 369k triangles (≈ 48 ms CPU) are the rest"),
+     "the bake's load also reads the OBJ a second time for UVs (GltfFromObj); read + checks + weld + repair alone are the "
+     "reader rows below: the topology checks of 369k triangles are most of it"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
-     "trimesh2's exact method in 10 steps (lib/curvature), partly serial"),
+     "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
+     "one-rings gathered once, frame maps streamed, −10% instructions)"),
     ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, "",
      "llvmpipe context creation and shader JIT, once per process"),
     ("segments", "segments", 0.06, None, "", ""),
