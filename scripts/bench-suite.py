@@ -823,9 +823,9 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "the peak is at the end of the keyframe analysis, where the 1024² G-buffers "
-                       "(centre, stereo pair, matcher pair) are all alive; most of it does not grow "
-                       "with the mesh (docs/benchmarks.md \"Memory (session 4)\")")))
+                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe); of the "
+                       "heap, 1024² image records (evaluators, OpenCV SGBM, G-buffers) that do not grow "
+                       "with the mesh (docs/benchmarks.md \"Memory (session 5)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):

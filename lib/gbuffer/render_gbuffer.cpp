@@ -185,6 +185,15 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
   return Status::Ok();
 }
 
+void GBufferRenderer::ReleaseBuffers() {
+  Impl& m = *impl_;
+  if (m.fb_width == 0) return;
+  if (!m.context->MakeCurrent().ok()) return;  // no context: nothing of ours is alive in it
+  m.fb = gl::Framebuffer();
+  m.fb_width = m.fb_height = 0;
+  std::vector<float>().swap(m.staging);
+}
+
 Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,
                               std::span<const double> k_smooth, const EyeView& eye, int width,
                               int height) {

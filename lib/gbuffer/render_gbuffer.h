@@ -41,6 +41,11 @@ class GBufferRenderer {
   Result<GBuffer> Render(const EyeView& eye, int width, int height);
   // Same into `out`, reusing its storage when the size matches (no per-render allocation).
   Status Render(const EyeView& eye, int width, int height, GBuffer* out);
+  // Frees the framebuffer and the read-back buffer (≈ 64 B per pixel: 67 MB at 1024², most
+  // of it llvmpipe's textures) while the mesh stays uploaded; the next Render re-creates
+  // them. For callers done with full-size renders for a while (the pipeline after its
+  // view stage).
+  void ReleaseBuffers();
 
  private:
   GBufferRenderer();

@@ -215,6 +215,16 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
   a.timings.matcher += Seconds(tm);
 }
 
+// After the lines step, without AnalysisOptions::keep_images: everything image-sized of the
+// keyframe goes (the bake stores per-vertex and per-segment results only).
+void ReleaseImages(KeyframeAnalysis& ka) {
+  ka.eyes.reset();
+  ka.toon.reset();
+  ka.gbuffer = GBuffer{};
+  ka.depth_field = DepthErrorField{};
+  if (ka.refinement) ka.refinement->field = DepthErrorField{};
+}
+
 // Step 7, per keyframe: depth-adaptive ridge threshold, apparent ridges, contours, strokes.
 void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const MeshEdges& edges,
                double feature_size, KeyframeAnalysis& ka) {
@@ -291,6 +301,10 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
       GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
   if (!renderer.ok()) return renderer.status();
   if (Status s = ViewStep(o, only_keyframe, **renderer, progress, a); !s.ok()) return s;
+  // The view stage made the analysis' full-size renders (centre and eyes; the depth solver and
+  // the depth stage render nothing): the renderer's framebuffer and read-back buffer (67 MB at
+  // 1024²) are freed for the rest of it (issue 20, memory).
+  (*renderer)->ReleaseBuffers();
   if (o.last_stage == "segments") return a;
 
   report("light", -1);
@@ -316,6 +330,7 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     report("lines", static_cast<int>(k));
     LinesStep(o, a, edges, feature_size, a.keyframes[k]);
     a.timings.lines += Seconds(t0);
+    if (!o.keep_images) ReleaseImages(a.keyframes[k]);
   }
   return a;
 }

@@ -71,6 +71,11 @@ struct AnalysisOptions {
   // Stop after this stage (for the debug commands): "segments" skips everything after the
   // segmentation, "light" everything after the light, "offsets" the lines and depth.
   std::string last_stage = "lines";
+  // false (the bake): each keyframe's image-sized records — center G-buffer, toon evaluator,
+  // eyes, depth field, the depth solver's field — are released right after its lines step,
+  // so that what the bake keeps (offsets, lines, numbers) is all that outlives the analysis
+  // (peak memory, issue 20). The debug commands keep them (they draw from them).
+  bool keep_images = true;
 };
 
 std::string ValidateAnalysisOptions(const AnalysisOptions& o);

@@ -178,7 +178,9 @@ int BakeOne(const BakeBatchSettings& s, const BakeJob& job, const BakeMessages& 
   ProgressFn progress;
   if (!label.empty() && m.progress)
     progress = [&](const std::string& stage, int k) { m.progress(label, stage, k); };
-  Result<MeshAnalysis> a = AnalyzeMesh(job.input, s.views, s.analysis, -1, progress);
+  AnalysisOptions analysis = s.analysis;
+  analysis.keep_images = false;  // nothing image-sized is baked (peak memory, issue 20)
+  Result<MeshAnalysis> a = AnalyzeMesh(job.input, s.views, analysis, -1, progress);
   if (progress && m.progress_done) m.progress_done();
   if (!a.ok()) return fail(a.status());
   for (const auto& r : a->loaded.repair.repairs) Say(m.info, job.input.string() + ": repaired: " + r);
