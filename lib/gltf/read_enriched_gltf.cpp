@@ -74,10 +74,12 @@ BakedAsset Assemble(const GltfAsset& g, const ordered_json& rec, const ReadOptio
     ComputeAreaWeightedNormals(m, a.normals);
   }
   a.triangles = m.triangles;
-  // Our attributes, range by range (allocated once for all vertices).
+  // Our attributes, range by range (allocated once for all vertices). POSITION and NORMAL
+  // are the scene mesh's above (placed by their nodes), not the primitives' local values.
   std::vector<std::string> names;
   for (const ScenePrimitiveRange& rg : sm->ranges)
     for (const auto& [name, attr] : g.meshes[rg.mesh][rg.primitive].attributes) {
+      if (name == kAttrPosition || name == kAttrNormal) continue;
       float* probe = nullptr;
       BakedAsset shape;
       shape.keyframes.resize(a.keyframes.size());

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../gltf/gltf_test_util.h"
+#include "gltf/gltf_scene_mesh.h"
 #include "gltf/pose_baked_file.h"
 #include "gltf/pose_gltf_scene.h"
 #include "image/gif_io.h"
@@ -152,6 +153,38 @@ TEST(AnimGltf, AnimatedMorphCubeMatchesItsTargetsAtEveryKey) {
   }
   EXPECT_LT(worst, 1e-4);  // positions are 100× scaled: float rounding of ~1e-5 relative
   EXPECT_GT(moved, 1.0);
+}
+
+// The rest asset read back from an enriched glTF is the scene mesh the analysis used: positions
+// and normals placed by their node (AnimatedMorphCube's node rotates and scales ×100), not
+// the primitive's local POSITION/NORMAL (which the reader once copied over them).
+TEST(AnimGltf, EnrichedRestAssetIsTheSceneMesh) {
+  const fs::path path = test::AssimpModel("glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf");
+  if (path.empty()) GTEST_SKIP() << "assimp-testmodels not installed";
+  const fs::path dir = test::MakeTempDir("anim_rest_scene");
+  std::ofstream(dir / "v.json") << R"({"camera": {"eye": [3, 2, 2.5], "target": [0, 0, 0]},
+    "keyframes": [{"time": 0}, {"time": 1, "animation": 0}]})";
+  const test::CliResult r = test::RunCli({"bake", path.string(), "--views", (dir / "v.json").string(),
+                                          "-o", (dir / "cube.glb").string(), "--size", "96x96",
+                                          "--objective", "ratio"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  Result<AnimatedBake> bake = ReadAnimatedBake(dir / "cube.glb");
+  ASSERT_TRUE(bake.ok()) << bake.status().message();
+  Result<GltfAsset> g = ReadGltfFile(path);
+  ASSERT_TRUE(g.ok());
+  Result<SceneMesh> s = BuildSceneMesh(*g);
+  ASSERT_TRUE(s.ok());
+  ASSERT_EQ(bake->asset.positions.size(), s->mesh.vertex_count());
+  double dp = 0, dn = 0, size = 0;
+  for (std::size_t v = 0; v < s->mesh.vertex_count(); ++v) {
+    dp = std::max(dp, (bake->asset.positions[v].cast<double>() - s->mesh.positions[v]).norm());
+    dn = std::max(dn, (bake->asset.normals[v].cast<double>() - s->mesh.normals[v]).norm());
+    size = std::max(size, s->mesh.positions[v].norm());
+  }
+  EXPECT_GT(size, 0.5);  // placed: the local cube is ±0.01
+  EXPECT_LT(dp, 1e-5 * size);
+  EXPECT_LT(dn, 1e-5);
+  fs::remove_all(dir);
 }
 
 TEST(AnimGltf, SimpleSkinBendsOnlyWhereWeighted) {

@@ -99,14 +99,15 @@ async function main() {
         played.frameTime === played.time && played.animation === 0 && !played.playing, JSON.stringify(played));
 
   // 3. Morph targets and a node transform: assimp-testmodels' AnimatedMorphCube (its node
-  // rotates and scales the cube ×100), keyframes on the clip "Square": a morph frame between
-  // keyframes (t = 1.5, three's morph chunks in the toon shader, the node's matrix) against
-  // the reference, and not equal to another frame's (t = 2.5).
+  // rotates and scales the cube ×100), a rest keyframe then keyframes on the clip "Square":
+  // the rest frame (t = 0.25: the plain mesh placed by its node), morph frames between
+  // keyframes (t = 1.5, 2.5: three's morph chunks in the toon shader, the node's matrix)
+  // against the reference, each closer to its own reference than to another frame's.
   const cube = '/usr/share/assimp/models/glTF2/glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf';
   if (fs.existsSync(cube)) {
     fs.writeFileSync(path.join(work, 'cube.json'), JSON.stringify({
       camera: { eye: [3.0, 2.0, 2.5], target: [0, 0, 0] },
-      keyframes: [1, 2, 3].map((time) => ({ time, animation: 'Square' })),
+      keyframes: [{ time: 0 }, ...[1, 2, 3].map((time) => ({ time, animation: 'Square' }))],
     }));
     const cglb = path.join(work, 'cube.baked.glb');
     run('bake', cube, '--views', path.join(work, 'cube.json'), '-o', cglb, '--size', `${SIZE}x${SIZE}`, '-q');
@@ -123,13 +124,15 @@ async function main() {
           '--ipd', '1e-9', '--lines', 'off', '--time', String(t), '--depth-out', path.join(work, `${name}.pfm`));
       return { image: readPngFile(path.join(work, `${name}.png`)), depth: readPfm(path.join(work, `${name}.pfm`)) };
     };
-    const cubeRefs = { 1.5: cubeRef(1.5), 2.5: cubeRef(2.5) };
-    for (const [t, label] of [[1.5, 'morph targets between keyframes'], [2.5, 'the next interval']]) {
+    const cubeRefs = { 0.25: cubeRef(0.25), 1.5: cubeRef(1.5), 2.5: cubeRef(2.5) };
+    const cubeOther = { 0.25: 1.5, 1.5: 2.5, 2.5: 1.5 };
+    for (const [t, label] of [[0.25, 'rest keyframe, node transform'], [1.5, 'morph targets between keyframes'],
+                              [2.5, 'the next interval']]) {
       await after((time) => window.stereotoon.setTime(time), t);
       const img = await shot();
       fs.writeFileSync(path.join(work, `page_cube_${t}.png`), await page.locator('#view').screenshot());
       const m = compareMono(img, cubeRefs[t]);
-      const other = compareMono(img, cubeRefs[t === 1.5 ? 2.5 : 1.5]);
+      const other = compareMono(img, cubeRefs[cubeOther[t]]);
       check(`AnimatedMorphCube t = ${t} (${label}): toon masks agree with render --time ${t}`,
             m.agreement >= 0.98 && m.agreement > other.agreement,
             `${pct(m.agreement)} of ${m.union} pixels; against the other frame's reference ${pct(other.agreement)}`);
