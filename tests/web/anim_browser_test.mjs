@@ -16,7 +16,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { readPngFile, readPfm, compareMono, compareClasses, referenceClass } from './images.mjs';
+import { readPngFile, readPfm, compareMono, compareClasses, referenceClass, compareLines } from './images.mjs';
 import { requireBrowser, startView, launchChromium, pageHelpers, runChecks } from './browser.mjs';
 
 const [BIN, SRC] = process.argv.slice(2).map((p) => p && path.resolve(p));
@@ -83,6 +83,18 @@ async function main() {
           `${pct(m.agreement)} of ${m.union} pixels (reference dark ${pct(m.refDark)}, page dark ${pct(m.pageDark)}); ` +
           `against render --time ${other[t]}: ${pct(wrong.agreement)} (the two references agree on ${pct(refs2.agreement)})`);
   }
+
+  // Lines at a mid-animation frame: the nearer keyframe's baked strokes and contours (world-
+  // space polylines of its pose) over the posed surface, against the reference's.
+  run('render', glb, '-o', path.join(work, 'ref_lines.png'), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
+      '--ipd', '1e-9', '--lines', 'on', '--time', '0.4');
+  await after(() => window.stereotoon.set({ time: 0.4, keyframe: null, lines: true }));
+  const lineShot = await shot();
+  const lm = compareLines(lineShot, readPngFile(path.join(work, 'ref_lines.png')));
+  check('t = 0.4: baked lines of the nearer pose match render --time 0.4 --lines on within 1 px',
+        lm.recall >= 0.9 && lm.precision >= 0.9,
+        `recall ${pct(lm.recall)}, precision ${pct(lm.precision)} of ${lm.refCount} / ${lm.pageCount} line pixels`);
+  await after(() => window.stereotoon.set({ lines: false }));
 
   // 2. Playback: the clock moves the time slider and the pose.
   await page.evaluate(() => window.stereotoon.setTime(0.1));

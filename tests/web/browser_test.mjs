@@ -21,7 +21,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
-import { readPngFile, readPfm, compareMono } from './images.mjs';
+import { readPngFile, readPfm, compareMono, compareLines } from './images.mjs';
 import { requireBrowser, startView, launchChromium, pageHelpers, runChecks } from './browser.mjs';
 
 const [BIN, SRC] = process.argv.slice(2).map((p) => p && path.resolve(p));
@@ -280,27 +280,6 @@ function channelAgreement(img, c, eye) {
     if (refDark === pageDark) agree++;
   }
   return total ? agree / total : 0;
-}
-
-// Line pixels are black (< 40 in every channel) in both images.
-function compareLines(img, refImg) {
-  const isLine = (d, ch, i) => d[i * ch] < 40 && d[i * ch + 1] < 40 && d[i * ch + 2] < 40;
-  const near = (d, ch, x, y) => {
-    for (let dy = -1; dy <= 1; dy++)
-      for (let dx = -1; dx <= 1; dx++) {
-        const xx = x + dx, yy = y + dy;
-        if (xx >= 0 && yy >= 0 && xx < SIZE && yy < SIZE && isLine(d, ch, yy * SIZE + xx)) return true;
-      }
-    return false;
-  };
-  let refCount = 0, pageCount = 0, found = 0, justified = 0;
-  for (let y = 0; y < SIZE; y++)
-    for (let x = 0; x < SIZE; x++) {
-      const i = y * SIZE + x;
-      if (isLine(refImg.data, 3, i)) { refCount++; if (near(img.data, img.channels, x, y)) found++; }
-      if (isLine(img.data, img.channels, i)) { pageCount++; if (near(refImg.data, 3, x, y)) justified++; }
-    }
-  return { refCount, pageCount, recall: refCount ? found / refCount : 1, precision: pageCount ? justified / pageCount : 1 };
 }
 
 async function decodeWithGltfTransform(file) {

@@ -110,3 +110,25 @@ export function compareClasses(n, a, b) {
 // A page screenshot against a reference render of the same size.
 export const compareMono = (img, ref) =>
   compareClasses(img.width * img.height, (i) => referenceClass(ref, i), (i) => pageClass(img, i));
+
+// Line pixels are black (< 40 in every channel) in both images.
+export function compareLines(img, refImg) {
+  const W = img.width, H = img.height;
+  const isLine = (d, ch, i) => d[i * ch] < 40 && d[i * ch + 1] < 40 && d[i * ch + 2] < 40;
+  const near = (d, ch, x, y) => {
+    for (let dy = -1; dy <= 1; dy++)
+      for (let dx = -1; dx <= 1; dx++) {
+        const xx = x + dx, yy = y + dy;
+        if (xx >= 0 && yy >= 0 && xx < W && yy < H && isLine(d, ch, yy * W + xx)) return true;
+      }
+    return false;
+  };
+  let refCount = 0, pageCount = 0, found = 0, justified = 0;
+  for (let y = 0; y < H; y++)
+    for (let x = 0; x < W; x++) {
+      const i = y * W + x;
+      if (isLine(refImg.data, 3, i)) { refCount++; if (near(img.data, img.channels, x, y)) found++; }
+      if (isLine(img.data, img.channels, i)) { pageCount++; if (near(refImg.data, 3, x, y)) justified++; }
+    }
+  return { refCount, pageCount, recall: refCount ? found / refCount : 1, precision: pageCount ? justified / pageCount : 1 };
+}
