@@ -268,8 +268,11 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
   }
   std::vector<PlainChunk> chunk(n);
   for (std::size_t i = 0; i < n; ++i) {
-    // Closed meshes: ~28 bytes per "v" line and twice as many ~20-byte "f" lines.
-    const std::size_t guess = static_cast<std::size_t>(cut[i + 1] - cut[i]) / 68 + 16;
+    // Closed meshes: ~28 bytes per "v" line and twice as many ~20-byte "f" lines. The first
+    // chunk reserves for the whole file (untouched capacity costs no pages): the others are
+    // appended to it.
+    const std::size_t bytes_i = i == 0 ? bytes.size() : static_cast<std::size_t>(cut[i + 1] - cut[i]);
+    const std::size_t guess = bytes_i / 68 + 16;
     chunk[i].positions.reserve(guess);
     chunk[i].triangles.reserve(2 * guess);
     chunk[i].source.reserve(2 * guess);
@@ -285,22 +288,20 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
     polygons += c.polygons;
   }
   if (nv == 0 || nt == 0 || nv > options.max_vertices || nt > options.max_faces) return false;
-  if (n == 1) {
-    mesh->positions = std::move(chunk[0].positions);
-    mesh->triangles = std::move(chunk[0].triangles);
-    mesh->triangle_source = std::move(chunk[0].source);
-  } else {
-    mesh->positions.reserve(nv);
-    mesh->triangles.reserve(nt);
-    mesh->triangle_source.reserve(nt);
-    std::size_t line0 = 0;
-    for (const PlainChunk& c : chunk) {
-      mesh->positions.insert(mesh->positions.end(), c.positions.begin(), c.positions.end());
-      mesh->triangles.insert(mesh->triangles.end(), c.triangles.begin(), c.triangles.end());
-      for (std::uint32_t l : c.source)
-        mesh->triangle_source.push_back(static_cast<std::uint32_t>(line0 + l));
-      line0 += c.lines;
-    }
+  mesh->positions = std::move(chunk[0].positions);
+  mesh->triangles = std::move(chunk[0].triangles);
+  mesh->triangle_source = std::move(chunk[0].source);
+  mesh->positions.reserve(nv);
+  mesh->triangles.reserve(nt);
+  mesh->triangle_source.reserve(nt);
+  std::size_t line0 = chunk[0].lines;
+  for (std::size_t i = 1; i < n; ++i) {
+    const PlainChunk& c = chunk[i];
+    mesh->positions.insert(mesh->positions.end(), c.positions.begin(), c.positions.end());
+    mesh->triangles.insert(mesh->triangles.end(), c.triangles.begin(), c.triangles.end());
+    for (std::uint32_t l : c.source)
+      mesh->triangle_source.push_back(static_cast<std::uint32_t>(line0 + l));
+    line0 += c.lines;
   }
   info->polygons_triangulated = polygons;
   return true;
