@@ -24,7 +24,7 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
                       {"harmonic_margin", o.harmonic_margin},
                       {"check_stride", o.check_stride},
                       {"matcher_checked", r.matcher_checked},
-                      {"time", r.seconds_accept}};
+                      {"time_accept", r.seconds_accept}};
   if (r.matcher_checked) {
     j["matcher_margin"] = o.matcher_margin;
     j["matcher_size"] = {r.matcher_width, r.matcher_height};

@@ -36,10 +36,11 @@ std::string EscapeDep(const std::string& p) {
 }
 
 // Removes the wall-clock measurements from a report entry (timings_s, the objective search's
-// time_*), leaving bytes that depend only on the inputs and options (build caches, Bazel).
+// time_search/time_check, the acceptance check's time_accept), leaving bytes that depend only
+// on the inputs and options (build caches, Bazel).
 void StripTimings(nlohmann::json* j) {
   if (j->is_object())
-    for (const char* k : {"timings_s", "time_search", "time_check"}) j->erase(k);
+    for (const char* k : {"timings_s", "time_search", "time_check", "time_accept"}) j->erase(k);
   if (j->is_structured())
     for (auto it = j->begin(); it != j->end(); ++it) StripTimings(&it.value());
 }
