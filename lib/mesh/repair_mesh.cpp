@@ -118,7 +118,17 @@ std::size_t SplitFans(Mesh& mesh, const std::vector<std::uint32_t>& mate,
 // change nothing and every component is consistently wound, so only (6)'s outward flip of
 // components with negative volume remains. Without non-manifold vertices, components through
 // shared vertices are the components through paired edges that (6) walks.
-std::size_t OrientCleanClosed(Mesh& mesh) {
+std::size_t OrientCleanClosed(Mesh& mesh, std::size_t components) {
+  if (components == 1) {
+    // One component (the usual input): its volume is the sum below in triangle order, as in
+    // the general case; no union-find needed.
+    double volume = 0;
+    for (const Tri& t : mesh.triangles)
+      volume += mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]]));
+    if (!(volume < 0)) return 0;
+    for (Tri& t : mesh.triangles) std::swap(t[1], t[2]);
+    return mesh.triangles.size();
+  }
   detail::UnionFind uf(mesh.positions.size());
   for (const Tri& t : mesh.triangles) {
     uf.Union(t[0], t[1]);
@@ -172,7 +182,7 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
   if (stats && stats->closed && stats->oriented && stats->degenerate_triangles == 0 &&
       stats->duplicate_triangles == 0 && stats->nonmanifold_edges == 0 &&
       stats->nonmanifold_vertices == 0 && !mesh.triangles.empty()) {
-    r.triangles_flipped = OrientCleanClosed(mesh);
+    r.triangles_flipped = OrientCleanClosed(mesh, stats->components);
     ReportFlipped(r);
     return Status::Ok();
   }
