@@ -26,15 +26,18 @@ void CountTriangleDefects(const Mesh& mesh, std::vector<char>& used, MeshStats& 
   s.duplicate_triangles = static_cast<std::size_t>(std::count(repeated.begin(), repeated.end(), 1));
 }
 
-// Boundary, non-manifold edges, orientation and boundary loops from the sorted half-edges.
-void CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshStats& s) {
+// Boundary, non-manifold edges, orientation and boundary loops from the sorted half-edges;
+// returns the number of distinct edges.
+std::size_t CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshStats& s) {
   bool oriented = true;
+  std::size_t edges = 0;
   // Boundary half-edges, as directed edges a -> b, for loop counting.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> boundary;
   for (std::size_t i = 0; i < he.size();) {
     std::size_t j = i;
     while (j < he.size() && he[j].key == he[i].key) ++j;
     const std::size_t n = j - i;
+    ++edges;
     if (n == 1) {
       ++s.boundary_edges;
       const Tri& t = mesh.triangles[he[i].tri];
@@ -48,7 +51,7 @@ void CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshStats& s)
   }
   s.closed = s.boundary_edges == 0;
   s.oriented = oriented;
-  if (boundary.empty()) return;
+  if (boundary.empty()) return edges;
   // Boundary loops: connected sets of boundary edges (linked through shared vertices).
   // Two holes that touch at a pinch vertex count as one loop, as in SOURCES.md's table.
   const std::size_t nv = mesh.positions.size();
@@ -62,6 +65,7 @@ void CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshStats& s)
       ++s.boundary_loops;
     }
   }
+  return edges;
 }
 
 // Non-manifold vertices: the vertex's triangles, linked through the edges they share at the
@@ -86,6 +90,7 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   std::vector<char> used;
   std::vector<HalfEdge> he;
   MeshStats edge_part, vertex_part;  // sections write disjoint records, merged below
+  std::size_t edges = 0;             // distinct edges
   detail::UnionFind uf(nv);          // components: triangles connected through a vertex
   const bool parallel = mesh.triangles.size() >= 20000;
 #pragma omp parallel sections if (parallel)
@@ -98,7 +103,7 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
 #pragma omp section
     {
       he = detail::SortedHalfEdges(mesh);
-      CountEdges(mesh, he, edge_part);
+      edges = CountEdges(mesh, he, edge_part);
     }
 #pragma omp section
     CountNonmanifoldVertices(mesh, vertex_part);
@@ -131,14 +136,20 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   if (s.closed && s.nonmanifold_edges == 0 && s.nonmanifold_vertices == 0 &&
       s.degenerate_triangles == 0) {
     std::vector<long long> V(ncomp, 0), E(ncomp, 0), F(ncomp, 0);
-    for (std::size_t v = 0; v < nv; ++v)
-      if (used[v]) ++V[comp[v]];
-    for (const Tri& t : mesh.triangles) ++F[comp[t[0]]];
-    for (std::size_t i = 0; i < he.size();) {
-      std::size_t j = i;
-      while (j < he.size() && he[j].key == he[i].key) ++j;
-      ++E[comp[detail::KeyLo(he[i].key)]];
-      i = j;
+    if (ncomp == 1) {  // the usual input: the totals, no per-element pass
+      V[0] = static_cast<long long>(s.vertices_used);
+      E[0] = static_cast<long long>(edges);
+      F[0] = static_cast<long long>(mesh.triangles.size());
+    } else {
+      for (std::size_t v = 0; v < nv; ++v)
+        if (used[v]) ++V[comp[v]];
+      for (const Tri& t : mesh.triangles) ++F[comp[t[0]]];
+      for (std::size_t i = 0; i < he.size();) {
+        std::size_t j = i;
+        while (j < he.size() && he[j].key == he[i].key) ++j;
+        ++E[comp[detail::KeyLo(he[i].key)]];
+        i = j;
+      }
     }
     long long g = 0;
     bool integral = true;
