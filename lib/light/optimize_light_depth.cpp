@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <sstream>
 
@@ -74,6 +75,7 @@ struct Setup {
 struct Search {
   Eigen::Vector3d x;
   std::vector<Eigen::Vector3d> accepted;  // start, then every accepted move
+  std::optional<ToonEvaluator> reduced;   // the search's evaluator (the aggressiveness screen)
 };
 
 // Compass search at the reduced resolution, offsets held at the ratio solution's.
@@ -81,7 +83,8 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   const DepthObjectiveOptions& o = S.o;
   const int side = std::max(S.full.width(), S.full.height());
   const int stride = std::max(1, side / std::max(o.size, 1));
-  const ToonEvaluator reduced = S.full.Subsampled(stride);
+  Search out{ratio.light, {}, S.full.Subsampled(stride)};
+  const ToonEvaluator& reduced = *out.reduced;
   R.reduced_width = reduced.width();
   R.reduced_height = reduced.height();
   HarmonicWorkspace workspace;  // reused by every evaluation
@@ -100,7 +103,6 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   auto J = [&](const Eigen::Vector3d& light, double e) {
     return S.w * e / e_ref + S.RatioTerm(light) + S.Prior(light);
   };
-  Search out{ratio.light, {}};
   double jx = J(out.x, e_ratio);
   R.search_start = "ratio";
   const bool initial_ok = (ratio.light_initial - S.c).norm() >= S.min_dist;
@@ -218,88 +220,144 @@ std::vector<int> RankCandidates(const DepthLightSolution& R) {
   return order;
 }
 
-// The matcher scores of candidates[k] and the start (when not yet measured), at full
-// resolution and on the subsampled eyes.
-void MatchCandidate(const Setup& S, const StereoEyes& coarse, int k, DepthLightSolution& R) {
-  std::vector<int> todo;
-  for (int i : {R.start, k})
-    if (!R.candidates[i].matched && (todo.empty() || todo.back() != i)) todo.push_back(i);
-  if (todo.empty()) return;
-  std::vector<MatcherShading> shadings;
-  for (int i : todo) {
-    const DepthCandidate& c = R.candidates[i];
-    shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness});
-  }
-  const std::vector<StereoMatchScore> full = MatchToonStereo(*S.P.eyes, shadings, S.P.matcher);
-  const std::vector<StereoMatchScore> low =
-      coarse.empty() ? full : MatchToonStereo(coarse, shadings, S.P.matcher);
-  for (std::size_t j = 0; j < todo.size(); ++j) {
-    DepthCandidate& c = R.candidates[todo[j]];
-    c.matched = true;
-    c.matcher = full[j];
-    c.matcher_coarse = low[j];
-  }
-}
+// The acceptance rule's state for one keyframe (header): the subsampled eyes and center
+// evaluator, built once, and the tests of a candidate against the start.
+struct Acceptance {
+  const Setup& S;
+  DepthLightSolution& R;
+  StereoEyes coarse_eyes;
+  std::optional<ToonEvaluator> coarse_center;  // built when first needed
 
-// E_h of a candidate (its light, offsets, aggressiveness) on the center evaluator subsampled
-// by check_stride (cold solve; measured once per candidate).
-double CoarseHarmonic(const Setup& S, std::optional<ToonEvaluator>& coarse, DepthCandidate& c) {
-  if (c.harmonic_coarse >= 0) return c.harmonic_coarse;
-  if (S.o.check_stride <= 1) return c.harmonic_coarse = c.offsets.mse_harmonic;
-  if (!coarse) coarse.emplace(S.full.Subsampled(S.o.check_stride));
-  c.harmonic_coarse =
-      coarse->Depth(c.light, c.offset_result.offset, c.aggressiveness).mse_harmonic;
-  return c.harmonic_coarse;
-}
-
-// The acceptance rule (header): the first candidate by J that is no worse than the start on
-// both models; the start always passes.
-void AcceptCandidate(const Setup& S, DepthLightSolution& R) {
-  const std::vector<int> order = RankCandidates(R);
-  R.acceptance = S.o.objective == LightObjective::kDepth;
-  if (!R.acceptance) {
-    R.chosen = order.front();
-    R.candidates[R.chosen].verdict = "argmin";
-    return;
-  }
-  R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
-  StereoEyes coarse;
-  if (R.matcher_checked) {
+  Acceptance(const Setup& s, DepthLightSolution& r) : S(s), R(r) {
+    R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
+    if (!R.matcher_checked) return;
     R.matcher_width = S.P.eyes->width();
     R.matcher_height = S.P.eyes->height();
-    if (S.o.check_stride > 1) coarse = SubsampleEyes(*S.P.eyes, S.o.check_stride);
-    R.matcher_coarse_width = coarse.empty() ? R.matcher_width : coarse.width();
-    R.matcher_coarse_height = coarse.empty() ? R.matcher_height : coarse.height();
+    if (S.o.check_stride > 1) coarse_eyes = SubsampleEyes(*S.P.eyes, S.o.check_stride);
+    R.matcher_coarse_width = coarse_eyes.empty() ? R.matcher_width : coarse_eyes.width();
+    R.matcher_coarse_height = coarse_eyes.empty() ? R.matcher_height : coarse_eyes.height();
   }
-  R.candidates[R.start].verdict = "start";
-  std::optional<ToonEvaluator> coarse_center;  // built when first needed
-  const DepthCandidate& start = R.candidates[R.start];
-  const double keep = 1 - S.o.matcher_margin;
-  for (int k : order) {
-    DepthCandidate& c = R.candidates[k];
-    if (k == R.start) {  // nothing better passed: the start, measured for the record
-      R.chosen = k;
-      if (R.matcher_checked) MatchCandidate(S, coarse, k, R);
-      return;
+
+  // The matcher scores of candidates[k] and the start (when not yet measured), at full
+  // resolution and on the subsampled eyes, each batch matched in parallel.
+  void Match(int k) {
+    std::vector<int> todo;
+    for (int i : {R.start, k})
+      if (!R.candidates[i].matched && (todo.empty() || todo.back() != i)) todo.push_back(i);
+    if (todo.empty()) return;
+    std::vector<MatcherShading> shadings;
+    for (int i : todo) {
+      const DepthCandidate& c = R.candidates[i];
+      shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness});
     }
-    if (!(c.offsets.mse_harmonic <= (1 - S.o.harmonic_margin) * start.offsets.mse_harmonic) ||
-        !(CoarseHarmonic(S, coarse_center, c) <=
-          (1 - S.o.harmonic_margin) * CoarseHarmonic(S, coarse_center, R.candidates[R.start]))) {
+    const std::vector<StereoMatchScore> full = MatchToonStereo(*S.P.eyes, shadings, S.P.matcher);
+    const std::vector<StereoMatchScore> low =
+        coarse_eyes.empty() ? full : MatchToonStereo(coarse_eyes, shadings, S.P.matcher);
+    for (std::size_t j = 0; j < todo.size(); ++j) {
+      DepthCandidate& c = R.candidates[todo[j]];
+      c.matched = true;
+      c.matcher = full[j];
+      c.matcher_coarse = low[j];
+    }
+  }
+
+  // E_h of candidates[k] on the center evaluator subsampled by check_stride (cold solve,
+  // measured once per candidate).
+  double CoarseHarmonic(int k) {
+    DepthCandidate& c = R.candidates[k];
+    if (c.harmonic_coarse >= 0) return c.harmonic_coarse;
+    if (S.o.check_stride <= 1) return c.harmonic_coarse = c.offsets.mse_harmonic;
+    if (!coarse_center) coarse_center.emplace(S.full.Subsampled(S.o.check_stride));
+    c.harmonic_coarse =
+        coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness).mse_harmonic;
+    return c.harmonic_coarse;
+  }
+
+  // Whether candidates[k] (not the start) is no worse than the start on both models; sets its
+  // verdict.
+  bool Passes(int k) {
+    const double keep_h = 1 - S.o.harmonic_margin, keep_m = 1 - S.o.matcher_margin;
+    DepthCandidate& c = R.candidates[k];
+    if (!(c.offsets.mse_harmonic <= keep_h * R.candidates[R.start].offsets.mse_harmonic) ||
+        !(CoarseHarmonic(k) <= keep_h * CoarseHarmonic(R.start))) {
       c.verdict = "rejected: harmonic";
-      continue;
+      return false;
     }
     if (R.matcher_checked) {
-      MatchCandidate(S, coarse, k, R);
-      if (!(c.matcher.rmse_px <= keep * start.matcher.rmse_px) ||
-          !(c.matcher_coarse.rmse_px <= keep * start.matcher_coarse.rmse_px)) {
+      Match(k);
+      const DepthCandidate& s = R.candidates[R.start];
+      if (!(c.matcher.rmse_px <= keep_m * s.matcher.rmse_px) ||
+          !(c.matcher_coarse.rmse_px <= keep_m * s.matcher_coarse.rmse_px)) {
         c.verdict = "rejected: matcher";
-        continue;
+        return false;
       }
     }
     c.verdict = "accepted";
-    R.chosen = k;
-    return;
+    return true;
   }
+};
+
+// The acceptance rule (header): the first candidate by J that is no worse than the start on
+// both models; the start always passes (measured for the record).
+void AcceptCandidate(Acceptance& A) {
+  DepthLightSolution& R = A.R;
+  R.candidates[R.start].verdict = "start";
+  for (int k : RankCandidates(R)) {
+    if (k == R.start || A.Passes(k)) {
+      R.chosen = k;
+      if (R.matcher_checked) A.Match(k);
+      return;
+    }
+  }
+}
+
+// Per-keyframe aggressiveness (header): the chosen light's offsets shown at a₀·f for each
+// factor f (clipped to [0, 1]); a factor is screened by the in-range share at full size (no
+// lower than at a₀) and E_h on the search's reduced evaluator (lower than at a₀); the best one
+// is measured at full size and kept when its J is lower and it passes the acceptance rule.
+// Returns the nearest-feature field of the variant when it was chosen.
+std::optional<DepthErrorField> ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced) {
+  const Setup& S = A.S;
+  DepthLightSolution& R = A.R;
+  const DepthCandidate base = R.best();
+  const std::span<const double> off = base.offset_result.offset;
+  const double a0 = base.aggressiveness;
+  const double in_range0 = S.full.InRange(S.full.Ratios(base.light, off, a0).ratio);
+  const double e0 = reduced.Depth(base.light, off, a0).mse_harmonic;
+  double best_a = a0, best_e = e0;
+  for (double f : S.o.aggressiveness_factors) {
+    const double a = std::clamp(a0 * f, 0.0, 1.0);
+    if (std::abs(a - a0) < 1e-12) continue;
+    AggressivenessTrial t{a, S.full.InRange(S.full.Ratios(base.light, off, a).ratio), -1, -1};
+    if (t.in_range >= in_range0) t.harmonic_reduced = reduced.Depth(base.light, off, a).mse_harmonic;
+    if (t.harmonic_reduced >= 0 && t.harmonic_reduced < best_e) best_a = a, best_e = t.harmonic_reduced;
+    R.aggressiveness_trials.push_back(t);
+  }
+  if (best_a == a0) return std::nullopt;
+  DepthCandidate v = base;
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "_a%g", best_a);
+  v.name = base.name + suffix;
+  v.aggressiveness = best_a;
+  v.matched = false;
+  v.harmonic_coarse = -1;
+  DepthErrorField field;
+  DepthScratch scratch;
+  scratch.field = &field;
+  v.offsets = S.full.Depth(v.light, off, best_a, scratch);
+  v.objective = base.objective + S.w * (v.offsets.mse_harmonic - base.offsets.mse_harmonic) /
+                                     std::max(R.candidates[1].offsets.mse_harmonic, 1e-12);
+  R.candidates.push_back(std::move(v));
+  const int k = static_cast<int>(R.candidates.size()) - 1;
+  for (AggressivenessTrial& t : R.aggressiveness_trials)
+    if (t.aggressiveness == best_a) t.harmonic = R.candidates[k].offsets.mse_harmonic;
+  if (!(R.candidates[k].objective < base.objective)) {
+    R.candidates[k].verdict = "rejected: objective";
+    return std::nullopt;
+  }
+  if (!A.Passes(k)) return std::nullopt;
+  R.chosen = k;
+  return field;
 }
 
 // The chosen light's record in the light stage's format.
@@ -321,6 +379,8 @@ void FillSolution(const Setup& S, const LightSolution& ratio, const Search& sear
   s.in_range_initial = ev.InRange(r0.ratio);
   s.in_range = ev.InRange(r1.ratio);
   s.in_range_last = ev.InRange(ev.Ratios(s.light_last, {}, 0.0).ratio);
+  R.ratio_offsets = ev.Ratios(s.light, R.best().offset_result.offset, R.aggressiveness).ratio;
+  R.in_range_offsets = ev.InRange(R.ratio_offsets);
   for (const Eigen::Vector3d& l : search.accepted) {
     s.trace.push_back(ev.Ratios(l, {}, 0.0).ratio);
     s.trace_light.push_back(l);
@@ -368,6 +428,9 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
            !(o.min_distance >= 0))
     m << "depth objective: steps must be > 0, distance_step >= 1, cone in (0, 180], "
          "prior_weight and min_distance >= 0";
+  else if (std::any_of(o.aggressiveness_factors.begin(), o.aggressiveness_factors.end(),
+                       [](double f) { return !(f >= 0 && f <= 100); }))
+    m << "depth objective: aggressiveness factors must be in [0, 100]";
   else if (!(o.harmonic_margin >= 0 && o.harmonic_margin < 1) ||
            !(o.matcher_margin >= 0 && o.matcher_margin < 1) || o.check_stride < 1 ||
            o.check_stride > 16)
@@ -407,14 +470,26 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   R.objective = o.objective;
   const auto t0 = Clock::now();
   Setup S(P, ratio, std::move(ratio_offsets), o);
-  const Search search = CompassSearch(S, ratio, R);
+  Search search = CompassSearch(S, ratio, R);
   R.seconds_search = Seconds(t0);
   const auto t1 = Clock::now();
   std::vector<DepthErrorField> fields = CheckCandidates(S, ratio, search.x, R);
   R.seconds_check = Seconds(t1);
   const auto t2 = Clock::now();
-  AcceptCandidate(S, R);
-  R.field = std::move(fields[R.chosen]);
+  R.acceptance = o.objective == LightObjective::kDepth;
+  if (!R.acceptance) {
+    R.chosen = RankCandidates(R).front();
+    R.candidates[R.chosen].verdict = "argmin";
+    R.field = std::move(fields[R.chosen]);
+  } else {
+    Acceptance A(S, R);
+    AcceptCandidate(A);
+    R.field = std::move(fields[R.chosen]);
+    if (P.offsets && !o.aggressiveness_factors.empty())
+      if (std::optional<DepthErrorField> f = ChooseAggressiveness(A, *search.reduced))
+        R.field = std::move(*f);
+  }
+  R.aggressiveness = R.best().aggressiveness;
   R.seconds_accept = Seconds(t2);
   FillSolution(S, ratio, search, R);
   return R;

@@ -61,6 +61,17 @@
 // says so). Cost: the harmonic values are the check's own; the matcher runs for the start and
 // the candidates tested (start + chosen in the common case, 2 pairs at each of 2 sizes).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
+//
+// Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
+// params' aggressiveness: a₀·O reaches each segment's target); the runtime shows a·O with the
+// keyframe's baked a. After the light is accepted, its offsets are tried at a = a₀·f for f in
+// `aggressiveness_factors` (default 0.8, 0.9, 1.1, 1.25: the offsets' refinement tunes each
+// segment's target at exactly a₀ with an inset of 15 % of the range's width, so only factors
+// near 1 can keep every segment in range; 0.5, 1.5 and 2 lost 30–90 % of the segments on
+// spot, fandisk and knot1, docs/depth.md). A factor must keep the in-range share
+// at full size (no segment lost), lower E_h on the search's reduced evaluator; the best such
+// one is measured at full size and chosen when its J is lower and it passes the acceptance
+// rule against the same start. One full-size check at most; the screen is ~1/16 of one.
 // Deterministic: fixed poll order, strict improvement, every stage called is thread-count
 // invariant.
 
@@ -105,6 +116,10 @@ struct DepthObjectiveOptions {
   double harmonic_margin = 0.01;  // share of the start's E_h a candidate must gain, [0, 1)
   double matcher_margin = 0.02;   // share of the start's matcher RMSE, at each check size
   int check_stride = 2;  // the second check of both models at resolution / stride (1: none)
+  // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
+  // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
+  // the toon params' aggressiveness the offsets were solved for; empty: a₀ only.
+  std::vector<double> aggressiveness_factors = {0.8, 0.9, 1.1, 1.25};
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
@@ -125,9 +140,18 @@ struct DepthCandidate {
   bool matched = false;
   StereoMatchScore matcher, matcher_coarse;
   double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
-  // "start" | "accepted" | "rejected: harmonic" | "rejected: matcher" | "not tested" (ranked
-  // after the chosen one) | "argmin" (no acceptance rule: `both`).
+  // "start" | "accepted" | "rejected: harmonic" | "rejected: matcher" | "rejected: objective"
+  // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
+  // "argmin" (no acceptance rule: `both`).
   std::string verdict = "not tested";
+};
+
+// One aggressiveness tried for the chosen light (docs/depth.md "Aggressiveness per keyframe").
+struct AggressivenessTrial {
+  double aggressiveness = 0;
+  double in_range = 0;          // share of segments in range at full size with the offsets × a
+  double harmonic_reduced = -1;  // E_h on the search's reduced evaluator (-1: screened out)
+  double harmonic = -1;          // E_h at full size (-1: not measured: not the best screened)
 };
 
 // The depth solver's record.
@@ -140,8 +164,18 @@ struct DepthLightSolution {
   // search (start, then every accepted point; hard ratios per segment, full resolution).
   LightSolution solution;
   int chosen = 0;                          // index into candidates
-  std::vector<DepthCandidate> candidates;  // initial, ratio[, refined]
+  std::vector<DepthCandidate> candidates;  // initial, ratio[, refined][, aggressiveness variant]
   int start = 0;                           // the acceptance's start: candidates[0], initial
+  // The chosen aggressiveness (= best().aggressiveness; the keyframe's baked `aggressiveness`)
+  // and the factors tried; a variant that was measured at full size is a candidate of its own,
+  // named "<light>_a<value>" (e.g. "refined_a0.75"), with the light candidate's offsets.
+  double aggressiveness = 0;
+  std::vector<AggressivenessTrial> aggressiveness_trials;
+  // Per segment: the bright fraction with the chosen light and its offsets × the chosen
+  // aggressiveness (what the baked file shows; the bake's `segment_ratio`), and its in-range
+  // share. The offsets' own record (OffsetResult) stays at a₀, what they were solved for.
+  std::vector<double> ratio_offsets;
+  double in_range_offsets = 0;
   bool acceptance = false;                 // the acceptance rule ran (`depth`)
   bool matcher_checked = false;            // ... with the matcher (the problem had eyes)
   int matcher_width = 0, matcher_height = 0;                // full-resolution eyes

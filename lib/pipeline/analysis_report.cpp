@@ -73,6 +73,16 @@ void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nloh
     (*jp)["objective_values"] = std::move(values);
     (*jp)["objective_candidates"] = std::move(cands);
     if (r.acceptance) (*jp)["objective_acceptance"] = AcceptanceJson(r, o.objective);
+    nlohmann::json trials = nlohmann::json::array();
+    for (const AggressivenessTrial& t : r.aggressiveness_trials)
+      trials.push_back({{"aggressiveness", t.aggressiveness},
+                        {"in_range_offsets", t.in_range},
+                        {"depth_mse_harmonic_reduced", t.harmonic_reduced},
+                        {"depth_mse_harmonic_offsets", t.harmonic}});
+    if (r.acceptance)
+      (*jp)["objective_aggressiveness"] = {{"chosen", r.aggressiveness},
+                                           {"factors", o.objective.aggressiveness_factors},
+                                           {"trials", std::move(trials)}};
     (*jp)["objective_search"] = {{"evaluations", r.evaluations},
                                  {"size", {r.reduced_width, r.reduced_height}},
                                  {"start", r.search_start},
@@ -143,20 +153,27 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
   const LightSolution& light = ka.final_light();
   nlohmann::json j = LightSolutionToJson(light, ka.keyframe.time, trace);
   const bool offsets = !ka.offsets.ratio_offsets_default.empty();
+  // What the baked file shows: the offsets × the keyframe's aggressiveness (the depth
+  // solver's choice when it ran, else the one they were solved for).
+  const bool chosen = offsets && ka.refinement && ka.refinement->acceptance;
+  const std::vector<double>& shown =
+      chosen ? ka.refinement->ratio_offsets : ka.offsets.ratio_offsets_default;
+  j["aggressiveness"] = ka.final_aggressiveness();
   if (j.contains("segments")) {
     for (std::size_t s = 0; s < j["segments"].size(); ++s) {
       // ratio_offsets: the toon rule re-evaluated on the G-buffer with the smoothed offsets at
-      // the stored default aggressiveness (what a runtime shows); _full at aggressiveness 1.
-      j["segments"][s]["ratio_offsets"] = offsets && s < ka.offsets.ratio_offsets_default.size()
-                                              ? ka.offsets.ratio_offsets_default[s]
-                                              : light.segments[s].ratio;
+      // the keyframe's aggressiveness (what a runtime shows); _full at aggressiveness 1.
+      j["segments"][s]["ratio_offsets"] =
+          offsets && s < shown.size() ? shown[s] : light.segments[s].ratio;
       if (offsets && s < ka.offsets.ratio_offsets.size())
         j["segments"][s]["ratio_offsets_full"] = ka.offsets.ratio_offsets[s];
       if (offsets && s < ka.offsets.visible_vertices.size())
         j["segments"][s]["visible_vertices"] = ka.offsets.visible_vertices[s];
     }
   }
-  j["in_range_offsets"] = offsets ? ka.offsets.in_range_offsets_default : light.in_range;
+  j["in_range_offsets"] = chosen    ? ka.refinement->in_range_offsets
+                          : offsets ? ka.offsets.in_range_offsets_default
+                                    : light.in_range;
   if (offsets) {
     j["in_range_offsets_reachable"] = ka.offsets.in_range_offsets_reachable;
     j["in_range_offsets_full"] = ka.offsets.in_range_offsets;

@@ -186,7 +186,7 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
   const ToonEvaluator& ev = *ka.toon;
   const std::span<const double> offsets =
       o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>();
-  const double aggr = o.offsets ? o.toon.aggressiveness : 0.0;
+  const double aggr = o.offsets ? ka.final_aggressiveness() : 0.0;
   const LightSolution& l = ka.final_light();
   if (ka.refinement) {
     // The depth solver measured these lights on this evaluator already: its record's

@@ -107,6 +107,13 @@ struct KeyframeAnalysis {
   // The keyframe's final light record: the depth solver's when it ran, else the ratio
   // solver's. Every later stage (offsets, depth, lines, bake, report) reads this one.
   const LightSolution& final_light() const { return refinement ? refinement->solution : light; }
+  // The keyframe's aggressiveness (the baked `aggressiveness`): the depth solver's choice when
+  // it ran (optimize_light_depth.h), else the toon params'.
+  double final_aggressiveness() const {
+    return refinement && refinement->acceptance && !refinement->best().offset_result.offset.empty()
+               ? refinement->aggressiveness
+               : toon->toon().aggressiveness;
+  }
   OffsetResult offsets;
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
   // Stereo-matcher model (AnalysisOptions::matcher), same three shadings; all 0 when off.

@@ -26,7 +26,7 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     f.toon_threshold = o.toon.threshold;
     f.ratio_min = o.toon.ratio_lo;
     f.ratio_max = o.toon.ratio_hi;
-    f.aggressiveness = o.toon.aggressiveness;
+    f.aggressiveness = ka.final_aggressiveness();  // per keyframe (depth objective's choice)
     f.bright_color = o.toon.bright;
     f.dark_color = o.toon.dark;
     f.light_initial = ka.final_light().light_initial;
@@ -63,7 +63,10 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     f.offsets = o.offsets;
     const std::vector<double>& r =
         ka.offsets.ratio_offsets_default.empty() ? std::vector<double>() : ka.offsets.ratio_offsets_default;
-    if (!r.empty()) {
+    if (ka.refinement && ka.refinement->acceptance && o.offsets) {
+      // At the keyframe's chosen aggressiveness (the depth solver's record).
+      f.segment_ratio.assign(ka.refinement->ratio_offsets.begin(), ka.refinement->ratio_offsets.end());
+    } else if (!r.empty()) {
       f.segment_ratio.assign(r.begin(), r.end());
     } else {
       for (const auto& s : ka.final_light().segments) f.segment_ratio.push_back(static_cast<float>(s.ratio));

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
 
 #include "bake/read_baked.h"
 #include "depth/depth_error.h"
@@ -55,37 +56,53 @@ Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig
   return m;
 }
 
-// The initial light's own offsets on the baked mesh, from the file's analysis record.
-std::vector<float> StartOffsets(const BakedAsset& asset, const BakedKeyframe& bk,
-                                const StereoRig& rig) {
+// A keyframe of the baked file re-analysed here: the baked mesh, its center-eye G-buffer at the
+// analysis size, the segmentation from the file's analysis record, a toon evaluator with the
+// toon params the bake was run with (defaults: aggressiveness a₀ = 0.5).
+struct Reanalysis {
   Mesh mesh;
-  for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
-  mesh.triangles = asset.triangles;
-  std::vector<Eigen::Vector3d> normals;
-  std::vector<double> ks;
-  for (std::size_t v = 0; v < asset.positions.size(); ++v) {
-    normals.push_back(asset.normals[v].cast<double>());
-    ks.push_back(asset.gauss_smooth[v]);
+  EyeView eye;
+  GBuffer g;
+  Segmentation seg;
+  std::unique_ptr<ToonEvaluator> ev;
+  Reanalysis(const BakedAsset& asset, const BakedKeyframe& bk, const StereoRig& rig) {
+    for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
+    mesh.triangles = asset.triangles;
+    std::vector<Eigen::Vector3d> normals;
+    std::vector<double> ks;
+    for (std::size_t v = 0; v < asset.positions.size(); ++v) {
+      normals.push_back(asset.normals[v].cast<double>());
+      ks.push_back(asset.gauss_smooth[v]);
+    }
+    const int w = bk.analysis_width, h = bk.analysis_height;
+    eye = rig.View(Eye::kCenter, double(w) / h);
+    Result<GBuffer> r = RenderGBuffer(mesh, normals, ks, eye, w, h);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    g = std::move(*r);
+    SegmentOptions so;
+    so.depth_threshold = bk.segment_depth_threshold;
+    so.depth_threshold_world = bk.segment_depth_threshold_world;
+    so.min_segment_pixels = bk.segment_min_pixels;
+    so.flat_k = bk.segment_flat_k;
+    seg = SegmentGBuffer(g, so, mesh.triangles);
+    ToonParams toon;
+    toon.threshold = bk.toon_threshold;
+    toon.ratio_lo = bk.ratio_min;
+    toon.ratio_hi = bk.ratio_max;
+    toon.aggressiveness = kDefaultAggressiveness;
+    ev = std::make_unique<ToonEvaluator>(mesh, g, seg, toon);
   }
-  const int w = bk.analysis_width, h = bk.analysis_height;
-  const EyeView eye = rig.View(Eye::kCenter, double(w) / h);
-  Result<GBuffer> g = RenderGBuffer(mesh, normals, ks, eye, w, h);
-  EXPECT_TRUE(g.ok()) << g.status().message();
-  SegmentOptions so;
-  so.depth_threshold = bk.segment_depth_threshold;
-  so.depth_threshold_world = bk.segment_depth_threshold_world;
-  so.min_segment_pixels = bk.segment_min_pixels;
-  so.flat_k = bk.segment_flat_k;
-  const Segmentation seg = SegmentGBuffer(*g, so, mesh.triangles);
-  ToonParams toon;
-  toon.threshold = bk.toon_threshold;
-  toon.ratio_lo = bk.ratio_min;
-  toon.ratio_hi = bk.ratio_max;
-  toon.aggressiveness = bk.aggressiveness;
-  const ToonEvaluator ev(mesh, *g, seg, toon);
-  const OffsetResult off = ComputeOffsets(mesh, ev, eye, bk.light_initial);
-  return std::vector<float>(off.offset.begin(), off.offset.end());
-}
+  static constexpr double kDefaultAggressiveness = 0.5;  // bake's --aggressiveness default
+  // The initial light's own offsets (solved for a₀).
+  std::vector<float> StartOffsets(const Eigen::Vector3d& light) const {
+    const OffsetResult off = ComputeOffsets(mesh, *ev, eye, light);
+    return std::vector<float>(off.offset.begin(), off.offset.end());
+  }
+  double InRange(const Eigen::Vector3d& light, const std::vector<float>& offsets, double a) const {
+    const std::vector<double> o(offsets.begin(), offsets.end());
+    return ev->InRange(ev->Ratios(light, o, a).ratio);
+  }
+};
 
 TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasurements) {
   const fs::path dir = test::MakeTempDir("never_worse");
@@ -106,9 +123,16 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       const BakedKeyframe& bk = asset->keyframes[k];
       const FrameState baked = FrameAtKeyframe(*asset, k);
       const StereoRig rig = FrameRig(baked, AssetBounds(*asset));
+      const Reanalysis re(*asset, bk, rig);
       FrameState start = baked;
       start.light = bk.light_initial;
-      start.shading_offset = StartOffsets(*asset, bk, rig);
+      start.shading_offset = re.StartOffsets(bk.light_initial);
+      start.aggressiveness = Reanalysis::kDefaultAggressiveness;
+      // The keyframe's aggressiveness (the objective's choice) keeps the in-range share of the
+      // offsets at the a₀ they were solved for, re-measured here.
+      EXPECT_GE(re.InRange(bk.light, bk.shading_offset, bk.aggressiveness),
+                re.InRange(bk.light, bk.shading_offset, Reanalysis::kDefaultAggressiveness))
+          << name << " k" << k << " a " << bk.aggressiveness;
       // At the bake's size. Other sizes are NOT claimed at this CI size (docs/depth.md
       // "Acceptance rule": knot1 and fandisk baked at 256² flip at 192² and 384²).
       for (const int size : {bake_size}) {
