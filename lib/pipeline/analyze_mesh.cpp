@@ -79,6 +79,7 @@ Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& re
     KeyframeAnalysis ka;
     ka.keyframe = a.views.keyframes[k];
     ka.rig = MakeStereoRig(a.views, k, a.bounds);
+    ka.toon_aggressiveness = o.toon.aggressiveness;
     ka.center = ka.rig.View(Eye::kCenter, aspect);
     auto t0 = Clock::now();
     if (progress) progress("gbuffer", static_cast<int>(k));

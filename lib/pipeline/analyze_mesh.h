@@ -112,8 +112,9 @@ struct KeyframeAnalysis {
   double final_aggressiveness() const {
     return refinement && refinement->acceptance && !refinement->best().offset_result.offset.empty()
                ? refinement->aggressiveness
-               : toon->toon().aggressiveness;
+               : toon_aggressiveness;
   }
+  double toon_aggressiveness = 0.5;  // the toon params' (view stage), what offsets are solved for
   OffsetResult offsets;
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
   // Stereo-matcher model (AnalysisOptions::matcher), same three shadings; all 0 when off.
