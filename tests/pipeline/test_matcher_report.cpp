@@ -4,6 +4,7 @@
 // pixel differences).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "support/test_util.h"
@@ -60,6 +61,36 @@ TEST(MatcherReport, FieldsThreadInvariantAndAgreeWithVerify) {
   EXPECT_NEAR(m["initial"]["rmse_px"].get<double>(), k[0]["depth_matcher_initial"].get<double>(),
               0.1 * k[0]["depth_matcher_initial"].get<double>() + 0.05);
   EXPECT_GT(m["baked_lines"]["rmse_px"].get<double>(), 0.0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace st
+
+namespace st {
+namespace {
+
+// The matcher's eye images carry the input's albedo (issue 21's texture into issue 23's eyes):
+// the textured Spot glTF against the untextured Spot OBJ, same shape and default view — the
+// texture's edges give the matcher points to match that two flat tones do not.
+TEST(MatcherReport, TextureEdgesReachTheMatchersEyeImages) {
+  const fs::path dir = test::MakeTempDir("matcher_texture");
+  const fs::path textured = test::TexturedAssetPath("spot_textured.glb");
+  const fs::path plain = test::SharedMeshPath("spot.obj");
+  ST_REQUIRE_FILE(textured);
+  ST_REQUIRE_FILE(plain);
+  double rmse[2] = {0, 0};
+  const fs::path inputs[2] = {textured, plain};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path report = dir / (std::to_string(i) + ".json");
+    const test::CliResult r = test::RunCli(
+        {"bake", inputs[i].string(), "-o", (dir / (std::to_string(i) + ".glb")).string(), "--size",
+         "256x256", "--objective", "ratio", "--report", report.string(), "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    rmse[i] = ReadJson(report)["inputs"][0]["keyframes"][0]["depth_matcher_initial"].get<double>();
+  }
+  std::printf("matcher RMSE, front light: textured %.4f px, plain %.4f px\n", rmse[0], rmse[1]);
+  EXPECT_LT(rmse[0], 0.8 * rmse[1]);  // measured 0.214 vs 0.331 px
   fs::remove_all(dir);
 }
 
