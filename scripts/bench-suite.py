@@ -571,8 +571,9 @@ BUDGET_STAGES = [
     ("segments", "segments", 0.06, None, "", ""),
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
-     "each candidate light is re-rendered and re-measured at the reduced size; coarse-to-fine and "
-     "reuse of the depth stage's measurements not done"),
+     "the search on the subsampled evaluator is the small part (Spot, 1024²: 0.14 s); each full-size "
+     "candidate's own offsets + harmonic solve (0.48 s) and the acceptance rule's matcher and "
+     "harmonic checks (0.22 s, issue 23) are the rest; warm starts between candidates not done"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
@@ -733,7 +734,7 @@ BUDGET_LOAD_MESH = "spot.obj"
 
 def budget_threads_rows(suite, rows, data, runs):
     n = os.cpu_count() or 2
-    if not suite.dry and not suite.load_bakes:
+    if not suite.dry and "default" not in suite.load_bakes:
         busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(n)]
         saved, suite.bakes = suite.bakes, {}  # not the unloaded records of other phases
         try:
