@@ -11,7 +11,7 @@ target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st
 # links none of them: gbuffer (the analysis G-buffer at the stored size), segment (the stored
 # segmentation rule), toon (the evaluator's ratios), depth (both perceived-depth models of
 # the GL renders). No curvature, light, shading or pipeline.
-add_library(st_verify STATIC verify_baked.cpp verify_poses.cpp)
+add_library(st_verify STATIC verify_baked.cpp verify_poses.cpp reanalyze_keyframe.cpp)
 target_link_libraries(st_verify PUBLIC st_render st_gbuffer st_segment st_toon st_depth)
 
 # Guard (issue 18): the renderer's whole link closure holds no analysis stage; configuring

@@ -6,11 +6,10 @@
 
 #include "depth/depth_error.h"
 #include "depth/harmonic_depth.h"
-#include "gbuffer/render_gbuffer.h"
 #include "image/png_io.h"
 #include "render/frame_state.h"
+#include "render/reanalyze_keyframe.h"
 #include "render/toon_renderer.h"
-#include "segment/segment_gbuffer.h"
 #include "toon/toon_evaluator.h"
 
 namespace st {
@@ -213,28 +212,10 @@ Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
                   " (baked by an older version? re-bake it)");
   if (asset.gauss_smooth.size() != asset.vertex_count())
     return cannot("the file has no _GAUSS_SMOOTH attribute to segment with");
-  Mesh mesh;
-  mesh.positions.reserve(asset.positions.size());
-  for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
-  mesh.triangles = asset.triangles;
-  std::vector<Eigen::Vector3d> normals;
-  std::vector<double> ks;
-  for (std::size_t v = 0; v < asset.positions.size(); ++v) {
-    normals.push_back(asset.normals[v].cast<double>());
-    ks.push_back(asset.gauss_smooth[v]);
-  }
+  Result<KeyframeReanalysis> re = ReanalyzeBakedKeyframe(asset, c.k, c.rig);
+  if (!re.ok()) return re.status();
+  const Segmentation& seg = re->seg;
   const int aw = bk.analysis_width, ah = bk.analysis_height;
-  Result<GBuffer> g =
-      RenderGBuffer(mesh, normals, ks, c.rig.View(Eye::kCenter, double(aw) / ah), aw, ah);
-  if (!g.ok()) return g.status();
-  SegmentOptions so;
-  so.depth_threshold = bk.segment_depth_threshold;
-  so.depth_threshold_world = bk.segment_depth_threshold_world;
-  so.min_segment_pixels = bk.segment_min_pixels;
-  so.flat_k = bk.segment_flat_k;
-  const Segmentation seg = bk.segment_rule == "depth_only"
-                               ? SegmentGBuffer(*g, so)
-                               : SegmentGBuffer(*g, so, mesh.triangles);
   kv.segments = static_cast<int>(seg.count());
   if (seg.count() != bk.segment_ratio.size())
     return cannot("the segmentation of the baked data has " + std::to_string(seg.count()) +
@@ -242,14 +223,7 @@ Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
   std::vector<double> offsets(asset.positions.size(), 0.0);
   if (bk.shading_offset.size() == offsets.size())
     for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
-  ToonParams toon;
-  toon.threshold = bk.toon_threshold;
-  toon.ratio_lo = bk.ratio_min;
-  toon.ratio_hi = bk.ratio_max;
-  toon.aggressiveness = bk.aggressiveness;
-  toon.bright = bk.bright_color;
-  toon.dark = bk.dark_color;
-  const ToonEvaluator ev(mesh, *g, seg, toon);
+  const ToonEvaluator ev(re->mesh, re->g, seg, re->toon);
   const std::vector<double> ratio = ev.Ratios(bk.light, offsets, bk.aggressiveness).ratio;
   kv.ratios_compared = true;
   for (std::size_t s = 0; s < seg.count(); ++s)

@@ -17,10 +17,9 @@
 #include "depth/depth_error.h"
 #include "depth/harmonic_depth.h"
 #include "depth/stereo_matcher.h"
-#include "gbuffer/render_gbuffer.h"
+#include "render/reanalyze_keyframe.h"
 #include "render/frame_state.h"
 #include "render/toon_renderer.h"
-#include "segment/segment_gbuffer.h"
 #include "shading/compute_offsets.h"
 #include "support/test_util.h"
 #include "toon/toon_evaluator.h"
@@ -65,30 +64,15 @@ struct Reanalysis {
   GBuffer g;
   Segmentation seg;
   std::unique_ptr<ToonEvaluator> ev;
-  Reanalysis(const BakedAsset& asset, const BakedKeyframe& bk, const StereoRig& rig) {
-    for (const auto& p : asset.positions) mesh.positions.push_back(p.cast<double>());
-    mesh.triangles = asset.triangles;
-    std::vector<Eigen::Vector3d> normals;
-    std::vector<double> ks;
-    for (std::size_t v = 0; v < asset.positions.size(); ++v) {
-      normals.push_back(asset.normals[v].cast<double>());
-      ks.push_back(asset.gauss_smooth[v]);
-    }
-    const int w = bk.analysis_width, h = bk.analysis_height;
-    eye = rig.View(Eye::kCenter, double(w) / h);
-    Result<GBuffer> r = RenderGBuffer(mesh, normals, ks, eye, w, h);
+  Reanalysis(const BakedAsset& asset, std::size_t k, const StereoRig& rig) {
+    Result<KeyframeReanalysis> r = ReanalyzeBakedKeyframe(asset, k, rig);
     EXPECT_TRUE(r.ok()) << r.status().message();
-    g = std::move(*r);
-    SegmentOptions so;
-    so.depth_threshold = bk.segment_depth_threshold;
-    so.depth_threshold_world = bk.segment_depth_threshold_world;
-    so.min_segment_pixels = bk.segment_min_pixels;
-    so.flat_k = bk.segment_flat_k;
-    seg = SegmentGBuffer(g, so, mesh.triangles);
-    ToonParams toon;
-    toon.threshold = bk.toon_threshold;
-    toon.ratio_lo = bk.ratio_min;
-    toon.ratio_hi = bk.ratio_max;
+    if (!r.ok()) return;
+    mesh = std::move(r->mesh);
+    eye = r->eye;
+    g = std::move(r->g);
+    seg = std::move(r->seg);
+    ToonParams toon = r->toon;
     toon.aggressiveness = kDefaultAggressiveness;
     ev = std::make_unique<ToonEvaluator>(mesh, g, seg, toon);
   }
@@ -123,7 +107,7 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       const BakedKeyframe& bk = asset->keyframes[k];
       const FrameState baked = FrameAtKeyframe(*asset, k);
       const StereoRig rig = FrameRig(baked, AssetBounds(*asset));
-      const Reanalysis re(*asset, bk, rig);
+      const Reanalysis re(*asset, k, rig);
       FrameState start = baked;
       start.light = bk.light_initial;
       start.shading_offset = re.StartOffsets(bk.light_initial);

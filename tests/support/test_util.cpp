@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -46,8 +47,8 @@ CliResult RunBinary(const std::vector<std::string>& args) {
   auto dir = MakeTempDir("run");
   std::string cmd = Quote(STEREOTOON_BINARY);
   for (const auto& a : args) cmd += " " + Quote(a);
-  cmd += " >" + Quote((dir / "out").string()) + " 2>" + Quote((dir / "err").string()) +
-         " </dev/null";
+  cmd +=
+      " >" + Quote((dir / "out").string()) + " 2>" + Quote((dir / "err").string()) + " </dev/null";
   int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -57,7 +58,9 @@ CliResult RunBinary(const std::vector<std::string>& args) {
   return r;
 }
 
-std::string ReadAll(const std::filesystem::path& path) { return Slurp(path); }
+std::string ReadAll(const std::filesystem::path& path) {
+  return Slurp(path);
+}
 
 std::filesystem::path DataPath(const std::string& name) {
   return std::filesystem::path(STEREOTOON_TEST_DATA) / name;
@@ -76,7 +79,8 @@ std::filesystem::path SharedMeshPath(const std::string& name) {
 }
 
 std::filesystem::path SharedPath(const std::string& relative) {
-  if (const char* env = std::getenv("STEREOTOON_SHARED")) return std::filesystem::path(env) / relative;
+  if (const char* env = std::getenv("STEREOTOON_SHARED"))
+    return std::filesystem::path(env) / relative;
   return std::filesystem::path(STEREOTOON_SOURCE_DIR) / ".." / "shared" / relative;
 }
 
@@ -89,6 +93,45 @@ bool RunningInCi() {
   return ci && (std::string(ci) == "true" || std::string(ci) == "1");
 }
 
+namespace {
+// Temp folders of passing tests are removed; a failing test's folders stay for inspection
+// (and every folder stays with STEREOTOON_KEEP_TEST_DIRS set). A folder made inside a test
+// belongs to that test; one made outside any test (SetUpTestSuite, static fixtures) belongs
+// to the program and is removed at its end when every test passed.
+class TempDirCleaner : public ::testing::EmptyTestEventListener {
+ public:
+  static TempDirCleaner& Get() {
+    static TempDirCleaner* cleaner = [] {
+      auto* c = new TempDirCleaner;  // owned by gtest's listener list
+      ::testing::UnitTest::GetInstance()->listeners().Append(c);
+      return c;
+    }();
+    return *cleaner;
+  }
+  void Add(const std::filesystem::path& p, bool in_test) {
+    (in_test ? test_dirs_ : program_dirs_).push_back(p);
+  }
+
+ private:
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    if (info.result()->Passed()) Remove(test_dirs_);
+    test_dirs_.clear();
+  }
+  void OnTestProgramEnd(const ::testing::UnitTest& unit) override {
+    if (unit.Passed()) Remove(program_dirs_);
+    program_dirs_.clear();
+  }
+  static void Remove(const std::vector<std::filesystem::path>& dirs) {
+    if (std::getenv("STEREOTOON_KEEP_TEST_DIRS")) return;
+    for (const auto& d : dirs) {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  }
+  std::vector<std::filesystem::path> test_dirs_, program_dirs_;
+};
+}  // namespace
+
 std::filesystem::path MakeTempDir(const std::string& tag) {
   static std::mt19937_64 rng(std::random_device{}());
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -99,6 +142,7 @@ std::filesystem::path MakeTempDir(const std::string& tag) {
            ("stereotoon_" + tag + "_" + test + "_" + std::to_string(::getpid()) + "_" +
             std::to_string(rng()));
   std::filesystem::create_directories(p);
+  TempDirCleaner::Get().Add(p, info != nullptr);
   return p;
 }
 

@@ -57,7 +57,8 @@ std::string ReadAll(const std::filesystem::path& path);
 
 // Writes `mesh` as a plain OBJ (v and f lines, 9 significant digits).
 void WriteObj(const Mesh& mesh, const std::filesystem::path& path);
-// A fresh empty folder under the system temp dir, unique per test.
+// A fresh empty folder under the system temp dir, unique per test. Removed when the test (or,
+// made outside a test, the program) passes; kept on failure or with STEREOTOON_KEEP_TEST_DIRS.
 std::filesystem::path MakeTempDir(const std::string& tag);
 
 }  // namespace st::test
