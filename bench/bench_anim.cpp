@@ -11,6 +11,9 @@
 // Run: build/bench/bench_anim  (one command; ~1 min on an idle 2-core machine).
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -31,8 +34,14 @@ struct Assets {
 const Assets& GetAssets() {
   static Assets a = [] {
     Assets x;
-    x.dir = fs::temp_directory_path() / "stereotoon-bench-anim";
+    // One folder per process (two benchmark runs never share files), removed at exit.
+    x.dir = fs::temp_directory_path() / ("stereotoon-bench-anim-" + std::to_string(::getpid()));
     fs::create_directories(x.dir);
+    static const fs::path* const leaked = new fs::path(x.dir);  // outlives static destructors
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(*leaked, ec);
+    });
     x.skinned = x.dir / "spot_skinned.glb";
     x.rigid = x.dir / "spot_static.glb";
     st::test::WriteSkinnedSpot(x.skinned, {.normals = true});
