@@ -90,6 +90,8 @@ std::string ValidateStereoMatcherOptions(const StereoMatcherOptions& o) {
     m << "matcher uniqueness ratio must be in [0, 100] and the search slack >= 0";
   else if (!(o.edge_px > 0) || !(o.occlusion_tolerance >= 0))
     m << "matcher edge_px must be > 0 and occlusion_tolerance >= 0";
+  else if (!std::isfinite(o.missing_error_px))
+    m << "matcher missing_error_px must be finite";
   return m.str();
 }
 
@@ -140,6 +142,7 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   s.disparity_min = dmin;
   s.disparity_max = dmax;
   const double range = std::max(dmax - dmin, 1.0);
+  const double miss_error = o.missing_error_px < 0 ? range : o.missing_error_px;
 
   // Search range and crop (both images cropped alike keep every disparity).
   const int min_d = static_cast<int>(std::floor(search_lo)) - o.search_slack_px;
@@ -190,7 +193,7 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   const int margin = o.margin_px >= 0 ? o.margin_px : r + 2;
   const std::vector<std::uint8_t> away = AwayFromEdges(w, h, edge, margin);
 
-  double sum2 = 0;
+  double sum2 = 0, sum2_estimated = 0;
   std::size_t within = 0, missing = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -206,7 +209,7 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
         visible = visible || (Covered(zr) && std::abs(zr - z) <= o.occlusion_tolerance * z);
       }
       if (!visible) continue;
-      double err = range;
+      double err = miss_error;
       float est = kNaN;
       if (x >= cx0 && x <= cx1 && y >= cy0 && y <= cy1) {
         const int v = disp.at<std::int16_t>(y - cy0, x - cx0);
@@ -216,10 +219,12 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
         }
       }
       ++s.scored_pixels;
-      if (std::isnan(est))
+      if (std::isnan(est)) {
         ++missing;
-      else
+      } else {
         within += err <= 1.0;
+        sum2_estimated += err * err;
+      }
       sum2 += err * err;
       if (field != nullptr) {
         field->scored[i] = 1;
@@ -232,6 +237,8 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   s.rmse_px = std::sqrt(sum2 / cnt);
   s.within_1px = static_cast<double>(within) / cnt;
   s.missing = static_cast<double>(missing) / cnt;
+  if (missing < s.scored_pixels)
+    s.rmse_estimated_px = std::sqrt(sum2_estimated / static_cast<double>(s.scored_pixels - missing));
   s.rmse_normalized = s.rmse_px / range;
   return s;
 }
@@ -244,6 +251,34 @@ std::vector<StereoMatchScore> MatchStereoBatch(std::span<const StereoPair> pairs
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < count; ++k) out[k] = MatchStereo(pairs[k], rig, o);
   return out;
+}
+
+StereoMatchScore PoolStereoScores(std::span<const StereoMatchScore> scores) {
+  StereoMatchScore p;
+  if (scores.empty()) return p;
+  p.disparity_min = scores[0].disparity_min;
+  p.disparity_max = scores[0].disparity_max;
+  p.search_min = scores[0].search_min;
+  p.search_count = scores[0].search_count;
+  double sum2 = 0, sum2_est = 0, within = 0, missing = 0, range = 0;
+  for (const StereoMatchScore& s : scores) {
+    const double n = static_cast<double>(s.scored_pixels);
+    p.scored_pixels += s.scored_pixels;
+    sum2 += n * s.rmse_px * s.rmse_px;
+    sum2_est += n * (1 - s.missing) * s.rmse_estimated_px * s.rmse_estimated_px;
+    within += n * s.within_1px;
+    missing += n * s.missing;
+    range += std::max(s.disparity_max - s.disparity_min, 1.0);
+  }
+  if (p.scored_pixels == 0) return p;
+  const double n = static_cast<double>(p.scored_pixels);
+  p.rmse_px = std::sqrt(sum2 / n);
+  p.within_1px = within / n;
+  p.missing = missing / n;
+  if (n - missing > 0.5) p.rmse_estimated_px = std::sqrt(sum2_est / (n - missing));
+  range /= static_cast<double>(scores.size());
+  p.rmse_normalized = range > 0 ? p.rmse_px / range : 0.0;
+  return p;
 }
 
 Image8 StereoErrorImage(const StereoMatchField& f, double scale) {

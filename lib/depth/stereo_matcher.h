@@ -23,9 +23,20 @@
 // image at x − d(z) shows the same depth within `occlusion_tolerance`): near silhouettes and
 // in occlusions no matcher can be right, and they are not what toon shading changes.
 // Score over them: RMS error (px), share within 1 px, RMS / the object's true disparity range
-// (max − min over all left object pixels). A pixel WITHOUT an estimate (rejected by the
-// uniqueness test or the left-right check) counts as an error of the full disparity range
-// (at least 1 px): the matcher recovered nothing there, as bad as any guess inside the object.
+// (max − min over all left object pixels).
+//
+// Pixels WITHOUT an estimate (rejected by the uniqueness test or the left-right check) count
+// as errors of `missing_error_px` = 1 px each: the size of error the share-within-1-px calls
+// wrong, so a miss is never better than a poor estimate, but it does not outweigh the
+// estimates. Their share is reported separately (`missing`, the coverage), and the RMS over
+// the estimated pixels alone (`rmse_estimated_px`). Why not the full disparity range (the
+// session-5 rule, missing_error_px < 0): the missing share depends on the resolution far more
+// than the estimates do — the 5-px window covers a quarter of the surface at 1024² that it
+// covers at 512², and flat toon regions fail the uniqueness test where no tone boundary falls
+// inside it: Spot's default view with its offsets misses 3.8 % of the scored pixels at 1024²
+// and 0.05 % at 512². Costing each miss the range (12.9 px at 1024²) made the 1024² RMSE
+// mostly the missing share (2.5 of 2.66 px) and the verdict between two shadings a verdict on
+// their misses at 1024² only (docs/depth.md "Stereo matcher", "Missing estimates").
 //
 // Speed: the match runs on the bounding box of both eyes' object pixels with a margin, over
 // the disparity range of the object's depths (plus a slack) rounded up to OpenCV's multiple of
@@ -66,6 +77,9 @@ struct StereoMatcherOptions {
   int margin_px = -1;
   double edge_px = 1.0;
   double occlusion_tolerance = 0.01;  // relative depth difference
+  // The error a scored pixel without an estimate counts as (px); < 0: the object's full
+  // disparity range (at least 1 px), the session-5 rule (see above).
+  double missing_error_px = 1.0;
 };
 
 std::string ValidateStereoMatcherOptions(const StereoMatcherOptions& o);
@@ -80,10 +94,11 @@ struct StereoPair {
 };
 
 struct StereoMatchScore {
-  double rmse_px = 0;          // RMS disparity error over scored pixels, missing = range
+  double rmse_px = 0;          // RMS disparity error over scored pixels, missing = missing_error_px
   double within_1px = 0;       // share of scored pixels with |error| <= 1 px (missing: no)
   double rmse_normalized = 0;  // rmse_px / disparity range
   double missing = 0;          // share of scored pixels without an estimate
+  double rmse_estimated_px = 0;  // RMS error over the scored pixels with an estimate (0: none)
   std::size_t scored_pixels = 0;
   double disparity_min = 0, disparity_max = 0;  // true, over left object pixels (px)
   int search_min = 0, search_count = 0;         // OpenCV minDisparity, numDisparities
@@ -107,6 +122,11 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
 std::vector<StereoMatchScore> MatchStereoBatch(std::span<const StereoPair> pairs,
                                                const StereoRig& rig,
                                                const StereoMatcherOptions& options = {});
+
+// Scores of disjoint sets of pixels (e.g. the polyphase components of one image) as one score
+// over all their scored pixels: RMS errors and shares weighted by scored_pixels; rmse_normalized
+// by the mean range; disparity range and search of the first score. Empty: a zero score.
+StereoMatchScore PoolStereoScores(std::span<const StereoMatchScore> scores);
 
 // Debug image of a field: error |estimated − truth| from white (0) to red (>= scale px),
 // missing estimates blue, unscored object pixels light grey, background dark grey.

@@ -2,6 +2,8 @@
 // match_toon_stereo.h.
 #include "light/match_toon_stereo.h"
 
+#include <algorithm>
+
 namespace st {
 
 ToonEvaluator EyeToonEvaluator(const Mesh& mesh, const GBuffer& g, const ToonParams& toon,
@@ -22,23 +24,83 @@ StereoEyes SubsampleEyes(const StereoEyes& eyes, int stride) {
   return out;
 }
 
-std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
-                                              std::span<const MatcherShading> shadings,
-                                              const StereoMatcherOptions& options) {
-  const ToonEvaluator& left = *eyes.left;
-  const ToonEvaluator& right = *eyes.right;
+namespace {
+
+// Left and right toon images of each shading at full resolution, interleaved.
+std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings) {
   std::vector<Image8> images;
   images.reserve(2 * shadings.size());
   for (const MatcherShading& s : shadings) {
     const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
-    images.push_back(left.ToonImage(left.Shade(s.light, s.offsets, a)));
-    images.push_back(right.ToonImage(right.Shade(s.light, s.offsets, a)));
+    images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
+    images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
   }
+  return images;
+}
+
+// Every stride-th pixel of an image from (px, py): width/stride × height/stride.
+Image8 Polyphase(const Image8& img, int stride, int px, int py) {
+  Image8 out(img.width / stride, img.height / stride, img.channels);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      std::copy_n(img.at(x * stride + px, y * stride + py), img.channels, out.at(x, y));
+  return out;
+}
+
+std::vector<float> Polyphase(std::span<const float> v, int w, int h, int stride, int px, int py) {
+  const int ws = w / stride, hs = h / stride;
+  std::vector<float> out(static_cast<std::size_t>(ws) * hs);
+  for (int y = 0; y < hs; ++y)
+    for (int x = 0; x < ws; ++x)
+      out[static_cast<std::size_t>(y) * ws + x] =
+          v[static_cast<std::size_t>(y * stride + py) * w + (x * stride + px)];
+  return out;
+}
+
+}  // namespace
+
+std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
+                                              std::span<const MatcherShading> shadings,
+                                              const StereoMatcherOptions& options) {
+  const std::vector<Image8> images = ShadeEyes(eyes, shadings);
   std::vector<StereoPair> pairs;
   pairs.reserve(shadings.size());
   for (std::size_t k = 0; k < shadings.size(); ++k)
-    pairs.push_back({&images[2 * k], &images[2 * k + 1], left.depth(), right.depth()});
+    pairs.push_back({&images[2 * k], &images[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
   return MatchStereoBatch(pairs, eyes.rig, options);
+}
+
+std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
+    const StereoEyes& eyes, std::span<const MatcherShading> shadings, int stride,
+    const StereoMatcherOptions& options) {
+  const int w = eyes.width(), h = eyes.height();
+  if (stride < 1 || w / stride < 1 || h / stride < 1) stride = 1;
+  const int phases = stride > 1 ? stride * stride : 0, grids = 1 + phases;
+  const std::vector<Image8> full = ShadeEyes(eyes, shadings);
+  // Per phase: the two eyes' depths (shared by every shading), then each shading's images.
+  std::vector<std::vector<float>> depth;
+  std::vector<Image8> images;
+  images.reserve(2 * shadings.size() * phases);
+  for (int p = 0; p < phases; ++p) {
+    const int px = p % stride, py = p / stride;
+    depth.push_back(Polyphase(eyes.left->depth(), w, h, stride, px, py));
+    depth.push_back(Polyphase(eyes.right->depth(), w, h, stride, px, py));
+    for (const Image8& img : full) images.push_back(Polyphase(img, stride, px, py));
+  }
+  std::vector<StereoPair> pairs;
+  pairs.reserve(shadings.size() * grids);
+  for (std::size_t k = 0; k < shadings.size(); ++k) {
+    pairs.push_back({&full[2 * k], &full[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
+    for (int p = 0; p < phases; ++p) {
+      const std::size_t base = 2 * (p * shadings.size() + k);
+      pairs.push_back({&images[base], &images[base + 1], depth[2 * p], depth[2 * p + 1]});
+    }
+  }
+  const std::vector<StereoMatchScore> all = MatchStereoBatch(pairs, eyes.rig, options);
+  std::vector<std::vector<StereoMatchScore>> out(shadings.size());
+  for (std::size_t k = 0; k < shadings.size(); ++k)
+    out[k].assign(all.begin() + k * grids, all.begin() + (k + 1) * grids);
+  return out;
 }
 
 }  // namespace st

@@ -61,4 +61,16 @@ std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
                                               const StereoMatcherOptions& options = {});
 
+// The matcher on several pixel grids of each shading (the acceptance rule's pooled verdict,
+// optimize_light_depth.h): the full-resolution eye images, then their stride² polyphase
+// components — the images made of every stride-th pixel starting at (px, py), for py, px in
+// [0, stride) in row-major order, each width/stride × height/stride — so that every pixel of
+// the full image is matched once more at the lower resolution, on `stride²` grids offset by a
+// full pixel from each other. Disparities of a component are the full ones / stride (the same
+// columns of both eyes are kept). Returns, per shading, 1 + stride² scores (full first);
+// stride <= 1: the full score only. Each shading is shaded once, at full resolution.
+std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
+    const StereoEyes& eyes, std::span<const MatcherShading> shadings, int stride,
+    const StereoMatcherOptions& options = {});
+
 }  // namespace st

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -225,7 +226,6 @@ std::vector<int> RankCandidates(const DepthLightSolution& R) {
 struct Acceptance {
   const Setup& S;
   DepthLightSolution& R;
-  StereoEyes coarse_eyes;
   std::optional<ToonEvaluator> coarse_center;  // built when first needed
 
   Acceptance(const Setup& s, DepthLightSolution& r) : S(s), R(r) {
@@ -233,13 +233,13 @@ struct Acceptance {
     if (!R.matcher_checked) return;
     R.matcher_width = S.P.eyes->width();
     R.matcher_height = S.P.eyes->height();
-    if (S.o.check_stride > 1) coarse_eyes = SubsampleEyes(*S.P.eyes, S.o.check_stride);
-    R.matcher_coarse_width = coarse_eyes.empty() ? R.matcher_width : coarse_eyes.width();
-    R.matcher_coarse_height = coarse_eyes.empty() ? R.matcher_height : coarse_eyes.height();
+    const int stride = std::max(1, S.o.check_stride);
+    R.matcher_coarse_width = std::max(1, R.matcher_width / stride);
+    R.matcher_coarse_height = std::max(1, R.matcher_height / stride);
   }
 
-  // The matcher scores of candidates[k] and the start (when not yet measured), at full
-  // resolution and on the subsampled eyes, each batch matched in parallel.
+  // The matcher scores of candidates[k] and the start (when not yet measured) on every grid
+  // (MatchToonStereoGrids), matched in parallel.
   void Match(int k) {
     std::vector<int> todo;
     for (int i : {R.start, k})
@@ -250,14 +250,16 @@ struct Acceptance {
       const DepthCandidate& c = R.candidates[i];
       shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness});
     }
-    const std::vector<StereoMatchScore> full = MatchToonStereo(*S.P.eyes, shadings, S.P.matcher);
-    const std::vector<StereoMatchScore> low =
-        coarse_eyes.empty() ? full : MatchToonStereo(coarse_eyes, shadings, S.P.matcher);
+    std::vector<std::vector<StereoMatchScore>> grids =
+        MatchToonStereoGrids(*S.P.eyes, shadings, S.o.check_stride, S.P.matcher);
     for (std::size_t j = 0; j < todo.size(); ++j) {
       DepthCandidate& c = R.candidates[todo[j]];
       c.matched = true;
-      c.matcher = full[j];
-      c.matcher_coarse = low[j];
+      c.matcher = grids[j].front();
+      c.matcher_coarse = grids[j].size() > 1
+                             ? PoolStereoScores(std::span(grids[j]).subspan(1))
+                             : grids[j].front();
+      c.matcher_grids = std::move(grids[j]);
     }
   }
 
@@ -273,27 +275,46 @@ struct Acceptance {
     return c.harmonic_coarse;
   }
 
-  // Whether candidates[k] (not the start) is no worse than the start on both models; sets its
-  // verdict.
+  // Whether candidates[k] (not the start) is no worse than the start on both models beyond
+  // the noise (header); sets its verdict and pooled changes.
   bool Passes(int k) {
-    const double keep_h = 1 - S.o.harmonic_margin, keep_m = 1 - S.o.matcher_margin;
     DepthCandidate& c = R.candidates[k];
-    if (!(c.offsets.mse_harmonic <= keep_h * R.candidates[R.start].offsets.mse_harmonic) ||
-        !(CoarseHarmonic(k) <= keep_h * CoarseHarmonic(R.start))) {
+    DepthCandidate& s = R.candidates[R.start];
+    s.harmonic_change = s.matcher_change = 0;
+    const double h[2] = {c.offsets.mse_harmonic, CoarseHarmonic(k)};
+    const double hs[2] = {s.offsets.mse_harmonic, CoarseHarmonic(R.start)};
+    c.harmonic_change = PooledChange(h, hs);
+    if (!(c.harmonic_change <= S.o.harmonic_tolerance)) {
       c.verdict = "rejected: harmonic";
       return false;
     }
     if (R.matcher_checked) {
       Match(k);
-      const DepthCandidate& s = R.candidates[R.start];
-      if (!(c.matcher.rmse_px <= keep_m * s.matcher.rmse_px) ||
-          !(c.matcher_coarse.rmse_px <= keep_m * s.matcher_coarse.rmse_px)) {
+      std::vector<double> mc, ms;
+      for (std::size_t g = 0; g < c.matcher_grids.size() && g < s.matcher_grids.size(); ++g) {
+        mc.push_back(c.matcher_grids[g].rmse_px);
+        ms.push_back(s.matcher_grids[g].rmse_px);
+      }
+      c.matcher_change = PooledChange(mc, ms);
+      if (!(c.matcher_change <= S.o.matcher_tolerance)) {
         c.verdict = "rejected: matcher";
         return false;
       }
     }
     c.verdict = "accepted";
     return true;
+  }
+
+  // exp(mean over the grids of log(c / s)) − 1, over the grids where both are > 0 (0: none).
+  static double PooledChange(std::span<const double> c, std::span<const double> s) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t g = 0; g < c.size(); ++g)
+      if (c[g] > 0 && s[g] > 0) {
+        sum += std::log(c[g] / s[g]);
+        ++n;
+      }
+    return n > 0 ? std::expm1(sum / n) : 0.0;
   }
 };
 
@@ -340,7 +361,9 @@ std::optional<DepthErrorField> ChooseAggressiveness(Acceptance& A, const ToonEva
   v.name = base.name + suffix;
   v.aggressiveness = best_a;
   v.matched = false;
+  v.matcher_grids.clear();
   v.harmonic_coarse = -1;
+  v.harmonic_change = v.matcher_change = std::numeric_limits<double>::quiet_NaN();
   DepthErrorField field;
   DepthScratch scratch;
   scratch.field = &field;
@@ -431,11 +454,11 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
   else if (std::any_of(o.aggressiveness_factors.begin(), o.aggressiveness_factors.end(),
                        [](double f) { return !(f >= 0 && f <= 100); }))
     m << "depth objective: aggressiveness factors must be in [0, 100]";
-  else if (!(o.harmonic_margin >= 0 && o.harmonic_margin < 1) ||
-           !(o.matcher_margin >= 0 && o.matcher_margin < 1) || o.check_stride < 1 ||
-           o.check_stride > 16)
-    m << "depth objective acceptance: harmonic_margin and matcher_margin in [0, 1), "
-         "check_stride in [1, 16]";
+  else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
+           !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) || o.check_stride < 1 ||
+           o.check_stride > 4)
+    m << "depth objective acceptance: harmonic_tolerance and matcher_tolerance in [0, 1), "
+         "check_stride in [1, 4]";
   return m.str();
 }
 

@@ -41,25 +41,30 @@
 // Acceptance (issue 23; `depth` only, docs/depth.md "Acceptance rule"): the START is the
 // initial light with its own offsets (at the stored aggressiveness). Walking the candidates by
 // increasing J, the first one that is no worse than the start on BOTH independent depth models
-// is chosen; the start itself always passes, so the result falls back to it. "No worse" is
-// asked with margins in the start's favour, so that the verdict survives an independent
-// re-measurement (another matcher run, another resolution, another PCG start):
-//   harmonic:  E_h(c) <= (1 − harmonic_margin) · E_h(start), both with their own offsets, at
-//              the full resolution AND on the evaluator subsampled by check_stride (the PCG
-//              tolerance moves E_h by ~0.2 %; a change of resolution by 3 % to 50 % measured:
-//              which toon boundaries are row features changes with the pixel grid);
-//   matcher:   RMSE(c) <= (1 − matcher_margin) · RMSE(start) at the full resolution AND with
-//              the eyes subsampled by check_stride (e.g. 512² for a 1024² bake): the
-//              matcher's verdict flips with the resolution (which estimates its uniqueness and
-//              left-right tests reject, each costing the full disparity range), so a move must
-//              be a gain at two resolutions, by the issue's own 2 % bar. OpenCV's 1/16-px
-//              sub-pixel step needs no absolute margin: it adds a floor of 1/(16·√12) ≈ 0.018 px
-//              in quadrature to BOTH RMSEs, whose fluctuation over the ≥ 10³ scored pixels is
-//              ≈ 0.018/√N px (docs/depth.md).
+// is chosen; the start itself always passes, so the result falls back to it. "No worse" means
+// not worse by more than the measurement's noise — a tolerance in the CANDIDATE's favour —
+// and each model's verdict is pooled over several pixel grids, because a single grid's
+// verdict on two close shadings is mostly noise: moving the pixel grid by one full-resolution
+// pixel changes the log ratio log(c / s) by σ ≈ 4–15 % (median 6 %) for the matcher and
+// 2–24 % (median 6 %) for the harmonic model (8 shared meshes, 1024², 2 candidates, 9 grids;
+// docs/depth.md "Noise of a verdict"):
+//   matcher:   mean over G = 1 + check_stride² grids of log(RMSE(c) / RMSE(s)) <=
+//              log(1 + matcher_tolerance); the grids are the eyes at full resolution and their
+//              check_stride² polyphase components (every pixel once more at 1/stride
+//              resolution, MatchToonStereoGrids). 0.03 ≈ one standard error of that 5-grid
+//              mean (6 % / √5).
+//   harmonic:  mean over the center evaluator at full resolution and subsampled by
+//              check_stride of log(E_h(c) / E_h(s)) <= log(1 + harmonic_tolerance); 0.03 ≈
+//              one standard error of the 2-grid mean (6 % / √2 = 4 %), rounded down because
+//              the full-size E_h is the objective's own (a candidate ranked before the start
+//              has the lower full-size E_h already).
+// Both with their own offsets. The matcher RMSE counts a missing estimate as 1 px
+// (stereo_matcher.h): at 1024² the full-range cost made the verdict one on coverage.
 // The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view stage:
 // this solver renders nothing); without them only the harmonic test is applied (the record
-// says so). Cost: the harmonic values are the check's own; the matcher runs for the start and
-// the candidates tested (start + chosen in the common case, 2 pairs at each of 2 sizes).
+// says so). Cost: the harmonic values at full size are the check's own; the coarse harmonic
+// and the matcher (G pairs per shading) run for the start and the candidates tested (start +
+// chosen in the common case).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -76,6 +81,7 @@
 // invariant.
 
 #include <Eigen/Core>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -113,9 +119,9 @@ struct DepthObjectiveOptions {
   // better at the reduced resolution (both are start candidates).
   bool start_from_better = true;
   // The acceptance rule (above; `depth` only).
-  double harmonic_margin = 0.01;  // share of the start's E_h a candidate must gain, [0, 1)
-  double matcher_margin = 0.02;   // share of the start's matcher RMSE, at each check size
-  int check_stride = 2;  // the second check of both models at resolution / stride (1: none)
+  double harmonic_tolerance = 0.03;  // the pooled harmonic verdict's noise tolerance, [0, 1)
+  double matcher_tolerance = 0.03;   // the pooled matcher verdict's noise tolerance, [0, 1)
+  int check_stride = 2;  // the coarse grids: resolution / stride (1: full resolution only)
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
   // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
   // the toon params' aggressiveness the offsets were solved for; empty: a₀ only.
@@ -135,11 +141,18 @@ struct DepthCandidate {
   double objective = 0;        // J
   OffsetResult offset_result;  // empty when offsets are disabled
   double aggressiveness = 0;   // the strength `offsets` was measured at (0 without offsets)
-  // Acceptance (above): the stereo matcher on the eyes at full resolution and subsampled,
-  // with this candidate's offsets (measured only for the start and the candidates tested).
+  // Acceptance (above): the stereo matcher on the eyes with this candidate's offsets
+  // (measured only for the start and the candidates tested): at full resolution, pooled over
+  // the polyphase grids at resolution / check_stride (PoolStereoScores), and per grid (full
+  // first).
   bool matched = false;
   StereoMatchScore matcher, matcher_coarse;
+  std::vector<StereoMatchScore> matcher_grids;
   double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
+  // The pooled verdicts against the start: exp(mean log ratio) − 1 (0 for the start; NaN: not
+  // tested).
+  double harmonic_change = std::numeric_limits<double>::quiet_NaN();
+  double matcher_change = std::numeric_limits<double>::quiet_NaN();
   // "start" | "accepted" | "rejected: harmonic" | "rejected: matcher" | "rejected: objective"
   // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
   // "argmin" (no acceptance rule: `both`).
@@ -179,7 +192,7 @@ struct DepthLightSolution {
   bool acceptance = false;                 // the acceptance rule ran (`depth`)
   bool matcher_checked = false;            // ... with the matcher (the problem had eyes)
   int matcher_width = 0, matcher_height = 0;                // full-resolution eyes
-  int matcher_coarse_width = 0, matcher_coarse_height = 0;  // subsampled eyes
+  int matcher_coarse_width = 0, matcher_coarse_height = 0;  // one polyphase grid
   double seconds_accept = 0;
   int evaluations = 0;                     // reduced-resolution evaluations
   int harmonic_iterations = 0;             // PCG iterations summed over them

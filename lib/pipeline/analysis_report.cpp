@@ -2,31 +2,45 @@
 
 #include "light/light_report.h"
 
+#include <cmath>
+
 namespace st {
 
 namespace {
 
 // The acceptance rule's values (optimize_light_depth.h): the start's and the chosen
 // candidate's harmonic error (with their offsets, full resolution) and matcher RMSE (full
-// resolution and subsampled eyes), with the rule's margins and sizes.
+// resolution, pooled over the polyphase grids, per grid, missing shares), the pooled changes,
+// with the rule's tolerances and sizes.
+void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
+  if (c.harmonic_coarse >= 0) (*v)["depth_mse_harmonic_offsets_coarse"] = c.harmonic_coarse;
+  if (std::isfinite(c.harmonic_change)) (*v)["harmonic_change"] = c.harmonic_change;
+  if (!c.matched) return;
+  (*v)["depth_matcher_offsets"] = c.matcher.rmse_px;
+  (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
+  (*v)["depth_matcher_offsets_missing"] = {c.matcher.missing, c.matcher_coarse.missing};
+  (*v)["depth_matcher_offsets_estimated"] = {c.matcher.rmse_estimated_px,
+                                             c.matcher_coarse.rmse_estimated_px};
+  nlohmann::json grids = nlohmann::json::array();
+  for (const StereoMatchScore& g : c.matcher_grids) grids.push_back(g.rmse_px);
+  (*v)["depth_matcher_offsets_grids"] = std::move(grids);
+  if (std::isfinite(c.matcher_change)) (*v)["matcher_change"] = c.matcher_change;
+}
+
 nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveOptions& o) {
   auto values = [&](const DepthCandidate& c) {
     nlohmann::json v = {{"name", c.name}, {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic}};
-    if (c.harmonic_coarse >= 0) v["depth_mse_harmonic_offsets_coarse"] = c.harmonic_coarse;
-    if (c.matched) {
-      v["depth_matcher_offsets"] = c.matcher.rmse_px;
-      v["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
-    }
+    AddAcceptanceValues(c, &v);
     return v;
   };
   nlohmann::json j = {{"start", values(r.candidates[r.start])},
                       {"chosen", values(r.best())},
-                      {"harmonic_margin", o.harmonic_margin},
+                      {"harmonic_tolerance", o.harmonic_tolerance},
                       {"check_stride", o.check_stride},
                       {"matcher_checked", r.matcher_checked},
                       {"time_accept", r.seconds_accept}};
   if (r.matcher_checked) {
-    j["matcher_margin"] = o.matcher_margin;
+    j["matcher_tolerance"] = o.matcher_tolerance;
     j["matcher_size"] = {r.matcher_width, r.matcher_height};
     j["coarse_size"] = {r.matcher_coarse_width, r.matcher_coarse_height};
   }
@@ -64,10 +78,7 @@ void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nloh
                            {"depth_mse_offsets", c.offsets.mse},
                            {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic},
                            {"verdict", c.verdict}};
-      if (c.matched) {
-        cj["depth_matcher_offsets"] = c.matcher.rmse_px;
-        cj["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
-      }
+      AddAcceptanceValues(c, &cj);
       cands.push_back(std::move(cj));
     }
     (*jp)["objective_values"] = std::move(values);
@@ -139,6 +150,7 @@ void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohma
                           {"within_1px", m.within_1px},
                           {"rmse_normalized", m.rmse_normalized},
                           {"missing", m.missing},
+                          {"rmse_estimated_px", m.rmse_estimated_px},
                           {"scored_pixels", m.scored_pixels},
                           {"disparity_range", {m.disparity_min, m.disparity_max}},
                           {"search", {m.search_min, m.search_count}}};

@@ -7,9 +7,11 @@
 //    runtime uses), not by the toon evaluator the objective measures with;
 //  - the harmonic model solved here on those renders (ComputeHarmonicDepth), the stereo matcher
 //    run here on the left/right renders (MatchStereo), at the bake's size.
-// Raw values only: nothing the code took an argmin of is asserted.
+// Raw values only: nothing the code took an argmin of is asserted. The verdict is pooled over
+// five render sizes around the bake's (none of them a grid the bake measured).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -88,9 +90,40 @@ struct Reanalysis {
   }
 };
 
+// exp(mean log(b / s)) − 1 over the sizes, and the standard error of that mean (the spread of
+// the per-size log ratios / √n): the pooled verdict of light/optimize_light_depth.h, measured
+// here on GL renders at sizes the bake never looked at.
+struct Pooled {
+  double change = 0, standard_error = 0;
+};
+Pooled PooledChange(const std::vector<double>& b, const std::vector<double>& s) {
+  std::vector<double> lr;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    if (b[i] > 0 && s[i] > 0) lr.push_back(std::log(b[i] / s[i]));
+  Pooled p;
+  if (lr.size() < 2) return p;
+  double mean = 0, var = 0;
+  for (double v : lr) mean += v / lr.size();
+  for (double v : lr) var += (v - mean) * (v - mean) / (lr.size() - 1);
+  p.change = std::expm1(mean);
+  p.standard_error = std::sqrt(var / lr.size());
+  return p;
+}
+
+// The bound: the rule's tolerance (3 %, optimize_light_depth.h) plus two standard errors of
+// this test's own pooled measurement (a one-sided test at ≈ 95 % with 4 degrees of freedom
+// needs 2.1; the rule itself pooled other grids).
+bool NoWorse(const Pooled& p) {
+  return p.change <= 0.03 + 2.0 * p.standard_error;
+}
+
 TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasurements) {
   const fs::path dir = test::MakeTempDir("never_worse");
   const int bake_size = 256;
+  // Five sizes around the bake's: one grid's verdict on two close shadings is mostly noise
+  // (σ ≈ 6 % per grid, docs/depth.md "Noise of a verdict"), so the test pools them as the rule
+  // does; none of them is a grid the bake measured (256² renders by GL, not the evaluator).
+  const std::vector<int> sizes = {224, 240, 256, 272, 288};
   for (const char* name : {"spot.obj", "knot1.obj", "fandisk.obj"}) {
     ST_REQUIRE_SHARED_MESH(name);
     const fs::path glb = dir / (std::string(name) + ".glb");
@@ -108,30 +141,49 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       const FrameState baked = FrameAtKeyframe(*asset, k);
       const StereoRig rig = FrameRig(baked, AssetBounds(*asset));
       const Reanalysis re(*asset, k, rig);
-      FrameState start = baked;
-      start.light = bk.light_initial;
-      start.shading_offset = re.StartOffsets(bk.light_initial);
-      start.aggressiveness = Reanalysis::kDefaultAggressiveness;
+      auto with_own_offsets = [&](const Eigen::Vector3d& light) {
+        FrameState f = baked;
+        f.light = light;
+        f.shading_offset = re.StartOffsets(light);
+        f.aggressiveness = Reanalysis::kDefaultAggressiveness;
+        return f;
+      };
+      const FrameState start = with_own_offsets(bk.light_initial);
       // The keyframe's aggressiveness (the objective's choice) keeps the in-range share of the
       // offsets at the a₀ they were solved for, re-measured here.
       EXPECT_GE(re.InRange(bk.light, bk.shading_offset, bk.aggressiveness),
                 re.InRange(bk.light, bk.shading_offset, Reanalysis::kDefaultAggressiveness))
           << name << " k" << k << " a " << bk.aggressiveness;
-      // At the bake's size. Other sizes are NOT claimed at this CI size (docs/depth.md
-      // "Acceptance rule": knot1 and fandisk baked at 256² flip at 192² and 384²).
-      for (const int size : {bake_size}) {
+      // The start light WITHOUT offsets: on fandisk it leaves the part almost uniformly bright
+      // (docs/depth.md), clearly worse on both models; the same criterion must say so there
+      // (the test can fail).
+      FrameState plain = start;
+      plain.aggressiveness = 0;
+      std::vector<double> bh, sh, rh, bm, sm, rm;
+      for (const int size : sizes) {
         const Models b = Measure(**renderer, baked, rig, size);
         const Models s = Measure(**renderer, start, rig, size);
-        std::printf("%s k%zu %d²: harmonic %.6f vs start %.6f, matcher %.4f vs %.4f px, "
-                    "nearest %.6f vs %.6f\n",
-                    name, k, size, b.harmonic, s.harmonic, b.matcher, s.matcher, b.nearest,
-                    s.nearest);
-        // The rule keeps a move only with 1 % less harmonic error and 2 % less matcher RMSE
-        // (at two sizes) than the start: independently, it must at least not be worse, up
-        // to the two renderers' pixel differences and the change of size (3 % harmonic;
-        // matcher 2 %, the bar, + 0.01 px).
-        EXPECT_LE(b.harmonic, 1.03 * s.harmonic) << name << " k" << k << " at " << size;
-        EXPECT_LE(b.matcher, 1.02 * s.matcher + 0.01) << name << " k" << k << " at " << size;
+        const Models q = Measure(**renderer, plain, rig, size);
+        std::printf("%s k%zu %d²: harmonic %.6f / start %.6f / plain %.6f, matcher %.4f / %.4f "
+                    "/ %.4f px, nearest %.6f / %.6f\n",
+                    name, k, size, b.harmonic, s.harmonic, q.harmonic, b.matcher, s.matcher,
+                    q.matcher, b.nearest, s.nearest);
+        bh.push_back(b.harmonic), sh.push_back(s.harmonic), rh.push_back(q.harmonic);
+        bm.push_back(b.matcher), sm.push_back(s.matcher), rm.push_back(q.matcher);
+      }
+      const Pooled h = PooledChange(bh, sh), m = PooledChange(bm, sm);
+      const Pooled hr = PooledChange(rh, sh), mr = PooledChange(rm, sm);
+      std::printf("%s k%zu pooled over %zu sizes: harmonic %+.1f%% (se %.1f%%), matcher %+.1f%% "
+                  "(se %.1f%%); start without offsets harmonic %+.1f%%, matcher %+.1f%%\n",
+                  name, k, sizes.size(), 100 * h.change, 100 * h.standard_error, 100 * m.change,
+                  100 * m.standard_error, 100 * hr.change, 100 * mr.change);
+      EXPECT_TRUE(NoWorse(h)) << name << " k" << k << " harmonic " << h.change << " se "
+                              << h.standard_error;
+      EXPECT_TRUE(NoWorse(m)) << name << " k" << k << " matcher " << m.change << " se "
+                              << m.standard_error;
+      if (std::string(name) == "fandisk.obj") {
+        EXPECT_FALSE(NoWorse(hr)) << "start without offsets, harmonic " << hr.change;
+        EXPECT_FALSE(NoWorse(mr)) << "start without offsets, matcher " << mr.change;
       }
     }
   }
