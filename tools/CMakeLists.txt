@@ -17,7 +17,7 @@ add_library(st_cli OBJECT ${STEREOTOON_CLI_SOURCES})
 target_include_directories(st_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Every stage library that exists is available to the commands.
 set(STEREOTOON_STAGE_LIBS)
-foreach(stage core image mesh anim curvature view gl gbuffer segment depth toon shading light lines pipeline bake gltf render verify)
+foreach(stage core image mesh anim curvature view gl gbuffer segment depth toon shading light lines pipeline bake gltf render render_frame verify)
   if(TARGET st_${stage})
     list(APPEND STEREOTOON_STAGE_LIBS st_${stage})
   endif()

@@ -6,6 +6,11 @@
 add_library(st_render STATIC frame_state.cpp toon_renderer.cpp runtime_lines.cpp gpu_skinning.cpp)
 target_link_libraries(st_render PUBLIC st_bake st_view st_gl st_image st_mesh st_lines st_anim)
 
+# One stereo frame of a baked or enriched file, posed (render_frame.h): the renderer plus the
+# glTF document's posing (st_gltf), in its own target so that st_render needs no glTF reader.
+add_library(st_render_frame STATIC render_frame.cpp)
+target_link_libraries(st_render_frame PUBLIC st_render st_gltf)
+
 # `verify` (verify_baked.h, verify_poses.h): re-renders a bake with st_render and re-measures
 # it with the producer stages it needs, in its own target so that a renderer-only consumer
 # links none of them: gbuffer (the analysis G-buffer at the stored size), segment (the stored

@@ -1,5 +1,5 @@
 // The reference renderer: off-axis disparity against the closed form, anaglyph channels,
-// baked vs initial light, offsets, lines, determinism, CLI exit codes.
+// baked vs initial light, offsets, lines, determinism, CLI exit codes; FrameRenderer's modes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 #include "bake/write_baked.h"
 #include "curvature/curvature.h"
 #include "image/png_io.h"
+#include "render/render_frame.h"
 #include "render/toon_renderer.h"
 #include "support/shapes.h"
 #include "support/test_util.h"
@@ -98,6 +99,67 @@ TEST(ToonRenderer, AnaglyphTakesRedFromLeftCyanFromRight) {
   Image8 sbs = ComposeSideBySide(left->image, right->image);
   EXPECT_EQ(sbs.width, 512);
   EXPECT_EQ(sbs.pixels[0], left->image.pixels[0]);
+}
+
+// FrameRenderer (render_frame.h): each mode, light choice and the depth output are the
+// toon renderer's own eyes at the frame's rig, composed by the compositors.
+TEST(FrameRenderer, ModesAndLightsAreTheRenderersEyesAtTheFramesRig) {
+  AnimatedBake bake;
+  bake.asset = SphereAsset(1.0, {0, 0, 0});
+  const FrameState f = FrameAtKeyframe(bake.asset, 0);
+  auto direct = ToonRenderer::Create(bake.asset);
+  ASSERT_TRUE(direct.ok());
+  const StereoRig rig = FrameRig(f, AssetBounds(bake.asset), 0.3, -1);
+  RenderOptions o;
+  o.width = 160;
+  o.height = 128;
+  auto eye = [&](Eye e, const Eigen::Vector3d& light) {
+    Result<RenderedEye> r = (*direct)->Render(f, rig.View(e, 160.0 / 128.0), light, o);
+    EXPECT_TRUE(r.ok());
+    return std::move(*r);
+  };
+  const RenderedEye left = eye(Eye::kLeft, f.light), right = eye(Eye::kRight, f.light);
+  auto frame = [&](FrameMode mode, FrameLight light, const Eigen::Vector3d& fixed = {}) {
+    FrameSettings fs;
+    fs.render = o;
+    fs.mode = mode;
+    fs.light = light;
+    fs.fixed_light = fixed;
+    fs.ipd = 0.3;
+    auto fr = FrameRenderer::Create(bake, fs);
+    EXPECT_TRUE(fr.ok());
+    Result<RenderedFrame> out = (*fr)->Render(f);
+    EXPECT_TRUE(out.ok());
+    return std::move(*out);
+  };
+  const RenderedFrame ana = frame(FrameMode::kAnaglyph, FrameLight::kBaked);
+  EXPECT_EQ(ana.image.pixels, ComposeAnaglyph(left.image, right.image).pixels);
+  EXPECT_EQ(ana.depth, left.depth);
+  EXPECT_EQ(frame(FrameMode::kSideBySide, FrameLight::kBaked).image.pixels,
+            ComposeSideBySide(left.image, right.image).pixels);
+  const RenderedFrame r = frame(FrameMode::kRight, FrameLight::kBaked);
+  EXPECT_EQ(r.image.pixels, right.image.pixels);
+  EXPECT_EQ(r.depth, right.depth);
+  EXPECT_EQ(frame(FrameMode::kLeft, FrameLight::kInitial).image.pixels,
+            eye(Eye::kLeft, f.light_initial).image.pixels);
+  const Eigen::Vector3d fixed(-3, 1, 2);
+  const RenderedFrame fl = frame(FrameMode::kLeft, FrameLight::kFixed, fixed);
+  EXPECT_EQ(fl.image.pixels, eye(Eye::kLeft, fixed).image.pixels);
+  EXPECT_NE(fl.image.pixels, left.image.pixels);  // the light choice reaches the image
+}
+
+TEST(FrameRenderer, SequenceTimesSpanTheKeyframesEvenly) {
+  BakedAsset a = SphereAsset(1.0, {0, 0, 0}, 1);
+  a.keyframes.push_back(a.keyframes[0]);
+  a.keyframes[0].time = 0.2;
+  a.keyframes[1].time = 1.0;
+  const std::vector<double> t = SequenceTimes(a, 5);
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_EQ(t.front(), 0.2);
+  EXPECT_DOUBLE_EQ(t[1], 0.4);
+  EXPECT_DOUBLE_EQ(t.back(), 1.0);
+  EXPECT_EQ(SequenceTimes(a, 1), std::vector<double>{0.2});
+  EXPECT_TRUE(SequenceTimes(a, 0).empty());
 }
 
 std::size_t BrightPixels(const RenderedEye& r) {
