@@ -26,82 +26,13 @@ std::vector<std::string_view> Tokens(std::string_view line) {
   return t;
 }
 
-bool Int(std::string_view s, long long* v) {
-  auto r = std::from_chars(s.data(), s.data() + s.size(), *v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
-struct ObjMaterialScan {
-  std::vector<float> vt;               // u, v per record
-  std::vector<long long> vertex_vt;    // per vertex record: its vt (-1 none)
-  bool consistent = true;              // every vertex paired with one vt
-  bool all_corners_have_vt = true;
-  std::vector<std::string> mtllibs;
-  std::string usemtl;
-};
-
-// The geometry itself was validated by the mesh reader; malformed tokens here are skipped.
-ObjMaterialScan Scan(std::string_view text, std::size_t vertices) {
-  ObjMaterialScan s;
-  s.vertex_vt.assign(vertices, -1);
-  long long nv = 0;
-  std::size_t p = 0;
-  while (p < text.size()) {
-    std::size_t e = text.find('\n', p);
-    if (e == std::string_view::npos) e = text.size();
-    const std::vector<std::string_view> t = Tokens(text.substr(p, e - p));
-    p = e + 1;
-    if (t.empty()) continue;
-    if (t[0] == "v") {
-      ++nv;
-    } else if (t[0] == "vt" && t.size() >= 3) {
-      float u = 0, v = 0;
-      std::from_chars(t[1].data(), t[1].data() + t[1].size(), u);
-      std::from_chars(t[2].data(), t[2].data() + t[2].size(), v);
-      s.vt.push_back(u);
-      s.vt.push_back(v);
-    } else if (t[0] == "f") {
-      for (std::size_t k = 1; k < t.size(); ++k) {
-        const std::size_t a = t[k].find('/');
-        long long vi = 0, ti = 0;
-        if (!Int(t[k].substr(0, a), &vi)) continue;
-        if (vi < 0) vi = nv + vi + 1;
-        if (a == std::string_view::npos) {
-          s.all_corners_have_vt = false;
-          continue;
-        }
-        const std::size_t b = t[k].find('/', a + 1);
-        if (!Int(t[k].substr(a + 1, b == std::string_view::npos ? b : b - a - 1), &ti)) {
-          s.all_corners_have_vt = false;
-          continue;
-        }
-        if (ti < 0) ti = static_cast<long long>(s.vt.size() / 2) + ti + 1;
-        if (vi < 1 || static_cast<std::size_t>(vi) > vertices || ti < 1 ||
-            static_cast<std::size_t>(ti) > s.vt.size() / 2)
-          continue;
-        long long& slot = s.vertex_vt[vi - 1];
-        if (slot < 0)
-          slot = ti - 1;
-        else if (slot != ti - 1 && (s.vt[2 * slot] != s.vt[2 * (ti - 1)] ||
-                                    s.vt[2 * slot + 1] != s.vt[2 * (ti - 1) + 1]))
-          s.consistent = false;
-      }
-    } else if (t[0] == "mtllib") {
-      for (std::size_t k = 1; k < t.size(); ++k) s.mtllibs.emplace_back(t[k]);
-    } else if (t[0] == "usemtl" && t.size() >= 2 && s.usemtl.empty()) {
-      s.usemtl = std::string(t[1]);
-    }
-  }
-  return s;
-}
-
 struct MtlMaterial {
   float kd[3] = {1, 1, 1};
   std::string map_kd;
   bool found = false;
 };
 
-MtlMaterial FindMaterial(const fs::path& dir, const ObjMaterialScan& s) {
+MtlMaterial FindMaterial(const fs::path& dir, const ObjTexCoords& s) {
   MtlMaterial m;
   for (const std::string& lib : s.mtllibs) {
     Result<std::string> text = ReadFileBytes(dir / lib);
@@ -133,19 +64,10 @@ MtlMaterial FindMaterial(const fs::path& dir, const ObjMaterialScan& s) {
 }  // namespace
 
 Result<std::shared_ptr<const GltfAsset>> GltfFromObj(const fs::path& obj_path, const Mesh& mesh,
-                                                     std::string* note) {
-  // A pipe or FIFO has already been read to its end by the mesh reader and cannot be read a
-  // second time: such an input carries no UVs/material (a second open would wait forever).
-  std::error_code ec;
-  if (!fs::is_regular_file(obj_path, ec)) return std::shared_ptr<const GltfAsset>();
-  Result<std::string> text = ReadFileBytes(obj_path);
-  if (!text.ok()) return text.status();
-  // No "vt" anywhere (most large meshes): no texture coordinates, so nothing to carry; this
-  // skips tokenizing every line a second time (issue 20: a share of every OBJ load).
-  if (text->find("vt") == std::string::npos) return std::shared_ptr<const GltfAsset>();
-  const ObjMaterialScan s = Scan(*text, mesh.vertex_count());
+                                                     const ObjTexCoords& s, std::string* note) {
   const std::size_t n = mesh.vertex_count();
-  if (s.vt.empty() || !s.all_corners_have_vt) return std::shared_ptr<const GltfAsset>();
+  if (s.vt.empty() || !s.all_corners_have_vt || s.vertex_vt.size() != n)
+    return std::shared_ptr<const GltfAsset>();
   if (!s.consistent) {
     *note = "texture coordinates not carried into the output: a vertex is paired with two "
             "different vt (split the vertices at UV seams when exporting)";

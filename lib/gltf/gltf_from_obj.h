@@ -2,9 +2,10 @@
 // OBJ with texture coordinates and a material as a glTF document (issue 21: "OBJ input with
 // vt, mtllib/usemtl and map_Kd carries UVs and the base-colour texture into the .glb").
 //
-// The OBJ mesh reader (lib/mesh) reads geometry only; this scans the same file for what a
-// material needs: `vt` records and which one every face corner names, `mtllib` and the first
-// `usemtl`, and in that .mtl file the material's `Kd` and `map_Kd`. When every vertex record
+// The OBJ mesh reader (lib/mesh) gathers, in the same parse as the geometry, what a material
+// needs (ObjTexCoords, mesh/read_mesh.h): `vt` records and which one every face corner names,
+// `mtllib` and the first `usemtl`; this reads that .mtl file for the material's `Kd` and
+// `map_Kd`. The OBJ itself is read once (issue 20). When every vertex record
 // is always paired with the same `vt` (what exporters write: vertices split at UV seams), the
 // OBJ becomes a one-node, one-primitive glTF document — POSITION, NORMAL when the mesh has
 // file normals, TEXCOORD_0 (v flipped: OBJ's origin is bottom-left, glTF's top-left), the
@@ -22,13 +23,16 @@
 #include "core/status.h"
 #include "gltf/gltf_asset.h"
 #include "mesh/mesh.h"
+#include "mesh/read_mesh.h"
 
 namespace st {
 
-// `mesh` is the OBJ as read (mesh/read_mesh.h: vertex records in file order, before welding).
+// `mesh` and `uv` are the OBJ as read (ReadMesh with an ObjTexCoords: vertex records in file
+// order, before welding); `obj_path` names the document and locates the .mtl and texture.
 // Returns null (and a note in *note) when the file has nothing to carry; Code::kInvalidInput
 // when the .mtl names a texture file that cannot be read.
 Result<std::shared_ptr<const GltfAsset>> GltfFromObj(const std::filesystem::path& obj_path,
-                                                     const Mesh& mesh, std::string* note);
+                                                     const Mesh& mesh, const ObjTexCoords& uv,
+                                                     std::string* note);
 
 }  // namespace st

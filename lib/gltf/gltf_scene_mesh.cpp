@@ -91,12 +91,13 @@ Result<LoadedInput> LoadInput(const std::filesystem::path& path, const LoadOptio
   LoadedInput in;
   if (!IsGltfPath(path)) {
     ReadInfo info;
-    Result<Mesh> read = ReadMesh(path, options.read, &info);
+    ObjTexCoords uv;  // an OBJ's vt and material names, from the same read
+    Result<Mesh> read = ReadMesh(path, options.read, &info, &uv);
     if (!read.ok()) return read.status();
     // OBJ with vt and a material: carried as a one-primitive glTF (gltf_from_obj.h).
     if (info.format == MeshFormat::kObj) {
       std::string note;
-      Result<std::shared_ptr<const GltfAsset>> g = GltfFromObj(path, *read, &note);
+      Result<std::shared_ptr<const GltfAsset>> g = GltfFromObj(path, *read, uv, &note);
       if (!g.ok()) return g.status();
       if (!note.empty()) info.notes.push_back(note);
       in.gltf = *g;

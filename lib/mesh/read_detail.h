@@ -164,6 +164,7 @@ inline void AdoptFileNormals(Mesh& mesh, std::vector<Eigen::Vector3d>&& normals,
 bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_t chunks,
                   Mesh* mesh, ReadInfo* info);
 Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
-                            const ReadOptions& options, ReadInfo* info);
+                            const ReadOptions& options, ReadInfo* info,
+                            ObjTexCoords* uv = nullptr);
 
 }  // namespace st::read_detail

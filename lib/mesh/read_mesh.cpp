@@ -58,7 +58,7 @@ const char* MeshFormatName(MeshFormat f) {
 }
 
 Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const std::string& name,
-                                const ReadOptions& options, ReadInfo* info) {
+                                const ReadOptions& options, ReadInfo* info, ObjTexCoords* obj_uv) {
   ReadInfo local;
   ReadInfo* inf = info ? info : &local;
   *inf = ReadInfo{};
@@ -66,7 +66,7 @@ Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const
   if (bytes.empty()) return InvalidInput(name + ": file is empty: expected a mesh");
   switch (format) {
     case MeshFormat::kObj:
-      return ReadObj(bytes, name, options, inf);
+      return ReadObj(bytes, name, options, inf, obj_uv);
     case MeshFormat::kPly:
       return ReadPly(bytes, name, options, inf);
     case MeshFormat::kOff:
@@ -80,7 +80,7 @@ Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const
 }
 
 Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& options,
-                      ReadInfo* info) {
+                      ReadInfo* info, ObjTexCoords* obj_uv) {
   MeshFormat f = MeshFormatFromPath(path);
   if (f == MeshFormat::kUnknown) {
     return InvalidInput(path.string() +
@@ -88,7 +88,7 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
   }
   Result<std::string> bytes = ReadFileBytes(path);
   if (!bytes.ok()) return bytes.status();
-  return ReadMeshFromMemory(*bytes, f, path.string(), options, info);
+  return ReadMeshFromMemory(*bytes, f, path.string(), options, info, obj_uv);
 }
 
 Bounds ComputeBounds(const Mesh& mesh) {

@@ -58,15 +58,30 @@ struct ReadInfo {
   std::vector<std::string> notes;  // e.g. why file normals were not used
 };
 
-// `name` is used in messages only (usually the path).
+// What an OBJ says about texture coordinates and its material, for the glTF an OBJ becomes
+// (gltf/gltf_from_obj.h), gathered by the same parse as the geometry so that the file is read
+// once. Indices are 0-based; only the OBJ reader fills it (when given one), and only on
+// success.
+struct ObjTexCoords {
+  std::vector<float> vt;             // u, v per `vt` record (a missing v is 0)
+  std::vector<long long> vertex_vt;  // per vertex record: the first vt a corner pairs it with, or -1
+  bool consistent = true;            // no vertex paired with two vt of different (u, v)
+  bool all_corners_have_vt = true;   // every face corner names a vt
+  std::vector<std::string> mtllibs;  // every name after every `mtllib`, in file order
+  std::string usemtl;                // the first `usemtl`'s name ("" when none)
+};
+
+// `name` is used in messages only (usually the path). `obj_uv`: for an OBJ, also its texture
+// coordinates and material names (the file is read once).
 Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& options = {},
-                      ReadInfo* info = nullptr);
+                      ReadInfo* info = nullptr, ObjTexCoords* obj_uv = nullptr);
 Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const std::string& name,
-                                const ReadOptions& options = {}, ReadInfo* info = nullptr);
+                                const ReadOptions& options = {}, ReadInfo* info = nullptr,
+                                ObjTexCoords* obj_uv = nullptr);
 
 // Per-format entry points (same contract as ReadMeshFromMemory).
 Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
-                     ReadInfo* info);
+                     ReadInfo* info, ObjTexCoords* uv = nullptr);
 Result<Mesh> ReadPly(std::string_view bytes, const std::string& name, const ReadOptions& options,
                      ReadInfo* info);
 Result<Mesh> ReadOff(std::string_view bytes, const std::string& name, const ReadOptions& options,

@@ -3,7 +3,9 @@
 // (relative) indices, polygons (fan-triangulated from the first corner), and `o`, `g`,
 // `usemtl`, `mtllib`, `s`, `l`, `p`, `vp` accepted and ignored. Line continuation with a
 // trailing backslash is honoured. Plain files (v and f lines only) are read in parallel
-// chunks (ReadPlainObj below), with the same result.
+// chunks (ReadPlainObj below), with the same result. Asked for an ObjTexCoords, the general
+// path also gathers the vt records, each vertex record's vt and the material names (for
+// gltf/gltf_from_obj.h), so that the bake reads and parses an OBJ once.
 // Normals: kept only when every corner of every face names a `vn` and each vertex is
 // always paired with the same `vn` (one normal per vertex); otherwise they are dropped
 // with a note and computed later.
@@ -135,18 +137,19 @@ inline bool Resolve(long long i, long long count, long long* out) {
   return true;
 }
 
-// "f c1 c2 c3 ..." after the key, corners v, v/vt, v//vn or v/vt/vn: fills fv (0-based) and fn
-// (0-based, -1 when none).
+// "f c1 c2 c3 ..." after the key, corners v, v/vt, v//vn or v/vt/vn: fills fv (0-based), ft
+// and fn (0-based, -1 when none).
 inline bool FastFace(const char* p, const char* end, long long nv, long long nt, long long nn,
-                     std::vector<long long>& fv, std::vector<long long>& fn) {
+                     std::vector<long long>& fv, std::vector<long long>& ft,
+                     std::vector<long long>& fn) {
   fv.clear();
+  ft.clear();
   fn.clear();
   while (true) {
     p = SkipBlank(p, end);
     if (p == end) break;
-    long long v, t, n = 0;
+    long long v, t = -1, n = -1;
     if (!FastInt(p, end, &v) || !Resolve(v, nv, &v)) return false;
-    n = -1;
     if (p < end && *p == '/') {
       ++p;
       if (p < end && *p != '/') {
@@ -159,9 +162,29 @@ inline bool FastFace(const char* p, const char* end, long long nv, long long nt,
     }
     if (!EndOfToken(p, end)) return false;
     fv.push_back(v);
+    ft.push_back(t);
     fn.push_back(n);
   }
   return fv.size() >= 3;
+}
+
+// One face's corners (fv, ft: 0-based vertex and vt, ft -1 when none) into uv's pairing of
+// vertex records with vt records (ObjTexCoords, read_mesh.h).
+void PairCornersWithVt(const std::vector<long long>& fv, const std::vector<long long>& ft,
+                       std::size_t vertices, ObjTexCoords& uv) {
+  if (uv.vertex_vt.size() < vertices) uv.vertex_vt.resize(vertices, -1);
+  for (std::size_t k = 0; k < fv.size(); ++k) {
+    const long long t = ft[k];
+    if (t < 0) {
+      uv.all_corners_have_vt = false;
+      continue;
+    }
+    long long& slot = uv.vertex_vt[static_cast<std::size_t>(fv[k])];
+    if (slot < 0)
+      slot = t;
+    else if (slot != t && (uv.vt[2 * slot] != uv.vt[2 * t] || uv.vt[2 * slot + 1] != uv.vt[2 * t + 1]))
+      uv.consistent = false;
+  }
 }
 
 // ---- The plain path: files made only of "v x y z" and "f a b c ..." statements with
@@ -308,7 +331,7 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
 }
 
 Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
-                            const ReadOptions& options, ReadInfo* info) {
+                            const ReadOptions& options, ReadInfo* info, ObjTexCoords* uv) {
   ReadInfo local_info;
   if (!info) info = &local_info;
   Mesh mesh;
@@ -318,7 +341,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
   bool all_corners_have_normals = true;
   size_t vt_count = 0;
 
-  std::vector<long long> fv, fn;
+  std::vector<long long> fv, ft, fn;
   size_t line_no = 0;
   const char* p = bytes.data();
   const char* end = p + bytes.size();
@@ -367,7 +390,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
     } else if (key == "f") {
       fast_face = FastFace(c.p, c.end, static_cast<long long>(mesh.positions.size()),
                            static_cast<long long>(vt_count), static_cast<long long>(vn.size()),
-                           fv, fn);
+                           fv, ft, fn);
       if (fast_face && mesh.triangles.empty()) {
         // Closed meshes have about twice as many triangles as vertices.
         mesh.triangles.reserve(std::min<std::size_t>(2 * mesh.positions.size() + 16,
@@ -419,9 +442,20 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
       vn.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (key == "vt") {
       ++vt_count;
+      if (uv) {  // not validated: a token that is not a number reads as 0
+        float u[2] = {0, 0};
+        for (float& x : u) {
+          const std::string_view t = c.Token();
+          std::from_chars(t.data(), t.data() + t.size(), x);
+        }
+        uv->vt.insert(uv->vt.end(), u, u + 2);
+      }
     } else if (key == "f") {
-      if (!fast_face) fv.clear();
-      if (!fast_face) fn.clear();
+      if (!fast_face) {
+        fv.clear();
+        ft.clear();
+        fn.clear();
+      }
       while (!fast_face && !c.AtEnd()) {
         std::string_view t = c.Token();
         // v, v/vt, v//vn, v/vt/vn
@@ -450,8 +484,8 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
                               " but only " + std::to_string(nv) +
                               " vertices are defined before this line");
         }
+        long long ti = 0;
         if (!st_.empty()) {
-          long long ti;
           if (!ParseInt(st_, &ti)) {
             return InvalidInput(Where(name, this_line) + "face corner '" + Printable(t) +
                                 "' has a texture index that is not a number");
@@ -478,7 +512,8 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
           }
         }
         fv.push_back(vi - 1);
-        fn.push_back(ni - 1);  // -1: none
+        ft.push_back(ti - 1);  // -1: none
+        fn.push_back(ni - 1);
       }
       if (fv.size() < 3) {
         return InvalidInput(Where(name, this_line) + "face has " + std::to_string(fv.size()) +
@@ -490,6 +525,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
                             " triangles: above the reader's budget (--max-triangles)");
       }
       if (fv.size() > 3) ++info->polygons_triangulated;
+      if (uv) PairCornersWithVt(fv, ft, mesh.positions.size(), *uv);
       for (size_t k = 1; k + 1 < fv.size(); ++k) {
         mesh.triangles.push_back({static_cast<std::uint32_t>(fv[0]),
                                   static_cast<std::uint32_t>(fv[k]),
@@ -506,7 +542,13 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
                key == "curv" || key == "surf" || key == "parm" || key == "end" || key == "mg" ||
                key == "lod" || key == "shadow_obj" || key == "trace_obj" || key == "bevel" ||
                key == "c_interp" || key == "d_interp" || key == "usemap" || key == "maplib") {
-      // Grouping, materials and free-form geometry: accepted and ignored.
+      // Grouping, materials and free-form geometry: accepted and ignored (material names
+      // kept for the glTF when asked).
+      if (uv && key == "mtllib") {
+        while (!c.AtEnd()) uv->mtllibs.emplace_back(c.Token());
+      } else if (uv && key == "usemtl" && uv->usemtl.empty()) {
+        uv->usemtl = std::string(c.Token());
+      }
     } else {
       return InvalidInput(Where(name, this_line) + "unknown OBJ statement '" + Printable(key) +
                           "': is this an OBJ file?");
@@ -515,6 +557,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
 
   if (mesh.positions.empty()) return InvalidInput(name + ": no vertices ('v' lines) found");
   if (mesh.triangles.empty()) return InvalidInput(name + ": no faces ('f' lines) found");
+  if (uv) uv->vertex_vt.resize(mesh.positions.size(), -1);
 
   // One normal per vertex?
   if (!vn.empty()) {
@@ -566,7 +609,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
 }  // namespace read_detail
 
 Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const ReadOptions& options,
-                     ReadInfo* info) {
+                     ReadInfo* info, ObjTexCoords* uv) {
   ReadInfo local_info;
   if (!info) info = &local_info;
   // One chunk per thread, at least 1 MB each.
@@ -574,9 +617,18 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
   const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   Mesh mesh;
   if (read_detail::ReadObjPlain(bytes, options, std::min(threads, bytes.size() / kMinChunk),
-                                &mesh, info))
+                                &mesh, info)) {
+    // A plain file's faces name no vt: there are no texture coordinates to carry.
+    if (uv) {
+      *uv = ObjTexCoords{};
+      uv->all_corners_have_vt = false;
+    }
     return mesh;
-  return read_detail::ReadObjGeneral(bytes, name, options, info);
+  }
+  ObjTexCoords found;
+  Result<Mesh> r = read_detail::ReadObjGeneral(bytes, name, options, info, uv ? &found : nullptr);
+  if (r.ok() && uv) *uv = std::move(found);
+  return r;
 }
 
 }  // namespace st

@@ -165,5 +165,59 @@ TEST(ReadObjPaths, NumbersAreThoseOfFromChars) {
     }
 }
 
+// The texture coordinates and material names gathered by the same parse (ObjTexCoords, for
+// gltf/gltf_from_obj.h; issue 20: the OBJ is read once). Expected values written by hand.
+TEST(ReadObjTexCoords, PairsEveryVertexRecordWithItsVt) {
+  const std::string bytes =
+      "mtllib a.mtl b.mtl\n"
+      "mtllib c.mtl\n"
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 5 5 5\n"
+      "vt 0.25 0.5\n"
+      "vt 0.75\n"               // v missing: 0
+      "vt 0.125 0.375 0.3\n"    // w ignored
+      "vt 0.25 0.5\n"           // the same (u, v) as vt 1 under another index
+      "usemtl first\n"
+      "f 1/1 2/2 3/3\n"
+      "usemtl second\n"
+      "f 1/4/ 3/-2 \\\n"        // relative vt index, continuation line
+      "  4/3\n";
+  ObjTexCoords uv;
+  ReadInfo info;
+  Result<Mesh> m = ReadMeshFromMemory(bytes, MeshFormat::kObj, "uv.obj", {}, &info, &uv);
+  ASSERT_TRUE(m.ok()) << m.status().message();
+  EXPECT_EQ(uv.vt, (std::vector<float>{0.25f, 0.5f, 0.75f, 0.f, 0.125f, 0.375f, 0.25f, 0.5f}));
+  EXPECT_EQ(uv.vertex_vt, (std::vector<long long>{0, 1, 2, 2, -1}));
+  EXPECT_TRUE(uv.consistent);  // vertex 1 meets vt 1 and vt 4, which are equal
+  EXPECT_TRUE(uv.all_corners_have_vt);
+  EXPECT_EQ(uv.mtllibs, (std::vector<std::string>{"a.mtl", "b.mtl", "c.mtl"}));
+  EXPECT_EQ(uv.usemtl, "first");
+}
+
+TEST(ReadObjTexCoords, SeamsCornersWithoutVtPlainFilesAndRefusedFiles) {
+  const std::string head = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n";
+  ObjTexCoords uv;
+  // Vertex 1 with two vt of different values: not one vt per vertex.
+  ASSERT_TRUE(ReadMeshFromMemory(head + "f 1/1 2/2 3/3\nf 1/2 3/3 2/2\n", MeshFormat::kObj, "a.obj",
+                                 {}, nullptr, &uv).ok());
+  EXPECT_FALSE(uv.consistent);
+  EXPECT_TRUE(uv.all_corners_have_vt);
+  // A corner without vt.
+  ASSERT_TRUE(ReadMeshFromMemory(head + "f 1/1 2 3/3\n", MeshFormat::kObj, "b.obj", {}, nullptr,
+                                 &uv).ok());
+  EXPECT_FALSE(uv.all_corners_have_vt);
+  EXPECT_EQ(uv.vertex_vt, (std::vector<long long>{0, -1, 2}));
+  // A plain file (the parallel path): no corner names a vt.
+  ASSERT_TRUE(ReadMeshFromMemory(head + "usemtl m\nf 1 2 3\n", MeshFormat::kObj, "c.obj", {},
+                                 nullptr, &uv).ok());
+  EXPECT_FALSE(uv.all_corners_have_vt);
+  // A refused file leaves it as it was.
+  uv = ObjTexCoords{};
+  uv.usemtl = "kept";
+  ASSERT_FALSE(ReadMeshFromMemory(head + "usemtl m\nf 1/1 2/2 4/3\n", MeshFormat::kObj, "d.obj", {},
+                                  nullptr, &uv).ok());
+  EXPECT_EQ(uv.usemtl, "kept");
+  EXPECT_TRUE(uv.vt.empty());
+}
+
 }  // namespace
 }  // namespace st
