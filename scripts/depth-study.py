@@ -37,7 +37,7 @@ def main():
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="depth-study-")
-    rows, change = [], {"default": {"m": [], "h": []}, "oracle": {"m": [], "h": []}}
+    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": []} for v in ("default", "oracle")}
     print("| views | mesh | model | front | thesis+o | ceres+o | depth+o | depth+o vs front |")
     print("|---|---|---|---|---|---|---|---|")
     for name in a.meshes.split(","):
@@ -67,10 +67,13 @@ def main():
                 vals = [res[r][key] for r in ("thesis", "ceres", "depth")]
                 if model == "in range":
                     rel = "%+.2f" % (vals[2] - front)
+                    change[vs]["r"].append(vals[2] - front)
                 else:
                     rel = "%+.0f%%" % (100 * (vals[2] / front - 1)) if front > 0 else "—"
                     if model.startswith("matcher"):
                         change[vs]["m"].append(vals[2] / front - 1)
+                        if vals[2] / front - 1 > 0.02:
+                            change[vs]["worse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
                     if model.startswith("harmonic"):
                         change[vs]["h"].append(vals[2] / front - 1)
                 print("| %s | %s | %s | %s | %s | %s |" % (
@@ -81,7 +84,9 @@ def main():
         if c["m"]:
             worst = max(c["m"])
             print(f"\n{vs} views: matcher depth+o vs front median {100*statistics.median(c['m']):+.0f}%, "
-                  f"worst {100*worst:+.0f}%; harmonic median {100*statistics.median(c['h']):+.0f}%")
+                  f"worst {100*worst:+.0f}%; harmonic median {100*statistics.median(c['h']):+.0f}%; "
+                  f"in range change min {min(c['r']):+.2f}; matcher worse by > 2%: "
+                  f"{', '.join(c['worse']) or 'none'} (n={len(c['m'])}, size {a.size})")
 
 
 if __name__ == "__main__":

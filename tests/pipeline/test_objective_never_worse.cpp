@@ -11,8 +11,10 @@
 // five render sizes around the bake's (none of them a grid the bake measured).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "bake/read_baked.h"
@@ -119,11 +121,15 @@ bool NoWorse(const Pooled& p) {
 
 TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasurements) {
   const fs::path dir = test::MakeTempDir("never_worse");
-  const int bake_size = 256;
+  // STEREOTOON_NEVER_WORSE_SIZE=N (study use, docs/depth.md "Other sizes"): bake at N² and
+  // measure at N × {7/8, 15/16, 1, 17/16, 9/8}; CI runs the default 256².
+  const char* env_size = std::getenv("STEREOTOON_NEVER_WORSE_SIZE");
+  const int bake_size = env_size != nullptr ? std::max(64, std::atoi(env_size)) : 256;
   // Five sizes around the bake's: one grid's verdict on two close shadings is mostly noise
   // (σ ≈ 6 % per grid, docs/depth.md "Noise of a verdict"), so the test pools them as the rule
   // does; none of them is a grid the bake measured (256² renders by GL, not the evaluator).
-  const std::vector<int> sizes = {224, 240, 256, 272, 288};
+  std::vector<int> sizes;
+  for (const int sixteenths : {14, 15, 16, 17, 18}) sizes.push_back(bake_size * sixteenths / 16);
   for (const char* name : {"spot.obj", "knot1.obj", "fandisk.obj"}) {
     ST_REQUIRE_SHARED_MESH(name);
     const fs::path glb = dir / (std::string(name) + ".glb");
