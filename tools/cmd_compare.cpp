@@ -190,7 +190,11 @@ int RunCompare(const CompareSettings& s, const Io& io) {
     DrawText(grid, x0, pad, v.label, scale, black);
     blit(ComposeAnaglyph(l->image, r->image), x0, header);
     blit(l->image, x0, header + C + pad);
-    const DepthMetrics& m = v.offsets ? v.candidate->offsets : v.candidate->plain;
+    DepthMetrics m = v.offsets ? v.candidate->offsets : v.candidate->plain;
+    // The depth solver measures a light without offsets only where the pipeline reads it
+    // (initial, chosen); the ratio light's column is measured here, as the solver would.
+    if (!v.offsets && !v.candidate->plain_measured && ka.toon)
+      m = ka.toon->Depth(v.candidate->light, {}, 0.0);
     const int yc = header + 2 * C + 2 * pad;
     DrawText(grid, x0, yc, "nearest " + Num(m.mse), scale, grey);
     DrawText(grid, x0, yc + line + pad, "harmonic " + Num(m.mse_harmonic), scale, black);

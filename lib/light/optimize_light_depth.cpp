@@ -40,6 +40,7 @@ struct Setup {
   bool both;
   OffsetResult ratio_offsets;
   std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
+  VertexGraph graph;         // the mesh's, built once for every candidate's offsets
 
   Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
         const DepthObjectiveOptions& opt)
@@ -53,13 +54,14 @@ struct Setup {
     cone = std::max(o.cone_deg, AngleDeg(Direction(ratio.light - c), d0) + 1e-9);
     min_dist = o.min_distance * radius;
     aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
+    if (P.offsets) graph = BuildVertexGraph(*P.mesh);
     ratio_offsets = std::move(given);
     if (P.offsets && ratio_offsets.offset.size() != P.mesh->vertex_count())
       ratio_offsets = OffsetsAt(ratio.light);
     if (P.offsets) held = ratio_offsets.offset;
   }
   OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
-    return ComputeOffsets(*P.mesh, full, P.center, light, P.offset);
+    return ComputeOffsets(*P.mesh, full, P.center, light, graph, P.offset);
   }
   double Prior(const Eigen::Vector3d& light) const {
     return o.prior_weight * (Direction(light - c) - d0).squaredNorm();
@@ -184,12 +186,15 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     scratch.workspace = &workspace;
     fields.emplace_back();
     scratch.field = &fields.back();
-    cand.plain = S.full.Depth(light, {}, 0.0, scratch);
     if (S.P.offsets) {
+      // Without offsets only for the initial light; the chosen one's follows the choice
+      // (MeasurePlain).
+      if (name == "initial") cand.plain = S.full.Depth(light, {}, 0.0), cand.plain_measured = true;
       cand.offset_result = given != nullptr ? std::move(*given) : S.OffsetsAt(light);
       cand.offsets = S.full.Depth(light, cand.offset_result.offset, S.aggressiveness, scratch);
     } else {
-      cand.offsets = cand.plain;
+      cand.plain = cand.offsets = S.full.Depth(light, {}, 0.0, scratch);
+      cand.plain_measured = true;
     }
     cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
     cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, light);
@@ -207,6 +212,14 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     cand.objective = S.w * cand.offsets.mse_harmonic / e_full +
                      (S.both ? (1 - S.w) * cand.ratio_cost : 0.0) + cand.prior;
   return fields;
+}
+
+// The chosen candidate's numbers without offsets (the depth stage's `depth_mse*`), when the
+// check did not measure them (cold solve, like every full-size measurement).
+void MeasurePlain(const Setup& S, DepthCandidate& c) {
+  if (c.plain_measured) return;
+  c.plain = S.full.Depth(c.light, {}, 0.0);
+  c.plain_measured = true;
 }
 
 // The candidates by increasing J (ties: the ratio solution, then the refined light, then the
@@ -514,6 +527,9 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   }
   R.aggressiveness = R.best().aggressiveness;
   R.seconds_accept = Seconds(t2);
+  const auto t3 = Clock::now();
+  MeasurePlain(S, R.candidates[R.chosen]);
+  R.seconds_check += Seconds(t3);
   FillSolution(S, ratio, search, R);
   return R;
 }

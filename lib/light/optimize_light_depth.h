@@ -36,7 +36,9 @@
 // Full-resolution check: the initial light, the ratio solution and the refined light are
 // measured on the keyframe's evaluator (each with offsets computed for it when offsets are
 // enabled) and ranked by J. These full-resolution measurements ARE the depth stage's numbers
-// for the chosen light (the pipeline hands them forward, never re-measures).
+// for the chosen light (the pipeline hands them forward, never re-measures). The measurement
+// without offsets is made only where it is read: the initial light's (in the check) and the
+// chosen light's (after the choice).
 //
 // Acceptance (issue 23; `depth` only, docs/depth.md "Acceptance rule"): the START is the
 // initial light with its own offsets (at the stored aggressiveness). Walking the candidates by
@@ -134,7 +136,11 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
 struct DepthCandidate {
   std::string name;  // "initial" | "ratio" | "refined"
   Eigen::Vector3d light = Eigen::Vector3d::Zero();
-  DepthMetrics plain;          // without offsets
+  // Without offsets: measured for the initial light (the depth stage's `*_initial` numbers)
+  // and the chosen candidate (its `depth_mse*` without offsets), not for the others, whose
+  // plain numbers nothing reads (J, the acceptance and the report's choice use `offsets`).
+  DepthMetrics plain;
+  bool plain_measured = false;
   DepthMetrics offsets;        // with offsets computed for this light (= plain when disabled)
   double ratio_cost = 0;       // C_r
   double prior = 0;            // λ·|d − d₀|²

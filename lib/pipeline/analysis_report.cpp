@@ -73,11 +73,13 @@ void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nloh
                            {"ratio_cost", c.ratio_cost},
                            {"prior", c.prior},
                            {"aggressiveness", c.aggressiveness},
-                           {"depth_mse", c.plain.mse},
-                           {"depth_mse_harmonic", c.plain.mse_harmonic},
                            {"depth_mse_offsets", c.offsets.mse},
                            {"depth_mse_harmonic_offsets", c.offsets.mse_harmonic},
                            {"verdict", c.verdict}};
+      if (c.plain_measured) {  // the initial and the chosen light (optimize_light_depth.h)
+        cj["depth_mse"] = c.plain.mse;
+        cj["depth_mse_harmonic"] = c.plain.mse_harmonic;
+      }
       AddAcceptanceValues(c, &cj);
       cands.push_back(std::move(cj));
     }

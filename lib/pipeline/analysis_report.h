@@ -30,7 +30,8 @@ void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
 // The light objective's fields (docs/depth.md): "objective" always; with --objective
 // depth|both also objective_weight (both), light_ratio, objective_chosen, objective_values
 // {initial, ratio[, refined]}, objective_candidates [{name, light, objective, ratio_cost,
-// prior, depth_mse, depth_mse_harmonic, depth_mse_offsets, depth_mse_harmonic_offsets}] and
+// prior, depth_mse, depth_mse_harmonic (initial and chosen only), depth_mse_offsets,
+// depth_mse_harmonic_offsets}] and
 // objective_search {evaluations, size, start, harmonic_iterations, objective_start,
 // objective_end, time_search, time_check}.
 void AddObjectiveJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,

@@ -143,14 +143,14 @@ std::vector<std::uint8_t> FarFrom(const VertexGraph& g, const std::vector<std::i
 
 // Everything the refinement works on: the pixels, the vertex graph and the linear system.
 struct Problem {
-  Problem(const Mesh& m, const ToonEvaluator& e, const OffsetOptions& opt)
-      : mesh(m), ev(e), toon(e.toon()), o(opt) {}
+  Problem(const Mesh& m, const ToonEvaluator& e, const OffsetOptions& opt, const VertexGraph& g)
+      : mesh(m), ev(e), toon(e.toon()), o(opt), graph(g) {}
   const Mesh& mesh;
   const ToonEvaluator& ev;
   const ToonParams& toon;  // t, the ratio range and a: the evaluator's, nowhere else
   const OffsetOptions& o;
-  std::vector<float> dot;  // per sample L·N at the light (ToonEvaluator::Dots)
-  VertexGraph graph;
+  const VertexGraph& graph;  // the mesh's (BuildVertexGraph)
+  std::vector<float> dot;    // per sample L·N at the light (ToonEvaluator::Dots)
   std::vector<std::int32_t> vseg;    // per vertex segment, −1 none
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
   std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
@@ -498,19 +498,25 @@ void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, O
 
 OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& o) {
+  return ComputeOffsets(mesh, ev, eye, light, BuildVertexGraph(mesh), o);
+}
+
+OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
+                            const Eigen::Vector3d& light, const VertexGraph& graph,
+                            const OffsetOptions& o) {
+  assert(graph.vertex_count() == mesh.positions.size());
   assert(ValidateOffsetOptions(o).empty());
   assert(ev.vertex_count() == mesh.positions.size());
   assert(ev.has_triangles() || ev.segment_samples() == 0);
   const double a = ev.toon().aggressiveness;
   OffsetResult r;
   r.aggressiveness = a;
-  Problem P(mesh, ev, o);
+  Problem P(mesh, ev, o, graph);
   ev.Dots(light, &P.dot);
   r.ratio = Ratios(ev, P.dot, {}, 0);
   r.in_range = ev.InRange(r.ratio);
   const std::vector<std::uint8_t> reachable = AssignStep(mesh, eye, P, r);
   std::vector<double> target = TargetStep(P, r, reachable);
-  P.graph = BuildVertexGraph(mesh);
   P.x.assign(mesh.positions.size(), 0.0);
   if (a > 0 && o.method == OffsetMethod::kBleed) {
     std::vector<double> t(mesh.positions.size(), 0.0);

@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "mesh/mesh.h"
+#include "shading/build_vertex_graph.h"
 #include "toon/toon_evaluator.h"
 #include "view/camera.h"
 
@@ -129,5 +130,12 @@ std::string ValidateOffsetOptions(const OffsetOptions& o);
 // and aggressiveness), in_range* its InRange shares.
 OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& options = {});
+
+// The same with the mesh's vertex graph given (BuildVertexGraph(mesh): it depends on the
+// triangles only), for a caller that computes the offsets of several lights on one mesh (the
+// depth objective's candidates): identical results, one graph build instead of one per call.
+OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
+                            const Eigen::Vector3d& light, const VertexGraph& graph,
+                            const OffsetOptions& options);
 
 }  // namespace st

@@ -151,6 +151,13 @@ TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithThe
   LightSolution ratio = StartAt(kf.eye);         // front light: the initial
   ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);  // a ratio solution off to the side
   const DepthLightSolution r = OptimizeLightForDepth(p, ratio, {}, o);
+  // The numbers without offsets that the depth stage reads (the initial light's and the
+  // chosen one's) are measured, and equal a cold measurement here; the solver skips the rest.
+  for (const DepthCandidate* c : {&r.candidates[0], &r.best()}) {
+    ASSERT_TRUE(c->plain_measured) << c->name;
+    EXPECT_EQ(c->plain.mse_harmonic, a.toon->Depth(c->light, {}, 0.0).mse_harmonic) << c->name;
+    EXPECT_EQ(c->plain.mse, a.toon->Depth(c->light, {}, 0.0).mse) << c->name;
+  }
 
   const View b = view(224);
   auto harmonic_with_own_offsets = [&](const Eigen::Vector3d& light) {
