@@ -571,9 +571,12 @@ BUDGET_STAGES = [
     ("segments", "segments", 0.06, None, "", ""),
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
-     "the search on the subsampled evaluator is the small part (Spot, 1024²: 0.14 s); each full-size "
-     "candidate's own offsets + harmonic solve (0.48 s) and the acceptance rule's matcher and "
-     "harmonic checks (0.22 s, issue 23) are the rest; warm starts between candidates not done"),
+     "each candidate's own offsets at full size (3 ComputeOffsets: ≈ half of the objective's "
+     "instructions, their CG iterations most of it) and its cold harmonic solve, then the "
+     "acceptance rule's matcher and harmonic checks (issue 23); the search on the subsampled "
+     "evaluator is the small part. Session 6: plain measurements only where read, one vertex graph "
+     "for all candidates, fused harmonic sweeps; warm starts between candidates not done (each "
+     "candidate's numbers are cold by contract: tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
@@ -648,8 +651,11 @@ def budget_kernel_rows(suite, rows, data):
     rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | — | %s | | %s | %s | "
                 "`bench_harmonic`, synthetic disc image; %s |" % (
                     f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
-                                                       "10 PCG iterations of a V-cycle with stride-2 red-black "
-                                                       "sweeps (not vectorized), double CG vectors"), it(h)))
+                                                       "10 PCG iterations of a V-cycle, memory-bound: "
+                                                       "the smoothing's two colours and p/Ap fused into "
+                                                       "one pass each (session 6), but double CG vectors "
+                                                       "and stride-2 sweeps; residual + restriction still "
+                                                       "a pass of their own"), it(h)))
     data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
 
 

@@ -6,6 +6,8 @@
 #include <cassert>
 #include <cmath>
 
+#include <omp.h>
+
 namespace st {
 namespace {
 
@@ -140,38 +142,133 @@ struct RowDot {
   std::vector<double>* rows = nullptr;
 };
 
-// Red-black Gauss–Seidel sweep of one colour on A x = b (each row's span only); with `dot`,
-// also the row's r·x after the sweep.
-void Sweep(Level& L, int colour, RowDot dot = {}) {
-#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
-  for (int y = 0; y < L.h; ++y) {
-    const int x0 = L.lo[y] + ((y + L.lo[y] + colour) & 1);
-    if (y > 0 && y + 1 < L.h) {
-      // Interior row: branch-free (inactive cells have b = 0, zero weights and inv = 0).
-      float* X = L.x.data();
-      const float *B = L.b.data(), *R = L.wr.data(), *D = L.wd.data(), *I = L.inv.data();
-      const std::size_t w = L.w;
-      for (std::size_t i = std::size_t(y) * w + x0, e = std::size_t(y) * w + L.hi[y]; i < e; i += 2)
-        X[i] =
-            (B[i] + R[i] * X[i + 1] + R[i - 1] * X[i - 1] + D[i] * X[i + w] + D[i - w] * X[i - w]) *
-            I[i];
-    } else {
-      for (int x = x0; x < L.hi[y]; x += 2) {
+// One row of a red-black Gauss–Seidel sweep of one colour on A x = b (the row's span): each
+// x_i from its four neighbours (its own old value is never read).
+inline void RelaxRow(Level& L, int y, int colour) {
+  const int x0 = L.lo[y] + ((y + L.lo[y] + colour) & 1);
+  if (y > 0 && y + 1 < L.h) {
+    // Interior row: branch-free (inactive cells have b = 0, zero weights and inv = 0).
+    float* X = L.x.data();
+    const float *B = L.b.data(), *R = L.wr.data(), *D = L.wd.data(), *I = L.inv.data();
+    const std::size_t w = L.w;
+    for (std::size_t i = std::size_t(y) * w + x0, e = std::size_t(y) * w + L.hi[y]; i < e; i += 2)
+      X[i] =
+          (B[i] + R[i] * X[i + 1] + R[i - 1] * X[i - 1] + D[i] * X[i + w] + D[i - w] * X[i - w]) *
+          I[i];
+  } else {
+    for (int x = x0; x < L.hi[y]; x += 2) {
+      const std::size_t i = std::size_t(y) * L.w + x;
+      float s = L.b[i];
+      if (x + 1 < L.w) s += L.wr[i] * L.x[i + 1];
+      if (x > 0) s += L.wr[i - 1] * L.x[i - 1];
+      if (y + 1 < L.h) s += L.wd[i] * L.x[i + L.w];
+      if (y > 0) s += L.wd[i - L.w] * L.x[i - L.w];
+      L.x[i] = s * L.inv[i];
+    }
+  }
+}
+
+// The first colour of a V-cycle's pre-smoothing, from x = 0: the neighbours are 0, so the
+// cell is b_i·inv_i, written as the general sweep evaluates it (b + 0·x + … rounds b + 0, which
+// differs from b only for −0), without reading the neighbours or clearing x first (the
+// other colour is overwritten before anything reads it; cells outside the spans stay 0).
+inline void RelaxRowFromZero(Level& L, int y, int colour) {
+  const int x0 = L.lo[y] + ((y + L.lo[y] + colour) & 1);
+  const bool any_neighbour = L.w > 1 || L.h > 1;
+  float* X = L.x.data();
+  const float *B = L.b.data(), *I = L.inv.data();
+  for (std::size_t i = std::size_t(y) * L.w + x0, e = std::size_t(y) * L.w + L.hi[y]; i < e; i += 2)
+    X[i] = (any_neighbour ? B[i] + 0.f : B[i]) * I[i];
+}
+
+
+inline void RowDotOf(const Level& L, int y, RowDot dot) {
+  double t = 0;
+  const std::size_t base = std::size_t(y) * L.w;
+  for (int x = L.lo[y]; x < L.hi[y]; ++x) t += (*dot.r)[base + x] * L.x[base + x];
+  (*dot.rows)[y] = t;
+}
+
+// Two passes over rows 0..h−1 fused into one: lag(y) needs lead(y−1..y+1) done and must run
+// before lead(y+2) (it reads what lead writes, and lead never reads what lag writes on rows
+// it has not passed). Each thread takes a block of rows, runs lead on all of it and lag one
+// row behind on its inner rows; after a barrier, lag on each block's first and last row.
+// The same values as two full passes (each row's lag sees exactly the lead rows around it),
+// so results do not depend on the thread count; one pass keeps the rows in cache.
+template <typename Lead, typename Lag>
+void LaggedRows(int h, bool par, Lead&& lead, Lag&& lag) {
+#pragma omp parallel if (par)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int a = int(std::int64_t(h) * t / nt), b = int(std::int64_t(h) * (t + 1) / nt);
+    for (int y = a; y < b; ++y) {
+      lead(y);
+      if (y - 1 > a) lag(y - 1);
+    }
+#pragma omp barrier
+    if (a < b) lag(a);
+    if (b - 1 > a) lag(b - 1);
+  }
+}
+
+// Residual and restriction fused for coarse row Y (the sum of the fine residuals of each 2×2
+// block, the transpose of piecewise-constant interpolation): the fine residual is never
+// stored. Reads the fine rows 2Y − 1 … 2Y + 2.
+void RestrictRow(const Level& L, Level& C, int Y) {
+  for (int X = C.lo[Y]; X < C.hi[Y]; ++X) {
+    float s = 0;
+    if (Y >= 1 && 2 * Y + 2 < L.h && 2 * X + 1 < L.w) {
+      // Both child rows interior: no checks (an inactive cell's residual is exactly 0).
+      const std::size_t i = std::size_t(2 * Y) * L.w + 2 * X, j = i + L.w;
+      const float* v = L.x.data();
+      s = L.b[i] - L.ApplyInterior(v, i);
+      s += L.b[i + 1] - L.ApplyInterior(v, i + 1);
+      s += L.b[j] - L.ApplyInterior(v, j);
+      s += L.b[j + 1] - L.ApplyInterior(v, j + 1);
+      C.b[std::size_t(Y) * C.w + X] = s;
+      continue;
+    }
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) {
+        const int x = 2 * X + dx, y = 2 * Y + dy;
+        if (x >= L.w || y >= L.h) continue;
         const std::size_t i = std::size_t(y) * L.w + x;
-        float s = L.b[i];
-        if (x + 1 < L.w) s += L.wr[i] * L.x[i + 1];
-        if (x > 0) s += L.wr[i - 1] * L.x[i - 1];
-        if (y + 1 < L.h) s += L.wd[i] * L.x[i + L.w];
-        if (y > 0) s += L.wd[i - L.w] * L.x[i - L.w];
-        L.x[i] = s * L.inv[i];
+        if (L.diag[i] > 0) s += L.b[i] - L.Apply(L.x, x, y);
       }
+    C.b[std::size_t(Y) * C.w + X] = s;
+  }
+}
+
+// The V-cycle's way down on level L, in one pass over its rows: red from x = 0, black one row
+// behind (as LaggedRows), and the restriction of each coarse row as soon as the fine rows it
+// reads are final. Per thread block of fine rows [a, b): black is final inline on [a + 1,
+// b − 2], so the coarse rows it owns (2Y in [a, b)) that read only those rows are restricted
+// inline, the others after the blocks' edge rows (two barriers). Every value is computed
+// from the same inputs as by three separate passes: results do not depend on the threads.
+void SmoothAndRestrict(Level& L, Level& C, bool par) {
+  const int h = L.h;
+  auto first = [](int Y) { return std::max(0, 2 * Y - 1); };  // fine rows coarse row Y reads
+  auto last = [h](int Y) { return std::min(h - 1, 2 * Y + 2); };
+#pragma omp parallel if (par)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int a = int(std::int64_t(h) * t / nt), b = int(std::int64_t(h) * (t + 1) / nt);
+    const int ya = (a + 1) / 2, yb = (b + 1) / 2;  // owned coarse rows [ya, yb)
+    int y0 = ya, y1 = ya;  // restricted inline: [y0, y1)
+    while (y0 < yb && first(y0) < a + 1) ++y0;
+    y1 = y0;
+    for (int y = a; y < b; ++y) {
+      RelaxRowFromZero(L, y, 0);
+      if (y - 1 > a) RelaxRow(L, y - 1, 1);
+      // Fine rows up to y − 1 are final here (black inline up to y − 1 ≤ b − 2).
+      while (y1 < yb && last(y1) <= y - 1 && last(y1) <= b - 2) RestrictRow(L, C, y1++);
     }
-    if (dot.rows) {
-      double t = 0;
-      const std::size_t base = std::size_t(y) * L.w;
-      for (int x = L.lo[y]; x < L.hi[y]; ++x) t += (*dot.r)[base + x] * L.x[base + x];
-      (*dot.rows)[y] = t;
-    }
+#pragma omp barrier
+    if (a < b) RelaxRow(L, a, 1);
+    if (b - 1 > a) RelaxRow(L, b - 1, 1);
+#pragma omp barrier
+    for (int Y = ya; Y < y0; ++Y) RestrictRow(L, C, Y);
+    for (int Y = std::max(y0, y1); Y < yb; ++Y) RestrictRow(L, C, Y);
   }
 }
 
@@ -179,45 +276,26 @@ void Sweep(Level& L, int colour, RowDot dot = {}) {
 // `dot`: the row dots of the result (level l's last sweep).
 void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count, RowDot dot = {}) {
   Level& L = levels[l];
-  std::fill(L.x.begin(), L.x.end(), 0.f);
+  const bool par = L.n() >= kParallelCells;
   if (l + 1 == count) {
-    for (int k = 0; k < 20; ++k) {  // coarsest: symmetric sweeps, ~exact on a few cells
-      Sweep(L, 0);
-      Sweep(L, 1);
-      Sweep(L, 1);
-      Sweep(L, 0, k == 19 ? dot : RowDot{});
-    }
+    // Coarsest (at most 4×4 cells, serial): 20 symmetric sweeps red, black, black, red,
+    // ~exact; the very first from x = 0.
+    const int colours[4] = {0, 1, 1, 0};
+    for (int k = 0; k < 20; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int y = 0; y < L.h; ++y) {
+          if (k == 0 && j == 0)
+            RelaxRowFromZero(L, y, 0);
+          else
+            RelaxRow(L, y, colours[j]);
+        }
+    if (dot.rows)
+      for (int y = 0; y < L.h; ++y) RowDotOf(L, y, dot);
     return;
   }
-  Sweep(L, 0);
-  Sweep(L, 1);
-  // Residual and restriction fused (the sum of the fine residuals of each 2×2 block, the
-  // transpose of piecewise-constant interpolation): the fine residual is never stored.
+  // Pre-smoothing red (from x = 0) then black, and the residual's restriction, one pass.
   Level& C = levels[l + 1];
-#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
-  for (int Y = 0; Y < C.h; ++Y)
-    for (int X = C.lo[Y]; X < C.hi[Y]; ++X) {
-      float s = 0;
-      if (Y >= 1 && 2 * Y + 2 < L.h && 2 * X + 1 < L.w) {
-        // Both child rows interior: no checks (an inactive cell's residual is exactly 0).
-        const std::size_t i = std::size_t(2 * Y) * L.w + 2 * X, j = i + L.w;
-        const float* v = L.x.data();
-        s = L.b[i] - L.ApplyInterior(v, i);
-        s += L.b[i + 1] - L.ApplyInterior(v, i + 1);
-        s += L.b[j] - L.ApplyInterior(v, j);
-        s += L.b[j + 1] - L.ApplyInterior(v, j + 1);
-        C.b[std::size_t(Y) * C.w + X] = s;
-        continue;
-      }
-      for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
-          const int x = 2 * X + dx, y = 2 * Y + dy;
-          if (x >= L.w || y >= L.h) continue;
-          const std::size_t i = std::size_t(y) * L.w + x;
-          if (L.diag[i] > 0) s += L.b[i] - L.Apply(L.x, x, y);
-        }
-      C.b[std::size_t(Y) * C.w + X] = s;
-    }
+  SmoothAndRestrict(L, C, par);
   VCycle(levels, l + 1, count);
 #pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
   for (int y = 0; y < L.h; ++y)
@@ -225,8 +303,11 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count, RowDot
       // Inactive cells in the span get a value too; the two sweeps below reset them to 0.
       L.x[std::size_t(y) * L.w + x] += kOverCorrection * C.x[std::size_t(y / 2) * C.w + x / 2];
     }
-  Sweep(L, 1);
-  Sweep(L, 0, dot);
+  // Post-smoothing black then red (with the row dots), one pass.
+  LaggedRows(L.h, par, [&](int y) { RelaxRow(L, y, 1); }, [&](int y) {
+    RelaxRow(L, y, 0);
+    if (dot.rows) RowDotOf(L, y, dot);
+  });
 }
 
 std::uint32_t Find(std::vector<std::uint32_t>& p, std::uint32_t a) {
@@ -328,11 +409,12 @@ void Solve(int width, int height, std::span<const float> depth,
       ++count;
     }
 
-  // PCG on the free pixels (inactive cells stay 0 in every vector). Four passes per
+  // PCG on the free pixels (inactive cells stay 0 in every vector). Two passes per
   // iteration besides the V-cycle, each one parallel region that also yields its dot
-  // products as per-row partials: (1) p = z + βp; (2) Ap and p·Ap; (3) x += αp, r −= αAp,
-  // the float copy of r the V-cycle reads, r·r and r·z_old; (4) after the V-cycle, r·z_new.
-  // z is the V-cycle's own float result F.x (no copy).
+  // products as per-row partials: (1) p = z + βp with (2) Ap and p·Ap one row behind
+  // (LaggedRows); (3) x += αp, r −= αAp, the float copy of r the V-cycle reads, r·r and
+  // r·z_old; (4) r·z_new is fused into the V-cycle's last sweep. z is the V-cycle's own
+  // float result F.x (no copy).
   std::vector<double>&x = ws.x, &r = ws.r, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
   &rows2 = ws.rows2;
   for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->assign(n, 0.0);
@@ -386,14 +468,19 @@ void Solve(int width, int height, std::span<const float> depth,
   if (out.free_pixels > 0 && rnorm > goal) {
     precondition(rows);  // z and r·z
     double rz = row_sum(rows);
-#pragma omp parallel for schedule(static) if (par)
-    for (int y = 0; y < height; ++y)
-      for (int xx = F.lo[y]; xx < F.hi[y]; ++xx)
-        p[std::size_t(y) * width + xx] = F.x[std::size_t(y) * width + xx];
+    double beta = 0;
+    bool first = true;  // p = z (a copy), later p = z + βp
     for (int it = 1; it <= o.max_iterations; ++it) {
-      // (2) Ap and p·Ap.
-#pragma omp parallel for schedule(static) if (par)
-      for (int y = 0; y < height; ++y) {
+      // (1) p = z + βp and (2) Ap with p·Ap, one pass (Ap's row lags p's by one).
+      auto update_p = [&](int y) {
+        const std::size_t base = std::size_t(y) * width;
+        if (first)
+          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) p[base + xx] = F.x[base + xx];
+        else
+          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx)
+            p[base + xx] = F.x[base + xx] + beta * p[base + xx];
+      };
+      auto apply_p = [&](int y) {
         double s = 0;
         if (y > 0 && y + 1 < height) {
           // Interior row: branch-free (a non-free cell has zero weights and p = 0: Ap = 0).
@@ -414,7 +501,9 @@ void Solve(int width, int height, std::span<const float> depth,
           }
         }
         rows[y] = s;
-      }
+      };
+      LaggedRows(height, par, update_p, apply_p);
+      first = false;
       const double pAp = row_sum(rows);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
@@ -442,15 +531,8 @@ void Solve(int width, int height, std::span<const float> depth,
       const double r_zold = row_sum(rows2);
       precondition(rows3);  // (4) z_new and r·z_new, fused into the last sweep
       const double rz_new = row_sum(rows3);
-      const double beta = (rz_new - r_zold) / rz;
+      beta = (rz_new - r_zold) / rz;
       rz = rz_new;
-      // (1) p = z + βp.
-#pragma omp parallel for schedule(static) if (par)
-      for (int y = 0; y < height; ++y)
-        for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
-          const std::size_t i = std::size_t(y) * width + xx;
-          p[i] = F.x[i] + beta * p[i];
-        }
     }
   }
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;

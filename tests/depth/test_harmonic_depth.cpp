@@ -152,8 +152,9 @@ TEST(HarmonicDepth, MultigridNeedsFewIterationsAndIsThreadInvariant) {
 }
 
 // Above the parallel threshold (65,536 cells in the object's bounding box) and with one
-// workspace solving images of different shapes in turn: the same bits for 1 and 2 threads,
-// and the same as a fresh workspace (nothing of an earlier image's spans or levels leaks).
+// workspace solving images of different shapes in turn: the same bits for 1, 2, 3 and 5
+// threads, and the same as a fresh workspace (nothing of an earlier image's spans or levels
+// leaks).
 TEST(HarmonicDepth, ParallelPathAndReusedWorkspaceGiveTheSameBits) {
   const Scene big = RandomScene(640, 400, 7, 0.003), other = RandomScene(300, 520, 9, 0.01);
   const DepthErrorField nb = ComputeDepthError(big.w, big.h, big.depth, big.object, big.feature);
@@ -166,12 +167,23 @@ TEST(HarmonicDepth, ParallelPathAndReusedWorkspaceGiveTheSameBits) {
   HarmonicDepth b, c;
   ComputeHarmonicDepth(other.w, other.h, other.depth, other.object, other.feature, no, {}, {}, ws, c);
   ComputeHarmonicDepth(big.w, big.h, big.depth, big.object, big.feature, nb, {}, {}, ws, b);
+  // 3 and 5 threads: other block edges for the fused passes (LaggedRows, SmoothAndRestrict:
+  // the rows at a block's edge get their second colour and restriction after a barrier).
+  std::vector<HarmonicDepth> more;
+  for (int t : {3, 5}) {
+    SetThreadCount(t);
+    more.push_back(ComputeHarmonicDepth(big.w, big.h, big.depth, big.object, big.feature, nb));
+  }
   SetThreadCount(0);
   EXPECT_GT(a.free_pixels, 65536u);
   EXPECT_GT(a.iterations, 3);
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.perceived, b.perceived);
   EXPECT_EQ(a.normalized_mse, b.normalized_mse);
+  for (const HarmonicDepth& m : more) {
+    EXPECT_EQ(a.perceived, m.perceived);
+    EXPECT_EQ(a.normalized_mse, m.normalized_mse);
+  }
   const HarmonicDepth fresh =
       ComputeHarmonicDepth(other.w, other.h, other.depth, other.object, other.feature, no);
   EXPECT_EQ(fresh.perceived, c.perceived);
