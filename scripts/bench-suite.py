@@ -652,10 +652,10 @@ def budget_kernel_rows(suite, rows, data):
                 "`bench_harmonic`, synthetic disc image; %s |" % (
                     f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
                                                        "10 PCG iterations of a V-cycle, memory-bound: "
-                                                       "the smoothing's two colours and p/Ap fused into "
-                                                       "one pass each (session 6), but double CG vectors "
-                                                       "and stride-2 sweeps; residual + restriction still "
-                                                       "a pass of their own"), it(h)))
+                                                       "the smoothing's two colours (with the restriction "
+                                                       "on the way down) and p/Ap fused into one pass each "
+                                                       "(session 6), but double CG vectors, stride-2 "
+                                                       "sweeps, the prolongation a pass of its own"), it(h)))
     data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
 
 
