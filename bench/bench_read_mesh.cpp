@@ -19,6 +19,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/read_mesh.h"
+#include "mesh/repair_mesh.h"
 #include "mesh/weld_vertices.h"
 #include "support/shapes.h"
 
@@ -150,6 +151,50 @@ BENCHMARK(BM_ReadPlyBinary)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadOff)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadStlAscii)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadStlBinary)->Unit(benchmark::kMillisecond);
+
+// Per-call cost on a tiny file (what fuzz_<format> runs per input, and what a batch of many
+// small meshes pays per mesh): read, statistics and repair of a 12-triangle cube.
+void Tiny(benchmark::State& state, const std::string& bytes, st::MeshFormat f) {
+  for (auto _ : state) {
+    st::Result<st::Mesh> r = st::ReadMeshFromMemory(bytes, f, "tiny");
+    if (!r.ok()) {
+      state.SkipWithError(r.status().message().c_str());
+      break;
+    }
+    benchmark::DoNotOptimize(st::ComputeMeshStats(*r));
+    st::RepairReport report;
+    benchmark::DoNotOptimize(st::RepairMesh(*r, "tiny", {}, &report));
+  }
+}
+const std::string& TinyCube(bool obj) {
+  static const std::string o = [] {
+    std::string s;
+    for (int i = 0; i < 8; ++i)
+      s += "v " + std::to_string(i & 1) + " " + std::to_string((i >> 1) & 1) + " " +
+           std::to_string(i >> 2) + "\n";
+    for (const char* f : {"1 3 4", "1 4 2", "5 6 8", "5 8 7", "1 2 6", "1 6 5", "3 7 8", "3 8 4",
+                          "1 5 7", "1 7 3", "2 4 8", "2 8 6"})
+      s += std::string("f ") + f + "\n";
+    return s;
+  }();
+  static const std::string p = [] {
+    std::string s = "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 12\nproperty list uchar int vertex_indices\n"
+                    "end_header\n";
+    for (int i = 0; i < 8; ++i)
+      s += std::to_string(i & 1) + " " + std::to_string((i >> 1) & 1) + " " +
+           std::to_string(i >> 2) + "\n";
+    for (const char* f : {"0 2 3", "0 3 1", "4 5 7", "4 7 6", "0 1 5", "0 5 4", "2 6 7", "2 7 3",
+                          "0 4 6", "0 6 2", "1 3 7", "1 7 5"})
+      s += std::string("3 ") + f + "\n";
+    return s;
+  }();
+  return obj ? o : p;
+}
+void BM_TinyObj(benchmark::State& s) { Tiny(s, TinyCube(true), st::MeshFormat::kObj); }
+void BM_TinyPly(benchmark::State& s) { Tiny(s, TinyCube(false), st::MeshFormat::kPly); }
+BENCHMARK(BM_TinyObj)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TinyPly)->Unit(benchmark::kMicrosecond);
 
 void InspectFile(benchmark::State& state, const std::string& path) {
   for (auto _ : state) {

@@ -7,10 +7,13 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "cli.h"
 #include "core/check_outputs.h"
 #include "core/atomic_file.h"
+#include "core/to_chars_g9.h"
 #include "gltf/gltf_scene_mesh.h"
 #include "curvature/curvature.h"
 #include "mesh/load_mesh.h"
@@ -28,13 +31,10 @@ struct CurvatureSettings {
   bool strict = false;
 };
 
-// %.9g (interfaces.md asks for at least 9 significant digits) without printf's locale and
-// at a fraction of its cost; std::to_chars(general, 9) is specified "as if by printf %.9g".
+// %.9g, "-0" as "0" (core/to_chars_g9.h).
 void AppendNumber(std::string& s, double x) {
-  if (x == 0) x = 0;  // no "-0"
-  std::array<char, 32> buf;
-  auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 9);
-  s.append(buf.data(), r.ptr);
+  char buf[24];
+  s.append(buf, ToCharsG9(buf, x));
 }
 
 // Rows: without --subdivide, one per vertex record of the input file (vertices appended by
@@ -67,23 +67,20 @@ void AppendCsvRows(const CurvatureField& c, std::size_t b, std::size_t e,
 }
 
 // Formatting the numbers is most of the command's time on large meshes: blocks of rows are
-// formatted in parallel and joined in row order (the same bytes for any thread count).
-std::string CurvatureCsv(const CurvatureField& c, std::size_t rows,
-                         const std::vector<std::uint32_t>& rep) {
+// formatted in parallel; the file is the header and the blocks in row order (the same bytes
+// for any thread count), written without joining them in memory.
+std::vector<std::string> CurvatureCsv(const CurvatureField& c, std::size_t rows,
+                                      const std::vector<std::uint32_t>& rep) {
   constexpr std::size_t kBlock = 8192;
   const std::size_t blocks = (rows + kBlock - 1) / kBlock;
-  std::vector<std::string> part(blocks);
+  std::vector<std::string> part(blocks + 1);
+  part[0] = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(blocks); ++i) {
     const std::size_t b = static_cast<std::size_t>(i) * kBlock;
-    AppendCsvRows(c, b, std::min(rows, b + kBlock), rep, part[static_cast<std::size_t>(i)]);
+    AppendCsvRows(c, b, std::min(rows, b + kBlock), rep, part[static_cast<std::size_t>(i) + 1]);
   }
-  std::string s = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
-  std::size_t size = s.size();
-  for (const std::string& p : part) size += p.size();
-  s.reserve(size);
-  for (const std::string& p : part) s += p;
-  return s;
+  return part;
 }
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -124,7 +121,9 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
   const CurvatureField c = ComputeCurvature(*mesh, co);
   const auto t3 = Clock::now();
   const std::size_t rows = s.subdivide > 0 ? mesh->vertex_count() : loaded->input_vertices;
-  Status w = WriteFileAtomic(s.csv, CurvatureCsv(c, rows, loaded->weld.representative));
+  const std::vector<std::string> csv = CurvatureCsv(c, rows, loaded->weld.representative);
+  const std::vector<std::string_view> parts(csv.begin(), csv.end());
+  Status w = WriteFileAtomic(s.csv, parts);
   if (!w.ok()) return io.Fail(w);
   const auto t4 = Clock::now();
   const auto& R = c.report;

@@ -8,6 +8,7 @@
 #include "cli.h"
 #include "core/check_outputs.h"
 #include "core/atomic_file.h"
+#include "core/to_chars_g9.h"
 #include "curvature/curvature.h"
 #include "lines/apparent_ridges.h"
 #include "gltf/gltf_scene_mesh.h"
@@ -24,12 +25,10 @@ struct RidgesSettings {
   double feature_size = 0;  // 0: rtsc's default
 };
 
-// %.9g without printf's locale (std::to_chars general, precision 9 is specified as %.9g).
+// %.9g, "-0" as "0" (core/to_chars_g9.h).
 void AppendNumber(std::string& s, double x) {
-  if (x == 0) x = 0;  // no "-0"
-  std::array<char, 32> buf;
-  auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x, std::chars_format::general, 9);
-  s.append(buf.data(), r.ptr);
+  char buf[24];
+  s.append(buf, ToCharsG9(buf, x));
 }
 
 std::string RidgesCsv(const ApparentRidges& r) {

@@ -131,6 +131,11 @@ int RemoveStaleTempFiles(const fs::path& path) {
 void IgnoreFileSizeSignal() { ::signal(SIGXFSZ, SIG_IGN); }
 
 Status WriteFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  const std::string_view one(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return WriteFileAtomic(path, std::span<const std::string_view>(&one, 1));
+}
+
+Status WriteFileAtomic(const fs::path& path, std::span<const std::string_view> parts) {
   if (path.empty()) return OutputError("output path is empty: give a file name");
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
@@ -146,20 +151,22 @@ Status WriteFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes
                             ? ": check that the folder exists and is writable"
                             : WriteAdvice(e)));
   }
-  const std::uint8_t* p = bytes.data();
-  size_t left = bytes.size();
-  while (left > 0) {
-    ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return OutputError(path.string() + ": write failed (" + ErrnoText(e) + ")" + WriteAdvice(e) +
-                         "; the previous file, if any, is unchanged");
+  for (const std::string_view part : parts) {
+    const char* p = part.data();
+    size_t left = part.size();
+    while (left > 0) {
+      ssize_t n = ::write(fd, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const int e = errno;
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        return OutputError(path.string() + ": write failed (" + ErrnoText(e) + ")" +
+                           WriteAdvice(e) + "; the previous file, if any, is unchanged");
+      }
+      p += n;
+      left -= static_cast<size_t>(n);
     }
-    p += n;
-    left -= static_cast<size_t>(n);
   }
   if (::fsync(fd) != 0) {
     const int e = errno;

@@ -30,6 +30,8 @@ namespace st {
 // system error and what to do; the destination is untouched and no temporary file is left.
 Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 Status WriteFileAtomic(const std::filesystem::path& path, std::string_view text);
+// The concatenation of `parts`, written one after the other (no joined copy in memory).
+Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::string_view> parts);
 
 // The temporary name WriteFileAtomic uses for `path` (exposed for tests and docs).
 std::filesystem::path TempPathFor(const std::filesystem::path& path);

@@ -1,7 +1,8 @@
 // Mesh statistics for `inspect` (interfaces.md "inspect --json of a mesh"). Definitions
 // match the table in ../shared/assets/meshes/SOURCES.md, which a test checks.
-// Four independent serial parts run as OpenMP sections (the same numbers for any thread
-// count); every part is linear in the mesh size (mesh_topology.h).
+// Four independent serial parts run as OpenMP sections, then the per-vertex fan count as a
+// parallel loop (the same numbers for any thread count); every part is linear in the mesh
+// size (mesh_topology.h).
 #include "mesh/mesh_stats.h"
 
 #include <algorithm>
@@ -69,14 +70,21 @@ std::size_t CountEdges(const Mesh& mesh, const std::vector<HalfEdge>& he, MeshSt
 }
 
 // Non-manifold vertices: the vertex's triangles, linked through the edges they share at the
-// vertex, form more than one fan.
-void CountNonmanifoldVertices(const Mesh& mesh, MeshStats& s) {
-  const detail::VertexTriangles vt = detail::BuildVertexTriangles(mesh);
-  std::vector<std::uint32_t> parent;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v)
-    if (detail::CountFans(mesh, vt, static_cast<std::uint32_t>(v), parent, pairs) > 1)
-      ++s.nonmanifold_vertices;
+// vertex, form more than one fan. Vertices are independent: split over the threads (a sum of
+// counts, the same for any thread count).
+std::size_t CountNonmanifoldVertices(const Mesh& mesh, const detail::VertexTriangles& vt,
+                                     bool parallel) {
+  const std::int64_t nv = static_cast<std::int64_t>(mesh.positions.size());
+  std::size_t count = 0;
+#pragma omp parallel if (parallel) reduction(+ : count)
+  {
+    std::vector<std::uint32_t> parent;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+#pragma omp for schedule(static)
+    for (std::int64_t v = 0; v < nv; ++v)
+      if (detail::CountFans(mesh, vt, static_cast<std::uint32_t>(v), parent, pairs) > 1) ++count;
+  }
+  return count;
 }
 
 }  // namespace
@@ -89,7 +97,8 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
 
   std::vector<char> used;
   std::vector<HalfEdge> he;
-  MeshStats edge_part, vertex_part;  // sections write disjoint records, merged below
+  detail::VertexTriangles vt;
+  MeshStats edge_part;               // sections write disjoint records, merged below
   std::size_t edges = 0;             // distinct edges
   detail::UnionFind uf(nv);          // components: triangles connected through a vertex
   const bool parallel = mesh.triangles.size() >= 20000;
@@ -106,7 +115,7 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
       edges = CountEdges(mesh, he, edge_part);
     }
 #pragma omp section
-    CountNonmanifoldVertices(mesh, vertex_part);
+    vt = detail::BuildVertexTriangles(mesh);
 #pragma omp section
     for (const Tri& t : mesh.triangles) {
       uf.Union(t[0], t[1]);
@@ -118,7 +127,7 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   s.boundary_loops = edge_part.boundary_loops;
   s.closed = edge_part.closed;
   s.oriented = edge_part.oriented;
-  s.nonmanifold_vertices = vertex_part.nonmanifold_vertices;
+  s.nonmanifold_vertices = CountNonmanifoldVertices(mesh, vt, parallel);
 
   // Components numbered in order of their lowest used vertex; `comp` holds every used
   // vertex's number (one Find per vertex; the genus below only looks numbers up).

@@ -329,6 +329,62 @@ Status ReadAsciiBody(const std::vector<Element>& elements, const Element* vertex
   return Status::Ok();
 }
 
+// Fast paths of the binary body for what nearly every writer produces, in the machine's byte
+// order: vertices whose x y z (and nx ny nz) are float, and faces that are exactly one list
+// of uchar-counted int/uint indices. Each reads from element `i` on and returns the index at
+// which it stops: the end, or the first element it does not take (a non-finite coordinate,
+// a face that is not a triangle, an index out of range, the budget, the end of the bytes);
+// the general loop then reads that element on, so every message stays the general code's.
+std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q,
+                            std::uint64_t i, Plan& plan) {
+  std::size_t off[6] = {0, 0, 0, 0, 0, 0};
+  bool all_float = true;
+  std::size_t at = 0;
+  for (const Property& p : el.props) {
+    if (p.slot >= 0) {
+      off[p.slot] = at;  // a repeated name: the last one wins, as in the general loop
+      all_float = all_float && p.type == PType::kF32;
+    }
+    at += static_cast<std::size_t>(TypeSize(p.type));
+  }
+  if (!all_float) return i;
+  const int n = plan.has_normals ? 6 : 3;
+  Eigen::Vector3d* pos = plan.mesh->positions.data();
+  for (q += i * stride; i < el.count; ++i, q += stride) {
+    float f[6];
+    for (int k = 0; k < n; ++k) std::memcpy(&f[k], q + off[k], 4);
+    bool finite = true;
+    for (int k = 0; k < n; ++k) finite = finite && std::isfinite(f[k]);
+    if (!finite) return i;
+    pos[i] = Eigen::Vector3d(f[0], f[1], f[2]);
+    if (plan.has_normals) (*plan.normals)[i] = Eigen::Vector3d(f[3], f[4], f[5]);
+  }
+  return i;
+}
+
+std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
+                            std::uint64_t i, Plan& plan) {
+  if (el.props.size() != 1) return i;
+  const Property& p = el.props[0];
+  if (!p.is_list || p.slot != kFaceList || p.count_type != PType::kU8 ||
+      (p.type != PType::kI32 && p.type != PType::kU32))
+    return i;
+  Mesh& m = *plan.mesh;
+  const std::uint32_t sign = p.type == PType::kI32 ? 0x80000000u : 0u;  // negative: not taken
+  const std::uint64_t nv = plan.vertex_count;
+  const std::uint64_t room = plan.options->max_faces - std::min<std::uint64_t>(
+                                                          plan.options->max_faces, m.triangles.size());
+  const std::uint64_t last = el.count - i <= room ? el.count : i + room;
+  for (; i < last && end - q >= 13 && static_cast<std::uint8_t>(*q) == 3; ++i, q += 13) {
+    std::uint32_t c[3];
+    std::memcpy(c, q + 1, 12);
+    if (((c[0] | c[1] | c[2]) & sign) || c[0] >= nv || c[1] >= nv || c[2] >= nv) break;
+    m.triangles.push_back({c[0], c[1], c[2]});
+    m.triangle_source.push_back(static_cast<std::uint32_t>(i));
+  }
+  return i;
+}
+
 Status ReadBinaryBody(const std::vector<Element>& elements, const Element* vertex_el,
                       const Element* face_el, const char* data, const char* end, bool swap,
                       Plan& plan) {
@@ -361,7 +417,14 @@ Status ReadBinaryBody(const std::vector<Element>& elements, const Element* verte
         return truncated(avail);
       }
     }
-    for (std::uint64_t i = 0; i < el.count; ++i) {
+    std::uint64_t first = 0;
+    if (!swap && is_vertex && fixed) {
+      first = FloatVertices(el, fixed_size, q, 0, plan);
+      q += first * fixed_size;
+    } else if (!swap && is_face) {
+      first = TriangleFaces(el, q, end, 0, plan);
+    }
+    for (std::uint64_t i = first; i < el.count; ++i) {
       start = q;
       if (is_face) plan.corners.clear();
       auto where = [&] { return name + ": "; };

@@ -4,6 +4,8 @@
 
 #include <bit>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "mesh/read_mesh.h"
 #include "read_test_util.h"
@@ -115,6 +117,60 @@ TEST(ReadPly, EveryScalarTypeAndByteOrder) {
   }
   ExpectTriangle(Header("ascii", "short", "int", "ushort") + "0 0 0\n3 0 0\n0 5 0\n3 0 1 2\n",
                  "ascii short");
+}
+
+// The binary reader's fast loops (float vertices, uchar/int triangles in the machine's
+// order) hand over to the general loop at the first element they do not take: a quad in
+// the middle, then triangles again; the same mesh as the ascii file of the same values (the
+// ascii reader is separate code), and the general loop's message for a bad element after
+// the hand-over.
+TEST(ReadPly, BinaryFastLoopsHandOverMidFile) {
+  const float xyz[5][3] = {{0, 0, 0}, {1.5f, 0, 0}, {0, 2.25f, 0}, {0, 0, 3.125f}, {1, 1, 1}};
+  const std::vector<std::vector<int>> faces = {{0, 1, 2}, {0, 2, 3}, {1, 2, 3, 4}, {0, 3, 4}, {4, 3, 2}};
+  auto header = [&](const std::string& format) {
+    return "ply\nformat " + format + " 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+           "property float z\nelement face 5\nproperty list uchar int vertex_indices\nend_header\n";
+  };
+  std::string ascii = header("ascii"), binary = header("binary_little_endian");
+  for (const auto& p : xyz) {
+    ascii += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    for (float c : p) Put<float>(binary, c, false);
+  }
+  for (const auto& f : faces) {
+    ascii += std::to_string(f.size());
+    Put<std::uint8_t>(binary, static_cast<std::uint8_t>(f.size()), false);
+    for (int v : f) {
+      ascii += " " + std::to_string(v);
+      Put<std::int32_t>(binary, v, false);
+    }
+    ascii += "\n";
+  }
+  ReadInfo ai, bi;
+  Result<Mesh> a = ReadMeshFromMemory(ascii, MeshFormat::kPly, "a.ply", {}, &ai);
+  Result<Mesh> b = ReadMeshFromMemory(binary, MeshFormat::kPly, "b.ply", {}, &bi);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  ASSERT_EQ(b->triangle_count(), 6u);
+  EXPECT_EQ(b->positions, a->positions);
+  EXPECT_EQ(b->triangles, a->triangles);
+  EXPECT_EQ(b->triangle_source, (std::vector<std::uint32_t>{0, 1, 2, 2, 3, 4}));
+  EXPECT_EQ(bi.polygons_triangulated, 1u);
+  // A negative index in the first face, and a non-finite vertex: the general loop's messages.
+  const std::size_t body = header("binary_little_endian").size();
+  std::string bad = binary;
+  const std::int32_t minus_one = -1;
+  std::memcpy(&bad[body + 5 * 12 + 1 + 4], &minus_one, 4);
+  Result<Mesh> r = ReadMeshFromMemory(bad, MeshFormat::kPly, "b.ply");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("face 0 uses vertex -1"), std::string::npos)
+      << r.status().message();
+  bad = binary;
+  const float inf = std::numeric_limits<float>::infinity();
+  std::memcpy(&bad[body + 3 * 12 + 4], &inf, 4);
+  r = ReadMeshFromMemory(bad, MeshFormat::kPly, "b.ply");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("vertex 3 has a non-finite coordinate y"), std::string::npos)
+      << r.status().message();
 }
 
 TEST(ReadPly, DoubleKeepsAllDigits) {
