@@ -11,7 +11,11 @@ in float v_depth;
 layout(location = 0) out vec4 o_position;  // xyz relative to origin, w = 1
 layout(location = 1) out vec4 o_normal;    // xyz unit normal, w = 1 for a back face
 layout(location = 2) out vec2 o_k_depth;   // K_smooth, depth
-layout(location = 3) out int o_triangle;   // gl_PrimitiveID = triangle index in the draw
+layout(location = 3) out int o_triangle;   // the mesh's triangle index
+
+// The mesh is drawn in chunks (lib/gbuffer/render_gbuffer.cpp): gl_PrimitiveID counts from 0
+// in each draw call, u_first_triangle is the chunk's first triangle.
+uniform int u_first_triangle;
 
 void main() {
   vec3 n = normalize(v_normal);
@@ -23,5 +27,5 @@ void main() {
   o_position = vec4(v_position, 1.0);
   o_normal = vec4(n, back);
   o_k_depth = vec2(v_k, v_depth);
-  o_triangle = gl_PrimitiveID;
+  o_triangle = u_first_triangle + gl_PrimitiveID;
 }

@@ -34,6 +34,33 @@ struct GBufferRenderer::Impl {
   }
 };
 
+namespace {
+
+// Triangles per draw call. llvmpipe bins a draw's triangles into a "scene" of at most ~36 MB
+// (≈ 100 B per small triangle) and keeps a finished scene's memory, and references to the
+// framebuffer it drew into, until it reuses that scene. A draw that overflows one scene makes
+// llvmpipe start a second one while the first is still rasterized, and that second scene is
+// then never reused: after the view stage ≈ 36 MB of bins and the deleted framebuffer's
+// ≈ 46 MB of textures (1024²) stayed allocated for the rest of the process. Chunks that fit
+// in one scene, each finished before the next is binned, keep llvmpipe on a single scene,
+// which gl::ReleaseDriverScenes can empty (peak memory, issue 20). Same pixels: the triangles
+// are drawn in the same order, each rasterized the same way.
+constexpr GLsizei kChunkTriangles = 1 << 17;
+
+// Draws triangles [0, triangles) of the bound vertex array, chunk by chunk; the fragment
+// shader adds `first_uniform` (the chunk's first triangle) to gl_PrimitiveID.
+void DrawInChunks(GLint first_uniform, GLsizei triangles) {
+  for (GLsizei first = 0; first < triangles; first += kChunkTriangles) {
+    const GLsizei count = std::min(kChunkTriangles, triangles - first);
+    glUniform1i(first_uniform, first);
+    glDrawElements(GL_TRIANGLES, 3 * count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(std::size_t(first) * 3 * sizeof(std::uint32_t)));
+    if (first + count < triangles) glFinish();
+  }
+}
+
+}  // namespace
+
 GBufferRenderer::GBufferRenderer() : impl_(std::make_unique<Impl>()) {}
 GBufferRenderer::~GBufferRenderer() = default;
 
@@ -127,7 +154,7 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
   glUniformMatrix4fv(m.program->Uniform("u_view"), 1, GL_FALSE, view.data());
   glUniformMatrix4fv(m.program->Uniform("u_projection"), 1, GL_FALSE, proj.data());
   glBindVertexArray(m.vao);
-  glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
+  DrawInChunks(m.program->Uniform("u_first_triangle"), m.index_count / 3);
   if (Status s = gl::CheckGl("drawing the G-buffer"); !s.ok()) return s;
 
   GBuffer& g = *out;
@@ -192,6 +219,7 @@ void GBufferRenderer::ReleaseBuffers() {
   m.fb = gl::Framebuffer();
   m.fb_width = m.fb_height = 0;
   std::vector<float>().swap(m.staging);
+  gl::ReleaseDriverScenes();  // the scenes of the last renders still hold the textures
 }
 
 Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,

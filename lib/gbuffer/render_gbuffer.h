@@ -43,8 +43,9 @@ class GBufferRenderer {
   Status Render(const EyeView& eye, int width, int height, GBuffer* out);
   // Frees the framebuffer and the read-back buffer (≈ 64 B per pixel: 67 MB at 1024², most
   // of it llvmpipe's textures) while the mesh stays uploaded; the next Render re-creates
-  // them. For callers done with full-size renders for a while (the pipeline after its
-  // view stage).
+  // them. Also has llvmpipe free the binned triangles of the last renders, which hold those
+  // textures (gl::ReleaseDriverScenes). For callers done with full-size renders for a while
+  // (the pipeline after its view stage).
   void ReleaseBuffers();
 
  private:

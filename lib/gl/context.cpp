@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <mutex>
 
+#include "gl/framebuffer.h"
 #include "gl/gl.h"
 
 namespace st::gl {
@@ -81,6 +82,16 @@ Result<Context*> SharedContext() {
   }
   if (Status s = g_shared->MakeCurrent(); !s.ok()) return s;
   return g_shared;
+}
+
+void ReleaseDriverScenes() {
+  // One finished clear: llvmpipe takes its first idle scene for it and frees what that scene
+  // held. (The G-buffer renderer's draws keep llvmpipe on that one scene: render_gbuffer.cpp.)
+  Result<Framebuffer> fb = Framebuffer::Create(1, 1, {Target::kR32i});
+  if (!fb.ok()) return;
+  fb->Bind();
+  fb->Clear(0);
+  glFinish();
 }
 
 Status CheckGl(const char* what) {

@@ -40,6 +40,18 @@ class Context {
 // between users, so every user sets the state it needs.
 Result<Context*> SharedContext();
 
+// Frees what llvmpipe keeps of the last draws. llvmpipe bins a draw's triangles into a
+// "scene" (up to ~36 MB of 64 KiB blocks) and keeps a finished scene's blocks, and its
+// references to the framebuffer textures it drew into, until it reuses that scene for new
+// work: after the last large draw that memory stays allocated (≈ 36 MB of bins plus the
+// textures of a deleted framebuffer, 46 MB at 1024² for the G-buffer). This gives llvmpipe
+// a finished clear of a 1×1 framebuffer, for which it empties and reuses its first idle
+// scene. It frees everything only when the draws used one scene (each draw small enough and
+// finished before the next: lib/gbuffer/render_gbuffer.cpp); llvmpipe does not revisit a
+// second scene while the first is idle. Needs the context current; for callers done with a
+// batch of large renders (peak memory, issue 20). Leaves no framebuffer bound.
+void ReleaseDriverScenes();
+
 // Drains glGetError; ProcessingError naming `what` and the GL error codes, if any.
 Status CheckGl(const char* what);
 

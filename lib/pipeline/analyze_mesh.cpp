@@ -71,11 +71,10 @@ bool NeedsEyes(const AnalysisOptions& o) {
 // Step 2, per keyframe: stereo rig, center-eye G-buffer, segments, and the keyframe's toon
 // evaluator (built once; every later measurement of the keyframe uses it); the left/right
 // eyes when needed (their render counts as matcher time).
-Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& renderer,
-                const ProgressFn& progress, MeshAnalysis& a) {
+Status ViewStep(const AnalysisOptions& o, const std::vector<std::size_t>& views,
+                GBufferRenderer& renderer, const ProgressFn& progress, MeshAnalysis& a) {
   const double aspect = static_cast<double>(o.width) / o.height;
-  for (std::size_t k = 0; k < a.views.keyframes.size(); ++k) {
-    if (only_keyframe >= 0 && static_cast<int>(k) != only_keyframe) continue;
+  for (const std::size_t k : views) {
     KeyframeAnalysis ka;
     ka.keyframe = a.views.keyframes[k];
     ka.rig = MakeStereoRig(a.views, k, a.bounds);
@@ -111,14 +110,17 @@ Status ViewStep(const AnalysisOptions& o, int only_keyframe, GBufferRenderer& re
   return Status::Ok();
 }
 
-// Step 3: the ratio light solver, one problem per keyframe, alone or jointly (coherent).
-void LightStep(const AnalysisOptions& o, std::vector<LightProblem>& problems, MeshAnalysis& a) {
+// Step 3: the ratio light solver, one problem per keyframe of the group (a.keyframes from
+// `first` on), alone or jointly (coherent).
+void LightStep(const AnalysisOptions& o, std::size_t first, std::vector<LightProblem>& problems,
+               MeshAnalysis& a) {
   const auto t0 = Clock::now();
-  problems.reserve(a.keyframes.size());
+  problems.reserve(a.keyframes.size() - first);
   std::vector<const LightProblem*> ptrs;
   std::vector<CameraFrame> frames;
   std::vector<LightOptions> opts;
-  for (auto& ka : a.keyframes) {
+  for (std::size_t k = first; k < a.keyframes.size(); ++k) {
+    const KeyframeAnalysis& ka = a.keyframes[k];
     problems.emplace_back(*ka.toon);
     LightOptions lo = o.light;
     lo.start_light = ka.keyframe.light;
@@ -129,16 +131,17 @@ void LightStep(const AnalysisOptions& o, std::vector<LightProblem>& problems, Me
   }
   for (auto& p : problems) ptrs.push_back(&p);
   std::vector<LightSolution> sol = OptimizeLightKeyframes(ptrs, frames, opts, o.coherent_weight);
-  for (std::size_t k = 0; k < a.keyframes.size(); ++k) a.keyframes[k].light = std::move(sol[k]);
-  a.timings.light = Seconds(t0);
+  for (std::size_t k = 0; k < sol.size(); ++k) a.keyframes[first + k].light = std::move(sol[k]);
+  a.timings.light += Seconds(t0);
 }
 
 // Step 4 (--objective depth|both): the depth solver from each keyframe's ratio solution, on
 // the keyframe's evaluator (optimize_light_depth.h). Its record is handed forward as is.
-void DepthObjectiveStep(const AnalysisOptions& o, const std::vector<LightProblem>& problems,
-                        const ProgressFn& progress, MeshAnalysis& a) {
+void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
+                        const std::vector<LightProblem>& problems, const ProgressFn& progress,
+                        MeshAnalysis& a) {
   const auto t0 = Clock::now();
-  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
+  for (std::size_t k = first; k < a.keyframes.size(); ++k) {
     if (progress) progress("light_depth", static_cast<int>(k));
     KeyframeAnalysis& ka = a.keyframes[k];
     DepthLightProblem dp;
@@ -146,7 +149,7 @@ void DepthObjectiveStep(const AnalysisOptions& o, const std::vector<LightProblem
     dp.normals = a.curvature.normal;
     dp.gbuffer = &ka.gbuffer;
     dp.segments = &ka.segments;
-    dp.light_problem = &problems[k];
+    dp.light_problem = &problems[k - first];
     dp.center = ka.center;
     dp.camera_up = ka.rig.center.up;
     dp.scene_center = a.bounds.center();
@@ -158,14 +161,15 @@ void DepthObjectiveStep(const AnalysisOptions& o, const std::vector<LightProblem
     dp.matcher = o.matcher_options;
     ka.refinement = OptimizeLightForDepth(dp, ka.light, OffsetResult{}, o.objective);
   }
-  a.timings.light_depth = Seconds(t0);
+  a.timings.light_depth += Seconds(t0);
 }
 
 // Step 5: per-vertex shading offsets at each keyframe's light (reused from the depth
 // objective when it computed them for the chosen light).
-void OffsetsStep(const AnalysisOptions& o, const ProgressFn& progress, MeshAnalysis& a) {
+void OffsetsStep(const AnalysisOptions& o, std::size_t first, const ProgressFn& progress,
+                 MeshAnalysis& a) {
   const auto t0 = Clock::now();
-  for (std::size_t k = 0; k < a.keyframes.size() && o.offsets; ++k) {
+  for (std::size_t k = first; k < a.keyframes.size() && o.offsets; ++k) {
     if (progress) progress("offsets", static_cast<int>(k));
     KeyframeAnalysis& ka = a.keyframes[k];
     if (ka.refinement &&
@@ -175,7 +179,7 @@ void OffsetsStep(const AnalysisOptions& o, const ProgressFn& progress, MeshAnaly
     }
     ka.offsets = ComputeOffsets(a.mesh, *ka.toon, ka.center, ka.final_light().light, o.offset);
   }
-  a.timings.offsets = Seconds(t0);
+  a.timings.offsets += Seconds(t0);
 }
 
 // Step 6, per keyframe: both perceived-depth metrics of the initial light, the solved light
@@ -251,6 +255,75 @@ void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const MeshEdges&
   ka.strokes = ClusterStrokes(ka.ridges.segments, so);
 }
 
+// What the lines step needs of the mesh alone (rtsc's feature size is a property of the
+// mesh), computed once, when the first keyframe reaches it.
+struct LinesInput {
+  MeshEdges edges;
+  double feature_size = 0;
+};
+
+// The keyframes (indices into the views) analysed together, group after group. Keyframes are
+// independent unless their lights are solved jointly (--coherent): then one group holds them
+// all, since the joint problem needs every keyframe's evaluator at once. Otherwise each
+// keyframe is its own group, so that its image-sized records (G-buffer, evaluator, eyes,
+// depth fields) are released before the next one's are made and the peak memory does not grow
+// with the keyframe count (issue 20). The results are the same either way.
+std::vector<std::vector<std::size_t>> KeyframeGroups(const AnalysisOptions& o, int only_keyframe,
+                                                     const Views& views) {
+  std::vector<std::size_t> all;
+  for (std::size_t k = 0; k < views.keyframes.size(); ++k)
+    if (only_keyframe < 0 || static_cast<int>(k) == only_keyframe) all.push_back(k);
+  if (o.coherent_weight > 0 || all.size() <= 1) return {all};
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t k : all) groups.push_back({k});
+  return groups;
+}
+
+// Steps 2–7 for one group of keyframes, appended to a.keyframes; stops after
+// AnalysisOptions::last_stage.
+Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views,
+                    GBufferRenderer& renderer, const ProgressFn& progress,
+                    std::optional<LinesInput>& lines, MeshAnalysis& a) {
+  const std::size_t first = a.keyframes.size();
+  if (Status s = ViewStep(o, views, renderer, progress, a); !s.ok()) return s;
+  // The view stage made the group's full-size renders (centre and eyes; the depth solver and
+  // the depth stage render nothing): the renderer's framebuffer and read-back buffer (67 MB at
+  // 1024²) are freed for the rest of it (issue 20, memory); the next group's view stage makes
+  // them again.
+  renderer.ReleaseBuffers();
+  if (o.last_stage == "segments") return Status::Ok();
+
+  if (progress) progress("light", -1);
+  std::vector<LightProblem> problems;
+  LightStep(o, first, problems, a);
+  if (o.objective.objective != LightObjective::kRatio)
+    DepthObjectiveStep(o, first, problems, progress, a);
+  if (o.last_stage == "light") return Status::Ok();
+
+  OffsetsStep(o, first, progress, a);
+  if (o.last_stage == "offsets") return Status::Ok();
+
+  if (!lines) {
+    lines.emplace();
+    lines->edges = BuildMeshEdges(a.mesh);
+    lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
+                                                    : DefaultFeatureSize(a.mesh, a.curvature);
+  }
+  for (std::size_t k = first; k < a.keyframes.size(); ++k) {
+    auto t0 = Clock::now();
+    if (progress) progress("depth", static_cast<int>(k));
+    DepthStep(o, a, a.keyframes[k]);
+    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
+    a.timings.depth += Seconds(t0);
+    t0 = Clock::now();
+    if (progress) progress("lines", static_cast<int>(k));
+    LinesStep(o, a, lines->edges, lines->feature_size, a.keyframes[k]);
+    a.timings.lines += Seconds(t0);
+    if (!o.keep_images) ReleaseImages(a.keyframes[k]);
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::string ValidateAnalysisOptions(const AnalysisOptions& o) {
@@ -301,37 +374,9 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   Result<std::unique_ptr<GBufferRenderer>> renderer =
       GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
   if (!renderer.ok()) return renderer.status();
-  if (Status s = ViewStep(o, only_keyframe, **renderer, progress, a); !s.ok()) return s;
-  // The view stage made the analysis' full-size renders (centre and eyes; the depth solver and
-  // the depth stage render nothing): the renderer's framebuffer and read-back buffer (67 MB at
-  // 1024²) are freed for the rest of it (issue 20, memory).
-  (*renderer)->ReleaseBuffers();
-  if (o.last_stage == "segments") return a;
-
-  report("light", -1);
-  std::vector<LightProblem> problems;
-  LightStep(o, problems, a);
-  if (o.objective.objective != LightObjective::kRatio) DepthObjectiveStep(o, problems, progress, a);
-  if (o.last_stage == "light") return a;
-
-  OffsetsStep(o, progress, a);
-  if (o.last_stage == "offsets") return a;
-
-  // The feature size is a property of the mesh (rtsc), computed once.
-  const MeshEdges edges = BuildMeshEdges(a.mesh);
-  const double feature_size =
-      o.ridges.feature_size > 0 ? o.ridges.feature_size : DefaultFeatureSize(a.mesh, a.curvature);
-  for (std::size_t k = 0; k < a.keyframes.size(); ++k) {
-    t0 = Clock::now();
-    report("depth", static_cast<int>(k));
-    DepthStep(o, a, a.keyframes[k]);
-    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
-    a.timings.depth += Seconds(t0);
-    t0 = Clock::now();
-    report("lines", static_cast<int>(k));
-    LinesStep(o, a, edges, feature_size, a.keyframes[k]);
-    a.timings.lines += Seconds(t0);
-    if (!o.keep_images) ReleaseImages(a.keyframes[k]);
+  std::optional<LinesInput> lines;
+  for (const std::vector<std::size_t>& group : KeyframeGroups(o, only_keyframe, a.views)) {
+    if (Status s = AnalyzeGroup(o, group, **renderer, progress, lines, a); !s.ok()) return s;
   }
   return a;
 }

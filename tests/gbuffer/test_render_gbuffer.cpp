@@ -149,6 +149,50 @@ TEST(RenderGBuffer, RenderedDisparityMatchesClosedForm) {
   }
 }
 
+// The renderer draws large meshes in chunks of triangles (render_gbuffer.cpp, llvmpipe's
+// scene memory): the triangle id of every covered pixel must still be the mesh's triangle
+// whose projection contains the pixel centre, in every chunk (327,680 triangles: 3 chunks).
+TEST(RenderGBuffer, TriangleIdsAreTheMeshsAcrossDrawChunks) {
+  const Mesh m = Icosphere(1.0, 7);
+  ASSERT_GT(m.triangle_count(), 2u << 17);
+  const test::SurfaceFields f = test::SphereFields(m, Eigen::Vector3d::Zero(), 1.0);
+  const Bounds b = ComputeBounds(m);
+  const StereoRig rig = LookDownMinusZ(Eigen::Vector3d(0, 0, 3), b);
+  const int w = 256, h = 256;
+  const EyeView e = rig.View(Eye::kCenter, 1.0);
+  Result<GBuffer> gr = RenderGBuffer(m, f.normal, f.k, e, w, h);
+  ASSERT_TRUE(gr.ok()) << gr.status().message();
+  const Eigen::Matrix4d vp = e.projection * e.view;
+  auto pixel = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector4d c = vp * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    return Eigen::Vector2d((c.x() / c.w() + 1) * 0.5 * w, (1 - c.y() / c.w()) * 0.5 * h);
+  };
+  std::size_t covered = 0, per_chunk[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < gr->pixel_count(); ++i) {
+    if (!gr->covered(i)) continue;
+    ++covered;
+    const std::int32_t id = gr->triangle[i];
+    ASSERT_GE(id, 0);
+    ASSERT_LT(id, std::int32_t(m.triangle_count()));
+    ++per_chunk[std::min<std::size_t>(2, std::size_t(id) >> 17)];
+    const Tri& t = m.triangles[id];
+    const Eigen::Vector2d a = pixel(m.positions[t[0]]), bb = pixel(m.positions[t[1]]),
+                          c = pixel(m.positions[t[2]]);
+    const Eigen::Vector2d q(double(i % w) + 0.5, double(i / w) + 0.5);
+    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+      return u.x() * v.y() - u.y() * v.x();
+    };
+    const double area = cross(bb - a, c - a);
+    ASSERT_NE(area, 0);
+    const double l0 = cross(bb - q, c - q) / area, l1 = cross(c - q, a - q) / area,
+                 l2 = 1 - l0 - l1;
+    // Inside, up to rasterization's fixed-point rounding on the triangle's edges.
+    EXPECT_GT(std::min({l0, l1, l2}), -0.05) << "pixel " << i << " triangle " << id;
+  }
+  EXPECT_GT(covered, std::size_t(0.3 * w * h));
+  for (std::size_t n : per_chunk) EXPECT_GT(n, 0u);
+}
+
 TEST(RenderGBuffer, RendererIsReusableAcrossSizesAndViews) {
   const Mesh m = Icosphere(1.0, 3);
   const test::SurfaceFields f = test::SphereFields(m, Eigen::Vector3d::Zero(), 1.0);
