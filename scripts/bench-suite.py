@@ -561,8 +561,8 @@ BUDGET_MESH = "spot-loop2.obj"
 # (key, stage, before (issue 20, idle), target, note, why a miss is a miss)
 BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
-     "the bake's load also reads the OBJ a second time for UVs (GltfFromObj); read + checks + weld + repair alone are the "
-     "reader rows below: the topology checks of 369k triangles are most of it"),
+     "read + checks + weld + repair are the reader rows below (the OBJ is read and parsed once since session 6: "
+     "GltfFromObj takes the reader's vt records); the topology checks of 369k triangles are most of it"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions)"),
@@ -724,8 +724,9 @@ def budget_curvature_command_row(suite, rows, data, runs):
     cpu = statistics.median(t[1] for t in times) if times else None
     rows.append("| `curvature` command, whole process (%s → CSV) | 1.78 s | — | %s | | 0.500 s | %s | CPU %s; trimesh2's whole process 0.99 s (issue 20) |" % (
         BUDGET_MESH, "—" if wall is None else "%.3f s" % wall, budget_verdict(
-            wall, 0.5, ("the CPU time splits about equally between read + checks, curvature and formatting 3.5 M "
-                                 "numbers as %.9g (parallel blocks); the 34 MB CSV then goes through a temp file and fsync")),
+            wall, 0.5, ("read + checks and curvature are most of the CPU time; formatting 3.5 M numbers as %.9g "
+                                 "(ToCharsG9, parallel blocks) is about a sixth; the 34 MB CSV is written through a "
+                                 "temp file and fsync like every output")),
         "—" if cpu is None else "%.3f s" % cpu))
     data.append({"stage": "curvature_command", "after_s": wall, "cpu_s": cpu, "target_s": 0.5})
 
