@@ -600,6 +600,28 @@ def budget_bakes(suite, runs):
     return rec, base
 
 
+# Four keyframes around the budget mesh (Spot, centre ≈ (0, 0.14, 0.19)): the multi-keyframe
+# peak-memory row (issue 20: each keyframe's images used to live until its depth stage, so the
+# peak grew with the keyframe count).
+BUDGET_KEYFRAMES_VIEWS = {"keyframes": [
+    {"time": float(i), "eye": eye, "target": [0.0, 0.14, 0.19], "up": [0, 1, 0], "fov_y_deg": 40}
+    for i, eye in enumerate([[0.0, 0.14, 3.5], [2.5, 0.6, 2.5], [3.3, 0.3, 0.19], [-2.5, 1.0, 2.5]])]}
+
+
+def budget_keyframes_bakes(suite, runs):
+    views = os.path.join(suite.tmp, "budget-4-keyframes.json")
+    if not suite.dry and not os.path.exists(views):
+        with open(views, "w") as fh:
+            json.dump(BUDGET_KEYFRAMES_VIEWS, fh)
+    extra = ["--threads", "2", "--views", views]
+    rec = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs)
+    base = None
+    if suite.args.baseline_exe:
+        base = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs,
+                          exe=os.path.abspath(suite.args.baseline_exe))
+    return rec, base
+
+
 def budget_verdict(after, target, why):
     """'met', or by how much a target is missed and why."""
     if after is None or target is None:
@@ -831,10 +853,21 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe); of the "
-                       "heap, 1024² image records (evaluators, OpenCV SGBM, G-buffers) that do not grow "
-                       "with the mesh (docs/benchmarks.md \"Memory (session 5)\")")))
+                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe's JIT); of the "
+                       "heap, 1024² image records (three evaluators, OpenCV SGBM's 28 MB per matching "
+                       "thread, the centre G-buffer) that do not grow with the mesh (docs/benchmarks.md "
+                       "\"Memory (session 6)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
+                 "target": BUDGET_RSS_KB_PER_TRIANGLE})
+    rec4, base4 = budget_keyframes_bakes(suite, 1)
+    ra4, rb4 = rss(rec4), rss(base4)
+    rows.append("| peak RSS per triangle, 4 keyframes (same bake, `--views` with 4 views around the mesh) | — | %s | %s | | %s | %s | "
+                "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\") |" % (
+                    fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
+                    budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
+                                   "the one-keyframe peak plus what the finished keyframes keep (offsets, lines, "
+                                   "the depth solver's candidates) and the allocator's fragmentation")))
+    data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):
         if r and r.get("runs"):
