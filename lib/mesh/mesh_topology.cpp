@@ -106,28 +106,32 @@ std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t
     return a;
   };
   // The usual interior vertex first: its triangles (v, x_i, y_i), wound alike, form one
-  // closed cycle y_i = x_next. Walk it; anything else takes the general path below.
-  pairs.clear();
-  bool simple = true;
-  for (std::uint32_t i = 0; i < n && simple; ++i) {
-    const Tri& t = mesh.triangles[vt.tri[b + i]];
-    const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-    const std::uint32_t x = t[(k + 1) % 3], y = t[(k + 2) % 3];
-    if (x == v || y == v || x == y) simple = false;
-    pairs.emplace_back(x, y);
-  }
-  if (simple) {
-    std::uint32_t visited = 1, cur = pairs[0].second;
-    while (true) {
-      std::uint32_t j = 0;
-      while (j < n && pairs[j].first != cur) ++j;
-      if (j == n || j == 0 || visited == n) break;
-      ++visited;
-      cur = pairs[j].second;
+  // closed cycle y_i = x_next. Walk it (in stack arrays for the usual small n); anything
+  // else takes the general path below.
+  constexpr std::uint32_t kSmall = 32;
+  if (n <= kSmall) {
+    std::uint32_t xs[kSmall], ys[kSmall];
+    bool simple = true;
+    for (std::uint32_t i = 0; i < n && simple; ++i) {
+      const Tri& t = mesh.triangles[vt.tri[b + i]];
+      const int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+      xs[i] = t[(k + 1) % 3];
+      ys[i] = t[(k + 2) % 3];
+      if (xs[i] == v || ys[i] == v || xs[i] == ys[i]) simple = false;
     }
-    // Closed after visiting all n (the loop left at j == 0 with every triangle seen once:
-    // a wrong x match would revisit and exceed n).
-    if (visited == n && cur == pairs[0].first) return 1;
+    if (simple) {
+      std::uint32_t visited = 1, cur = ys[0];
+      while (true) {
+        std::uint32_t j = 0;
+        while (j < n && xs[j] != cur) ++j;
+        if (j == n || j == 0 || visited == n) break;
+        ++visited;
+        cur = ys[j];
+      }
+      // Closed after visiting all n (the loop left at j == 0 with every triangle seen once:
+      // a wrong x match would revisit and exceed n).
+      if (visited == n && cur == xs[0]) return 1;
+    }
   }
   // Two triangles of v are linked when they share another corner x (the edge v–x).
   pairs.clear();
