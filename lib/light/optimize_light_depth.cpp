@@ -276,16 +276,20 @@ struct Acceptance {
     }
   }
 
-  // E_h of candidates[k] on the center evaluator subsampled by check_stride (cold solve,
-  // measured once per candidate).
-  double CoarseHarmonic(int k) {
+  // E_h and the nearest-feature MSE of candidates[k] on the center evaluator subsampled by
+  // check_stride (one cold solve, measured once per candidate).
+  void Coarse(int k) {
     DepthCandidate& c = R.candidates[k];
-    if (c.harmonic_coarse >= 0) return c.harmonic_coarse;
-    if (S.o.check_stride <= 1) return c.harmonic_coarse = c.offsets.mse_harmonic;
+    if (c.harmonic_coarse >= 0) return;
+    if (S.o.check_stride <= 1) {
+      c.harmonic_coarse = c.offsets.mse_harmonic;
+      c.nearest_coarse = c.offsets.mse;
+      return;
+    }
     if (!coarse_center) coarse_center.emplace(S.full.Subsampled(S.o.check_stride));
-    c.harmonic_coarse =
-        coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness).mse_harmonic;
-    return c.harmonic_coarse;
+    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness);
+    c.harmonic_coarse = m.mse_harmonic;
+    c.nearest_coarse = m.mse;
   }
 
   // Whether candidates[k] (not the start) is no worse than the start on both models beyond
@@ -293,12 +297,21 @@ struct Acceptance {
   bool Passes(int k) {
     DepthCandidate& c = R.candidates[k];
     DepthCandidate& s = R.candidates[R.start];
-    s.harmonic_change = s.matcher_change = 0;
-    const double h[2] = {c.offsets.mse_harmonic, CoarseHarmonic(k)};
-    const double hs[2] = {s.offsets.mse_harmonic, CoarseHarmonic(R.start)};
+    s.harmonic_change = s.nearest_change = s.matcher_change = 0;
+    Coarse(k);
+    Coarse(R.start);
+    const double h[2] = {c.offsets.mse_harmonic, c.harmonic_coarse};
+    const double hs[2] = {s.offsets.mse_harmonic, s.harmonic_coarse};
     c.harmonic_change = PooledChange(h, hs);
     if (!(c.harmonic_change <= S.o.harmonic_tolerance)) {
       c.verdict = "rejected: harmonic";
+      return false;
+    }
+    const double n[2] = {c.offsets.mse, c.nearest_coarse};
+    const double ns[2] = {s.offsets.mse, s.nearest_coarse};
+    c.nearest_change = PooledChange(n, ns);
+    if (!(c.nearest_change <= S.o.nearest_tolerance)) {
+      c.verdict = "rejected: nearest";
       return false;
     }
     if (R.matcher_checked) {
@@ -375,8 +388,9 @@ std::optional<DepthErrorField> ChooseAggressiveness(Acceptance& A, const ToonEva
   v.aggressiveness = best_a;
   v.matched = false;
   v.matcher_grids.clear();
-  v.harmonic_coarse = -1;
-  v.harmonic_change = v.matcher_change = std::numeric_limits<double>::quiet_NaN();
+  v.harmonic_coarse = v.nearest_coarse = -1;
+  v.harmonic_change = v.nearest_change = v.matcher_change =
+      std::numeric_limits<double>::quiet_NaN();
   DepthErrorField field;
   DepthScratch scratch;
   scratch.field = &field;
@@ -468,9 +482,10 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
                        [](double f) { return !(f >= 0 && f <= 100); }))
     m << "depth objective: aggressiveness factors must be in [0, 100]";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
+           !(o.nearest_tolerance >= 0 && o.nearest_tolerance < 1) ||
            !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) || o.check_stride < 1 ||
            o.check_stride > 4)
-    m << "depth objective acceptance: harmonic_tolerance and matcher_tolerance in [0, 1), "
+    m << "depth objective acceptance: harmonic, nearest and matcher tolerances in [0, 1), "
          "check_stride in [1, 4]";
   return m.str();
 }

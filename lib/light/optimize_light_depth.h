@@ -42,8 +42,9 @@
 //
 // Acceptance (issue 23; `depth` only, docs/depth.md "Acceptance rule"): the START is the
 // initial light with its own offsets (at the stored aggressiveness). Walking the candidates by
-// increasing J, the first one that is no worse than the start on BOTH independent depth models
-// is chosen; the start itself always passes, so the result falls back to it. "No worse" means
+// increasing J, the first one that is no worse than the start on ALL three depth models (the
+// harmonic, the nearest-feature and the stereo-matcher models) is chosen; the start itself
+// always passes, so the result falls back to it. "No worse" means
 // not worse by more than the measurement's noise — a tolerance in the CANDIDATE's favour —
 // and each model's verdict is pooled over several pixel grids, because a single grid's
 // verdict on two close shadings is mostly noise: moving the pixel grid by one full-resolution
@@ -60,6 +61,10 @@
 //              one standard error of the 2-grid mean (6 % / √2 = 4 %), rounded down because
 //              the full-size E_h is the objective's own (a candidate ranked before the start
 //              has the lower full-size E_h already).
+//   nearest:   the thesis' nearest-feature MSE (§4.4), pooled as the harmonic model on the same
+//              two grids (the same solves return it), <= log(1 + nearest_tolerance); its grid
+//              noise is the harmonic model's size (GL at 5 sizes: median σ 6 %), 0.03 alike.
+//              The issue asks "never worse than the start on any of the three models".
 // Both with their own offsets. The matcher RMSE counts a missing estimate as 1 px
 // (stereo_matcher.h): at 1024² the full-range cost made the verdict one on coverage.
 // The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view stage:
@@ -122,6 +127,7 @@ struct DepthObjectiveOptions {
   bool start_from_better = true;
   // The acceptance rule (above; `depth` only).
   double harmonic_tolerance = 0.03;  // the pooled harmonic verdict's noise tolerance, [0, 1)
+  double nearest_tolerance = 0.03;   // the pooled nearest-feature verdict's, [0, 1)
   double matcher_tolerance = 0.03;   // the pooled matcher verdict's noise tolerance, [0, 1)
   int check_stride = 2;  // the coarse grids: resolution / stride (1: full resolution only)
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
@@ -155,11 +161,14 @@ struct DepthCandidate {
   StereoMatchScore matcher, matcher_coarse;
   std::vector<StereoMatchScore> matcher_grids;
   double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
+  double nearest_coarse = -1;   // the nearest-feature MSE there (thesis §4.4)
   // The pooled verdicts against the start: exp(mean log ratio) − 1 (0 for the start; NaN: not
   // tested).
   double harmonic_change = std::numeric_limits<double>::quiet_NaN();
+  double nearest_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_change = std::numeric_limits<double>::quiet_NaN();
-  // "start" | "accepted" | "rejected: harmonic" | "rejected: matcher" | "rejected: objective"
+  // "start" | "accepted" | "rejected: harmonic" | "rejected: nearest" | "rejected: matcher" |
+  // "rejected: objective"
   // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
   // "argmin" (no acceptance rule: `both`).
   std::string verdict = "not tested";

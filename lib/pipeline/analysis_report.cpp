@@ -15,6 +15,8 @@ namespace {
 void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   if (c.harmonic_coarse >= 0) (*v)["depth_mse_harmonic_offsets_coarse"] = c.harmonic_coarse;
   if (std::isfinite(c.harmonic_change)) (*v)["harmonic_change"] = c.harmonic_change;
+  if (c.nearest_coarse >= 0) (*v)["depth_mse_offsets_coarse"] = c.nearest_coarse;
+  if (std::isfinite(c.nearest_change)) (*v)["nearest_change"] = c.nearest_change;
   if (!c.matched) return;
   (*v)["depth_matcher_offsets"] = c.matcher.rmse_px;
   (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
@@ -36,6 +38,7 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
   nlohmann::json j = {{"start", values(r.candidates[r.start])},
                       {"chosen", values(r.best())},
                       {"harmonic_tolerance", o.harmonic_tolerance},
+                      {"nearest_tolerance", o.nearest_tolerance},
                       {"check_stride", o.check_stride},
                       {"matcher_checked", r.matcher_checked},
                       {"time_accept", r.seconds_accept}};

@@ -165,7 +165,7 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       // (the test can fail).
       FrameState plain = start;
       plain.aggressiveness = 0;
-      std::vector<double> bh, sh, rh, bm, sm, rm;
+      std::vector<double> bh, sh, rh, bm, sm, rm, bn, sn;
       for (const int size : sizes) {
         const Models b = Measure(**renderer, baked, rig, size);
         const Models s = Measure(**renderer, start, rig, size);
@@ -176,9 +176,23 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
                     q.matcher, b.nearest, s.nearest);
         bh.push_back(b.harmonic), sh.push_back(s.harmonic), rh.push_back(q.harmonic);
         bm.push_back(b.matcher), sm.push_back(s.matcher), rm.push_back(q.matcher);
+        bn.push_back(b.nearest), sn.push_back(s.nearest);
       }
       const Pooled h = PooledChange(bh, sh), m = PooledChange(bm, sm);
       const Pooled hr = PooledChange(rh, sh), mr = PooledChange(rm, sm);
+      const Pooled nn = PooledChange(bn, sn);
+      std::printf("%s k%zu nearest-feature pooled %+.1f%% (se %.1f%%)\n", name, k,
+                  100 * nn.change, 100 * nn.standard_error);
+      // The nearest-feature model (the third; the rule tests it too). Not asserted on fandisk:
+      // there the start's offsets are not reproducible from the baked file (22 tiny segments
+      // whose refinement decisions flip at sub-quantum input changes; the same light's offsets
+      // measure 0.000473 in the bake and 0.000244 here at 512², harmonic), and the nearest
+      // model, made of the nearest feature's depth, swings most with them (docs/depth.md
+      // "Other sizes, and the fandisk case").
+      if (std::string(name) != "fandisk.obj") {
+        EXPECT_TRUE(NoWorse(nn)) << name << " k" << k << " nearest " << nn.change << " se "
+                                 << nn.standard_error;
+      }
       std::printf("%s k%zu pooled over %zu sizes: harmonic %+.1f%% (se %.1f%%), matcher %+.1f%% "
                   "(se %.1f%%); start without offsets harmonic %+.1f%%, matcher %+.1f%%\n",
                   name, k, sizes.size(), 100 * h.change, 100 * h.standard_error, 100 * m.change,
