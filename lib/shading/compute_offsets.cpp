@@ -28,6 +28,24 @@ std::vector<double> Ratios(const ToonEvaluator& ev, std::span<const float> dot,
   return ev.RatiosFrom(dot, term).ratio;
 }
 
+// One gather of the offsets x over the segment samples: off[k] = O at sample k (the
+// evaluator's Offset, float) and term[k] = a·O in float, exactly what ToonEvaluator::
+// OffsetTerms computes. A refinement round's ratios (RatiosFrom(dot, term)), segment means
+// (of off) and quantiles (dot + term) all read these instead of gathering three times.
+// Allocation-free after the first call (the vectors keep their size).
+void GatherOffsets(const ToonEvaluator& ev, std::span<const double> x, double a,
+                   std::vector<float>& off, std::vector<float>& term) {
+  const std::int64_t n = ev.segment_samples();
+  off.resize(static_cast<std::size_t>(n));
+  term.resize(static_cast<std::size_t>(n));
+  const float af = static_cast<float>(a);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < n; ++k) {
+    off[k] = ev.Offset(k, x);
+    term[k] = af * off[k];
+  }
+}
+
 // Desired bright fraction for a segment whose current fraction is r.
 double Desired(double r, const OffsetOptions& o, const ToonParams& t) {
   const double w = t.ratio_hi - t.ratio_lo;
@@ -66,17 +84,25 @@ std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const ToonEvaluator& 
   const std::size_t nv = mesh.positions.size();
   const int w = ev.width(), h = ev.height();
   std::vector<std::int32_t> out(nv, -1);
-  // Pixel → its sample, for the pixels of a segment (−1 elsewhere).
-  std::vector<std::int32_t> sample_of(ev.object().size(), -1);
-  for (std::int64_t k = 0; k < ev.segment_samples(); ++k)
+  // Pixel → its sample, for the pixels of a segment (−1 elsewhere); a sample's segment is
+  // found among the segments' sample ranges (they follow each other in sample order).
+  const std::int64_t npx = static_cast<std::int64_t>(ev.object().size());
+  std::vector<std::int32_t> sample_of(ev.object().size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < npx; ++i) sample_of[i] = -1;
+  const std::int64_t nseg_samples = ev.segment_samples();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < nseg_samples; ++k)
     sample_of[ev.pixel(k)] = static_cast<std::int32_t>(k);
-  std::vector<std::int32_t> label(ev.object().size(), -1);
-  for (int s = 0; s < ev.segment_count(); ++s)
-    for (std::int64_t k = ev.segment_begin(s); k < ev.segment_end(s); ++k) label[ev.pixel(k)] = s;
+  std::vector<std::int64_t> seg_end(static_cast<std::size_t>(ev.segment_count()));
+  for (int s = 0; s < ev.segment_count(); ++s) seg_end[s] = ev.segment_end(s);
   double dmin = INFINITY, dmax = -INFINITY;
   const std::span<const float> depth = ev.depth();
-  for (std::size_t i = 0; i < depth.size(); ++i)
-    if (ev.object()[i]) {
+  const std::span<const std::uint8_t> object = ev.object();
+  const std::int64_t nd = static_cast<std::int64_t>(depth.size());
+#pragma omp parallel for schedule(static) reduction(min : dmin) reduction(max : dmax)
+  for (std::int64_t i = 0; i < nd; ++i)
+    if (object[i]) {
       dmin = std::min(dmin, static_cast<double>(depth[i]));
       dmax = std::max(dmax, static_cast<double>(depth[i]));
     }
@@ -99,7 +125,8 @@ std::vector<std::int32_t> AssignVertices(const Mesh& mesh, const ToonEvaluator& 
     const bool touches = tri[0] == u || tri[1] == u || tri[2] == u;
     const double d = (p - eye.position).dot(eye.forward);
     if (!touches && std::abs(d - depth[i]) > tol) continue;
-    out[v] = label[i];
+    out[v] = static_cast<std::int32_t>(
+        std::upper_bound(seg_end.begin(), seg_end.end(), std::int64_t{k}) - seg_end.begin());
   }
   return out;
 }
@@ -160,6 +187,7 @@ struct Problem {
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
   std::vector<double> edge_weight, data_weight, vtarget;
   std::vector<double> x;  // offsets O (warm start of the next solve)
+  std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
   int iterations = 0;
 };
 
@@ -266,15 +294,14 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
     if (!std::isfinite(v)) v = 0.0;
 }
 
-// Mean of a·O over each segment's pixels.
+// Mean of a·O over each segment's pixels (from P.off: GatherOffsets of P.x first).
 std::vector<double> MeanPixelOffsets(const Problem& P) {
   std::vector<double> m(static_cast<std::size_t>(P.ev.segment_count()), 0.0);
   const std::int64_t ns = static_cast<std::int64_t>(m.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
-    for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k)
-      sum += P.ev.Offset(k, P.x);
+    for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k) sum += P.off[k];
     const std::int64_t n = P.ev.pixels(s);
     m[s] = n == 0 ? 0 : P.toon.aggressiveness * sum / double(n);
   }
@@ -320,7 +347,8 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   std::vector<float> scratch;
   int done = 0;
   for (int it = 0; it < rounds; ++it, ++done) {
-    const auto now = Ratios(P.ev, P.dot, P.x, a);
+    GatherOffsets(P.ev, P.x, a, P.off, P.term);
+    const auto now = P.ev.RatiosFrom(P.dot, P.term).ratio;
     const auto mean = MeanPixelOffsets(P);
     bool changed = false, cuts = false;
     for (std::size_t s = 0; s < ns; ++s) {
@@ -353,7 +381,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
       }
       scratch.clear();
       for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k)
-        scratch.push_back(P.dot[k] + float(a) * P.ev.Offset(k, P.x));
+        scratch.push_back(P.dot[k] + P.term[k]);
       const double need = QuantileOffset(scratch, Desired(now[s], o, toon), toon.threshold);
       const double next = std::clamp(target[s] + need / (a * gain[s]), -cap, cap);
       if (next != target[s]) {
@@ -420,13 +448,19 @@ std::vector<double> TargetStep(const Problem& P, const OffsetResult& r,
   const std::size_t ns = reachable.size();
   const double a = P.toon.aggressiveness, cap = P.o.max_offset / a;
   std::vector<double> target(ns, 0.0);
-  std::vector<float> scratch;
-  for (std::size_t s = 0; s < ns && a > 0; ++s) {
-    if (RatioInRange(r.ratio[s], P.toon) || !reachable[s]) continue;
-    const int si = static_cast<int>(s);
-    scratch.assign(P.dot.begin() + P.ev.segment_begin(si), P.dot.begin() + P.ev.segment_end(si));
-    const double q = QuantileOffset(scratch, Desired(r.ratio[s], P.o, P.toon), P.toon.threshold);
-    target[s] = std::clamp(q / a, -cap, cap);
+  if (!(a > 0)) return target;
+  const std::int64_t n = static_cast<std::int64_t>(ns);
+#pragma omp parallel
+  {
+    std::vector<float> scratch;  // per thread; each segment's target is its own
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t s = 0; s < n; ++s) {
+      if (RatioInRange(r.ratio[s], P.toon) || !reachable[s]) continue;
+      const int si = static_cast<int>(s);
+      scratch.assign(P.dot.begin() + P.ev.segment_begin(si), P.dot.begin() + P.ev.segment_end(si));
+      const double q = QuantileOffset(scratch, Desired(r.ratio[s], P.o, P.toon), P.toon.threshold);
+      target[s] = std::clamp(q / a, -cap, cap);
+    }
   }
   return target;
 }
@@ -454,7 +488,8 @@ void SolveStep(Problem& P, std::vector<std::uint8_t> active, std::vector<double>
   Solve(P, target);
   r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
   for (;;) {
-    const auto now = Ratios(P.ev, P.dot, P.x, P.toon.aggressiveness);
+    GatherOffsets(P.ev, P.x, P.toon.aggressiveness, P.off, P.term);
+    const auto now = P.ev.RatiosFrom(P.dot, P.term).ratio;
     bool any = false;
     for (std::size_t s = 0; s < ns; ++s)
       if (RatioInRange(r.ratio[s], P.toon) && !RatioInRange(now[s], P.toon)) {
