@@ -30,7 +30,12 @@ for t in obj ply off stl views baked gltf; do
   rm -rf "$work"
   mkdir -p "$work"
   cp "$corpus"/* "$work"/ 2>/dev/null || true
-  while IFS= read -r f; do cp "$f" "$work/seed_$(basename "$f")"; done < <(seeds_for "$t")
+  # Seeds up to 64 KiB: libFuzzer's length limit starts at the largest input, so one large seed
+  # (the textured Spot's 512 KB OBJ) made every generated input that long and the target run a
+  # tenth of the others' executions; small files cover the same parser paths.
+  while IFS= read -r f; do
+    if [ "$(stat -c %s "$f")" -le 65536 ]; then cp "$f" "$work/seed_$(basename "$f")"; fi
+  done < <(seeds_for "$t")
   log="$B/fuzz_$t.log"
   if ! "$B/fuzz/fuzz_$t" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 \
        -max_len=1048576 -artifact_prefix="$B/finds/$t-" -print_final_stats=1 "$work" >"$log" 2>&1; then
