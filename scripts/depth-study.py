@@ -4,7 +4,9 @@ with ../shared/oracle/views/<mesh>.json, as `--objective ratio --solver thesis`,
 ratio --solver ceres` and the default bake (`--objective depth`), and prints, per mesh and view
 set, the three depth models (stereo matcher RMS px, harmonic and nearest-feature MSE x1e-3) and
 the in-range share for the front light (the start), each solver's light with its offsets, and
-the default bake vs front light, from the bake reports alone.
+the default bake vs front light, from the bake reports alone. The row "matcher+lines px" is the
+same matcher with the baked lines drawn into both eyes (`depth_matcher_lines*`, docs/depth.md
+"With lines"; reports without those fields print "—").
 
   scripts/depth-study.py BINARY SHARED_DIR [--size 512] [--meshes spot,knot1] [--out DIR]
 """
@@ -37,7 +39,7 @@ def main():
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="depth-study-")
-    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": []} for v in ("default", "oracle")}
+    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": []} for v in ("default", "oracle")}
     print("| views | mesh | model | front | thesis+o | ceres+o | depth+o | depth+o vs front |")
     print("|---|---|---|---|---|---|---|---|")
     for name in a.meshes.split(","):
@@ -58,11 +60,15 @@ def main():
             d = res["depth"]
             cells = {
                 "matcher px": ("depth_matcher_initial", "depth_matcher_offsets", "%.3f", 1),
+                "matcher+lines px": ("depth_matcher_lines_initial", "depth_matcher_lines_offsets", "%.3f", 1),
                 "harmonic x1e-3": ("depth_mse_harmonic_initial", "depth_mse_harmonic_offsets", "%.2f", 1e3),
                 "nearest x1e-3": ("depth_mse_initial", "depth_mse_offsets", "%.2f", 1e3),
                 "in range": ("in_range_initial", "in_range_offsets", "%.2f", 1),
             }
             for model, (front_key, key, fmt, scale) in cells.items():
+                if front_key not in d:
+                    print("| %s | %s | %s | — | — | — | — | — |" % (vs, name, model))
+                    continue
                 front = d[front_key]
                 vals = [res[r][key] for r in ("thesis", "ceres", "depth")]
                 if model == "in range":
@@ -70,10 +76,12 @@ def main():
                     change[vs]["r"].append(vals[2] - front)
                 else:
                     rel = "%+.0f%%" % (100 * (vals[2] / front - 1)) if front > 0 else "—"
-                    if model.startswith("matcher"):
+                    if model == "matcher px":
                         change[vs]["m"].append(vals[2] / front - 1)
                         if vals[2] / front - 1 > 0.02:
                             change[vs]["worse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
+                    if model == "matcher+lines px":
+                        change[vs]["l"].append(vals[2] / front - 1)
                     if model.startswith("harmonic"):
                         change[vs]["h"].append(vals[2] / front - 1)
                 print("| %s | %s | %s | %s | %s | %s |" % (
@@ -87,6 +95,9 @@ def main():
                   f"worst {100*worst:+.0f}%; harmonic median {100*statistics.median(c['h']):+.0f}%; "
                   f"in range change min {min(c['r']):+.2f}; matcher worse by > 2%: "
                   f"{', '.join(c['worse']) or 'none'} (n={len(c['m'])}, size {a.size})")
+        if c["l"]:
+            print(f"{vs} views: matcher+lines depth+o vs front median "
+                  f"{100*statistics.median(c['l']):+.0f}%, worst {100*max(c['l']):+.0f}%")
 
 
 if __name__ == "__main__":

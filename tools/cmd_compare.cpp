@@ -5,8 +5,9 @@
 // and without offsets by the reference renderer (lib/render, its public API) as an anaglyph
 // (top row) and the left eye's toon image (bottom row), with both perceived-depth metrics of
 // the center-eye render (nearest feature, thesis §4.4; harmonic fill-in, docs/depth.md) and
-// the stereo matcher's RMS disparity error on the column's own left/right pair
-// (lib/depth/stereo_matcher.h) printed under each column. Labels use a small embedded 5×7 bitmap font (no dependency).
+// the stereo matcher's RMS disparity error on the column's own left/right pair without lines
+// and with the baked lines (lib/depth/stereo_matcher.h) printed under each column. Labels use a
+// small embedded 5×7 bitmap font (no dependency).
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -154,14 +155,13 @@ int RunCompare(const CompareSettings& s, const Io& io) {
   }
 
   const int C = s.cell, scale = C >= 256 ? 2 : 1, line = 9 * scale, pad = 4;
-  const int header = line + 2 * pad, caption = 3 * line + 4 * pad;
+  const int header = line + 2 * pad, caption = 4 * line + 5 * pad;
   const int cols = static_cast<int>(variants.size());
   Image8 grid(cols * C + (cols + 1) * pad, header + 2 * C + pad + caption, 3);
   std::fill(grid.pixels.begin(), grid.pixels.end(), std::uint8_t(255));
   const std::uint8_t black[3] = {0, 0, 0}, grey[3] = {90, 90, 90};
   RenderOptions ro;
   ro.width = ro.height = C;
-  ro.lines = s.lines;
   auto blit = [&](const Image8& img, int x0, int y0) {
     for (int y = 0; y < img.height; ++y)
       for (int x = 0; x < img.width; ++x) {
@@ -179,17 +179,23 @@ int RunCompare(const CompareSettings& s, const Io& io) {
     f.shading_offset.clear();
     if (v.offsets)
       for (double x : v.candidate->offset_result.offset) f.shading_offset.push_back(float(x));
-    auto eye = [&](Eye e) {
-      return (*renderer)->Render(f, rig.View(e, 1.0), v.candidate->light, ro);
-    };
-    Result<RenderedEye> l = eye(Eye::kLeft);
-    if (!l.ok()) return io.Fail(l.status());
-    Result<RenderedEye> r = eye(Eye::kRight);
-    if (!r.ok()) return io.Fail(r.status());
+    // Each eye without lines (what the metrics see) and with the baked lines.
+    RenderedEye eyes[2][2];  // [lines][left, right]
+    for (int lines = 0; lines < 2; ++lines) {
+      ro.lines = lines == 1;
+      for (int e = 0; e < 2; ++e) {
+        Result<RenderedEye> r = (*renderer)->Render(
+            f, rig.View(e == 0 ? Eye::kLeft : Eye::kRight, 1.0), v.candidate->light, ro);
+        if (!r.ok()) return io.Fail(r.status());
+        eyes[lines][e] = std::move(*r);
+      }
+    }
+    const RenderedEye& l = eyes[s.lines ? 1 : 0][0];
+    const RenderedEye& r = eyes[s.lines ? 1 : 0][1];
     const int x0 = pad + c * (C + pad);
     DrawText(grid, x0, pad, v.label, scale, black);
-    blit(ComposeAnaglyph(l->image, r->image), x0, header);
-    blit(l->image, x0, header + C + pad);
+    blit(ComposeAnaglyph(l.image, r.image), x0, header);
+    blit(l.image, x0, header + C + pad);
     DepthMetrics m = v.offsets ? v.candidate->offsets : v.candidate->plain;
     // The depth solver measures a light without offsets only where the pipeline reads it
     // (initial, chosen); the ratio light's column is measured here, as the solver would.
@@ -198,13 +204,21 @@ int RunCompare(const CompareSettings& s, const Io& io) {
     const int yc = header + 2 * C + 2 * pad;
     DrawText(grid, x0, yc, "nearest " + Num(m.mse), scale, grey);
     DrawText(grid, x0, yc + line + pad, "harmonic " + Num(m.mse_harmonic), scale, black);
-    // Third model: the stereo matcher on this very pair (lines included with --lines).
-    const StereoMatchScore sm = MatchStereo({&l->image, &r->image, l->depth, r->depth}, rig);
-    char mtext[64];
-    std::snprintf(mtext, sizeof mtext, "matcher %.3f px", sm.rmse_px);
+    // Third model: the stereo matcher on this column's pair without lines, and with the baked
+    // lines (the surfaces' depths for both, as the bake report's depth_matcher_lines*).
+    const RenderedEye(&plain)[2] = eyes[0];
+    const RenderedEye(&lined)[2] = eyes[1];
+    const StereoPair pairs[] = {{&plain[0].image, &plain[1].image, plain[0].depth, plain[1].depth},
+                                {&lined[0].image, &lined[1].image, plain[0].depth, plain[1].depth}};
+    const std::vector<StereoMatchScore> sm = MatchStereoBatch(pairs, rig);
+    char mtext[64], ltext[64];
+    std::snprintf(mtext, sizeof mtext, "matcher %.3f px", sm[0].rmse_px);
+    std::snprintf(ltext, sizeof ltext, "with lines %.3f px", sm[1].rmse_px);
     DrawText(grid, x0, yc + 2 * (line + pad), mtext, scale, black);
+    DrawText(grid, x0, yc + 3 * (line + pad), ltext, scale, black);
     io.Verbose(v.label + ": nearest " + Num(m.mse) + ", harmonic " + Num(m.mse_harmonic) + ", " +
-               mtext + " (" + Num(sm.within_1px) + " within 1 px)");
+               mtext + " (" + Num(sm[0].within_1px) + " within 1 px), " + ltext + " (" +
+               Num(sm[1].within_1px) + " within 1 px)");
   }
   if (Status st = WritePng(s.output, grid); !st.ok()) return io.Fail(st);
   io.Info("wrote " + s.output);
@@ -223,8 +237,8 @@ Registrar reg(
           ->capture_default_str();
       sub.add_option("--cell", s->cell, "side of each picture in pixels")->capture_default_str();
       sub.add_flag("--lines", s->lines,
-                   "draw the baked lines too (default: off, as "
-                   "the metrics see the images)");
+                   "show the baked lines in the pictures (default: off, as the "
+                   "metrics see the images; the matcher is printed both ways)");
       AddAnalysisOptions(sub, s->analysis);
       AddCommonOptions(sub, common, true);
       return [s](const Io& io) { return RunCompare(*s, io); };

@@ -38,7 +38,7 @@ struct RenderSettings {
   std::string depth_out;
   int frames = 0;
   std::string out_pattern;
-  double line_width = 2.0;
+  double line_width = kLineWidthPx;
   int msaa = 0;
   std::string pose = "gpu";
 };

@@ -54,14 +54,20 @@ int RunVerify(VerifySettings s, const Io& io) {
     char line[512];
     std::snprintf(line, sizeof line,
                   "keyframe %zu: depth MSE %s baked %.5f vs initial %.5f (center eye); stereo "
-                  "matcher %.3f px vs %.3f px (%.3f px with lines); lines "
+                  "matcher %.3f px vs %.3f px (with lines %.3f px vs %.3f px); lines "
                   "matched %.3f/%.3f; segments %d%s",
                   k, VerifyMetricName(s.options.metric),
-                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_baked.mse_harmonic : kv.center_baked.mse_nearest,
-                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_initial.mse_harmonic : kv.center_initial.mse_nearest,
+                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_baked.mse_harmonic
+                                                              : kv.center_baked.mse_nearest,
+                  s.options.metric == VerifyMetric::kHarmonic ? kv.center_initial.mse_harmonic
+                                                              : kv.center_initial.mse_nearest,
                   kv.matcher_baked.rmse_px, kv.matcher_initial.rmse_px, kv.matcher_lines.rmse_px,
-                  kv.line_match_left, kv.line_match_right, kv.segments,
-                  kv.ratios_compared ? (", ratios compared (" + kv.ratio_check + "), within " + std::to_string(kv.max_ratio_difference)).c_str() : (", ratios " + kv.ratio_check).c_str());
+                  kv.matcher_lines_initial.rmse_px, kv.line_match_left, kv.line_match_right,
+                  kv.segments,
+                  kv.ratios_compared ? (", ratios compared (" + kv.ratio_check + "), within " +
+                                        std::to_string(kv.max_ratio_difference))
+                                           .c_str()
+                                     : (", ratios " + kv.ratio_check).c_str());
     io.out << line << "\n";
     for (const auto& f : kv.failures) io.err << "verify: " << f << "\n";
   }
@@ -87,6 +93,10 @@ Registrar reg("verify", "render every keyframe and check the stereo metrics (exi
                 sub.add_option("--matcher-tolerance", s->options.matcher_tolerance,
                                "baked stereo-matcher RMS may be this much worse than the initial "
                                "light's (relative, plus 0.05 px; < 0: no bound)")
+                    ->capture_default_str();
+                sub.add_option("--matcher-lines-tolerance", s->options.matcher_lines_tolerance,
+                               "the same bound on the pairs with the baked lines (relative, plus "
+                               "0.05 px; < 0: no bound)")
                     ->capture_default_str();
                 sub.add_option("--line-match", s->options.line_match_min,
                                "minimum share of line pixels matched in the other eye")

@@ -3,6 +3,7 @@
 #include "light/match_toon_stereo.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace st {
 
@@ -26,14 +27,31 @@ StereoEyes SubsampleEyes(const StereoEyes& eyes, int stride) {
 
 namespace {
 
-// Left and right toon images of each shading at full resolution, interleaved.
-std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings) {
+// Line pixels in the line colour (as the GL line pass writes u_color to an 8-bit target).
+Image8 WithLines(Image8 image, const std::vector<std::uint8_t>& mask, const Eigen::Vector3d& c) {
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    if (mask[i])
+      for (int k = 0; k < image.channels && k < 3; ++k)
+        image.pixels[i * image.channels + k] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+  return image;
+}
+
+// Left and right toon images of each shading at full resolution, interleaved; with `lines`,
+// the lines drawn over them.
+std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings,
+                              const EyeLineMasks* lines = nullptr) {
   std::vector<Image8> images;
   images.reserve(2 * shadings.size());
   for (const MatcherShading& s : shadings) {
     const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
     images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
     images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
+    if (lines != nullptr) {
+      images[images.size() - 2] =
+          WithLines(std::move(images[images.size() - 2]), lines->left, lines->color);
+      images.back() = WithLines(std::move(images.back()), lines->right, lines->color);
+    }
   }
   return images;
 }
@@ -61,8 +79,9 @@ std::vector<float> Polyphase(std::span<const float> v, int w, int h, int stride,
 
 std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
-                                              const StereoMatcherOptions& options) {
-  const std::vector<Image8> images = ShadeEyes(eyes, shadings);
+                                              const StereoMatcherOptions& options,
+                                              const EyeLineMasks* lines) {
+  const std::vector<Image8> images = ShadeEyes(eyes, shadings, lines);
   std::vector<StereoPair> pairs;
   pairs.reserve(shadings.size());
   for (std::size_t k = 0; k < shadings.size(); ++k)

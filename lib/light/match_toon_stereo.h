@@ -15,6 +15,7 @@
 // (stereo_matcher.h; the shadings are matched in parallel, one serial match per thread).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -55,11 +56,20 @@ struct MatcherShading {
   double aggressiveness = 0;
 };
 
-// Scores of each shading, in order (the stereo matcher on the two eyes' toon images).
-// Precondition: !eyes.empty().
+// Drawn lines of both eyes (issue 23 "with lines"; masks of lines/draw_lines.h, 1 = a line
+// pixel, row 0 at the top, the eyes' size), painted in `color` over each eye's toon image.
+// The depths (true disparity, scored pixels) stay the surface's.
+struct EyeLineMasks {
+  std::vector<std::uint8_t> left, right;
+  Eigen::Vector3d color = Eigen::Vector3d::Zero();
+};
+
+// Scores of each shading, in order (the stereo matcher on the two eyes' toon images; with
+// `lines`, on the images with the lines drawn over them). Precondition: !eyes.empty().
 std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
-                                              const StereoMatcherOptions& options = {});
+                                              const StereoMatcherOptions& options = {},
+                                              const EyeLineMasks* lines = nullptr);
 
 // The matcher on several pixel grids of each shading (the acceptance rule's pooled verdict,
 // optimize_light_depth.h): the full-resolution eye images, then their stride² polyphase

@@ -163,6 +163,15 @@ void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& o, nlohma
   (*jp)["depth_matcher_detail"] = {{"initial", detail(ka.matcher_initial)},
                                    {"light", detail(ka.matcher_light)},
                                    {"offsets", detail(ka.matcher_offsets)}};
+  // The same with the keyframe's baked lines drawn into both eyes (draw_eye_lines.h).
+  (*jp)["depth_matcher_lines_initial"] = ka.matcher_lines_initial.rmse_px;
+  (*jp)["depth_matcher_lines"] = ka.matcher_lines_light.rmse_px;
+  (*jp)["depth_matcher_lines_offsets"] = ka.matcher_lines_offsets.rmse_px;
+  (*jp)["depth_matcher_lines_detail"] = {
+      {"initial", detail(ka.matcher_lines_initial)},
+      {"light", detail(ka.matcher_lines_light)},
+      {"offsets", detail(ka.matcher_lines_offsets)},
+      {"line_pixels", {ka.line_pixels_left, ka.line_pixels_right}}};
 }
 
 nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOptions& o,
@@ -242,7 +251,7 @@ nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
   in["timings_s"] = {{"load", t.load},
                      {"curvature", t.curvature},
                      {"keyframes", t.gbuffer + t.segments + t.light + t.light_depth + t.offsets +
-                                       t.depth + t.lines},
+                                       t.depth + t.lines + t.matcher_lines},
                      {"gbuffer", t.gbuffer},
                      {"segments", t.segments},
                      {"light", t.light},
@@ -250,6 +259,7 @@ nlohmann::json InputReportJson(const MeshAnalysis& a, const AnalysisOptions& o,
                      {"offsets", t.offsets},
                      {"depth", t.depth},
                      {"matcher", t.matcher},
+                     {"matcher_lines", t.matcher_lines},
                      {"lines", t.lines},
                      {"encode", encode_s},
                      {"total", total_s}};

@@ -23,7 +23,10 @@ nlohmann::json KeyframeReportJson(const KeyframeAnalysis& ka, const AnalysisOpti
 // The stereo-matcher model's fields (with AnalysisOptions::matcher): depth_matcher_initial,
 // depth_matcher, depth_matcher_offsets (RMS disparity error, px) and depth_matcher_detail
 // {initial, light, offsets: {rmse_px, within_1px, rmse_normalized, missing, scored_pixels,
-// disparity_range, search}}.
+// disparity_range, search}}; depth_matcher_lines_initial, depth_matcher_lines,
+// depth_matcher_lines_offsets and depth_matcher_lines_detail {initial, light, offsets,
+// line_pixels: [left, right]}: the same three shadings with the keyframe's baked lines drawn
+// into both eyes (draw_eye_lines.h).
 void AddMatcherJson(const KeyframeAnalysis& ka, const AnalysisOptions& options,
                     nlohmann::json* keyframe);
 

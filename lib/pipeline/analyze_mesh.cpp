@@ -1,5 +1,6 @@
 #include "pipeline/analyze_mesh.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "depth/harmonic_depth.h"
@@ -8,6 +9,8 @@
 #include "lines/view_dependent_curvature.h"
 #include "mesh/subdivide_loop.h"
 #include "pipeline/analyze_poses.h"
+#include "pipeline/bake_analysis.h"
+#include "pipeline/draw_eye_lines.h"
 
 namespace st {
 namespace {
@@ -220,6 +223,26 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
   a.timings.matcher += Seconds(tm);
 }
 
+// Step 8, per keyframe (with the matcher): the keyframe's baked lines drawn into both eyes
+// (draw_eye_lines.h) and the three shadings of the depth stage matched again on the lined
+// images (`depth_matcher_lines*`).
+void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeAnalysis& ka) {
+  const Mesh& surface = ka.posed_mesh ? *ka.posed_mesh : a.mesh;
+  const EyeLineMasks lines = DrawEyeLines(*ka.eyes, BakedKeyframeLines(ka, surface));
+  ka.line_pixels_left =
+      static_cast<std::size_t>(std::count(lines.left.begin(), lines.left.end(), 1));
+  ka.line_pixels_right =
+      static_cast<std::size_t>(std::count(lines.right.begin(), lines.right.end(), 1));
+  const LightSolution& l = ka.final_light();
+  std::vector<MatcherShading> shadings = {{l.light_initial, {}, 0.0}, {l.light, {}, 0.0}};
+  if (o.offsets) shadings.push_back({l.light, ka.offsets.offset, ka.final_aggressiveness()});
+  const std::vector<StereoMatchScore> m =
+      MatchToonStereo(*ka.eyes, shadings, o.matcher_options, &lines);
+  ka.matcher_lines_initial = m[0];
+  ka.matcher_lines_light = m[1];
+  ka.matcher_lines_offsets = o.offsets ? m[2] : m[1];
+}
+
 // After the lines step, without AnalysisOptions::keep_images: everything image-sized of the
 // keyframe goes (the bake stores per-vertex and per-segment results only).
 void ReleaseImages(KeyframeAnalysis& ka) {
@@ -313,12 +336,18 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
     auto t0 = Clock::now();
     if (progress) progress("depth", static_cast<int>(k));
     DepthStep(o, a, a.keyframes[k]);
-    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     if (progress) progress("lines", static_cast<int>(k));
     LinesStep(o, a, lines->edges, lines->feature_size, a.keyframes[k]);
     a.timings.lines += Seconds(t0);
+    if (o.matcher && a.keyframes[k].eyes) {
+      t0 = Clock::now();
+      if (progress) progress("matcher_lines", static_cast<int>(k));
+      LinesMatcherStep(o, a, a.keyframes[k]);
+      a.timings.matcher_lines += Seconds(t0);
+    }
+    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
     if (!o.keep_images) ReleaseImages(a.keyframes[k]);
   }
   return Status::Ok();

@@ -64,8 +64,10 @@ struct AnalysisOptions {
   // The stereo-matcher depth model (match_toon_stereo.h) in the depth stage: both eyes'
   // G-buffers (rendered by the view stage, render_stereo_eyes.h), toon-shaded without lines,
   // matched for the initial light, the solved light and the solved light + offsets (report
-  // `depth_matcher*`). The depth objective's acceptance rule matches on the same eyes (they
-  // are rendered for it even with matcher = false).
+  // `depth_matcher*`), and after the lines stage the same three with the keyframe's lines
+  // drawn into both eyes (draw_eye_lines.h, `depth_matcher_lines*`). The depth objective's
+  // acceptance rule matches on the same eyes (they are rendered for it even with matcher =
+  // false).
   bool matcher = true;
   StereoMatcherOptions matcher_options;
   // Stop after this stage (for the debug commands): "segments" skips everything after the
@@ -85,6 +87,7 @@ struct StageTimings {
          lines = 0;
   double light_depth = 0;  // the depth objective's refinement (search + full-size check)
   double matcher = 0;      // the stereo-matcher model (part of the depth stage)
+  double matcher_lines = 0;  // the same with the drawn lines (after the lines stage)
 };
 
 struct KeyframeAnalysis {
@@ -98,7 +101,7 @@ struct KeyframeAnalysis {
   // address survives moves of the keyframe (the light problem refers to it).
   std::shared_ptr<const ToonEvaluator> toon;
   // The keyframe's left/right eyes at the analysis size (view stage, render_stereo_eyes.h),
-  // when the matcher or the depth objective needs them; released after the depth stage.
+  // when the matcher or the depth objective needs them; released after the lines matcher.
   std::shared_ptr<const StereoEyes> eyes;
   LightSolution light;  // the ratio solver's record (never modified afterwards)
   // --objective depth|both: the depth solver's own record, its candidates (initial, ratio,
@@ -119,6 +122,10 @@ struct KeyframeAnalysis {
   DepthMetrics depth_initial, depth_light, depth_offsets;  // initial light / solved / + offsets
   // Stereo-matcher model (AnalysisOptions::matcher), same three shadings; all 0 when off.
   StereoMatchScore matcher_initial, matcher_light, matcher_offsets;
+  // The same three shadings with the keyframe's baked lines drawn into both eyes
+  // (draw_eye_lines.h; report `depth_matcher_lines*`), and the line pixels of each eye.
+  StereoMatchScore matcher_lines_initial, matcher_lines_light, matcher_lines_offsets;
+  std::size_t line_pixels_left = 0, line_pixels_right = 0;
   DepthErrorField depth_field;        // of the final image (solved light + offsets), for -> lines
   AdaptiveThreshold ridge_threshold;  // per-vertex ridge threshold (rtsc units)
   double feature_size = 0;

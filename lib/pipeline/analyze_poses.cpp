@@ -115,6 +115,7 @@ Result<MeshAnalysis> AnalyzePoses(MeshAnalysis rest, const std::vector<KeyframeP
     a.timings.lines += t.lines;
     a.timings.light_depth += t.light_depth;
     a.timings.matcher += t.matcher;
+    a.timings.matcher_lines += t.matcher_lines;
     a.keyframes.push_back(std::move(ka));
   }
   return a;

@@ -12,6 +12,21 @@ void AddEdges(BakedPolylines& out, const Mesh& mesh, const std::vector<EdgeSegme
 
 }  // namespace
 
+KeyframeLines BakedKeyframeLines(const KeyframeAnalysis& ka, const Mesh& surface) {
+  KeyframeLines out;
+  for (const Stroke& s : ka.strokes.strokes) {
+    if (s.points.size() < 2) continue;
+    std::vector<Eigen::Vector3f> pts;
+    pts.reserve(s.points.size() + 1);
+    for (const auto& p : s.points) pts.push_back(p.cast<float>());
+    if (s.closed) pts.push_back(pts.front());
+    out.strokes.Add(pts);
+  }
+  AddEdges(out.contours, surface, ka.contours.contours);
+  AddEdges(out.borders, surface, ka.contours.borders);
+  return out;
+}
+
 BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& o) {
   BakedAsset asset = BakedAssetFromMesh(a.mesh, a.curvature);
   for (std::size_t i = 0; i < a.keyframes.size(); ++i) {
@@ -41,16 +56,10 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
       for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
         f.ridge_threshold[v] = static_cast<float>(ka.ridge_threshold.vertex_threshold[v] / fs2);
     }
-    for (const Stroke& s : ka.strokes.strokes) {
-      if (s.points.size() < 2) continue;
-      std::vector<Eigen::Vector3f> pts;
-      pts.reserve(s.points.size() + 1);
-      for (const auto& p : s.points) pts.push_back(p.cast<float>());
-      if (s.closed) pts.push_back(pts.front());
-      f.strokes.Add(pts);
-    }
-    AddEdges(f.contours, surface, ka.contours.contours);
-    AddEdges(f.borders, surface, ka.contours.borders);
+    KeyframeLines lines = BakedKeyframeLines(ka, surface);
+    f.strokes = std::move(lines.strokes);
+    f.contours = std::move(lines.contours);
+    f.borders = std::move(lines.borders);
     f.analysis_width = o.width;
     f.analysis_height = o.height;
     f.segment_depth_threshold = o.segment.depth_threshold;

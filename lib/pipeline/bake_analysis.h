@@ -12,4 +12,13 @@ namespace st {
 
 BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& analysis, const AnalysisOptions& options);
 
+// The lines a keyframe's baked file draws (the one rule BakedAssetFromAnalysis stores and the
+// matcher's eye images draw, draw_eye_lines.h): its strokes (world space, float; a closed
+// stroke repeats its first point), contours and borders (each edge a 2-point polyline on
+// `surface`, the keyframe's posed mesh or the analysis mesh).
+struct KeyframeLines {
+  BakedPolylines strokes, contours, borders;
+};
+KeyframeLines BakedKeyframeLines(const KeyframeAnalysis& ka, const Mesh& surface);
+
 }  // namespace st

@@ -22,6 +22,7 @@
 #include "bake/baked_asset.h"
 #include "core/status.h"
 #include "image/image.h"
+#include "lines/line_style.h"
 #include "render/frame_state.h"
 #include "toon/surface_albedo.h"
 #include "view/camera.h"
@@ -34,12 +35,14 @@ struct RenderOptions {
   bool lines = true;           // draw strokes, contours and borders of the frame
   bool offsets = true;         // apply the shading offsets (× aggressiveness)
   double aggressiveness = -1;  // < 0: the frame's (baked) default
-  double line_width_px = 2.0;
-  Eigen::Vector3d line_color = Eigen::Vector3d::Zero();
+  // Line width, colour and depth bias: lines/line_style.h, the one copy the CPU line drawer
+  // of the matcher's eye images (lines/draw_lines.h) uses too.
+  double line_width_px = kLineWidthPx;
+  Eigen::Vector3d line_color = LineColor();
   Eigen::Vector3d background = Eigen::Vector3d::Ones();
   // Depth bias of lines, in NDC z: pulls them toward the eye so the surface they lie on
   // does not hide them (thesis §4.2).
-  double line_depth_bias = 2e-4;
+  double line_depth_bias = kLineDepthBias;
   // With `lines`: ridges and contours computed for this frame's view instead of the baked
   // strokes and contours (the path a game runtime uses between keyframes). The view point
   // is the frame's CENTER eye for both eyes, as in the bake, so both eyes draw the same 3D

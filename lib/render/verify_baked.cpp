@@ -177,22 +177,35 @@ Status CheckLines(const KeyframeContext& c, KeyframeVerification& kv, RenderedEy
   return Status::Ok();
 }
 
-// Step 3: the stereo matcher on the left/right pairs: baked, initial, baked with lines; the
-// baked pair without lines must not be worse than the initial beyond the tolerance.
-void CheckMatcher(const KeyframeContext& c, const std::vector<RenderedEye>& eyes,
-                  const RenderedEye& ll, const RenderedEye& rl, KeyframeVerification& kv) {
+// Step 3: the stereo matcher on the left/right pairs: baked and initial without lines, and
+// both again with the baked lines (the initial light's lined pair rendered here; the depths
+// are the surfaces', as the bake's `depth_matcher_lines*`). Bounds: baked not worse than
+// initial beyond the tolerance, without lines and with lines.
+Status CheckMatcher(const KeyframeContext& c, const std::vector<RenderedEye>& eyes,
+                    const RenderedEye& ll, const RenderedEye& rl, KeyframeVerification& kv) {
+  Result<RenderedEye> li = c.Render(Eye::kLeft, c.f.light_initial, c.Options(true, false));
+  if (!li.ok()) return li.status();
+  Result<RenderedEye> ri = c.Render(Eye::kRight, c.f.light_initial, c.Options(true, false));
+  if (!ri.ok()) return ri.status();
   const StereoPair mp[] = {{&eyes[0].image, &eyes[2].image, eyes[0].depth, eyes[2].depth},
                            {&eyes[1].image, &eyes[3].image, eyes[1].depth, eyes[3].depth},
-                           {&ll.image, &rl.image, eyes[0].depth, eyes[2].depth}};
+                           {&ll.image, &rl.image, eyes[0].depth, eyes[2].depth},
+                           {&li->image, &ri->image, eyes[1].depth, eyes[3].depth}};
   const std::vector<StereoMatchScore> m = MatchStereoBatch(mp, c.rig);
   kv.matcher_baked = m[0];
   kv.matcher_initial = m[1];
   kv.matcher_lines = m[2];
-  if (c.o.matcher_tolerance >= 0 &&
-      m[0].rmse_px > m[1].rmse_px * (1 + c.o.matcher_tolerance) + c.o.matcher_slack_px)
-    kv.failures.push_back(c.Where() + ": baked stereo-matcher RMS " + std::to_string(m[0].rmse_px) +
-                          " px is worse than the initial light's " + std::to_string(m[1].rmse_px) +
-                          " px");
+  kv.matcher_lines_initial = m[3];
+  auto bound = [&](const StereoMatchScore& b, const StereoMatchScore& i, double tolerance,
+                   double slack, const char* what) {
+    if (tolerance >= 0 && b.rmse_px > i.rmse_px * (1 + tolerance) + slack)
+      kv.failures.push_back(c.Where() + ": baked stereo-matcher RMS " + what +
+                            std::to_string(b.rmse_px) + " px is worse than the initial light's " +
+                            std::to_string(i.rmse_px) + " px");
+  };
+  bound(m[0], m[1], c.o.matcher_tolerance, c.o.matcher_slack_px, "");
+  bound(m[2], m[3], c.o.matcher_lines_tolerance, c.o.matcher_lines_slack_px, "with lines ");
+  return Status::Ok();
 }
 
 // Step 4: the bake's per-segment ratios, reproduced: the center-eye G-buffer at the analysis
@@ -294,7 +307,8 @@ nlohmann::ordered_json KeyframeReport(const KeyframeVerification& kv, bool golde
   };
   j["matcher"] = {{"baked", mj(kv.matcher_baked)},
                   {"initial", mj(kv.matcher_initial)},
-                  {"baked_lines", mj(kv.matcher_lines)}};
+                  {"baked_lines", mj(kv.matcher_lines)},
+                  {"initial_lines", mj(kv.matcher_lines_initial)}};
   j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
                 {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
   j["segments"] = kv.segments;
@@ -353,7 +367,7 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
     RenderedEye left_lines, right_lines;
     if (Status s = CheckDepth(c, kv, &eyes); !s.ok()) return s;
     if (Status s = CheckLines(c, kv, &left_lines, &right_lines); !s.ok()) return s;
-    CheckMatcher(c, eyes, left_lines, right_lines, kv);
+    if (Status s = CheckMatcher(c, eyes, left_lines, right_lines, kv); !s.ok()) return s;
     if (Status s = CheckRatios(c, kv); !s.ok()) return s;
     if (!o.golden_dir.empty())
       if (Status s = CheckGolden(c, kv, out); !s.ok()) return s;

@@ -14,10 +14,11 @@
 //   the reason (exit 5 at the CLI): the check is never skipped;
 // - optionally, golden images: the anaglyph of each keyframe against DIR/<name>_k<K>.png.
 // - the stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right pair: baked and
-//   initial without lines, baked with lines (reported separately: lines are what players see);
+//   initial without lines, and both with the baked lines (reported and bounded separately:
+//   lines are what players see);
 // Bounds (options): the baked solution must not be worse than the initial light on the
 // chosen metric (harmonic by default) beyond a tolerance, nor on the matcher's RMS disparity
-// error; lines must match; ratios agree.
+// error, without lines and with lines; lines must match; ratios agree.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -51,6 +52,10 @@ struct VerifyOptions {
   // (the values are reported either way, and with lines too).
   double matcher_tolerance = 0.05;
   double matcher_slack_px = 0.05;
+  // The same bound on the pairs WITH the baked lines (both lights; what players see):
+  // baked-with-lines rmse <= initial-with-lines rmse · (1 + tolerance) + slack_px; < 0 disables.
+  double matcher_lines_tolerance = 0.05;
+  double matcher_lines_slack_px = 0.05;
   std::filesystem::path golden_dir; // empty: no golden check
   std::string golden_name = "golden";
   bool update_golden = false;       // write the goldens instead of comparing
@@ -70,8 +75,9 @@ struct EyeMetrics {
 struct KeyframeVerification {
   double time = 0;
   EyeMetrics center_baked, center_initial, left_baked, left_initial, right_baked, right_initial;
-  // Stereo matcher (left/right pair): baked and initial without lines, baked with lines.
-  StereoMatchScore matcher_baked, matcher_initial, matcher_lines;
+  // Stereo matcher (left/right pair): baked and initial without lines, baked and initial
+  // with the baked lines.
+  StereoMatchScore matcher_baked, matcher_initial, matcher_lines, matcher_lines_initial;
   double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
   int segments = 0;

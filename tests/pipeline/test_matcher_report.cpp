@@ -33,8 +33,10 @@ TEST(MatcherReport, FieldsThreadInvariantAndAgreeWithVerify) {
     ASSERT_EQ(r.code, 0) << r.err;
     k[t - 1] = ReadJson(report)["inputs"][0]["keyframes"][0];
   }
-  for (const char* key : {"depth_matcher_initial", "depth_matcher", "depth_matcher_offsets",
-                          "depth_matcher_detail"}) {
+  for (const char* key :
+       {"depth_matcher_initial", "depth_matcher", "depth_matcher_offsets", "depth_matcher_detail",
+        "depth_matcher_lines_initial", "depth_matcher_lines", "depth_matcher_lines_offsets",
+        "depth_matcher_lines_detail"}) {
     ASSERT_TRUE(k[0].contains(key)) << key;
     EXPECT_EQ(k[0][key], k[1][key]) << key << " differs between 1 and 2 threads";
   }
@@ -60,7 +62,15 @@ TEST(MatcherReport, FieldsThreadInvariantAndAgreeWithVerify) {
               0.1 * k[0]["depth_matcher_offsets"].get<double>() + 0.05);
   EXPECT_NEAR(m["initial"]["rmse_px"].get<double>(), k[0]["depth_matcher_initial"].get<double>(),
               0.1 * k[0]["depth_matcher_initial"].get<double>() + 0.05);
-  EXPECT_GT(m["baked_lines"]["rmse_px"].get<double>(), 0.0);
+  // With lines: the bake's CPU-drawn lines on its eyes against verify's GL renders of the file.
+  EXPECT_NEAR(m["baked_lines"]["rmse_px"].get<double>(),
+              k[0]["depth_matcher_lines_offsets"].get<double>(),
+              0.1 * k[0]["depth_matcher_lines_offsets"].get<double>() + 0.05);
+  EXPECT_NEAR(m["initial_lines"]["rmse_px"].get<double>(),
+              k[0]["depth_matcher_lines_initial"].get<double>(),
+              0.1 * k[0]["depth_matcher_lines_initial"].get<double>() + 0.05);
+  EXPECT_EQ(k[0]["depth_matcher_lines_detail"]["offsets"]["rmse_px"],
+            k[0]["depth_matcher_lines_offsets"]);
   fs::remove_all(dir);
 }
 

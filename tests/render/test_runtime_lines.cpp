@@ -24,24 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Fraction of a's line pixels with a line pixel of b within `radius` pixels (Chebyshev).
 double Covered(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b, int w, int h,
                int radius) {
-  std::size_t na = 0, hit = 0;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!a[static_cast<std::size_t>(y) * w + x]) continue;
-      ++na;
-      bool found = false;
-      for (int dy = -radius; dy <= radius && !found; ++dy)
-        for (int dx = -radius; dx <= radius && !found; ++dx) {
-          const int xx = x + dx, yy = y + dy;
-          if (xx >= 0 && yy >= 0 && xx < w && yy < h && b[static_cast<std::size_t>(yy) * w + xx])
-            found = true;
-        }
-      hit += found;
-    }
-  return na ? double(hit) / double(na) : 1.0;
+  return test::MaskCoveredWithin(a, b, w, h, radius);
 }
 
 std::size_t Count(const std::vector<std::uint8_t>& m) {

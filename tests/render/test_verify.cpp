@@ -37,6 +37,13 @@ class Verify : public ::testing::Test {
     std::ofstream(p, std::ios::binary)
         .write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
   }
+  // A light straight behind the object: nearly all dark, worse than the front light.
+  static void LightFromBehind(BakedAsset& a) {
+    for (auto& k : a.keyframes) {
+      const Eigen::Vector3d c = k.camera.target;
+      k.light = c - 3.0 * (k.camera.eye - c);
+    }
+  }
   static fs::path* dir_;
 };
 fs::path* Verify::dir_ = nullptr;
@@ -52,15 +59,45 @@ TEST_F(Verify, GoodBakePasses) {
 TEST_F(Verify, TamperedLightFailsWithExit5) {
   Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
   ASSERT_TRUE(a.ok());
-  // A light straight behind the object: nearly all dark, worse than the front light.
-  for (auto& k : a->keyframes) {
-    const Eigen::Vector3d c = k.camera.target;
-    k.light = c - 3.0 * (k.camera.eye - c);
-  }
+  LightFromBehind(*a);
   Write(*a, *dir_ / "tampered.glb");
   auto r = test::RunBinary({"verify", (*dir_ / "tampered.glb").string(), "--size", "256x256"});
   EXPECT_EQ(r.code, 5) << r.out << r.err;
   EXPECT_NE(r.err.find("worse than the initial light"), std::string::npos) << r.err;
+}
+
+// The with-lines matcher bound (issue 23: lines are what players see) on its own: the other
+// bounds are switched off, the tampered (back) light leaves only the dark tone and the lines,
+// which the matcher recovers worse than the front light with the same lines: exit 5, the
+// failure names the lines; with the bound disabled the same file passes.
+TEST_F(Verify, TamperedLightFailsTheWithLinesMatcherBound) {
+  Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
+  ASSERT_TRUE(a.ok());
+  LightFromBehind(*a);
+  Write(*a, *dir_ / "tampered_lines.glb");
+  const std::vector<std::string> others = {"verify",
+                                           (*dir_ / "tampered_lines.glb").string(),
+                                           "--size",
+                                           "256x256",
+                                           "--mse-tolerance",
+                                           "1e9",
+                                           "--matcher-tolerance",
+                                           "-1",
+                                           "--ratio-tolerance",
+                                           "1",
+                                           "--report",
+                                           (*dir_ / "lines.json").string()};
+  auto r = test::RunBinary(others);
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.err.find("RMS with lines"), std::string::npos) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(test::ReadAll(*dir_ / "lines.json"));
+  const nlohmann::json& k0 = m["keyframes"][0]["matcher"];
+  EXPECT_GT(k0["baked_lines"]["rmse_px"].get<double>(),
+            k0["initial_lines"]["rmse_px"].get<double>());
+  std::vector<std::string> off = others;
+  off.insert(off.end(), {"--matcher-lines-tolerance", "-1"});
+  auto p = test::RunBinary(off);
+  EXPECT_EQ(p.code, 0) << p.out << p.err;
 }
 
 TEST_F(Verify, StoredRatiosThatNoLongerMatchFail) {

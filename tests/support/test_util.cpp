@@ -62,6 +62,25 @@ std::string ReadAll(const std::filesystem::path& path) {
   return Slurp(path);
 }
 
+double MaskCoveredWithin(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                         int w, int h, int radius, double empty) {
+  std::size_t na = 0, hit = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!a[static_cast<std::size_t>(y) * w + x]) continue;
+      ++na;
+      bool found = false;
+      for (int dy = -radius; dy <= radius && !found; ++dy)
+        for (int dx = -radius; dx <= radius && !found; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          found =
+              xx >= 0 && yy >= 0 && xx < w && yy < h && b[static_cast<std::size_t>(yy) * w + xx];
+        }
+      hit += found;
+    }
+  return na ? double(hit) / double(na) : empty;
+}
+
 std::filesystem::path DataPath(const std::string& name) {
   return std::filesystem::path(STEREOTOON_TEST_DATA) / name;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Test helpers: run the CLI in-process, find test data and shared meshes, temp folders.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -60,5 +61,10 @@ void WriteObj(const Mesh& mesh, const std::filesystem::path& path);
 // A fresh empty folder under the system temp dir, unique per test. Removed when the test (or,
 // made outside a test, the program) passes; kept on failure or with STEREOTOON_KEEP_TEST_DIRS.
 std::filesystem::path MakeTempDir(const std::string& tag);
+
+// Share of a's set pixels (masks of w × h, row-major) with a set pixel of b within `radius`
+// pixels (Chebyshev; 0: the same pixel); `empty` when a has none.
+double MaskCoveredWithin(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b,
+                         int w, int h, int radius, double empty = 1.0);
 
 }  // namespace st::test
