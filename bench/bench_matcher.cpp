@@ -5,6 +5,11 @@
 //     full 8-path MODE_HH (what the report uses), 1 = the 4-path MODE_HH4 proxy;
 //   - BM_MatchStereoBatch/N: the three shadings a keyframe reports (initial, light, offsets-
 //     like: here three lights), matched side by side over the threads (OpenMP).
+//   - BM_DrawEyeLines/N: the keyframe's baked lines drawn into both eyes by the CPU line
+//     drawer (pipeline/draw_eye_lines.h), Spot's default view analysed at N² (issue 23);
+//   - BM_MatchToonStereo/N/lines: the three shadings the report matches (initial light, solved
+//     light, + offsets) on those eyes, lines 0 = `depth_matcher*`, 1 = `depth_matcher_lines*`
+//     (drawing included): the with-lines step's cost is the difference plus nothing else.
 // Run: build/bench/bench_matcher --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
@@ -14,9 +19,11 @@
 #include "bench_util.h"
 #include "curvature/curvature.h"
 #include "depth/stereo_matcher.h"
-#include "toon/toon_evaluator.h"
 #include "gbuffer/render_gbuffer.h"
 #include "mesh/load_mesh.h"
+#include "pipeline/analyze_mesh.h"
+#include "pipeline/draw_eye_lines.h"
+#include "toon/toon_evaluator.h"
 #include "view/views_file.h"
 
 namespace {
@@ -93,6 +100,77 @@ BENCHMARK(BM_MatchStereoBatch)
     ->Arg(512)
     ->Arg(1024)
     ->ArgName("size")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Spot's default view analysed at n² (ratio objective: the lines and shadings are what a
+// bake reports; the objective does not change the cost of matching them), its eyes rendered
+// again by the pipeline's function and its baked lines.
+struct Keyframe {
+  st::MeshAnalysis analysis;
+  st::StereoEyes eyes;
+  st::KeyframeLines lines;
+  std::vector<st::MatcherShading> shadings;
+};
+
+const Keyframe* GetKeyframe(int n) {
+  static std::map<int, std::unique_ptr<Keyframe>> cache;
+  if (auto it = cache.find(n); it != cache.end()) return it->second.get();
+  st::AnalysisOptions o;
+  o.width = o.height = n;
+  o.objective.objective = st::LightObjective::kRatio;
+  auto a = st::AnalyzeMesh(st::bench::MeshPath("spot.obj"), {}, o);
+  if (!a.ok()) return nullptr;
+  auto k = std::make_unique<Keyframe>();
+  k->analysis = std::move(*a);
+  const st::KeyframeAnalysis& ka = k->analysis.keyframes[0];
+  const st::MeshAnalysis& m = k->analysis;
+  auto r = st::GBufferRenderer::Create(m.mesh, m.curvature.normal, m.curvature.K_smooth);
+  if (!r.ok()) return nullptr;
+  auto eyes = st::RenderStereoEyes(**r, ka.rig, n, n, m.mesh, o.toon);
+  if (!eyes.ok()) return nullptr;
+  k->eyes = std::move(*eyes);
+  k->lines = st::BakedKeyframeLines(ka, m.mesh);
+  const st::LightSolution& l = ka.final_light();
+  k->shadings = {{l.light_initial, {}, 0.0},
+                 {l.light, {}, 0.0},
+                 {l.light, ka.offsets.offset, ka.final_aggressiveness()}};
+  return (cache[n] = std::move(k)).get();
+}
+
+void BM_DrawEyeLines(benchmark::State& state) {
+  const Keyframe* k = GetKeyframe(static_cast<int>(state.range(0)));
+  if (!k) return state.SkipWithError("spot.obj could not be analysed");
+  st::EyeLineMasks m;
+  for (auto _ : state) {
+    m = st::DrawEyeLines(k->eyes, k->lines);
+    benchmark::DoNotOptimize(m.left.data());
+  }
+  state.counters["segments"] =
+      static_cast<double>(k->lines.strokes.segment_count() + k->lines.contours.segment_count() +
+                          k->lines.borders.segment_count());
+}
+BENCHMARK(BM_DrawEyeLines)->Arg(512)->Arg(1024)->ArgName("size")->Unit(benchmark::kMillisecond);
+
+void BM_MatchToonStereo(benchmark::State& state) {
+  const Keyframe* k = GetKeyframe(static_cast<int>(state.range(0)));
+  if (!k) return state.SkipWithError("spot.obj could not be analysed");
+  const bool lines = state.range(1) != 0;
+  std::vector<st::StereoMatchScore> s;
+  for (auto _ : state) {
+    if (lines) {
+      const st::EyeLineMasks m = st::DrawEyeLines(k->eyes, k->lines);
+      s = st::MatchToonStereo(k->eyes, k->shadings, {}, &m);
+    } else {
+      s = st::MatchToonStereo(k->eyes, k->shadings);
+    }
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.counters["rms_offsets_px"] = s.empty() ? 0.0 : s.back().rmse_px;
+}
+BENCHMARK(BM_MatchToonStereo)
+    ->ArgsProduct({{512, 1024}, {0, 1}})
+    ->ArgNames({"size", "lines"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
