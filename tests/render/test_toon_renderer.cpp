@@ -119,7 +119,8 @@ TEST(FrameRenderer, ModesAndLightsAreTheRenderersEyesAtTheFramesRig) {
     return std::move(*r);
   };
   const RenderedEye left = eye(Eye::kLeft, f.light), right = eye(Eye::kRight, f.light);
-  auto frame = [&](FrameMode mode, FrameLight light, const Eigen::Vector3d& fixed = {}) {
+  auto frame = [&](FrameMode mode, FrameLight light,
+                   const Eigen::Vector3d& fixed = Eigen::Vector3d::Zero()) {
     FrameSettings fs;
     fs.render = o;
     fs.mode = mode;
