@@ -140,7 +140,8 @@ TEST(ReadPly, BinaryFastLoopsHandOverMidFile) {
     ascii += std::to_string(f.size());
     Put<std::uint8_t>(binary, static_cast<std::uint8_t>(f.size()), false);
     for (int v : f) {
-      ascii += " " + std::to_string(v);
+      ascii += ' ';
+      ascii += std::to_string(v);
       Put<std::int32_t>(binary, v, false);
     }
     ascii += "\n";
