@@ -38,7 +38,6 @@ class ThinCli : public ::testing::Test {
     mesh_ = dir_ / "ball.obj";
     WriteObj(DentedBall(), mesh_);
   }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_, mesh_;
 };
 
@@ -200,7 +199,11 @@ Eigen::Vector3d ParseLight(const std::string& text, const std::string& prefix) {
 }
 
 TEST_F(ThinCli, LinesLightAndBakeReportTheSameLight) {
-  const std::vector<std::string> options = {"--size", "96x96", "--min-segment-pixels", "16"};
+  // The thesis' ratio objective: its light always leaves the start, so agreeing is not
+  // trivial (the depth objective keeps the start light on this ball at 96², where its
+  // acceptance rule's grid noise is large — docs/depth.md).
+  const std::vector<std::string> options = {"--size", "96x96", "--min-segment-pixels", "16",
+                                            "--objective", "ratio"};
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), options.begin(), options.end());
     return a;
