@@ -7,3 +7,9 @@ add_library(st_bake STATIC
 target_link_libraries(st_bake
   PUBLIC st_core st_mesh st_curvature st_view nlohmann_json::nlohmann_json
   PRIVATE draco::draco)
+
+# The analysis record's one mapping to the producer's toon and segmentation parameters
+# (analysis_record.h), in its own target so that st_bake (the file format) links no stage:
+# the bake (st_pipeline) writes through it, `verify` (st_verify) reads through it.
+add_library(st_analysis_record STATIC analysis_record.cpp)
+target_link_libraries(st_analysis_record PUBLIC st_bake st_toon st_segment)

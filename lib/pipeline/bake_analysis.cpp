@@ -1,5 +1,6 @@
 #include "pipeline/bake_analysis.h"
 
+#include "bake/analysis_record.h"
 #include "bake/make_baked_asset.h"
 
 namespace st {
@@ -38,19 +39,17 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     const Mesh& surface = ka.posed_mesh ? *ka.posed_mesh : a.mesh;
     f.ipd = ka.rig.ipd;
     f.convergence = ka.rig.convergence;
-    f.toon_threshold = o.toon.threshold;
-    f.ratio_min = o.toon.ratio_lo;
-    f.ratio_max = o.toon.ratio_hi;
-    f.aggressiveness = ka.final_aggressiveness();  // per keyframe (depth objective's choice)
-    f.bright_color = o.toon.bright;
-    f.dark_color = o.toon.dark;
+    ToonParams toon = o.toon;
+    toon.aggressiveness = ka.final_aggressiveness();  // per keyframe (depth objective's choice)
+    StoreToonParams(toon, f);
     f.light_initial = ka.final_light().light_initial;
     f.light = ka.final_light().light;
     f.shading_offset.assign(a.mesh.vertex_count(), 0.f);
     if (ka.offsets.offset.size() == a.mesh.vertex_count())
       for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
         f.shading_offset[v] = static_cast<float>(ka.offsets.offset[v]);
-    if (ka.feature_size > 0 && ka.ridge_threshold.vertex_threshold.size() == a.mesh.vertex_count()) {
+    if (ka.feature_size > 0 &&
+        ka.ridge_threshold.vertex_threshold.size() == a.mesh.vertex_count()) {
       const double fs2 = ka.feature_size * ka.feature_size;
       f.ridge_threshold.resize(a.mesh.vertex_count());
       for (std::size_t v = 0; v < a.mesh.vertex_count(); ++v)
@@ -60,25 +59,22 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
     f.strokes = std::move(lines.strokes);
     f.contours = std::move(lines.contours);
     f.borders = std::move(lines.borders);
-    f.analysis_width = o.width;
-    f.analysis_height = o.height;
-    f.segment_depth_threshold = o.segment.depth_threshold;
-    f.segment_depth_threshold_world = o.segment.depth_threshold_world;
-    f.segment_min_pixels = o.segment.min_segment_pixels;
-    f.segment_flat_k = o.segment.flat_k;
-    f.segment_rule = o.segment_by_depth_only ? "depth_only" : "mesh";
+    StoreSegmentRecord({o.width, o.height, o.segment, o.segment_by_depth_only}, f);
     f.objective = LightObjectiveName(o.objective.objective);
     f.solver = LightSolverName(o.light.solver);
     f.offsets = o.offsets;
-    const std::vector<double>& r =
-        ka.offsets.ratio_offsets_default.empty() ? std::vector<double>() : ka.offsets.ratio_offsets_default;
+    const std::vector<double>& r = ka.offsets.ratio_offsets_default.empty()
+                                       ? std::vector<double>()
+                                       : ka.offsets.ratio_offsets_default;
     if (ka.refinement && ka.refinement->acceptance && o.offsets) {
       // At the keyframe's chosen aggressiveness (the depth solver's record).
-      f.segment_ratio.assign(ka.refinement->ratio_offsets.begin(), ka.refinement->ratio_offsets.end());
+      f.segment_ratio.assign(ka.refinement->ratio_offsets.begin(),
+                             ka.refinement->ratio_offsets.end());
     } else if (!r.empty()) {
       f.segment_ratio.assign(r.begin(), r.end());
     } else {
-      for (const auto& s : ka.final_light().segments) f.segment_ratio.push_back(static_cast<float>(s.ratio));
+      for (const auto& s : ka.final_light().segments)
+        f.segment_ratio.push_back(static_cast<float>(s.ratio));
     }
     asset.keyframes.push_back(std::move(f));
   }

@@ -17,7 +17,8 @@ target_link_libraries(st_render_frame PUBLIC st_render st_gltf)
 # segmentation rule), toon (the evaluator's ratios), depth (both perceived-depth models of
 # the GL renders). No curvature, light, shading or pipeline.
 add_library(st_verify STATIC verify_baked.cpp verify_poses.cpp reanalyze_keyframe.cpp)
-target_link_libraries(st_verify PUBLIC st_render st_gbuffer st_segment st_toon st_depth)
+target_link_libraries(st_verify PUBLIC st_render st_gbuffer st_segment st_toon st_depth
+                                        st_analysis_record)
 
 # Guard (issue 18): the renderer's whole link closure holds no analysis stage; configuring
 # fails when an edit makes st_render (not st_verify) pull one in.

@@ -3,6 +3,7 @@
 
 #include <cassert>
 
+#include "bake/analysis_record.h"
 #include "gbuffer/render_gbuffer.h"
 #include "segment/segment_gbuffer.h"
 
@@ -21,26 +22,6 @@ void CopyBakedMesh(const BakedAsset& asset, KeyframeReanalysis& r) {
   r.gauss.assign(asset.gauss_smooth.begin(), asset.gauss_smooth.end());
 }
 
-SegmentOptions StoredSegmentOptions(const BakedKeyframe& bk) {
-  SegmentOptions so;
-  so.depth_threshold = bk.segment_depth_threshold;
-  so.depth_threshold_world = bk.segment_depth_threshold_world;
-  so.min_segment_pixels = bk.segment_min_pixels;
-  so.flat_k = bk.segment_flat_k;
-  return so;
-}
-
-ToonParams StoredToonParams(const BakedKeyframe& bk) {
-  ToonParams toon;
-  toon.threshold = bk.toon_threshold;
-  toon.ratio_lo = bk.ratio_min;
-  toon.ratio_hi = bk.ratio_max;
-  toon.aggressiveness = bk.aggressiveness;
-  toon.bright = bk.bright_color;
-  toon.dark = bk.dark_color;
-  return toon;
-}
-
 }  // namespace
 
 Result<KeyframeReanalysis> ReanalyzeBakedKeyframe(const BakedAsset& asset, std::size_t k,
@@ -50,14 +31,13 @@ Result<KeyframeReanalysis> ReanalyzeBakedKeyframe(const BakedAsset& asset, std::
   const BakedKeyframe& bk = asset.keyframes[k];
   KeyframeReanalysis r;
   CopyBakedMesh(asset, r);
-  const int w = bk.analysis_width, h = bk.analysis_height;
-  r.eye = rig.View(Eye::kCenter, double(w) / h);
-  Result<GBuffer> g = RenderGBuffer(r.mesh, r.normals, r.gauss, r.eye, w, h);
+  const SegmentRecord sr = StoredSegmentRecord(bk);
+  r.eye = rig.View(Eye::kCenter, double(sr.width) / sr.height);
+  Result<GBuffer> g = RenderGBuffer(r.mesh, r.normals, r.gauss, r.eye, sr.width, sr.height);
   if (!g.ok()) return g.status();
   r.g = std::move(*g);
-  const SegmentOptions so = StoredSegmentOptions(bk);
-  r.seg = bk.segment_rule == "depth_only" ? SegmentGBuffer(r.g, so)
-                                          : SegmentGBuffer(r.g, so, r.mesh.triangles);
+  r.seg = sr.depth_only ? SegmentGBuffer(r.g, sr.options)
+                        : SegmentGBuffer(r.g, sr.options, r.mesh.triangles);
   r.toon = StoredToonParams(bk);
   return r;
 }
