@@ -11,34 +11,13 @@
 #include "gbuffer/surface_fields.h"
 #include "image/png_io.h"
 #include "support/shapes.h"
+#include "support/stereo_sphere.h"
 
 namespace st {
 namespace {
 
-// A sphere of radius 1 at the origin seen from +Z at distance 4, with a wide ipd so that
-// disparities span several pixels of either sign (convergence at 3.3, inside the sphere's
-// depth range 3..4).
-struct Scene {
-  Mesh mesh = test::Icosphere(1.0, 5);
-  test::SurfaceFields fields = test::SphereFields(mesh, Eigen::Vector3d::Zero(), 1.0);
-  StereoRig rig;
-  GBuffer left, right;
-  Scene(int size, double ipd) {
-    Keyframe k;
-    k.eye = Eigen::Vector3d(0, 0, 4);
-    rig.center = MakeCamera(k, ComputeBounds(mesh));
-    rig.ipd = ipd;
-    rig.convergence = 3.3;
-    auto render = [&](Eye e) {
-      Result<GBuffer> g =
-          RenderGBuffer(mesh, fields.normal, fields.k, rig.View(e, 1.0), size, size);
-      EXPECT_TRUE(g.ok()) << g.status().message();
-      return g.ok() ? std::move(*g) : GBuffer{};
-    };
-    left = render(Eye::kLeft);
-    right = render(Eye::kRight);
-  }
-};
+// The wide-ipd sphere (support/stereo_sphere.h): disparities of several pixels, both signs.
+using Scene = test::StereoSphere;
 
 // Grey image of a G-buffer: a procedural colour of each pixel's world position (a sum of
 // sines of moderate frequency, no aliasing at the limb: texture fixed to the surface, so both eyes

@@ -11,30 +11,22 @@
 #include "gbuffer/render_gbuffer.h"
 #include "gbuffer/surface_fields.h"
 #include "light/match_toon_stereo.h"
-#include "support/shapes.h"
+#include "support/stereo_sphere.h"
 
 namespace st {
 namespace {
 
-// A sphere seen from +Z with a wide ipd (disparities of both signs), both eyes as evaluators.
+// The wide-ipd sphere (support/stereo_sphere.h; ipd 0.4: disparities of both signs), both eyes
+// as evaluators.
 struct EyesFixture {
-  Mesh mesh = test::Icosphere(1.0, 5);
-  test::SurfaceFields fields = test::SphereFields(mesh, Eigen::Vector3d::Zero(), 1.0);
   StereoEyes eyes;
   explicit EyesFixture(int size) {
-    Keyframe k;
-    k.eye = Eigen::Vector3d(0, 0, 4);
-    eyes.rig.center = MakeCamera(k, ComputeBounds(mesh));
-    eyes.rig.ipd = 0.4;
-    eyes.rig.convergence = 3.3;
-    auto eye = [&](Eye e) {
-      Result<GBuffer> g =
-          RenderGBuffer(mesh, fields.normal, fields.k, eyes.rig.View(e, 1.0), size, size);
-      EXPECT_TRUE(g.ok()) << g.status().message();
-      return std::make_shared<const ToonEvaluator>(EyeToonEvaluator(mesh, *g, ToonParams{}));
-    };
-    eyes.left = eye(Eye::kLeft);
-    eyes.right = eye(Eye::kRight);
+    const test::StereoSphere s(size, 0.4);
+    eyes.rig = s.rig;
+    eyes.left =
+        std::make_shared<const ToonEvaluator>(EyeToonEvaluator(s.mesh, s.left, ToonParams{}));
+    eyes.right =
+        std::make_shared<const ToonEvaluator>(EyeToonEvaluator(s.mesh, s.right, ToonParams{}));
   }
 };
 
