@@ -590,14 +590,20 @@ BUDGET_STAGES = [
 BUDGET_RSS_KB_PER_TRIANGLE = 1.1
 
 
-def budget_bakes(suite, runs):
-    extra = ["--threads", "2"]
+def budget_bake_pair(suite, runs, extra):
+    """The budget mesh's default bake (2 threads, `extra` options) by this build and, with
+    --baseline-exe, by the baseline binary in the same run: (after, before or None)."""
+    extra = ["--threads", "2"] + extra
     rec = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs)
     base = None
     if suite.args.baseline_exe:
         base = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs,
                           exe=os.path.abspath(suite.args.baseline_exe))
     return rec, base
+
+
+def budget_bakes(suite, runs):
+    return budget_bake_pair(suite, runs, [])
 
 
 # Four keyframes around the budget mesh (Spot, centre ≈ (0, 0.14, 0.19)): the multi-keyframe
@@ -613,13 +619,7 @@ def budget_keyframes_bakes(suite, runs):
     if not suite.dry and not os.path.exists(views):
         with open(views, "w") as fh:
             json.dump(BUDGET_KEYFRAMES_VIEWS, fh)
-    extra = ["--threads", "2", "--views", views]
-    rec = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs)
-    base = None
-    if suite.args.baseline_exe:
-        base = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs,
-                          exe=os.path.abspath(suite.args.baseline_exe))
-    return rec, base
+    return budget_bake_pair(suite, runs, ["--views", views])
 
 
 def budget_verdict(after, target, why):
