@@ -93,82 +93,101 @@ class EndGrid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
 
-}  // namespace
-
-StrokeSet ClusterStrokes(std::span<const RidgeSegment> segments, const StrokeOptions& o) {
-  assert(o.join_distance_px >= 0 && o.smooth_iterations >= 0);
-  const double r = o.join_distance_px;
+// The snakes under construction: their nodes and the hash grid of their open, visible ends.
+struct Snakes {
   Nodes nodes;
-  nodes.p.reserve(segments.size() * 2);
-  EndGrid grid(r);
-  auto px_of = [&](const Vector3d& p, Vector2d& px) {
-    return ProjectToPixels(o.view_projection, o.width, o.height, p, px);
-  };
-  auto add_end = [&](const Vector3d& p, const Vector2d& px, bool ok, double s) {
+  EndGrid grid;
+  double radius;
+
+  std::uint32_t AddEnd(const Vector3d& p, const Vector2d& px, bool ok, double s) {
     const std::uint32_t n = nodes.Add(p, px, ok, s);
     if (ok) grid.Insert(n, px);
     return n;
-  };
-  auto drop_end = [&](std::uint32_t n) {
+  }
+  void DropEnd(std::uint32_t n) {
     if (nodes.valid[n]) grid.Remove(n, nodes.px[n]);
     nodes.other_end[n] = kNone;
-  };
+  }
+};
 
+// Listing 4.4's step for one segment with endpoints at pixels A and B (okA / okB: in front
+// of the eye): a new snake, a snake grown at one end, a snake closed, or two snakes joined.
+void JoinSegment(Snakes& sn, const RidgeSegment& seg, const Vector2d& A, bool okA,
+                 const Vector2d& B, bool okB) {
+  Nodes& nodes = sn.nodes;
+  const double r = sn.radius;
+  std::uint32_t ea = okA ? sn.grid.Nearest(A, r, nodes, kNone) : kNone;
+  std::uint32_t eb = okB ? sn.grid.Nearest(B, r, nodes, kNone) : kNone;
+  if (ea != kNone && ea == eb) {
+    // Both endpoints want the same end: the closer one gets it.
+    if ((nodes.px[ea] - A).squaredNorm() <= (nodes.px[ea] - B).squaredNorm())
+      eb = sn.grid.Nearest(B, r, nodes, ea);
+    else
+      ea = sn.grid.Nearest(A, r, nodes, eb);
+  }
+  if (ea == kNone && eb == kNone) {
+    const std::uint32_t a = sn.AddEnd(seg.p0, A, okA, seg.s0);
+    const std::uint32_t b = sn.AddEnd(seg.p1, B, okB, seg.s1);
+    nodes.Link(a, b);
+    nodes.other_end[a] = b;
+    nodes.other_end[b] = a;
+  } else if (ea == kNone || eb == kNone) {
+    // Grow the snake at end e by the segment's free endpoint.
+    const bool at_a = ea != kNone;
+    const std::uint32_t e = at_a ? ea : eb;
+    const std::uint32_t far = nodes.other_end[e];
+    sn.DropEnd(e);
+    const std::uint32_t n =
+        at_a ? sn.AddEnd(seg.p1, B, okB, seg.s1) : sn.AddEnd(seg.p0, A, okA, seg.s0);
+    nodes.Link(e, n);
+    nodes.other_end[far] = n;
+    nodes.other_end[n] = far;
+  } else if (nodes.other_end[ea] == eb) {
+    // Head meets tail: a closed snake, out of every later join.
+    nodes.Link(ea, eb);
+    sn.DropEnd(ea);
+    sn.DropEnd(eb);
+  } else {
+    // The segment joins two snakes (Fig. 4.9).
+    const std::uint32_t fa = nodes.other_end[ea], fb = nodes.other_end[eb];
+    nodes.Link(ea, eb);
+    sn.DropEnd(ea);
+    sn.DropEnd(eb);
+    nodes.other_end[fa] = fb;
+    nodes.other_end[fb] = fa;
+  }
+}
+
+Nodes BuildSnakes(std::span<const RidgeSegment> segments, const StrokeOptions& o) {
+  Snakes sn{Nodes{}, EndGrid(o.join_distance_px), o.join_distance_px};
+  sn.nodes.p.reserve(segments.size() * 2);
   for (const RidgeSegment& seg : segments) {
     Vector2d A(0, 0), B(0, 0);
-    const bool okA = px_of(seg.p0, A), okB = px_of(seg.p1, B);
-    std::uint32_t ea = okA ? grid.Nearest(A, r, nodes, kNone) : kNone;
-    std::uint32_t eb = okB ? grid.Nearest(B, r, nodes, kNone) : kNone;
-    if (ea != kNone && ea == eb) {
-      // Both endpoints want the same end: the closer one gets it.
-      if ((nodes.px[ea] - A).squaredNorm() <= (nodes.px[ea] - B).squaredNorm())
-        eb = grid.Nearest(B, r, nodes, ea);
-      else
-        ea = grid.Nearest(A, r, nodes, eb);
-    }
-    if (ea == kNone && eb == kNone) {
-      const std::uint32_t a = add_end(seg.p0, A, okA, seg.s0);
-      const std::uint32_t b = add_end(seg.p1, B, okB, seg.s1);
-      nodes.Link(a, b);
-      nodes.other_end[a] = b;
-      nodes.other_end[b] = a;
-    } else if (ea == kNone || eb == kNone) {
-      // Grow the snake at end e by the segment's free endpoint.
-      const bool at_a = ea != kNone;
-      const std::uint32_t e = at_a ? ea : eb;
-      const std::uint32_t far = nodes.other_end[e];
-      drop_end(e);
-      const std::uint32_t n =
-          at_a ? add_end(seg.p1, B, okB, seg.s1) : add_end(seg.p0, A, okA, seg.s0);
-      nodes.Link(e, n);
-      nodes.other_end[far] = n;
-      nodes.other_end[n] = far;
-    } else if (nodes.other_end[ea] == eb) {
-      // Head meets tail: a closed snake, out of every later join.
-      nodes.Link(ea, eb);
-      drop_end(ea);
-      drop_end(eb);
-    } else {
-      // The segment joins two snakes (Fig. 4.9).
-      const std::uint32_t fa = nodes.other_end[ea], fb = nodes.other_end[eb];
-      nodes.Link(ea, eb);
-      drop_end(ea);
-      drop_end(eb);
-      nodes.other_end[fa] = fb;
-      nodes.other_end[fb] = fa;
-    }
+    const bool okA = ProjectToPixels(o.view_projection, o.width, o.height, seg.p0, A);
+    const bool okB = ProjectToPixels(o.view_projection, o.width, o.height, seg.p1, B);
+    JoinSegment(sn, seg, A, okA, B, okB);
   }
+  return std::move(sn.nodes);
+}
 
-  // Walk the snakes: open ones from their lower-index end, then the closed loops.
+struct Chain {
+  std::vector<std::uint32_t> nodes;
+  bool closed = false;
+};
+
+// The snakes as node chains: open ones walked from their lower-index end, then the closed
+// loops; returned in order of each chain's lowest node (creation order), independent of the
+// walk.
+std::vector<Chain> WalkChains(const Nodes& nodes) {
   const std::uint32_t nn = static_cast<std::uint32_t>(nodes.p.size());
   std::vector<char> visited(nn, 0);
-  std::vector<std::pair<std::uint32_t, std::vector<std::uint32_t>>> chains;  // (first, nodes)
-  auto walk = [&](std::uint32_t start) {
-    std::vector<std::uint32_t> chain;
+  auto walk = [&](std::uint32_t start, bool closed) {
+    Chain chain;
+    chain.closed = closed;
     std::uint32_t prev = kNone, cur = start;
     while (cur != kNone && !visited[cur]) {
       visited[cur] = 1;
-      chain.push_back(cur);
+      chain.nodes.push_back(cur);
       const auto& l = nodes.link[cur];
       const std::uint32_t next = l[0] != prev ? l[0] : l[1];
       prev = cur;
@@ -177,54 +196,58 @@ StrokeSet ClusterStrokes(std::span<const RidgeSegment> segments, const StrokeOpt
     }
     return chain;
   };
-  std::vector<char> is_closed_chain;
+  std::vector<Chain> chains;
   for (std::uint32_t n = 0; n < nn; ++n)
-    if (!visited[n] && nodes.Degree(n) == 1) {
-      chains.push_back({n, walk(n)});
-      is_closed_chain.push_back(0);
-    }
+    if (!visited[n] && nodes.Degree(n) == 1) chains.push_back(walk(n, false));
   for (std::uint32_t n = 0; n < nn; ++n)
-    if (!visited[n]) {
-      chains.push_back({n, walk(n)});
-      is_closed_chain.push_back(1);
-    }
-  // Report strokes in order of their first node (creation order), independent of the walk.
+    if (!visited[n]) chains.push_back(walk(n, true));
+  std::vector<std::uint32_t> first(chains.size());
+  for (std::size_t i = 0; i < chains.size(); ++i)
+    first[i] = *std::min_element(chains[i].nodes.begin(), chains[i].nodes.end());
   std::vector<std::size_t> order(chains.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::vector<std::uint32_t> first(chains.size());
-  for (std::size_t i = 0; i < chains.size(); ++i) {
-    std::uint32_t m = kNone;
-    for (std::uint32_t n : chains[i].second) m = std::min(m, n);
-    first[i] = m;
-  }
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return first[a] < first[b]; });
+  std::vector<Chain> sorted;
+  sorted.reserve(chains.size());
+  for (std::size_t i : order) sorted.push_back(std::move(chains[i]));
+  return sorted;
+}
 
+// `iterations` passes of neighbour averaging (closed strokes wrap; open ones keep their ends).
+void SmoothStroke(Stroke& st, int iterations, std::vector<Vector3d>& tmp) {
+  const std::size_t m = st.points.size();
+  for (int it = 0; it < iterations && m >= 3; ++it) {
+    tmp = st.points;
+    if (st.closed) {
+      for (std::size_t i = 0; i < m; ++i)
+        st.points[i] = 0.5 * (tmp[(i + m - 1) % m] + tmp[(i + 1) % m]);
+    } else {
+      for (std::size_t i = 1; i + 1 < m; ++i) st.points[i] = 0.5 * (tmp[i - 1] + tmp[i + 1]);
+    }
+  }
+}
+
+}  // namespace
+
+StrokeSet ClusterStrokes(std::span<const RidgeSegment> segments, const StrokeOptions& o) {
+  assert(o.join_distance_px >= 0 && o.smooth_iterations >= 0);
+  const Nodes nodes = BuildSnakes(segments, o);
   StrokeSet out;
   std::vector<Vector3d> tmp;
-  for (std::size_t ci : order) {
-    const auto& chain = chains[ci].second;
-    if (static_cast<int>(chain.size()) < o.min_vertices) {
+  for (const Chain& chain : WalkChains(nodes)) {
+    if (static_cast<int>(chain.nodes.size()) < o.min_vertices) {
       ++out.removed;
       continue;
     }
     Stroke st;
-    st.closed = is_closed_chain[ci];
-    st.points.reserve(chain.size());
-    for (std::uint32_t n : chain) {
+    st.closed = chain.closed;
+    st.points.reserve(chain.nodes.size());
+    for (std::uint32_t n : chain.nodes) {
       st.points.push_back(nodes.p[n]);
       st.strength.push_back(nodes.s[n]);
     }
-    const std::size_t m = st.points.size();
-    for (int it = 0; it < o.smooth_iterations && m >= 3; ++it) {
-      tmp = st.points;
-      if (st.closed) {
-        for (std::size_t i = 0; i < m; ++i)
-          st.points[i] = 0.5 * (tmp[(i + m - 1) % m] + tmp[(i + 1) % m]);
-      } else {
-        for (std::size_t i = 1; i + 1 < m; ++i) st.points[i] = 0.5 * (tmp[i - 1] + tmp[i + 1]);
-      }
-    }
+    SmoothStroke(st, o.smooth_iterations, tmp);
     out.closed += st.closed;
     out.strokes.push_back(std::move(st));
   }
