@@ -9,7 +9,8 @@ joints, the head nods 30 degrees about +X around the neck over 1 s, LINEAR keys 
 folder, bakes it with three "Nod" keyframes seen from the side, and renders
 `render --frames 25 -o OUT/spot_nod.gif` (anaglyph, 320x320). Deterministic: same
 stereotoon, same GIF bytes. `--asset GLB` writes only the skinned Spot (the web viewer's
-animation test bakes it itself).
+animation test bakes it itself; `--influence-sets 2` the same skin split over two
+JOINTS_n/WEIGHTS_n sets).
 """
 import argparse
 import json
@@ -49,7 +50,7 @@ def nod_angle(t):
     return NOD_DEG * t / 0.5 if t <= 0.5 else NOD_DEG * (1 - t) / 0.5
 
 
-def skinned_spot_glb(obj):
+def skinned_spot_glb(obj, influence_sets=1):
     pos, tris = read_obj(obj)
     normals = [[0.0, 0.0, 0.0] for _ in pos]
     for a, b, c in tris:
@@ -82,12 +83,20 @@ def skinned_spot_glb(obj):
         ln = math.sqrt(sum(x * x for x in n)) or 1.0
         nflat += [x / ln for x in n]
     a_nrm = add(struct.pack(f"<{len(nflat)}f", *nflat), 5126, len(pos), "VEC3")
-    a_jnt = add(struct.pack(f"<{4 * len(pos)}H", *([0, 1, 0, 0] * len(pos))), 5123, len(pos), "VEC4")
-    w = []
-    for p in pos:
-        h = head_weight(p)
-        w += [1 - h, h, 0.0, 0.0]
-    a_wgt = add(struct.pack(f"<{len(w)}f", *w), 5126, len(pos), "VEC4")
+    # One set: JOINTS_0 (body, head), WEIGHTS_0 (1 - h, h). Two sets, the same skinning: the
+    # body in set 0, the head in set 1 (a head vertex has all-zero set-0 weights), so a reader
+    # that normalises or reads set 0 alone poses it wrongly.
+    skin = {}
+    if influence_sets == 1:
+        sets = [([0, 1, 0, 0], lambda h: [1 - h, h, 0.0, 0.0])]
+    else:
+        sets = [([0, 0, 0, 0], lambda h: [1 - h, 0.0, 0.0, 0.0]),
+                ([1, 0, 0, 0], lambda h: [h, 0.0, 0.0, 0.0])]
+    for k, (joints, weights) in enumerate(sets):
+        skin[f"JOINTS_{k}"] = add(struct.pack(f"<{4 * len(pos)}H", *(joints * len(pos))), 5123,
+                                  len(pos), "VEC4")
+        w = [x for p in pos for x in weights(head_weight(p))]
+        skin[f"WEIGHTS_{k}"] = add(struct.pack(f"<{len(w)}f", *w), 5126, len(pos), "VEC4")
     idx = [i for t in tris for i in t]
     a_idx = add(struct.pack(f"<{len(idx)}I", *idx), 5125, len(idx), "SCALAR")
     ibm = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] * 2
@@ -107,8 +116,7 @@ def skinned_spot_glb(obj):
         "scene": 0, "scenes": [{"nodes": [0, 1]}],
         "nodes": [{"name": "spot", "mesh": 0, "skin": 0}, {"name": "body", "children": [2]},
                   {"name": "head", "translation": list(PIVOT)}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": a_pos, "NORMAL": a_nrm,
-                                                   "JOINTS_0": a_jnt, "WEIGHTS_0": a_wgt},
+        "meshes": [{"primitives": [{"attributes": {"POSITION": a_pos, "NORMAL": a_nrm, **skin},
                                     "indices": a_idx}]}],
         "skins": [{"joints": [1, 2], "inverseBindMatrices": a_ibm, "skeleton": 1}],
         "animations": [{"name": "Nod",
@@ -130,9 +138,12 @@ def main(argv):
     ap.add_argument("--out", default=str(ROOT / "docs" / "images"))
     ap.add_argument("--asset", metavar="GLB",
                     help="only write the skinned Spot (unbaked) to GLB (tests/web/anim_browser_test.mjs)")
+    ap.add_argument("--influence-sets", type=int, choices=(1, 2), default=1,
+                    help="with --asset: the same skin in 1 set or split over JOINTS_0/1, WEIGHTS_0/1")
     a = ap.parse_args(argv)
     if a.asset:
-        pathlib.Path(a.asset).write_bytes(skinned_spot_glb(ROOT / "assets" / "spot.obj"))
+        pathlib.Path(a.asset).write_bytes(
+            skinned_spot_glb(ROOT / "assets" / "spot.obj", a.influence_sets))
         return 0
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)

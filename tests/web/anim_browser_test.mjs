@@ -9,7 +9,9 @@
 //     and a keyframe (t = 0.5): bright/dark/background agree with `render --time t` on
 //     >= 98% of the pixels either image covers, and better than with the reference of
 //     another pose (the check can tell poses apart);
-//  2. playback: play() advances the time slider with the clock, the frame's pose follows it.
+//  2. playback: play() advances the time slider with the clock, the frame's pose follows it;
+//  3. the same skin split over two JOINTS_n/WEIGHTS_n sets poses like the reference;
+//  4. AnimatedMorphCube: morph targets and a node transform.
 // Exit 0 passed, 1 a check failed, 77 skipped (Chromium or web/node_modules missing outside
 // CI; with CI=true they are required).
 import fs from 'node:fs';
@@ -39,6 +41,23 @@ const work = fs.mkdtempSync(path.join(os.tmpdir(), 'stereotoon-web-anim-'));
 const run = (...args) => execFileSync(BIN, args, { cwd: work, stdio: ['ignore', 'pipe', 'inherit'] }).toString();
 const state = { server: null, browser: null };
 
+// The center-eye reference of bake `glb` at time t (`render --ipd 1e-9`, lines off) as
+// work/NAME.png + .pfm.
+function reference(glb, name, t) {
+  run('render', glb, '-o', path.join(work, `${name}.png`), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
+      '--ipd', '1e-9', '--lines', 'off', '--time', String(t), '--depth-out', path.join(work, `${name}.pfm`));
+  return { image: readPngFile(path.join(work, `${name}.png`)), depth: readPfm(path.join(work, `${name}.pfm`)) };
+}
+
+// Opens a baked file in the page (window.stereotoon.loadBuffer); what the page then reports.
+async function loadInPage(page, glb) {
+  await page.evaluate(async ([b64, name]) => {
+    const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    await window.stereotoon.loadBuffer(bin.buffer, name);
+  }, [fs.readFileSync(glb).toString('base64'), path.basename(glb)]);
+  return page.evaluate(() => ({ error: window.stereotoon.error, animation: window.stereotoon.animation }));
+}
+
 async function main() {
   const asset = path.join(work, 'spot_nod.glb');
   execFileSync('python3', [path.join(SRC, 'scripts/anim-preview.py'), '--asset', asset], { stdio: 'inherit' });
@@ -51,12 +70,7 @@ async function main() {
   console.log(`baked in ${seconds()} s`);
   const times = [0, 0.25, 0.5, 0.8];
   const refs = {};
-  for (const t of times) {
-    const name = `ref_${t}`;
-    run('render', glb, '-o', path.join(work, `${name}.png`), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
-        '--ipd', '1e-9', '--lines', 'off', '--time', String(t), '--depth-out', path.join(work, `${name}.pfm`));
-    refs[t] = { image: readPngFile(path.join(work, `${name}.png`)), depth: readPfm(path.join(work, `${name}.pfm`)) };
-  }
+  for (const t of times) refs[t] = reference(glb, `ref_${t}`, t);
   console.log(`reference renders done at ${seconds()} s`);
 
   let url;
@@ -110,7 +124,31 @@ async function main() {
   check('play() advances the time slider with the clock', played.time > 0.1 && Math.abs(played.slider - played.time) < 1e-3 &&
         played.frameTime === played.time && played.animation === 0 && !played.playing, JSON.stringify(played));
 
-  // 3. Morph targets and a node transform: assimp-testmodels' AnimatedMorphCube (its node
+  // 3. Two influence sets: the same skin split over JOINTS_0/1, WEIGHTS_0/1 (the head in set
+  // 1 only; anim-preview.py --influence-sets 2). three normalises and skins set 0 alone, which
+  // would leave the head unposed; the page must pose it as render --time t does (the C++ reads
+  // every set), and better than the unposed t = 0 reference.
+  const two = path.join(work, 'spot_nod2.glb');
+  execFileSync('python3', [path.join(SRC, 'scripts/anim-preview.py'), '--asset', two, '--influence-sets', '2'],
+               { stdio: 'inherit' });
+  const tglb = path.join(work, 'spot_nod2.baked.glb');
+  run('bake', two, '--views', path.join(work, 'nod.json'), '-o', tglb, '--size', `${SIZE}x${SIZE}`, '-q');
+  const twoInfo = await loadInPage(page, tglb);
+  check('the two-set skinned Spot loads with its clip', !twoInfo.error && twoInfo.animation && twoInfo.animation.clips[0] === 'Nod',
+        JSON.stringify(twoInfo));
+  for (const t of [0.25, 0.8]) {
+    const ref = reference(tglb, `two_${t}`, t);
+    await after((time) => window.stereotoon.setTime(time), t);
+    const img = await shot();
+    fs.writeFileSync(path.join(work, `page_two_${t}.png`), await page.locator('#view').screenshot());
+    const m = compareMono(img, ref);
+    const unposed = compareMono(img, refs[0]);
+    check(`two influence sets, t = ${t}: toon masks agree with render --time ${t}`,
+          m.agreement >= 0.98 && m.agreement > unposed.agreement,
+          `${pct(m.agreement)} of ${m.union} pixels; against the unposed t = 0 reference ${pct(unposed.agreement)}`);
+  }
+
+  // 4. Morph targets and a node transform: assimp-testmodels' AnimatedMorphCube (its node
   // rotates and scales the cube ×100), a rest keyframe then keyframes on the clip "Square":
   // the rest frame (t = 0.25: the plain mesh placed by its node), morph frames between
   // keyframes (t = 1.5, 2.5: three's morph chunks in the toon shader, the node's matrix)
@@ -123,19 +161,10 @@ async function main() {
     }));
     const cglb = path.join(work, 'cube.baked.glb');
     run('bake', cube, '--views', path.join(work, 'cube.json'), '-o', cglb, '--size', `${SIZE}x${SIZE}`, '-q');
-    await page.evaluate(async (b64) => {
-      const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-      await window.stereotoon.loadBuffer(bin.buffer, 'cube.baked.glb');
-    }, fs.readFileSync(cglb).toString('base64'));
-    const cubeInfo = await page.evaluate(() => ({ error: window.stereotoon.error, animation: window.stereotoon.animation }));
+    const cubeInfo = await loadInPage(page, cglb);
     check('AnimatedMorphCube loads with its clip', !cubeInfo.error && cubeInfo.animation && cubeInfo.animation.clips[0] === 'Square',
           JSON.stringify(cubeInfo));
-    const cubeRef = (t) => {
-      const name = `cube_${t}`;
-      run('render', cglb, '-o', path.join(work, `${name}.png`), '--size', `${SIZE}x${SIZE}`, '--mode', 'left',
-          '--ipd', '1e-9', '--lines', 'off', '--time', String(t), '--depth-out', path.join(work, `${name}.pfm`));
-      return { image: readPngFile(path.join(work, `${name}.png`)), depth: readPfm(path.join(work, `${name}.pfm`)) };
-    };
+    const cubeRef = (t) => reference(cglb, `cube_${t}`, t);
     const cubeRefs = { 0.25: cubeRef(0.25), 1.5: cubeRef(1.5), 2.5: cubeRef(2.5) };
     const cubeOther = { 0.25: 1.5, 1.5: 2.5, 2.5: 1.5 };
     for (const [t, label] of [[0.25, 'rest keyframe, node transform'], [1.5, 'morph targets between keyframes'],

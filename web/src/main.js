@@ -13,7 +13,11 @@ import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { frameAtTime, frameAtKeyframe } from './frame_state.js';
 import { frameRig, eyeView } from './stereo.js';
-import { makeToonMaterial, makeLineMaterial, makeSegmentsGeometry, makeAnaglyphMaterial, applyAlbedo } from './materials.js';
+import { makeToonMaterial, makeLineMaterial, makeSegmentsGeometry, makeAnaglyphMaterial, applyAlbedo, setSkinSets } from './materials.js';
+import { installSkinSetNormalization, skinSetCount, skinSet, MAX_SKIN_SETS } from './skin_sets.js';
+
+// Before any file is parsed: GLTFLoader's weight normalisation over every influence set.
+installSkinSetNormalization(THREE);
 
 const SUPPORTED_FORMAT_VERSION = 1;
 const MODES = ['mono', 'anaglyph', 'sbs', 'left', 'right'];
@@ -293,6 +297,9 @@ async function openBuffer(buffer, name) {
       throw new Error(`keyframe ${k}: animation ${kf.animation} does not exist (the file has ${clips.length} animations)`);
   const animated = root.keyframes.some((kf) => kf.animation !== undefined);
 
+  if (geometry.attributes[`joints_${MAX_SKIN_SETS}`])
+    throw new Error(`the mesh has more than ${MAX_SKIN_SETS} JOINTS_n/WEIGHTS_n sets (this viewer reads ${MAX_SKIN_SETS})`);
+
   // Replace the previous asset.
   dropAsset();
   geometry.setAttribute('a_offset', new THREE.BufferAttribute(new Float32Array(n), 1).setUsage(THREE.DynamicDrawUsage));
@@ -308,6 +315,8 @@ async function openBuffer(buffer, name) {
   mesh.updateMatrixWorld(true);
   const bounds = posedBounds(mesh);
   scene.add(mesh);
+  const sets = object && object.isSkinnedMesh ? skinSetCount(object.geometry) : 0;
+  setSkinSets(toonMaterial, sets);
   const posed = animated ? makePosedScene(gltf, object, toonMaterial) : null;
   if (posed) scene.add(posed.root);
   asset = { root, geometry, mesh, bounds, attr, lines, lineMesh: null, lineKeyframe: -1, name, posed };
@@ -440,15 +449,16 @@ function posedBounds(object) {
   const g = object.geometry;
   const n = g.attributes.position.count;
   const bones = object.isSkinnedMesh ? object.skeleton.bones.map((b, j) => new THREE.Matrix4().multiplyMatrices(b.matrixWorld, object.skeleton.boneInverses[j])) : null;
-  const si = bones && g.attributes.skinIndex, sw = bones && g.attributes.skinWeight;
+  const sets = bones ? Array.from({ length: skinSetCount(g) }, (_, k) => skinSet(g, k)) : [];
   for (let i = 0; i < n; i++) {
     THREE.Mesh.prototype.getVertexPosition.call(object, i, _v); // with the morph deltas
     if (bones) {
       _s.set(0, 0, 0);
-      for (let c = 0; c < 4; c++) {
-        const w = sw.getComponent(i, c);
-        if (w !== 0) _s.addScaledVector(_p.copy(_v).applyMatrix4(bones[si.getComponent(i, c)]), w);
-      }
+      for (const [si, sw] of sets)
+        for (let c = 0; c < 4; c++) {
+          const w = sw.getComponent(i, c);
+          if (w !== 0) _s.addScaledVector(_p.copy(_v).applyMatrix4(bones[si.getComponent(i, c)]), w);
+        }
       _v.copy(_s);
     } else {
       _v.applyMatrix4(object.matrixWorld);

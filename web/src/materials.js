@@ -17,6 +17,7 @@
 //   quad from a geometry shader; WebGL has none, so here each segment is one instance of a
 //   4-vertex quad whose corners the vertex shader places the same way.
 import * as THREE from 'three';
+import { MAX_SKIN_SETS } from './skin_sets.js';
 
 // --- skin normal rule (the GLSL port of lib/anim/pose_vertices.cpp's normal transform:
 // det(A)·A^{-T} by the cofactor matrix, the sign of det kept so a mirroring blend keeps the
@@ -36,9 +37,21 @@ vec3 skinNormal(mat3 a, vec3 n) {
 // space, p = Σ_j w_j · (joint global · inverse bind) · p — three's bone matrices, without its
 // bindMatrix (the glTF spec ignores the skinned mesh node's transform, as the C++ does); an
 // unskinned mesh is placed by its node (modelMatrix; identity for the rest pose).
+// Influence sets 1 .. ST_SKIN_SETS - 1 (skin_sets.js: glTF JOINTS_n / WEIGHTS_n as three's
+// joints_n / weights_n, normalised over all sets as lib/anim does) add to set 0's blend.
+const setIndices = Array.from({ length: MAX_SKIN_SETS - 1 }, (_, i) => i + 1);
+const SKIN_SET_ATTRIBUTES = setIndices.map((k) => `#if defined(USE_SKINNING) && ST_SKIN_SETS > ${k}
+attribute vec4 joints_${k};
+attribute vec4 weights_${k};
+#endif`).join('\n');
+const SKIN_SET_BLEND = setIndices.map((k) => `#if ST_SKIN_SETS > ${k}
+  skin += weights_${k}.x * getBoneMatrix(joints_${k}.x) + weights_${k}.y * getBoneMatrix(joints_${k}.y) +
+          weights_${k}.z * getBoneMatrix(joints_${k}.z) + weights_${k}.w * getBoneMatrix(joints_${k}.w);
+#endif`).join('\n');
 const TOON_VERTEX = /* glsl */ `
 #include <morphtarget_pars_vertex>
 #include <skinning_pars_vertex>
+${SKIN_SET_ATTRIBUTES}
 ${SKIN_NORMAL_RULE}
 attribute float a_offset;  // shading offset at full strength (frame's, interpolated)
 attribute vec2 a_uv;       // the base colour texture's TEXCOORD_n (albedo)
@@ -59,6 +72,7 @@ void main() {
   #include <skinbase_vertex>
   mat4 skin = skinWeight.x * boneMatX + skinWeight.y * boneMatY + skinWeight.z * boneMatZ +
               skinWeight.w * boneMatW;
+${SKIN_SET_BLEND}
   vec3 world = (skin * vec4(transformed, 1.0)).xyz;
   v_normal = skinNormal(mat3(skin), objectNormal);
 #else
@@ -126,10 +140,19 @@ export function makeToonMaterial() {
       u_has_vertex_colour: { value: false },
       u_uv_transform: { value: new THREE.Matrix3() },
     },
+    defines: { ST_SKIN_SETS: 1 }, // setSkinSets
     vertexShader: TOON_VERTEX,
     fragmentShader: TOON_FRAGMENT,
     side: THREE.DoubleSide, // no culling, as the reference
   });
+}
+
+// The toon material reads `sets` influence sets (skin_sets.js skinSetCount; at least 1).
+export function setSkinSets(material, sets) {
+  const k = Math.max(1, sets);
+  if (material.defines.ST_SKIN_SETS === k) return;
+  material.defines.ST_SKIN_SETS = k;
+  material.needsUpdate = true;
 }
 
 const LINE_VERTEX = /* glsl */ `
