@@ -11,6 +11,10 @@
 #include <optional>
 #include <sstream>
 
+#include <omp.h>
+
+#include "core/parallel.h"
+
 namespace st {
 namespace {
 
@@ -90,13 +94,20 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   const ToonEvaluator& reduced = *out.reduced;
   R.reduced_width = reduced.width();
   R.reduced_height = reduced.height();
-  HarmonicWorkspace workspace;  // reused by every evaluation
-  auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field) {
-    ++R.evaluations;
+  // One harmonic workspace per thread, reused by every evaluation (results do not depend on
+  // what it held).
+  std::vector<HarmonicWorkspace> workspaces(static_cast<std::size_t>(std::max(1, ThreadCount())));
+  // E_h of one light, warm-started from and returning its field; counted by the caller.
+  auto solve = [&](const Eigen::Vector3d& light, std::vector<float>* field,
+                   HarmonicWorkspace& workspace) {
     DepthScratch scratch;
     scratch.perceived = field;
     scratch.workspace = &workspace;
-    const DepthMetrics m = reduced.Depth(light, S.held, S.aggressiveness, scratch);
+    return reduced.Depth(light, S.held, S.aggressiveness, scratch);
+  };
+  auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field) {
+    const DepthMetrics m = solve(light, field, workspaces.front());
+    ++R.evaluations;
     R.harmonic_iterations += m.harmonic_iterations;
     return m.mse_harmonic;
   };
@@ -140,19 +151,36 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
                                       S.c + r * (std::cos(theta) * d - std::sin(theta) * t2),
                                       S.c + r * f * d,
                                       S.c + (r / f) * d};
+    // The poll points evaluated, in poll order, within the evaluation budget; each is
+    // warm-started from the current point only, so they are independent: solved in parallel
+    // (one serial solve per thread: a reduced image is too small to split), then compared
+    // in poll order with strict improvement, as one after the other would.
+    std::vector<int> todo;
+    for (int k = 0; k < 6 && R.evaluations + static_cast<int>(todo.size()) < o.max_evaluations;
+         ++k) {
+      if (!S.Allowed(polls[k])) continue;
+      if (k >= 4 && f <= 1.0 + 1e-12) continue;
+      todo.push_back(k);
+    }
+    std::vector<std::vector<float>> fields(todo.size(), current_field);
+    std::vector<DepthMetrics> metrics(todo.size());
+    const int n_todo = static_cast<int>(todo.size());
+#pragma omp parallel for schedule(dynamic, 1) if (n_todo > 1)
+    for (int j = 0; j < n_todo; ++j)
+      metrics[j] = solve(polls[todo[j]], &fields[j],
+                         workspaces[static_cast<std::size_t>(omp_get_thread_num()) %
+                                    workspaces.size()]);
     int best = -1;
     double jbest = jx;
     std::vector<float> best_field;
-    for (int k = 0; k < 6 && R.evaluations < o.max_evaluations; ++k) {
-      const Eigen::Vector3d& q = polls[k];
-      if (!S.Allowed(q)) continue;
-      if (k >= 4 && f <= 1.0 + 1e-12) continue;
-      std::vector<float> field = current_field;  // warm start from the current point
-      const double jq = J(q, raw_eval(q, &field));
+    for (int j = 0; j < n_todo; ++j) {
+      ++R.evaluations;
+      R.harmonic_iterations += metrics[j].harmonic_iterations;
+      const double jq = J(polls[todo[j]], metrics[j].mse_harmonic);
       if (jq < jbest) {
         jbest = jq;
-        best = k;
-        best_field = std::move(field);
+        best = todo[j];
+        best_field = std::move(fields[j]);
       }
     }
     if (best >= 0) {
