@@ -34,12 +34,18 @@ struct Level {
   std::vector<int> lo, hi;
   std::size_t n() const { return std::size_t(w) * h; }
   void Finish() {
-    diag.assign(n(), 0.0);
-    inv.assign(n(), 0.0);
-    lo.assign(h, 0);
-    hi.assign(h, 0);
+    // Every cell and row written below; x and b cleared there too (cells outside the spans
+    // stay 0: the sweeps read them with zero weights).
+    diag.resize(n());
+    inv.resize(n());
+    lo.resize(h);
+    hi.resize(h);
+    x.resize(n());
+    b.resize(n());
 #pragma omp parallel for schedule(static) if (n() >= kParallelCells)
     for (int y = 0; y < h; ++y) {
+      std::fill_n(x.data() + std::size_t(y) * w, w, 0.f);
+      std::fill_n(b.data() + std::size_t(y) * w, w, 0.f);
       int first = w, last = -1;
       for (int xx = 0; xx < w; ++xx) {
         const std::size_t i = std::size_t(y) * w + xx;
@@ -53,8 +59,6 @@ struct Level {
       lo[y] = last >= 0 ? first : 0;
       hi[y] = last + 1;
     }
-    x.assign(n(), 0.f);
-    b.assign(n(), 0.f);
   }
   // (A v)_i at an active cell, in v's precision.
   template <typename T>
@@ -91,8 +95,12 @@ constexpr float kOverCorrection = 1.5f;
 
 // Every array of a solve, kept between calls (see the header).
 struct HarmonicWorkspace::Impl {
-  std::vector<std::uint32_t> parent;
-  std::vector<std::uint8_t> has_feature, is_free, co, cf;
+  // Object runs of the rows (FindFreePixels): per row its first run, then per run its
+  // columns [x0, x1), whether it holds a feature, its union-find parent and flags.
+  std::vector<std::uint32_t> row_run, run_x0, run_x1, parent, box_lo, box_hi;
+  std::vector<std::uint8_t> run_feature, has_feature, run_free;
+  std::vector<std::int64_t> row_free, row_featureless;
+  std::vector<std::uint8_t> is_free, co, cf;
   std::vector<Level> levels;
   std::vector<double> rhs, x, r, p, Ap, rows, rows2, rows3;
   std::vector<float> cd, cfall, cwarm;
@@ -111,9 +119,9 @@ namespace {
 void Coarsen(const Level& f, Level& c) {
   c.w = (f.w + 1) / 2;
   c.h = (f.h + 1) / 2;
-  c.wr.assign(c.n(), 0.f);
-  c.wd.assign(c.n(), 0.f);
-  c.g.assign(c.n(), 0.f);
+  c.wr.resize(c.n());  // every cell written below
+  c.wd.resize(c.n());
+  c.g.resize(c.n());
 #pragma omp parallel for schedule(static) if (c.n() >= kParallelCells)
   for (int Y = 0; Y < c.h; ++Y)
     for (int X = 0; X < c.w; ++X) {
@@ -181,6 +189,61 @@ inline void RelaxRowFromZero(Level& L, int y, int colour) {
     X[i] = (any_neighbour ? B[i] + 0.f : B[i]) * I[i];
 }
 
+// The post-smoothing's first colour (black) right after the coarse correction x += k·P C.x
+// (P: piecewise-constant interpolation), without that pass: black reads only red cells, and
+// red is overwritten by the second colour without being read, so the corrected red values are
+// needed only here, where they are formed as the pass formed them (fl(x + fl(k·c)), the same
+// float), and the corrected black values never. Cells outside a row's span (the pass left
+// them alone) have zero weight to every neighbour, so reading them corrected changes at most
+// the sign of a zero product, never a sum.
+inline void RelaxRowCorrected(Level& L, const Level& C, int y) {
+  const int x0 = L.lo[y] + ((y + L.lo[y] + 1) & 1);
+  const float k = kOverCorrection;
+  float* X = L.x.data();
+  const float *B = L.b.data(), *R = L.wr.data(), *D = L.wd.data(), *I = L.inv.data();
+  const std::size_t w = L.w;
+  const int cw = C.w;
+  const float* c_row = C.x.data() + std::size_t(y / 2) * cw;
+  if (y > 0 && y + 1 < L.h) {
+    // Interior row: branch-free as RelaxRow. The left and right neighbours' coarse cells are
+    // cx − 1 and cx (even x) or cx and cx + 1 (odd x); at the image's first and last column
+    // the neighbour beyond the row's end has weight 0, and its coarse index is clamped.
+    const float* c_up = C.x.data() + std::size_t((y - 1) / 2) * cw;
+    const float* c_down = C.x.data() + std::size_t((y + 1) / 2) * cw;
+    const int odd = x0 & 1;
+    auto cell = [&](int xx, int cl, int cr) {
+      const std::size_t i = std::size_t(y) * w + xx;
+      const int cx = xx >> 1;
+      X[i] = (B[i] + R[i] * (X[i + 1] + k * c_row[cr]) + R[i - 1] * (X[i - 1] + k * c_row[cl]) +
+              D[i] * (X[i + w] + k * c_down[cx]) + D[i - w] * (X[i - w] + k * c_up[cx])) *
+             I[i];
+    };
+    int xa = x0, xb = L.hi[y];
+    if (xa == 0 && xa < xb) cell(0, 0, 0), xa += 2;
+    if (xb == int(w) && ((xb - 1 - x0) & 1) == 0 && xb - 1 >= xa)
+      cell(xb - 1, (xb - 2) >> 1, std::min(xb >> 1, cw - 1)), xb -= 1;
+    for (int xx = xa; xx < xb; xx += 2) {
+      const int cx = xx >> 1;
+      cell(xx, cx - 1 + odd, cx + odd);
+    }
+    return;
+  }
+  // First or last row: the checked form, with the correction only where the pass made one.
+  auto corrected = [&](int xx, int yy) {
+    const std::size_t i = std::size_t(yy) * w + xx;
+    if (xx < L.lo[yy] || xx >= L.hi[yy]) return X[i];
+    return X[i] + k * C.x[std::size_t(yy / 2) * cw + xx / 2];
+  };
+  for (int xx = x0; xx < L.hi[y]; xx += 2) {
+    const std::size_t i = std::size_t(y) * w + xx;
+    float s = B[i];
+    if (xx + 1 < L.w) s += R[i] * corrected(xx + 1, y);
+    if (xx > 0) s += R[i - 1] * corrected(xx - 1, y);
+    if (y + 1 < L.h) s += D[i] * corrected(xx, y + 1);
+    if (y > 0) s += D[i - w] * corrected(xx, y - 1);
+    X[i] = s * I[i];
+  }
+}
 
 inline void RowDotOf(const Level& L, int y, RowDot dot) {
   double t = 0;
@@ -297,14 +360,9 @@ void VCycle(std::vector<Level>& levels, std::size_t l, std::size_t count, RowDot
   Level& C = levels[l + 1];
   SmoothAndRestrict(L, C, par);
   VCycle(levels, l + 1, count);
-#pragma omp parallel for schedule(static) if (L.n() >= kParallelCells)
-  for (int y = 0; y < L.h; ++y)
-    for (int x = L.lo[y]; x < L.hi[y]; ++x) {
-      // Inactive cells in the span get a value too; the two sweeps below reset them to 0.
-      L.x[std::size_t(y) * L.w + x] += kOverCorrection * C.x[std::size_t(y / 2) * C.w + x / 2];
-    }
-  // Post-smoothing black then red (with the row dots), one pass.
-  LaggedRows(L.h, par, [&](int y) { RelaxRow(L, y, 1); }, [&](int y) {
+  // Post-smoothing black (with the coarse correction folded in) then red (with the row
+  // dots), one pass.
+  LaggedRows(L.h, par, [&](int y) { RelaxRowCorrected(L, C, y); }, [&](int y) {
     RelaxRow(L, y, 0);
     if (dot.rows) RowDotOf(L, y, dot);
   });
@@ -316,6 +374,103 @@ std::uint32_t Find(std::vector<std::uint32_t>& p, std::uint32_t a) {
     a = p[a];
   }
   return a;
+}
+
+// The free pixels (is_free = 1): object pixels, not features, whose 4-connected object region
+// holds a feature pixel; counts them and the object pixels of regions without features.
+// Regions are found on runs (a row's maximal spans of object pixels): two runs of adjacent
+// rows sharing a column are 4-connected. The per-pixel passes (runs, the flags) run in
+// parallel over rows; only the union-find over runs (a few per row) is serial. Depends on the
+// connectivity only, so any order gives the same flags.
+void FindFreePixels(int width, int height, std::span<const std::uint8_t> object,
+                    std::span<const std::uint8_t> feature, HarmonicWorkspace::Impl& ws,
+                    HarmonicDepth& out) {
+  const std::size_t n = std::size_t(width) * height;
+  const bool par = n >= kParallelCells;
+  std::vector<std::uint32_t>& row_run = ws.row_run;
+  row_run.resize(std::size_t(height) + 1);
+  row_run[0] = 0;
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* o = object.data() + std::size_t(y) * width;
+    std::uint32_t runs = 0;
+    for (int x = 0; x < width; ++x) runs += o[x] && (x == 0 || !o[x - 1]);
+    row_run[y + 1] = runs;
+  }
+  for (int y = 0; y < height; ++y) row_run[y + 1] += row_run[y];
+  const std::size_t runs = row_run[height];
+  ws.run_x0.resize(runs);
+  ws.run_x1.resize(runs);
+  ws.run_feature.resize(runs);
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y) {
+    const std::size_t base = std::size_t(y) * width;
+    std::uint32_t r = row_run[y];
+    for (int x = 0; x < width;) {
+      if (!object[base + x]) {
+        ++x;
+        continue;
+      }
+      const int x0 = x;
+      std::uint8_t f = 0;
+      for (; x < width && object[base + x]; ++x) f |= feature[base + x];
+      ws.run_x0[r] = x0;
+      ws.run_x1[r] = x;
+      ws.run_feature[r] = f != 0;
+      ++r;
+    }
+  }
+  // Union-find over runs (roots lowest): each row's runs against the row above's, merged
+  // by column.
+  std::vector<std::uint32_t>& parent = ws.parent;
+  parent.resize(runs);
+  for (std::size_t r = 0; r < runs; ++r) parent[r] = static_cast<std::uint32_t>(r);
+  for (int y = 1; y < height; ++y) {
+    std::uint32_t a = row_run[y - 1], b = row_run[y];
+    const std::uint32_t ae = row_run[y], be = row_run[y + 1];
+    while (a < ae && b < be) {
+      if (ws.run_x0[a] < ws.run_x1[b] && ws.run_x0[b] < ws.run_x1[a]) {
+        const std::uint32_t ra = Find(parent, a), rb = Find(parent, b);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+      if (ws.run_x1[a] < ws.run_x1[b])
+        ++a;
+      else
+        ++b;
+    }
+  }
+  ws.has_feature.assign(runs, 0);
+  for (std::size_t r = 0; r < runs; ++r)
+    if (ws.run_feature[r]) ws.has_feature[Find(parent, static_cast<std::uint32_t>(r))] = 1;
+  ws.run_free.resize(runs);
+  for (std::size_t r = 0; r < runs; ++r)
+    ws.run_free[r] = ws.has_feature[Find(parent, static_cast<std::uint32_t>(r))];
+  // The flags and the counts (per row, summed in row order: exact integers).
+  std::vector<std::uint8_t>& is_free = ws.is_free;
+  is_free.resize(n);
+  ws.row_free.resize(height);
+  ws.row_featureless.resize(height);
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y) {
+    const std::size_t base = std::size_t(y) * width;
+    std::fill_n(is_free.data() + base, width, std::uint8_t(0));
+    std::int64_t nfree = 0, nless = 0;
+    for (std::uint32_t r = row_run[y]; r < row_run[y + 1]; ++r) {
+      const bool free_run = ws.run_free[r] != 0;
+      for (std::uint32_t x = ws.run_x0[r]; x < ws.run_x1[r]; ++x) {
+        const bool candidate = !feature[base + x];
+        is_free[base + x] = candidate && free_run;
+        nfree += candidate && free_run;
+        nless += candidate && !free_run;
+      }
+    }
+    ws.row_free[y] = nfree;
+    ws.row_featureless[y] = nless;
+  }
+  for (int y = 0; y < height; ++y) {
+    out.free_pixels += static_cast<std::size_t>(ws.row_free[y]);
+    out.featureless_pixels += static_cast<std::size_t>(ws.row_featureless[y]);
+  }
 }
 
 // The solve on one (cropped) image. `fallback`: the nearest-feature depth per pixel (start
@@ -333,40 +488,13 @@ void Solve(int width, int height, std::span<const float> depth,
   out.free_pixels = out.featureless_pixels = 0;
   out.iterations = 0;
   out.relative_residual = out.mse = out.normalized_mse = 0;
-  out.perceived.assign(n, 0.f);
-  out.error.assign(n, 0.f);
+  out.perceived.resize(n);  // every pixel written at the end
+  out.error.resize(n);
   if (n == 0) return;
 
-  // 4-connected object regions and whether they hold a feature (union-find, roots lowest).
-  std::vector<std::uint32_t>& parent = ws.parent;
-  parent.resize(n);
-  for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<std::uint32_t>(i);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const std::size_t i = std::size_t(y) * width + x;
-      if (!object[i]) continue;
-      auto unite = [&](std::size_t j) {
-        std::uint32_t a = Find(parent, i), b = Find(parent, j);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      };
-      if (x > 0 && object[i - 1]) unite(i - 1);
-      if (y > 0 && object[i - width]) unite(i - width);
-    }
-  std::vector<std::uint8_t>& has_feature = ws.has_feature;
-  has_feature.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (object[i] && feature[i]) has_feature[Find(parent, i)] = 1;
-  std::vector<std::uint8_t>& is_free = ws.is_free;
-  is_free.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!object[i] || feature[i]) continue;
-    if (has_feature[Find(parent, i)]) {
-      is_free[i] = 1;
-      ++out.free_pixels;
-    } else {
-      ++out.featureless_pixels;
-    }
-  }
+  // 4-connected object regions and whether they hold a feature.
+  FindFreePixels(width, height, object, feature, ws, out);
+  const std::vector<std::uint8_t>& is_free = ws.is_free;
 
   // Finest level: unit edges between free pixels, ground = Dirichlet neighbours.
   std::vector<Level>& levels = ws.levels;
@@ -374,15 +502,18 @@ void Solve(int width, int height, std::span<const float> depth,
   Level& F = levels[0];
   F.w = width;
   F.h = height;
-  F.wr.assign(n, 0.f);
-  F.wd.assign(n, 0.f);
-  F.g.assign(n, 0.f);
+  // Every cell written (0 off the free pixels): no clearing pass before.
+  F.wr.resize(n);
+  F.wd.resize(n);
+  F.g.resize(n);
   std::vector<double>& rhs = ws.rhs;
-  rhs.assign(n, 0.0);
+  rhs.resize(n);
 #pragma omp parallel for schedule(static) if (n >= kParallelCells)
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const std::size_t i = std::size_t(y) * width + x;
+      F.wr[i] = F.wd[i] = F.g[i] = 0.f;
+      rhs[i] = 0.0;
       if (!is_free[i]) continue;
       if (x + 1 < width && is_free[i + 1]) F.wr[i] = 1;
       if (y + 1 < height && is_free[i + width]) F.wd[i] = 1;
@@ -417,14 +548,18 @@ void Solve(int width, int height, std::span<const float> depth,
   // float result F.x (no copy).
   std::vector<double>&x = ws.x, &r = ws.r, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
   &rows2 = ws.rows2;
-  for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->assign(n, 0.0);
+  for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->resize(n);
   rows.assign(height, 0.0);
   rows2.assign(height, 0.0);
   std::vector<double>& rows3 = ws.rows3;
   rows3.assign(height, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (is_free[i]) x[i] = !warm_start.empty() ? warm_start[i] : fallback[i];
   const bool par = n >= kParallelCells;
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y)
+    for (std::size_t i = std::size_t(y) * width, e = i + width; i < e; ++i) {
+      x[i] = is_free[i] ? (!warm_start.empty() ? warm_start[i] : fallback[i]) : 0.0;
+      r[i] = p[i] = Ap[i] = 0.0;
+    }
   auto row_sum = [&](const std::vector<double>& partial) {
     double t = 0;
     for (int y = 0; y < height; ++y) t += partial[y];
@@ -542,7 +677,10 @@ void Solve(int width, int height, std::span<const float> depth,
   for (int y = 0; y < height; ++y)
     for (int xx = 0; xx < width; ++xx) {
       const std::size_t i = std::size_t(y) * width + xx;
-      if (!object[i]) continue;
+      if (!object[i]) {
+        out.perceived[i] = out.error[i] = 0.f;
+        continue;
+      }
       float u = depth[i];
       if (is_free[i]) {
         u = static_cast<float>(x[i]);
@@ -569,21 +707,41 @@ void ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
   // Solve on the bounding box of the object only: background pixels carry no unknowns, and
   // every pass of the solver runs over its whole grid (the object often covers a fifth of
   // the image). Cropping changes no value: background never couples.
+  // The box from per-row extents (rows in parallel, combined in row order).
+  std::vector<std::uint32_t>& row_lo = ws.box_lo;
+  std::vector<std::uint32_t>& row_hi = ws.box_hi;
+  row_lo.resize(height);
+  row_hi.resize(height);
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* row = object.data() + std::size_t(y) * width;
+    int first = width, last = -1;
+    for (int x = 0; x < width; ++x)
+      if (row[x]) {
+        first = std::min(first, x);
+        last = x;
+      }
+    row_lo[y] = static_cast<std::uint32_t>(first);
+    row_hi[y] = static_cast<std::uint32_t>(last + 1);
+  }
   int x0 = width, x1 = -1, y0 = height, y1 = -1;
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if (object[std::size_t(y) * width + x]) {
-        x0 = std::min(x0, x);
-        x1 = std::max(x1, x);
-        y0 = std::min(y0, y);
-        y1 = std::max(y1, y);
-      }
+    if (row_hi[y] > 0) {
+      x0 = std::min(x0, int(row_lo[y]));
+      x1 = std::max(x1, int(row_hi[y]) - 1);
+      y0 = std::min(y0, y);
+      y1 = y;
+    }
   out.free_pixels = out.featureless_pixels = 0;
   out.iterations = 0;
   out.relative_residual = out.mse = out.normalized_mse = 0;
-  out.perceived.assign(n, 0.f);
-  out.error.assign(n, 0.f);
-  if (x1 < 0) return;
+  out.perceived.resize(n);  // every pixel written below (0 outside the box)
+  out.error.resize(n);
+  if (x1 < 0) {
+    std::fill(out.perceived.begin(), out.perceived.end(), 0.f);
+    std::fill(out.error.begin(), out.error.end(), 0.f);
+    return;
+  }
   const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
   const std::size_t cn = std::size_t(cw) * ch;
   ws.cd.resize(cn);
@@ -611,13 +769,25 @@ void ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
   // Back to the full image; sums per row in row order.
   std::vector<double>& row_sum = ws.rows;
   row_sum.assign(ch, 0.0);
-#pragma omp parallel for schedule(static) if (cn >= kParallelCells)
-  for (int y = 0; y < ch; ++y) {
+#pragma omp parallel for schedule(static) if (n >= kParallelCells)
+  for (int yy = 0; yy < height; ++yy) {
+    float* p = out.perceived.data() + std::size_t(yy) * width;
+    float* e = out.error.data() + std::size_t(yy) * width;
+    if (yy < y0 || yy > y1) {
+      std::fill_n(p, width, 0.f);
+      std::fill_n(e, width, 0.f);
+      continue;
+    }
+    const int y = yy - y0;
+    std::fill_n(p, x0, 0.f);
+    std::fill_n(e, x0, 0.f);
+    std::fill(p + x1 + 1, p + width, 0.f);
+    std::fill(e + x1 + 1, e + width, 0.f);
     double s = 0;
     for (int x = 0; x < cw; ++x) {
-      const std::size_t i = std::size_t(y + y0) * width + (x + x0), j = std::size_t(y) * cw + x;
-      out.perceived[i] = c.perceived[j];
-      out.error[i] = c.error[j];
+      const std::size_t j = std::size_t(y) * cw + x;
+      p[x + x0] = c.perceived[j];
+      e[x + x0] = c.error[j];
       s += double(c.error[j]) * c.error[j];
     }
     row_sum[y] = s;
