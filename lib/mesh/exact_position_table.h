@@ -7,7 +7,11 @@
 // Equality is `==` on each coordinate: -0.0 and 0.0 are the same point (the hash sees -0.0
 // as 0.0), and a NaN coordinate never equals anything (readers refuse non-finite input).
 // Deterministic: the result depends only on the order of the calls, never on the hash.
+// P is the point type: Eigen::Vector3d (ExactPositionTable), or Float3 for the binary STL
+// reader, which welds the file's float corners before converting them (float -> double is
+// exact and one-to-one, so the groups are the same).
 
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <vector>
@@ -16,9 +20,12 @@
 
 namespace st::detail {
 
-class ExactPositionTable {
+using Float3 = std::array<float, 3>;
+
+template <class P>
+class ExactPositionTableOf {
  public:
-  explicit ExactPositionTable(std::size_t expected_vertices) {
+  explicit ExactPositionTableOf(std::size_t expected_vertices) {
     std::size_t cap = 64;
     while (cap < 2 * expected_vertices) cap *= 2;
     slots_.assign(cap, kEmpty);
@@ -27,8 +34,7 @@ class ExactPositionTable {
   // The first index (of those recorded before) whose position equals p; `index` itself, now
   // recorded for p, when there is none: the caller must then have p at positions[index]
   // before the next call. hash = Hash(p).
-  std::uint32_t FindOrAdd(const Eigen::Vector3d& p, std::uint32_t index,
-                          const std::vector<Eigen::Vector3d>& positions, std::size_t hash) {
+  std::uint32_t FindOrAdd(const P& p, std::uint32_t index, const P* positions, std::size_t hash) {
     if (2 * (count_ + 1) > slots_.size()) Grow(positions);
     const std::size_t mask = slots_.size() - 1;
     std::size_t h = hash & mask;
@@ -39,14 +45,14 @@ class ExactPositionTable {
         ++count_;
         return index;
       }
-      const Eigen::Vector3d& q = positions[s];
+      const P& q = positions[s];
       if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;
       h = (h + 1) & mask;
     }
   }
 
   // Equal positions have equal hashes (-0.0 hashes as 0.0).
-  static std::size_t Hash(const Eigen::Vector3d& p) {
+  static std::size_t Hash(const P& p) {
     std::uint64_t h = Bits(p[0]) * 0x9e3779b97f4a7c15ull;
     h ^= Bits(p[1]) + 0x7f4a7c159e3779b9ull + (h << 6) + (h >> 2);
     h ^= Bits(p[2]) + 0x94d049bb133111ebull + (h << 6) + (h >> 2);
@@ -59,7 +65,8 @@ class ExactPositionTable {
  private:
   static constexpr std::uint32_t kEmpty = 0xffffffffu;
   static std::uint64_t Bits(double d) { return std::bit_cast<std::uint64_t>(d + 0.0); }  // -0 → 0
-  void Grow(const std::vector<Eigen::Vector3d>& positions) {
+  static std::uint64_t Bits(float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }
+  void Grow(const P* positions) {
     std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
     old.swap(slots_);
     const std::size_t mask = slots_.size() - 1;
@@ -73,5 +80,7 @@ class ExactPositionTable {
   std::vector<std::uint32_t> slots_;
   std::size_t count_ = 0;
 };
+
+using ExactPositionTable = ExactPositionTableOf<Eigen::Vector3d>;
 
 }  // namespace st::detail

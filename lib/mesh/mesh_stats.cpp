@@ -1,11 +1,16 @@
 // Mesh statistics for `inspect` (interfaces.md "inspect --json of a mesh"). Definitions
 // match the table in ../shared/assets/meshes/SOURCES.md, which a test checks.
-// Four independent serial parts run as OpenMP sections, then the per-vertex fan count as a
-// parallel loop (the same numbers for any thread count); every part is linear in the mesh
+// The usual input (closed, oriented, manifold) is recognized first by one parallel pass over
+// the vertices' rings (ClosedManifoldStats); any other mesh takes the general passes: four
+// independent serial parts as OpenMP sections, then the per-vertex fan count as a parallel
+// loop. Both give the same numbers for any thread count; every part is linear in the mesh
 // size (mesh_topology.h).
 #include "mesh/mesh_stats.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <cmath>
 
 #include "mesh/mesh_topology.h"
 
@@ -87,21 +92,165 @@ std::size_t CountNonmanifoldVertices(const Mesh& mesh, const detail::VertexTrian
   return count;
 }
 
-}  // namespace
+// The triangles of a vertex v as seen from v: triangle (v, x, y) in its winding.
+struct Corner {
+  std::uint32_t x, y;
+};
 
-MeshStats ComputeMeshStats(const Mesh& mesh) {
-  MeshStats s;
-  const std::size_t nv = mesh.positions.size();
-  s.vertices = nv;
-  s.triangles = mesh.triangles.size();
+// Vertex -> its corners (x, y), CSR, by a counting sort split over the threads: each thread
+// counts and then scatters its own static range of triangles (per-thread counts, so no
+// atomics). The order inside a vertex's range depends on the thread count; nothing below
+// depends on that order. Also counts the degenerate triangles (a per-triangle sum).
+void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& offset,
+                  std::vector<Corner>& corner, std::size_t& degenerate) {
+  const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+  offset.assign(nv + 1, 0);
+  corner.resize(3 * nt);
+  std::vector<std::uint32_t> count;  // thread-major: count[thread * nv + v]
+  std::size_t degen = 0;
+#pragma omp parallel if (parallel) reduction(+ : degen)
+  {
+    const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t id = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    count.assign(threads * nv, 0);
+    const std::size_t b = nt * id / threads, e = nt * (id + 1) / threads;
+    std::uint32_t* c = count.data() + id * nv;
+    for (std::size_t t = b; t < e; ++t) {
+      const Tri& tr = mesh.triangles[t];
+      ++c[tr[0]];
+      ++c[tr[1]];
+      ++c[tr[2]];
+      if (detail::IsDegenerate(mesh, tr)) ++degen;
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::uint32_t run = 0;
+      for (std::size_t v = 0; v < nv; ++v) {
+        offset[v] = run;
+        for (std::size_t k = 0; k < threads; ++k) {
+          const std::uint32_t n = count[k * nv + v];
+          count[k * nv + v] = run;
+          run += n;
+        }
+      }
+      offset[nv] = run;
+    }
+    for (std::size_t t = b; t < e; ++t) {
+      const Tri& tr = mesh.triangles[t];
+      corner[c[tr[0]]++] = {tr[1], tr[2]};
+      corner[c[tr[1]]++] = {tr[2], tr[0]};
+      corner[c[tr[2]]++] = {tr[0], tr[1]};
+    }
+  }
+  degenerate = degen;
+}
 
-  std::vector<char> used;
-  std::vector<HalfEdge> he;
+// True when the n >= 3 corners (v, x_i, y_i) of v form one closed fan: y_i = x_j for exactly
+// one j, and following i -> j from the first corner visits all n before it returns. Then the
+// x_i are distinct, and so are the y_i: every edge v-w lies in exactly two triangles of v,
+// traversed once v->w and once w->v. The answer does not depend on the corners' order.
+// `scratch` serves fans of more than 32 triangles (a cone's apex).
+bool IsClosedFan(const Corner* c, std::uint32_t n, std::uint32_t v, std::vector<Corner>& scratch) {
+  if (n < 3) return false;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (c[i].x == v || c[i].y == v || c[i].x == c[i].y) return false;
+  if (n <= 32) {
+    // The first corner whose x is y, n times; back at the start exactly at the end.
+    std::uint32_t at = 0;
+    for (std::uint32_t step = 1; step <= n; ++step) {
+      const std::uint32_t want = c[at].y;
+      std::uint32_t j = 0;
+      while (j < n && c[j].x != want) ++j;
+      if (j == n || (j == 0) != (step == n)) return false;
+      at = j;
+    }
+    // A repeated x would leave its later corners unreachable: n distinct steps exclude it.
+    return true;
+  }
+  scratch.assign(c, c + n);
+  std::sort(scratch.begin(), scratch.end(), [](Corner a, Corner b) { return a.x < b.x; });
+  for (std::uint32_t i = 1; i < n; ++i)
+    if (scratch[i].x == scratch[i - 1].x) return false;
+  std::uint32_t at = 0;
+  for (std::uint32_t step = 1; step <= n; ++step) {
+    const std::uint32_t want = scratch[at].y;
+    auto it = std::lower_bound(scratch.begin(), scratch.end(), want,
+                               [](Corner a, std::uint32_t x) { return a.x < x; });
+    if (it == scratch.end() || it->x != want) return false;
+    const auto j = static_cast<std::uint32_t>(it - scratch.begin());
+    if ((j == 0) != (step == n)) return false;
+    at = j;
+  }
+  return true;
+}
+
+// The usual input in one parallel pass over the vertices: every used vertex has >= 3
+// triangles forming one closed fan (IsClosedFan), and every coordinate is finite. Then every
+// edge lies in exactly two triangles traversed in opposite directions: closed, oriented, no
+// boundary or non-manifold edge, no non-manifold vertex, no triangle repeating a corner. No
+// two triangles share a corner set either: at a shared corner they would form a fan of two
+// (opposite windings) or repeat an x (equal windings). Fills every field of `s` but
+// `components` and `genus` and returns true; returns false (s unspecified) for any other
+// mesh, which the general passes then measure.
+bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& used, MeshStats& s) {
+  const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
+  if (nt == 0 || 3 * nt >= UINT32_MAX || nv >= UINT32_MAX) return false;
+  std::vector<std::uint32_t> offset;
+  std::vector<Corner> corner;
+  BuildCorners(mesh, parallel, offset, corner, s.degenerate_triangles);
+  used.assign(nv, 0);
+  const std::int64_t n = static_cast<std::int64_t>(nv);
+  std::size_t bad = 0, used_count = 0;
+  // Bounds per thread, merged in thread order: the static schedule gives thread k the k-th
+  // block of vertices, so the merge sees the vertices in index order like ComputeBounds
+  // (which of two equal values, 0.0 and -0.0, is kept is the same).
+  std::vector<Bounds> part;
+#pragma omp parallel if (parallel) reduction(+ : bad, used_count)
+  {
+    std::vector<Corner> scratch;
+    const Eigen::Vector3d none = Eigen::Vector3d::Constant(HUGE_VAL);
+    Eigen::Vector3d tlo = none, thi = -none;
+#pragma omp single
+    part.resize(static_cast<std::size_t>(omp_get_num_threads()));
+#pragma omp for schedule(static)
+    for (std::int64_t v = 0; v < n; ++v) {
+      const std::uint32_t b = offset[v], k = offset[v + 1] - b;
+      if (k == 0) continue;
+      used[v] = 1;
+      ++used_count;
+      const Eigen::Vector3d& p = mesh.positions[v];
+      if (!p.allFinite() || !IsClosedFan(corner.data() + b, k, static_cast<std::uint32_t>(v),
+                                         scratch))
+        ++bad;
+      tlo = tlo.cwiseMin(p);
+      thi = thi.cwiseMax(p);
+    }
+    part[static_cast<std::size_t>(omp_get_thread_num())] = {tlo, thi};
+  }
+  if (bad) return false;
+  Eigen::Vector3d lo = part[0].min, hi = part[0].max;
+  for (std::size_t k = 1; k < part.size(); ++k) {
+    lo = lo.cwiseMin(part[k].min);
+    hi = hi.cwiseMax(part[k].max);
+  }
+  s.vertices_used = used_count;
+  s.unreferenced_vertices = nv - used_count;
+  s.bbox.min = lo;
+  s.bbox.max = hi;
+  s.closed = s.oriented = true;  // boundary, non-manifold and duplicate counts stay 0
+  return true;
+}
+
+// Every other mesh: four independent serial parts as OpenMP sections (sections write
+// disjoint records), then the per-vertex fan count as a parallel loop. Returns the number of
+// distinct edges.
+std::size_t GeneralStats(const Mesh& mesh, bool parallel, std::vector<char>& used,
+                         std::vector<HalfEdge>& he, detail::UnionFind& uf, MeshStats& s) {
   detail::VertexTriangles vt;
-  MeshStats edge_part;               // sections write disjoint records, merged below
-  std::size_t edges = 0;             // distinct edges
-  detail::UnionFind uf(nv);          // components: triangles connected through a vertex
-  const bool parallel = mesh.triangles.size() >= 20000;
+  MeshStats edge_part;
+  std::size_t edges = 0;
 #pragma omp parallel sections if (parallel)
   {
 #pragma omp section
@@ -128,6 +277,35 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   s.closed = edge_part.closed;
   s.oriented = edge_part.oriented;
   s.nonmanifold_vertices = CountNonmanifoldVertices(mesh, vt, parallel);
+  return edges;
+}
+
+}  // namespace
+
+MeshStats ComputeMeshStats(const Mesh& mesh) {
+  MeshStats s;
+  const std::size_t nv = mesh.positions.size();
+  s.vertices = nv;
+  s.triangles = mesh.triangles.size();
+
+  std::vector<char> used;
+  std::vector<HalfEdge> he;          // the general path's sorted half-edges
+  std::size_t edges = 0;             // distinct edges
+  detail::UnionFind uf(nv);          // components: triangles connected through a vertex
+  const bool parallel = mesh.triangles.size() >= 20000;
+  const bool clean = ClosedManifoldStats(mesh, parallel, used, s);
+  if (clean) {
+    edges = 3 * mesh.triangles.size() / 2;  // every edge in exactly two triangles
+    for (const Tri& t : mesh.triangles) {
+      uf.Union(t[0], t[1]);
+      uf.Union(t[1], t[2]);
+    }
+  } else {
+    s = MeshStats{};
+    s.vertices = nv;
+    s.triangles = mesh.triangles.size();
+    edges = GeneralStats(mesh, parallel, used, he, uf, s);
+  }
 
   // Components numbered in order of their lowest used vertex; `comp` holds every used
   // vertex's number (one Find per vertex; the genus below only looks numbers up).
@@ -153,6 +331,8 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
       for (std::size_t v = 0; v < nv; ++v)
         if (used[v]) ++V[comp[v]];
       for (const Tri& t : mesh.triangles) ++F[comp[t[0]]];
+      if (clean)  // every edge in exactly two triangles of its component
+        for (std::size_t c = 0; c < ncomp; ++c) E[c] = 3 * F[c] / 2;
       for (std::size_t i = 0; i < he.size();) {
         std::size_t j = i;
         while (j < he.size() && he[j].key == he[i].key) ++j;

@@ -151,33 +151,8 @@ std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t
   return fans;
 }
 
-bool IsDegenerate(const Mesh& mesh, const Tri& t) {
-  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-  const Eigen::Vector3d& a = mesh.positions[t[0]];
-  const Eigen::Vector3d n = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
-  return n.squaredNorm() == 0.0;
-}
-
 UnionFind::UnionFind(std::size_t n) : parent_(n) {
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
-}
-
-std::uint32_t UnionFind::Find(std::uint32_t a) {
-  while (parent_[a] != a) {
-    parent_[a] = parent_[parent_[a]];
-    a = parent_[a];
-  }
-  return a;
-}
-
-void UnionFind::Union(std::uint32_t a, std::uint32_t b) {
-  a = Find(a);
-  b = Find(b);
-  if (a == b) return;
-  if (a < b)
-    parent_[b] = a;
-  else
-    parent_[a] = b;
 }
 
 VertexTriangles BuildVertexTriangles(const Mesh& mesh) {

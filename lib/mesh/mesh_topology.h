@@ -36,14 +36,34 @@ inline std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh) {
 inline std::uint32_t KeyLo(std::uint64_t k) { return static_cast<std::uint32_t>(k >> 32); }
 inline std::uint32_t KeyHi(std::uint64_t k) { return static_cast<std::uint32_t>(k); }
 
-bool IsDegenerate(const Mesh& mesh, const Tri& t);
+// A repeated corner or exactly zero area (inline: every check of every triangle calls it).
+inline bool IsDegenerate(const Mesh& mesh, const Tri& t) {
+  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
+  const Eigen::Vector3d& a = mesh.positions[t[0]];
+  const Eigen::Vector3d n = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
+  return n.squaredNorm() == 0.0;
+}
 
 // Simple union-find with path halving; the root of a set is its lowest index.
 class UnionFind {
  public:
   explicit UnionFind(std::size_t n);
-  std::uint32_t Find(std::uint32_t a);
-  void Union(std::uint32_t a, std::uint32_t b);
+  std::uint32_t Find(std::uint32_t a) {
+    while (parent_[a] != a) {
+      parent_[a] = parent_[parent_[a]];
+      a = parent_[a];
+    }
+    return a;
+  }
+  void Union(std::uint32_t a, std::uint32_t b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return;
+    if (a < b)
+      parent_[b] = a;
+    else
+      parent_[a] = b;
+  }
 
  private:
   std::vector<std::uint32_t> parent_;

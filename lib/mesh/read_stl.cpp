@@ -20,8 +20,13 @@
 // orientation. Facets whose corners weld together are kept (the repair reports them as
 // degenerate).
 
+#include <omp.h>
+
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 #include "mesh/exact_position_table.h"
@@ -48,7 +53,7 @@ class Welder {
       if (p[k] == 0.0) p[k] = 0.0;  // -0.0 and 0.0 are the same point
     const auto idx = static_cast<std::uint32_t>(positions.size());
     const std::uint32_t found =
-        table_.FindOrAdd(p, idx, positions, detail::ExactPositionTable::Hash(p));
+        table_.FindOrAdd(p, idx, positions.data(), detail::ExactPositionTable::Hash(p));
     if (found == idx) positions.push_back(p);
     return found;
   }
@@ -76,35 +81,101 @@ std::string NonFinite(const double* c) {
   return r;
 }
 
+// Binary, in one parallel region and without allocations per corner: every corner decoded
+// and hashed (threads split the facets); each thread then welds the corners whose hash falls
+// in its share, with its own table and in file order, which gives every corner the first
+// corner at its exact position whatever the thread count; finally the vertices are numbered
+// in order of first appearance (a prefix count of the first appearances over the threads'
+// blocks of corners) and the triangles filled.
+std::string NonFiniteFacet(const std::string& name, std::uint64_t f, const detail::Float3* c) {
+  for (int k = 0; k < 3; ++k) {
+    const double xyz[3] = {c[k][0], c[k][1], c[k][2]};
+    if (std::isfinite(xyz[0]) && std::isfinite(xyz[1]) && std::isfinite(xyz[2])) continue;
+    return name + ": facet " + std::to_string(f) + " (byte offset " + std::to_string(84 + 50 * f) +
+           ") corner " + std::to_string(k) + " has a non-finite coordinate " + NonFinite(xyz) +
+           ": fix or remove the facet in the modelling tool";
+  }
+  return name + ": facet " + std::to_string(f) + ": non-finite coordinate";  // not reached
+}
+
+// Corner c of the file (facet c / 3), its coordinates with -0.0 taken as 0.0.
+detail::Float3 StlCorner(std::string_view bytes, std::size_t c) {
+  const char* at = bytes.data() + 84 + 50 * (c / 3) + 12 + 12 * (c % 3);
+  detail::Float3 p;
+  for (int k = 0; k < 3; ++k) {
+    std::uint32_t u;
+    std::memcpy(&u, at + 4 * k, 4);
+    if constexpr (std::endian::native == std::endian::big) u = __builtin_bswap32(u);
+    p[k] = std::bit_cast<float>(u) + 0.0f;
+  }
+  return p;
+}
+
 Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
                            const ReadOptions& options, std::uint64_t count) {
-  Mesh mesh;
-  mesh.triangles.reserve(count);
-  mesh.triangle_source.reserve(count);
-  mesh.positions.reserve(count / 2 + 3);  // closed meshes: V ~ F/2
-  Welder weld(count / 2 + 3);
-  const char* rec = bytes.data() + 84;
-  for (std::uint64_t f = 0; f < count; ++f, rec += 50) {
-    Tri t;
-    for (int c = 0; c < 3; ++c) {
-      double xyz[3];
-      for (int k = 0; k < 3; ++k) {
-        std::uint32_t u;
-        std::memcpy(&u, rec + 12 + 12 * c + 4 * k, 4);
-        if constexpr (std::endian::native == std::endian::big) u = __builtin_bswap32(u);
-        xyz[k] = std::bit_cast<float>(u);
-      }
-      if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2])) {
-        return InvalidInput(name + ": facet " + std::to_string(f) + " (byte offset " +
-                            std::to_string(84 + 50 * f) + ") corner " + std::to_string(c) +
-                            " has a non-finite coordinate " + NonFinite(xyz) +
-                            ": fix or remove the facet in the modelling tool");
-      }
-      t[c] = weld.Add(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]), mesh.positions);
-    }
-    mesh.triangles.push_back(t);
-    mesh.triangle_source.push_back(static_cast<std::uint32_t>(f));
+  using detail::Float3;
+  using Table = detail::ExactPositionTableOf<Float3>;
+  const std::size_t corners = 3 * count;
+  if (corners >= UINT32_MAX) {  // only a budget raised far above the default lets this through
+    return InvalidInput(name + ": " + std::to_string(count) +
+                        " facets: more corners than 32-bit vertex indices can number");
   }
+  // Uninitialized: every element is written before it is read.
+  std::unique_ptr<Float3[]> xyz(new Float3[corners]);
+  std::unique_ptr<std::uint64_t[]> hash(new std::uint64_t[corners]);
+  // The first corner at each corner's position, and the vertex number of a first corner.
+  std::unique_ptr<std::uint32_t[]> first(new std::uint32_t[corners]);
+  std::unique_ptr<std::uint32_t[]> number(new std::uint32_t[corners]);
+  Mesh mesh;
+  mesh.triangles.resize(count);
+  mesh.triangle_source.resize(count);
+  std::vector<std::size_t> firsts;  // per thread: first appearances in its block, then the base
+  std::size_t bad = corners;        // the lowest corner with a non-finite coordinate
+  const std::int64_t nc = static_cast<std::int64_t>(corners);
+#pragma omp parallel if (count >= 20000) reduction(min : bad)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t c = 0; c < nc; ++c) {
+      const Float3 p = StlCorner(bytes, static_cast<std::size_t>(c));
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        bad = std::min(bad, static_cast<std::size_t>(c));
+      xyz[c] = p;
+      hash[c] = Table::Hash(p);
+    }
+    const auto parts = static_cast<std::size_t>(omp_get_num_threads());
+    const auto part = static_cast<std::size_t>(omp_get_thread_num());
+    {
+      Table table(corners / 6 / parts + 16);  // closed meshes: V ~ F/2 = corners/6
+      for (std::size_t c = 0; c < corners; ++c)
+        if ((hash[c] >> 40) % parts == part)
+          first[c] = table.FindOrAdd(xyz[c], static_cast<std::uint32_t>(c), xyz.get(), hash[c]);
+    }
+#pragma omp single
+    firsts.assign(parts + 1, 0);
+    const std::size_t b = corners * part / parts, e = corners * (part + 1) / parts;
+    std::size_t mine = 0;
+    for (std::size_t c = b; c < e; ++c) mine += first[c] == c;
+    firsts[part + 1] = mine;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t k = 0; k < parts; ++k) firsts[k + 1] += firsts[k];
+      mesh.positions.resize(firsts[parts]);  // Eigen's default constructor leaves them as they are
+    }
+    std::size_t next = firsts[part];
+    for (std::size_t c = b; c < e; ++c) {
+      if (first[c] != c) continue;
+      number[c] = static_cast<std::uint32_t>(next);
+      mesh.positions[next++] = Eigen::Vector3d(xyz[c][0], xyz[c][1], xyz[c][2]);
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::int64_t f = 0; f < static_cast<std::int64_t>(count); ++f) {
+      for (int k = 0; k < 3; ++k) mesh.triangles[f][k] = number[first[3 * f + k]];
+      mesh.triangle_source[f] = static_cast<std::uint32_t>(f);
+    }
+  }
+  if (bad < corners) return InvalidInput(NonFiniteFacet(name, bad / 3, xyz.get() + bad / 3 * 3));
   if (mesh.positions.size() > options.max_vertices) {
     return InvalidInput(name + ": " + std::to_string(mesh.positions.size()) +
                         " distinct vertices, above the reader's budget of " +

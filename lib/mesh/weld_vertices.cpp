@@ -33,8 +33,8 @@ void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
     ExactPositionTable table(mesh.positions.size() / parts + 16);
     for (std::int64_t i = 0; i < n; ++i)
       if ((hash[i] >> 40) % parts == part)
-        rep[i] = table.FindOrAdd(mesh.positions[i], static_cast<std::uint32_t>(i), mesh.positions,
-                                 hash[i]);
+        rep[i] = table.FindOrAdd(mesh.positions[i], static_cast<std::uint32_t>(i),
+                                 mesh.positions.data(), hash[i]);
   }
 }
 

@@ -3,6 +3,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
+#include "core/parallel.h"
 #include "mesh/mesh_stats.h"
 #include "mesh/read_mesh.h"
 #include "support/shapes.h"
@@ -131,6 +134,133 @@ TEST(MeshStats, DegenerateAndDuplicateCounted) {
   MeshStats s = ComputeMeshStats(m);
   EXPECT_EQ(s.degenerate_triangles, 2u);
   EXPECT_EQ(s.duplicate_triangles, 2u);
+}
+
+
+// The closed-manifold pass (ClosedManifoldStats) and the general passes must agree. Each mesh
+// below is measured at 1 and 2 threads (the pass splits its counting sort over the threads)
+// and checked against hand-derived values.
+MeshStats StatsAt(const Mesh& m, int threads) {
+  SetThreadCount(threads);
+  MeshStats s = ComputeMeshStats(m);
+  SetThreadCount(0);
+  return s;
+}
+
+Mesh Concat(const Mesh& a, const Mesh& b) {
+  Mesh m = a;
+  const auto off = static_cast<std::uint32_t>(a.positions.size());
+  m.positions.insert(m.positions.end(), b.positions.begin(), b.positions.end());
+  for (Tri t : b.triangles) m.triangles.push_back({t[0] + off, t[1] + off, t[2] + off});
+  return m;
+}
+
+// A closed cone: apex 0 with `n` triangles (more than the 32 of the stack-array walk),
+// ring 1..n, bottom centre n+1; outward.
+Mesh ClosedCone(std::uint32_t n) {
+  Mesh m;
+  m.positions.push_back({0, 0, 1});
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    m.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  m.positions.push_back({0, 0, 0});
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t a = 1 + i, b = 1 + (i + 1) % n;
+    m.triangles.push_back({0, a, b});
+    m.triangles.push_back({n + 1, b, a});
+  }
+  return m;
+}
+
+TEST(MeshStats, LargeClosedMeshesAtOneAndTwoThreads) {
+  // Icosphere level 6: 81920 triangles (the parallel split), 40962 vertices, genus 0.
+  const Mesh sphere = test::Icosphere(1, 6);
+  for (int threads : {1, 2}) {
+    const MeshStats s = StatsAt(sphere, threads);
+    EXPECT_EQ(s.vertices_used, 40962u);
+    EXPECT_TRUE(s.closed);
+    EXPECT_TRUE(s.oriented);
+    EXPECT_EQ(s.components, 1u);
+    EXPECT_EQ(s.boundary_edges + s.nonmanifold_edges + s.nonmanifold_vertices +
+                  s.duplicate_triangles + s.degenerate_triangles,
+              0u);
+    ASSERT_TRUE(s.genus.has_value());
+    EXPECT_EQ(*s.genus, 0);
+  }
+  // Two spheres, a torus and an unused vertex: 3 components, genus 0 + 0 + 1.
+  Mesh parts = Concat(Concat(test::Icosphere(1, 5), test::Torus(3, 0.5, 96, 48)),
+                      test::Icosphere(0.5, 4));
+  parts.positions.push_back({9, 9, 9});
+  for (int threads : {1, 2}) {
+    const MeshStats s = StatsAt(parts, threads);
+    EXPECT_EQ(s.components, 3u);
+    EXPECT_EQ(s.unreferenced_vertices, 1u);
+    ASSERT_TRUE(s.genus.has_value());
+    EXPECT_EQ(*s.genus, 1);
+    EXPECT_EQ(s.bbox.max.x(), 3.5);  // the unused vertex is not in the bounds
+  }
+}
+
+TEST(MeshStats, WideFanApexTakesTheSortedWalk) {
+  const Mesh cone = ClosedCone(40);
+  MeshStats s = ComputeMeshStats(cone);
+  EXPECT_TRUE(s.closed);
+  EXPECT_TRUE(s.oriented);
+  EXPECT_EQ(s.nonmanifold_vertices, 0u);
+  ASSERT_TRUE(s.genus.has_value());
+  EXPECT_EQ(*s.genus, 0);
+  // One apex triangle flipped: still closed, no longer oriented.
+  Mesh flipped = cone;
+  std::swap(flipped.triangles[0][1], flipped.triangles[0][2]);
+  s = ComputeMeshStats(flipped);
+  EXPECT_TRUE(s.closed);
+  EXPECT_FALSE(s.oriented);
+  // The apex's 40 triangles in two closed fans of 20 (ring vertices 1..20 and 21..40 each a
+  // cone of its own, sharing the apex and the bottom centre): two non-manifold vertices.
+  Mesh pinched;
+  pinched.positions = cone.positions;
+  for (std::uint32_t half = 0; half < 2; ++half)
+    for (std::uint32_t i = 0; i < 20; ++i) {
+      const std::uint32_t a = 1 + 20 * half + i, b = 1 + 20 * half + (i + 1) % 20;
+      pinched.triangles.push_back({0, a, b});
+      pinched.triangles.push_back({41, b, a});
+    }
+  s = ComputeMeshStats(pinched);
+  EXPECT_EQ(s.nonmanifold_vertices, 2u);
+  EXPECT_FALSE(s.genus.has_value());
+}
+
+TEST(MeshStats, PillowOfTwoTrianglesIsADuplicate) {
+  // Closed, oriented, every edge in two triangles, yet one triangle repeats the other's
+  // corner set: a fan of two, which the closed-manifold pass leaves to the general passes.
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 1}};
+  const MeshStats s = ComputeMeshStats(m);
+  EXPECT_TRUE(s.closed);
+  EXPECT_TRUE(s.oriented);
+  EXPECT_EQ(s.duplicate_triangles, 1u);
+  EXPECT_EQ(s.degenerate_triangles, 0u);
+}
+
+TEST(MeshStats, BoundsKeepTheFirstSignedZeroLikeComputeBounds) {
+  // The sphere's x < 0 half flattened onto x = ±0 (alternating signs, first -0.0): the
+  // minimum x is a zero, and which zero is printed must not depend on the thread split.
+  Mesh m = test::Icosphere(1, 6);
+  bool neg = true;
+  for (auto& p : m.positions)
+    if (p.x() <= 0) {
+      p.x() = neg ? -0.0 : 0.0;
+      neg = !neg;
+    }
+  const Bounds ref = ComputeBounds(m);
+  for (int threads : {1, 2}) {
+    const MeshStats s = StatsAt(m, threads);
+    EXPECT_EQ(std::signbit(s.bbox.min.x()), std::signbit(ref.min.x()));
+    EXPECT_EQ(s.bbox.min, ref.min);
+    EXPECT_EQ(s.bbox.max, ref.max);
+  }
 }
 
 }  // namespace
