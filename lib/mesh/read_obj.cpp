@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -56,11 +57,74 @@ struct Cursor {
 // the line is anything but plain and valid; the general code below then reads the same line
 // and reports the problem. So messages and accepted inputs are the general code's alone.
 
-inline bool EndOfToken(const char* p, const char* end) { return p == end || IsSpace(*p); }
+// OBJ white space (read_detail::IsSpace: ' ', \t, \r, \f, \v) as one mask test.
+inline bool Blank(char c) {
+  constexpr std::uint64_t kMask =
+      (1ull << ' ') | (1ull << '\t') | (1ull << '\r') | (1ull << '\f') | (1ull << '\v');
+  const auto u = static_cast<unsigned char>(c);
+  return u <= ' ' && ((kMask >> u) & 1);
+}
+
+inline bool EndOfToken(const char* p, const char* end) { return p == end || Blank(*p); }
 
 inline const char* SkipBlank(const char* p, const char* end) {
-  while (p < end && IsSpace(*p)) ++p;
+  while (p < end && Blank(*p)) ++p;
   return p;
+}
+
+// ---- Digits eight at a time (SWAR): w holds 8 characters, the first in its lowest byte.
+inline std::uint64_t Load8(const char* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, 8);
+  if constexpr (std::endian::native == std::endian::big) w = __builtin_bswap64(w);
+  return w;
+}
+
+// How many of w's characters, from the first, are decimal digits (0..8). A byte is a digit
+// when its xor with '0' is 0..9: high nibble 0, and adding 6 does not carry into it. Carries
+// out of a byte only leave bytes that are not digits, so they never reach an earlier byte.
+inline int LeadingDigits(std::uint64_t w) {
+  constexpr std::uint64_t kHigh = 0xF0F0F0F0F0F0F0F0ull;
+  const std::uint64_t x = w ^ 0x3030303030303030ull;
+  const std::uint64_t bad = (x & kHigh) | ((x + 0x0606060606060606ull) & kHigh);
+  return bad ? std::countr_zero(bad) / 8 : 8;
+}
+
+// The value of w's first k (1..8) characters, all digits: shifted up so that the digits
+// are preceded by zero bytes (leading zeros), then pairs, quads and the two halves joined.
+inline std::uint64_t DigitsValue(std::uint64_t w, int k) {
+  std::uint64_t d = (w - 0x3030303030303030ull) << (8 * (8 - k));  // byte j: digit j of 8
+  d = d * 10 + (d >> 8);       // even bytes: 10 c_j + c_j+1 (<= 99)
+  d &= 0x00FF00FF00FF00FFull;  // 16-bit lanes: pairs, first pair lowest
+  d = d * 100 + (d >> 16);     // even lanes: 4-digit groups (<= 9999)
+  d &= 0x0000FFFF0000FFFFull;  // 32-bit lanes: the two 4-digit halves
+  return (d & 0xFFFFFFFFull) * 10000 + (d >> 32);
+}
+
+inline constexpr std::uint64_t kPow10U[9] = {1,      10,      100,      1000,     10000,
+                                             100000, 1000000, 10000000, 100000000};
+
+// Reads a run of digits at p into m (m = m * 10^len + run) and returns its length; stops
+// after `max_len` + 1 digits at most (the caller refuses longer runs, so m cannot overflow
+// when it starts below 10^(18 - max_len)). Loads 8 bytes at a time while `limit` allows;
+// a digit run never crosses `end` unless end == limit (the character at end is a '\n').
+inline int DigitRun(const char*& p, const char* end, const char* limit, int max_len,
+                    std::uint64_t& m) {
+  int len = 0;
+  while (limit - p >= 8) {
+    const std::uint64_t w = Load8(p);
+    const int k = LeadingDigits(w);
+    if (len + k > max_len) return max_len + 1;
+    if (k) m = m * kPow10U[k] + DigitsValue(w, k);
+    len += k;
+    p += k;
+    if (k < 8) return len;
+  }
+  while (p < end && static_cast<unsigned>(*p - '0') < 10) {
+    if (++len > max_len) return len;
+    m = 10 * m + static_cast<unsigned>(*p++ - '0');
+  }
+  return len;
 }
 
 // A plain decimal token "[-]ddd[.ddd]" of at most 18 digits, converted exactly as
@@ -68,8 +132,9 @@ inline const char* SkipBlank(const char* p, const char* end) {
 // m and 10^k are exact doubles and m / 10^k is one correctly rounded division (Clinger
 // 1990's fast path), which is the correctly rounded value of the decimal. False, having
 // read nothing, for anything else (exponents, long mantissas, inf/nan): the caller then
-// asks std::from_chars. What most exporters write ("%.6f") takes this path.
-inline bool FastDecimal(const char*& p, const char* end, double* out) {
+// asks std::from_chars. What most exporters write ("%.6f") takes this path. `limit` (>= end)
+// is how far 8-byte loads may read.
+inline bool FastDecimal(const char*& p, const char* end, const char* limit, double* out) {
   static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                         1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                         1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
@@ -77,21 +142,14 @@ inline bool FastDecimal(const char*& p, const char* end, double* out) {
   const bool neg = s < end && *s == '-';
   if (neg) ++s;
   std::uint64_t m = 0;
-  int digits = 0, decimals = 0;
-  while (s < end && static_cast<unsigned>(*s - '0') < 10) {
-    m = 10 * m + static_cast<unsigned>(*s++ - '0');
-    ++digits;
-  }
+  int digits = DigitRun(s, end, limit, 18, m), decimals = 0;
+  if (digits > 18) return false;
   if (s < end && *s == '.') {
     ++s;
-    while (s < end && static_cast<unsigned>(*s - '0') < 10) {
-      m = 10 * m + static_cast<unsigned>(*s++ - '0');
-      ++digits;
-      ++decimals;
-    }
+    decimals = DigitRun(s, end, limit, 18 - digits, m);
+    digits += decimals;
   }
-  if (digits == 0 || digits > 18 || m > (std::uint64_t{1} << 53) || decimals > 22 ||
-      !EndOfToken(s, end))
+  if (digits == 0 || digits > 18 || m > (std::uint64_t{1} << 53) || !EndOfToken(s, end))
     return false;
   const double v = static_cast<double>(m) / kPow10[decimals];
   *out = neg ? -v : v;
@@ -101,11 +159,11 @@ inline bool FastDecimal(const char*& p, const char* end, double* out) {
 
 // "v x y z [...]" after the key: three finite numbers (whatever follows is ignored, as in
 // the general code).
-inline bool FastVertex(const char* p, const char* end, double xyz[3]) {
+inline bool FastVertex(const char* p, const char* end, const char* limit, double xyz[3]) {
   for (int k = 0; k < 3; ++k) {
     p = SkipBlank(p, end);
     if (p == end || *p == '+') return false;
-    if (FastDecimal(p, end, &xyz[k])) continue;
+    if (FastDecimal(p, end, limit, &xyz[k])) continue;
     auto [q, ec] = std::from_chars(p, end, xyz[k]);
     if (ec != std::errc() || !EndOfToken(q, end) || !std::isfinite(xyz[k])) return false;
     p = q;
@@ -229,10 +287,15 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
     ++c.lines;
     if (q == line_end || *q == '#') continue;
     const char* kb = q;
-    while (q < line_end && !IsSpace(*q)) ++q;
+    // The two keys of nearly every line first, without scanning the key.
+    const bool one = q + 1 == line_end || Blank(q[1]);
+    if (one && (*q == 'v' || *q == 'f'))
+      ++q;
+    else
+      while (q < line_end && !IsSpace(*q)) ++q;
     if (IsKey(kb, q, "v", 1)) {
       double xyz[3];
-      if (!FastVertex(q, line_end, xyz)) {
+      if (!FastVertex(q, line_end, end, xyz)) {
         c.plain = false;
         return;
       }
@@ -243,11 +306,10 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
       while (true) {
         q = SkipBlank(q, line_end);
         if (q == line_end) break;
-        long long v = 0;
-        const char* b = q;
-        while (q < line_end && static_cast<unsigned>(*q - '0') < 10 && q - b < 10)
-          v = 10 * v + (*q++ - '0');
-        if (q == b || v < 1 || v > 0xffffffffLL || !EndOfToken(q, line_end)) {
+        std::uint64_t u = 0;
+        const int len = DigitRun(q, line_end, end, 10, u);
+        const long long v = static_cast<long long>(u);
+        if (len == 0 || len > 10 || v < 1 || v > 0xffffffffLL || !EndOfToken(q, line_end)) {
           c.plain = false;  // relative, zero, slashed or not an index
           return;
         }
@@ -383,7 +445,7 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
     bool fast_face = false;
     if (key == "v" && mesh.positions.size() < options.max_vertices) {
       double xyz[3];
-      if (FastVertex(c.p, c.end, xyz)) {
+      if (FastVertex(c.p, c.end, c.end, xyz)) {
         mesh.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
         continue;
       }

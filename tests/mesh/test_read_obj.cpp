@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "mesh/read_mesh.h"
 #include "read_test_util.h"
@@ -224,6 +227,67 @@ TEST(ReadAllFormats, SharedMeshRoundTrip) {
             << (binary ? "binary" : "ascii") << " triangle " << t;
       }
     }
+  }
+}
+
+
+// The OBJ number parser (FastDecimal's 8-digits-at-a-time scan, std::from_chars beyond it)
+// against strtod, bit for bit, on tokens built to be hard: every length from 1 to 20 digits
+// with the point anywhere, leading zeros, signed zeros, mantissas around 2^53, ties of the
+// binary grid, exponents, and tokens placed at every offset of an 8-byte word (so the scans
+// cross line, chunk and file ends). Read once as a plain file (parallel chunks) and once
+// through the general reader (a `vn` line sends the whole file there).
+TEST(ReadObj, NumbersMatchStrtodOnHardTokens) {
+  std::vector<std::string> tok = {"0", "-0", "-0.0", "0.", "-.5", ".5", "5.", "00000000000000001.5",
+                                  "9007199254740992", "9007199254740993", "900719925474099.3",
+                                  "-9007199254740991", "0.1", "0.3", "2.5", "1e-4", "-1.25E+3",
+                                  "123456789012345678", "1234567890123456789", "0.000000000000000001",
+                                  "4.35", "0.999999999999999944488848768742172978818416595458984375",
+                                  "1.00000000000000011102230246251565404236316680908203125",
+                                  "179769313486231570000000000000000000000", "2.2250738585072011e-308",
+                                  "12345678", "-87654321", "1.2345678", "12345678.9"};
+  std::uint64_t state = 12345;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return state >> 33;
+  };
+  for (int i = 0; i < 30000; ++i) {
+    const int digits = 1 + static_cast<int>(next() % 20);
+    std::string t = next() % 2 ? "-" : "";
+    const int point = static_cast<int>(next() % (digits + 2));  // digits + 1: no point
+    for (int d = 0; d < digits; ++d) {
+      if (d == point) t += '.';
+      t += static_cast<char>('0' + next() % 10);
+    }
+    tok.push_back(t);
+  }
+  std::string obj;
+  std::vector<double> want;
+  for (std::size_t i = 0; i + 2 < tok.size(); i += 3) {
+    obj += "v" + std::string(1 + i % 9, ' ');  // shifts every token through all alignments
+    for (std::size_t k = 0; k < 3; ++k) {
+      obj += tok[i + k] + (k < 2 ? " " : "");
+      want.push_back(std::strtod(tok[i + k].c_str(), nullptr));
+    }
+    obj += i % 7 ? "\n" : " \r\n";
+  }
+  const std::size_t nv = want.size() / 3;
+  for (std::size_t v = 1; v + 2 <= nv; v += 3)
+    obj += "f " + std::to_string(v) + " " + std::to_string(v + 1) + " " + std::to_string(v + 2) + "\n";
+  obj += "v 1 2 3.25";  // the last line without '\n': the file's end
+  want.insert(want.end(), {1, 2, 3.25});
+  for (const std::string& text : {obj, "vn 0 0 1\n" + obj}) {
+    Result<Mesh> m = ReadMeshFromMemory(text, MeshFormat::kObj, "numbers.obj");
+    ASSERT_TRUE(m.ok()) << m.status().message();
+    ASSERT_EQ(m->positions.size() * 3, want.size());
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      const double got = m->positions[i / 3][i % 3];
+      if (std::memcmp(&got, &want[i], sizeof got) != 0 && bad++ < 5)
+        ADD_FAILURE() << "token " << tok[std::min(i, tok.size() - 1)] << ": " << got << " vs strtod "
+                      << want[i];
+    }
+    EXPECT_EQ(bad, 0u);
   }
 }
 
