@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "depth/harmonic_depth.h"
 #include "gbuffer/render_gbuffer.h"
@@ -46,7 +47,12 @@ Status LoadStep(const std::filesystem::path& mesh_path, const std::filesystem::p
     return InvalidInput(mesh_path.string() +
                         ": --subdivide is not available for glTF input: the asset's own vertices "
                         "carry the results (drop --subdivide)");
-  a.mesh = o.subdivide > 0 ? SubdivideLoop(a.loaded.mesh, o.subdivide) : a.loaded.mesh;
+  // Without --subdivide the repaired mesh is the processed one: moved, not copied (issue 20,
+  // memory: a second copy of a 369k-triangle mesh is 10 MB for the whole run).
+  if (o.subdivide > 0)
+    a.mesh = SubdivideLoop(a.loaded.mesh, o.subdivide);
+  else
+    a.mesh = std::exchange(a.loaded.mesh, Mesh{});
   a.bounds = ComputeBounds(a.mesh);
   a.timings.load = Seconds(t0);
   if (views_path.empty()) {
@@ -203,7 +209,7 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
     ka.depth_initial = r.candidates[0].plain;
     ka.depth_light = r.best().plain;
     ka.depth_offsets = r.best().offsets;
-    ka.depth_field = r.field;
+    ka.depth_field = std::move(r.field);  // handed forward: the record's copy is not read again
   } else {
     DepthScratch keep;
     keep.field = &ka.depth_field;
@@ -243,10 +249,12 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
   ka.matcher_lines_offsets = o.offsets ? m[2] : m[1];
 }
 
-// After the lines step, without AnalysisOptions::keep_images: everything image-sized of the
-// keyframe goes (the bake stores per-vertex and per-segment results only).
-void ReleaseImages(KeyframeAnalysis& ka) {
-  ka.eyes.reset();
+// After the lines step, without AnalysisOptions::keep_images: the centre view's image-sized
+// records go (the bake stores per-vertex and per-segment results only). The eyes stay for the
+// lines matcher, which reads nothing of the centre view: its SGBM buffers (≈ 28 MB per
+// matching thread) then no longer coincide with the centre G-buffer, evaluator and fields
+// (issue 20, memory).
+void ReleaseCenterImages(KeyframeAnalysis& ka) {
   ka.toon.reset();
   ka.gbuffer = GBuffer{};
   ka.depth_field = DepthErrorField{};
@@ -302,9 +310,10 @@ std::vector<std::vector<std::size_t>> KeyframeGroups(const AnalysisOptions& o, i
   return groups;
 }
 
-// Steps 2–7 for one group of keyframes, appended to a.keyframes; stops after
-// AnalysisOptions::last_stage.
-Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views,
+// Steps 2–8 for one group of keyframes, appended to a.keyframes; stops after
+// AnalysisOptions::last_stage. `last`: no group follows (the lines input is then freed after
+// the group's last lines step).
+Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views, bool last,
                     GBufferRenderer& renderer, const ProgressFn& progress,
                     std::optional<LinesInput>& lines, MeshAnalysis& a) {
   const std::size_t first = a.keyframes.size();
@@ -326,12 +335,6 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
   OffsetsStep(o, first, progress, a);
   if (o.last_stage == "offsets") return Status::Ok();
 
-  if (!lines) {
-    lines.emplace();
-    lines->edges = BuildMeshEdges(a.mesh);
-    lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
-                                                    : DefaultFeatureSize(a.mesh, a.curvature);
-  }
   for (std::size_t k = first; k < a.keyframes.size(); ++k) {
     auto t0 = Clock::now();
     if (progress) progress("depth", static_cast<int>(k));
@@ -339,7 +342,15 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     if (progress) progress("lines", static_cast<int>(k));
+    if (!lines) {  // after the first depth stage: the edges (17 MB at 369k) are not alive there
+      lines.emplace();
+      lines->edges = BuildMeshEdges(a.mesh);
+      lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
+                                                      : DefaultFeatureSize(a.mesh, a.curvature);
+    }
     LinesStep(o, a, lines->edges, lines->feature_size, a.keyframes[k]);
+    if (last && k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};
+    if (!o.keep_images) ReleaseCenterImages(a.keyframes[k]);
     a.timings.lines += Seconds(t0);
     if (o.matcher && a.keyframes[k].eyes) {
       t0 = Clock::now();
@@ -348,7 +359,6 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
       a.timings.matcher_lines += Seconds(t0);
     }
     a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
-    if (!o.keep_images) ReleaseImages(a.keyframes[k]);
   }
   return Status::Ok();
 }
@@ -404,8 +414,11 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
       GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
   if (!renderer.ok()) return renderer.status();
   std::optional<LinesInput> lines;
-  for (const std::vector<std::size_t>& group : KeyframeGroups(o, only_keyframe, a.views)) {
-    if (Status s = AnalyzeGroup(o, group, **renderer, progress, lines, a); !s.ok()) return s;
+  const std::vector<std::vector<std::size_t>> groups = KeyframeGroups(o, only_keyframe, a.views);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const bool last = g + 1 == groups.size();
+    if (Status s = AnalyzeGroup(o, groups[g], last, **renderer, progress, lines, a); !s.ok())
+      return s;
   }
   return a;
 }

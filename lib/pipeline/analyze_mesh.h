@@ -141,7 +141,9 @@ struct KeyframeAnalysis {
 };
 
 struct MeshAnalysis {
-  LoadedMesh loaded;  // as read, welded and repaired (before subdivision)
+  // As read, welded and repaired (before subdivision). Without --subdivide its mesh is moved
+  // into `mesh` below (one copy; loaded.mesh is then empty): read the mesh from `mesh`.
+  LoadedMesh loaded;
   // glTF input (lib/gltf): the document and where each primitive's vertices are in `mesh`;
   // null / empty for mesh files.
   std::shared_ptr<const GltfAsset> gltf;

@@ -56,13 +56,14 @@ Status PoseAnalysisInput(MeshAnalysis* a, const KeyframePose& pose,
   // The pose welded and repaired like any static mesh (load_mesh.h).
   Mesh rest_positions = scene->mesh;
   Result<LoadedMesh> posed = PrepareLoadedMesh(std::move(scene->mesh), info, a->gltf->name, o.load);
-  const bool same = posed.ok() && posed->mesh.triangles == a->loaded.mesh.triangles &&
+  // a->mesh is the rest pose here (LoadStep moved the loaded mesh into it: glTF input is never
+  // subdivided).
+  const bool same = posed.ok() && posed->mesh.triangles == a->mesh.triangles &&
                     posed->weld.representative == a->loaded.weld.representative;
   if (same) {
     a->mesh = std::move(posed->mesh);
   } else {
     // Keep the rest topology: positions of each vertex's source record, normals computed.
-    a->mesh = a->loaded.mesh;
     a->mesh.normals.clear();
     const auto& src = a->loaded.repair.source_vertex;
     for (std::size_t v = 0; v < a->mesh.vertex_count(); ++v)
