@@ -174,6 +174,31 @@ BENCHMARK(BM_MatchToonStereo)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// The acceptance rule's matcher cost (optimize_light_depth.h, issue 20/23): the start and one
+// candidate (both with offsets) matched on the full eyes and, with stride 2, their 4
+// polyphase grids (5 grids per shading, MatchToonStereoGrids) against the full eyes only
+// (stride 1); the rule before session 6 matched 2 grids (full + one half-size), about the
+// stride-1 time plus a quarter of the difference.
+void BM_AcceptanceMatch(benchmark::State& state) {
+  const Keyframe* k = GetKeyframe(static_cast<int>(state.range(0)));
+  if (!k) return state.SkipWithError("spot.obj could not be analysed");
+  const int stride = static_cast<int>(state.range(1));
+  const std::vector<st::MatcherShading> two = {
+      {k->shadings[0].light, k->shadings[2].offsets, k->shadings[2].aggressiveness},
+      k->shadings[2]};
+  std::vector<std::vector<st::StereoMatchScore>> s;
+  for (auto _ : state) {
+    s = st::MatchToonStereoGrids(k->eyes, two, stride, {});
+    benchmark::DoNotOptimize(s.data());
+  }
+  state.counters["grids"] = s.empty() ? 0.0 : static_cast<double>(s.front().size());
+}
+BENCHMARK(BM_AcceptanceMatch)
+    ->ArgsProduct({{1024}, {1, 2}})
+    ->ArgNames({"size", "stride"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -74,7 +74,7 @@ GBENCH = [
     ("bench_harmonic", "BM_Harmonic/1024/1/./1/", "BM_Harmonic/256/1/1/1"),
     ("bench_bake", "BM_EncodeGlb/(0|6|7)/1/-1/|BM_DecodeGlb/(0|6|7)/", "BM_EncodeGlb/3/1/-1/"),
     ("bench_render", "BM_StereoPair", "BM_StereoPair/0/"),
-    ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch", "BM_MatchStereo/size:512/hh4:0"),
+    ("bench_matcher", "BM_MatchStereo|BM_MatchStereoBatch|BM_AcceptanceMatch", "BM_MatchStereo/size:512/hh4:0"),
     ("bench_anim", "BM_BakeKeyframes", "BM_BakeKeyframes/skinned:./threads:1/"),
 ]
 # Kernels timed by the Bake budget table itself (issue 20's solver rows, 1 thread, CPU time):
@@ -572,11 +572,13 @@ BUDGET_STAGES = [
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
      "each candidate's own offsets at full size (3 ComputeOffsets: ≈ half of the objective's "
-     "instructions, their CG iterations most of it) and its cold harmonic solve, then the "
-     "acceptance rule's matcher and harmonic checks (issue 23); the search on the subsampled "
-     "evaluator is the small part. Session 6: plain measurements only where read, one vertex graph "
-     "for all candidates, fused harmonic sweeps; warm starts between candidates not done (each "
-     "candidate's numbers are cold by contract: tests/pipeline/test_cli_objective.cpp)"),
+     "instructions, their CG iterations most of it) and its cold harmonic solve and EDT, then the "
+     "acceptance rule's matcher (5 grids per shading, ≈ 13% of the instructions) and harmonic checks "
+     "(issue 23); the search on the subsampled evaluator is ≈ 12%. Session 6: plain measurements only "
+     "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
+     "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
+     "without serial setup passes; warm starts between candidates not done (each candidate's numbers "
+     "are cold by contract: tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
@@ -675,9 +677,11 @@ def budget_kernel_rows(suite, rows, data):
                     f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
                                                        "10 PCG iterations of a V-cycle, memory-bound: "
                                                        "the smoothing's two colours (with the restriction "
-                                                       "on the way down) and p/Ap fused into one pass each "
-                                                       "(session 6), but double CG vectors, stride-2 "
-                                                       "sweeps, the prolongation a pass of its own"), it(h)))
+                                                       "on the way down, the prolongation on the way up) "
+                                                       "and p/Ap fused into one pass each, regions on row "
+                                                       "runs, no clearing passes (sessions 6–7), but double "
+                                                       "CG vectors (float would change the bits) and "
+                                                       "stride-2 sweeps that do not vectorize"), it(h)))
     data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
 
 
@@ -966,6 +970,11 @@ def table3(suite, gres, render, bakes_for_stage):
                 "`bench_matcher`", "; target 60 ms at 512², 250 ms at 1024²" if not hh4 else "")
         add("stereo matcher, a keyframe's 3 shadings side by side", "Spot front, %d²" % n, 2,
             gb(gres, "bench_matcher", "BM_MatchStereoBatch/size:%d/real_time" % n), "`bench_matcher`")
+    # The depth objective's acceptance rule (issue 20/23): start + one candidate, both with offsets.
+    for stride, what in ((1, "full eyes only (1 grid each)"), (2, "full eyes + 4 polyphase grids (5 each, the default)")):
+        add("acceptance rule's matcher, start + candidate, %s" % what, "Spot front, 1024²", 2,
+            gb(gres, "bench_matcher", "BM_AcceptanceMatch/size:1024/stride:%d/real_time" % stride), "`bench_matcher`",
+            "; the session-5 rule's 2 grids ≈ stride 1 + a quarter of the difference" if stride == 2 else "")
     for i, name in ((0, "spot (11.5k vertices)"), (6, "stanford-dragon-res2 (104k vertices)"),
                     (7, "Spot ×2 (184k vertices)")):
         add("Draco encode (`EncodeGlb`, speed 0)", name, 1,
