@@ -278,19 +278,29 @@ void LaggedRows(int h, bool par, Lead&& lead, Lag&& lag) {
 // block, the transpose of piecewise-constant interpolation): the fine residual is never
 // stored. Reads the fine rows 2Y − 1 … 2Y + 2.
 void RestrictRow(const Level& L, Level& C, int Y) {
-  for (int X = C.lo[Y]; X < C.hi[Y]; ++X) {
-    float s = 0;
-    if (Y >= 1 && 2 * Y + 2 < L.h && 2 * X + 1 < L.w) {
-      // Both child rows interior: no checks (an inactive cell's residual is exactly 0).
+  int X = C.lo[Y];
+  if (Y >= 1 && 2 * Y + 2 < L.h) {
+    // Both child rows interior, both child columns inside (2X + 1 < w): no checks (an inactive
+    // cell's residual is exactly 0). The fine residuals of a chunk of columns first, one
+    // contiguous (vectorized) loop per child row, then each block's four summed in the
+    // order (r_i + r_i+1) + r_j + r_j+1, as one cell at a time would.
+    constexpr int kChunk = 32;  // coarse cells per chunk (2·32 fine residuals per row, on the stack)
+    const int X_end = std::min(C.hi[Y], L.w / 2);
+    const float* v = L.x.data();
+    const float* b = L.b.data();
+    float r0[2 * kChunk], r1[2 * kChunk];
+    while (X < X_end) {
+      const int m = std::min(kChunk, X_end - X);
       const std::size_t i = std::size_t(2 * Y) * L.w + 2 * X, j = i + L.w;
-      const float* v = L.x.data();
-      s = L.b[i] - L.ApplyInterior(v, i);
-      s += L.b[i + 1] - L.ApplyInterior(v, i + 1);
-      s += L.b[j] - L.ApplyInterior(v, j);
-      s += L.b[j + 1] - L.ApplyInterior(v, j + 1);
-      C.b[std::size_t(Y) * C.w + X] = s;
-      continue;
+      for (int k = 0; k < 2 * m; ++k) r0[k] = b[i + k] - L.ApplyInterior(v, i + k);
+      for (int k = 0; k < 2 * m; ++k) r1[k] = b[j + k] - L.ApplyInterior(v, j + k);
+      float* out = C.b.data() + std::size_t(Y) * C.w + X;
+      for (int k = 0; k < m; ++k) out[k] = r0[2 * k] + r0[2 * k + 1] + r1[2 * k] + r1[2 * k + 1];
+      X += m;
     }
+  }
+  for (; X < C.hi[Y]; ++X) {
+    float s = 0;
     for (int dy = 0; dy < 2; ++dy)
       for (int dx = 0; dx < 2; ++dx) {
         const int x = 2 * X + dx, y = 2 * Y + dy;
