@@ -109,6 +109,10 @@ struct BakedAsset {
   std::vector<Eigen::Vector3f> principal_dir;    // d1
   std::vector<Eigen::Vector4f> curvature_deriv;  // (C111, C112, C122, C222)
   std::vector<float> gauss_smooth;               // K_smooth
+  // The bits K_smooth was stored with (the root record's informative `quantization_bits`;
+  // 0 = unquantized or not recorded). A reader that segments again needs it to tell the
+  // decoded value of an exact 0 from a small curvature (render/reanalyze_keyframe.h).
+  int gauss_smooth_bits = 0;
 
   std::vector<BakedKeyframe> keyframes;
 

@@ -214,6 +214,11 @@ void ParseHeader(const json& root, BakedAsset& a) {
   const json& tv = Member(root, "tool_version", "stereotoon record");
   if (!tv.is_string()) throw FormatError("tool_version must be a string");
   a.tool_version = tv.get<std::string>();
+  // Informative (docs/format.md): a missing or odd entry only means "not known".
+  if (const json* q = OptionalMember(root, "quantization_bits"); q && q->is_object())
+    if (const json* b = OptionalMember(*q, kAttrGaussSmooth);
+        b && b->is_number_integer() && b->get<std::int64_t>() > 0 && b->get<std::int64_t>() <= 30)
+      a.gauss_smooth_bits = b->get<int>();
   const json& ks = Member(root, "keyframes", "stereotoon record");
   if (!ks.is_array()) throw FormatError("keyframes must be an array");
   a.keyframes.resize(ks.size());

@@ -1,7 +1,11 @@
 #pragma once
 // A baked keyframe's analysis reproduced from the file alone (issue 9 `verify`, issue 23's
 // never-worse test): the baked mesh (positions and normals as stored, float → double; the
-// `_GAUSS_SMOOTH` attribute as each vertex's K for the segmentation), the center eye of the
+// `_GAUSS_SMOOTH` attribute as each vertex's K for the segmentation, with the flat class
+// restored: K = 0 exactly (flat faces of CAD parts) decodes to the quantization grid's point
+// nearest 0, up to half a step away — far above the segmentation's flatness tolerance — so
+// when that grid point holds a point mass of vertices (≥ 8× each of the two bins on either side,
+// from the file's `quantization_bits`) they are read as 0 again), the center eye of the
 // keyframe's rig at the analysis size the file records, that eye's G-buffer (GL, lib/gbuffer),
 // the segmentation with the stored parameters and rule, and the toon parameters the bake ran
 // with (threshold, ratio range, aggressiveness, colours). One function so that every reader
