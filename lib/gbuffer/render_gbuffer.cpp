@@ -37,15 +37,19 @@ struct GBufferRenderer::Impl {
 namespace {
 
 // Triangles per draw call. llvmpipe bins a draw's triangles into a "scene" of at most ~36 MB
-// (≈ 100 B per small triangle) and keeps a finished scene's memory, and references to the
-// framebuffer it drew into, until it reuses that scene. A draw that overflows one scene makes
-// llvmpipe start a second one while the first is still rasterized, and that second scene is
-// then never reused: after the view stage ≈ 36 MB of bins and the deleted framebuffer's
-// ≈ 46 MB of textures (1024²) stayed allocated for the rest of the process. Chunks that fit
-// in one scene, each finished before the next is binned, keep llvmpipe on a single scene,
-// which gl::ReleaseDriverScenes can empty (peak memory, issue 20). Same pixels: the triangles
-// are drawn in the same order, each rasterized the same way.
-constexpr GLsizei kChunkTriangles = 1 << 17;
+// and keeps a finished scene's memory, and references to the framebuffer it drew into, until
+// it reuses that scene. A draw that overflows one scene makes llvmpipe start a second one
+// while the first is still rasterized, and that second scene is then never reused: after the
+// view stage ≈ 36 MB of bins and the deleted framebuffer's ≈ 46 MB of textures (1024²) stayed
+// allocated for the rest of the process. Chunks that fit in one scene, each finished before
+// the next is binned, keep llvmpipe on a single scene, which gl::ReleaseDriverScenes can
+// empty (peak memory, issue 20). Same pixels: the triangles are drawn in the same order, each
+// rasterized the same way. Measured (Spot ×2, 369k triangles, 1024², LP_NUM_THREADS=2): chunks
+// of 2^17 still overflowed (a G-buffer triangle's bins with its five varyings are > 275 B, not
+// the ~100 B first assumed; peak RSS 426 MB), 2^16 does not (376 MB; 2^15: 367 MB), at the
+// same render CPU time (bench_gbuffer BM_Render, load 11: 71.8/76.4 vs 70.8/74.7 ms; 2^15 cost
+// ≈ +10 ms per render).
+constexpr GLsizei kChunkTriangles = 1 << 16;
 
 // Draws triangles [0, triangles) of the bound vertex array, chunk by chunk; the fragment
 // shader adds `first_uniform` (the chunk's first triangle) to gl_PrimitiveID.

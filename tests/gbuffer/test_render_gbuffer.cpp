@@ -151,7 +151,8 @@ TEST(RenderGBuffer, RenderedDisparityMatchesClosedForm) {
 
 // The renderer draws large meshes in chunks of triangles (render_gbuffer.cpp, llvmpipe's
 // scene memory): the triangle id of every covered pixel must still be the mesh's triangle
-// whose projection contains the pixel centre, in every chunk (327,680 triangles: 3 chunks).
+// whose projection contains the pixel centre, in every chunk (327,680 triangles: 5 chunks of
+// 2^16, counted below in thirds of 2^17).
 TEST(RenderGBuffer, TriangleIdsAreTheMeshsAcrossDrawChunks) {
   const Mesh m = Icosphere(1.0, 7);
   ASSERT_GT(m.triangle_count(), 2u << 17);
