@@ -15,6 +15,68 @@ std::uint8_t Channel(double c) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
 }
 
+// ComputeDepthError on the object's bounding box, returned on the whole image. Every feature
+// is an object pixel, so the distance transform on the box gives each object pixel the same
+// nearest feature and distance as on the whole image (its tie rules follow row and column
+// order, which the crop keeps); the per-row sums are the same rows in the same order (rows
+// outside the box add exact zeros). The whole-image transform spent most of its passes on
+// background columns and rows.
+DepthErrorField DepthErrorOnBox(int width, int height, std::span<const float> depth,
+                                std::span<const std::uint8_t> object,
+                                std::span<const std::uint8_t> feature) {
+  std::vector<int> row_lo(height), row_hi(height);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* o = object.data() + static_cast<std::size_t>(y) * width;
+    int first = width, last = -1;
+    for (int x = 0; x < width; ++x)
+      if (o[x]) first = std::min(first, x), last = x;
+    row_lo[y] = first;
+    row_hi[y] = last;
+  }
+  int x0 = width, x1 = -1, y0 = height, y1 = -1;
+  for (int y = 0; y < height; ++y)
+    if (row_hi[y] >= 0)
+      x0 = std::min(x0, row_lo[y]), x1 = std::max(x1, row_hi[y]), y0 = std::min(y0, y), y1 = y;
+  if (x1 < 0 || (x0 == 0 && y0 == 0 && x1 == width - 1 && y1 == height - 1))
+    return ComputeDepthError(width, height, depth, object, feature);
+  const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
+  const std::size_t cn = static_cast<std::size_t>(cw) * ch;
+  std::vector<float> cd(cn);
+  std::vector<std::uint8_t> co(cn), cf(cn);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < ch; ++y) {
+    const std::size_t i = static_cast<std::size_t>(y + y0) * width + x0,
+                      j = static_cast<std::size_t>(y) * cw;
+    std::copy_n(depth.data() + i, cw, cd.data() + j);
+    std::copy_n(object.data() + i, cw, co.data() + j);
+    std::copy_n(feature.data() + i, cw, cf.data() + j);
+  }
+  DepthErrorField c = ComputeDepthError(cw, ch, cd, co, cf);
+  DepthErrorField f;
+  f.object_pixels = c.object_pixels;
+  f.feature_pixels = c.feature_pixels;
+  f.depth_min = c.depth_min;
+  f.depth_max = c.depth_max;
+  f.mse = c.mse;
+  f.normalized_mse = c.normalized_mse;
+  f.max_abs_error = c.max_abs_error;
+  f.width = width;
+  f.height = height;
+  f.error.assign(static_cast<std::size_t>(width) * height, 0.f);
+  f.nearest.assign(static_cast<std::size_t>(width) * height, -1);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < ch; ++y)
+    for (int x = 0; x < cw; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y + y0) * width + (x + x0),
+                        j = static_cast<std::size_t>(y) * cw + x;
+      f.error[i] = c.error[j];
+      const std::int32_t q = c.nearest[j];
+      f.nearest[i] = q < 0 ? -1 : static_cast<std::int32_t>((q / cw + y0) * width + (q % cw + x0));
+    }
+  return f;
+}
+
 }  // namespace
 
 ToonEvaluator::ToonEvaluator(const Mesh& mesh, const GBuffer& g, const Segmentation& seg,
@@ -272,7 +334,7 @@ std::vector<std::uint8_t> ToonEvaluator::FeatureMask(std::span<const std::uint8_
 DepthMetrics ToonEvaluator::Depth(const Eigen::Vector3d& light, std::span<const double> offsets,
                                   double aggressiveness, const DepthScratch& scratch) const {
   const std::vector<std::uint8_t> feat = FeatureMask(Shade(light, offsets, aggressiveness));
-  DepthErrorField f = ComputeDepthError(width_, height_, depth_, object_, feat);
+  DepthErrorField f = DepthErrorOnBox(width_, height_, depth_, object_, feat);
   std::span<const float> warm;
   if (scratch.perceived != nullptr && scratch.perceived->size() == object_.size())
     warm = *scratch.perceived;

@@ -142,6 +142,36 @@ TEST(ToonEvaluator, LightProblemCountsAreTheEvaluatorsRatios) {
   }
 }
 
+// Depth measures the nearest-feature model on the object's bounding box (speed); its field
+// must be ComputeDepthError's on the whole image, label for label and bit for bit.
+TEST(ToonEvaluator, DepthFieldIsTheWholeImageNearestFeatureField) {
+  const test::CpuScene s = test::DentedSphereScene(128);
+  const ToonEvaluator ev(Mesh{}, s.gbuffer, s.segmentation, ToonParams{});
+  ASSERT_EQ(ev.object()[0], 0);  // the box is smaller than the image: the crop is exercised
+  for (const Eigen::Vector3d& light : {Eigen::Vector3d(0, 0, 3), Eigen::Vector3d(-3, 0.5, 0.2)}) {
+    const std::vector<std::uint8_t> feature = ev.FeatureMask(ev.Shade(light, {}, 0.0));
+    const DepthErrorField want =
+        ComputeDepthError(ev.width(), ev.height(), ev.depth(), ev.object(), feature);
+    DepthErrorField got;
+    DepthScratch scratch;
+    scratch.field = &got;
+    const DepthMetrics m = ev.Depth(light, {}, 0.0, scratch);
+    ASSERT_EQ(got.width, want.width);
+    ASSERT_EQ(got.height, want.height);
+    ASSERT_EQ(got.nearest, want.nearest);
+    ASSERT_EQ(got.error, want.error);
+    EXPECT_EQ(got.object_pixels, want.object_pixels);
+    EXPECT_EQ(got.feature_pixels, want.feature_pixels);
+    EXPECT_EQ(got.depth_min, want.depth_min);
+    EXPECT_EQ(got.depth_max, want.depth_max);
+    EXPECT_EQ(got.mse, want.mse);
+    EXPECT_EQ(got.normalized_mse, want.normalized_mse);
+    EXPECT_EQ(got.max_abs_error, want.max_abs_error);
+    EXPECT_EQ(m.mse, want.normalized_mse);
+    EXPECT_GT(want.feature_pixels, 100u);
+  }
+}
+
 TEST(ToonEvaluator, BitIdenticalForAnyThreadCount) {
   const test::CpuScene s = test::DentedSphereScene(160);
   const ToonEvaluator ev(Mesh{}, s.gbuffer, s.segmentation, ToonParams{});
