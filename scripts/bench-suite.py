@@ -577,7 +577,7 @@ BUDGET_STAGES = [
      "(issue 23); the search on the subsampled evaluator is ≈ 12%. Session 6: plain measurements only "
      "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
      "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
-     "without serial setup passes; warm starts between candidates not done (each candidate's numbers "
+     "without serial setup passes (−21% instructions), the EDT on the object's bounding box; warm starts between candidates not done (each candidate's numbers "
      "are cold by contract: tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
@@ -679,7 +679,8 @@ def budget_kernel_rows(suite, rows, data):
                                                        "the smoothing's two colours (with the restriction "
                                                        "on the way down, the prolongation on the way up) "
                                                        "and p/Ap fused into one pass each, regions on row "
-                                                       "runs, no clearing passes (sessions 6–7), but double "
+                                                       "runs, no clearing passes, a vectorized restriction "
+                                                       "(sessions 6–7), but double "
                                                        "CG vectors (float would change the bits) and "
                                                        "stride-2 sweeps that do not vectorize"), it(h)))
     data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
