@@ -254,11 +254,23 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
 // lines matcher, which reads nothing of the centre view: its SGBM buffers (≈ 28 MB per
 // matching thread) then no longer coincide with the centre G-buffer, evaluator and fields
 // (issue 20, memory).
+// With them the segmentation's label image (the report and the bake read its sizes only) and
+// the per-vertex offsets of the depth solver's candidates that were not chosen (their numbers
+// stay; the chosen one's offsets are the keyframe's): what a finished keyframe keeps no longer
+// grows the next keyframe's peak.
 void ReleaseCenterImages(KeyframeAnalysis& ka) {
   ka.toon.reset();
   ka.gbuffer = GBuffer{};
   ka.depth_field = DepthErrorField{};
-  if (ka.refinement) ka.refinement->field = DepthErrorField{};
+  std::vector<std::int32_t>().swap(ka.segments.label);
+  if (!ka.refinement) return;
+  ka.refinement->field = DepthErrorField{};
+  for (std::size_t c = 0; c < ka.refinement->candidates.size(); ++c) {
+    if (static_cast<int>(c) == ka.refinement->chosen) continue;
+    OffsetResult& r = ka.refinement->candidates[c].offset_result;
+    std::vector<double>().swap(r.offset);
+    std::vector<std::int32_t>().swap(r.segment);
+  }
 }
 
 // Step 7, per keyframe: depth-adaptive ridge threshold, apparent ridges, contours, strokes.
@@ -287,7 +299,9 @@ void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const MeshEdges&
 }
 
 // What the lines step needs of the mesh alone (rtsc's feature size is a property of the
-// mesh), computed once, when the first keyframe reaches it.
+// mesh): the feature size computed once, when the first keyframe reaches it; the edges (17 MB
+// at 369k triangles) built for each group of keyframes and freed after its last lines step,
+// so that they are not alive during the next group's depth solver and depth stage.
 struct LinesInput {
   MeshEdges edges;
   double feature_size = 0;
@@ -311,9 +325,8 @@ std::vector<std::vector<std::size_t>> KeyframeGroups(const AnalysisOptions& o, i
 }
 
 // Steps 2–8 for one group of keyframes, appended to a.keyframes; stops after
-// AnalysisOptions::last_stage. `last`: no group follows (the lines input is then freed after
-// the group's last lines step).
-Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views, bool last,
+// AnalysisOptions::last_stage.
+Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views,
                     GBufferRenderer& renderer, const ProgressFn& progress,
                     std::optional<LinesInput>& lines, MeshAnalysis& a) {
   const std::size_t first = a.keyframes.size();
@@ -342,14 +355,14 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     if (progress) progress("lines", static_cast<int>(k));
-    if (!lines) {  // after the first depth stage: the edges (17 MB at 369k) are not alive there
+    if (!lines) {
       lines.emplace();
-      lines->edges = BuildMeshEdges(a.mesh);
       lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
                                                       : DefaultFeatureSize(a.mesh, a.curvature);
     }
+    if (k == first) lines->edges = BuildMeshEdges(a.mesh);  // after the group's depth stage
     LinesStep(o, a, lines->edges, lines->feature_size, a.keyframes[k]);
-    if (last && k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};
+    if (k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};
     if (!o.keep_images) ReleaseCenterImages(a.keyframes[k]);
     a.timings.lines += Seconds(t0);
     if (o.matcher && a.keyframes[k].eyes) {
@@ -414,11 +427,8 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
       GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
   if (!renderer.ok()) return renderer.status();
   std::optional<LinesInput> lines;
-  const std::vector<std::vector<std::size_t>> groups = KeyframeGroups(o, only_keyframe, a.views);
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const bool last = g + 1 == groups.size();
-    if (Status s = AnalyzeGroup(o, groups[g], last, **renderer, progress, lines, a); !s.ok())
-      return s;
+  for (const std::vector<std::size_t>& group : KeyframeGroups(o, only_keyframe, a.views)) {
+    if (Status s = AnalyzeGroup(o, group, **renderer, progress, lines, a); !s.ok()) return s;
   }
   return a;
 }
