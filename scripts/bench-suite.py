@@ -565,7 +565,10 @@ BUDGET_STAGES = [
      "GltfFromObj takes the reader's vt records); the topology checks of 369k triangles are most of it"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
-     "one-rings gathered once, frame maps streamed, −10% instructions)"),
+     "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
+     "this VM a page fault's cost varies ×10 between runs (its system time 11–110 ms for the same 7.7k faults): "
+     "that, not code (identical machine code in both binaries), moved it 0.112 → 0.150 s in session 6's run "
+     "(docs/benchmarks.md \"Curvature stage time\")"),
     ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, "",
      "llvmpipe context creation and shader JIT, once per process"),
     ("segments", "segments", 0.06, None, "", ""),
@@ -858,10 +861,10 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe's JIT); of the "
-                       "heap, 1024² image records (three evaluators, OpenCV SGBM's 28 MB per matching "
-                       "thread, the centre G-buffer) that do not grow with the mesh (docs/benchmarks.md "
-                       "\"Memory (session 6)\")")))
+                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe's JIT); the heap "
+                       "peak is the view stage's eye renders (G-buffers, llvmpipe's framebuffer, three "
+                       "evaluators: 1024² records that do not grow with the mesh; docs/benchmarks.md "
+                       "\"Memory (session 7)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     rec4, base4 = budget_keyframes_bakes(suite, 1)
@@ -870,8 +873,10 @@ def table_budget(suite, runs):
                 "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\") |" % (
                     fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
                     budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
-                                   "the one-keyframe peak plus what the finished keyframes keep (offsets, lines, "
-                                   "the depth solver's candidates) and the allocator's fragmentation")))
+                                   "keyframe 1's depth solver: a side view whose OpenCV SGBM matches (MODE_HH, full "
+                                   "cost volumes) take 137 MB for two at once (56 MB for the front view), plus 10–45 MB "
+                                   "of allocator growth per keyframe; next lever a memory budget for concurrent matches "
+                                   "(docs/benchmarks.md \"Memory (session 7)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):
