@@ -672,7 +672,9 @@ def budget_kernel_rows(suite, rows, data):
                 "`bench_offsets` BM_Offsets: sampling, assignment, graph, refinement rounds with their solves |" % (
                     f(cpu(st)), f(0.15), budget_verdict(cpu(st), 0.15,
                                                          "the front end's own passes (ratios, graph, sampling, bands) "
-                                                         "are ≈ 0.15 s by themselves; the solves are the rest")))
+                                                         "are ≈ 0.15 s by themselves; the solves are the rest (their "
+                                                         "system is assembled only when a round cuts, narrows or pins, "
+                                                         "and allocated once per call: session 7)")))
     data.append({"stage": "offsets_stage", "after_s": cpu(st), "target_s": 0.15})
     h = gb(gres, "bench_harmonic", "BM_Harmonic/1024/1/1/1/real_time")
     rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | — | %s | | %s | %s | "

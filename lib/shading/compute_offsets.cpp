@@ -189,12 +189,21 @@ struct Problem {
   std::vector<double> x;  // offsets O (warm start of the next solve)
   std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
   int iterations = 0;
+  // The solves' workspaces, and the ids of the structure each system was last assembled for
+  // (ScreenedPoissonProblem::structure; 0 = changed since): the smoothing's (held, edge
+  // weights) and the blend's (its band) change only with cuts, pins and narrowing, so the
+  // rounds in between only rebuild the right-hand side.
+  ScreenedPoissonWorkspace smooth_ws, blend_ws;
+  std::uint64_t smooth_structure = 0, blend_structure = 0, structures = 0;
+  std::vector<double> unit, none, around;  // the blend's weights and targets
+  std::vector<std::uint8_t> blend_held;
 };
 
 // λ on every edge, 0 across a border (two different segments) when either side is cut.
 void SetEdgeWeights(Problem& P) {
   const double lambda = P.o.smoothing * P.o.smoothing;
   P.edge_weight.resize(P.graph.nbr.size());
+  P.smooth_structure = 0;
   const std::int64_t n = static_cast<std::int64_t>(P.graph.vertex_count());
 #pragma omp parallel for schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
@@ -255,40 +264,54 @@ void MarkBands(Problem& P) {
 void BlendBands(Problem& P) {
   if (std::find(P.blend.begin(), P.blend.end(), 1) == P.blend.end()) return;
   const std::size_t nv = P.vseg.size();
-  std::vector<std::uint8_t> held(nv);
-  for (std::size_t v = 0; v < nv; ++v) held[v] = !P.blend[v];
-  const std::vector<double> unit(P.graph.nbr.size(), 1.0), none(nv, 0.0), around = P.x;
+  bool same = P.blend_held.size() == nv && P.blend_structure != 0;
+  P.blend_held.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const std::uint8_t h = !P.blend[v];
+    same &= P.blend_held[v] == h;
+    P.blend_held[v] = h;
+  }
+  if (!same) P.blend_structure = ++P.structures;
+  P.unit.resize(P.graph.nbr.size(), 1.0);
+  P.none.resize(nv, 0.0);
+  P.around.assign(P.x.begin(), P.x.end());
   ScreenedPoissonProblem sp;
   sp.graph = &P.graph;
-  sp.edge_weight = unit;
-  sp.data_weight = none;
-  sp.target = around;
-  sp.held = held;
+  sp.edge_weight = P.unit;
+  sp.data_weight = P.none;
+  sp.target = P.around;
+  sp.held = P.blend_held;
+  sp.structure = P.blend_structure;
   ConjugateGradientOptions co;
   co.tolerance = P.o.solver_tolerance;
-  P.iterations += SolveScreenedPoisson(sp, co, &P.x).iterations;
+  P.iterations += SolveScreenedPoisson(sp, co, &P.x, &P.blend_ws).iterations;
 }
 
 // Warm start: the last solution, moved by each vertex's change of target (inside a segment
 // the solution follows its target; only borders and unseen parts are left to iterate on).
 void Solve(Problem& P, const std::vector<double>& seg_target) {
   const std::size_t nv = P.vseg.size();
+  bool same = P.smooth_structure != 0;
   for (std::size_t v = 0; v < nv; ++v) {
     const std::int32_t s = P.vseg[v];
     const double t = P.pinned[v] || s < 0 ? 0.0 : seg_target[s];
     P.x[v] += t - P.vtarget[v];
     P.vtarget[v] = t;
-    P.held[v] = P.pinned[v] || (s >= 0 && P.cut[s]);
+    const std::uint8_t h = P.pinned[v] || (s >= 0 && P.cut[s]);
+    same &= P.held[v] == h;
+    P.held[v] = h;
   }
+  if (!same) P.smooth_structure = ++P.structures;
   ScreenedPoissonProblem sp;
   sp.graph = &P.graph;
   sp.edge_weight = P.edge_weight;
   sp.data_weight = P.data_weight;
   sp.target = P.vtarget;
   sp.held = P.held;
+  sp.structure = P.smooth_structure;
   ConjugateGradientOptions co;
   co.tolerance = P.o.solver_tolerance;
-  P.iterations += SolveScreenedPoisson(sp, co, &P.x).iterations;
+  P.iterations += SolveScreenedPoisson(sp, co, &P.x, &P.smooth_ws).iterations;
   BlendBands(P);
   for (double& v : P.x)
     if (!std::isfinite(v)) v = 0.0;

@@ -15,9 +15,7 @@ constexpr std::int64_t kParallelMin = 32768;
 
 // Per-block partials of up to three sums (and a max), added in block order: the same bits
 // for any thread count (a max is exact in any order).
-struct Partial {
-  double a = 0, b = 0, c = 0;
-};
+using Partial = ScreenedPoissonBlockSums;
 
 template <typename F>
 Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
@@ -35,17 +33,11 @@ Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
   return s;
 }
 
-// The free rows as their own system: rows renumbered 0..m in vertex order, only edges
-// between free rows with a weight > 0, the fixed neighbours' share moved into b.
-struct Compact {
-  std::vector<std::uint32_t> vertex;      // compact row → vertex
-  std::vector<std::uint32_t> begin, col;  // CSR over compact rows
-  std::vector<float> weight;              // λ_ij of each entry (symmetric); empty: all `uniform`
-  float uniform = 0;
-  std::vector<double> diag, b;           // w_i + Σ_j λ_ij over all j; right-hand side
-  std::vector<float> inv_diag;           // the Jacobi preconditioner 1 / diag
-  double lo = INFINITY, hi = -INFINITY;  // range of the values the solution mixes
-};
+// The free rows as their own system (the workspace's members): rows renumbered 0..m in
+// vertex order, only edges between free rows with a weight > 0, the fixed neighbours' share
+// moved into b.
+using Compact = ScreenedPoissonWorkspace;
+constexpr std::int32_t kFixedZero = -1, kHeld = -2;
 
 // Row i's diagonal w_i + Σ λ_ij (all neighbours, fixed ones included).
 double Diagonal(const ScreenedPoissonProblem& P, std::int64_t i) {
@@ -55,25 +47,16 @@ double Diagonal(const ScreenedPoissonProblem& P, std::int64_t i) {
   return d;
 }
 
-// Fixed rows get their value in x (held: the target; no weight at all: 0); returns the
-// compact index of every vertex (−1 = fixed).
-std::vector<std::int32_t> FixRows(const ScreenedPoissonProblem& P, std::vector<double>& x,
-                                  std::vector<Partial>& partial, Compact& c) {
-  const std::int64_t n = static_cast<std::int64_t>(x.size());
-  std::vector<std::int32_t> index(static_cast<std::size_t>(n));
-  // Per block: mark the free rows (0) and set the fixed ones; then number in vertex order.
-  Blocks(n, partial, [&](std::int64_t lo, std::int64_t hi) {
+// The compact index of every vertex: its row, or kFixedZero (no weight at all: x = 0) or
+// kHeld (x = its target).
+void FixRows(const ScreenedPoissonProblem& P, std::int64_t n, Compact& c) {
+  std::vector<std::int32_t>& index = c.index;
+  index.resize(static_cast<std::size_t>(n));
+  // Per block: mark the free rows (0) and the fixed ones; then number in vertex order.
+  Blocks(n, c.partial, [&](std::int64_t lo, std::int64_t hi) {
     for (std::int64_t i = lo; i < hi; ++i) {
       const bool held = !P.held.empty() && P.held[i];
-      if (!(Diagonal(P, i) > 0)) {
-        x[i] = 0;
-        index[i] = -1;
-      } else if (held) {
-        x[i] = P.target[i];
-        index[i] = -1;
-      } else {
-        index[i] = 0;
-      }
+      index[i] = !(Diagonal(P, i) > 0) ? kFixedZero : held ? kHeld : 0;
     }
     return Partial{};
   });
@@ -83,15 +66,23 @@ std::vector<std::int32_t> FixRows(const ScreenedPoissonProblem& P, std::vector<d
   c.vertex.resize(static_cast<std::size_t>(m));
   for (std::int64_t i = 0; i < n; ++i)
     if (index[i] >= 0) c.vertex[static_cast<std::size_t>(index[i])] = static_cast<std::uint32_t>(i);
-  return index;
 }
 
-// The compact system of the free rows (see Compact), and the range of what the solution
-// is a weighted mean of: the data rows' targets and the fixed neighbours' values (discrete
-// maximum principle: every free value lies inside it).
-void Assemble(const ScreenedPoissonProblem& P, const std::vector<double>& x,
-              const std::vector<std::int32_t>& index, std::vector<Partial>& partial, Compact& c) {
+// The fixed rows' values in x (held: the target; no weight at all: 0).
+void SetFixed(const ScreenedPoissonProblem& P, const Compact& c, std::vector<double>& x) {
+  const std::int64_t n = static_cast<std::int64_t>(x.size());
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (c.index[i] == kFixedZero) x[i] = 0;
+    if (c.index[i] == kHeld) x[i] = P.target[i];
+  }
+}
+
+// The compact system's rows: entries (free neighbours with a weight > 0), diagonal,
+// preconditioner, and one weight for all entries when they share it.
+void AssembleRows(const ScreenedPoissonProblem& P, Compact& c) {
   const VertexGraph& g = *P.graph;
+  const std::vector<std::int32_t>& index = c.index;
   const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
   c.begin.assign(static_cast<std::size_t>(m) + 1, 0);
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
@@ -107,41 +98,26 @@ void Assemble(const ScreenedPoissonProblem& P, const std::vector<double>& x,
   c.weight.resize(c.begin[m]);
   c.diag.resize(static_cast<std::size_t>(m));
   c.inv_diag.resize(static_cast<std::size_t>(m));
-  c.b.resize(static_cast<std::size_t>(m));
-  std::vector<Partial> lo_hi;
-  const std::int64_t nb = (m + kBlock - 1) / kBlock;
-  lo_hi.resize(static_cast<std::size_t>(nb));
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
-  for (std::int64_t blk = 0; blk < nb; ++blk) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (std::int64_t r = blk * kBlock; r < std::min(m, (blk + 1) * kBlock); ++r) {
-      const std::uint32_t i = c.vertex[r];
-      double b = P.data_weight[i] * P.target[i];
-      if (P.data_weight[i] > 0) lo = std::min(lo, P.target[i]), hi = std::max(hi, P.target[i]);
-      std::uint32_t out = c.begin[r];
-      for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
-        const std::uint32_t j = g.nbr[k];
-        const double w = P.edge_weight[k];
-        if (!(w > 0)) continue;
-        if (index[j] >= 0) {
-          c.col[out] = static_cast<std::uint32_t>(index[j]);
-          c.weight[out++] = static_cast<float>(w);
-        } else {
-          b += w * x[j];
-          lo = std::min(lo, x[j]), hi = std::max(hi, x[j]);
-        }
+  for (std::int64_t r = 0; r < m; ++r) {
+    const std::uint32_t i = c.vertex[r];
+    std::uint32_t out = c.begin[r];
+    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
+      const std::uint32_t j = g.nbr[k];
+      const double w = P.edge_weight[k];
+      if (w > 0 && index[j] >= 0) {
+        c.col[out] = static_cast<std::uint32_t>(index[j]);
+        c.weight[out++] = static_cast<float>(w);
       }
-      c.diag[r] = Diagonal(P, i);
-      c.inv_diag[r] = static_cast<float>(1.0 / c.diag[r]);
-      c.b[r] = b;
     }
-    lo_hi[static_cast<std::size_t>(blk)] = {lo, hi, 0};
+    c.diag[r] = Diagonal(P, i);
+    c.inv_diag[r] = static_cast<float>(1.0 / c.diag[r]);
   }
-  for (const Partial& p : lo_hi) c.lo = std::min(c.lo, p.a), c.hi = std::max(c.hi, p.b);
   // One weight on every edge (the offsets' λ, the blend's 1): no weight array to stream.
+  c.uniform = 0;
   if (!c.weight.empty()) {
     const float w0 = c.weight[0];
-    const Partial other = Blocks(static_cast<std::int64_t>(c.weight.size()), partial,
+    const Partial other = Blocks(static_cast<std::int64_t>(c.weight.size()), c.partial,
                                  [&](std::int64_t lo, std::int64_t hi) {
                                    Partial t;
                                    for (std::int64_t k = lo; k < hi; ++k) t.a += c.weight[k] != w0;
@@ -152,6 +128,38 @@ void Assemble(const ScreenedPoissonProblem& P, const std::vector<double>& x,
       c.weight.clear();
     }
   }
+}
+
+// The right-hand side, and the range of what the solution is a weighted mean of: the data
+// rows' targets and the fixed neighbours' values (discrete maximum principle: every free
+// value lies inside it).
+void AssembleRhs(const ScreenedPoissonProblem& P, const std::vector<double>& x, Compact& c) {
+  const VertexGraph& g = *P.graph;
+  const std::vector<std::int32_t>& index = c.index;
+  const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
+  c.b.resize(static_cast<std::size_t>(m));
+  const std::int64_t nb = (m + kBlock - 1) / kBlock;
+  c.lo_hi.resize(static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+  for (std::int64_t blk = 0; blk < nb; ++blk) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::int64_t r = blk * kBlock; r < std::min(m, (blk + 1) * kBlock); ++r) {
+      const std::uint32_t i = c.vertex[r];
+      double b = P.data_weight[i] * P.target[i];
+      if (P.data_weight[i] > 0) lo = std::min(lo, P.target[i]), hi = std::max(hi, P.target[i]);
+      for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
+        const std::uint32_t j = g.nbr[k];
+        const double w = P.edge_weight[k];
+        if (!(w > 0) || index[j] >= 0) continue;
+        b += w * x[j];
+        lo = std::min(lo, x[j]), hi = std::max(hi, x[j]);
+      }
+      c.b[r] = b;
+    }
+    c.lo_hi[static_cast<std::size_t>(blk)] = {lo, hi, 0};
+  }
+  c.lo = INFINITY, c.hi = -INFINITY;
+  for (const Partial& p : c.lo_hi) c.lo = std::min(c.lo, p.a), c.hi = std::max(c.hi, p.b);
 }
 
 // (A v)_r of the compact system: the diagonal times v_r minus the free neighbours.
@@ -172,11 +180,13 @@ inline double Row(const Compact& c, const std::vector<double>& v, std::int64_t r
 // or ‖r‖₂² ≤ rr_stop. Three passes per iteration: q = A p with p·q; x, r with r·z, r·r
 // and max |z|; p = z + β p.
 template <bool kUniform>
-void Iterate(const Compact& c, double stop, double rr_stop, int max_iterations,
-             std::vector<double>& x, ConjugateGradientStats& st) {
+void Iterate(Compact& c, double stop, double rr_stop, int max_iterations,
+             ConjugateGradientStats& st) {
+  std::vector<double>& x = c.x;
   const std::int64_t m = static_cast<std::int64_t>(x.size());
-  std::vector<double> r(x.size()), p(x.size()), q(x.size());
-  std::vector<Partial> partial;
+  c.r.resize(x.size()), c.p.resize(x.size()), c.q.resize(x.size());
+  std::vector<double>&r = c.r, &p = c.p, &q = c.q;
+  std::vector<Partial>& partial = c.partial;
   Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
     Partial t;
     for (std::int64_t k = lo; k < hi; ++k) {
@@ -234,7 +244,14 @@ double SolutionQuantum(double lo, double hi, int bits) {
 ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
                                             const ConjugateGradientOptions& o,
                                             std::vector<double>* xp) {
-  assert(P.graph != nullptr);
+  ScreenedPoissonWorkspace ws;
+  return SolveScreenedPoisson(P, o, xp, &ws);
+}
+
+ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
+                                            const ConjugateGradientOptions& o,
+                                            std::vector<double>* xp, ScreenedPoissonWorkspace* ws) {
+  assert(P.graph != nullptr && ws != nullptr);
   const std::size_t nv = P.graph->vertex_count();
   assert(P.edge_weight.size() == P.graph->nbr.size());
   assert(P.data_weight.size() == nv);
@@ -244,10 +261,15 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
   std::vector<double>& xv = *xp;
   if (xv.size() != nv) xv.assign(nv, 0.0);
 
-  std::vector<Partial> partial;
-  Compact c;
-  const std::vector<std::int32_t> index = FixRows(P, xv, partial, c);
-  Assemble(P, xv, index, partial, c);
+  Compact& c = *ws;
+  if (P.structure == 0 || c.structure != P.structure || c.index.size() != nv) {
+    c.structure = 0;
+    FixRows(P, static_cast<std::int64_t>(nv), c);
+    AssembleRows(P, c);
+    c.structure = P.structure;
+  }
+  SetFixed(P, c, xv);
+  AssembleRhs(P, xv, c);
   const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
   ConjugateGradientStats st;
   st.free_rows = static_cast<std::size_t>(m);
@@ -260,22 +282,22 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
     for (std::uint32_t i : c.vertex) xv[i] = v;
     return st;
   }
-  const double bb = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+  const double bb = Blocks(m, c.partial, [&](std::int64_t lo, std::int64_t hi) {
                       Partial t;
                       for (std::int64_t k = lo; k < hi; ++k) t.a += c.b[k] * c.b[k];
                       return t;
                     }).a;
-  std::vector<double> x(static_cast<std::size_t>(m));
-  for (std::int64_t k = 0; k < m; ++k) x[k] = xv[c.vertex[k]];
+  c.x.resize(static_cast<std::size_t>(m));
+  for (std::int64_t k = 0; k < m; ++k) c.x[k] = xv[c.vertex[k]];
   const double stop = o.quantum_fraction * st.quantum;
   const double rr_stop = o.tolerance * o.tolerance * bb;
   if (c.weight.empty())
-    Iterate<true>(c, stop, rr_stop, o.max_iterations, x, st);
+    Iterate<true>(c, stop, rr_stop, o.max_iterations, st);
   else
-    Iterate<false>(c, stop, rr_stop, o.max_iterations, x, st);
+    Iterate<false>(c, stop, rr_stop, o.max_iterations, st);
   st.relative_residual = bb > 0 ? std::sqrt(st.relative_residual / bb) : 0.0;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
-  for (std::int64_t k = 0; k < m; ++k) xv[c.vertex[k]] = x[k];
+  for (std::int64_t k = 0; k < m; ++k) xv[c.vertex[k]] = c.x[k];
   return st;
 }
 

@@ -35,6 +35,33 @@ struct ScreenedPoissonProblem {
   std::span<const double> data_weight;  // w, one per vertex
   std::span<const double> target;       // t, one per vertex
   std::span<const std::uint8_t> held;   // 1 = x is its target exactly; empty = none
+  // The caller's name for (graph, edge_weight, data_weight, held) — what the compact
+  // system's rows, entries and diagonal are made of. A solve with a workspace that last
+  // assembled the same nonzero id reuses them and rebuilds only the right-hand side (from
+  // the targets and the fixed neighbours' values): the caller promises those four are
+  // unchanged. 0 = unknown, always assembled.
+  std::uint64_t structure = 0;
+};
+
+// What SolveScreenedPoisson keeps between calls: the compact system and the CG vectors,
+// so that repeated solves of one mesh allocate nothing after the first, and solves with
+// an unchanged structure (ScreenedPoissonProblem::structure) skip its assembly. The same
+// bits as solving without one. Members are the solver's; a caller only owns and reuses it.
+struct ScreenedPoissonBlockSums {  // per-block partial sums a, b and a maximum c
+  double a = 0, b = 0, c = 0;
+};
+struct ScreenedPoissonWorkspace {
+  std::uint64_t structure = 0;            // id the members below were assembled for
+  std::vector<std::int32_t> index;        // per vertex: compact row, −1 fixed at 0, −2 held
+  std::vector<std::uint32_t> vertex;      // compact row → vertex
+  std::vector<std::uint32_t> begin, col;  // CSR over compact rows
+  std::vector<float> weight;              // λ_ij per entry; empty: all `uniform`
+  float uniform = 0;
+  std::vector<double> diag, b;            // w_i + Σ_j λ_ij; right-hand side
+  std::vector<float> inv_diag;            // Jacobi preconditioner
+  double lo = 0, hi = 0;                  // range of the values the solution mixes
+  std::vector<double> x, r, p, q;         // CG vectors over the compact rows
+  std::vector<ScreenedPoissonBlockSums> partial, lo_hi;
 };
 
 struct ConjugateGradientOptions {
@@ -75,5 +102,10 @@ double SolutionQuantum(double lo, double hi, int bits);
 ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& problem,
                                             const ConjugateGradientOptions& options,
                                             std::vector<double>* x);
+// The same with the caller's workspace (see ScreenedPoissonWorkspace): identical results.
+ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& problem,
+                                            const ConjugateGradientOptions& options,
+                                            std::vector<double>* x,
+                                            ScreenedPoissonWorkspace* workspace);
 
 }  // namespace st

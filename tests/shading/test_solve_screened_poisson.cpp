@@ -220,3 +220,41 @@ TEST(SolveScreenedPoisson, SameBitsForAnyThreadCount) {
 
 }  // namespace
 }  // namespace st
+
+namespace st {
+namespace {
+
+// A workspace reused over solves (the offsets' refinement rounds): with the structure id
+// unchanged only the right-hand side is rebuilt, so new targets and new fixed neighbours'
+// values must reach the solution exactly as in a cold solve (same bits, same iterations),
+// and a new id (a changed held set) must re-assemble. The direct solve is the reference that
+// a stale right-hand side or a stale structure could not match.
+TEST(SolveScreenedPoisson, ReusedWorkspaceGivesTheColdSolvesBits) {
+  const Mesh m = test::Icosphere(1.0, 4);
+  System s = MakeSystem(m, 9.0);
+  ScreenedPoissonWorkspace ws;
+  ConjugateGradientOptions o;
+  o.quantum_fraction = 1e-9;
+  std::vector<double> warm, cold;
+  const std::uint64_t ids[] = {7, 7, 7, 8};
+  for (int round = 0; round < 4; ++round) {
+    for (std::size_t v = 0; v < s.target.size(); ++v)
+      s.target[v] += 0.1 * round * std::cos(double(v + round));
+    if (round == 3)
+      for (std::size_t v = 0; v < s.held.size(); ++v) s.held[v] = v % 89 == 3;  // new structure
+    ScreenedPoissonProblem p = s.Problem();
+    p.structure = ids[round];
+    cold = warm;  // the same warm start for both
+    const ConjugateGradientStats a = SolveScreenedPoisson(p, o, &warm, &ws);
+    const ConjugateGradientStats b = SolveScreenedPoisson(s.Problem(), o, &cold);
+    EXPECT_EQ(a.iterations, b.iterations) << "round " << round;
+    EXPECT_EQ(warm, cold) << "round " << round;
+    const std::vector<double> ref = Reference(s);
+    double err = 0;
+    for (std::size_t v = 0; v < ref.size(); ++v) err = std::max(err, std::abs(warm[v] - ref[v]));
+    EXPECT_LT(err, 1e-6) << "round " << round;
+  }
+}
+
+}  // namespace
+}  // namespace st
