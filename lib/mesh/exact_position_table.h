@@ -33,20 +33,25 @@ class ExactPositionTableOf {
 
   // The first index (of those recorded before) whose position equals p; `index` itself, now
   // recorded for p, when there is none: the caller must then have p at positions[index]
-  // before the next call. hash = Hash(p).
+  // before the next call. hash = Hash(p). A slot keeps the hash's upper half beside the
+  // index, so a probe reads the position (a random access) only when that half matches.
   std::uint32_t FindOrAdd(const P& p, std::uint32_t index, const P* positions, std::size_t hash) {
     if (2 * (count_ + 1) > slots_.size()) Grow(positions);
     const std::size_t mask = slots_.size() - 1;
+    const std::uint64_t tag = static_cast<std::uint64_t>(hash) >> 32 << 32;
     std::size_t h = hash & mask;
     while (true) {
-      const std::uint32_t s = slots_[h];
-      if (s == kEmpty) {
-        slots_[h] = index;
+      const std::uint64_t slot = slots_[h];
+      if (slot == kEmpty) {
+        slots_[h] = tag | index;
         ++count_;
         return index;
       }
-      const P& q = positions[s];
-      if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;
+      if ((slot & kTagMask) == tag) {
+        const auto s = static_cast<std::uint32_t>(slot);
+        const P& q = positions[s];
+        if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;
+      }
       h = (h + 1) & mask;
     }
   }
@@ -63,21 +68,23 @@ class ExactPositionTableOf {
   }
 
  private:
-  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  // No index is 0xffffffff (callers number fewer vertices), so an all-ones slot is empty.
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  static constexpr std::uint64_t kTagMask = 0xffffffff00000000ull;
   static std::uint64_t Bits(double d) { return std::bit_cast<std::uint64_t>(d + 0.0); }  // -0 → 0
   static std::uint64_t Bits(float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }
   void Grow(const P* positions) {
-    std::vector<std::uint32_t> old(slots_.size() * 2, kEmpty);
+    std::vector<std::uint64_t> old(slots_.size() * 2, kEmpty);
     old.swap(slots_);
     const std::size_t mask = slots_.size() - 1;
-    for (std::uint32_t s : old) {
-      if (s == kEmpty) continue;
-      std::size_t h = Hash(positions[s]) & mask;
+    for (std::uint64_t slot : old) {
+      if (slot == kEmpty) continue;
+      std::size_t h = Hash(positions[static_cast<std::uint32_t>(slot)]) & mask;
       while (slots_[h] != kEmpty) h = (h + 1) & mask;
-      slots_[h] = s;
+      slots_[h] = slot;
     }
   }
-  std::vector<std::uint32_t> slots_;
+  std::vector<std::uint64_t> slots_;
   std::size_t count_ = 0;
 };
 

@@ -187,13 +187,13 @@ bool IsClosedFan(const Corner* c, std::uint32_t n, std::uint32_t v, std::vector<
 }
 
 // The usual input in one parallel pass over the vertices: every used vertex has >= 3
-// triangles forming one closed fan (IsClosedFan), and every coordinate is finite. Then every
-// edge lies in exactly two triangles traversed in opposite directions: closed, oriented, no
-// boundary or non-manifold edge, no non-manifold vertex, no triangle repeating a corner. No
-// two triangles share a corner set either: at a shared corner they would form a fan of two
-// (opposite windings) or repeat an x (equal windings). Fills every field of `s` but
-// `components` and `genus` and returns true; returns false (s unspecified) for any other
-// mesh, which the general passes then measure.
+// triangles forming one closed fan (IsClosedFan). Then every edge lies in exactly two
+// triangles traversed in opposite directions: closed, oriented, no boundary or non-manifold
+// edge, no non-manifold vertex, no triangle repeating a corner. No two triangles share a
+// corner set either: at a shared corner they would form a fan of two (opposite windings) or
+// repeat an x (equal windings). Fills every field of `s` but `components` and `genus` and
+// returns true; returns false (s unspecified) for any other mesh, which the general passes
+// then measure.
 bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& used, MeshStats& s) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   if (nt == 0 || 3 * nt >= UINT32_MAX || nv >= UINT32_MAX) return false;
@@ -203,42 +203,22 @@ bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& use
   used.assign(nv, 0);
   const std::int64_t n = static_cast<std::int64_t>(nv);
   std::size_t bad = 0, used_count = 0;
-  // Bounds per thread, merged in thread order: the static schedule gives thread k the k-th
-  // block of vertices, so the merge sees the vertices in index order like ComputeBounds
-  // (which of two equal values, 0.0 and -0.0, is kept is the same).
-  std::vector<Bounds> part;
 #pragma omp parallel if (parallel) reduction(+ : bad, used_count)
   {
     std::vector<Corner> scratch;
-    const Eigen::Vector3d none = Eigen::Vector3d::Constant(HUGE_VAL);
-    Eigen::Vector3d tlo = none, thi = -none;
-#pragma omp single
-    part.resize(static_cast<std::size_t>(omp_get_num_threads()));
 #pragma omp for schedule(static)
     for (std::int64_t v = 0; v < n; ++v) {
       const std::uint32_t b = offset[v], k = offset[v + 1] - b;
       if (k == 0) continue;
       used[v] = 1;
       ++used_count;
-      const Eigen::Vector3d& p = mesh.positions[v];
-      if (!p.allFinite() || !IsClosedFan(corner.data() + b, k, static_cast<std::uint32_t>(v),
-                                         scratch))
-        ++bad;
-      tlo = tlo.cwiseMin(p);
-      thi = thi.cwiseMax(p);
+      if (!IsClosedFan(corner.data() + b, k, static_cast<std::uint32_t>(v), scratch)) ++bad;
     }
-    part[static_cast<std::size_t>(omp_get_thread_num())] = {tlo, thi};
   }
   if (bad) return false;
-  Eigen::Vector3d lo = part[0].min, hi = part[0].max;
-  for (std::size_t k = 1; k < part.size(); ++k) {
-    lo = lo.cwiseMin(part[k].min);
-    hi = hi.cwiseMax(part[k].max);
-  }
   s.vertices_used = used_count;
   s.unreferenced_vertices = nv - used_count;
-  s.bbox.min = lo;
-  s.bbox.max = hi;
+  s.bbox = ComputeBounds(mesh);
   s.closed = s.oriented = true;  // boundary, non-manifold and duplicate counts stay 0
   return true;
 }

@@ -1,6 +1,9 @@
 #include "mesh/read_mesh.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <limits>
 
@@ -91,20 +94,64 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
   return ReadMeshFromMemory(*bytes, f, path.string(), options, info, obj_uv);
 }
 
-Bounds ComputeBounds(const Mesh& mesh) {
-  Bounds b;
-  std::vector<char> used(mesh.positions.size(), mesh.triangles.empty() ? 1 : 0);
-  for (const Tri& t : mesh.triangles)
-    for (auto v : t) used[v] = 1;
+namespace {
+// Min and max over the used vertices of [b, e) in index order; false when there is none.
+bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t b,
+                   std::int64_t e, Bounds& out, bool& finite) {
   bool first = true;
-  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+  for (std::int64_t i = b; i < e; ++i) {
     if (!used[i]) continue;
+    const Eigen::Vector3d& p = mesh.positions[i];
+    finite = finite && p.allFinite();
     if (first) {
-      b.min = b.max = mesh.positions[i];
+      out.min = out.max = p;
       first = false;
     } else {
-      b.min = b.min.cwiseMin(mesh.positions[i]);
-      b.max = b.max.cwiseMax(mesh.positions[i]);
+      out.min = out.min.cwiseMin(p);
+      out.max = out.max.cwiseMax(p);
+    }
+  }
+  return !first;
+}
+}  // namespace
+
+// Two parallel passes: mark the referenced vertices (relaxed atomic stores of the same 1, no
+// data race), then min and max over each thread's block of vertices, merged in block order:
+// the vertices are met in index order as by one thread, so which of two equal values (0.0
+// and -0.0) is kept does not depend on the thread count. (A non-finite coordinate, which no
+// reader lets through, would make the order matter: then one pass over all.)
+Bounds ComputeBounds(const Mesh& mesh) {
+  const std::size_t nv = mesh.positions.size();
+  const bool parallel = mesh.triangles.size() >= 20000;
+  std::vector<char> used(nv, mesh.triangles.empty() ? 1 : 0);
+  const auto nt = static_cast<std::int64_t>(mesh.triangles.size());
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::int64_t t = 0; t < nt; ++t)
+    for (auto v : mesh.triangles[t])
+      std::atomic_ref<char>(used[v]).store(1, std::memory_order_relaxed);
+  const auto n = static_cast<std::int64_t>(nv);
+  const std::int64_t blocks = parallel ? std::max(1, omp_get_max_threads()) : 1;
+  std::vector<Bounds> part(static_cast<std::size_t>(blocks));
+  std::vector<char> any(part.size(), 0);
+  bool finite = true;
+#pragma omp parallel for schedule(static, 1) if (parallel) reduction(&& : finite)
+  for (std::int64_t k = 0; k < blocks; ++k)
+    any[k] = BoundsOfRange(mesh, used, n * k / blocks, n * (k + 1) / blocks, part[k], finite);
+  Bounds b;
+  if (!finite) {
+    bool unused = true;
+    BoundsOfRange(mesh, used, 0, n, b, unused);
+    return b;
+  }
+  bool first = true;
+  for (std::size_t k = 0; k < part.size(); ++k) {
+    if (!any[k]) continue;
+    if (first) {
+      b = part[k];
+      first = false;
+    } else {
+      b.min = b.min.cwiseMin(part[k].min);
+      b.max = b.max.cwiseMax(part[k].max);
     }
   }
   return b;

@@ -244,9 +244,10 @@ TEST(MeshStats, PillowOfTwoTrianglesIsADuplicate) {
   EXPECT_EQ(s.degenerate_triangles, 0u);
 }
 
-TEST(MeshStats, BoundsKeepTheFirstSignedZeroLikeComputeBounds) {
+TEST(MeshStats, BoundsKeepTheFirstSignedZeroAtAnyThreadCount) {
   // The sphere's x < 0 half flattened onto x = ±0 (alternating signs, first -0.0): the
-  // minimum x is a zero, and which zero is printed must not depend on the thread split.
+  // minimum x is a zero, and which zero `inspect` prints must be the one a single pass in
+  // index order keeps (ComputeBounds merges per-thread blocks in order).
   Mesh m = test::Icosphere(1, 6);
   bool neg = true;
   for (auto& p : m.positions)
@@ -254,12 +255,21 @@ TEST(MeshStats, BoundsKeepTheFirstSignedZeroLikeComputeBounds) {
       p.x() = neg ? -0.0 : 0.0;
       neg = !neg;
     }
-  const Bounds ref = ComputeBounds(m);
-  for (int threads : {1, 2}) {
+  Bounds ref;
+  ref.min = ref.max = m.positions[0];
+  for (const auto& p : m.positions) {
+    ref.min = ref.min.cwiseMin(p);
+    ref.max = ref.max.cwiseMax(p);
+  }
+  for (int threads : {1, 2, 3}) {
     const MeshStats s = StatsAt(m, threads);
-    EXPECT_EQ(std::signbit(s.bbox.min.x()), std::signbit(ref.min.x()));
+    EXPECT_EQ(std::signbit(s.bbox.min.x()), std::signbit(ref.min.x())) << threads;
     EXPECT_EQ(s.bbox.min, ref.min);
     EXPECT_EQ(s.bbox.max, ref.max);
+    SetThreadCount(threads);
+    const Bounds b = ComputeBounds(m);
+    SetThreadCount(0);
+    EXPECT_EQ(std::signbit(b.min.x()), std::signbit(ref.min.x())) << threads;
   }
 }
 
