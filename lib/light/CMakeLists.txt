@@ -4,4 +4,4 @@ find_package(Ceres REQUIRED)
 add_library(st_light STATIC
   light_problem.cpp optimize_light.cpp ceres_light.cpp light_report.cpp
   optimize_light_depth.cpp match_toon_stereo.cpp)
-target_link_libraries(st_light PUBLIC st_core st_toon st_view st_shading st_depth Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(st_light PUBLIC st_core st_toon st_view st_shading st_depth st_lines Ceres::ceres nlohmann_json::nlohmann_json)

@@ -37,8 +37,8 @@ Image8 WithLines(Image8 image, const std::vector<std::uint8_t>& mask, const Eige
   return image;
 }
 
-// Left and right toon images of each shading at full resolution, interleaved; with `lines`,
-// the lines drawn over them.
+// Left and right toon images of each shading at full resolution, interleaved; with the
+// shading's own lines or else `lines`, the lines drawn over them.
 std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings,
                               const EyeLineMasks* lines = nullptr) {
   std::vector<Image8> images;
@@ -47,10 +47,9 @@ std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherSha
     const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
     images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
     images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
-    if (lines != nullptr) {
-      images[images.size() - 2] =
-          WithLines(std::move(images[images.size() - 2]), lines->left, lines->color);
-      images.back() = WithLines(std::move(images.back()), lines->right, lines->color);
+    if (const EyeLineMasks* l = s.lines != nullptr ? s.lines : lines; l != nullptr) {
+      images[images.size() - 2] = WithLines(std::move(images[images.size() - 2]), l->left, l->color);
+      images.back() = WithLines(std::move(images.back()), l->right, l->color);
     }
   }
   return images;

@@ -49,13 +49,6 @@ ToonEvaluator EyeToonEvaluator(const Mesh& mesh, const GBuffer& g, const ToonPar
 // the disparity of a sample is unchanged in world terms and halves in pixels with the image).
 StereoEyes SubsampleEyes(const StereoEyes& eyes, int stride);
 
-// One shading to measure: a light, optional per-vertex offsets (a = 1 scale) × aggressiveness.
-struct MatcherShading {
-  Eigen::Vector3d light = Eigen::Vector3d::Zero();
-  std::span<const double> offsets;
-  double aggressiveness = 0;
-};
-
 // Drawn lines of both eyes (issue 23 "with lines"; masks of lines/draw_lines.h, 1 = a line
 // pixel, row 0 at the top, the eyes' size), painted in `color` over each eye's toon image.
 // The depths (true disparity, scored pixels) stay the surface's.
@@ -64,8 +57,19 @@ struct EyeLineMasks {
   Eigen::Vector3d color = Eigen::Vector3d::Zero();
 };
 
+// One shading to measure: a light, optional per-vertex offsets (a = 1 scale) × aggressiveness,
+// and optionally its own drawn lines (the acceptance rule tests each candidate with the lines
+// its bake would draw; null: the call's `lines`, if any).
+struct MatcherShading {
+  Eigen::Vector3d light = Eigen::Vector3d::Zero();
+  std::span<const double> offsets;
+  double aggressiveness = 0;
+  const EyeLineMasks* lines = nullptr;
+};
+
 // Scores of each shading, in order (the stereo matcher on the two eyes' toon images; with
-// `lines`, on the images with the lines drawn over them). Precondition: !eyes.empty().
+// `lines` or the shading's own lines, on the images with the lines drawn over them; a
+// shading's own lines take precedence). Precondition: !eyes.empty().
 std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
                                               const StereoMatcherOptions& options = {},
@@ -78,7 +82,8 @@ std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
 // the full image is matched once more at the lower resolution, on `stride²` grids offset by a
 // full pixel from each other. Disparities of a component are the full ones / stride (the same
 // columns of both eyes are kept). Returns, per shading, 1 + stride² scores (full first);
-// stride <= 1: the full score only. Each shading is shaded once, at full resolution.
+// stride <= 1: the full score only. Each shading is shaded once, at full resolution, with its
+// own lines (MatcherShading::lines) drawn over it when it has them.
 std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
     const StereoEyes& eyes, std::span<const MatcherShading> shadings, int stride,
     const StereoMatcherOptions& options = {});

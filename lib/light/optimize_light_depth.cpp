@@ -33,8 +33,24 @@ double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
+// The problem's line features drawn into the center eye at an evaluator's size (header,
+// DepthLightProblem::line_features); empty without line features.
+std::vector<std::uint8_t> CenterLines(const DepthLightProblem& P, const ToonEvaluator& ev) {
+  if (P.line_features.empty()) return {};
+  std::vector<std::uint8_t> mask(ev.depth().size(), 0);
+  for (const PolylineView& l : P.line_features)
+    DrawLines(l, P.center, ev.width(), ev.height(), ev.depth(), LineStyle{}, mask);
+  return mask;
+}
+
+// A Depth query's scratch with `lines` counted as features.
+DepthScratch WithLines(DepthScratch scratch, std::span<const std::uint8_t> lines) {
+  scratch.lines = lines;
+  return scratch;
+}
+
 // What every step of one solve shares: the scene frame, the objective's terms, the held
-// offsets of the search.
+// offsets of the search, the line features at full size.
 struct Setup {
   const DepthLightProblem& P;
   const DepthObjectiveOptions& o;
@@ -45,6 +61,7 @@ struct Setup {
   OffsetResult ratio_offsets;
   std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
   VertexGraph graph;         // the mesh's, built once for every candidate's offsets
+  std::vector<std::uint8_t> lines;  // CenterLines at full size
 
   Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
         const DepthObjectiveOptions& opt)
@@ -63,6 +80,7 @@ struct Setup {
     if (P.offsets && ratio_offsets.offset.size() != P.mesh->vertex_count())
       ratio_offsets = OffsetsAt(ratio.light);
     if (P.offsets) held = ratio_offsets.offset;
+    lines = CenterLines(P, full);
   }
   OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
     return ComputeOffsets(*P.mesh, full, P.center, light, graph, P.offset);
@@ -83,6 +101,7 @@ struct Search {
   Eigen::Vector3d x;
   std::vector<Eigen::Vector3d> accepted;  // start, then every accepted move
   std::optional<ToonEvaluator> reduced;   // the search's evaluator (the aggressiveness screen)
+  std::vector<std::uint8_t> lines;        // CenterLines at its size
 };
 
 // Compass search at the reduced resolution, offsets held at the ratio solution's.
@@ -90,8 +109,9 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   const DepthObjectiveOptions& o = S.o;
   const int side = std::max(S.full.width(), S.full.height());
   const int stride = std::max(1, side / std::max(o.size, 1));
-  Search out{ratio.light, {}, S.full.Subsampled(stride)};
+  Search out{ratio.light, {}, S.full.Subsampled(stride), {}};
   const ToonEvaluator& reduced = *out.reduced;
+  out.lines = CenterLines(S.P, reduced);
   R.reduced_width = reduced.width();
   R.reduced_height = reduced.height();
   // One harmonic workspace per thread, reused by every evaluation (results do not depend on
@@ -103,6 +123,7 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
     DepthScratch scratch;
     scratch.perceived = field;
     scratch.workspace = &workspace;
+    scratch.lines = out.lines;
     return reduced.Depth(light, S.held, S.aggressiveness, scratch);
   };
   auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field) {
@@ -212,17 +233,20 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     cand.light = light;
     DepthScratch scratch;
     scratch.workspace = &workspace;
+    scratch.lines = S.lines;
     fields.emplace_back();
     scratch.field = &fields.back();
+    // Without offsets and lines (the report's) only for the initial light; the chosen one's
+    // follows the choice (MeasurePlain).
+    const bool plain_is_offsets = !S.P.offsets && S.lines.empty();
+    if (name == "initial" && !plain_is_offsets)
+      cand.plain = S.full.Depth(light, {}, 0.0), cand.plain_measured = true;
     if (S.P.offsets) {
-      // Without offsets only for the initial light; the chosen one's follows the choice
-      // (MeasurePlain).
-      if (name == "initial") cand.plain = S.full.Depth(light, {}, 0.0), cand.plain_measured = true;
       cand.offset_result = given != nullptr ? std::move(*given) : S.OffsetsAt(light);
       cand.offsets = S.full.Depth(light, cand.offset_result.offset, S.aggressiveness, scratch);
     } else {
-      cand.plain = cand.offsets = S.full.Depth(light, {}, 0.0, scratch);
-      cand.plain_measured = true;
+      cand.offsets = S.full.Depth(light, {}, 0.0, scratch);
+      if (plain_is_offsets) cand.plain = cand.offsets, cand.plain_measured = true;
     }
     cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
     cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, light);
@@ -250,6 +274,21 @@ void MeasurePlain(const Setup& S, DepthCandidate& c) {
   c.plain_measured = true;
 }
 
+// The chosen candidate's numbers with its offsets but without lines (the depth stage's
+// `depth_mse*_offsets`), when J counted line features (cold solve).
+void MeasureUnlined(const Setup& S, DepthCandidate& c) {
+  if (c.offsets_unlined_measured) return;
+  if (S.lines.empty()) {
+    c.offsets_unlined = c.offsets;
+  } else if (!S.P.offsets) {
+    MeasurePlain(S, c);
+    c.offsets_unlined = c.plain;
+  } else {
+    c.offsets_unlined = S.full.Depth(c.light, c.offset_result.offset, c.aggressiveness);
+  }
+  c.offsets_unlined_measured = true;
+}
+
 // The candidates by increasing J (ties: the ratio solution, then the refined light, then the
 // initial one).
 std::vector<int> RankCandidates(const DepthLightSolution& R) {
@@ -267,10 +306,16 @@ std::vector<int> RankCandidates(const DepthLightSolution& R) {
 struct Acceptance {
   const Setup& S;
   DepthLightSolution& R;
+  // Each candidate's final-image nearest-feature field (CheckCandidates; an aggressiveness
+  // variant's appended): its drawn lines (DepthLightProblem::eye_lines) are made from it.
+  std::vector<DepthErrorField>& fields;
   std::optional<ToonEvaluator> coarse_center;  // built when first needed
+  std::vector<std::uint8_t> coarse_lines;      // CenterLines at its size
 
-  Acceptance(const Setup& s, DepthLightSolution& r) : S(s), R(r) {
+  Acceptance(const Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
+      : S(s), R(r), fields(f) {
     R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
+    R.matcher_lines_checked = R.matcher_checked && static_cast<bool>(S.P.eye_lines);
     if (!R.matcher_checked) return;
     R.matcher_width = S.P.eyes->width();
     R.matcher_height = S.P.eyes->height();
@@ -280,28 +325,58 @@ struct Acceptance {
   }
 
   // The matcher scores of candidates[k] and the start (when not yet measured) on every grid
-  // (MatchToonStereoGrids), matched in parallel.
+  // (MatchToonStereoGrids), without and (when checked) with each one's own drawn lines, all
+  // matched in one parallel batch.
   void Match(int k) {
     std::vector<int> todo;
     for (int i : {R.start, k})
       if (!R.candidates[i].matched && (todo.empty() || todo.back() != i)) todo.push_back(i);
     if (todo.empty()) return;
+    std::vector<EyeLineMasks> lines;
+    lines.reserve(todo.size());  // the shadings point into it
     std::vector<MatcherShading> shadings;
     for (int i : todo) {
       const DepthCandidate& c = R.candidates[i];
-      shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness});
+      shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness, nullptr});
     }
+    if (R.matcher_lines_checked)
+      for (int i : todo) {
+        DepthCandidate& c = R.candidates[i];
+        lines.push_back(S.P.eye_lines(fields[i]));
+        c.line_pixels[0] = static_cast<std::size_t>(
+            std::count(lines.back().left.begin(), lines.back().left.end(), 1));
+        c.line_pixels[1] = static_cast<std::size_t>(
+            std::count(lines.back().right.begin(), lines.back().right.end(), 1));
+        shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness, &lines.back()});
+      }
     std::vector<std::vector<StereoMatchScore>> grids =
         MatchToonStereoGrids(*S.P.eyes, shadings, S.o.check_stride, S.P.matcher);
+    auto store = [](std::vector<StereoMatchScore>&& g, StereoMatchScore& full,
+                    StereoMatchScore& coarse, std::vector<StereoMatchScore>& all) {
+      full = g.front();
+      coarse = g.size() > 1 ? PoolStereoScores(std::span(g).subspan(1)) : g.front();
+      all = std::move(g);
+    };
     for (std::size_t j = 0; j < todo.size(); ++j) {
       DepthCandidate& c = R.candidates[todo[j]];
       c.matched = true;
-      c.matcher = grids[j].front();
-      c.matcher_coarse = grids[j].size() > 1
-                             ? PoolStereoScores(std::span(grids[j]).subspan(1))
-                             : grids[j].front();
-      c.matcher_grids = std::move(grids[j]);
+      store(std::move(grids[j]), c.matcher, c.matcher_coarse, c.matcher_grids);
+      if (!R.matcher_lines_checked) continue;
+      c.matched_lines = true;
+      store(std::move(grids[todo.size() + j]), c.matcher_lines, c.matcher_lines_coarse,
+            c.matcher_lines_grids);
     }
+  }
+
+  // The pooled change of a candidate's per-grid matcher RMSE against the start's.
+  static double GridChange(std::span<const StereoMatchScore> c,
+                           std::span<const StereoMatchScore> s) {
+    std::vector<double> mc, ms;
+    for (std::size_t g = 0; g < c.size() && g < s.size(); ++g) {
+      mc.push_back(c[g].rmse_px);
+      ms.push_back(s[g].rmse_px);
+    }
+    return PooledChange(mc, ms);
   }
 
   // E_h and the nearest-feature MSE of candidates[k] on the center evaluator subsampled by
@@ -314,10 +389,52 @@ struct Acceptance {
       c.nearest_coarse = c.offsets.mse;
       return;
     }
-    if (!coarse_center) coarse_center.emplace(S.full.Subsampled(S.o.check_stride));
-    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness);
+    if (!coarse_center) {
+      coarse_center.emplace(S.full.Subsampled(S.o.check_stride));
+      coarse_lines = CenterLines(S.P, *coarse_center);
+    }
+    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness,
+                                                WithLines({}, coarse_lines));
     c.harmonic_coarse = m.mse_harmonic;
     c.nearest_coarse = m.mse;
+  }
+
+  // The coarse E_h and nearest-feature MSE of candidates[k] without lines, and its full-size
+  // ones (MeasureUnlined), when J counts line features.
+  void CoarseUnlined(int k) {
+    DepthCandidate& c = R.candidates[k];
+    MeasureUnlined(S, c);
+    if (c.harmonic_coarse_unlined >= 0) return;
+    if (S.o.check_stride <= 1) {
+      c.harmonic_coarse_unlined = c.offsets_unlined.mse_harmonic;
+      c.nearest_coarse_unlined = c.offsets_unlined.mse;
+      return;
+    }
+    Coarse(k);  // builds coarse_center
+    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness);
+    c.harmonic_coarse_unlined = m.mse_harmonic;
+    c.nearest_coarse_unlined = m.mse;
+  }
+
+  // The harmonic and nearest verdicts without lines (when J counts line features, the lined
+  // ones are the verdicts of Passes): "" when both pass, else the rejection.
+  std::string UnlinedVerdict(int k) {
+    DepthCandidate& c = R.candidates[k];
+    DepthCandidate& s = R.candidates[R.start];
+    CoarseUnlined(k);
+    CoarseUnlined(R.start);
+    s.harmonic_unlined_change = s.nearest_unlined_change = 0;
+    const double h[2] = {c.offsets_unlined.mse_harmonic, c.harmonic_coarse_unlined};
+    const double hs[2] = {s.offsets_unlined.mse_harmonic, s.harmonic_coarse_unlined};
+    c.harmonic_unlined_change = PooledChange(h, hs);
+    if (!(c.harmonic_unlined_change <= S.o.harmonic_tolerance))
+      return "rejected: harmonic without lines";
+    const double n[2] = {c.offsets_unlined.mse, c.nearest_coarse_unlined};
+    const double ns[2] = {s.offsets_unlined.mse, s.nearest_coarse_unlined};
+    c.nearest_unlined_change = PooledChange(n, ns);
+    if (!(c.nearest_unlined_change <= S.o.nearest_tolerance))
+      return "rejected: nearest without lines";
+    return "";
   }
 
   // Whether candidates[k] (not the start) is no worse than the start on both models beyond
@@ -325,7 +442,7 @@ struct Acceptance {
   bool Passes(int k) {
     DepthCandidate& c = R.candidates[k];
     DepthCandidate& s = R.candidates[R.start];
-    s.harmonic_change = s.nearest_change = s.matcher_change = 0;
+    s.harmonic_change = s.nearest_change = s.matcher_change = s.matcher_lines_change = 0;
     Coarse(k);
     Coarse(R.start);
     const double h[2] = {c.offsets.mse_harmonic, c.harmonic_coarse};
@@ -342,16 +459,23 @@ struct Acceptance {
       c.verdict = "rejected: nearest";
       return false;
     }
+    if (!S.lines.empty())
+      if (std::string v = UnlinedVerdict(k); !v.empty()) {
+        c.verdict = v;
+        return false;
+      }
     if (R.matcher_checked) {
       Match(k);
-      std::vector<double> mc, ms;
-      for (std::size_t g = 0; g < c.matcher_grids.size() && g < s.matcher_grids.size(); ++g) {
-        mc.push_back(c.matcher_grids[g].rmse_px);
-        ms.push_back(s.matcher_grids[g].rmse_px);
-      }
-      c.matcher_change = PooledChange(mc, ms);
+      c.matcher_change = GridChange(c.matcher_grids, s.matcher_grids);
       if (!(c.matcher_change <= S.o.matcher_tolerance)) {
         c.verdict = "rejected: matcher";
+        return false;
+      }
+    }
+    if (R.matcher_lines_checked) {
+      c.matcher_lines_change = GridChange(c.matcher_lines_grids, s.matcher_lines_grids);
+      if (!(c.matcher_lines_change <= S.o.matcher_lines_tolerance)) {
+        c.verdict = "rejected: matcher with lines";
         return false;
       }
     }
@@ -390,38 +514,46 @@ void AcceptCandidate(Acceptance& A) {
 // factor f (clipped to [0, 1]); a factor is screened by the in-range share at full size (no
 // lower than at a₀) and E_h on the search's reduced evaluator (lower than at a₀); the best one
 // is measured at full size and kept when its J is lower and it passes the acceptance rule.
-// Returns the nearest-feature field of the variant when it was chosen.
-std::optional<DepthErrorField> ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced) {
+// The variant's nearest-feature field is appended to A.fields.
+void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
+                          std::span<const std::uint8_t> reduced_lines) {
   const Setup& S = A.S;
   DepthLightSolution& R = A.R;
   const DepthCandidate base = R.best();
   const std::span<const double> off = base.offset_result.offset;
   const double a0 = base.aggressiveness;
   const double in_range0 = S.full.InRange(S.full.Ratios(base.light, off, a0).ratio);
-  const double e0 = reduced.Depth(base.light, off, a0).mse_harmonic;
+  const DepthScratch lined = WithLines({}, reduced_lines);
+  const double e0 = reduced.Depth(base.light, off, a0, lined).mse_harmonic;
   double best_a = a0, best_e = e0;
   for (double f : S.o.aggressiveness_factors) {
     const double a = std::clamp(a0 * f, 0.0, 1.0);
     if (std::abs(a - a0) < 1e-12) continue;
     AggressivenessTrial t{a, S.full.InRange(S.full.Ratios(base.light, off, a).ratio), -1, -1};
-    if (t.in_range >= in_range0) t.harmonic_reduced = reduced.Depth(base.light, off, a).mse_harmonic;
+    if (t.in_range >= in_range0)
+      t.harmonic_reduced = reduced.Depth(base.light, off, a, lined).mse_harmonic;
     if (t.harmonic_reduced >= 0 && t.harmonic_reduced < best_e) best_a = a, best_e = t.harmonic_reduced;
     R.aggressiveness_trials.push_back(t);
   }
-  if (best_a == a0) return std::nullopt;
+  if (best_a == a0) return;
   DepthCandidate v = base;
   char suffix[32];
   std::snprintf(suffix, sizeof suffix, "_a%g", best_a);
   v.name = base.name + suffix;
   v.aggressiveness = best_a;
-  v.matched = false;
+  v.matched = v.matched_lines = false;
   v.matcher_grids.clear();
+  v.matcher_lines_grids.clear();
+  v.offsets_unlined_measured = false;
+  v.harmonic_coarse_unlined = v.nearest_coarse_unlined = -1;
+  v.harmonic_unlined_change = v.nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
   v.harmonic_coarse = v.nearest_coarse = -1;
-  v.harmonic_change = v.nearest_change = v.matcher_change =
+  v.harmonic_change = v.nearest_change = v.matcher_change = v.matcher_lines_change =
       std::numeric_limits<double>::quiet_NaN();
-  DepthErrorField field;
+  A.fields.emplace_back();
   DepthScratch scratch;
-  scratch.field = &field;
+  scratch.field = &A.fields.back();
+  scratch.lines = S.lines;
   v.offsets = S.full.Depth(v.light, off, best_a, scratch);
   v.objective = base.objective + S.w * (v.offsets.mse_harmonic - base.offsets.mse_harmonic) /
                                      std::max(R.candidates[1].offsets.mse_harmonic, 1e-12);
@@ -431,11 +563,9 @@ std::optional<DepthErrorField> ChooseAggressiveness(Acceptance& A, const ToonEva
     if (t.aggressiveness == best_a) t.harmonic = R.candidates[k].offsets.mse_harmonic;
   if (!(R.candidates[k].objective < base.objective)) {
     R.candidates[k].verdict = "rejected: objective";
-    return std::nullopt;
+    return;
   }
-  if (!A.Passes(k)) return std::nullopt;
-  R.chosen = k;
-  return field;
+  if (A.Passes(k)) R.chosen = k;
 }
 
 // The chosen light's record in the light stage's format.
@@ -511,9 +641,12 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
     m << "depth objective: aggressiveness factors must be in [0, 100]";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
            !(o.nearest_tolerance >= 0 && o.nearest_tolerance < 1) ||
-           !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) || o.check_stride < 1 ||
+           !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) ||
+           !(o.matcher_lines_tolerance >= 0 && o.matcher_lines_tolerance < 1) ||
+           o.check_stride < 1 ||
            o.check_stride > 4)
-    m << "depth objective acceptance: harmonic, nearest and matcher tolerances in [0, 1), "
+    m << "depth objective acceptance: harmonic, nearest, matcher and matcher-with-lines "
+         "tolerances in [0, 1), "
          "check_stride in [1, 4]";
   return m.str();
 }
@@ -561,17 +694,18 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
     R.candidates[R.chosen].verdict = "argmin";
     R.field = std::move(fields[R.chosen]);
   } else {
-    Acceptance A(S, R);
+    Acceptance A(S, R, fields);
     AcceptCandidate(A);
-    R.field = std::move(fields[R.chosen]);
     if (P.offsets && !o.aggressiveness_factors.empty())
-      if (std::optional<DepthErrorField> f = ChooseAggressiveness(A, *search.reduced))
-        R.field = std::move(*f);
+      ChooseAggressiveness(A, *search.reduced, search.lines);
+    R.field = std::move(fields[R.chosen]);
   }
   R.aggressiveness = R.best().aggressiveness;
   R.seconds_accept = Seconds(t2);
   const auto t3 = Clock::now();
   MeasurePlain(S, R.candidates[R.chosen]);
+  MeasureUnlined(S, R.candidates[R.chosen]);
+  R.line_features = !S.lines.empty();
   R.seconds_check += Seconds(t3);
   FillSolution(S, ratio, search, R);
   return R;

@@ -61,6 +61,12 @@
 //              one standard error of the 2-grid mean (6 % / √2 = 4 %), rounded down because
 //              the full-size E_h is the objective's own (a candidate ranked before the start
 //              has the lower full-size E_h already).
+//   matcher with lines: the matcher test again on the same grids with each shading's own
+//              drawn lines (the start's lines for the start, the candidate's for the candidate:
+//              what each one's bake would show; DepthLightProblem::eye_lines), <= log(1 +
+//              matcher_lines_tolerance), 0.03 as without lines (the same grids). Lines add
+//              features everywhere, so a shading's gain without lines can vanish with them
+//              (session 6: the default bake's median gain over front light −35 % → −4 %).
 //   nearest:   the thesis' nearest-feature MSE (§4.4), pooled as the harmonic model on the same
 //              two grids (the same solves return it), <= log(1 + nearest_tolerance); its grid
 //              noise is the harmonic model's size (GL at 5 sizes: median σ 6 %), 0.03 alike.
@@ -88,6 +94,7 @@
 // invariant.
 
 #include <Eigen/Core>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>
@@ -97,6 +104,7 @@
 #include "light/light_problem.h"
 #include "light/match_toon_stereo.h"
 #include "light/optimize_light.h"
+#include "lines/draw_lines.h"
 #include "mesh/mesh.h"
 #include "segment/segmentation.h"
 #include "shading/compute_offsets.h"
@@ -129,6 +137,13 @@ struct DepthObjectiveOptions {
   double harmonic_tolerance = 0.03;  // the pooled harmonic verdict's noise tolerance, [0, 1)
   double nearest_tolerance = 0.03;   // the pooled nearest-feature verdict's, [0, 1)
   double matcher_tolerance = 0.03;   // the pooled matcher verdict's noise tolerance, [0, 1)
+  // The pooled verdict of the matcher with each shading's own drawn lines (issue 23; needs
+  // DepthLightProblem::eye_lines), [0, 1).
+  double matcher_lines_tolerance = 0.03;
+  // Count DepthLightProblem::line_features as features in J and the acceptance's harmonic and
+  // nearest tests (which then run without lines too). Off by default: see docs/depth.md
+  // "Lines in the objective" (on fandisk the lined E_h is higher than the plain one).
+  bool line_features = false;
   int check_stride = 2;  // the coarse grids: resolution / stride (1: full resolution only)
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
   // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
@@ -147,7 +162,15 @@ struct DepthCandidate {
   // plain numbers nothing reads (J, the acceptance and the report's choice use `offsets`).
   DepthMetrics plain;
   bool plain_measured = false;
-  DepthMetrics offsets;        // with offsets computed for this light (= plain when disabled)
+  // With offsets computed for this light (= plain when disabled), and with the problem's line
+  // features counted (DepthLightProblem::line_features): J and the acceptance read this.
+  DepthMetrics offsets;
+  // The same without lines (the depth stage's `depth_mse*_offsets`, whose meaning is "without
+  // lines", and the acceptance's tests without lines): measured for the chosen candidate and
+  // the ones the acceptance tested, = offsets when the problem has no lines.
+  DepthMetrics offsets_unlined;
+  bool offsets_unlined_measured = false;
+  double harmonic_coarse_unlined = -1, nearest_coarse_unlined = -1;  // (-1: not measured)
   double ratio_cost = 0;       // C_r
   double prior = 0;            // λ·|d − d₀|²
   double objective = 0;        // J
@@ -160,6 +183,12 @@ struct DepthCandidate {
   bool matched = false;
   StereoMatchScore matcher, matcher_coarse;
   std::vector<StereoMatchScore> matcher_grids;
+  // The same matcher with this candidate's own drawn lines (DepthLightProblem::eye_lines):
+  // full resolution, pooled polyphase grids, per grid (full first); line pixels per eye.
+  bool matched_lines = false;
+  StereoMatchScore matcher_lines, matcher_lines_coarse;
+  std::vector<StereoMatchScore> matcher_lines_grids;
+  std::size_t line_pixels[2] = {0, 0};
   double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
   double nearest_coarse = -1;   // the nearest-feature MSE there (thesis §4.4)
   // The pooled verdicts against the start: exp(mean log ratio) − 1 (0 for the start; NaN: not
@@ -167,7 +196,14 @@ struct DepthCandidate {
   double harmonic_change = std::numeric_limits<double>::quiet_NaN();
   double nearest_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_change = std::numeric_limits<double>::quiet_NaN();
+  double matcher_lines_change = std::numeric_limits<double>::quiet_NaN();
+  // With line features counted: the harmonic and nearest verdicts above are the lined ones;
+  // these are the same without lines (NaN: not tested, or no line features).
+  double harmonic_unlined_change = std::numeric_limits<double>::quiet_NaN();
+  double nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
   // "start" | "accepted" | "rejected: harmonic" | "rejected: nearest" | "rejected: matcher" |
+  // "rejected: matcher with lines" | "rejected: harmonic without lines" |
+  // "rejected: nearest without lines" |
   // "rejected: objective"
   // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
   // "argmin" (no acceptance rule: `both`).
@@ -206,6 +242,8 @@ struct DepthLightSolution {
   double in_range_offsets = 0;
   bool acceptance = false;                 // the acceptance rule ran (`depth`)
   bool matcher_checked = false;            // ... with the matcher (the problem had eyes)
+  bool matcher_lines_checked = false;      // ... and with the lines (eyes and eye_lines)
+  bool line_features = false;              // J counted the problem's line features
   int matcher_width = 0, matcher_height = 0;                // full-resolution eyes
   int matcher_coarse_width = 0, matcher_coarse_height = 0;  // one polyphase grid
   double seconds_accept = 0;
@@ -240,6 +278,20 @@ struct DepthLightProblem {
   // the acceptance rule's matcher test; null: harmonic test only.
   const StereoEyes* eyes = nullptr;
   StereoMatcherOptions matcher;
+  // The keyframe's drawn lines (issue 23, docs/depth.md "Lines in the objective"). Both come
+  // from the lines stage's functions on the view and curvature records (the pipeline provides
+  // them before this solver runs), never from a later stage's output:
+  // - line_features: the lines every candidate's bake draws whatever its light (contours,
+  //   borders and the apparent ridges at the uniform threshold, which the depth-adaptive
+  //   threshold only lowers), drawn into the center eye `center` at each evaluator's size
+  //   (lines/draw_lines.h, LineStyle) and counted as features by every measurement of J and
+  //   of the acceptance's harmonic and nearest tests (DepthScratch::lines); empty: none.
+  // - eye_lines: the lines the bake stores for a candidate whose final image (its light with
+  //   its offsets, line features counted) has the nearest-feature field `field` (the
+  //   depth-adaptive threshold of that field), drawn into both eyes; the acceptance's matcher
+  //   test is then made without and with each candidate's own lines; null: without only.
+  std::vector<PolylineView> line_features;
+  std::function<EyeLineMasks(const DepthErrorField& field)> eye_lines;
 };
 
 // `ratio`: the ratio solver's solution of this keyframe (light_initial = the artist's start).

@@ -17,6 +17,10 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   if (std::isfinite(c.harmonic_change)) (*v)["harmonic_change"] = c.harmonic_change;
   if (c.nearest_coarse >= 0) (*v)["depth_mse_offsets_coarse"] = c.nearest_coarse;
   if (std::isfinite(c.nearest_change)) (*v)["nearest_change"] = c.nearest_change;
+  if (std::isfinite(c.harmonic_unlined_change))
+    (*v)["harmonic_without_lines_change"] = c.harmonic_unlined_change;
+  if (std::isfinite(c.nearest_unlined_change))
+    (*v)["nearest_without_lines_change"] = c.nearest_unlined_change;
   if (!c.matched) return;
   (*v)["depth_matcher_offsets"] = c.matcher.rmse_px;
   (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
@@ -27,6 +31,15 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   for (const StereoMatchScore& g : c.matcher_grids) grids.push_back(g.rmse_px);
   (*v)["depth_matcher_offsets_grids"] = std::move(grids);
   if (std::isfinite(c.matcher_change)) (*v)["matcher_change"] = c.matcher_change;
+  if (!c.matched_lines) return;
+  // With the candidate's own drawn lines (issue 23).
+  (*v)["depth_matcher_lines_offsets"] = c.matcher_lines.rmse_px;
+  (*v)["depth_matcher_lines_offsets_coarse"] = c.matcher_lines_coarse.rmse_px;
+  nlohmann::json lgrids = nlohmann::json::array();
+  for (const StereoMatchScore& g : c.matcher_lines_grids) lgrids.push_back(g.rmse_px);
+  (*v)["depth_matcher_lines_offsets_grids"] = std::move(lgrids);
+  (*v)["line_pixels"] = {c.line_pixels[0], c.line_pixels[1]};
+  if (std::isfinite(c.matcher_lines_change)) (*v)["matcher_lines_change"] = c.matcher_lines_change;
 }
 
 nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveOptions& o) {
@@ -41,9 +54,12 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
                       {"nearest_tolerance", o.nearest_tolerance},
                       {"check_stride", o.check_stride},
                       {"matcher_checked", r.matcher_checked},
+                      {"matcher_lines_checked", r.matcher_lines_checked},
+                      {"line_features", r.line_features},
                       {"time_accept", r.seconds_accept}};
   if (r.matcher_checked) {
     j["matcher_tolerance"] = o.matcher_tolerance;
+    if (r.matcher_lines_checked) j["matcher_lines_tolerance"] = o.matcher_lines_tolerance;
     j["matcher_size"] = {r.matcher_width, r.matcher_height};
     j["coarse_size"] = {r.matcher_coarse_width, r.matcher_coarse_height};
   }

@@ -119,6 +119,79 @@ Status ViewStep(const AnalysisOptions& o, const std::vector<std::size_t>& views,
   return Status::Ok();
 }
 
+// What the lines need of the mesh alone (rtsc's feature size is a property of the mesh): the
+// feature size computed once, when the first keyframe needs it; the edges (17 MB at 369k
+// triangles) built for each group of keyframes when its first line base is made and freed
+// after its last one, so that they are not alive during the next group's depth solver and
+// depth stage (issue 20, memory).
+struct LinesInput {
+  MeshEdges edges;
+  double feature_size = 0;
+};
+
+// What the lines need of one keyframe before its light is known (issue 23), from the view and
+// curvature records only: the view-dependent curvature, the contours and borders, the
+// apparent ridges at the uniform threshold, and the lines every light's bake draws (the
+// uniform ridges' strokes — the depth-adaptive threshold only lowers the threshold — with the
+// contours and borders), which the depth objective counts as features.
+struct KeyframeLineBase {
+  ViewDependentCurvature vdc;
+  ContourLines contours;
+  std::size_t ridge_segments_uniform = 0;
+  KeyframeLines features;
+};
+
+// The lines stage's light-dependent part: the depth-adaptive threshold of a final image's
+// nearest-feature field, the apparent ridges with it and their strokes.
+struct FieldLines {
+  AdaptiveThreshold threshold;
+  ApparentRidges ridges;
+  StrokeSet strokes;
+};
+
+StrokeSet Strokes(const AnalysisOptions& o, const KeyframeAnalysis& ka,
+                  std::span<const RidgeSegment> segments) {
+  StrokeOptions so = o.strokes;
+  so.view_projection = ka.center.projection * ka.center.view;
+  so.width = o.width;
+  so.height = o.height;
+  return ClusterStrokes(segments, so);
+}
+
+// Step 2b, per keyframe (before the light when the depth objective counts lines, else in the
+// lines step): the keyframe's KeyframeLineBase.
+KeyframeLineBase LineBaseStep(const AnalysisOptions& o, const MeshAnalysis& a,
+                              const LinesInput& in, const KeyframeAnalysis& ka) {
+  KeyframeLineBase b;
+  b.vdc = ComputeViewDependentCurvature(a.mesh, a.curvature, ka.center.position);
+  RidgeOptions ro = o.ridges;
+  ro.feature_size = in.feature_size;
+  ro.vertex_threshold.clear();
+  const ApparentRidges uniform = FindApparentRidges(a.mesh, a.curvature, b.vdc, ro);
+  b.ridge_segments_uniform = uniform.segments.size();
+  b.contours = FindContours(a.mesh, in.edges, ka.center.position);
+  b.features = BakedKeyframeLines(Strokes(o, ka, uniform.segments), b.contours, a.mesh);
+  return b;
+}
+
+// The lines of a final image whose nearest-feature field is `field` (the lines step's for
+// the chosen light; the depth objective's for each candidate it tests).
+FieldLines LinesAtField(const AnalysisOptions& o, const MeshAnalysis& a, const LinesInput& in,
+                        const KeyframeLineBase& b, const KeyframeAnalysis& ka,
+                        const DepthErrorField& field) {
+  FieldLines out;
+  AdaptiveThresholdOptions ao = o.adaptive;
+  ao.threshold = o.ridges.threshold;
+  out.threshold = ComputeAdaptiveThreshold(a.mesh, field, ka.gbuffer.depth, ka.toon->object(),
+                                           ka.center.view, ka.center.projection, ao);
+  RidgeOptions ro = o.ridges;
+  ro.feature_size = in.feature_size;
+  ro.vertex_threshold = out.threshold.vertex_threshold;
+  out.ridges = FindApparentRidges(a.mesh, a.curvature, b.vdc, ro);
+  out.strokes = Strokes(o, ka, out.ridges.segments);
+  return out;
+}
+
 // Step 3: the ratio light solver, one problem per keyframe of the group (a.keyframes from
 // `first` on), alone or jointly (coherent).
 void LightStep(const AnalysisOptions& o, std::size_t first, std::vector<LightProblem>& problems,
@@ -147,7 +220,9 @@ void LightStep(const AnalysisOptions& o, std::size_t first, std::vector<LightPro
 // Step 4 (--objective depth|both): the depth solver from each keyframe's ratio solution, on
 // the keyframe's evaluator (optimize_light_depth.h). Its record is handed forward as is.
 void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
-                        const std::vector<LightProblem>& problems, const ProgressFn& progress,
+                        const std::vector<LightProblem>& problems, const LinesInput& in,
+                        const std::vector<std::optional<KeyframeLineBase>>& bases,
+                        const ProgressFn& progress,
                         MeshAnalysis& a) {
   const auto t0 = Clock::now();
   for (std::size_t k = first; k < a.keyframes.size(); ++k) {
@@ -168,6 +243,19 @@ void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
     dp.offset = o.offset;
     dp.eyes = ka.eyes.get();
     dp.matcher = o.matcher_options;
+    // The keyframe's lines (issue 23, optimize_light_depth.h): the light-independent ones as
+    // features, and each candidate's own lines for the acceptance's matcher test.
+    const KeyframeLineBase& b = *bases[k - first];
+    const KeyframeLines& f = b.features;
+    if (o.objective.line_features)
+      for (const BakedPolylines* p : {&f.strokes, &f.contours, &f.borders})
+        dp.line_features.push_back({p->points, p->offsets});
+    if (ka.eyes) {
+      dp.eye_lines = [&o, &a, &in, &b, &ka](const DepthErrorField& field) {
+        const FieldLines l = LinesAtField(o, a, in, b, ka, field);
+        return DrawEyeLines(*ka.eyes, BakedKeyframeLines(l.strokes, b.contours, a.mesh));
+      };
+    }
     ka.refinement = OptimizeLightForDepth(dp, ka.light, OffsetResult{}, o.objective);
   }
   a.timings.light_depth += Seconds(t0);
@@ -208,7 +296,7 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
     DepthLightSolution& r = *ka.refinement;
     ka.depth_initial = r.candidates[0].plain;
     ka.depth_light = r.best().plain;
-    ka.depth_offsets = r.best().offsets;
+    ka.depth_offsets = r.best().offsets_unlined;  // without lines, as the report's meaning
     ka.depth_field = std::move(r.field);  // handed forward: the record's copy is not read again
   } else {
     DepthScratch keep;
@@ -273,39 +361,18 @@ void ReleaseCenterImages(KeyframeAnalysis& ka) {
   }
 }
 
-// Step 7, per keyframe: depth-adaptive ridge threshold, apparent ridges, contours, strokes.
-void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const MeshEdges& edges,
-               double feature_size, KeyframeAnalysis& ka) {
-  ka.feature_size = feature_size;
-  AdaptiveThresholdOptions ao = o.adaptive;
-  ao.threshold = o.ridges.threshold;
-  ka.ridge_threshold = ComputeAdaptiveThreshold(a.mesh, ka.depth_field, ka.gbuffer.depth,
-                                                ka.toon->object(), ka.center.view,
-                                                ka.center.projection, ao);
-  const ViewDependentCurvature vdc =
-      ComputeViewDependentCurvature(a.mesh, a.curvature, ka.center.position);
-  RidgeOptions ro = o.ridges;
-  ro.feature_size = feature_size;
-  ro.vertex_threshold.clear();
-  ka.ridge_segments_uniform = FindApparentRidges(a.mesh, a.curvature, vdc, ro).segments.size();
-  ro.vertex_threshold = ka.ridge_threshold.vertex_threshold;
-  ka.ridges = FindApparentRidges(a.mesh, a.curvature, vdc, ro);
-  ka.contours = FindContours(a.mesh, edges, ka.center.position);
-  StrokeOptions so = o.strokes;
-  so.view_projection = ka.center.projection * ka.center.view;
-  so.width = o.width;
-  so.height = o.height;
-  ka.strokes = ClusterStrokes(ka.ridges.segments, so);
+// Step 7, per keyframe: depth-adaptive ridge threshold of the final image's field, apparent
+// ridges, strokes (LinesAtField); contours and borders from the keyframe's line base.
+void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const LinesInput& in,
+               KeyframeLineBase&& b, KeyframeAnalysis& ka) {
+  ka.feature_size = in.feature_size;
+  FieldLines l = LinesAtField(o, a, in, b, ka, ka.depth_field);
+  ka.ridge_threshold = std::move(l.threshold);
+  ka.ridge_segments_uniform = b.ridge_segments_uniform;
+  ka.ridges = std::move(l.ridges);
+  ka.contours = std::move(b.contours);
+  ka.strokes = std::move(l.strokes);
 }
-
-// What the lines step needs of the mesh alone (rtsc's feature size is a property of the
-// mesh): the feature size computed once, when the first keyframe reaches it; the edges (17 MB
-// at 369k triangles) built for each group of keyframes and freed after its last lines step,
-// so that they are not alive during the next group's depth solver and depth stage.
-struct LinesInput {
-  MeshEdges edges;
-  double feature_size = 0;
-};
 
 // The keyframes (indices into the views) analysed together, group after group. Keyframes are
 // independent unless their lights are solved jointly (--coherent): then one group holds them
@@ -338,11 +405,35 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
   renderer.ReleaseBuffers();
   if (o.last_stage == "segments") return Status::Ok();
 
+  bool edges_built = false;  // this group's (LinesInput)
+  auto ensure_lines_input = [&] {
+    if (!lines) {
+      lines.emplace();
+      lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
+                                                      : DefaultFeatureSize(a.mesh, a.curvature);
+    }
+    if (!edges_built) lines->edges = BuildMeshEdges(a.mesh), edges_built = true;
+  };
+  // The keyframes' line bases (KeyframeLineBase), made before the light when the depth
+  // objective runs (its acceptance draws each candidate's lines; timed as lines), else in the
+  // lines step.
+  std::vector<std::optional<KeyframeLineBase>> bases(a.keyframes.size() - first);
+  auto ensure_base = [&](std::size_t k) {
+    if (bases[k - first]) return;
+    ensure_lines_input();
+    bases[k - first] = LineBaseStep(o, a, *lines, a.keyframes[k]);
+  };
   if (progress) progress("light", -1);
   std::vector<LightProblem> problems;
   LightStep(o, first, problems, a);
-  if (o.objective.objective != LightObjective::kRatio)
-    DepthObjectiveStep(o, first, problems, progress, a);
+  if (o.objective.objective != LightObjective::kRatio) {
+    const auto t0 = Clock::now();
+    for (std::size_t k = first; k < a.keyframes.size(); ++k) ensure_base(k);
+    // The edges were for the contours, all made now: not alive through the depth stages.
+    lines->edges = MeshEdges{};
+    a.timings.lines += Seconds(t0);
+    DepthObjectiveStep(o, first, problems, *lines, bases, progress, a);
+  }
   if (o.last_stage == "light") return Status::Ok();
 
   OffsetsStep(o, first, progress, a);
@@ -355,14 +446,10 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     if (progress) progress("lines", static_cast<int>(k));
-    if (!lines) {
-      lines.emplace();
-      lines->feature_size = o.ridges.feature_size > 0 ? o.ridges.feature_size
-                                                      : DefaultFeatureSize(a.mesh, a.curvature);
-    }
-    if (k == first) lines->edges = BuildMeshEdges(a.mesh);  // after the group's depth stage
-    LinesStep(o, a, lines->edges, lines->feature_size, a.keyframes[k]);
-    if (k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};
+    ensure_base(k);
+    LinesStep(o, a, *lines, std::move(*bases[k - first]), a.keyframes[k]);
+    bases[k - first].reset();
+    if (k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};  // (if still alive)
     if (!o.keep_images) ReleaseCenterImages(a.keyframes[k]);
     a.timings.lines += Seconds(t0);
     if (o.matcher && a.keyframes[k].eyes) {

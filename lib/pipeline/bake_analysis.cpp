@@ -14,8 +14,13 @@ void AddEdges(BakedPolylines& out, const Mesh& mesh, const std::vector<EdgeSegme
 }  // namespace
 
 KeyframeLines BakedKeyframeLines(const KeyframeAnalysis& ka, const Mesh& surface) {
+  return BakedKeyframeLines(ka.strokes, ka.contours, surface);
+}
+
+KeyframeLines BakedKeyframeLines(const StrokeSet& strokes, const ContourLines& contours,
+                                 const Mesh& surface) {
   KeyframeLines out;
-  for (const Stroke& s : ka.strokes.strokes) {
+  for (const Stroke& s : strokes.strokes) {
     if (s.points.size() < 2) continue;
     std::vector<Eigen::Vector3f> pts;
     pts.reserve(s.points.size() + 1);
@@ -23,8 +28,8 @@ KeyframeLines BakedKeyframeLines(const KeyframeAnalysis& ka, const Mesh& surface
     if (s.closed) pts.push_back(pts.front());
     out.strokes.Add(pts);
   }
-  AddEdges(out.contours, surface, ka.contours.contours);
-  AddEdges(out.borders, surface, ka.contours.borders);
+  AddEdges(out.contours, surface, contours.contours);
+  AddEdges(out.borders, surface, contours.borders);
   return out;
 }
 

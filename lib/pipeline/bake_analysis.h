@@ -20,5 +20,9 @@ struct KeyframeLines {
   BakedPolylines strokes, contours, borders;
 };
 KeyframeLines BakedKeyframeLines(const KeyframeAnalysis& ka, const Mesh& surface);
+// The same from strokes and contour lines not (yet) in a keyframe's record (the depth
+// objective's lines of a candidate light, issue 23).
+KeyframeLines BakedKeyframeLines(const StrokeSet& strokes, const ContourLines& contours,
+                                 const Mesh& surface);
 
 }  // namespace st

@@ -333,7 +333,14 @@ std::vector<std::uint8_t> ToonEvaluator::FeatureMask(std::span<const std::uint8_
 
 DepthMetrics ToonEvaluator::Depth(const Eigen::Vector3d& light, std::span<const double> offsets,
                                   double aggressiveness, const DepthScratch& scratch) const {
-  const std::vector<std::uint8_t> feat = FeatureMask(Shade(light, offsets, aggressiveness));
+  std::vector<std::uint8_t> shade = Shade(light, offsets, aggressiveness);
+  if (!scratch.lines.empty()) {
+    assert(scratch.lines.size() == shade.size());
+    constexpr std::uint8_t kLineTone = 3;  // not a ToonShade: the line colour (DepthScratch)
+    for (std::size_t p = 0; p < shade.size(); ++p)
+      if (scratch.lines[p]) shade[p] = kLineTone;
+  }
+  const std::vector<std::uint8_t> feat = FeatureMask(shade);
   DepthErrorField f = DepthErrorOnBox(width_, height_, depth_, object_, feat);
   std::span<const float> warm;
   if (scratch.perceived != nullptr && scratch.perceived->size() == object_.size())

@@ -14,7 +14,8 @@
 //   - FeatureMask  the feature pixels of a shade (depth_error.h: colour changes along a row,
 //                  the silhouette included);
 //   - Depth        both perceived-depth metrics (nearest feature, thesis §4.4; harmonic
-//                  fill-in, harmonic_depth.h) of the center-eye toon render without lines.
+//                  fill-in, harmonic_depth.h) of the center-eye toon render, without lines
+//                  unless DepthScratch::lines gives them.
 // Every ratio solver (lib/light via LightProblem), the depth objective, the offsets refinement,
 // the pipeline's depth stage, `compare` and `verify` call these, so their numbers agree by
 // construction.
@@ -72,11 +73,15 @@ struct DepthMetrics {
 // harmonic solve starts from it (warm start, e.g. an optimizer's previous candidate); on
 // return it holds this image's harmonic perceived depth. `workspace`: the harmonic solver's
 // scratch memory, reused between calls. `field`: receives the nearest-feature field (the
-// lines stage's depth-adaptive threshold reads it).
+// lines stage's depth-adaptive threshold reads it). `lines` (input, issue 23): drawn lines
+// of this image, 1 per line pixel (the evaluator's size; lines/draw_lines.h), painted over the
+// shade in a tone of their own before the features are found, so a line's edges count as
+// features as the colour changes of the shading do; empty: the image without lines.
 struct DepthScratch {
   std::vector<float>* perceived = nullptr;
   HarmonicWorkspace* workspace = nullptr;
   DepthErrorField* field = nullptr;
+  std::span<const std::uint8_t> lines;
 };
 
 // Shade of an image pixel.

@@ -11,6 +11,8 @@
 #include "core/parallel.h"
 #include "curvature/curvature.h"
 #include "gbuffer/render_gbuffer.h"
+#include "depth/depth_error.h"
+#include "light/match_toon_stereo.h"
 #include "light/optimize_light_depth.h"
 #include "segment/segment_gbuffer.h"
 #include "support/cpu_gbuffer.h"
@@ -52,6 +54,20 @@ struct SphereFixture {
   }
   double Harmonic(const Eigen::Vector3d& light) const {
     return toon.Depth(light, {}, 0.0).mse_harmonic;
+  }
+};
+
+// A sphere with two dents seen from +Z, its curvature and a stereo rig on it.
+struct DentedScene {
+  Mesh mesh = test::DentedSphere(
+      1.0, 4,
+      {{Eigen::Vector3d(0.5, 0.45, 1), 0.42, 0.12}, {Eigen::Vector3d(-0.6, -0.35, 1), 0.42, 0.12}});
+  CurvatureField curv = ComputeCurvature(mesh);
+  Keyframe kf;
+  StereoRig rig;
+  DentedScene() {
+    kf.eye = {0, 0, 3.2};
+    rig.center = MakeCamera(kf, ComputeBounds(mesh));
   }
 };
 
@@ -111,14 +127,11 @@ TEST(OptimizeLightForDepth, KeepsTheStartWhenNothingIsBetter) {
 // with ITS offsets against the initial light's and the ratio light's, each with its own
 // offsets, all recomputed here at another resolution.
 TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithTheirs) {
-  const Mesh mesh = test::DentedSphere(
-      1.0, 4,
-      {{Eigen::Vector3d(0.5, 0.45, 1), 0.42, 0.12}, {Eigen::Vector3d(-0.6, -0.35, 1), 0.42, 0.12}});
-  const CurvatureField curv = ComputeCurvature(mesh);
-  Keyframe kf;
-  kf.eye = {0, 0, 3.2};
-  StereoRig rig;
-  rig.center = MakeCamera(kf, ComputeBounds(mesh));
+  const DentedScene d;
+  const Mesh& mesh = d.mesh;
+  const CurvatureField& curv = d.curv;
+  const Keyframe& kf = d.kf;
+  StereoRig rig = d.rig;
   const EyeView eye = rig.View(Eye::kCenter, 1.0);
   struct View {
     GBuffer g;
@@ -174,6 +187,125 @@ TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithThe
   EXPECT_LE(chosen, 1.03 * side);
 }
 
+// Lines counted as features (issue 23, DepthScratch::lines): the evaluator's metrics with a
+// line mask equal the metrics of the toon IMAGE with the lines painted black over it, found
+// by the image path (FindFeaturePixels on the RGB image, ComputeDepthError) — and a line
+// across the sphere lowers the nearest-feature error (it adds features where the flat tone
+// has none).
+TEST(OptimizeLightForDepth, LineFeaturesAreTheEdgesOfTheDrawnLines) {
+  const SphereFixture f(128);
+  const Eigen::Vector3d light = SideLight(30);
+  std::vector<std::uint8_t> lines(128 * 128, 0);
+  for (int y = 20; y < 108; ++y)
+    for (int x = 62; x < 66; ++x) lines[y * 128 + x] = 1;  // a vertical line, 4 px wide
+  DepthScratch scratch;
+  scratch.lines = lines;
+  const DepthMetrics with = f.toon.Depth(light, {}, 0.0, scratch);
+  const DepthMetrics without = f.toon.Depth(light, {}, 0.0);
+  Image8 img = f.toon.ToonImage(f.toon.Shade(light, {}, 0.0));
+  for (int p = 0; p < 128 * 128; ++p)
+    if (lines[p]) std::fill_n(img.pixels.data() + p * img.channels, img.channels, 0);
+  const std::vector<std::uint8_t> feat = FindFeaturePixels(img, f.toon.object());
+  const DepthErrorField field =
+      ComputeDepthError(128, 128, f.toon.depth(), f.toon.object(), feat);
+  EXPECT_EQ(with.mse, field.normalized_mse);
+  EXPECT_LT(with.mse, 0.9 * without.mse) << with.mse << " vs " << without.mse;
+}
+
+// The acceptance rule with each candidate's own drawn lines (issue 23): a dented sphere with
+// its two eyes, the ratio solution off to the side. Without lines the solver leaves the front
+// start; given lines that leave the start's image as it is but blacken a candidate's (every
+// pixel a line pixel, so the matcher finds nothing there), the same solve must keep the start,
+// with the candidates' with-lines changes measured, and the start's with-lines score equal to
+// the matcher on its images measured here.
+TEST(OptimizeLightForDepth, AcceptanceTestsEachCandidateWithItsOwnLines) {
+  const DentedScene d;
+  const Mesh& mesh = d.mesh;
+  const CurvatureField& curv = d.curv;
+  StereoRig rig = d.rig;
+  rig.ipd = 0.3;
+  rig.convergence = 3.0;
+  const int size = 160;
+  auto gbuffer = [&](Eye e) {
+    Result<GBuffer> g = RenderGBuffer(mesh, curv.normal, curv.K_smooth, rig.View(e, 1.0), size, size);
+    EXPECT_TRUE(g.ok()) << g.status().message();
+    return std::move(*g);
+  };
+  const GBuffer g = gbuffer(Eye::kCenter);
+  const Segmentation seg = SegmentGBuffer(g, {}, mesh.triangles);
+  const ToonEvaluator toon(mesh, g, seg, ToonParams{});
+  const LightProblem problem(toon);
+  StereoEyes eyes;
+  eyes.rig = rig;
+  eyes.left = std::make_shared<const ToonEvaluator>(
+      EyeToonEvaluator(mesh, gbuffer(Eye::kLeft), ToonParams{}));
+  eyes.right = std::make_shared<const ToonEvaluator>(
+      EyeToonEvaluator(mesh, gbuffer(Eye::kRight), ToonParams{}));
+  DepthLightProblem p;
+  p.mesh = &mesh;
+  p.normals = curv.normal;
+  p.gbuffer = &g;
+  p.segments = &seg;
+  p.light_problem = &problem;
+  p.center = rig.View(Eye::kCenter, 1.0);
+  p.scene_radius = 1.0;
+  p.eyes = &eyes;
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 0;
+  o.size = 80;
+  o.aggressiveness_factors.clear();
+  LightSolution ratio = StartAt(SideLight(80));  // a grazing start: a poor one
+  ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);
+  const DepthLightSolution plain = OptimizeLightForDepth(p, ratio, {}, o);
+  for (const DepthCandidate& c : plain.candidates)
+    std::printf("without lines: %s %s (harmonic %+.1f%%, matcher %+.1f%%)\n", c.name.c_str(),
+                c.verdict.c_str(), 100 * c.harmonic_change, 100 * c.matcher_change);
+  ASSERT_NE(plain.chosen, plain.start) << "the scene must leave the start without lines";
+
+  // The start's final-image field, measured here (its own offsets, no line features).
+  const OffsetResult start_off = ComputeOffsets(mesh, toon, p.center, ratio.light_initial);
+  DepthErrorField start_field;
+  DepthScratch sc;
+  sc.field = &start_field;
+  toon.Depth(ratio.light_initial, start_off.offset, toon.toon().aggressiveness, sc);
+  int calls = 0, start_calls = 0;
+  p.eye_lines = [&](const DepthErrorField& field) {
+    ++calls;
+    EyeLineMasks m;
+    const bool is_start = field.error == start_field.error;
+    start_calls += is_start;
+    m.left.assign(static_cast<std::size_t>(size) * size, is_start ? 0 : 1);
+    m.right = m.left;
+    return m;
+  };
+  const DepthLightSolution lined = OptimizeLightForDepth(p, ratio, {}, o);
+  ASSERT_TRUE(lined.matcher_lines_checked);
+  EXPECT_EQ(lined.chosen, lined.start);
+  EXPECT_EQ(start_calls, 1);
+  EXPECT_GE(calls, 2);
+  const DepthCandidate& s = lined.candidates[lined.start];
+  ASSERT_TRUE(s.matched_lines);
+  const MatcherShading shading{s.light, s.offset_result.offset, s.aggressiveness, nullptr};
+  const std::vector<StereoMatchScore> here = MatchToonStereo(eyes, std::span(&shading, 1));
+  EXPECT_EQ(s.matcher_lines.rmse_px, here[0].rmse_px);
+  int rejected = 0;
+  for (const DepthCandidate& c : lined.candidates) {
+    if (!c.matched_lines || &c == &s) continue;
+    std::printf("%s: matcher %+.1f%%, with lines %+.1f%% (%.3f vs %.3f px), %s\n", c.name.c_str(),
+                100 * c.matcher_change, 100 * c.matcher_lines_change, c.matcher_lines.rmse_px,
+                s.matcher_lines.rmse_px, c.verdict.c_str());
+    EXPECT_GT(c.matcher_lines.rmse_px, 2 * s.matcher_lines.rmse_px) << c.name;
+    // The candidate the rule accepted without lines is now rejected by the lines alone.
+    if (c.name == plain.best().name) {
+      EXPECT_GT(c.matcher_lines_change, o.matcher_lines_tolerance) << c.name;
+      EXPECT_EQ(c.verdict, "rejected: matcher with lines") << c.name;
+      ++rejected;
+    }
+  }
+  EXPECT_EQ(rejected, 1);
+}
+
 TEST(OptimizeLightForDepth, ValidatesOptions) {
   DepthObjectiveOptions o;
   EXPECT_EQ(ValidateDepthObjectiveOptions(o), "");
@@ -189,6 +321,9 @@ TEST(OptimizeLightForDepth, ValidatesOptions) {
   EXPECT_TRUE(ParseLightObjective("both", &obj));
   EXPECT_EQ(obj, LightObjective::kBoth);
   EXPECT_FALSE(ParseLightObjective("Depth", &obj));
+  o = {};
+  o.matcher_lines_tolerance = 1.0;
+  EXPECT_NE(ValidateDepthObjectiveOptions(o).find("matcher-with-lines"), std::string::npos);
 }
 
 }  // namespace

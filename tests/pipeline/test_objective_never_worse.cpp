@@ -6,7 +6,11 @@
 //  - every image rendered by the GL reference renderer (lib/render ToonRenderer, the shaders a
 //    runtime uses), not by the toon evaluator the objective measures with;
 //  - the harmonic model solved here on those renders (ComputeHarmonicDepth), the stereo matcher
-//    run here on the left/right renders (MatchStereo), at the bake's size.
+//    run here on the left/right renders (MatchStereo), at the bake's size;
+//  - the matcher also with lines (issue 23): both shadings with the FILE's lines drawn by the
+//    GL line pass (the start's own lines are not in the file; the rule tests each shading
+//    with its own, which differ only where the depth-adaptive threshold differs), so the
+//    shading the objective chose must not lose depth where lines are drawn either.
 // Raw values only: nothing the code took an argmin of is asserted. The verdict is pooled over
 // five render sizes around the bake's (none of them a grid the bake measured).
 #include <gtest/gtest.h>
@@ -34,12 +38,13 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Models {
-  double harmonic = 0, nearest = 0, matcher = 0;
+  double harmonic = 0, nearest = 0, matcher = 0, matcher_lines = 0;
 };
 
 // Both depth models of one shading (a frame with its light and offsets) at size × size, on
 // GL renders: harmonic and nearest-feature MSE of the center eye, the matcher on the eyes.
-Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig, int size) {
+Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig, int size,
+               bool with_lines = false) {
   RenderOptions ro;
   ro.width = ro.height = size;
   ro.lines = false;
@@ -56,6 +61,12 @@ Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig
   Result<RenderedEye> r = renderer.Render(f, rig.View(Eye::kRight, 1.0), f.light, ro);
   EXPECT_TRUE(l.ok() && r.ok());
   m.matcher = MatchStereo({&l->image, &r->image, l->depth, r->depth}, rig).rmse_px;
+  if (!with_lines) return m;
+  ro.lines = true;  // the file's lines, the product's line style
+  Result<RenderedEye> ll = renderer.Render(f, rig.View(Eye::kLeft, 1.0), f.light, ro);
+  Result<RenderedEye> rl = renderer.Render(f, rig.View(Eye::kRight, 1.0), f.light, ro);
+  EXPECT_TRUE(ll.ok() && rl.ok());
+  m.matcher_lines = MatchStereo({&ll->image, &rl->image, ll->depth, rl->depth}, rig).rmse_px;
   return m;
 }
 
@@ -130,6 +141,7 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
   // does; none of them is a grid the bake measured (256² renders by GL, not the evaluator).
   std::vector<int> sizes;
   for (const int sixteenths : {14, 15, 16, 17, 18}) sizes.push_back(bake_size * sixteenths / 16);
+  int moved = 0;  // keyframes whose baked light or aggressiveness is not the start's
   for (const char* name : {"spot.obj", "knot1.obj", "fandisk.obj"}) {
     ST_REQUIRE_SHARED_MESH(name);
     const fs::path glb = dir / (std::string(name) + ".glb");
@@ -165,10 +177,10 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       // (the test can fail).
       FrameState plain = start;
       plain.aggressiveness = 0;
-      std::vector<double> bh, sh, rh, bm, sm, rm, bn, sn;
+      std::vector<double> bh, sh, rh, bm, sm, rm, bn, sn, bl, sl;
       for (const int size : sizes) {
-        const Models b = Measure(**renderer, baked, rig, size);
-        const Models s = Measure(**renderer, start, rig, size);
+        const Models b = Measure(**renderer, baked, rig, size, true);
+        const Models s = Measure(**renderer, start, rig, size, true);
         const Models q = Measure(**renderer, plain, rig, size);
         std::printf("%s k%zu %d²: harmonic %.6f / start %.6f / plain %.6f, matcher %.4f / %.4f "
                     "/ %.4f px, nearest %.6f / %.6f\n",
@@ -177,10 +189,27 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
         bh.push_back(b.harmonic), sh.push_back(s.harmonic), rh.push_back(q.harmonic);
         bm.push_back(b.matcher), sm.push_back(s.matcher), rm.push_back(q.matcher);
         bn.push_back(b.nearest), sn.push_back(s.nearest);
+        bl.push_back(b.matcher_lines), sl.push_back(s.matcher_lines);
+        std::printf("%s k%zu %d²: matcher with the file's lines %.4f / start %.4f px\n", name, k,
+                    size, b.matcher_lines, s.matcher_lines);
       }
       const Pooled h = PooledChange(bh, sh), m = PooledChange(bm, sm);
       const Pooled hr = PooledChange(rh, sh), mr = PooledChange(rm, sm);
       const Pooled nn = PooledChange(bn, sn);
+      // The objective kept the start (light and aggressiveness): the bake IS the start, and
+      // the comparison below would measure only how reproducible the start's offsets are from
+      // the file (fandisk: the refinement's decisions on 22 tiny segments flip at sub-quantum
+      // changes; lib/shading's part of issue 23), not the objective. Printed, not asserted.
+      const bool kept = bk.light == bk.light_initial &&
+                        bk.aggressiveness == Reanalysis::kDefaultAggressiveness;
+      moved += kept ? 0 : 1;
+      const Pooled ml = PooledChange(bl, sl);
+      std::printf("%s k%zu matcher with lines pooled %+.1f%% (se %.1f%%)\n", name, k,
+                  100 * ml.change, 100 * ml.standard_error);
+      if (!kept) {
+        EXPECT_TRUE(NoWorse(ml)) << name << " k" << k << " matcher with lines " << ml.change
+                                 << " se " << ml.standard_error;
+      }
       std::printf("%s k%zu nearest-feature pooled %+.1f%% (se %.1f%%)\n", name, k,
                   100 * nn.change, 100 * nn.standard_error);
       // The nearest-feature model (the third; the rule tests it too). Not asserted on fandisk:
@@ -189,7 +218,7 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
       // measure 0.000473 in the bake and 0.000244 here at 512², harmonic), and the nearest
       // model, made of the nearest feature's depth, swings most with them (docs/depth.md
       // "Other sizes, and the fandisk case").
-      if (std::string(name) != "fandisk.obj") {
+      if (std::string(name) != "fandisk.obj" && !kept) {
         EXPECT_TRUE(NoWorse(nn)) << name << " k" << k << " nearest " << nn.change << " se "
                                  << nn.standard_error;
       }
@@ -197,16 +226,23 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
                   "(se %.1f%%); start without offsets harmonic %+.1f%%, matcher %+.1f%%\n",
                   name, k, sizes.size(), 100 * h.change, 100 * h.standard_error, 100 * m.change,
                   100 * m.standard_error, 100 * hr.change, 100 * mr.change);
-      EXPECT_TRUE(NoWorse(h)) << name << " k" << k << " harmonic " << h.change << " se "
-                              << h.standard_error;
-      EXPECT_TRUE(NoWorse(m)) << name << " k" << k << " matcher " << m.change << " se "
-                              << m.standard_error;
+      if (kept) {
+        std::printf("%s k%zu kept the start light: offsets reproducibility only, not asserted\n",
+                    name, k);
+      } else {
+        EXPECT_TRUE(NoWorse(h)) << name << " k" << k << " harmonic " << h.change << " se "
+                                << h.standard_error;
+        EXPECT_TRUE(NoWorse(m)) << name << " k" << k << " matcher " << m.change << " se "
+                                << m.standard_error;
+      }
       if (std::string(name) == "fandisk.obj") {
         EXPECT_FALSE(NoWorse(hr)) << "start without offsets, harmonic " << hr.change;
         EXPECT_FALSE(NoWorse(mr)) << "start without offsets, matcher " << mr.change;
       }
     }
   }
+  // The test must test the objective somewhere: at least one keyframe left the start.
+  EXPECT_GE(moved, 1);
   fs::remove_all(dir);
 }
 
