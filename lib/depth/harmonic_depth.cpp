@@ -552,10 +552,10 @@ void Solve(int width, int height, std::span<const float> depth,
 
   // PCG on the free pixels (inactive cells stay 0 in every vector). Two passes per
   // iteration besides the V-cycle, each one parallel region that also yields its dot
-  // products as per-row partials: (1) p = z + βp with (2) Ap and p·Ap one row behind
-  // (LaggedRows); (3) x += αp, r −= αAp, the float copy of r the V-cycle reads, r·r and
-  // r·z_old; (4) r·z_new is fused into the V-cycle's last sweep. z is the V-cycle's own
-  // float result F.x (no copy).
+  // products as per-row partials: (1) the previous iteration's x += αp, then p = z + βp,
+  // with (2) Ap and p·Ap one row behind (LaggedRows); (3) r −= αAp, the float copy of r the
+  // V-cycle reads, r·r and r·z_old; (4) r·z_new is fused into the V-cycle's last sweep. z is
+  // the V-cycle's own float result F.x (no copy). The last x += αp after the loop.
   std::vector<double>&x = ws.x, &r = ws.r, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
   &rows2 = ws.rows2;
   for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->resize(n);
@@ -615,12 +615,21 @@ void Solve(int width, int height, std::span<const float> depth,
     double rz = row_sum(rows);
     double beta = 0;
     bool first = true;  // p = z (a copy), later p = z + βp
+    // x += αp is deferred to the next p update (before p is overwritten: the same products in
+    // the same order), which reads p anyway; the last one after the loop.
+    double alpha_pending = 0;
+    bool pending = false;
     for (int it = 1; it <= o.max_iterations; ++it) {
       // (1) p = z + βp and (2) Ap with p·Ap, one pass (Ap's row lags p's by one).
       auto update_p = [&](int y) {
         const std::size_t base = std::size_t(y) * width;
         if (first)
           for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) p[base + xx] = F.x[base + xx];
+        else if (pending)
+          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
+            x[base + xx] += alpha_pending * p[base + xx];
+            p[base + xx] = F.x[base + xx] + beta * p[base + xx];
+          }
         else
           for (int xx = F.lo[y]; xx < F.hi[y]; ++xx)
             p[base + xx] = F.x[base + xx] + beta * p[base + xx];
@@ -649,16 +658,18 @@ void Solve(int width, int height, std::span<const float> depth,
       };
       LaggedRows(height, par, update_p, apply_p);
       first = false;
+      pending = false;
       const double pAp = row_sum(rows);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
-      // (3) x, r, the V-cycle's right-hand side, r·r and r·z_old.
+      alpha_pending = alpha;
+      pending = true;
+      // (3) r, the V-cycle's right-hand side, r·r and r·z_old (x += αp: deferred, above).
 #pragma omp parallel for schedule(static) if (par)
       for (int y = 0; y < height; ++y) {
         double rr = 0, rzo = 0;
         for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
           const std::size_t i = std::size_t(y) * width + xx;
-          x[i] += alpha * p[i];
           const double ri = r[i] - alpha * Ap[i];
           r[i] = ri;
           F.b[i] = static_cast<float>(ri);
@@ -678,6 +689,13 @@ void Solve(int width, int height, std::span<const float> depth,
       const double rz_new = row_sum(rows3);
       beta = (rz_new - r_zold) / rz;
       rz = rz_new;
+    }
+    if (pending) {
+#pragma omp parallel for schedule(static) if (par)
+      for (int y = 0; y < height; ++y)
+        for (std::size_t i = std::size_t(y) * width + F.lo[y], e = std::size_t(y) * width + F.hi[y];
+             i < e; ++i)
+          x[i] += alpha_pending * p[i];
     }
   }
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;
