@@ -9,6 +9,9 @@ same matcher with the baked lines drawn into both eyes (`depth_matcher_lines*`, 
 "With lines"; reports without those fields print "—").
 
   scripts/depth-study.py BINARY SHARED_DIR [--size 512] [--meshes spot,knot1] [--out DIR]
+                        [--depth-only]
+
+--depth-only bakes the default (depth) run alone; the thesis and ceres columns print "—".
 """
 import argparse, json, os, statistics, subprocess, sys, tempfile
 
@@ -37,9 +40,12 @@ def main():
     ap.add_argument("--size", type=int, default=512)
     ap.add_argument("--meshes", default=",".join(MESHES))
     ap.add_argument("--out", default=None)
+    ap.add_argument("--depth-only", action="store_true")
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="depth-study-")
-    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": []} for v in ("default", "oracle")}
+    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": [], "lworse": []}
+                        for v in ("default", "oracle")}
+    runs = [r for r in RUNS if r[0] == "depth"] if a.depth_only else RUNS
     print("| views | mesh | model | front | thesis+o | ceres+o | depth+o | depth+o vs front |")
     print("|---|---|---|---|---|---|---|---|")
     for name in a.meshes.split(","):
@@ -56,7 +62,7 @@ def main():
                 with open(views, "w") as f:
                     json.dump({"keyframes": [{"eye": ov["eye"], "target": ov["center"]}]}, f)
             res = {r: bake(a.binary, mesh, views, a.size, extra, os.path.join(out, f"{name}_{vs}_{r}"))[0]
-                   for r, extra in RUNS}
+                   for r, extra in runs}
             d = res["depth"]
             cells = {
                 "matcher px": ("depth_matcher_initial", "depth_matcher_offsets", "%.3f", 1),
@@ -70,7 +76,7 @@ def main():
                     print("| %s | %s | %s | — | — | — | — | — |" % (vs, name, model))
                     continue
                 front = d[front_key]
-                vals = [res[r][key] for r in ("thesis", "ceres", "depth")]
+                vals = [res[r][key] if r in res else float("nan") for r in ("thesis", "ceres", "depth")]
                 if model == "in range":
                     rel = "%+.2f" % (vals[2] - front)
                     change[vs]["r"].append(vals[2] - front)
@@ -82,11 +88,13 @@ def main():
                             change[vs]["worse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
                     if model == "matcher+lines px":
                         change[vs]["l"].append(vals[2] / front - 1)
+                        if vals[2] / front - 1 > 0.02:
+                            change[vs]["lworse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
                     if model.startswith("harmonic"):
                         change[vs]["h"].append(vals[2] / front - 1)
                 print("| %s | %s | %s | %s | %s | %s |" % (
                     vs, name, model, fmt % (front * scale),
-                    " | ".join(fmt % (v * scale) for v in vals), rel))
+                    " | ".join("—" if v != v else fmt % (v * scale) for v in vals), rel))
             sys.stdout.flush()
     for vs, c in change.items():
         if c["m"]:
@@ -97,7 +105,8 @@ def main():
                   f"{', '.join(c['worse']) or 'none'} (n={len(c['m'])}, size {a.size})")
         if c["l"]:
             print(f"{vs} views: matcher+lines depth+o vs front median "
-                  f"{100*statistics.median(c['l']):+.0f}%, worst {100*max(c['l']):+.0f}%")
+                  f"{100*statistics.median(c['l']):+.0f}%, worst {100*max(c['l']):+.0f}%; worse by > 2%: "
+                  f"{', '.join(c['lworse']) or 'none'}")
 
 
 if __name__ == "__main__":
