@@ -57,10 +57,10 @@ struct ScreenedPoissonWorkspace {
   std::vector<std::uint32_t> begin, col;  // CSR over compact rows
   std::vector<float> weight;              // λ_ij per entry; empty: all `uniform`
   float uniform = 0;
-  std::vector<double> diag, b;            // w_i + Σ_j λ_ij; right-hand side
-  std::vector<float> inv_diag;            // Jacobi preconditioner
-  double lo = 0, hi = 0;                  // range of the values the solution mixes
-  std::vector<double> x, r, p, q;         // CG vectors over the compact rows
+  std::vector<double> diag, b;     // w_i + Σ_j λ_ij; right-hand side
+  std::vector<float> inv_diag;     // Jacobi preconditioner
+  double lo = 0, hi = 0;           // range of the values the solution mixes
+  std::vector<double> x, r, p, q;  // CG vectors over the compact rows
   std::vector<ScreenedPoissonBlockSums> partial, lo_hi;
 };
 

@@ -42,8 +42,9 @@ Reproduction Reproduce(const std::string& mesh, int size, const fs::path& dir) {
   Reproduction out;
   const fs::path glb = dir / (mesh + ".glb");
   const std::string sz = std::to_string(size) + "x" + std::to_string(size);
-  const test::CliResult r = test::RunCli({"bake", test::SharedMeshPath(mesh).string(), "-o",
-                                          glb.string(), "--size", sz, "--objective", "ratio", "-q"});
+  const test::CliResult r =
+      test::RunCli({"bake", test::SharedMeshPath(mesh).string(), "-o", glb.string(), "--size", sz,
+                    "--objective", "ratio", "-q"});
   EXPECT_EQ(r.code, 0) << r.err;
   Result<BakedAsset> asset = ReadBakedFile(glb);
   EXPECT_TRUE(asset.ok()) << asset.status().message();
@@ -64,10 +65,11 @@ Reproduction Reproduce(const std::string& mesh, int size, const fs::path& dir) {
   for (std::size_t v = 0; v < off.offset.size(); ++v)
     out.max_offset_quanta =
         std::max(out.max_offset_quanta, std::abs(off.offset[v] - bk.shading_offset[v]) / q);
-  std::printf("%s %d²: segments %zu baked / %zu again; in range %zu / %zu; offsets max %.1f "
-              "quanta apart\n",
-              mesh.c_str(), size, out.segments_baked, out.segments_again, out.in_range_baked,
-              out.in_range_again, out.max_offset_quanta);
+  std::printf(
+      "%s %d²: segments %zu baked / %zu again; in range %zu / %zu; offsets max %.1f "
+      "quanta apart\n",
+      mesh.c_str(), size, out.segments_baked, out.segments_again, out.in_range_baked,
+      out.in_range_again, out.max_offset_quanta);
   return out;
 }
 
@@ -80,9 +82,9 @@ TEST(OffsetsReproduced, ReanalysisOfABakeSeesTheBakesSegments) {
     EXPECT_EQ(r.segments_again, r.segments_baked) << mesh;
     if (r.segments_again != r.segments_baked) continue;
     // The same segments in range, up to one (a segment at a range end can go either way).
-    EXPECT_LE(std::max(r.in_range_baked, r.in_range_again) -
-                  std::min(r.in_range_baked, r.in_range_again),
-              1u)
+    EXPECT_LE(
+        std::max(r.in_range_baked, r.in_range_again) - std::min(r.in_range_baked, r.in_range_again),
+        1u)
         << mesh;
   }
 }
