@@ -576,7 +576,8 @@ BUDGET_STAGES = [
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
      "each candidate's own offsets at full size (3 ComputeOffsets: ≈ half of the objective's "
      "instructions, their CG iterations most of it) and its cold harmonic solve and EDT, then the "
-     "acceptance rule's matcher (5 grids per shading, ≈ 13% of the instructions) and harmonic checks "
+     "acceptance rule's matcher (5 grids per shading, with and without the drawn lines since session 7: "
+     "≈ 27% of the instructions on Spot ×2, was 13%) and harmonic checks "
      "(issue 23); the search on the subsampled evaluator is ≈ 12%. Session 6: plain measurements only "
      "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
      "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
