@@ -562,7 +562,9 @@ BUDGET_MESH = "spot-loop2.obj"
 BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
      "read + checks + weld + repair are the reader rows below (the OBJ is read and parsed once since session 6: "
-     "GltfFromObj takes the reader's vt records); the topology checks of 369k triangles are most of it"),
+     "GltfFromObj takes the reader's vt records); since session 7 the checks of a closed manifold are one parallel "
+     "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 58% of what is left, then the serial "
+     "union-find of the components, the outward-volume sum and the weld's hash table"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -702,9 +704,12 @@ BUDGET_READ_PROGRAM = "bench_read_mesh"
 BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s)"),
                        ("ply", "binary PLY", 1000, "—", "—"),
                        ("stl", "binary STL", 1000, "—", "—")]
-BUDGET_READ_WHY = ("the parse is about a third of the work (OBJ, callgrind); the topology checks of 369k "
-                   "triangles (half-edges, fans, duplicates, components) and the weld are the rest: four "
-                   "passes of random access over the triangles, two of them serial")
+BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked in one parallel pass over the "
+                   "vertices' corner rings (ComputeMeshStats 329 M -> 133 M instructions at 369k triangles) and the "
+                   "binary STL corners are decoded, hashed and welded in parallel; left: the parse (OBJ), a "
+                   "corner counting sort and fan walk, the serial union-find of the components and outward-volume "
+                   "sum, the weld's hash table, the file copy: ~200 M instructions for the PLY, where 1 GB/s "
+                   "allows ~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):

@@ -218,7 +218,7 @@ bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& use
   if (bad) return false;
   s.vertices_used = used_count;
   s.unreferenced_vertices = nv - used_count;
-  s.bbox = ComputeBounds(mesh);
+  s.bbox = detail::BoundsOfUsed(mesh, used, parallel);
   s.closed = s.oriented = true;  // boundary, non-manifold and duplicate counts stay 0
   return true;
 }

@@ -69,6 +69,11 @@ class UnionFind {
   std::vector<std::uint32_t> parent_;
 };
 
+// ComputeBounds (mesh.h) of a mesh whose referenced vertices are known: used[v] != 0 for
+// every vertex a triangle names (all of them when there is no triangle). Defined beside
+// ComputeBounds (read_mesh.cpp), which marks `used` and calls it.
+Bounds BoundsOfUsed(const Mesh& mesh, const std::vector<char>& used, bool parallel);
+
 // Vertex -> incident triangles in CSR form (triangles in increasing order, each once even
 // when it repeats the vertex): BuildVertexCorners (mesh_adjacency.h) with the corners of one
 // triangle merged, in place.

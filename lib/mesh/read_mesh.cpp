@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/atomic_file.h"
+#include "mesh/mesh_topology.h"
 
 namespace st {
 
@@ -115,21 +116,12 @@ bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t
 }
 }  // namespace
 
-// Two parallel passes: mark the referenced vertices (relaxed atomic stores of the same 1, no
-// data race), then min and max over each thread's block of vertices, merged in block order:
-// the vertices are met in index order as by one thread, so which of two equal values (0.0
-// and -0.0) is kept does not depend on the thread count. (A non-finite coordinate, which no
-// reader lets through, would make the order matter: then one pass over all.)
-Bounds ComputeBounds(const Mesh& mesh) {
-  const std::size_t nv = mesh.positions.size();
-  const bool parallel = mesh.triangles.size() >= 20000;
-  std::vector<char> used(nv, mesh.triangles.empty() ? 1 : 0);
-  const auto nt = static_cast<std::int64_t>(mesh.triangles.size());
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::int64_t t = 0; t < nt; ++t)
-    for (auto v : mesh.triangles[t])
-      std::atomic_ref<char>(used[v]).store(1, std::memory_order_relaxed);
-  const auto n = static_cast<std::int64_t>(nv);
+// Min and max over each block of vertices (blocks fixed by the thread count, one per thread),
+// merged in block order: the vertices are met in index order as by one pass, so which of two
+// equal values (0.0 and -0.0) is kept does not depend on the thread count. (A non-finite
+// coordinate, which no reader lets through, would make the order matter: then one pass.)
+Bounds detail::BoundsOfUsed(const Mesh& mesh, const std::vector<char>& used, bool parallel) {
+  const auto n = static_cast<std::int64_t>(mesh.positions.size());
   const std::int64_t blocks = parallel ? std::max(1, omp_get_max_threads()) : 1;
   std::vector<Bounds> part(static_cast<std::size_t>(blocks));
   std::vector<char> any(part.size(), 0);
@@ -155,6 +147,19 @@ Bounds ComputeBounds(const Mesh& mesh) {
     }
   }
   return b;
+}
+
+// The referenced vertices marked in parallel (relaxed atomic stores of the same 1: no data
+// race), then BoundsOfUsed.
+Bounds ComputeBounds(const Mesh& mesh) {
+  const bool parallel = mesh.triangles.size() >= 20000;
+  std::vector<char> used(mesh.positions.size(), mesh.triangles.empty() ? 1 : 0);
+  const auto nt = static_cast<std::int64_t>(mesh.triangles.size());
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::int64_t t = 0; t < nt; ++t)
+    for (auto v : mesh.triangles[t])
+      std::atomic_ref<char>(used[v]).store(1, std::memory_order_relaxed);
+  return detail::BoundsOfUsed(mesh, used, parallel);
 }
 
 }  // namespace st
