@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -26,6 +27,41 @@ std::uint8_t Grey(const Image8& img, int x, int y) {
   const std::uint8_t* p = img.at(x, y);
   if (img.channels < 3) return p[0];
   return static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2] + 128) >> 8);
+}
+
+// Peak memory (issue 20): in MODE_HH, cv::StereoSGBM::compute allocates full cost volumes,
+// ≈ 4·W·H·D bytes for a W×H crop and D disparities, and frees them on return. Matches run side
+// by side (MatchStereoBatch); a side view of a 369k-triangle mesh at 1024² needs ≈ 68 MB per
+// match, two at once 137 MB, the process's peak. So matches whose volumes together would pass
+// kSgbmBudgetBytes wait for each other (one alone always runs): the same numbers, matched one
+// after the other only where two would not fit (two front views of that mesh, ≈ 28 MB each,
+// still run at once). The budget is about half of a 1024² keyframe's own records.
+constexpr std::size_t kSgbmBudgetBytes = std::size_t{64} << 20;
+
+class SgbmBudget {
+ public:
+  void Acquire(std::size_t bytes) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    freed_.wait(lock, [&] { return used_ == 0 || used_ + bytes <= kSgbmBudgetBytes; });
+    used_ += bytes;
+  }
+  void Release(std::size_t bytes) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      used_ -= bytes;
+    }
+    freed_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable freed_;
+  std::size_t used_ = 0;
+};
+
+SgbmBudget& ProcessSgbmBudget() {
+  static SgbmBudget budget;
+  return budget;
 }
 
 struct Box {
@@ -171,7 +207,12 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
       o.uniqueness_ratio, 0, 0,
       o.mode == StereoMatcherMode::kFull8Path ? cv::StereoSGBM::MODE_HH : cv::StereoSGBM::MODE_HH4);
   cv::Mat disp;
+  const std::size_t volume = o.mode == StereoMatcherMode::kFull8Path
+                                 ? 4 * std::size_t(cw) * std::size_t(ch) * std::size_t(num_d)
+                                 : 0;  // MODE_HH4 keeps a few rows only
+  ProcessSgbmBudget().Acquire(volume);
   sgbm->compute(left, right, disp);
+  ProcessSgbmBudget().Release(volume);
   assert(disp.type() == CV_16S);
   const int invalid = (min_d - 1) * cv::StereoMatcher::DISP_SCALE;
 

@@ -44,6 +44,9 @@
 // Determinism: MODE_HH is one serial pass of OpenCV's code and OpenCV's own thread pool is
 // switched off (cv::setNumThreads(0), once): the result is identical for any thread count;
 // callers parallelize over independent matches (MatchStereoBatch).
+// Memory: MODE_HH's cost volumes (≈ 4·W·H·D bytes per match, freed on return) of the matches
+// running at once stay within 64 MiB per process; a match that would pass it waits for the
+// others (one alone always runs). Issue 20: a side view at 1024² needs ≈ 68 MB per match.
 
 #include <cstdint>
 #include <span>
