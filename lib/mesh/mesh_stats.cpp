@@ -97,9 +97,9 @@ struct Corner {
   std::uint32_t x, y;
 };
 
-// Vertex -> its corners (x, y), CSR, by a counting sort split over the threads: each thread
-// counts and then scatters its own static range of triangles (per-thread counts, so no
-// atomics). The order inside a vertex's range depends on the thread count; nothing below
+// Vertex -> its corners (x, y), CSR, by a counting sort split over (at most 8) threads: each
+// thread counts and then scatters its own static range of triangles (per-thread counts, so
+// no atomics). The order inside a vertex's range depends on the thread count; nothing below
 // depends on that order. Also counts the degenerate triangles (a per-triangle sum).
 void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& offset,
                   std::vector<Corner>& corner, std::size_t& degenerate) {
@@ -108,7 +108,9 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& o
   corner.resize(3 * nt);
   std::vector<std::uint32_t> count;  // thread-major: count[thread * nv + v]
   std::size_t degen = 0;
-#pragma omp parallel if (parallel) reduction(+ : degen)
+  // At most 8 count arrays (32 B per vertex): `--threads 64` must not ask for 64 of them.
+  const int threads = std::min(8, omp_get_max_threads());
+#pragma omp parallel if (parallel) num_threads(threads) reduction(+ : degen)
   {
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t id = static_cast<std::size_t>(omp_get_thread_num());

@@ -176,7 +176,7 @@ Mesh ClosedCone(std::uint32_t n) {
 TEST(MeshStats, LargeClosedMeshesAtOneAndTwoThreads) {
   // Icosphere level 6: 81920 triangles (the parallel split), 40962 vertices, genus 0.
   const Mesh sphere = test::Icosphere(1, 6);
-  for (int threads : {1, 2}) {
+  for (int threads : {1, 2, 16}) {  // 16: more threads than the 8 count arrays
     const MeshStats s = StatsAt(sphere, threads);
     EXPECT_EQ(s.vertices_used, 40962u);
     EXPECT_TRUE(s.closed);
