@@ -309,8 +309,8 @@ struct Acceptance {
   // Each candidate's final-image nearest-feature field (CheckCandidates; an aggressiveness
   // variant's appended): its drawn lines (DepthLightProblem::eye_lines) are made from it.
   std::vector<DepthErrorField>& fields;
-  std::optional<ToonEvaluator> coarse_center;  // built when first needed
-  std::vector<std::uint8_t> coarse_lines;      // CenterLines at its size
+  std::vector<ToonEvaluator> coarse_phases;       // the polyphase grids, built when first needed
+  std::vector<std::vector<std::uint8_t>> coarse_lines;  // CenterLines of each
 
   Acceptance(const Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
       : S(s), R(r), fields(f) {
@@ -379,41 +379,47 @@ struct Acceptance {
     return PooledChange(mc, ms);
   }
 
-  // E_h and the nearest-feature MSE of candidates[k] on the center evaluator subsampled by
-  // check_stride (one cold solve, measured once per candidate).
+  // E_h and the nearest-feature MSE of candidates[k] on every grid: full size, then the
+  // center evaluator's check_stride² polyphase components (ToonEvaluator::Subsampled with a
+  // phase, built once; one cold solve each), with the line features (`lined`) or without.
+  void Grids(DepthCandidate& c, bool lined, std::vector<double>& harmonic,
+             std::vector<double>& nearest, double& harmonic_coarse, double& nearest_coarse) {
+    if (!harmonic.empty()) return;
+    const DepthMetrics& full = lined ? c.offsets : c.offsets_unlined;
+    harmonic.push_back(full.mse_harmonic);
+    nearest.push_back(full.mse);
+    const int stride = S.o.check_stride;
+    if (stride > 1 && coarse_phases.empty())
+      for (int p = 0; p < stride * stride; ++p) {
+        coarse_phases.push_back(S.full.Subsampled(stride, p % stride, p / stride));
+        coarse_lines.push_back(CenterLines(S.P, coarse_phases.back()));
+      }
+    double lh = 0, ln = 0;
+    for (std::size_t p = 0; p < coarse_phases.size(); ++p) {
+      const DepthMetrics m =
+          coarse_phases[p].Depth(c.light, c.offset_result.offset, c.aggressiveness,
+                                 WithLines({}, lined ? std::span<const std::uint8_t>(coarse_lines[p])
+                                                     : std::span<const std::uint8_t>()));
+      harmonic.push_back(m.mse_harmonic);
+      nearest.push_back(m.mse);
+      lh += std::log(std::max(m.mse_harmonic, 1e-300));
+      ln += std::log(std::max(m.mse, 1e-300));
+    }
+    const double n = static_cast<double>(coarse_phases.size());
+    harmonic_coarse = n > 0 ? std::exp(lh / n) : full.mse_harmonic;
+    nearest_coarse = n > 0 ? std::exp(ln / n) : full.mse;
+  }
   void Coarse(int k) {
     DepthCandidate& c = R.candidates[k];
-    if (c.harmonic_coarse >= 0) return;
-    if (S.o.check_stride <= 1) {
-      c.harmonic_coarse = c.offsets.mse_harmonic;
-      c.nearest_coarse = c.offsets.mse;
-      return;
-    }
-    if (!coarse_center) {
-      coarse_center.emplace(S.full.Subsampled(S.o.check_stride));
-      coarse_lines = CenterLines(S.P, *coarse_center);
-    }
-    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness,
-                                                WithLines({}, coarse_lines));
-    c.harmonic_coarse = m.mse_harmonic;
-    c.nearest_coarse = m.mse;
+    Grids(c, true, c.harmonic_grids, c.nearest_grids, c.harmonic_coarse, c.nearest_coarse);
   }
-
-  // The coarse E_h and nearest-feature MSE of candidates[k] without lines, and its full-size
-  // ones (MeasureUnlined), when J counts line features.
+  // The same without lines (and the full-size numbers, MeasureUnlined), when J counts line
+  // features.
   void CoarseUnlined(int k) {
     DepthCandidate& c = R.candidates[k];
     MeasureUnlined(S, c);
-    if (c.harmonic_coarse_unlined >= 0) return;
-    if (S.o.check_stride <= 1) {
-      c.harmonic_coarse_unlined = c.offsets_unlined.mse_harmonic;
-      c.nearest_coarse_unlined = c.offsets_unlined.mse;
-      return;
-    }
-    Coarse(k);  // builds coarse_center
-    const DepthMetrics m = coarse_center->Depth(c.light, c.offset_result.offset, c.aggressiveness);
-    c.harmonic_coarse_unlined = m.mse_harmonic;
-    c.nearest_coarse_unlined = m.mse;
+    Grids(c, false, c.harmonic_grids_unlined, c.nearest_grids_unlined, c.harmonic_coarse_unlined,
+          c.nearest_coarse_unlined);
   }
 
   // The harmonic and nearest verdicts without lines (when J counts line features, the lined
@@ -424,14 +430,10 @@ struct Acceptance {
     CoarseUnlined(k);
     CoarseUnlined(R.start);
     s.harmonic_unlined_change = s.nearest_unlined_change = 0;
-    const double h[2] = {c.offsets_unlined.mse_harmonic, c.harmonic_coarse_unlined};
-    const double hs[2] = {s.offsets_unlined.mse_harmonic, s.harmonic_coarse_unlined};
-    c.harmonic_unlined_change = PooledChange(h, hs);
+    c.harmonic_unlined_change = PooledChange(c.harmonic_grids_unlined, s.harmonic_grids_unlined);
     if (!(c.harmonic_unlined_change <= S.o.harmonic_tolerance))
       return "rejected: harmonic without lines";
-    const double n[2] = {c.offsets_unlined.mse, c.nearest_coarse_unlined};
-    const double ns[2] = {s.offsets_unlined.mse, s.nearest_coarse_unlined};
-    c.nearest_unlined_change = PooledChange(n, ns);
+    c.nearest_unlined_change = PooledChange(c.nearest_grids_unlined, s.nearest_grids_unlined);
     if (!(c.nearest_unlined_change <= S.o.nearest_tolerance))
       return "rejected: nearest without lines";
     return "";
@@ -445,16 +447,12 @@ struct Acceptance {
     s.harmonic_change = s.nearest_change = s.matcher_change = s.matcher_lines_change = 0;
     Coarse(k);
     Coarse(R.start);
-    const double h[2] = {c.offsets.mse_harmonic, c.harmonic_coarse};
-    const double hs[2] = {s.offsets.mse_harmonic, s.harmonic_coarse};
-    c.harmonic_change = PooledChange(h, hs);
+    c.harmonic_change = PooledChange(c.harmonic_grids, s.harmonic_grids);
     if (!(c.harmonic_change <= S.o.harmonic_tolerance)) {
       c.verdict = "rejected: harmonic";
       return false;
     }
-    const double n[2] = {c.offsets.mse, c.nearest_coarse};
-    const double ns[2] = {s.offsets.mse, s.nearest_coarse};
-    c.nearest_change = PooledChange(n, ns);
+    c.nearest_change = PooledChange(c.nearest_grids, s.nearest_grids);
     if (!(c.nearest_change <= S.o.nearest_tolerance)) {
       c.verdict = "rejected: nearest";
       return false;
@@ -546,6 +544,8 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   v.matcher_lines_grids.clear();
   v.offsets_unlined_measured = false;
   v.harmonic_coarse_unlined = v.nearest_coarse_unlined = -1;
+  v.harmonic_grids.clear(), v.nearest_grids.clear();
+  v.harmonic_grids_unlined.clear(), v.nearest_grids_unlined.clear();
   v.harmonic_unlined_change = v.nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
   v.harmonic_coarse = v.nearest_coarse = -1;
   v.harmonic_change = v.nearest_change = v.matcher_change = v.matcher_lines_change =

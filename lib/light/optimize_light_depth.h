@@ -56,11 +56,12 @@
 //              check_stride² polyphase components (every pixel once more at 1/stride
 //              resolution, MatchToonStereoGrids). 0.03 ≈ one standard error of that 5-grid
 //              mean (6 % / √5).
-//   harmonic:  mean over the center evaluator at full resolution and subsampled by
-//              check_stride of log(E_h(c) / E_h(s)) <= log(1 + harmonic_tolerance); 0.03 ≈
-//              one standard error of the 2-grid mean (6 % / √2 = 4 %), rounded down because
-//              the full-size E_h is the objective's own (a candidate ranked before the start
-//              has the lower full-size E_h already).
+//   harmonic:  mean over G = 1 + check_stride² grids — the center evaluator at full
+//              resolution and its check_stride² polyphase components (ToonEvaluator::Subsampled
+//              with a phase: every pixel once more at 1/stride resolution, as the matcher's
+//              grids; session 7, was the one phase (s/2, s/2)) — of log(E_h(c) / E_h(s)) <=
+//              log(1 + harmonic_tolerance); 0.03 ≈ one standard error of the 5-grid mean
+//              (6 % / √5 = 2.7 %).
 //   matcher with lines: the matcher test again on the same grids with each shading's own
 //              drawn lines (the start's lines for the start, the candidate's for the candidate:
 //              what each one's bake would show; DepthLightProblem::eye_lines), <= log(1 +
@@ -68,7 +69,7 @@
 //              features everywhere, so a shading's gain without lines can vanish with them
 //              (session 6: the default bake's median gain over front light −35 % → −4 %).
 //   nearest:   the thesis' nearest-feature MSE (§4.4), pooled as the harmonic model on the same
-//              two grids (the same solves return it), <= log(1 + nearest_tolerance); its grid
+//              grids (the same solves return it), <= log(1 + nearest_tolerance); its grid
 //              noise is the harmonic model's size (GL at 5 sizes: median σ 6 %), 0.03 alike.
 //              The issue asks "never worse than the start on any of the three models".
 // Both with their own offsets. The matcher RMSE counts a missing estimate as 1 px
@@ -171,6 +172,7 @@ struct DepthCandidate {
   DepthMetrics offsets_unlined;
   bool offsets_unlined_measured = false;
   double harmonic_coarse_unlined = -1, nearest_coarse_unlined = -1;  // (-1: not measured)
+  std::vector<double> harmonic_grids_unlined, nearest_grids_unlined;
   double ratio_cost = 0;       // C_r
   double prior = 0;            // λ·|d − d₀|²
   double objective = 0;        // J
@@ -189,8 +191,12 @@ struct DepthCandidate {
   StereoMatchScore matcher_lines, matcher_lines_coarse;
   std::vector<StereoMatchScore> matcher_lines_grids;
   std::size_t line_pixels[2] = {0, 0};
-  double harmonic_coarse = -1;  // E_h with offsets at resolution / check_stride (-1: not measured)
-  double nearest_coarse = -1;   // the nearest-feature MSE there (thesis §4.4)
+  // E_h with offsets at resolution / check_stride, pooled over the check_stride² polyphase
+  // grids (exp mean log; -1: not measured), the nearest-feature MSE there (thesis §4.4), and
+  // both per grid (full resolution first, then the phases in row-major order).
+  double harmonic_coarse = -1;
+  double nearest_coarse = -1;
+  std::vector<double> harmonic_grids, nearest_grids;
   // The pooled verdicts against the start: exp(mean log ratio) − 1 (0 for the start; NaN: not
   // tested).
   double harmonic_change = std::numeric_limits<double>::quiet_NaN();

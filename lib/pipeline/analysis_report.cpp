@@ -15,6 +15,7 @@ namespace {
 void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   if (c.harmonic_coarse >= 0) (*v)["depth_mse_harmonic_offsets_coarse"] = c.harmonic_coarse;
   if (std::isfinite(c.harmonic_change)) (*v)["harmonic_change"] = c.harmonic_change;
+  if (!c.harmonic_grids.empty()) (*v)["depth_mse_harmonic_offsets_grids"] = c.harmonic_grids;
   if (c.nearest_coarse >= 0) (*v)["depth_mse_offsets_coarse"] = c.nearest_coarse;
   if (std::isfinite(c.nearest_change)) (*v)["nearest_change"] = c.nearest_change;
   if (std::isfinite(c.harmonic_unlined_change))

@@ -158,7 +158,11 @@ ToonEvaluator::ToonEvaluator(const Mesh& mesh, const GBuffer& g, const Segmentat
 }
 
 ToonEvaluator ToonEvaluator::Subsampled(int stride) const {
-  assert(stride >= 1);
+  return Subsampled(stride, stride / 2, stride / 2);
+}
+
+ToonEvaluator ToonEvaluator::Subsampled(int stride, int phase_x, int phase_y) const {
+  assert(stride >= 1 && phase_x >= 0 && phase_x < stride && phase_y >= 0 && phase_y < stride);
   if (stride == 1) return *this;
   ToonEvaluator r;
   r.toon_ = toon_;
@@ -179,7 +183,7 @@ ToonEvaluator ToonEvaluator::Subsampled(int stride) const {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t full =
-          static_cast<std::size_t>(y * stride + stride / 2) * width_ + (x * stride + stride / 2);
+          static_cast<std::size_t>(y * stride + phase_y) * width_ + (x * stride + phase_x);
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       r.depth_[i] = depth_[full];
       const std::int64_t k = sample_of[full];
@@ -195,8 +199,8 @@ ToonEvaluator ToonEvaluator::Subsampled(int stride) const {
     r.albedo_.assign(3 * r.object_.size(), 1.f);
     for (std::int64_t k = 0; k < r.samples(); ++k) {
       const std::size_t i = r.pixel_[k];
-      const std::size_t full = static_cast<std::size_t>((i / w) * stride + stride / 2) * width_ +
-                               (i % w) * stride + stride / 2;
+      const std::size_t full = static_cast<std::size_t>((i / w) * stride + phase_y) * width_ +
+                               (i % w) * stride + phase_x;
       std::copy_n(&albedo_[3 * full], 3, &r.albedo_[3 * i]);
     }
     r.edge_contrast_ = edge_contrast_;

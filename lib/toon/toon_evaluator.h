@@ -104,6 +104,10 @@ class ToonEvaluator {
   // render at that size up to half a full pixel, without rendering. It has no segments (every
   // sample is unlabeled): for Shade, ToonImage, FeatureMask and Depth only.
   ToonEvaluator Subsampled(int stride) const;
+  // The same at phase (phase_x, phase_y) in [0, stride)²: pixel (x, y) samples the full pixel
+  // (x·s + phase_x, y·s + phase_y); Subsampled(s) is phase (s/2, s/2). The stride² phases
+  // together take every full pixel once (the acceptance rule's polyphase grids, issue 23).
+  ToonEvaluator Subsampled(int stride, int phase_x, int phase_y) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
