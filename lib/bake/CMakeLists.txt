@@ -10,6 +10,9 @@ target_link_libraries(st_bake
 
 # The analysis record's one mapping to the producer's toon and segmentation parameters
 # (analysis_record.h), in its own target so that st_bake (the file format) links no stage:
-# the bake (st_pipeline) writes through it, `verify` (st_verify) reads through it.
-add_library(st_analysis_record STATIC analysis_record.cpp)
-target_link_libraries(st_analysis_record PUBLIC st_bake st_toon st_segment)
+# the bake (st_pipeline) writes through it, `verify` (st_verify) reads through it. Not defined
+# in builds that leave the toon or segment stage out (the sanitizer and fuzz builds).
+if(TARGET st_toon AND TARGET st_segment)
+  add_library(st_analysis_record STATIC analysis_record.cpp)
+  target_link_libraries(st_analysis_record PUBLIC st_bake st_toon st_segment)
+endif()
