@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "toon/toon_rule.h"
 
@@ -52,15 +53,11 @@ DepthErrorField DepthErrorOnBox(int width, int height, std::span<const float> de
     std::copy_n(object.data() + i, cw, co.data() + j);
     std::copy_n(feature.data() + i, cw, cf.data() + j);
   }
-  DepthErrorField c = ComputeDepthError(cw, ch, cd, co, cf);
-  DepthErrorField f;
-  f.object_pixels = c.object_pixels;
-  f.feature_pixels = c.feature_pixels;
-  f.depth_min = c.depth_min;
-  f.depth_max = c.depth_max;
-  f.mse = c.mse;
-  f.normalized_mse = c.normalized_mse;
-  f.max_abs_error = c.max_abs_error;
+  // The crop's statistics are the whole image's (every object pixel is in the crop); only the
+  // per-pixel fields are placed back into the full image.
+  DepthErrorField f = ComputeDepthError(cw, ch, cd, co, cf);
+  const std::vector<float> crop_error = std::move(f.error);
+  const std::vector<std::int32_t> crop_nearest = std::move(f.nearest);
   f.width = width;
   f.height = height;
   f.error.assign(static_cast<std::size_t>(width) * height, 0.f);
@@ -70,8 +67,8 @@ DepthErrorField DepthErrorOnBox(int width, int height, std::span<const float> de
     for (int x = 0; x < cw; ++x) {
       const std::size_t i = static_cast<std::size_t>(y + y0) * width + (x + x0),
                         j = static_cast<std::size_t>(y) * cw + x;
-      f.error[i] = c.error[j];
-      const std::int32_t q = c.nearest[j];
+      f.error[i] = crop_error[j];
+      const std::int32_t q = crop_nearest[j];
       f.nearest[i] = q < 0 ? -1 : static_cast<std::int32_t>((q / cw + y0) * width + (q % cw + x0));
     }
   return f;
@@ -276,7 +273,8 @@ double ToonEvaluator::InRange(std::span<const double> ratio) const {
 std::vector<std::uint8_t> ToonEvaluator::Shade(const Eigen::Vector3d& light,
                                                std::span<const double> offsets,
                                                double aggressiveness) const {
-  std::vector<std::uint8_t> shade(object_.size(), static_cast<std::uint8_t>(ToonShade::kBackground));
+  std::vector<std::uint8_t> shade(object_.size(),
+                                  static_cast<std::uint8_t>(ToonShade::kBackground));
   const bool with_offsets = !offsets.empty() && has_triangles_ && aggressiveness != 0;
   assert(!with_offsets || offsets.size() == vertex_count_);
   const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
