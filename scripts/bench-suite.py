@@ -269,12 +269,38 @@ class Suite:
         return re.sub(r"\s+", " ", key)
 
     def bake(self, mesh, extra=(), solver="ceres", objective=None, runs=1, draco=True, exe=None):
-        key = self.key(mesh, extra, solver, objective, draco) + (" exe=" + exe if exe else "")
-        if key in self.bakes:
-            return self.bakes[key]
+        return self.bakes_interleaved([dict(mesh=mesh, extra=extra, solver=solver, objective=objective,
+                                            draco=draco, exe=exe)], runs)[0]
+
+    def bakes_interleaved(self, specs, runs):
+        """Bakes several configurations `runs` times each, alternating run by run (A B A B ...),
+        so that a baseline and the current binary, or two thread counts, see the same machine
+        state: a load that comes and goes lands on both columns. Records are cached by key."""
+        keyed = [(self._bake_key(**sp), sp) for sp in specs]
+        todo = [(k, sp) for k, sp in keyed if k not in self.bakes]
         if self.dry:  # formatting only: what has not run yet is "pending"
-            return {"mesh": mesh, "args": list(extra), "solver": solver, "objective": objective or "ratio",
-                    "draco": draco, "pending": True, "runs": []}
+            return [self.bakes.get(k) or {"mesh": sp["mesh"], "args": list(sp.get("extra", ())),
+                                          "solver": sp.get("solver", "ceres"),
+                                          "objective": sp.get("objective") or "ratio",
+                                          "draco": sp.get("draco", True), "pending": True, "runs": []}
+                    for k, sp in keyed]
+        jobs = [(k, self._bake_job(k, **sp)) for k, sp in todo]
+        for k, (rec, _) in jobs:
+            log("bake %s (%d run%s%s)" % (k, runs, "s" if runs > 1 else "",
+                                          ", interleaved" if len(jobs) > 1 else ""))
+        for _ in range(runs):
+            for k, (rec, paths) in jobs:
+                if "error" not in rec:
+                    self._bake_run(k, rec, paths)
+        for k, (rec, _) in jobs:
+            self._bake_finish(rec)
+            self.bakes[k] = rec
+        return [self.bakes[k] for k, _ in keyed]
+
+    def _bake_key(self, mesh, extra=(), solver="ceres", objective=None, draco=True, exe=None):
+        return self.key(mesh, extra, solver, objective, draco) + (" exe=" + exe if exe else "")
+
+    def _bake_job(self, key, mesh, extra=(), solver="ceres", objective=None, draco=True, exe=None):
         stem = re.sub(r"[^A-Za-z0-9]+", "_", key)
         glb, drc, rep = (os.path.join(self.tmp, stem + e) for e in (".glb", ".drc", ".json"))
         cmd = [exe or self.exe, "bake", self.mesh_path(mesh), "-o", glb, "--report", rep, "--size",
@@ -291,51 +317,55 @@ class Suite:
                    ["stereotoon", "bake", os.path.basename(self.mesh_path(mesh)), "-o", "out.glb",
                     "--report", "report.json"] + cmd[7:]).replace(drc, "out.drc"),
                "runs": []}
-        log("bake %s (%d run%s)" % (key, runs, "s" if runs > 1 else ""))
-        for _ in range(runs):
-            load = os.getloadavg()[0]
-            usage = {}
-            rc, wall, cpu, err = run_timed(cmd, timeout=self.args.timeout, usage=usage)
-            if rc != 0:
-                rec["error"] = "exit %d: %s" % (rc, err.strip().splitlines()[-1] if err.strip() else "")
-                self.failures.append(key + ": " + rec["error"])
-                log("  failed: " + rec["error"])
-                break
-            report = json.load(open(rep))["inputs"][0]
-            rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
-                                "load_1min": load, "maxrss_kb": usage.get("maxrss_kb")})
-            if "report" not in rec:
-                rec["report"] = report
-                rec["glb_bytes"] = os.path.getsize(glb)
-                rec["drc_bytes"] = os.path.getsize(drc) if draco and os.path.exists(drc) else None
-                rec["glb_path"] = glb
-        if rec["runs"]:
-            rec["wall_s"] = stats([r["wall_s"] for r in rec["runs"]])
-            rec["cpu_s"] = stats([r["cpu_s"] for r in rec["runs"]])
-            rec["maxrss_kb"] = stats([r.get("maxrss_kb") for r in rec["runs"]])
-            names = sorted({k for r in rec["runs"] for k in r["timings_s"]})
-            rec["timings_s"] = {n: stats([r["timings_s"].get(n) for r in rec["runs"]]) for n in names}
-            r0 = rec["report"]
-            k = r0["keyframes"][0]
-            rec["summary"] = {
-                "triangles": r0["mesh"].get("processed_triangles"),
-                "vertices": r0["mesh"].get("processed_vertices"),
-                "segments": len(k.get("segments", [])),
-                "evaluations": k.get("evaluations"),
-                "iterations": k.get("iterations"),
-                "in_range_initial": k.get("in_range_initial"), "in_range": k.get("in_range"),
-                "in_range_offsets": k.get("in_range_offsets"),
-                "in_range_offsets_full": k.get("in_range_offsets_full"),
-                "objective_chosen": k.get("objective_chosen"),
-                "objective_evaluations": (k.get("objective_search") or {}).get("evaluations"),
-                "mse_nearest": [k.get("depth_mse_initial"), k.get("depth_mse"), k.get("depth_mse_offsets")],
-                "mse_harmonic": [k.get("depth_mse_harmonic_initial"), k.get("depth_mse_harmonic"),
-                                 k.get("depth_mse_harmonic_offsets")],
-                "matcher_px": [k.get("depth_matcher_initial"), k.get("depth_matcher"),
-                               k.get("depth_matcher_offsets")],
-            }
-        self.bakes[key] = rec
-        return rec
+        return rec, (cmd, glb, drc if draco else None, rep)
+
+    def _bake_run(self, key, rec, paths):
+        cmd, glb, drc, rep = paths
+        load = os.getloadavg()[0]
+        usage = {}
+        rc, wall, cpu, err = run_timed(cmd, timeout=self.args.timeout, usage=usage)
+        if rc != 0:
+            rec["error"] = "exit %d: %s" % (rc, err.strip().splitlines()[-1] if err.strip() else "")
+            self.failures.append(key + ": " + rec["error"])
+            log("  failed: " + rec["error"])
+            return
+        report = json.load(open(rep))["inputs"][0]
+        rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
+                            "load_1min": load, "maxrss_kb": usage.get("maxrss_kb")})
+        if "report" not in rec:
+            rec["report"] = report
+            rec["glb_bytes"] = os.path.getsize(glb)
+            rec["drc_bytes"] = os.path.getsize(drc) if drc and os.path.exists(drc) else None
+            rec["glb_path"] = glb
+
+    @staticmethod
+    def _bake_finish(rec):
+        if not rec["runs"]:
+            return
+        rec["wall_s"] = stats([r["wall_s"] for r in rec["runs"]])
+        rec["cpu_s"] = stats([r["cpu_s"] for r in rec["runs"]])
+        rec["maxrss_kb"] = stats([r.get("maxrss_kb") for r in rec["runs"]])
+        names = sorted({k for r in rec["runs"] for k in r["timings_s"]})
+        rec["timings_s"] = {n: stats([r["timings_s"].get(n) for r in rec["runs"]]) for n in names}
+        r0 = rec["report"]
+        k = r0["keyframes"][0]
+        rec["summary"] = {
+            "triangles": r0["mesh"].get("processed_triangles"),
+            "vertices": r0["mesh"].get("processed_vertices"),
+            "segments": len(k.get("segments", [])),
+            "evaluations": k.get("evaluations"),
+            "iterations": k.get("iterations"),
+            "in_range_initial": k.get("in_range_initial"), "in_range": k.get("in_range"),
+            "in_range_offsets": k.get("in_range_offsets"),
+            "in_range_offsets_full": k.get("in_range_offsets_full"),
+            "objective_chosen": k.get("objective_chosen"),
+            "objective_evaluations": (k.get("objective_search") or {}).get("evaluations"),
+            "mse_nearest": [k.get("depth_mse_initial"), k.get("depth_mse"), k.get("depth_mse_offsets")],
+            "mse_harmonic": [k.get("depth_mse_harmonic_initial"), k.get("depth_mse_harmonic"),
+                             k.get("depth_mse_harmonic_offsets")],
+            "matcher_px": [k.get("depth_matcher_initial"), k.get("depth_matcher"),
+                           k.get("depth_matcher_offsets")],
+        }
 
     def probe_objective_depth(self):
         """True when `bake --objective depth` works (issue 13 may not have landed)."""
@@ -602,12 +632,12 @@ def budget_bake_pair(suite, runs, extra):
     """The budget mesh's default bake (2 threads, `extra` options) by this build and, with
     --baseline-exe, by the baseline binary in the same run: (after, before or None)."""
     extra = ["--threads", "2"] + extra
-    rec = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs)
-    base = None
+    specs = [dict(mesh=BUDGET_MESH, extra=extra, objective="depth")]
     if suite.args.baseline_exe:
-        base = suite.bake(BUDGET_MESH, extra, "ceres", objective="depth", runs=runs,
-                          exe=os.path.abspath(suite.args.baseline_exe))
-    return rec, base
+        specs.append(dict(mesh=BUDGET_MESH, extra=extra, objective="depth",
+                          exe=os.path.abspath(suite.args.baseline_exe)))
+    recs = suite.bakes_interleaved(specs, runs)
+    return recs[0], recs[1] if len(recs) > 1 else None
 
 
 def budget_bakes(suite, runs):
@@ -784,9 +814,9 @@ def budget_threads_rows(suite, rows, data, runs):
         saved, suite.bakes = suite.bakes, {}  # not the unloaded records of other phases
         try:
             time.sleep(2)
-            suite.load_bakes["default"] = suite.bake(BUDGET_LOAD_MESH, [], "ceres", objective="depth", runs=runs)
-            suite.load_bakes["one"] = suite.bake(BUDGET_LOAD_MESH, ["--threads", "1"], "ceres", objective="depth",
-                                                 runs=runs)
+            suite.load_bakes["default"], suite.load_bakes["one"] = suite.bakes_interleaved(
+                [dict(mesh=BUDGET_LOAD_MESH, objective="depth"),
+                 dict(mesh=BUDGET_LOAD_MESH, extra=["--threads", "1"], objective="depth")], max(runs, 3))
         finally:
             suite.bakes = saved
             for p in busy:  # our own children, by their id
@@ -1351,6 +1381,15 @@ def self_test():
 
     check(stats([3.0, 1.0, 2.0]) == {"median": 2.0, "min": 1.0, "max": 3.0, "n": 3}, "stats")
     check(fs(stats([1.0, 2.0, 4.0]), 1) == "2.0 (1.0–4.0)" and fs(stats([1.5]), 1) == "1.5", "fs")
+    # Interleaved bakes alternate run by run and keep one record per configuration.
+    order = []
+    fake = Suite(argparse.Namespace(build_dir="b", size="64", timeout=1, meshes="m"), "t")
+    fake._bake_run = lambda key, rec, paths: (order.append(key), rec["runs"].append({}))
+    fake._bake_finish = lambda rec: None
+    a, b = fake.bakes_interleaved([dict(mesh="x.obj"), dict(mesh="x.obj", exe="/old")], 3)
+    check(len(order) == 6 and order[0::2] == [order[0]] * 3 and order[1::2] == [order[1]] * 3
+          and order[0] != order[1] and len(a["runs"]) == 3 and len(b["runs"]) == 3, "interleaved bakes")
+    check(fake.bake("x.obj") is a and len(order) == 6, "interleaved bakes are cached")
     with tempfile.TemporaryDirectory() as tmp:
         obj = os.path.join(tmp, "d.obj")
         n = write_dented_sphere(obj)
@@ -1522,7 +1561,8 @@ def write_outputs(suite, st):
            "368,992 triangles: the issue's 13 MB armadillo class), stage times from the bake report",
            "(wall, per stage), the process' peak RSS from `wait4`; \"verdict\" says by how much a missed",
            "target is missed and why. \"before: issue 20\" is the issue's idle-machine measurement; \"before: this",
-           "run\" is the pre-session binary (`--baseline-exe`) timed beside the current one in the same run.",
+           "run\" is the pre-session binary (`--baseline-exe`) timed in the same run, its bakes alternating",
+           "with the current binary's run by run (the threads-under-load row alternates its two counts too).",
            "**This machine is shared**: under load the wall times grow for both columns alike; compare the",
            "two \"this run\" columns with each other, and the process CPU times. The reader rows time",
            "`bench_read_mesh --mesh-files` on that mesh as OBJ, binary PLY and binary STL (in-process, page",
