@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "cli.h"
-#include "core/check_outputs.h"
 #include "core/atomic_file.h"
+#include "core/check_outputs.h"
 #include "core/to_chars_g9.h"
-#include "gltf/gltf_scene_mesh.h"
 #include "curvature/curvature.h"
+#include "gltf/gltf_scene_mesh.h"
 #include "mesh/load_mesh.h"
 #include "mesh/subdivide_loop.h"
 
@@ -31,27 +31,27 @@ struct CurvatureSettings {
   bool strict = false;
 };
 
-// %.9g, "-0" as "0" (core/to_chars_g9.h).
-void AppendNumber(std::string& s, double x) {
-  char buf[24];
-  s.append(buf, ToCharsG9(buf, x));
-}
-
 // Rows: without --subdivide, one per vertex record of the input file (vertices appended by
 // the repair are not rows); with --subdivide N, one per vertex of the subdivided mesh, the
 // input's vertices first (docs/curvature.md).
 // Row v holds vertex rep[v]'s values (welded copies repeat their welded vertex: docs/input.md
-// "Seams").
-// Rows [b, e) appended to s.
+// "Seams"); numbers are %.9g with "-0" as "0" (core/to_chars_g9.h).
+// Rows [b, e) appended to s, written through a pointer into room made ahead (a row is at most
+// kMaxRow characters: the index and 18 numbers of at most 24 each, ToCharsG9's room).
 void AppendCsvRows(const CurvatureField& c, std::size_t b, std::size_t e,
                    const std::vector<std::uint32_t>& rep, std::string& s) {
-  s.reserve(s.size() + (e - b) * 200);
+  constexpr std::size_t kMaxRow = 20 + 18 * (1 + 24) + 1;
+  constexpr std::size_t kTypicalRow = 240;  // 226 on average on Spot ×2
+  std::size_t n = s.size();
+  s.resize(n + (e - b) * kTypicalRow + kMaxRow);
   for (std::size_t v = b; v < e; ++v) {
-    s += std::to_string(v);
+    if (s.size() - n < kMaxRow) s.resize(2 * s.size() + kMaxRow);
+    char* const row = s.data() + n;
+    char* p = std::to_chars(row, row + 20, v).ptr;
     const std::size_t u = v < rep.size() ? rep[v] : v;
-    auto num = [&](double x) {
-      s += ',';
-      AppendNumber(s, x);
+    auto num = [&p](double x) {
+      *p++ = ',';
+      p = ToCharsG9(p, x);
     };
     for (int i = 0; i < 3; ++i) num(c.normal[u][i]);
     num(c.k1[u]);
@@ -62,8 +62,10 @@ void AppendCsvRows(const CurvatureField& c, std::size_t b, std::size_t e,
     num(c.area[u]);
     num(c.K[u]);
     num(c.K_smooth[u]);
-    s += '\n';
+    *p++ = '\n';
+    n += static_cast<std::size_t>(p - row);
   }
+  s.resize(n);
 }
 
 // Formatting the numbers is most of the command's time on large meshes: blocks of rows are
@@ -149,7 +151,8 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
 Registrar reg("curvature", "per-vertex curvature dump (CSV)", 20,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<CurvatureSettings>();
-                sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")
+                sub.add_option("MESH", s->input,
+                               "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")
                     ->required();
                 sub.add_option("--csv", s->csv, "output CSV (interfaces.md)")->required();
                 sub.add_option("--smooth-iterations", s->smooth_iterations,

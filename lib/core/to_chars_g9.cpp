@@ -11,16 +11,17 @@ namespace {
 
 // 10^k for k in [-22, 44], the nearest doubles (exact for 0 <= k <= 22).
 constexpr double kPow10[67] = {
-    1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11,
-    1e-10, 1e-9,  1e-8,  1e-7,  1e-6,  1e-5,  1e-4,  1e-3,  1e-2,  1e-1,  1e0,   1e1,
-    1e2,   1e3,   1e4,   1e5,   1e6,   1e7,   1e8,   1e9,   1e10,  1e11,  1e12,  1e13,
-    1e14,  1e15,  1e16,  1e17,  1e18,  1e19,  1e20,  1e21,  1e22,  1e23,  1e24,  1e25,
-    1e26,  1e27,  1e28,  1e29,  1e30,  1e31,  1e32,  1e33,  1e34,  1e35,  1e36,  1e37,
-    1e38,  1e39,  1e40,  1e41,  1e42,  1e43,  1e44};
+    1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9,
+    1e-8,  1e-7,  1e-6,  1e-5,  1e-4,  1e-3,  1e-2,  1e-1,  1e0,   1e1,   1e2,   1e3,   1e4,   1e5,
+    1e6,   1e7,   1e8,   1e9,   1e10,  1e11,  1e12,  1e13,  1e14,  1e15,  1e16,  1e17,  1e18,  1e19,
+    1e20,  1e21,  1e22,  1e23,  1e24,  1e25,  1e26,  1e27,  1e28,  1e29,  1e30,  1e31,  1e32,  1e33,
+    1e34,  1e35,  1e36,  1e37,  1e38,  1e39,  1e40,  1e41,  1e42,  1e43,  1e44};
 
 // a · 10^k: one product with the nearest double to 10^k, so a relative error of at most
 // 2^-52 (the power's rounding and the product's).
-double Scale(double a, int k) { return a * kPow10[k + 22]; }
+double Scale(double a, int k) {
+  return a * kPow10[k + 22];
+}
 
 char* Fallback(char* out, double x) {
   return std::to_chars(out, out + 24, x, std::chars_format::general, 9).ptr;
@@ -57,8 +58,28 @@ bool NineDigits(double a, std::uint32_t* m, int* e) {
   return true;
 }
 
+// "00" to "99": two digits per table read.
+constexpr char kDigitPairs[201] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// m (in [1e8, 1e9)) as 9 ASCII digits at d[0..8].
+void NineDigitChars(std::uint32_t m, char* d) {
+  d[0] = static_cast<char>('0' + m / 100000000);
+  m %= 100000000;
+  const std::uint32_t hi = m / 10000, lo = m % 10000;
+  std::memcpy(d + 1, kDigitPairs + 2 * (hi / 100), 2);
+  std::memcpy(d + 3, kDigitPairs + 2 * (hi % 100), 2);
+  std::memcpy(d + 5, kDigitPairs + 2 * (lo / 100), 2);
+  std::memcpy(d + 7, kDigitPairs + 2 * (lo % 100), 2);
+}
+
 }  // namespace
 
+// The text is laid out with fixed-size copies (no length-dependent memcpy calls): each may
+// write past the returned end, within the 24 characters the caller provides (the longest
+// fast-path text, "-0.000123456789" style, plus the copies' overhang is 18).
 char* ToCharsG9(char* out, double x) {
   if (x == 0) {  // also -0
     *out = '0';
@@ -67,50 +88,39 @@ char* ToCharsG9(char* out, double x) {
   std::uint32_t m = 0;
   int e = 0;
   if (!NineDigits(std::fabs(x), &m, &e)) return Fallback(out, x);
-  char d[9];
-  d[0] = static_cast<char>('0' + m / 100000000);
-  m %= 100000000;
-  for (int i = 7; i >= 1; i -= 2) {  // two digits at a time
-    const std::uint32_t two = m % 100;
-    m /= 100;
-    d[i] = static_cast<char>('0' + two / 10);
-    d[i + 1] = static_cast<char>('0' + two % 10);
-  }
-  int nd = 9;  // significant digits left after removing trailing zeros
-  while (nd > 1 && d[nd - 1] == '0') --nd;
+  char d[17] = {};  // 9 digits, then 8 bytes the fixed-size copies may read
+  NineDigitChars(m, d);
+  int nd = 9;                     // significant digits left after removing trailing zeros
+  while (d[nd - 1] == '0') --nd;  // d[0] is not '0'
   char* p = out;
-  if (x < 0) *p++ = '-';
-  if (e >= -4 && e < 9) {  // fixed notation
-    if (e >= 0) {
-      std::memcpy(p, d, static_cast<std::size_t>(e + 1));
-      p += e + 1;
-      if (nd > e + 1) {
-        *p++ = '.';
-        std::memcpy(p, d + e + 1, static_cast<std::size_t>(nd - e - 1));
-        p += nd - e - 1;
-      }
-    } else {
-      *p++ = '0';
-      *p++ = '.';
-      for (int i = 0; i < -e - 1; ++i) *p++ = '0';
-      std::memcpy(p, d, static_cast<std::size_t>(nd));
-      p += nd;
-    }
-    return p;
+  *p = '-';
+  p += x < 0;
+  if (e >= 0 && e < 9) {  // fixed notation, point after digit e (none when nd <= e + 1)
+    std::memcpy(p, d, 9);
+    if (nd <= e + 1) return p + e + 1;
+    p[e + 1] = '.';
+    std::memcpy(p + e + 2, d + e + 1, 8);
+    return p + nd + 1;
   }
-  *p++ = d[0];  // scientific: d.dddde±XX
+  if (e < 0 && e >= -4) {  // fixed notation "0.", -e - 1 zeros, the digits
+    std::memcpy(p, "0.000000", 8);
+    std::memcpy(p + 1 - e, d, 9);
+    return p + 1 - e + nd;
+  }
+  p[0] = d[0];  // scientific: d.dddde±XX
   if (nd > 1) {
-    *p++ = '.';
-    std::memcpy(p, d + 1, static_cast<std::size_t>(nd - 1));
-    p += nd - 1;
+    p[1] = '.';
+    std::memcpy(p + 2, d + 1, 8);
+    p += nd + 1;
+  } else {
+    p += 1;
   }
   *p++ = 'e';
   *p++ = e < 0 ? '-' : '+';
   const int ae = e < 0 ? -e : e;
   if (ae >= 100) *p++ = static_cast<char>('0' + ae / 100);
-  *p++ = static_cast<char>('0' + ae / 10 % 10);
-  *p++ = static_cast<char>('0' + ae % 10);
-  return p;
+  std::memcpy(p, kDigitPairs + 2 * (ae % 100), 2);
+  return p + 2;
 }
 
 }  // namespace st

@@ -1,6 +1,8 @@
-# The only GL on the algorithm side (the renderer is the other user). Headless OSMesa:
-# link libOSMesa ONLY — linking libGL as well silently breaks shader compilation; GL entry
-# points come from libOSMesa's exports via GL_GLEXT_PROTOTYPES (gl/gl.h).
+# The only GL on the algorithm side (the renderer is the other user). Headless OSMesa, opened
+# with dlopen on first use (gl/osmesa_library.h): libOSMesa pulls in llvmpipe's libLLVM and
+# 30+ other shared objects, ~30 ms of start-up for every process that links it. Only its
+# headers are used at build time; never link libGL alongside (it silently breaks shader
+# compilation); GL entry points come from libOSMesa's exports (gl/gl.h).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -19,5 +21,7 @@ add_custom_command(
   COMMENT "Embedding GLSL shaders"
   VERBATIM)
 
-add_library(st_gl STATIC context.cpp program.cpp framebuffer.cpp ${ST_SHADER_CPP})
-target_link_libraries(st_gl PUBLIC st_core PkgConfig::OSMESA)
+add_library(st_gl STATIC context.cpp osmesa_library.cpp gl_functions.cpp program.cpp framebuffer.cpp
+            ${ST_SHADER_CPP})
+target_include_directories(st_gl PUBLIC ${OSMESA_INCLUDE_DIRS})
+target_link_libraries(st_gl PUBLIC st_core ${CMAKE_DL_LIBS})

@@ -1,7 +1,5 @@
 #include "gl/context.h"
 
-#include <GL/osmesa.h>
-
 #include <pthread.h>
 
 #include <cstdio>
@@ -9,22 +7,13 @@
 
 #include "gl/framebuffer.h"
 #include "gl/gl.h"
+#include "gl/osmesa_library.h"
 
 namespace st::gl {
 
 Result<std::unique_ptr<Context>> Context::Create() {
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         4,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         5,
-                         0};
-  OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (Status s = OpenOsMesa(); !s.ok()) return s;
+  void* ctx = OsMesaCreateCoreContext(4, 5);
   if (!ctx)
     return ProcessingError(
         "cannot create an OpenGL 4.5 core context with OSMesa (is libosmesa6 from Mesa >= 20 "
@@ -55,11 +44,11 @@ Result<std::unique_ptr<Context>> Context::Create() {
 }
 
 Context::~Context() {
-  if (ctx_) OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
+  if (ctx_) OsMesaDestroyContext(ctx_);
 }
 
 Status Context::MakeCurrent() {
-  if (!OSMesaMakeCurrent(static_cast<OSMesaContext>(ctx_), dummy_, GL_UNSIGNED_BYTE, 1, 1))
+  if (!OsMesaMakeCurrentRgba8(ctx_, dummy_, 1, 1))
     return ProcessingError("OSMesaMakeCurrent failed");
   return Status::Ok();
 }
@@ -67,7 +56,9 @@ Status Context::MakeCurrent() {
 namespace {
 std::mutex g_shared_mutex;
 Context* g_shared = nullptr;  // never destroyed: Mesa may be torn down before statics are
-void ForgetSharedAfterFork() { g_shared = nullptr; }  // leaks the parent's (unusable) one
+void ForgetSharedAfterFork() {
+  g_shared = nullptr;
+}  // leaks the parent's (unusable) one
 }  // namespace
 
 Result<Context*> SharedContext() {
