@@ -186,7 +186,8 @@ struct Problem {
   std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
   std::vector<double> edge_weight, data_weight, vtarget;
-  std::vector<double> x;  // offsets O (warm start of the next solve)
+  std::vector<double> x;       // offsets O: the smoothing's solution with the cut borders blended
+  std::vector<double> smooth;  // the smoothing's last solution (warm start of the next one)
   std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
   int iterations = 0;
   // The solves' workspaces, and the ids of the structure each system was last assembled for
@@ -295,7 +296,7 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   for (std::size_t v = 0; v < nv; ++v) {
     const std::int32_t s = P.vseg[v];
     const double t = P.pinned[v] || s < 0 ? 0.0 : seg_target[s];
-    P.x[v] += t - P.vtarget[v];
+    P.smooth[v] += t - P.vtarget[v];
     P.vtarget[v] = t;
     const std::uint8_t h = P.pinned[v] || (s >= 0 && P.cut[s]);
     same &= P.held[v] == h;
@@ -311,7 +312,10 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   sp.structure = P.smooth_structure;
   ConjugateGradientOptions co;
   co.tolerance = P.o.solver_tolerance;
-  P.iterations += SolveScreenedPoisson(sp, co, &P.x, &P.smooth_ws).iterations;
+  P.iterations += SolveScreenedPoisson(sp, co, &P.smooth, &P.smooth_ws).iterations;
+  for (double& v : P.smooth)
+    if (!std::isfinite(v)) v = 0.0;
+  P.x.assign(P.smooth.begin(), P.smooth.end());
   BlendBands(P);
   for (double& v : P.x)
     if (!std::isfinite(v)) v = 0.0;
@@ -576,6 +580,7 @@ OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const Eye
   const std::vector<std::uint8_t> reachable = AssignStep(mesh, eye, P, r);
   std::vector<double> target = TargetStep(P, r, reachable);
   P.x.assign(mesh.positions.size(), 0.0);
+  P.smooth.assign(mesh.positions.size(), 0.0);
   if (a > 0 && o.method == OffsetMethod::kBleed) {
     std::vector<double> t(mesh.positions.size(), 0.0);
     for (std::size_t v = 0; v < t.size(); ++v)
