@@ -3,6 +3,7 @@
 // the per-vertex curvature dump of interfaces.md ("Curvature CSV"); docs/curvature.md.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cstdint>
@@ -69,20 +70,33 @@ void AppendCsvRows(const CurvatureField& c, std::size_t b, std::size_t e,
 }
 
 // Formatting the numbers is most of the command's time on large meshes: blocks of rows are
-// formatted in parallel; the file is the header and the blocks in row order (the same bytes
-// for any thread count), written without joining them in memory.
-std::vector<std::string> CurvatureCsv(const CurvatureField& c, std::size_t rows,
-                                      const std::vector<std::uint32_t>& rep) {
+// formatted in parallel and appended to the output in row order as they are done (an
+// ordered loop: one thread writes block i while the others format later blocks), so the
+// write overlaps the formatting and at most a few blocks are held in memory. The same bytes
+// for any thread count: the header, then the blocks in row order.
+Status WriteCurvatureCsv(const std::string& path, const CurvatureField& c, std::size_t rows,
+                         const std::vector<std::uint32_t>& rep) {
+  Result<AtomicFileWriter> w = AtomicFileWriter::Open(path);
+  if (!w.ok()) return w.status();
+  Status status =
+      w->Append("i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n");
+  std::atomic<bool> failed = !status.ok();  // read outside the ordered part; `status` only inside
   constexpr std::size_t kBlock = 8192;
   const std::size_t blocks = (rows + kBlock - 1) / kBlock;
-  std::vector<std::string> part(blocks + 1);
-  part[0] = "i,nx,ny,nz,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,dc0,dc1,dc2,dc3,area,K,K_smooth\n";
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for ordered schedule(dynamic, 1)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(blocks); ++i) {
     const std::size_t b = static_cast<std::size_t>(i) * kBlock;
-    AppendCsvRows(c, b, std::min(rows, b + kBlock), rep, part[static_cast<std::size_t>(i) + 1]);
+    std::string part;
+    if (!failed.load(std::memory_order_relaxed))
+      AppendCsvRows(c, b, std::min(rows, b + kBlock), rep, part);
+#pragma omp ordered
+    if (status.ok()) {
+      status = w->Append(part);
+      if (!status.ok()) failed.store(true, std::memory_order_relaxed);
+    }
   }
-  return part;
+  if (!status.ok()) return status;  // the writer removes its temporary file
+  return w->Commit();
 }
 
 double Seconds(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -123,10 +137,8 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
   const CurvatureField c = ComputeCurvature(*mesh, co);
   const auto t3 = Clock::now();
   const std::size_t rows = s.subdivide > 0 ? mesh->vertex_count() : loaded->input_vertices;
-  const std::vector<std::string> csv = CurvatureCsv(c, rows, loaded->weld.representative);
-  const std::vector<std::string_view> parts(csv.begin(), csv.end());
-  Status w = WriteFileAtomic(s.csv, parts);
-  if (!w.ok()) return io.Fail(w);
+  if (Status w = WriteCurvatureCsv(s.csv, c, rows, loaded->weld.representative); !w.ok())
+    return io.Fail(w);
   const auto t4 = Clock::now();
   const auto& R = c.report;
   io.Verbose(s.input + ": " + std::to_string(mesh->vertex_count()) + " vertices, " +

@@ -16,7 +16,9 @@ namespace st {
 namespace fs = std::filesystem;
 namespace {
 
-std::string ErrnoText(int e) { return std::strerror(e); }
+std::string ErrnoText(int e) {
+  return std::strerror(e);
+}
 
 // What a user can do about a failed write.
 std::string WriteAdvice(int e) {
@@ -128,67 +130,103 @@ int RemoveStaleTempFiles(const fs::path& path) {
   return removed;
 }
 
-void IgnoreFileSizeSignal() { ::signal(SIGXFSZ, SIG_IGN); }
+void IgnoreFileSizeSignal() {
+  ::signal(SIGXFSZ, SIG_IGN);
+}
 
 Status WriteFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes) {
   const std::string_view one(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   return WriteFileAtomic(path, std::span<const std::string_view>(&one, 1));
 }
 
-Status WriteFileAtomic(const fs::path& path, std::span<const std::string_view> parts) {
+Result<AtomicFileWriter> AtomicFileWriter::Open(const fs::path& path) {
   if (path.empty()) return OutputError("output path is empty: give a file name");
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     return OutputError(path.string() + ": is a directory, not a file: give a file name");
   }
   RemoveStaleTempFiles(path);
-  const fs::path tmp = TempPathFor(path);
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) {
+  AtomicFileWriter w;
+  w.path_ = path;
+  w.tmp_ = TempPathFor(path);
+  w.fd_ = ::open(w.tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (w.fd_ < 0) {
     const int e = errno;
     return OutputError(path.string() + ": cannot create output file (" + ErrnoText(e) + ")" +
-                       (WriteAdvice(e).empty()
-                            ? ": check that the folder exists and is writable"
-                            : WriteAdvice(e)));
+                       (WriteAdvice(e).empty() ? ": check that the folder exists and is writable"
+                                               : WriteAdvice(e)));
   }
-  for (const std::string_view part : parts) {
-    const char* p = part.data();
-    size_t left = part.size();
-    while (left > 0) {
-      ssize_t n = ::write(fd, p, left);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const int e = errno;
-        ::close(fd);
-        ::unlink(tmp.c_str());
-        return OutputError(path.string() + ": write failed (" + ErrnoText(e) + ")" +
-                           WriteAdvice(e) + "; the previous file, if any, is unchanged");
-      }
-      p += n;
-      left -= static_cast<size_t>(n);
+  return w;
+}
+
+AtomicFileWriter::AtomicFileWriter(AtomicFileWriter&& o) noexcept
+    : path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), fd_(o.fd_) {
+  o.fd_ = -1;
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  Abandon();
+}
+
+void AtomicFileWriter::Abandon() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(tmp_.c_str());
+  fd_ = -1;
+}
+
+Status AtomicFileWriter::Append(std::string_view bytes) {
+  if (fd_ < 0) return OutputError(path_.string() + ": write after a failed or finished write");
+  const char* p = bytes.data();
+  size_t left = bytes.size();
+  while (left > 0) {
+    ssize_t n = ::write(fd_, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int e = errno;
+      Abandon();
+      return OutputError(path_.string() + ": write failed (" + ErrnoText(e) + ")" + WriteAdvice(e) +
+                         "; the previous file, if any, is unchanged");
     }
+    p += n;
+    left -= static_cast<size_t>(n);
   }
+  return Status::Ok();
+}
+
+Status AtomicFileWriter::Commit() {
+  if (fd_ < 0) return OutputError(path_.string() + ": write after a failed or finished write");
+  const int fd = fd_;
+  fd_ = -1;  // from here on this function removes the temporary file itself on failure
   if (::fsync(fd) != 0) {
     const int e = errno;
     ::close(fd);
-    ::unlink(tmp.c_str());
-    return OutputError(path.string() + ": flushing the output failed (" + ErrnoText(e) + ")" +
+    ::unlink(tmp_.c_str());
+    return OutputError(path_.string() + ": flushing the output failed (" + ErrnoText(e) + ")" +
                        WriteAdvice(e) + "; the previous file, if any, is unchanged");
   }
   if (::close(fd) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    return OutputError(path.string() + ": closing the output failed (" + ErrnoText(e) + ")" +
+    ::unlink(tmp_.c_str());
+    return OutputError(path_.string() + ": closing the output failed (" + ErrnoText(e) + ")" +
                        WriteAdvice(e) + "; the previous file, if any, is unchanged");
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    return OutputError(path.string() + ": cannot move the finished file into place (" +
+    ::unlink(tmp_.c_str());
+    return OutputError(path_.string() + ": cannot move the finished file into place (" +
                        ErrnoText(e) + ")" + WriteAdvice(e));
   }
-  SyncFolder(path.parent_path());
+  SyncFolder(path_.parent_path());
   return Status::Ok();
+}
+
+Status WriteFileAtomic(const fs::path& path, std::span<const std::string_view> parts) {
+  Result<AtomicFileWriter> w = AtomicFileWriter::Open(path);
+  if (!w.ok()) return w.status();
+  for (const std::string_view part : parts)
+    if (Status s = w->Append(part); !s.ok()) return s;
+  return w->Commit();
 }
 
 Status WriteFileAtomic(const fs::path& path, std::string_view text) {
@@ -230,11 +268,10 @@ Result<std::string> ReadFileBytes(const fs::path& path) {
   }
   if (regular) {
     struct stat after {};
-    const bool changed =
-        ::fstat(fd, &after) != 0 || after.st_size != before.st_size ||
-        data.size() != static_cast<std::size_t>(before.st_size) ||
-        after.st_mtim.tv_sec != before.st_mtim.tv_sec ||
-        after.st_mtim.tv_nsec != before.st_mtim.tv_nsec;
+    const bool changed = ::fstat(fd, &after) != 0 || after.st_size != before.st_size ||
+                         data.size() != static_cast<std::size_t>(before.st_size) ||
+                         after.st_mtim.tv_sec != before.st_mtim.tv_sec ||
+                         after.st_mtim.tv_nsec != before.st_mtim.tv_nsec;
     if (changed)
       return InvalidInput(path.string() + ": the file changed while it was read (" +
                           std::to_string(before.st_size) + " bytes when opened, " +

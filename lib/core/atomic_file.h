@@ -33,6 +33,29 @@ Status WriteFileAtomic(const std::filesystem::path& path, std::string_view text)
 // The concatenation of `parts`, written one after the other (no joined copy in memory).
 Status WriteFileAtomic(const std::filesystem::path& path, std::span<const std::string_view> parts);
 
+// The same, streamed: Open creates the temporary file (the errors of WriteFileAtomic's
+// start), Append writes bytes after the previous ones, Commit flushes, renames over `path`
+// and flushes the folder. A writer destroyed (or failed) before a successful Commit removes
+// its temporary file: the destination is untouched. Appends must not run concurrently; a
+// producer may format the next part while the previous one is appended (the curvature CSV:
+// an OpenMP ordered loop). WriteFileAtomic is Open, Append of each part, Commit.
+class AtomicFileWriter {
+ public:
+  static Result<AtomicFileWriter> Open(const std::filesystem::path& path);
+  AtomicFileWriter(AtomicFileWriter&& other) noexcept;
+  AtomicFileWriter& operator=(AtomicFileWriter&&) = delete;
+  ~AtomicFileWriter();
+
+  Status Append(std::string_view bytes);
+  Status Commit();
+
+ private:
+  AtomicFileWriter() = default;
+  void Abandon();  // closes and removes the temporary file, if still open
+  std::filesystem::path path_, tmp_;
+  int fd_ = -1;
+};
+
 // The temporary name WriteFileAtomic uses for `path` (exposed for tests and docs).
 std::filesystem::path TempPathFor(const std::filesystem::path& path);
 

@@ -1,6 +1,7 @@
 // `stereotoon curvature` and its CSV contract (interfaces.md "Curvature CSV").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -92,7 +93,7 @@ TEST(CurvatureCli, ThreadCountDoesNotChangeTheBytes) {
   for (int i = 0; i < 2; ++i) {
     const auto csv = dir / ("out" + std::to_string(i) + ".csv");
     auto r = test::RunCli({"curvature", (dir / "octa.obj").string(), "--csv", csv.string(),
-                           "--subdivide", "3", "--threads", i == 0 ? "1" : "2", "-q"});
+                           "--subdivide", "6", "--threads", i == 0 ? "1" : "3", "-q"});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     std::ifstream in(csv, std::ios::binary);
@@ -100,7 +101,9 @@ TEST(CurvatureCli, ThreadCountDoesNotChangeTheBytes) {
     ss << in.rdbuf();
     out[i] = ss.str();
   }
-  EXPECT_FALSE(out[0].empty());
+  // 16387 rows (the subdivided octahedron and the unreferenced vertex): three of the writer's
+  // 8192-row blocks, formatted in parallel and written in order.
+  EXPECT_EQ(std::count(out[0].begin(), out[0].end(), '\n'), 1 + 16387);
   EXPECT_EQ(out[0], out[1]);
   std::filesystem::remove_all(dir);
 }

@@ -349,6 +349,24 @@ TEST_F(FileSafety, FileSizeLimitIsExit4WithPathAndReasonAndKeepsThePreviousFile)
   EXPECT_TRUE(TempFiles(dir_).empty());
 }
 
+// The curvature CSV is streamed (formatted blocks appended as they are done): a write that
+// fails after the first blocks still leaves the previous file and no temporary file.
+TEST_F(FileSafety, StreamedCurvatureCsvOverTheFileSizeLimitKeepsThePreviousFile) {
+  const fs::path big = dir_ / "big.obj", out = dir_ / "k.csv";
+  WriteObj(test::Icosphere(1.0, 6), big);  // 40962 vertices: 6 blocks of 8192 rows
+  ASSERT_EQ(RunBin({"curvature", mesh_.string(), "--csv", out.string(), "-q"}).code, 0);
+  const std::string previous = test::ReadAll(out);
+  SpawnOptions o;
+  o.file_size_limit = 3 << 20;  // past the first block (~1.8 MB), short of the whole (~9 MB)
+  const Ran r = RunBin({"curvature", big.string(), "--csv", out.string(), "-q"}, o);
+  EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << " (SIGXFSZ must be ignored)";
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_TRUE(BytesAre(out, previous));
+  EXPECT_TRUE(TempFiles(dir_).empty());
+}
+
 TEST_F(FileSafety, FullFileSystemIsExit4AndKeepsThePreviousFile) {
   // A 256 KiB tmpfs where the test may mount one (root); otherwise RLIMIT_FSIZE, which is how
   // a full quota looks to many programs.
