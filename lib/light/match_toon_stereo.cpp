@@ -76,16 +76,41 @@ std::vector<float> Polyphase(std::span<const float> v, int w, int h, int stride,
 
 }  // namespace
 
+bool SameToonImages(const MatcherShading& a, const MatcherShading& b, const EyeLineMasks* lines) {
+  const EyeLineMasks* la = a.lines != nullptr ? a.lines : lines;
+  const EyeLineMasks* lb = b.lines != nullptr ? b.lines : lines;
+  const bool same_lines = la == lb || (la != nullptr && lb != nullptr && la->color == lb->color &&
+                                       la->left == lb->left && la->right == lb->right);
+  const bool same_offsets =
+      (a.offsets.empty() && b.offsets.empty()) ||
+      (a.aggressiveness == b.aggressiveness &&
+       std::equal(a.offsets.begin(), a.offsets.end(), b.offsets.begin(), b.offsets.end()));
+  return a.light == b.light && same_offsets && same_lines;
+}
+
 std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
                                               const StereoMatcherOptions& options,
                                               const EyeLineMasks* lines) {
-  const std::vector<Image8> images = ShadeEyes(eyes, shadings, lines);
+  // Each distinct shading shaded and matched once (a match depends on its images only).
+  std::vector<MatcherShading> distinct;
+  std::vector<std::size_t> of(shadings.size());
+  for (std::size_t k = 0; k < shadings.size(); ++k) {
+    std::size_t d = 0;
+    while (d < distinct.size() && !SameToonImages(distinct[d], shadings[k], lines)) ++d;
+    if (d == distinct.size()) distinct.push_back(shadings[k]);
+    of[k] = d;
+  }
+  const std::vector<Image8> images = ShadeEyes(eyes, distinct, lines);
   std::vector<StereoPair> pairs;
-  pairs.reserve(shadings.size());
-  for (std::size_t k = 0; k < shadings.size(); ++k)
+  pairs.reserve(distinct.size());
+  for (std::size_t k = 0; k < distinct.size(); ++k)
     pairs.push_back({&images[2 * k], &images[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
-  return MatchStereoBatch(pairs, eyes.rig, options);
+  const std::vector<StereoMatchScore> scores = MatchStereoBatch(pairs, eyes.rig, options);
+  std::vector<StereoMatchScore> out;
+  out.reserve(shadings.size());
+  for (std::size_t d : of) out.push_back(scores[d]);
+  return out;
 }
 
 std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(

@@ -67,9 +67,16 @@ struct MatcherShading {
   const EyeLineMasks* lines = nullptr;
 };
 
+// Whether two shadings give the same eye images: the same light, the same offsets ×
+// aggressiveness (or none), the same lines (a shading's own, else `lines`; equal masks).
+bool SameToonImages(const MatcherShading& a, const MatcherShading& b,
+                    const EyeLineMasks* lines = nullptr);
+
 // Scores of each shading, in order (the stereo matcher on the two eyes' toon images; with
 // `lines` or the shading's own lines, on the images with the lines drawn over them; a
-// shading's own lines take precedence). Precondition: !eyes.empty().
+// shading's own lines take precedence). Shadings that give the same images (the same light,
+// offsets × aggressiveness and lines, e.g. the report's initial and solved light when the
+// solver kept the initial one) are shaded and matched once. Precondition: !eyes.empty().
 std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
                                               std::span<const MatcherShading> shadings,
                                               const StereoMatcherOptions& options = {},

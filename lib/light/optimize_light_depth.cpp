@@ -365,6 +365,7 @@ struct Acceptance {
       c.matched_lines = true;
       store(std::move(grids[todo.size() + j]), c.matcher_lines, c.matcher_lines_coarse,
             c.matcher_lines_grids);
+      c.eye_lines = std::move(lines[j]);
     }
   }
 
@@ -540,6 +541,7 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   v.name = base.name + suffix;
   v.aggressiveness = best_a;
   v.matched = v.matched_lines = false;
+  v.eye_lines = EyeLineMasks{};
   v.matcher_grids.clear();
   v.matcher_lines_grids.clear();
   v.offsets_unlined_measured = false;

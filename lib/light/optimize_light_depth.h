@@ -191,6 +191,9 @@ struct DepthCandidate {
   StereoMatchScore matcher_lines, matcher_lines_coarse;
   std::vector<StereoMatchScore> matcher_lines_grids;
   std::size_t line_pixels[2] = {0, 0};
+  // The drawn lines it was matched with (both eyes): the lines matcher of the bake's report
+  // reuses `matcher_lines` when its own lines of the same shading are these.
+  EyeLineMasks eye_lines;
   // E_h with offsets at resolution / check_stride, pooled over the check_stride² polyphase
   // grids (exp mean log; -1: not measured), the nearest-feature MSE there (thesis §4.4), and
   // both per grid (full resolution first, then the phases in row-major order).

@@ -329,12 +329,23 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
       static_cast<std::size_t>(std::count(lines.right.begin(), lines.right.end(), 1));
   const LightSolution& l = ka.final_light();
   std::vector<MatcherShading> shadings = {{l.light_initial, {}, 0.0}, {l.light, {}, 0.0}};
-  if (o.offsets) shadings.push_back({l.light, ka.offsets.offset, ka.final_aggressiveness()});
+  const MatcherShading final_image{l.light, ka.offsets.offset, ka.final_aggressiveness()};
+  // The acceptance rule matched the chosen shading with its own lines already: handed
+  // forward when those are these lines (the same images give the same score).
+  DepthCandidate* chosen = ka.refinement ? &ka.refinement->candidates[ka.refinement->chosen]
+                                         : nullptr;
+  const bool given =
+      o.offsets && chosen != nullptr && chosen->matched_lines &&
+      SameToonImages(final_image, {chosen->light, chosen->offset_result.offset,
+                                   chosen->aggressiveness, &chosen->eye_lines},
+                     &lines);
+  if (o.offsets && !given) shadings.push_back(final_image);
   const std::vector<StereoMatchScore> m =
       MatchToonStereo(*ka.eyes, shadings, o.matcher_options, &lines);
   ka.matcher_lines_initial = m[0];
   ka.matcher_lines_light = m[1];
-  ka.matcher_lines_offsets = o.offsets ? m[2] : m[1];
+  ka.matcher_lines_offsets = given ? chosen->matcher_lines : o.offsets ? m[2] : m[1];
+  if (chosen != nullptr) chosen->eye_lines = EyeLineMasks{};  // read: freed with the eyes
 }
 
 // After the lines step, without AnalysisOptions::keep_images: the centre view's image-sized
@@ -358,6 +369,7 @@ void ReleaseCenterImages(KeyframeAnalysis& ka) {
     OffsetResult& r = ka.refinement->candidates[c].offset_result;
     std::vector<double>().swap(r.offset);
     std::vector<std::int32_t>().swap(r.segment);
+    ka.refinement->candidates[c].eye_lines = EyeLineMasks{};
   }
 }
 

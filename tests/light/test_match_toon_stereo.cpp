@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include "depth/stereo_matcher.h"
 #include "gbuffer/render_gbuffer.h"
@@ -53,6 +55,43 @@ TEST(MatchToonStereo, GridsAreTheFullEyesAndTheirPolyphaseComponents) {
   }
   // stride 1: the full grid only.
   EXPECT_EQ(MatchToonStereoGrids(f.eyes, shadings, 1)[0].size(), 1u);
+}
+
+// Shadings that give the same images are matched once: every score equals the score of that
+// shading matched alone (MatchStereo on its images), duplicates included, and shadings that
+// differ in the offsets' strength or in one line pixel are not taken for each other.
+TEST(MatchToonStereo, TheSameImagesAreMatchedOnceAndScoredAsAlone) {
+  const EyesFixture f(192);
+  const Eigen::Vector3d light(2.5, 1.5, 2);
+  const std::vector<double> offsets(f.eyes.left->vertex_count(), 0.3), copy = offsets;
+  EyeLineMasks lines;
+  lines.left.assign(f.eyes.left->depth().size(), 0);
+  for (std::size_t i = 40 * 192; i < 44 * 192; ++i) lines.left[i] = 1;  // a band of rows
+  lines.right = lines.left;
+  EyeLineMasks same = lines, other = lines;
+  other.left[42 * 192 + 100] = 0;
+  const MatcherShading a{light, offsets, 0.5}, a_copy{light, copy, 0.5}, weaker{light, offsets, 0.25};
+  const MatcherShading a_lined{light, offsets, 0.5, &lines}, a_same{light, copy, 0.5, &same};
+  const MatcherShading a_other{light, offsets, 0.5, &other};
+  EXPECT_TRUE(SameToonImages(a, a_copy));
+  EXPECT_TRUE(SameToonImages(a_lined, a_same));
+  EXPECT_TRUE(SameToonImages(a, a_same, &lines));  // the call's lines where a has none
+  EXPECT_FALSE(SameToonImages(a, weaker));
+  EXPECT_FALSE(SameToonImages(a, a_lined));
+  EXPECT_FALSE(SameToonImages(a_lined, a_other));
+  EXPECT_FALSE(SameToonImages(a, {Eigen::Vector3d(2.5, 1.5, 2.001), offsets, 0.5}));
+  const MatcherShading batch[] = {a, a_lined, a_copy, weaker, a_same, a_other};
+  const std::vector<StereoMatchScore> m = MatchToonStereo(f.eyes, batch);
+  ASSERT_EQ(m.size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    const StereoMatchScore alone = MatchToonStereo(f.eyes, std::span(&batch[k], 1))[0];
+    EXPECT_EQ(m[k].rmse_px, alone.rmse_px) << k;
+    EXPECT_EQ(m[k].scored_pixels, alone.scored_pixels) << k;
+    EXPECT_EQ(m[k].missing, alone.missing) << k;
+  }
+  // The lines and the strength change the images, hence (here) the score.
+  EXPECT_NE(m[0].rmse_px, m[1].rmse_px);
+  EXPECT_NE(m[0].rmse_px, m[3].rmse_px);
 }
 
 TEST(MatchToonStereo, AMissingEstimateCostsOnePixel) {
