@@ -3,7 +3,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 
 #include "core/parallel.h"
 #include "mesh/mesh_stats.h"
@@ -200,6 +203,46 @@ TEST(MeshStats, LargeClosedMeshesAtOneAndTwoThreads) {
     EXPECT_EQ(*s.genus, 1);
     EXPECT_EQ(s.bbox.max.x(), 3.5);  // the unused vertex is not in the bounds
   }
+}
+
+TEST(MeshStats, ManyInterleavedComponentsAtAnyThreadCount) {
+  // 300 spheres and 100 tori (genus 1 each), placed apart, with vertices and triangles in a
+  // seeded random order: the components interleave in index space, so the parallel
+  // union-find's threads link into each other's sets in every order.
+  Mesh m;
+  for (int i = 0; i < 400; ++i) {
+    Mesh part = i % 4 == 3 ? test::Torus(1, 0.3, 8, 6) : test::Icosphere(1, 1);
+    for (auto& p : part.positions) p.x() += 3.0 * i;
+    m = Concat(m, part);
+  }
+  ASSERT_GE(m.triangles.size(), 20000u);  // the parallel split
+  std::mt19937 rng(8);
+  std::vector<std::uint32_t> perm(m.positions.size());
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  Mesh shuffled;
+  shuffled.positions.resize(m.positions.size());
+  for (std::size_t v = 0; v < perm.size(); ++v) shuffled.positions[perm[v]] = m.positions[v];
+  for (const Tri& t : m.triangles)
+    shuffled.triangles.push_back({perm[t[0]], perm[t[1]], perm[t[2]]});
+  std::shuffle(shuffled.triangles.begin(), shuffled.triangles.end(), rng);
+  for (int threads : {1, 2, 3, 16}) {
+    const MeshStats s = StatsAt(shuffled, threads);
+    EXPECT_TRUE(s.closed && s.oriented) << threads;
+    EXPECT_EQ(s.components, 400u) << threads;
+    ASSERT_TRUE(s.genus.has_value()) << threads;
+    EXPECT_EQ(*s.genus, 100) << threads;
+  }
+  // The same through the general passes (one open triangle elsewhere sends it there).
+  Mesh open = shuffled;
+  open.positions.push_back({-5, 0, 0});
+  open.positions.push_back({-5, 1, 0});
+  open.positions.push_back({-5, 0, 1});
+  const auto n = static_cast<std::uint32_t>(open.positions.size());
+  open.triangles.push_back({n - 3, n - 2, n - 1});
+  const MeshStats g = StatsAt(open, 2);
+  EXPECT_FALSE(g.closed);
+  EXPECT_EQ(g.components, 401u);
 }
 
 TEST(MeshStats, WideFanApexTakesTheSortedWalk) {
