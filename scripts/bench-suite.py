@@ -593,8 +593,9 @@ BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
      "read + checks + weld + repair are the reader rows below (the OBJ is read and parsed once since session 6: "
      "GltfFromObj takes the reader's vt records); since session 7 the checks of a closed manifold are one parallel "
-     "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 58% of what is left, then the serial "
-     "union-find of the components, the outward-volume sum and the weld's hash table"),
+     "pass (LoadMesh 671 M -> 463 M instructions, callgrind) and since session 8 the components' union-find is "
+     "parallel too; the parse is 58% of what is left (~480 instructions a line, parallel in chunks), then the "
+     "outward-volume sum (serial: its sign keeps the triangle order), the weld's hash table and the file copy"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -736,10 +737,11 @@ BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s
                        ("stl", "binary STL", 1000, "—", "—")]
 BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked in one parallel pass over the "
                    "vertices' corner rings (ComputeMeshStats 329 M -> 133 M instructions at 369k triangles) and the "
-                   "binary STL corners are decoded, hashed and welded in parallel; left: the parse (OBJ), a "
-                   "corner counting sort and fan walk, the serial union-find of the components and outward-volume "
-                   "sum, the weld's hash table, the file copy: ~200 M instructions for the PLY, where 1 GB/s "
-                   "allows ~7 ms on 2 cores")
+                   "binary STL corners are decoded, hashed and welded in parallel; since session 8 the components' "
+                   "union-find runs in parallel (lock-free, lowest-index roots); left: the parse (OBJ; the serial "
+                   "binary PLY body, 24 M), a corner counting sort and fan walk, the serial outward-volume sum, "
+                   "the weld's hash table, the file copy: ~200 M instructions for the PLY, where 1 GB/s allows "
+                   "~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):
@@ -792,9 +794,12 @@ def budget_curvature_command_row(suite, rows, data, runs):
     cpu = statistics.median(t[1] for t in times) if times else None
     rows.append("| `curvature` command, whole process (%s → CSV) | 1.78 s | — | %s | | 0.500 s | %s | CPU %s; trimesh2's whole process 0.99 s (issue 20) |" % (
         BUDGET_MESH, "—" if wall is None else "%.3f s" % wall, budget_verdict(
-            wall, 0.5, ("read + checks and curvature are most of the CPU time; formatting 3.5 M numbers as %.9g "
-                                 "(ToCharsG9, parallel blocks) is about a sixth; the 34 MB CSV is written through a "
-                                 "temp file and fsync like every output")),
+            wall, 0.5, ("curvature (1.18 G instructions) and read + checks (0.47 G) are most of the CPU time; "
+                                 "since session 8 the process starts without libOSMesa/LLVM (dlopen on first "
+                                 "render: 67 M -> 31 M instructions of start-up), the %.9g formatting is 0.54 G "
+                                 "(was 0.94 G) and the 41 MB CSV is streamed (blocks written in row order while "
+                                 "later ones are formatted), still through a temp file and fsync like every "
+                                 "output")),
         "—" if cpu is None else "%.3f s" % cpu))
     data.append({"stage": "curvature_command", "after_s": wall, "cpu_s": cpu, "target_s": 0.5})
 
