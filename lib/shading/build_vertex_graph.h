@@ -18,7 +18,8 @@ struct VertexGraph {
 };
 
 // O(triangles), parallel over vertices: the one-rings of lib/mesh's vertex adjacency
-// (mesh_adjacency.h BuildVertexCorners, GatherOneRing) packed into CSR.
+// (mesh_adjacency.h BuildVertexCorners, GatherOneRing) packed into CSR; one gather per vertex
+// into a scratch of two entries per corner (6 per triangle, freed on return).
 VertexGraph BuildVertexGraph(const Mesh& mesh);
 
 }  // namespace st

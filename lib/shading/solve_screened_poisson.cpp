@@ -47,6 +47,15 @@ double Diagonal(const ScreenedPoissonProblem& P, std::int64_t i) {
   return d;
 }
 
+// Whether row i has any weight (its diagonal is > 0: the weights are ≥ 0), without summing.
+bool HasWeight(const ScreenedPoissonProblem& P, std::int64_t i) {
+  if (P.data_weight[i] > 0) return true;
+  const VertexGraph& g = *P.graph;
+  for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k)
+    if (P.edge_weight[k] > 0) return true;
+  return false;
+}
+
 // The compact index of every vertex: its row, or kFixedZero (no weight at all: x = 0) or
 // kHeld (x = its target).
 void FixRows(const ScreenedPoissonProblem& P, std::int64_t n, Compact& c) {
@@ -56,7 +65,7 @@ void FixRows(const ScreenedPoissonProblem& P, std::int64_t n, Compact& c) {
   Blocks(n, c.partial, [&](std::int64_t lo, std::int64_t hi) {
     for (std::int64_t i = lo; i < hi; ++i) {
       const bool held = !P.held.empty() && P.held[i];
-      index[i] = !(Diagonal(P, i) > 0) ? kFixedZero : held ? kHeld : 0;
+      index[i] = !HasWeight(P, i) ? kFixedZero : held ? kHeld : 0;
     }
     return Partial{};
   });
