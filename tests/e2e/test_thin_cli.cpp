@@ -8,7 +8,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -44,10 +43,19 @@ class ThinCli : public ::testing::Test {
 // The long option names of a command, from its --help.
 std::set<std::string> OptionNames(const std::string& command) {
   const test::CliResult r = test::RunCli({command, "--help"});
+  // Every "--name" at the start of the text or after a space or a comma.
   std::set<std::string> names;
-  const std::regex re("(^|[ ,])--([a-z][a-z0-9-]*)");
-  for (std::sregex_iterator it(r.out.begin(), r.out.end(), re), end; it != end; ++it)
-    names.insert((*it)[2]);
+  const std::string& t = r.out;
+  const auto name_char = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-';
+  };
+  for (std::size_t i = t.find("--"); i != std::string::npos; i = t.find("--", i + 2)) {
+    if (i > 0 && t[i - 1] != ' ' && t[i - 1] != ',') continue;
+    std::size_t j = i + 2;
+    if (j >= t.size() || t[j] < 'a' || t[j] > 'z') continue;
+    while (j < t.size() && name_char(t[j])) ++j;
+    names.insert(t.substr(i + 2, j - i - 2));
+  }
   names.erase("help");
   names.erase("version");
   return names;
