@@ -703,12 +703,15 @@ def budget_kernel_rows(suite, rows, data):
             "; ".join(cells)))
     st = gb(gres, "bench_offsets", "BM_Offsets/1/1/iterations:3/real_time")
     rows.append("| offsets stage alone (ComputeOffsets, CPU, 1 thread; Spot ×2) | 0.48 s (session 4) | — | %s | | %s | %s | "
-                "`bench_offsets` BM_Offsets: sampling, assignment, graph, refinement rounds with their solves |" % (
+                "`bench_offsets` BM_Offsets: sampling, assignment, graph, refinement rounds with their solves; %s |" % (
                     f(cpu(st)), f(0.15), budget_verdict(cpu(st), 0.15,
-                                                         "the front end's own passes (ratios, graph, sampling, bands) "
-                                                         "are ≈ 0.15 s by themselves; the solves are the rest (their "
-                                                         "system is assembled only when a round cuts, narrows or pins, "
-                                                         "and allocated once per call: session 7)")))
+                                                         "the Jacobi-CG iterations of the cold solve and the first "
+                                                         "two rounds are ≈ 46% of the instructions, the system's "
+                                                         "assembly ≈ 15%, the vertex graph ≈ 10%, the front end's "
+                                                         "passes the rest (session 8: rounds after a cut start from "
+                                                         "the last smoothing solution, 283 → 163 CG iterations; one "
+                                                         "gather per one-ring; no stronger preconditioner yet)"),
+                    it(st)))
     data.append({"stage": "offsets_stage", "after_s": cpu(st), "target_s": 0.15})
     h = gb(gres, "bench_harmonic", "BM_Harmonic/1024/1/1/1/real_time")
     rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | — | %s | | %s | %s | "
