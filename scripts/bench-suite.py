@@ -593,9 +593,9 @@ BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
      "read + checks + weld + repair are the reader rows below (the OBJ is read and parsed once since session 6: "
      "GltfFromObj takes the reader's vt records); since session 7 the checks of a closed manifold are one parallel "
-     "pass (LoadMesh 671 M -> 463 M instructions, callgrind) and since session 8 the components' union-find is "
-     "parallel too; the parse is 58% of what is left (~480 instructions a line, parallel in chunks), then the "
-     "outward-volume sum (serial: its sign keeps the triangle order), the weld's hash table and the file copy"),
+     "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 58% of what is left (~480 "
+     "instructions a line, parallel in chunks), then the serial union-find of the components (a parallel CAS "
+     "one was slower at 2 threads: session 8), the outward-volume sum, the weld's hash table and the file copy"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -740,11 +740,11 @@ BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s
                        ("stl", "binary STL", 1000, "—", "—")]
 BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked in one parallel pass over the "
                    "vertices' corner rings (ComputeMeshStats 329 M -> 133 M instructions at 369k triangles) and the "
-                   "binary STL corners are decoded, hashed and welded in parallel; since session 8 the components' "
-                   "union-find runs in parallel (lock-free, lowest-index roots); left: the parse (OBJ; the serial "
-                   "binary PLY body, 24 M), a corner counting sort and fan walk, the serial outward-volume sum, "
-                   "the weld's hash table, the file copy: ~200 M instructions for the PLY, where 1 GB/s allows "
-                   "~7 ms on 2 cores")
+                   "binary STL corners are decoded, hashed and welded in parallel; left: the parse (OBJ; the serial "
+                   "binary PLY body, 24 M), a corner counting sort and fan walk, the serial union-find of the "
+                   "components (a lock-free parallel one was slower at 2 threads: cache-line traffic, session 8) "
+                   "and outward-volume sum, the weld's hash table, the file copy: ~200 M instructions for the PLY, "
+                   "where 1 GB/s allows ~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):

@@ -271,35 +271,33 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   s.triangles = mesh.triangles.size();
 
   std::vector<char> used;
-  std::vector<HalfEdge> he;  // the general path's sorted half-edges
-  std::size_t edges = 0;     // distinct edges
-  // Components: triangles connected through a vertex. root[v] is the lowest vertex of v's
-  // set (both paths' union-finds link a larger root under a smaller one).
-  std::vector<std::uint32_t> root;
+  std::vector<HalfEdge> he;          // the general path's sorted half-edges
+  std::size_t edges = 0;             // distinct edges
+  detail::UnionFind uf(nv);          // components: triangles connected through a vertex
   const bool parallel = mesh.triangles.size() >= 20000;
   const bool clean = ClosedManifoldStats(mesh, parallel, used, s);
   if (clean) {
     edges = 3 * mesh.triangles.size() / 2;  // every edge in exactly two triangles
-    root = detail::VertexSetRoots(mesh, parallel);
+    for (const Tri& t : mesh.triangles) {
+      uf.Union(t[0], t[1]);
+      uf.Union(t[1], t[2]);
+    }
   } else {
     s = MeshStats{};
     s.vertices = nv;
     s.triangles = mesh.triangles.size();
-    detail::UnionFind uf(nv);
     edges = GeneralStats(mesh, parallel, used, he, uf, s);
-    root.resize(nv);
-    for (std::size_t v = 0; v < nv; ++v) root[v] = uf.Find(static_cast<std::uint32_t>(v));
   }
 
-  // Components numbered in order of their lowest used vertex (a root is its set's lowest
-  // vertex, so a component's number is given when the scan reaches its root); `comp` holds
-  // every used vertex's number (the genus below only looks numbers up).
-  std::vector<std::uint32_t> comp(nv, UINT32_MAX);
+  // Components numbered in order of their lowest used vertex; `comp` holds every used
+  // vertex's number (one Find per vertex; the genus below only looks numbers up).
+  std::vector<std::uint32_t> comp_of(nv, UINT32_MAX), comp(nv, UINT32_MAX);
   std::size_t ncomp = 0;
   for (std::size_t v = 0; v < nv; ++v) {
     if (!used[v]) continue;
-    const std::uint32_t r = root[v];
-    comp[v] = r == v ? static_cast<std::uint32_t>(ncomp++) : comp[r];
+    std::uint32_t r = uf.Find(static_cast<std::uint32_t>(v));
+    if (comp_of[r] == UINT32_MAX) comp_of[r] = static_cast<std::uint32_t>(ncomp++);
+    comp[v] = comp_of[r];
   }
   s.components = ncomp;
 

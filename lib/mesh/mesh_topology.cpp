@@ -1,9 +1,8 @@
 #include "mesh/mesh_topology.h"
 
-#include <algorithm>
-#include <atomic>
-
 #include "mesh/mesh_adjacency.h"
+
+#include <algorithm>
 
 namespace st::detail {
 
@@ -154,60 +153,6 @@ std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t
 
 UnionFind::UnionFind(std::size_t n) : parent_(n) {
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
-}
-
-namespace {
-
-// The root of a's set, halving the path on the way (a benign race: any value written is an
-// ancestor, so parent[x] <= x keeps holding).
-std::uint32_t FindShared(std::uint32_t* parent, std::uint32_t a) {
-  while (true) {
-    std::uint32_t p = std::atomic_ref<std::uint32_t>(parent[a]).load(std::memory_order_relaxed);
-    if (p == a) return a;
-    const std::uint32_t g =
-        std::atomic_ref<std::uint32_t>(parent[p]).load(std::memory_order_relaxed);
-    if (g != p)
-      std::atomic_ref<std::uint32_t>(parent[a]).compare_exchange_weak(p, g,
-                                                                      std::memory_order_relaxed);
-    a = g;
-  }
-}
-
-void UniteShared(std::uint32_t* parent, std::uint32_t a, std::uint32_t b) {
-  while (true) {
-    a = FindShared(parent, a);
-    b = FindShared(parent, b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);  // link the larger root a under b
-    std::uint32_t expected = a;
-    if (std::atomic_ref<std::uint32_t>(parent[a]).compare_exchange_strong(
-            expected, b, std::memory_order_relaxed))
-      return;
-  }
-}
-
-}  // namespace
-
-std::vector<std::uint32_t> VertexSetRoots(const Mesh& mesh, bool parallel) {
-  const std::size_t nv = mesh.positions.size();
-  std::vector<std::uint32_t> parent(nv);
-  std::uint32_t* p = parent.data();
-  const std::int64_t nt = static_cast<std::int64_t>(mesh.triangles.size());
-  const Tri* tri = mesh.triangles.data();
-#pragma omp parallel if (parallel)
-  {
-#pragma omp for schedule(static)
-    for (std::int64_t v = 0; v < static_cast<std::int64_t>(nv); ++v)
-      p[v] = static_cast<std::uint32_t>(v);
-#pragma omp for schedule(static)
-    for (std::int64_t t = 0; t < nt; ++t) {
-      UniteShared(p, tri[t][0], tri[t][1]);
-      UniteShared(p, tri[t][1], tri[t][2]);
-    }
-  }
-  // parent[v] < v is final and, in index order, already a root.
-  for (std::size_t v = 0; v < nv; ++v) p[v] = p[p[v]];
-  return parent;
 }
 
 VertexTriangles BuildVertexTriangles(const Mesh& mesh) {

@@ -69,16 +69,6 @@ class UnionFind {
   std::vector<std::uint32_t> parent_;
 };
 
-// The vertex sets joined by the triangles (two vertices together when a triangle has both),
-// as a forest: root[v] is the lowest vertex of v's set on return (a vertex no triangle names
-// is its own root). UnionFind's rule, made lock-free and run over the triangles in parallel
-// when `parallel`: compare-and-swap links, always from the larger root to the smaller, so
-// parent[x] <= x holds throughout and no cycle can form (a link made to a root that another
-// thread has meanwhile linked still joins the right sets); then one pass in index order
-// replaces each parent by its root. The sets, and so the roots, do not depend on the thread
-// count or on the order the links were made in. Defined in mesh_topology.cpp.
-std::vector<std::uint32_t> VertexSetRoots(const Mesh& mesh, bool parallel);
-
 // ComputeBounds (mesh.h) of a mesh whose referenced vertices are known: used[v] != 0 for
 // every vertex a triangle names (all of them when there is no triangle). Defined beside
 // ComputeBounds (read_mesh.cpp), which marks `used` and calls it.
