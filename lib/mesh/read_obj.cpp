@@ -301,8 +301,14 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
       }
       c.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
     } else if (IsKey(kb, q, "f", 1)) {
+      // Corners go to a small array (registers and stack, no vector bookkeeping per corner);
+      // a polygon with more than kSmall corners continues in fv.
+      constexpr std::size_t kSmall = 8;
+      std::uint32_t small[kSmall];
+      std::size_t n = 0;
       fv.clear();
       const long long before = static_cast<long long>(c.positions.size());
+      long long need = c.need;
       while (true) {
         q = SkipBlank(q, line_end);
         if (q == line_end) break;
@@ -313,16 +319,24 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
           c.plain = false;  // relative, zero, slashed or not an index
           return;
         }
-        c.need = std::max(c.need, v - before);
-        fv.push_back(static_cast<std::uint32_t>(v - 1));
+        need = std::max(need, v - before);
+        if (n < kSmall) {
+          small[n] = static_cast<std::uint32_t>(v - 1);
+        } else {
+          if (n == kSmall) fv.assign(small, small + kSmall);
+          fv.push_back(static_cast<std::uint32_t>(v - 1));
+        }
+        ++n;
       }
-      if (fv.size() < 3) {
+      c.need = need;
+      if (n < 3) {
         c.plain = false;
         return;
       }
-      if (fv.size() > 3) ++c.polygons;
-      for (std::size_t k = 1; k + 1 < fv.size(); ++k) {
-        c.triangles.push_back({fv[0], fv[k], fv[k + 1]});
+      if (n > 3) ++c.polygons;
+      const std::uint32_t* corner = n <= kSmall ? small : fv.data();
+      for (std::size_t k = 1; k + 1 < n; ++k) {
+        c.triangles.push_back({corner[0], corner[k], corner[k + 1]});
         c.source.push_back(static_cast<std::uint32_t>(c.lines));
       }
     } else if (!(IsKey(kb, q, "vt", 2) || IsKey(kb, q, "o", 1) || IsKey(kb, q, "g", 1) ||

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -95,6 +96,27 @@ TEST(ReadObjPaths, AssimpTestModelsSameResultOnBothPaths) {
 
 // Lines the plain path must leave to the general reader, each inside an otherwise plain file
 // (so the chunk that meets it decides), and what the general reader then does.
+TEST(ReadObjPaths, LargePolygonsSameFanOnBothPaths) {
+  // The plain path keeps up to 8 corners in a small array and continues in a vector past
+  // that: faces of 3, 8, 9 and 12 corners (and a 9-gon where an index is out of range, which
+  // sends the file to the general reader).
+  std::string obj;
+  for (int k = 0; k < 12; ++k) {
+    const double a = 0.5235987755982988 * k;
+    obj += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
+  }
+  obj += "f 1 2 3\nf 1 2 3 4 5 6 7 8\nf 3 4 5 6 7 8 9 10 11\nf 12 11 10 9 8 7 6 5 4 3 2 1\n";
+  CheckPaths(obj, "polygons.obj", true);
+  Mesh m;
+  ReadInfo info;
+  ASSERT_TRUE(read_detail::ReadObjPlain(obj, {}, 1, &m, &info));
+  EXPECT_EQ(m.triangle_count(), 1u + 6u + 7u + 10u);
+  EXPECT_EQ(info.polygons_triangulated, 3u);
+  EXPECT_EQ(m.triangles[1 + 6 + 6], (Tri{2, 9, 10}));  // the 9-gon's last: 3 10 11 (1-based)
+  EXPECT_EQ(m.triangles.back(), (Tri{11, 1, 0}));      // the 12-gon's last: 12 2 1
+  EXPECT_FALSE(read_detail::ReadObjPlain(obj + "f 1 2 3 4 5 6 7 8 13\n", {}, 1, &m, &info));
+}
+
 TEST(ReadObjPaths, AnythingButPlainGoesToTheGeneralReader) {
   const std::string head = "# cube corner\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
   const std::string tail = "f 1 2 3\nf 1 3 4\n";
