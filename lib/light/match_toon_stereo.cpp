@@ -38,16 +38,28 @@ Image8 WithLines(Image8 image, const std::vector<std::uint8_t>& mask, const Eige
 }
 
 // Left and right toon images of each shading at full resolution, interleaved; with the
-// shading's own lines or else `lines`, the lines drawn over them.
+// shading's own lines or else `lines`, the lines drawn over them. A shading that differs from
+// an earlier one without lines only in its lines is not shaded again: its images are that
+// one's, copied before its lines are drawn.
 std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings,
                               const EyeLineMasks* lines = nullptr) {
   std::vector<Image8> images;
   images.reserve(2 * shadings.size());
-  for (const MatcherShading& s : shadings) {
-    const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
-    images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
-    images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
-    if (const EyeLineMasks* l = s.lines != nullptr ? s.lines : lines; l != nullptr) {
+  auto lines_of = [&](const MatcherShading& s) { return s.lines != nullptr ? s.lines : lines; };
+  for (std::size_t k = 0; k < shadings.size(); ++k) {
+    const MatcherShading& s = shadings[k];
+    const MatcherShading unlined{s.light, s.offsets, s.aggressiveness, nullptr};
+    std::size_t j = 0;
+    while (j < k && (lines_of(shadings[j]) != nullptr || !SameToonImages(shadings[j], unlined)))
+      ++j;
+    if (j < k) {
+      images.push_back(images[2 * j]), images.push_back(images[2 * j + 1]);
+    } else {
+      const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
+      images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
+      images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
+    }
+    if (const EyeLineMasks* l = lines_of(s); l != nullptr) {
       images[images.size() - 2] = WithLines(std::move(images[images.size() - 2]), l->left, l->color);
       images.back() = WithLines(std::move(images.back()), l->right, l->color);
     }
@@ -58,9 +70,13 @@ std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherSha
 // Every stride-th pixel of an image from (px, py): width/stride × height/stride.
 Image8 Polyphase(const Image8& img, int stride, int px, int py) {
   Image8 out(img.width / stride, img.height / stride, img.channels);
-  for (int y = 0; y < out.height; ++y)
+  const int c = img.channels;
+  for (int y = 0; y < out.height; ++y) {
+    const std::uint8_t* in = img.at(px, y * stride + py);
+    std::uint8_t* o = out.at(0, y);
     for (int x = 0; x < out.width; ++x)
-      std::copy_n(img.at(x * stride + px, y * stride + py), img.channels, out.at(x, y));
+      for (int ch = 0; ch < c; ++ch) o[x * c + ch] = in[x * stride * c + ch];
+  }
   return out;
 }
 
@@ -121,14 +137,16 @@ std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
   const int phases = stride > 1 ? stride * stride : 0, grids = 1 + phases;
   const std::vector<Image8> full = ShadeEyes(eyes, shadings);
   // Per phase: the two eyes' depths (shared by every shading), then each shading's images.
-  std::vector<std::vector<float>> depth;
-  std::vector<Image8> images;
-  images.reserve(2 * shadings.size() * phases);
-  for (int p = 0; p < phases; ++p) {
-    const int px = p % stride, py = p / stride;
-    depth.push_back(Polyphase(eyes.left->depth(), w, h, stride, px, py));
-    depth.push_back(Polyphase(eyes.right->depth(), w, h, stride, px, py));
-    for (const Image8& img : full) images.push_back(Polyphase(img, stride, px, py));
+  std::vector<std::vector<float>> depth(2 * phases);
+  std::vector<Image8> images(full.size() * phases);
+  const int per_phase = 2 + static_cast<int>(full.size()), jobs = phases * per_phase;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int j = 0; j < jobs; ++j) {  // one component per iteration, phase-major
+    const int p = j / per_phase, i = j % per_phase, px = p % stride, py = p / stride;
+    if (i < 2)
+      depth[2 * p + i] = Polyphase((i == 0 ? eyes.left : eyes.right)->depth(), w, h, stride, px, py);
+    else
+      images[p * full.size() + (i - 2)] = Polyphase(full[i - 2], stride, px, py);
   }
   std::vector<StereoPair> pairs;
   pairs.reserve(shadings.size() * grids);

@@ -298,16 +298,19 @@ Image8 ToonEvaluator::ToonImage(std::span<const std::uint8_t> shade) const {
       {255, 255, 255},
       {Channel(toon_.dark.x()), Channel(toon_.dark.y()), Channel(toon_.dark.z())},
       {Channel(toon_.bright.x()), Channel(toon_.bright.y()), Channel(toon_.bright.z())}};
-  for (std::size_t i = 0; i < shade.size(); ++i)
-    std::copy_n(colours[std::min<int>(shade[i], 2)], 3, &img.pixels[3 * i]);
-  if (!albedo_.empty()) {  // tone × albedo (surface_albedo.h), float as the GPU
-    const Eigen::Vector3f tones[2] = {toon_.dark.cast<float>(), toon_.bright.cast<float>()};
-    for (std::size_t i = 0; i < shade.size(); ++i) {
-      if (shade[i] == static_cast<std::uint8_t>(ToonShade::kBackground)) continue;
-      const Eigen::Vector3f a(albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]);
-      const Eigen::Vector3f c = ToonShown(tones[shade[i] == 2 ? 1 : 0], a);
-      for (int ch = 0; ch < 3; ++ch) img.pixels[3 * i + ch] = Channel(c[ch]);
-    }
+  const std::int64_t n = static_cast<std::int64_t>(shade.size());
+  std::uint8_t* out = img.pixels.data();
+  const Eigen::Vector3f tones[2] = {toon_.dark.cast<float>(), toon_.bright.cast<float>()};
+  const bool albedo = !albedo_.empty();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::uint8_t* c = colours[std::min<int>(shade[i], 2)];
+    out[3 * i] = c[0], out[3 * i + 1] = c[1], out[3 * i + 2] = c[2];
+    // tone × albedo (surface_albedo.h), float as the GPU
+    if (!albedo || shade[i] == static_cast<std::uint8_t>(ToonShade::kBackground)) continue;
+    const Eigen::Vector3f a(albedo_[3 * i], albedo_[3 * i + 1], albedo_[3 * i + 2]);
+    const Eigen::Vector3f shown = ToonShown(tones[shade[i] == 2 ? 1 : 0], a);
+    for (int ch = 0; ch < 3; ++ch) out[3 * i + ch] = Channel(shown[ch]);
   }
   return img;
 }
