@@ -12,6 +12,9 @@
 #include <sstream>
 
 #include <omp.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "core/parallel.h"
 
@@ -59,6 +62,7 @@ struct Setup {
   double radius, w, cone, min_dist, aggressiveness;
   bool both;
   OffsetResult ratio_offsets;
+  OffsetResult initial_offsets;  // the initial light's (for the check; none without offsets)
   std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
   VertexGraph graph;         // the mesh's, built once for every candidate's offsets
   std::vector<std::uint8_t> lines;  // CenterLines at full size
@@ -75,13 +79,29 @@ struct Setup {
     cone = std::max(o.cone_deg, AngleDeg(Direction(ratio.light - c), d0) + 1e-9);
     min_dist = o.min_distance * radius;
     aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
-    if (P.offsets) graph = BuildVertexGraph(*P.mesh);
     ratio_offsets = std::move(given);
-    if (P.offsets && ratio_offsets.offset.size() != P.mesh->vertex_count())
-      ratio_offsets = OffsetsAt(ratio.light);
-    if (P.offsets) held = ratio_offsets.offset;
+    if (P.offsets) {
+      graph = BuildVertexGraph(*P.mesh);
+      SolveOffsets(ratio);
+      held = ratio_offsets.offset;
+    }
     lines = CenterLines(P, full);
   }
+  // The ratio solution's offsets (unless given) and the initial light's, which the search
+  // does not change: two independent solves, one per thread (each serial, so no barrier
+  // between threads inside them; results do not depend on the thread count), else in turn.
+  void SolveOffsets(const LightSolution& ratio) {
+    const bool solve_ratio = ratio_offsets.offset.size() != P.mesh->vertex_count();
+    const bool same = ratio.light_initial == ratio.light;
+    const int n = (solve_ratio ? 1 : 0) + (same ? 0 : 1);
+#pragma omp parallel for schedule(static, 1) if (n > 1 && ThreadCount() > 1)
+    for (int j = 0; j < 2; ++j) {
+      if (j == 0 && solve_ratio) ratio_offsets = OffsetsAt(ratio.light);
+      if (j == 1 && !same) initial_offsets = OffsetsAt(ratio.light_initial);
+    }
+    if (same) initial_offsets = ratio_offsets;
+  }
+
   OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
     return ComputeOffsets(*P.mesh, full, P.center, light, graph, P.offset);
   }
@@ -218,51 +238,67 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   return out;
 }
 
+// One candidate's full-resolution numbers (its offsets, when enabled, already in
+// cand.offset_result): with offsets (and line features), without offsets for the initial
+// light only (the chosen one's follows the choice: MeasurePlain), C_r and the prior. Cold
+// harmonic solves (no warm start): a light's full-size numbers are then the same whatever else
+// was measured before it, so they equal what a pipeline that never ran this solver reports
+// for that light (the PCG result depends on its start within its tolerance).
+void MeasureCandidate(const Setup& S, DepthCandidate& cand, HarmonicWorkspace& workspace,
+                      DepthErrorField& field) {
+  DepthScratch scratch;
+  scratch.workspace = &workspace;
+  scratch.lines = S.lines;
+  scratch.field = &field;
+  const bool plain_is_offsets = !S.P.offsets && S.lines.empty();
+  if (cand.name == "initial" && !plain_is_offsets) {
+    DepthScratch plain;
+    plain.workspace = &workspace;
+    cand.plain = S.full.Depth(cand.light, {}, 0.0, plain), cand.plain_measured = true;
+  }
+  if (S.P.offsets) {
+    cand.offsets = S.full.Depth(cand.light, cand.offset_result.offset, S.aggressiveness, scratch);
+  } else {
+    cand.offsets = S.full.Depth(cand.light, {}, 0.0, scratch);
+    if (plain_is_offsets) cand.plain = cand.offsets, cand.plain_measured = true;
+  }
+  cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
+  cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, cand.light);
+  cand.prior = S.Prior(cand.light);
+}
+
 // Full resolution: initial, ratio[, refined], each with offsets computed for it, and J.
 // Returns each candidate's nearest-feature field (the chosen one's is kept for the lines).
+// The refined light's offsets and the other candidates' measurements are independent: one
+// per thread (each serial), then the refined light's measurement.
 std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& ratio,
                                              const Eigen::Vector3d& x, DepthLightSolution& R) {
-  // Cold harmonic solves (no warm start): a light's full-size numbers are then the same
-  // whatever else was measured before it, so they equal what a pipeline that never ran this
-  // solver reports for that light (the PCG result depends on its start within its tolerance).
-  HarmonicWorkspace workspace;
-  std::vector<DepthErrorField> fields;
-  auto measure = [&](const std::string& name, const Eigen::Vector3d& light, OffsetResult* given) {
-    DepthCandidate cand;
-    cand.name = name;
-    cand.light = light;
-    DepthScratch scratch;
-    scratch.workspace = &workspace;
-    scratch.lines = S.lines;
-    fields.emplace_back();
-    scratch.field = &fields.back();
-    // Without offsets and lines (the report's) only for the initial light; the chosen one's
-    // follows the choice (MeasurePlain).
-    const bool plain_is_offsets = !S.P.offsets && S.lines.empty();
-    if (name == "initial" && !plain_is_offsets)
-      cand.plain = S.full.Depth(light, {}, 0.0), cand.plain_measured = true;
-    if (S.P.offsets) {
-      cand.offset_result = given != nullptr ? std::move(*given) : S.OffsetsAt(light);
-      cand.offsets = S.full.Depth(light, cand.offset_result.offset, S.aggressiveness, scratch);
-    } else {
-      cand.offsets = S.full.Depth(light, {}, 0.0, scratch);
-      if (plain_is_offsets) cand.plain = cand.offsets, cand.plain_measured = true;
-    }
-    cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
-    cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, light);
-    cand.prior = S.Prior(light);
-    return cand;
-  };
-  R.candidates.push_back(measure("initial", ratio.light_initial, nullptr));
-  R.candidates.push_back(measure("ratio", ratio.light, &S.ratio_offsets));
   const bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
                      (x - ratio.light_initial).norm() > 1e-12 * S.radius;
-  if (moved) R.candidates.push_back(measure("refined", x, nullptr));
+  const std::size_t first = R.candidates.size(), n = moved ? 3 : 2;
+  R.candidates.resize(first + n);
+  DepthCandidate* cand = &R.candidates[first];
+  cand[0].name = "initial", cand[0].light = ratio.light_initial;
+  cand[1].name = "ratio", cand[1].light = ratio.light;
+  if (S.P.offsets) {
+    cand[0].offset_result = std::move(S.initial_offsets);
+    cand[1].offset_result = std::move(S.ratio_offsets);
+  }
+  if (moved) cand[2].name = "refined", cand[2].light = x;
+  std::vector<DepthErrorField> fields(n);
+  std::vector<HarmonicWorkspace> workspaces(2);  // one per measurement running at once
+  const bool solve_refined = moved && S.P.offsets;
+#pragma omp parallel for schedule(dynamic, 1) if (ThreadCount() > 1)
+  for (int j = 0; j < 3; ++j) {
+    if (j == 0 && solve_refined) cand[2].offset_result = S.OffsetsAt(x);
+    if (j > 0) MeasureCandidate(S, cand[j - 1], workspaces[j - 1], fields[j - 1]);
+  }
+  if (moved) MeasureCandidate(S, cand[2], workspaces.front(), fields[2]);
   const double ref_full = R.candidates[1].offsets.mse_harmonic;
   const double e_full = ref_full > 1e-12 ? ref_full : 1.0;
-  for (DepthCandidate& cand : R.candidates)
-    cand.objective = S.w * cand.offsets.mse_harmonic / e_full +
-                     (S.both ? (1 - S.w) * cand.ratio_cost : 0.0) + cand.prior;
+  for (DepthCandidate& c : R.candidates)
+    c.objective = S.w * c.offsets.mse_harmonic / e_full +
+                  (S.both ? (1 - S.w) * c.ratio_cost : 0.0) + c.prior;
   return fields;
 }
 
@@ -688,6 +724,13 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   R.seconds_search = Seconds(t0);
   const auto t1 = Clock::now();
   std::vector<DepthErrorField> fields = CheckCandidates(S, ratio, search.x, R);
+#if defined(__GLIBC__)
+  // The concurrent solves of the setup and the check freed their scratch into each thread's
+  // malloc arena, where the main thread's later allocations (the acceptance's matches, the
+  // next stages) do not reuse it: returned to the system so that it does not add to the
+  // bake's peak (issue 20, memory).
+  if (ThreadCount() > 1) malloc_trim(0);
+#endif
   R.seconds_check = Seconds(t1);
   const auto t2 = Clock::now();
   R.acceptance = o.objective == LightObjective::kDepth;
