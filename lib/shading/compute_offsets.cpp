@@ -186,6 +186,7 @@ struct Problem {
   std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
   std::vector<double> edge_weight, data_weight, vtarget;
+  std::vector<std::uint8_t> weighted_cut;  // `cut` as edge_weight last saw it (SetEdgeWeights)
   std::vector<double> x;       // offsets O: the smoothing's solution with the cut borders blended
   std::vector<double> smooth;  // the smoothing's last solution (warm start of the next one)
   std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
@@ -200,8 +201,45 @@ struct Problem {
   std::vector<std::uint8_t> blend_held;
 };
 
-// λ on every edge, 0 across a border (two different segments) when either side is cut.
+// Every edge across the border of a newly cut segment: 0 both ways (the graph is symmetric
+// and each vertex's neighbours ascend, so the reverse entry is found by bisection).
+void CutBorders(Problem& P, const std::vector<std::uint8_t>& newly_cut) {
+  const VertexGraph& g = P.graph;
+  const std::int64_t n = static_cast<std::int64_t>(g.vertex_count());
+  for (std::int64_t v = 0; v < n; ++v) {
+    const std::int32_t a = P.vseg[v];
+    if (a < 0 || !newly_cut[a]) continue;
+    for (std::uint32_t k = g.begin[v]; k < g.begin[v + 1]; ++k) {
+      const std::uint32_t u = g.nbr[k];
+      const std::int32_t b = P.vseg[u];
+      if (b < 0 || b == a) continue;
+      P.edge_weight[k] = 0.0;
+      const auto first = g.nbr.begin() + g.begin[u], last = g.nbr.begin() + g.begin[u + 1];
+      P.edge_weight[std::lower_bound(first, last, static_cast<std::uint32_t>(v)) - g.nbr.begin()] =
+          0.0;
+    }
+  }
+}
+
+// λ on every edge, 0 across a border (two different segments) when either side is cut. A cut
+// is never undone, so after the first call only the borders of segments cut since the last
+// one change (and nothing does when a round only narrowed bands).
 void SetEdgeWeights(Problem& P) {
+  const std::size_t ns = P.cut.size();
+  if (P.edge_weight.size() == P.graph.nbr.size() && P.weighted_cut.size() == ns) {
+    std::vector<std::uint8_t> newly_cut(ns);
+    bool any = false;
+    for (std::size_t s = 0; s < ns; ++s) {
+      newly_cut[s] = P.cut[s] && !P.weighted_cut[s];
+      any = any || newly_cut[s];
+    }
+    if (!any) return;
+    P.smooth_structure = 0;
+    CutBorders(P, newly_cut);
+    P.weighted_cut = P.cut;
+    return;
+  }
+  P.weighted_cut = P.cut;
   const double lambda = P.o.smoothing * P.o.smoothing;
   P.edge_weight.resize(P.graph.nbr.size());
   P.smooth_structure = 0;
