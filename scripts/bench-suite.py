@@ -615,7 +615,9 @@ BUDGET_STAGES = [
      "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
      "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
      "without serial setup passes (−21% instructions), the EDT on the object's bounding box; warm starts between candidates not done (each candidate's numbers "
-     "are cold by contract: tests/pipeline/test_cli_objective.cpp)"),
+     "are cold by contract: tests/pipeline/test_cli_objective.cpp). Session 8: the initial light's offsets solved beside the ratio "
+     "solution's and the refined light's beside the other measurements (one serial solve per thread, no shared barriers), the "
+     "acceptance's start shaded once for its matches with and without lines"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
