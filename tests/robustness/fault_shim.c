@@ -6,7 +6,9 @@
  *                    network mount) after the first returned data;
  *   ST_FAULT=shrink  after the first read of that file returns, the file is truncated to
  *                    half its size (another program rewriting it while we read).
- * Nothing else is changed; without the variables the wrapper only forwards. */
+ *   ST_FAULT=no-osmesa  dlopen of libOSMesa fails (a machine without Mesa's off-screen
+ *                    library: stereotoon opens it on first render, lib/gl/osmesa_library.h).
+ * Nothing else is changed; without the variables the wrappers only forward. */
 #define _GNU_SOURCE
 #include <dlfcn.h>
 #include <errno.h>
@@ -45,4 +47,12 @@ ssize_t read(int fd, void* buf, size_t count) {
     if (fstat(fd, &st) == 0) truncate(getenv("ST_FAULT_PATH"), st.st_size / 2);
   }
   return got;
+}
+
+void* dlopen(const char* file, int mode) {
+  static void* (*real_dlopen)(const char*, int);
+  if (!real_dlopen) real_dlopen = (void* (*)(const char*, int))dlsym(RTLD_NEXT, "dlopen");
+  const char* fault = getenv("ST_FAULT");
+  if (file && fault && strcmp(fault, "no-osmesa") == 0 && strstr(file, "libOSMesa")) return NULL;
+  return real_dlopen(file, mode);
 }

@@ -367,6 +367,26 @@ TEST_F(FileSafety, StreamedCurvatureCsvOverTheFileSizeLimitKeepsThePreviousFile)
   EXPECT_TRUE(TempFiles(dir_).empty());
 }
 
+// libOSMesa is opened on first render (lib/gl/osmesa_library.h): without it a bake fails with
+// a processing error naming the library and the package, writes nothing, and commands that
+// do not render still work.
+TEST_F(FileSafety, WithoutLibOsMesaOnlyRenderingFailsAndSaysWhatToInstall) {
+  SpawnOptions o;
+  o.env = {std::string("LD_PRELOAD=") + STEREOTOON_FAULT_SHIM, "ST_FAULT=no-osmesa"};
+  const fs::path out = dir_ / "out.glb";
+  const Ran bake = RunBin(Bake(mesh_, out), o);
+  EXPECT_EQ(bake.code, 3) << bake.err;
+  EXPECT_NE(bake.err.find("cannot load libOSMesa"), std::string::npos) << bake.err;
+  EXPECT_NE(bake.err.find("libosmesa6"), std::string::npos) << bake.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(TempFiles(dir_).empty());
+  const Ran curvature =
+      RunBin({"curvature", mesh_.string(), "--csv", (dir_ / "k.csv").string(), "-q"}, o);
+  EXPECT_EQ(curvature.code, 0) << curvature.err;
+  EXPECT_TRUE(fs::exists(dir_ / "k.csv"));
+  EXPECT_EQ(RunBin({"inspect", mesh_.string()}, o).code, 0);
+}
+
 TEST_F(FileSafety, FullFileSystemIsExit4AndKeepsThePreviousFile) {
   // A 256 KiB tmpfs where the test may mount one (root); otherwise RLIMIT_FSIZE, which is how
   // a full quota looks to many programs.
