@@ -305,10 +305,12 @@ void BlendBands(Problem& P) {
   const std::size_t nv = P.vseg.size();
   bool same = P.blend_held.size() == nv && P.blend_structure != 0;
   P.blend_held.resize(nv);
+  const std::uint8_t* blend = P.blend.data();  // (byte stores alias: keep the pointers local)
+  std::uint8_t* blend_held = P.blend_held.data();
   for (std::size_t v = 0; v < nv; ++v) {
-    const std::uint8_t h = !P.blend[v];
-    same &= P.blend_held[v] == h;
-    P.blend_held[v] = h;
+    const std::uint8_t h = !blend[v];
+    same &= blend_held[v] == h;
+    blend_held[v] = h;
   }
   if (!same) P.blend_structure = ++P.structures;
   P.unit.resize(P.graph.nbr.size(), 1.0);
@@ -331,14 +333,21 @@ void BlendBands(Problem& P) {
 void Solve(Problem& P, const std::vector<double>& seg_target) {
   const std::size_t nv = P.vseg.size();
   bool same = P.smooth_structure != 0;
+  // The vectors' data as locals: a byte store may alias anything, so through P every
+  // iteration would reload every pointer.
+  const std::int32_t* vseg = P.vseg.data();
+  const std::uint8_t *pinned = P.pinned.data(), *cut = P.cut.data();
+  const double* seg = seg_target.data();
+  double *smooth = P.smooth.data(), *vtarget = P.vtarget.data();
+  std::uint8_t* held = P.held.data();
   for (std::size_t v = 0; v < nv; ++v) {
-    const std::int32_t s = P.vseg[v];
-    const double t = P.pinned[v] || s < 0 ? 0.0 : seg_target[s];
-    P.smooth[v] += t - P.vtarget[v];
-    P.vtarget[v] = t;
-    const std::uint8_t h = P.pinned[v] || (s >= 0 && P.cut[s]);
-    same &= P.held[v] == h;
-    P.held[v] = h;
+    const std::int32_t s = vseg[v];
+    const double t = pinned[v] || s < 0 ? 0.0 : seg[s];
+    smooth[v] += t - vtarget[v];
+    vtarget[v] = t;
+    const std::uint8_t h = pinned[v] || (s >= 0 && cut[s]);
+    same &= held[v] == h;
+    held[v] = h;
   }
   if (!same) P.smooth_structure = ++P.structures;
   ScreenedPoissonProblem sp;
@@ -351,9 +360,11 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   ConjugateGradientOptions co;
   co.tolerance = P.o.solver_tolerance;
   P.iterations += SolveScreenedPoisson(sp, co, &P.smooth, &P.smooth_ws).iterations;
-  for (double& v : P.smooth)
-    if (!std::isfinite(v)) v = 0.0;
-  P.x.assign(P.smooth.begin(), P.smooth.end());
+  P.x.resize(nv);
+  smooth = P.smooth.data();
+  double* x = P.x.data();
+  for (std::size_t v = 0; v < nv; ++v)
+    x[v] = smooth[v] = std::isfinite(smooth[v]) ? smooth[v] : 0.0;
   BlendBands(P);
   for (double& v : P.x)
     if (!std::isfinite(v)) v = 0.0;
