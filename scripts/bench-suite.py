@@ -781,6 +781,34 @@ def budget_reader_rows(suite, rows, data):
                          "mb_per_s": rate, "target_mb_per_s": target})
 
 
+# Process start-up (`stereotoon --version`: dynamic loading, relocation, CLI set-up), part of
+# every command's whole-process time; session 8 stopped linking libOSMesa (opened on first
+# render), session 7's note measured 38 ms CPU with 57 shared objects. CPU of the child,
+# median of 10, alternating with the baseline binary when there is one.
+def budget_startup_row(suite, rows, data):
+    exes = [("after", suite.exe)]
+    if suite.args.baseline_exe:
+        exes.append(("before", os.path.abspath(suite.args.baseline_exe)))
+    if not suite.dry and "startup" not in suite.load_bakes:
+        cpu = {k: [] for k, _ in exes}
+        for _ in range(10):
+            for k, exe in exes:
+                rc, _, c, err = run_timed([exe, "--version"], timeout=suite.args.timeout)
+                if rc != 0:
+                    suite.failures.append("start-up: %s exit %d %s" % (exe, rc, err.strip()[-200:]))
+                    break
+                cpu[k].append(c)
+        suite.load_bakes["startup"] = cpu
+    cpu = suite.load_bakes.get("startup") or {}
+    med = {k: statistics.median(v) if v else None for k, v in cpu.items()}
+    ms = lambda v: "—" if v is None else "%.1f ms" % (1e3 * v)  # noqa: E731
+    rows.append("| process start-up (`stereotoon --version`, CPU) | 38 ms (session 7 note) | %s | %s | | — | "
+                "informational: part of every command's whole-process time | libOSMesa/LLVM opened on first "
+                "render since session 8; OpenCV, Ceres' BLAS/LAPACK, libcrypto still linked |" % (
+                    ms(med.get("before")), ms(med.get("after"))))
+    data.append({"stage": "startup", "before_run_s": med.get("before"), "after_s": med.get("after")})
+
+
 # Issue 20: "`curvature` command whole-process <= 0.5 s on the 13 MB file" (read, checks,
 # curvature, CSV of 184k rows written through a temp file and fsync; default threads).
 def budget_curvature_command_row(suite, rows, data, runs):
@@ -896,6 +924,7 @@ def table_budget(suite, runs):
 
     budget_kernel_rows(suite, rows, data)
     budget_reader_rows(suite, rows, data)
+    budget_startup_row(suite, rows, data)
     budget_curvature_command_row(suite, rows, data, runs)
     budget_threads_rows(suite, rows, data, runs)
 
