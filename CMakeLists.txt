@@ -19,6 +19,13 @@ option(STEREOTOON_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEREOTOON_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STEREOTOON_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(STEREOTOON_FUZZ "Build only the readers and the libFuzzer targets (clang)" OFF)
+# Unity build of the stage libraries and the CLI (not the tests or benchmarks): each batch of
+# up to 8 sources of a target is one translation unit, so Eigen, nlohmann-json and CLI11 are
+# parsed and their inline code compiled once per batch instead of once per file. For a fresh
+# build (README command 1 sets it: scripts/run-main.sh, scripts/first-use.sh); OFF by default
+# because an edit recompiles its whole batch and ccache cannot share a batch between
+# checkouts. docs/benchmarks.md "First use".
+option(STEREOTOON_UNITY_BUILD "Unity build of the stage libraries and the CLI" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(STEREOTOON_SANITIZE)
@@ -66,6 +73,25 @@ if(STEREOTOON_FUZZ)
   add_subdirectory(fuzz)
 else()
   add_subdirectory(tools)
+endif()
+
+if(STEREOTOON_UNITY_BUILD)
+  # Every stage library and the CLI, except st_gl: its sources must see gl/gl.h's
+  # GL_GLEXT_PROTOTYPES before any other GL header. Files that cannot share a translation
+  # unit with their neighbours keep their own (a file with its own compile flags, such as
+  # tiny_gltf_impl.cpp or cmd_view.cpp, is left out by CMake itself).
+  foreach(stage core image mesh anim curvature view gbuffer segment depth toon shading light lines
+                pipeline bake analysis_record gltf render render_frame verify cli)
+    if(TARGET st_${stage})
+      set_target_properties(st_${stage} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    endif()
+  endforeach()
+  # png_io.cpp and gif_io.cpp both have a file-local ReadCursor; harmonic_depth.cpp's Impl
+  # holds file-local types (-Wsubobject-linkage outside its own translation unit).
+  set_source_files_properties(lib/image/gif_io.cpp DIRECTORY lib/image
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set_source_files_properties(lib/depth/harmonic_depth.cpp DIRECTORY lib/depth
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
 if(STEREOTOON_BUILD_TESTS)

@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 # Only what the main job runs (the stereotoon target: no tests, benchmarks or CGAL cross-check;
-# command 2, scripts/test.sh, builds those): 73 of the 146 compile steps, and not the slowest.
-TARGETS=${TARGETS:-stereotoon} bash scripts/build.sh
+# command 2, scripts/test.sh, builds those), as a unity build (UNITY=1, scripts/build.sh):
+# the stage libraries and the CLI in batches of 8 sources, about half the compile time of a
+# file-by-file build (docs/benchmarks.md "First use"). UNITY=0 builds file by file.
+TARGETS=${TARGETS:-stereotoon} UNITY=${UNITY:-1} bash scripts/build.sh
 bash scripts/main-job.sh "$PWD/${BUILD_DIR:-build}/tools/stereotoon" "${OUT_DIR:-out}"

@@ -99,7 +99,7 @@ int RunBake(const BakeCliSettings& c, const CLI::App& sub, const Io& io) {
   return r->exit_code;
 }
 
-Registrar reg(
+Registrar reg_bake(
     "bake", "the whole pipeline; writes the enriched compressed mesh (.glb/.drc)", 60,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<BakeCliSettings>();

@@ -225,7 +225,7 @@ int RunCompare(const CompareSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg(
+Registrar reg_compare(
     "compare", "side-by-side picture: front, ratio and depth lights, both metrics", 85,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<CompareSettings>();

@@ -160,7 +160,7 @@ int RunCurvature(const CurvatureSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg("curvature", "per-vertex curvature dump (CSV)", 20,
+Registrar reg_curvature("curvature", "per-vertex curvature dump (CSV)", 20,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<CurvatureSettings>();
                 sub.add_option("MESH", s->input,

@@ -133,7 +133,7 @@ int RunInspect(const InspectSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg("inspect", "statistics of a mesh (OBJ/PLY/OFF/STL), a glTF document or a baked .glb/.drc", 10,
+Registrar reg_inspect("inspect", "statistics of a mesh (OBJ/PLY/OFF/STL), a glTF document or a baked .glb/.drc", 10,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<InspectSettings>();
                 sub.add_option("FILE", s->input, "mesh or baked file")->required();

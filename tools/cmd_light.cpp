@@ -114,7 +114,7 @@ int RunLight(const LightSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg("light", "the light stage alone: per-segment bright ratios before and after", 40,
+Registrar reg_light("light", "the light stage alone: per-segment bright ratios before and after", 40,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<LightSettings>();
                 sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();

@@ -183,7 +183,7 @@ int RunLines(const LinesSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg("lines", "debug images of lines and the depth-error field of one keyframe", 45,
+Registrar reg_lines("lines", "debug images of lines and the depth-error field of one keyframe", 45,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<LinesSettings>();
                 sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL)")->required();

@@ -191,7 +191,7 @@ int RunRender(const RenderSettings& s, const Io& io) {
   return st.ok() ? 0 : io.Fail(st);
 }
 
-Registrar reg(
+Registrar reg_render(
     "render", "reference renderer: stereo toon image of a baked file", 80,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<RenderSettings>();

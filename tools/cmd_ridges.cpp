@@ -78,7 +78,7 @@ int RunRidges(const RidgesSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg(
+Registrar reg_ridges(
     "ridges", "apparent-ridge segments seen from an eye position (CSV)", 30,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<RidgesSettings>();

@@ -66,7 +66,7 @@ int RunSegments(const SegmentsSettings& s, const Io& io) {
   return 0;
 }
 
-Registrar reg("segments", "debug images of the curvature-sign segmentation of one keyframe", 35,
+Registrar reg_segments("segments", "debug images of the curvature-sign segmentation of one keyframe", 35,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<SegmentsSettings>();
                 sub.add_option("MESH", s->input, "input mesh (OBJ/PLY/OFF/STL) or glTF (.gltf/.glb)")->required();

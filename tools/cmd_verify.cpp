@@ -79,7 +79,7 @@ int RunVerify(VerifySettings s, const Io& io) {
   return v->passed ? 0 : static_cast<int>(Code::kVerifyFailed);
 }
 
-Registrar reg("verify", "render every keyframe and check the stereo metrics (exit 5 when out of bounds)", 90,
+Registrar reg_verify("verify", "render every keyframe and check the stereo metrics (exit 5 when out of bounds)", 90,
               [](CLI::App& sub, CommonOptions& common) -> Action {
                 auto s = std::make_shared<VerifySettings>();
                 sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();

@@ -386,7 +386,7 @@ int RunView(const ViewSettings& s, const Io& io) {
   }
 }
 
-Registrar reg(
+Registrar reg_view(
     "view", "serve the web viewer (three.js) and a baked .glb on 127.0.0.1", 95,
     [](CLI::App& sub, CommonOptions& common) -> Action {
       auto s = std::make_shared<ViewSettings>();

@@ -227,7 +227,7 @@ void ParseHeader(const json& root, BakedAsset& a) {
 
 void FromFloats(const std::vector<float>& f, BakedPolylines& p) {
   p.points.resize(f.size() / 3);
-  std::memcpy(p.points.data(), f.data(), f.size() * sizeof(float));
+  std::memcpy(static_cast<void*>(p.points.data()), f.data(), f.size() * sizeof(float));
 }
 
 // ---- Draco pre-parse (issue 11). Draco 1.5.5's decoder trusts declared counts: the
