@@ -950,9 +950,10 @@ def table_budget(suite, runs):
                 "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\") |" % (
                     fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
                     budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
-                                   "keyframe 1's depth solver (a side view: larger records, OpenCV SGBM cost volumes of "
-                                   "≈ 68 MB per match, now matched one at a time under a 64 MiB budget) plus 10–45 MB "
-                                   "of allocator growth per keyframe (docs/benchmarks.md \"Memory (session 7)\")")))
+                                   "keyframe 1's own peak (a side view; 443 MB baked alone, before the session-8 "
+                                   "G-buffer release): one OpenCV SGBM match of ≈ 68 MB on top of its evaluators "
+                                   "and eyes, and ≈ 65 MB of process start-up (libLLVM) — not growth between "
+                                   "keyframes (docs/benchmarks.md \"Memory (session 8)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):

@@ -77,6 +77,19 @@ bool NeedsEyes(const AnalysisOptions& o) {
   return o.matcher || o.objective.objective == LightObjective::kDepth;
 }
 
+// Without AnalysisOptions::keep_images, once the segmentation and the toon evaluator are made:
+// of the centre G-buffer only its depth image is read again (the lines' adaptive threshold),
+// so its other per-pixel arrays (35 of its 39 MB at 1024²) go before the eye renders instead
+// of living through the light, depth and matcher stages, where a keyframe's peak is (issue
+// 20, memory). Sizes and matrices stay.
+void KeepCenterDepthOnly(GBuffer& g) {
+  std::vector<Eigen::Vector3f>().swap(g.position);
+  std::vector<Eigen::Vector3f>().swap(g.normal);
+  std::vector<float>().swap(g.k_smooth);
+  std::vector<std::int32_t>().swap(g.triangle);
+  std::vector<std::uint8_t>().swap(g.back_facing);
+}
+
 // Step 2, per keyframe: stereo rig, center-eye G-buffer, segments, and the keyframe's toon
 // evaluator (built once; every later measurement of the keyframe uses it); the left/right
 // eyes when needed (their render counts as matcher time).
@@ -105,6 +118,7 @@ Status ViewStep(const AnalysisOptions& o, const std::vector<std::size_t>& views,
       albedo = ComputeAlbedoImage(a.mesh, ka.gbuffer, *a.albedo);
     ka.toon = std::make_shared<const ToonEvaluator>(a.mesh, ka.gbuffer, ka.segments, o.toon,
                                                     albedo.empty() ? nullptr : &albedo);
+    if (!o.keep_images) KeepCenterDepthOnly(ka.gbuffer);
     a.timings.segments += Seconds(t0);
     if (NeedsEyes(o) && o.last_stage != "segments") {
       t0 = Clock::now();
@@ -231,7 +245,6 @@ void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
     DepthLightProblem dp;
     dp.mesh = &a.mesh;
     dp.normals = a.curvature.normal;
-    dp.gbuffer = &ka.gbuffer;
     dp.segments = &ka.segments;
     dp.light_problem = &problems[k - first];
     dp.center = ka.center;

@@ -94,6 +94,8 @@ struct KeyframeAnalysis {
   Keyframe keyframe;
   StereoRig rig;
   EyeView center;
+  // The centre G-buffer. Without AnalysisOptions::keep_images only its depth image (and its
+  // sizes and matrices) outlives the view step, and nothing of it the lines step.
   GBuffer gbuffer;
   Segmentation segments;
   // The keyframe's toon evaluator of (mesh, gbuffer, segments, options.toon): every light,
