@@ -889,8 +889,10 @@ def budget_first_use_row(first):
                 "(`--no-first-use`, or it failed) | | < 4 min 42 s | | `scripts/first-use.sh` |")
     t = first["first_use_s"]
     return ("| fresh clone → first .glb (clone, `stereotoon` target without ccache, bake Spot) | 9 min 24 s (178 targets) | — | "
-            "%d min %02d s (build %.0f s, %d compile steps; bake %.1f s) | | < 4 min 42 s | %s | `scripts/first-use.sh`, 2 jobs; load %s → %s |" % (
-                t // 60, t % 60, first["build_s"], first["compile_steps"], first["bake_s"],
+            "%d min %02d s (build %.0f s%s, %d compile steps%s; bake %.1f s) | | < 4 min 42 s | %s | `scripts/first-use.sh`, 2 jobs; load %s → %s |" % (
+                t // 60, t % 60, first["build_s"],
+                ", %.0f s CPU" % first["build_cpu_s"] if first.get("build_cpu_s") is not None else "",
+                first["compile_steps"], ", unity build" if first.get("unity", "0") != "0" else "", first["bake_s"],
                 budget_verdict(t, FIRST_USE_BEFORE_S / 2, "the build alone; this machine was loaded (see the load)"),
                 first["load_before"], first["load_after"]))
 
