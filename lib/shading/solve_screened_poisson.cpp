@@ -94,15 +94,24 @@ void AssembleRows(const ScreenedPoissonProblem& P, Compact& c) {
   const std::vector<std::int32_t>& index = c.index;
   const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
   c.begin.assign(static_cast<std::size_t>(m) + 1, 0);
+  c.fixed_begin.assign(static_cast<std::size_t>(m) + 1, 0);
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
   for (std::int64_t r = 0; r < m; ++r) {
     const std::uint32_t i = c.vertex[r];
-    std::uint32_t count = 0;
-    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k)
-      count += index[g.nbr[k]] >= 0 && P.edge_weight[k] > 0;
+    std::uint32_t count = 0, fixed = 0;
+    for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
+      const bool weighted = P.edge_weight[k] > 0, free = index[g.nbr[k]] >= 0;
+      count += weighted && free;
+      fixed += weighted && !free;
+    }
     c.begin[r + 1] = count;
+    c.fixed_begin[r + 1] = fixed;
   }
-  for (std::int64_t r = 0; r < m; ++r) c.begin[r + 1] += c.begin[r];
+  for (std::int64_t r = 0; r < m; ++r) {
+    c.begin[r + 1] += c.begin[r];
+    c.fixed_begin[r + 1] += c.fixed_begin[r];
+  }
+  c.fixed_edge.resize(c.fixed_begin[m]);
   c.col.resize(c.begin[m]);
   c.weight.resize(c.begin[m]);
   c.diag.resize(static_cast<std::size_t>(m));
@@ -110,13 +119,15 @@ void AssembleRows(const ScreenedPoissonProblem& P, Compact& c) {
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
   for (std::int64_t r = 0; r < m; ++r) {
     const std::uint32_t i = c.vertex[r];
-    std::uint32_t out = c.begin[r];
+    std::uint32_t out = c.begin[r], fixed = c.fixed_begin[r];
     for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
       const std::uint32_t j = g.nbr[k];
       const double w = P.edge_weight[k];
       if (w > 0 && index[j] >= 0) {
         c.col[out] = static_cast<std::uint32_t>(index[j]);
         c.weight[out++] = static_cast<float>(w);
+      } else if (w > 0) {
+        c.fixed_edge[fixed++] = k;
       }
     }
     c.diag[r] = Diagonal(P, i);
@@ -144,7 +155,6 @@ void AssembleRows(const ScreenedPoissonProblem& P, Compact& c) {
 // value lies inside it).
 void AssembleRhs(const ScreenedPoissonProblem& P, const std::vector<double>& x, Compact& c) {
   const VertexGraph& g = *P.graph;
-  const std::vector<std::int32_t>& index = c.index;
   const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
   c.b.resize(static_cast<std::size_t>(m));
   const std::int64_t nb = (m + kBlock - 1) / kBlock;
@@ -156,11 +166,10 @@ void AssembleRhs(const ScreenedPoissonProblem& P, const std::vector<double>& x, 
       const std::uint32_t i = c.vertex[r];
       double b = P.data_weight[i] * P.target[i];
       if (P.data_weight[i] > 0) lo = std::min(lo, P.target[i]), hi = std::max(hi, P.target[i]);
-      for (std::uint32_t k = g.begin[i]; k < g.begin[i + 1]; ++k) {
-        const std::uint32_t j = g.nbr[k];
-        const double w = P.edge_weight[k];
-        if (!(w > 0) || index[j] >= 0) continue;
-        b += w * x[j];
+      // The weighted edges to fixed vertices, in the graph's order (AssembleRows).
+      for (std::uint32_t f = c.fixed_begin[r]; f < c.fixed_begin[r + 1]; ++f) {
+        const std::uint32_t k = c.fixed_edge[f], j = g.nbr[k];
+        b += P.edge_weight[k] * x[j];
         lo = std::min(lo, x[j]), hi = std::max(hi, x[j]);
       }
       c.b[r] = b;

@@ -57,6 +57,9 @@ struct ScreenedPoissonWorkspace {
   std::vector<std::uint32_t> begin, col;  // CSR over compact rows
   std::vector<float> weight;              // λ_ij per entry; empty: all `uniform`
   float uniform = 0;
+  // Per compact row, its weighted edges to fixed vertices (graph entry indices, graph order):
+  // what the right-hand side gathers from the fixed neighbours' values.
+  std::vector<std::uint32_t> fixed_begin, fixed_edge;
   std::vector<double> diag, b;     // w_i + Σ_j λ_ij; right-hand side
   std::vector<float> inv_diag;     // Jacobi preconditioner
   double lo = 0, hi = 0;           // range of the values the solution mixes
