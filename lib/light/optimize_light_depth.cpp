@@ -94,8 +94,8 @@ struct Setup {
     const bool solve_ratio = ratio_offsets.offset.size() != P.mesh->vertex_count();
     const bool same = ratio.light_initial == ratio.light;
     const int n = (solve_ratio ? 1 : 0) + (same ? 0 : 1);
-#pragma omp parallel for schedule(static, 1) if (n > 1 && ThreadCount() > 1)
-    for (int j = 0; j < 2; ++j) {
+#pragma omp parallel for schedule(static, 1) num_threads(2) if (n > 1 && ThreadCount() > 1)
+    for (int j = 0; j < 2; ++j) {  // the ratio solution's on the main thread
       if (j == 0 && solve_ratio) ratio_offsets = OffsetsAt(ratio.light);
       if (j == 1 && !same) initial_offsets = OffsetsAt(ratio.light_initial);
     }
@@ -286,14 +286,18 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
   }
   if (moved) cand[2].name = "refined", cand[2].light = x;
   std::vector<DepthErrorField> fields(n);
-  std::vector<HarmonicWorkspace> workspaces(2);  // one per measurement running at once
+  HarmonicWorkspace workspace;
   const bool solve_refined = moved && S.P.offsets;
-#pragma omp parallel for schedule(dynamic, 1) if (ThreadCount() > 1)
-  for (int j = 0; j < 3; ++j) {
-    if (j == 0 && solve_refined) cand[2].offset_result = S.OffsetsAt(x);
-    if (j > 0) MeasureCandidate(S, cand[j - 1], workspaces[j - 1], fields[j - 1]);
+  // Fixed roles: the offsets solve on the thread that solved the initial light's in the setup
+  // (it reuses that thread's freed scratch), the measurements on the main thread.
+#pragma omp parallel num_threads(2) if (solve_refined && ThreadCount() > 1)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (solve_refined && (t == 1 || nt == 1)) cand[2].offset_result = S.OffsetsAt(x);
+    if (t == 0)
+      for (int k = 0; k < 2; ++k) MeasureCandidate(S, cand[k], workspace, fields[k]);
   }
-  if (moved) MeasureCandidate(S, cand[2], workspaces.front(), fields[2]);
+  if (moved) MeasureCandidate(S, cand[2], workspace, fields[2]);
   const double ref_full = R.candidates[1].offsets.mse_harmonic;
   const double e_full = ref_full > 1e-12 ? ref_full : 1.0;
   for (DepthCandidate& c : R.candidates)
