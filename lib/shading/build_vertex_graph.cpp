@@ -1,6 +1,7 @@
 #include "shading/build_vertex_graph.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "mesh/mesh_adjacency.h"
 
@@ -15,10 +16,11 @@ VertexGraph BuildVertexGraph(const Mesh& mesh) {
   // One gather per vertex into its own slot of a scratch array (GatherOneRing needs two
   // entries per corner: slot v starts at 2·vc.offset[v]), then the slots packed into CSR.
   // The sort inside the gather is the cost: once per vertex, not twice.
-  std::vector<std::uint32_t> ring(2 * std::size_t{vc.offset[nv]});
+  // Every entry read below is written first: no zero fill (9 MB at 369k triangles).
+  const std::unique_ptr<std::uint32_t[]> ring(new std::uint32_t[2 * std::size_t{vc.offset[nv]}]);
 #pragma omp parallel for schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
-    std::uint32_t* buf = ring.data() + 2 * std::size_t{vc.offset[v]};
+    std::uint32_t* buf = ring.get() + 2 * std::size_t{vc.offset[v]};
     const std::uint32_t len = GatherOneRing(vc, mesh.triangles, static_cast<std::size_t>(v), buf);
     // Without v itself (a triangle that repeats v lists it in its ring).
     g.begin[v + 1] = static_cast<std::uint32_t>(
@@ -28,7 +30,7 @@ VertexGraph BuildVertexGraph(const Mesh& mesh) {
   g.nbr.resize(g.begin[nv]);
 #pragma omp parallel for schedule(static)
   for (std::int64_t v = 0; v < n; ++v)
-    std::copy_n(ring.data() + 2 * std::size_t{vc.offset[v]}, g.begin[v + 1] - g.begin[v],
+    std::copy_n(ring.get() + 2 * std::size_t{vc.offset[v]}, g.begin[v + 1] - g.begin[v],
                 g.nbr.begin() + g.begin[v]);
   return g;
 }
