@@ -6,7 +6,8 @@ set, the three depth models (stereo matcher RMS px, harmonic and nearest-feature
 the in-range share for the front light (the start), each solver's light with its offsets, and
 the default bake vs front light, from the bake reports alone. The row "matcher+lines px" is the
 same matcher with the baked lines drawn into both eyes (`depth_matcher_lines*`, docs/depth.md
-"With lines"; reports without those fields print "—").
+"With lines"; the front light with its own lines; reports without those fields print "—"). The
+summary lists the keyframes whose rule started without offsets ("No offsets as a choice").
 
   scripts/depth-study.py BINARY SHARED_DIR [--size 512] [--meshes spot,knot1] [--out DIR]
                         [--depth-only]
@@ -43,8 +44,8 @@ def main():
     ap.add_argument("--depth-only", action="store_true")
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="depth-study-")
-    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": [], "lworse": []}
-                        for v in ("default", "oracle")}
+    rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": [], "lworse": [],
+                            "plain": []} for v in ("default", "oracle")}
     runs = [r for r in RUNS if r[0] == "depth"] if a.depth_only else RUNS
     print("| views | mesh | model | front | thesis+o | ceres+o | depth+o | depth+o vs front |")
     print("|---|---|---|---|---|---|---|---|")
@@ -64,6 +65,11 @@ def main():
             res = {r: bake(a.binary, mesh, views, a.size, extra, os.path.join(out, f"{name}_{vs}_{r}"))[0]
                    for r, extra in runs}
             d = res["depth"]
+            # The rule's start without offsets (docs/depth.md "No offsets as a choice").
+            none = d.get("objective_acceptance", {}).get("offsets_against_none", {})
+            if none.get("start") == "initial_a0":
+                change[vs]["plain"].append("%s (%s, a %g)" % (name, d.get("objective_chosen"),
+                                                             d.get("aggressiveness", -1)))
             cells = {
                 "matcher px": ("depth_matcher_initial", "depth_matcher_offsets", "%.3f", 1),
                 "matcher+lines px": ("depth_matcher_lines_initial", "depth_matcher_lines_offsets", "%.3f", 1),
@@ -107,6 +113,9 @@ def main():
             print(f"{vs} views: matcher+lines depth+o vs front median "
                   f"{100*statistics.median(c['l']):+.0f}%, worst {100*max(c['l']):+.0f}%; worse by > 2%: "
                   f"{', '.join(c['lworse']) or 'none'}")
+        if c["m"]:
+            print(f"{vs} views: start without offsets (the offsets made the matcher worse): "
+                  f"{', '.join(c['plain']) or 'none'}")
 
 
 if __name__ == "__main__":

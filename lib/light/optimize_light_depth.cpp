@@ -66,6 +66,9 @@ struct Setup {
   std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
   VertexGraph graph;         // the mesh's, built once for every candidate's offsets
   std::vector<std::uint8_t> lines;  // CenterLines at full size
+  // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
+  // start without offsets draws its lines from it).
+  DepthErrorField initial_plain_field;
 
   Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
         const DepthObjectiveOptions& opt)
@@ -245,7 +248,7 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
 // was measured before it, so they equal what a pipeline that never ran this solver reports
 // for that light (the PCG result depends on its start within its tolerance).
 void MeasureCandidate(const Setup& S, DepthCandidate& cand, HarmonicWorkspace& workspace,
-                      DepthErrorField& field) {
+                      DepthErrorField& field, DepthErrorField* plain_field = nullptr) {
   DepthScratch scratch;
   scratch.workspace = &workspace;
   scratch.lines = S.lines;
@@ -254,6 +257,7 @@ void MeasureCandidate(const Setup& S, DepthCandidate& cand, HarmonicWorkspace& w
   if (cand.name == "initial" && !plain_is_offsets) {
     DepthScratch plain;
     plain.workspace = &workspace;
+    plain.field = plain_field;  // (the acceptance's start without offsets draws its lines)
     cand.plain = S.full.Depth(cand.light, {}, 0.0, plain), cand.plain_measured = true;
   }
   if (S.P.offsets) {
@@ -295,7 +299,9 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
     if (solve_refined && (t == 1 || nt == 1)) cand[2].offset_result = S.OffsetsAt(x);
     if (t == 0)
-      for (int k = 0; k < 2; ++k) MeasureCandidate(S, cand[k], workspace, fields[k]);
+      for (int k = 0; k < 2; ++k)
+        MeasureCandidate(S, cand[k], workspace, fields[k],
+                         k == 0 ? &S.initial_plain_field : nullptr);
   }
   if (moved) MeasureCandidate(S, cand[2], workspace, fields[2]);
   const double ref_full = R.candidates[1].offsets.mse_harmonic;
@@ -330,11 +336,13 @@ void MeasureUnlined(const Setup& S, DepthCandidate& c) {
 }
 
 // The candidates by increasing J (ties: the ratio solution, then the refined light, then the
-// initial one).
+// initial one, then the variants in the order they were made).
 std::vector<int> RankCandidates(const DepthLightSolution& R) {
   std::vector<int> order;
+  const int n = static_cast<int>(R.candidates.size());
   for (int k : {1, 2, 0})
-    if (k < static_cast<int>(R.candidates.size())) order.push_back(k);
+    if (k < n) order.push_back(k);
+  for (int k = 3; k < n; ++k) order.push_back(k);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return R.candidates[a].objective < R.candidates[b].objective;
   });
@@ -351,9 +359,10 @@ struct Acceptance {
   std::vector<DepthErrorField>& fields;
   std::vector<ToonEvaluator> coarse_phases;       // the polyphase grids, built when first needed
   std::vector<std::vector<std::uint8_t>> coarse_lines;  // CenterLines of each
+  DepthErrorField initial_plain_field;  // Setup's, moved in (the start without offsets' lines)
 
-  Acceptance(const Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
-      : S(s), R(r), fields(f) {
+  Acceptance(Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
+      : S(s), R(r), fields(f), initial_plain_field(std::move(s.initial_plain_field)) {
     R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
     R.matcher_lines_checked = R.matcher_checked && static_cast<bool>(S.P.eye_lines);
     if (!R.matcher_checked) return;
@@ -410,6 +419,29 @@ struct Acceptance {
   }
 
   // The pooled change of a candidate's per-grid matcher RMSE against the start's.
+  // The standard error of the mean over the grids of log(RMSE(c) / RMSE(s)) (their spread /
+  // √G; 0 with fewer than 2 grids).
+  static double GridStandardError(std::span<const StereoMatchScore> c,
+                                  std::span<const StereoMatchScore> s) {
+    std::vector<double> lr;
+    for (std::size_t g = 0; g < c.size() && g < s.size(); ++g)
+      if (c[g].rmse_px > 0 && s[g].rmse_px > 0) lr.push_back(std::log(c[g].rmse_px / s[g].rmse_px));
+    if (lr.size() < 2) return 0;
+    double mean = 0, var = 0;
+    for (double v : lr) mean += v / static_cast<double>(lr.size());
+    for (double v : lr) var += (v - mean) * (v - mean) / static_cast<double>(lr.size() - 1);
+    return std::sqrt(var / static_cast<double>(lr.size()));
+  }
+  // Whether a pooled matcher change of candidates `c` against the start `s` passes
+  // `tolerance`; `strict` false (the start's offsets against none, header): only a loss beyond
+  // the tolerance by more than two standard errors of the pooled mean fails.
+  static bool MatcherPasses(double change, double tolerance, bool strict,
+                            std::span<const StereoMatchScore> c,
+                            std::span<const StereoMatchScore> s) {
+    if (strict) return change <= tolerance;
+    return std::log1p(change) <= std::log1p(tolerance) + 2 * GridStandardError(c, s);
+  }
+
   static double GridChange(std::span<const StereoMatchScore> c,
                            std::span<const StereoMatchScore> s) {
     std::vector<double> mc, ms;
@@ -480,25 +512,27 @@ struct Acceptance {
     return "";
   }
 
-  // Whether candidates[k] (not the start) is no worse than the start on both models beyond
-  // the noise (header); sets its verdict and pooled changes.
-  bool Passes(int k) {
+  // Whether candidates[k] (not the start) is no worse than the start on every model beyond
+  // the noise (header); sets its verdict and pooled changes. `matcher_only` (the start's
+  // offsets against none, header): the harmonic and nearest changes are measured, not tested,
+  // and a matcher verdict fails only beyond its tolerance by two standard errors.
+  bool Passes(int k, bool matcher_only = false) {
     DepthCandidate& c = R.candidates[k];
     DepthCandidate& s = R.candidates[R.start];
     s.harmonic_change = s.nearest_change = s.matcher_change = s.matcher_lines_change = 0;
     Coarse(k);
     Coarse(R.start);
     c.harmonic_change = PooledChange(c.harmonic_grids, s.harmonic_grids);
-    if (!(c.harmonic_change <= S.o.harmonic_tolerance)) {
+    if (!matcher_only && !(c.harmonic_change <= S.o.harmonic_tolerance)) {
       c.verdict = "rejected: harmonic";
       return false;
     }
     c.nearest_change = PooledChange(c.nearest_grids, s.nearest_grids);
-    if (!(c.nearest_change <= S.o.nearest_tolerance)) {
+    if (!matcher_only && !(c.nearest_change <= S.o.nearest_tolerance)) {
       c.verdict = "rejected: nearest";
       return false;
     }
-    if (!S.lines.empty())
+    if (!matcher_only && !S.lines.empty())
       if (std::string v = UnlinedVerdict(k); !v.empty()) {
         c.verdict = v;
         return false;
@@ -506,14 +540,16 @@ struct Acceptance {
     if (R.matcher_checked) {
       Match(k);
       c.matcher_change = GridChange(c.matcher_grids, s.matcher_grids);
-      if (!(c.matcher_change <= S.o.matcher_tolerance)) {
+      if (!MatcherPasses(c.matcher_change, S.o.matcher_tolerance, !matcher_only, c.matcher_grids,
+                         s.matcher_grids)) {
         c.verdict = "rejected: matcher";
         return false;
       }
     }
     if (R.matcher_lines_checked) {
       c.matcher_lines_change = GridChange(c.matcher_lines_grids, s.matcher_lines_grids);
-      if (!(c.matcher_lines_change <= S.o.matcher_lines_tolerance)) {
+      if (!MatcherPasses(c.matcher_lines_change, S.o.matcher_lines_tolerance, !matcher_only,
+                         c.matcher_lines_grids, s.matcher_lines_grids)) {
         c.verdict = "rejected: matcher with lines";
         return false;
       }
@@ -535,12 +571,96 @@ struct Acceptance {
   }
 };
 
+// A variant of `base`: its light and offsets shown at aggressiveness `a` ("<name>_a<a>"), with
+// what does not depend on a (C_r, prior, the numbers without offsets); the caller measures it.
+DepthCandidate Variant(const DepthCandidate& base, double a) {
+  DepthCandidate v;
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "_a%g", a);
+  v.name = base.name + suffix;
+  v.light = base.light;
+  v.plain = base.plain;
+  v.plain_measured = base.plain_measured;
+  v.offset_result = base.offset_result;
+  v.ratio_cost = base.ratio_cost;
+  v.prior = base.prior;
+  v.aggressiveness = a;
+  return v;
+}
+
+// J of a variant of `base` measured at full size (v.offsets): base's J with its E_h term swapped.
+double VariantObjective(const Setup& S, const DepthLightSolution& R, const DepthCandidate& base,
+                        const DepthCandidate& v) {
+  return base.objective + S.w * (v.offsets.mse_harmonic - base.offsets.mse_harmonic) /
+                              std::max(R.candidates[1].offsets.mse_harmonic, 1e-12);
+}
+
+// candidates[k]'s light with its offsets at aggressiveness `a` (0: without them; header "The
+// start without offsets"), measured at full size with its final-image field (appended to
+// A.fields; the initial light's without offsets was measured by the check), appended as a
+// candidate; its index.
+int AddVariant(Acceptance& A, int k, double a) {
+  const Setup& S = A.S;
+  DepthLightSolution& R = A.R;
+  DepthCandidate v = Variant(R.candidates[k], a);
+  A.fields.emplace_back();
+  if (k == 0 && a == 0 && S.lines.empty() && v.plain_measured) {
+    v.offsets = v.plain;
+    A.fields.back() = std::move(A.initial_plain_field);
+  } else {
+    DepthScratch scratch;
+    scratch.field = &A.fields.back();
+    scratch.lines = S.lines;
+    v.offsets = S.full.Depth(v.light, v.offset_result.offset, a, scratch);
+    if (a == 0 && S.lines.empty()) v.plain = v.offsets, v.plain_measured = true;
+  }
+  v.objective = VariantObjective(S, R, R.candidates[k], v);
+  R.candidates.push_back(std::move(v));
+  return static_cast<int>(R.candidates.size()) - 1;
+}
+
+// The start (header): the initial light with its offsets unless they make the stereo matcher
+// (without or with lines) worse than the same light without them; the verdict and all four
+// changes are recorded.
+void ChooseStart(Acceptance& A) {
+  DepthLightSolution& R = A.R;
+  R.start = R.start_plain = AddVariant(A, 0, 0.0);
+  const bool offsets_pass = A.Passes(0, /*matcher_only=*/true);
+  DepthCandidate& with = R.candidates[0];
+  R.offsets_verdict = with.verdict;
+  R.offsets_harmonic_change = with.harmonic_change;
+  R.offsets_nearest_change = with.nearest_change;
+  R.offsets_matcher_change = with.matcher_change;
+  R.offsets_matcher_lines_change = with.matcher_lines_change;
+  if (offsets_pass) {
+    R.start = 0;
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    for (DepthCandidate* c : {&with, &R.candidates[R.start_plain]})
+      c->harmonic_change = c->nearest_change = c->matcher_change = c->matcher_lines_change = kNaN;
+    R.candidates[R.start_plain].verdict = "reference: without offsets";
+  }
+  R.candidates[R.start].verdict = "start";
+}
+
 // The acceptance rule (header): the first candidate by J that is no worse than the start on
-// both models; the start always passes (measured for the record).
+// every model; the start always passes (measured for the record). With offsets, the start is
+// chosen first (ChooseStart); when it is the one without offsets, the other lights are tried
+// without theirs too. A candidate already rejected (the start's offsets) is not tested again.
 void AcceptCandidate(Acceptance& A) {
   DepthLightSolution& R = A.R;
   R.candidates[R.start].verdict = "start";
+  if (A.S.P.offsets && A.S.o.offsets_against_none) {
+    ChooseStart(A);
+    const int lights = R.start_plain;  // initial, ratio[, refined]
+    if (R.start == R.start_plain)
+      for (int k = 0; k < lights; ++k)
+        for (double f : A.S.o.plain_start_factors) {
+          const double a = std::clamp(R.candidates[k].aggressiveness * f, 0.0, 1.0);
+          if (a > 0 || k > 0) AddVariant(A, k, a);  // (the initial at 0 is the start)
+        }
+  }
   for (int k : RankCandidates(R)) {
+    if (k != R.start && R.candidates[k].verdict.rfind("rejected", 0) == 0) continue;
     if (k == R.start || A.Passes(k)) {
       R.chosen = k;
       if (R.matcher_checked) A.Match(k);
@@ -561,6 +681,7 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   const DepthCandidate base = R.best();
   const std::span<const double> off = base.offset_result.offset;
   const double a0 = base.aggressiveness;
+  if (a0 <= 0) return;  // a light chosen without its offsets (header)
   const double in_range0 = S.full.InRange(S.full.Ratios(base.light, off, a0).ratio);
   const DepthScratch lined = WithLines({}, reduced_lines);
   const double e0 = reduced.Depth(base.light, off, a0, lined).mse_harmonic;
@@ -575,30 +696,13 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
     R.aggressiveness_trials.push_back(t);
   }
   if (best_a == a0) return;
-  DepthCandidate v = base;
-  char suffix[32];
-  std::snprintf(suffix, sizeof suffix, "_a%g", best_a);
-  v.name = base.name + suffix;
-  v.aggressiveness = best_a;
-  v.matched = v.matched_lines = false;
-  v.eye_lines = EyeLineMasks{};
-  v.matcher_grids.clear();
-  v.matcher_lines_grids.clear();
-  v.offsets_unlined_measured = false;
-  v.harmonic_coarse_unlined = v.nearest_coarse_unlined = -1;
-  v.harmonic_grids.clear(), v.nearest_grids.clear();
-  v.harmonic_grids_unlined.clear(), v.nearest_grids_unlined.clear();
-  v.harmonic_unlined_change = v.nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
-  v.harmonic_coarse = v.nearest_coarse = -1;
-  v.harmonic_change = v.nearest_change = v.matcher_change = v.matcher_lines_change =
-      std::numeric_limits<double>::quiet_NaN();
+  DepthCandidate v = Variant(base, best_a);
   A.fields.emplace_back();
   DepthScratch scratch;
   scratch.field = &A.fields.back();
   scratch.lines = S.lines;
   v.offsets = S.full.Depth(v.light, off, best_a, scratch);
-  v.objective = base.objective + S.w * (v.offsets.mse_harmonic - base.offsets.mse_harmonic) /
-                                     std::max(R.candidates[1].offsets.mse_harmonic, 1e-12);
+  v.objective = VariantObjective(S, R, base, v);
   R.candidates.push_back(std::move(v));
   const int k = static_cast<int>(R.candidates.size()) - 1;
   for (AggressivenessTrial& t : R.aggressiveness_trials)
@@ -681,6 +785,9 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
   else if (std::any_of(o.aggressiveness_factors.begin(), o.aggressiveness_factors.end(),
                        [](double f) { return !(f >= 0 && f <= 100); }))
     m << "depth objective: aggressiveness factors must be in [0, 100]";
+  else if (std::any_of(o.plain_start_factors.begin(), o.plain_start_factors.end(),
+                       [](double f) { return !(f >= 0 && f <= 1); }))
+    m << "depth objective: the factors tried with the start without offsets must be in [0, 1]";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
            !(o.nearest_tolerance >= 0 && o.nearest_tolerance < 1) ||
            !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) ||

@@ -72,7 +72,24 @@
 //              grids (the same solves return it), <= log(1 + nearest_tolerance); its grid
 //              noise is the harmonic model's size (GL at 5 sizes: median σ 6 %), 0.03 alike.
 //              The issue asks "never worse than the start on any of the three models".
-// Both with their own offsets. The matcher RMSE counts a missing estimate as 1 px
+// Both with their own offsets.
+// The start without offsets (issue 23, session 8; docs/depth.md "No offsets as a choice"): with
+// offsets enabled, the initial light at aggressiveness 0 ("initial_a0", its offsets kept in the
+// record but shown at 0) is measured as a candidate too, and the start with offsets is first
+// tested against it on the stereo matcher, without and with lines (the same pooled verdicts,
+// but the offsets fail only when worse than the tolerance by more than two standard errors of
+// the pooled mean, from the grids' own spread — the burden of proof is on dropping them,
+// which gives up the in-range share: a 1-standard-error test would drop good offsets on noise
+// about one keyframe in six per model; two ≈ 1 in 40;
+// the harmonic and nearest changes are measured and reported, not tested: the offsets exist for
+// the in-range share, the thesis' constraint, which no offsets gives up, and the matcher is the
+// independent model the issue's per-mesh target "worse than front light on none" is stated
+// on). When the offsets pass, the start is the initial light with offsets, as before;
+// otherwise (fandisk's lined matcher) the start is "initial_a0", and every light is also
+// tried without its offsets ("ratio_a0", "refined_a0") and at half strength ("initial_a0.25",
+// ...; DepthObjectiveOptions::plain_start_factors), all ranked by J and tested on every model
+// against that start. So a bake never keeps offsets that make the matcher worse than the
+// same light without them, and can keep a light while dropping its offsets. The matcher RMSE counts a missing estimate as 1 px
 // (stereo_matcher.h): at 1024² the full-range cost made the verdict one on coverage.
 // The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view stage:
 // this solver renders nothing); without them only the harmonic test is applied (the record
@@ -150,6 +167,14 @@ struct DepthObjectiveOptions {
   // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
   // the toon params' aggressiveness the offsets were solved for; empty: a₀ only.
   std::vector<double> aggressiveness_factors = {0.8, 0.9, 1.1, 1.25};
+  // When the start is the initial light without offsets (header "The start without offsets"):
+  // every light is also tried with its offsets at a₀·f for each f (0: without them; 0.5: half
+  // strength, between the offsets that made the matcher worse and none), each a candidate
+  // "<light>_a<value>" ranked by J and tested against that start.
+  std::vector<double> plain_start_factors = {0.0, 0.5};
+  // Test the initial light's offsets against none and start without them where they lost
+  // (above); false: the start is always the initial light with its offsets (session 7's rule).
+  bool offsets_against_none = true;
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
@@ -215,7 +240,8 @@ struct DepthCandidate {
   // "rejected: nearest without lines" |
   // "rejected: objective"
   // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
-  // "argmin" (no acceptance rule: `both`).
+  // "argmin" (no acceptance rule: `both`) | "reference: without offsets" (initial_a0 when the
+  // offsets passed against it and the start is the initial light with offsets).
   std::string verdict = "not tested";
 };
 
@@ -237,8 +263,20 @@ struct DepthLightSolution {
   // search (start, then every accepted point; hard ratios per segment, full resolution).
   LightSolution solution;
   int chosen = 0;                          // index into candidates
-  std::vector<DepthCandidate> candidates;  // initial, ratio[, refined][, aggressiveness variant]
-  int start = 0;                           // the acceptance's start: candidates[0], initial
+  // initial, ratio[, refined][, initial_a0[, ratio_a0[, refined_a0]]][, aggressiveness variant]
+  std::vector<DepthCandidate> candidates;
+  // The acceptance's start: candidates[0] (initial, with offsets) or, when those offsets lost
+  // against no offsets, start_plain.
+  int start = 0;
+  // The initial light without offsets ("initial_a0", -1: not measured: no acceptance or no
+  // offsets), and the verdict of the initial light's offsets against it (header; its pooled
+  // changes: exp mean log(with / without) − 1, NaN: not tested).
+  int start_plain = -1;
+  std::string offsets_verdict;  // "accepted" | "rejected: <model>" | "" (not tested)
+  double offsets_harmonic_change = std::numeric_limits<double>::quiet_NaN();
+  double offsets_nearest_change = std::numeric_limits<double>::quiet_NaN();
+  double offsets_matcher_change = std::numeric_limits<double>::quiet_NaN();
+  double offsets_matcher_lines_change = std::numeric_limits<double>::quiet_NaN();
   // The chosen aggressiveness (= best().aggressiveness; the keyframe's baked `aggressiveness`)
   // and the factors tried; a variant that was measured at full size is a candidate of its own,
   // named "<light>_a<value>" (e.g. "refined_a0.75"), with the light candidate's offsets.

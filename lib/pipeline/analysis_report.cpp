@@ -58,6 +58,21 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
                       {"matcher_lines_checked", r.matcher_lines_checked},
                       {"line_features", r.line_features},
                       {"time_accept", r.seconds_accept}};
+  if (r.start_plain >= 0) {
+    // The initial light's offsets against no offsets (optimize_light_depth.h "The start
+    // without offsets"): the start is the one without when they were rejected.
+    nlohmann::json v = {{"verdict", r.offsets_verdict},
+                        {"start", r.candidates[r.start].name},
+                        {"plain_start_factors", o.plain_start_factors}};
+    const std::pair<const char*, double> changes[] = {
+        {"harmonic_change", r.offsets_harmonic_change},
+        {"nearest_change", r.offsets_nearest_change},
+        {"matcher_change", r.offsets_matcher_change},
+        {"matcher_lines_change", r.offsets_matcher_lines_change}};
+    for (const auto& [key, value] : changes)
+      if (std::isfinite(value)) v[key] = value;
+    j["offsets_against_none"] = std::move(v);
+  }
   if (r.matcher_checked) {
     j["matcher_tolerance"] = o.matcher_tolerance;
     if (r.matcher_lines_checked) j["matcher_lines_tolerance"] = o.matcher_lines_tolerance;

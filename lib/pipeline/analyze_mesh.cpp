@@ -297,8 +297,21 @@ void OffsetsStep(const AnalysisOptions& o, std::size_t first, const ProgressFn& 
 // the final image's nearest-feature field for the lines; the stereo-matcher model of the same
 // three shadings on the view stage's eyes (match_toon_stereo.h; the solved light + offsets
 // handed forward from the acceptance rule when it matched them).
+// The depth objective's start without offsets when its matcher numbers were measured (it is
+// the report's initial shading: the initial light without offsets), else null.
+const DepthCandidate* MatchedPlainStart(const KeyframeAnalysis& ka) {
+  if (!ka.refinement || ka.refinement->start_plain < 0) return nullptr;
+  const DepthCandidate& c = ka.refinement->candidates[ka.refinement->start_plain];
+  return c.matched ? &c : nullptr;
+}
+
 void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) {
   const ToonEvaluator& ev = *ka.toon;
+  const DepthCandidate* s0 = MatchedPlainStart(ka);
+  // The initial light's own field, for its own lines in the lines matcher (LinesStep).
+  const bool initial_lines = o.matcher && ka.eyes && !(s0 && s0->matched_lines);
+  DepthScratch keep_initial;
+  keep_initial.field = initial_lines ? &ka.depth_field_initial : nullptr;
   const std::span<const double> offsets =
       o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>();
   const double aggr = o.offsets ? ka.final_aggressiveness() : 0.0;
@@ -308,25 +321,29 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
     // numbers and field are handed forward, not re-measured.
     DepthLightSolution& r = *ka.refinement;
     ka.depth_initial = r.candidates[0].plain;
+    if (initial_lines) ev.Depth(l.light_initial, {}, 0.0, keep_initial);
     ka.depth_light = r.best().plain;
     ka.depth_offsets = r.best().offsets_unlined;  // without lines, as the report's meaning
     ka.depth_field = std::move(r.field);  // handed forward: the record's copy is not read again
   } else {
     DepthScratch keep;
     keep.field = &ka.depth_field;
-    ka.depth_initial = ev.Depth(l.light_initial, {}, 0.0);
+    ka.depth_initial = ev.Depth(l.light_initial, {}, 0.0, keep_initial);
     ka.depth_light = ev.Depth(l.light, {}, 0.0, o.offsets ? DepthScratch{} : keep);
     ka.depth_offsets = o.offsets ? ev.Depth(l.light, offsets, aggr, keep) : ka.depth_light;
   }
   if (!o.matcher || !ka.eyes) return;
   const auto tm = Clock::now();
   const bool given = ka.refinement && ka.refinement->best().matched;
-  std::vector<MatcherShading> shadings = {{l.light_initial, {}, 0.0}, {l.light, {}, 0.0}};
+  // Handed forward from the depth objective where it matched them: the chosen shading, and
+  // the initial light without offsets (its start without offsets).
+  std::vector<MatcherShading> shadings = {{l.light, {}, 0.0}};
+  if (!s0) shadings.push_back({l.light_initial, {}, 0.0});
   if (o.offsets && !given) shadings.push_back({l.light, offsets, aggr});
   const std::vector<StereoMatchScore> m = MatchToonStereo(*ka.eyes, shadings, o.matcher_options);
-  ka.matcher_initial = m[0];
-  ka.matcher_light = m[1];
-  ka.matcher_offsets = given ? ka.refinement->best().matcher : o.offsets ? m[2] : m[1];
+  ka.matcher_light = m[0];
+  ka.matcher_initial = s0 ? s0->matcher : m[1];
+  ka.matcher_offsets = given ? ka.refinement->best().matcher : o.offsets ? m.back() : m[0];
   a.timings.matcher += Seconds(tm);
 }
 
@@ -341,7 +358,7 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
   ka.line_pixels_right =
       static_cast<std::size_t>(std::count(lines.right.begin(), lines.right.end(), 1));
   const LightSolution& l = ka.final_light();
-  std::vector<MatcherShading> shadings = {{l.light_initial, {}, 0.0}, {l.light, {}, 0.0}};
+  std::vector<MatcherShading> shadings = {{l.light, {}, 0.0}};
   const MatcherShading final_image{l.light, ka.offsets.offset, ka.final_aggressiveness()};
   // The acceptance rule matched the chosen shading with its own lines already: handed
   // forward when those are these lines (the same images give the same score).
@@ -353,11 +370,22 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
                                    chosen->aggressiveness, &chosen->eye_lines},
                      &lines);
   if (o.offsets && !given) shadings.push_back(final_image);
+  // The initial light with its OWN lines (the lines its bake would draw): handed forward from
+  // the depth objective's start without offsets, else drawn from LinesStep's strokes_initial.
+  const DepthCandidate* s0 = MatchedPlainStart(ka);
+  const bool initial_given = s0 && s0->matched_lines;
+  EyeLineMasks initial_lines;
+  if (!initial_given && ka.strokes_initial)
+    initial_lines = DrawEyeLines(*ka.eyes, BakedKeyframeLines(*ka.strokes_initial, ka.contours,
+                                                              surface));
+  if (!initial_given)
+    shadings.push_back({l.light_initial, {}, 0.0, ka.strokes_initial ? &initial_lines : nullptr});
   const std::vector<StereoMatchScore> m =
       MatchToonStereo(*ka.eyes, shadings, o.matcher_options, &lines);
-  ka.matcher_lines_initial = m[0];
-  ka.matcher_lines_light = m[1];
-  ka.matcher_lines_offsets = given ? chosen->matcher_lines : o.offsets ? m[2] : m[1];
+  ka.matcher_lines_light = m[0];
+  ka.matcher_lines_offsets = given ? chosen->matcher_lines : o.offsets ? m[1] : m[0];
+  ka.matcher_lines_initial = initial_given ? s0->matcher_lines : m.back();
+  ka.strokes_initial.reset();
   if (chosen != nullptr) chosen->eye_lines = EyeLineMasks{};  // read: freed with the eyes
 }
 
@@ -391,6 +419,10 @@ void ReleaseCenterImages(KeyframeAnalysis& ka) {
 void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const LinesInput& in,
                KeyframeLineBase&& b, KeyframeAnalysis& ka) {
   ka.feature_size = in.feature_size;
+  if (!ka.depth_field_initial.error.empty()) {  // the initial light's own lines (DepthStep)
+    ka.strokes_initial = LinesAtField(o, a, in, b, ka, ka.depth_field_initial).strokes;
+    ka.depth_field_initial = DepthErrorField{};
+  }
   FieldLines l = LinesAtField(o, a, in, b, ka, ka.depth_field);
   ka.ridge_threshold = std::move(l.threshold);
   ka.ridge_segments_uniform = b.ridge_segments_uniform;

@@ -129,6 +129,11 @@ struct KeyframeAnalysis {
   StereoMatchScore matcher_lines_initial, matcher_lines_light, matcher_lines_offsets;
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
   DepthErrorField depth_field;        // of the final image (solved light + offsets), for -> lines
+  // The initial light's own lines, for `depth_matcher_lines_initial` (the lines its bake would
+  // draw: from its own field without offsets, DepthStep -> LinesStep, then released), when the
+  // depth objective did not hand that score forward (its start without offsets).
+  DepthErrorField depth_field_initial;
+  std::optional<StrokeSet> strokes_initial;
   AdaptiveThreshold ridge_threshold;  // per-vertex ridge threshold (rtsc units)
   double feature_size = 0;
   std::size_t ridge_segments_uniform = 0;  // with the uniform threshold

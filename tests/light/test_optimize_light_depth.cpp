@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "core/parallel.h"
@@ -212,98 +213,181 @@ TEST(OptimizeLightForDepth, LineFeaturesAreTheEdgesOfTheDrawnLines) {
   EXPECT_LT(with.mse, 0.9 * without.mse) << with.mse << " vs " << without.mse;
 }
 
-// The acceptance rule with each candidate's own drawn lines (issue 23): a dented sphere with
-// its two eyes, the ratio solution off to the side. Without lines the solver leaves the front
-// start; given lines that leave the start's image as it is but blacken a candidate's (every
-// pixel a line pixel, so the matcher finds nothing there), the same solve must keep the start,
-// with the candidates' with-lines changes measured, and the start's with-lines score equal to
-// the matcher on its images measured here.
-TEST(OptimizeLightForDepth, AcceptanceTestsEachCandidateWithItsOwnLines) {
-  const DentedScene d;
-  const Mesh& mesh = d.mesh;
-  const CurvatureField& curv = d.curv;
+// A dented sphere with its two eyes (a wide rig), the depth problem on it with the matcher,
+// and a grazing start with the ratio solution off to the side: the acceptance rule's scene.
+struct DentedStereo {
+  static constexpr int kSize = 160;
+  DentedScene d;
   StereoRig rig = d.rig;
-  rig.ipd = 0.3;
-  rig.convergence = 3.0;
-  const int size = 160;
-  auto gbuffer = [&](Eye e) {
-    Result<GBuffer> g = RenderGBuffer(mesh, curv.normal, curv.K_smooth, rig.View(e, 1.0), size, size);
-    EXPECT_TRUE(g.ok()) << g.status().message();
-    return std::move(*g);
-  };
-  const GBuffer g = gbuffer(Eye::kCenter);
-  const Segmentation seg = SegmentGBuffer(g, {}, mesh.triangles);
-  const ToonEvaluator toon(mesh, g, seg, ToonParams{});
-  const LightProblem problem(toon);
+  GBuffer g;
+  Segmentation seg;
+  std::unique_ptr<ToonEvaluator> toon;
+  std::unique_ptr<LightProblem> problem;
   StereoEyes eyes;
-  eyes.rig = rig;
-  eyes.left = std::make_shared<const ToonEvaluator>(
-      EyeToonEvaluator(mesh, gbuffer(Eye::kLeft), ToonParams{}));
-  eyes.right = std::make_shared<const ToonEvaluator>(
-      EyeToonEvaluator(mesh, gbuffer(Eye::kRight), ToonParams{}));
   DepthLightProblem p;
-  p.mesh = &mesh;
-  p.normals = curv.normal;
-  p.gbuffer = &g;
-  p.segments = &seg;
-  p.light_problem = &problem;
-  p.center = rig.View(Eye::kCenter, 1.0);
-  p.scene_radius = 1.0;
-  p.eyes = &eyes;
   DepthObjectiveOptions o;
-  o.objective = LightObjective::kDepth;
-  o.prior_weight = 0;
-  o.size = 80;
-  o.aggressiveness_factors.clear();
   LightSolution ratio = StartAt(SideLight(80));  // a grazing start: a poor one
-  ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);
-  const DepthLightSolution plain = OptimizeLightForDepth(p, ratio, {}, o);
+  DentedStereo() {
+    rig.ipd = 0.3;
+    rig.convergence = 3.0;
+    g = Render(Eye::kCenter);
+    seg = SegmentGBuffer(g, {}, d.mesh.triangles);
+    toon = std::make_unique<ToonEvaluator>(d.mesh, g, seg, ToonParams{});
+    problem = std::make_unique<LightProblem>(*toon);
+    eyes.rig = rig;
+    eyes.left = std::make_shared<const ToonEvaluator>(
+        EyeToonEvaluator(d.mesh, Render(Eye::kLeft), ToonParams{}));
+    eyes.right = std::make_shared<const ToonEvaluator>(
+        EyeToonEvaluator(d.mesh, Render(Eye::kRight), ToonParams{}));
+    p.mesh = &d.mesh;
+    p.normals = d.curv.normal;
+    p.gbuffer = &g;
+    p.segments = &seg;
+    p.light_problem = problem.get();
+    p.center = rig.View(Eye::kCenter, 1.0);
+    p.scene_radius = 1.0;
+    p.eyes = &eyes;
+    o.objective = LightObjective::kDepth;
+    o.prior_weight = 0;
+    o.size = 80;
+    o.aggressiveness_factors.clear();
+    ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);
+  }
+  GBuffer Render(Eye e) const {
+    Result<GBuffer> r =
+        RenderGBuffer(d.mesh, d.curv.normal, d.curv.K_smooth, rig.View(e, 1.0), kSize, kSize);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    return std::move(*r);
+  }
+  // The final-image field of a light with offsets × a (no line features), measured here.
+  DepthErrorField Field(const Eigen::Vector3d& light, std::span<const double> offsets,
+                        double a) const {
+    DepthErrorField f;
+    DepthScratch sc;
+    sc.field = &f;
+    toon->Depth(light, offsets, a, sc);
+    return f;
+  }
+  // Drawn lines that leave the images of the shading whose field is `keep` as they are and
+  // blacken every other's (every pixel a line pixel: the matcher finds nothing there).
+  std::function<EyeLineMasks(const DepthErrorField&)> LinesKeeping(const DepthErrorField& keep,
+                                                                   int* calls, int* kept) const {
+    return [keep, calls, kept](const DepthErrorField& field) {
+      ++*calls;
+      const bool is_kept = field.error == keep.error;
+      *kept += is_kept;
+      EyeLineMasks m;
+      m.left.assign(static_cast<std::size_t>(kSize) * kSize, is_kept ? 0 : 1);
+      m.right = m.left;
+      return m;
+    };
+  }
+};
+
+// The acceptance rule with each candidate's own drawn lines (issue 23): without lines the
+// solver leaves the grazing start; given lines that leave the start's image as it is but
+// blacken a candidate's, the same solve must keep the start, with the candidates' with-lines
+// changes measured, and the start's with-lines score equal to the matcher on its images
+// measured here.
+TEST(OptimizeLightForDepth, AcceptanceTestsEachCandidateWithItsOwnLines) {
+  DentedStereo s3;
+  const DepthLightSolution plain = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
   for (const DepthCandidate& c : plain.candidates)
     std::printf("without lines: %s %s (harmonic %+.1f%%, matcher %+.1f%%)\n", c.name.c_str(),
                 c.verdict.c_str(), 100 * c.harmonic_change, 100 * c.matcher_change);
   ASSERT_NE(plain.chosen, plain.start) << "the scene must leave the start without lines";
+  // Here the offsets help on every model: the start is the initial light with them, and the
+  // initial light without them is only the reference (no light is tried without offsets).
+  EXPECT_EQ(plain.start, 0);
+  EXPECT_EQ(plain.offsets_verdict, "accepted");
+  ASSERT_GE(plain.start_plain, 0);
+  EXPECT_EQ(plain.candidates[plain.start_plain].name, "initial_a0");
+  EXPECT_EQ(plain.candidates[plain.start_plain].verdict, "reference: without offsets");
+  for (const DepthCandidate& c : plain.candidates)
+    EXPECT_TRUE(c.name != "ratio_a0" && c.name != "refined_a0") << c.name;
 
   // The start's final-image field, measured here (its own offsets, no line features).
-  const OffsetResult start_off = ComputeOffsets(mesh, toon, p.center, ratio.light_initial);
-  DepthErrorField start_field;
-  DepthScratch sc;
-  sc.field = &start_field;
-  toon.Depth(ratio.light_initial, start_off.offset, toon.toon().aggressiveness, sc);
+  const OffsetResult start_off =
+      ComputeOffsets(s3.d.mesh, *s3.toon, s3.p.center, s3.ratio.light_initial);
+  const DepthErrorField start_field =
+      s3.Field(s3.ratio.light_initial, start_off.offset, s3.toon->toon().aggressiveness);
   int calls = 0, start_calls = 0;
-  p.eye_lines = [&](const DepthErrorField& field) {
-    ++calls;
-    EyeLineMasks m;
-    const bool is_start = field.error == start_field.error;
-    start_calls += is_start;
-    m.left.assign(static_cast<std::size_t>(size) * size, is_start ? 0 : 1);
-    m.right = m.left;
-    return m;
-  };
-  const DepthLightSolution lined = OptimizeLightForDepth(p, ratio, {}, o);
+  s3.p.eye_lines = s3.LinesKeeping(start_field, &calls, &start_calls);
+  const DepthLightSolution lined = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
   ASSERT_TRUE(lined.matcher_lines_checked);
   EXPECT_EQ(lined.chosen, lined.start);
+  EXPECT_EQ(lined.start, 0);  // the start without offsets is blackened: the offsets pass
   EXPECT_EQ(start_calls, 1);
-  EXPECT_GE(calls, 2);
+  EXPECT_GE(calls, 3);
   const DepthCandidate& s = lined.candidates[lined.start];
   ASSERT_TRUE(s.matched_lines);
   const MatcherShading shading{s.light, s.offset_result.offset, s.aggressiveness, nullptr};
-  const std::vector<StereoMatchScore> here = MatchToonStereo(eyes, std::span(&shading, 1));
+  const std::vector<StereoMatchScore> here = MatchToonStereo(s3.eyes, std::span(&shading, 1));
   EXPECT_EQ(s.matcher_lines.rmse_px, here[0].rmse_px);
   int rejected = 0;
   for (const DepthCandidate& c : lined.candidates) {
-    if (!c.matched_lines || &c == &s) continue;
+    if (!c.matched_lines || &c == &s || c.name == "initial_a0") continue;
     std::printf("%s: matcher %+.1f%%, with lines %+.1f%% (%.3f vs %.3f px), %s\n", c.name.c_str(),
                 100 * c.matcher_change, 100 * c.matcher_lines_change, c.matcher_lines.rmse_px,
                 s.matcher_lines.rmse_px, c.verdict.c_str());
     EXPECT_GT(c.matcher_lines.rmse_px, 2 * s.matcher_lines.rmse_px) << c.name;
     // The candidate the rule accepted without lines is now rejected by the lines alone.
     if (c.name == plain.best().name) {
-      EXPECT_GT(c.matcher_lines_change, o.matcher_lines_tolerance) << c.name;
+      EXPECT_GT(c.matcher_lines_change, s3.o.matcher_lines_tolerance) << c.name;
       EXPECT_EQ(c.verdict, "rejected: matcher with lines") << c.name;
       ++rejected;
     }
   }
   EXPECT_EQ(rejected, 1);
+}
+
+// "No offsets" as a choice (issue 23, session 8): when the initial light's offsets make a
+// model worse than the same light without them — here the drawn lines keep only the image of
+// the initial light WITHOUT offsets and blacken every other — the start becomes the initial
+// light without offsets, every light is also tried without its offsets, and the bake keeps
+// no offsets (aggressiveness 0). The chosen shading's scores equal the matcher run here on the
+// plain initial light, and its in-range share is the plain initial light's, measured here.
+TEST(OptimizeLightForDepth, DropsTheOffsetsWhereTheyMakeTheMatcherWorse) {
+  DentedStereo s3;
+  const DepthErrorField plain_field = s3.Field(s3.ratio.light_initial, {}, 0.0);
+  int calls = 0, plain_calls = 0;
+  s3.p.eye_lines = s3.LinesKeeping(plain_field, &calls, &plain_calls);
+  const DepthLightSolution r = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  for (const DepthCandidate& c : r.candidates)
+    std::printf("%s a %.2f: %s (with lines %+.1f%%, %.3f px)\n", c.name.c_str(),
+                c.aggressiveness, c.verdict.c_str(), 100 * c.matcher_lines_change,
+                c.matcher_lines.rmse_px);
+  ASSERT_GE(r.start_plain, 0);
+  EXPECT_EQ(r.start, r.start_plain);
+  EXPECT_EQ(r.offsets_verdict, "rejected: matcher with lines");
+  EXPECT_GT(r.offsets_matcher_lines_change, s3.o.matcher_lines_tolerance);
+  EXPECT_EQ(r.candidates[0].verdict, "rejected: matcher with lines");
+  // Every light was tried without its offsets, and every one with lines blackened lost.
+  int plain_variants = 0;
+  for (const DepthCandidate& c : r.candidates) {
+    if (c.name == "ratio_a0" || c.name == "refined_a0") {
+      ++plain_variants;
+      EXPECT_EQ(c.aggressiveness, 0.0);
+      EXPECT_NE(c.verdict, "accepted") << c.name;
+    }
+  }
+  EXPECT_GE(plain_variants, 1);
+  EXPECT_EQ(plain_calls, 1);
+  const DepthCandidate& chosen = r.best();
+  EXPECT_EQ(chosen.name, "initial_a0");
+  EXPECT_EQ(r.aggressiveness, 0.0);
+  EXPECT_EQ(r.light(), s3.ratio.light_initial);
+  // The offsets stay in the record (the bake stores them, shown at 0).
+  EXPECT_EQ(chosen.offset_result.offset.size(), s3.d.mesh.vertex_count());
+  const MatcherShading shading{s3.ratio.light_initial, {}, 0.0, nullptr};
+  const std::vector<StereoMatchScore> here = MatchToonStereo(s3.eyes, std::span(&shading, 1));
+  ASSERT_TRUE(chosen.matched && chosen.matched_lines);
+  EXPECT_EQ(chosen.matcher.rmse_px, here[0].rmse_px);
+  EXPECT_EQ(chosen.matcher_lines.rmse_px, here[0].rmse_px);  // its lines are empty
+  EXPECT_EQ(chosen.offsets.mse_harmonic,
+            s3.toon->Depth(s3.ratio.light_initial, {}, 0.0).mse_harmonic);
+  EXPECT_EQ(r.in_range_offsets,
+            s3.toon->InRange(s3.toon->Ratios(s3.ratio.light_initial, {}, 0.0).ratio));
 }
 
 TEST(OptimizeLightForDepth, ValidatesOptions) {

@@ -56,7 +56,10 @@ TEST_F(CliObjective, DepthBeatsTheRatioBakeOnRawHarmonicErrorOnSharedMeshes) {
     // The two runs agree on the ratio solver's light (the depth solver never patches it).
     EXPECT_EQ(k[0]["light_ratio"], k[1]["light"]) << name;
     const double e_depth = k[0]["depth_mse_harmonic_offsets"];
-    const double e_ratio = k[1]["depth_mse_harmonic_offsets"];
+    // Where the depth bake dropped the offsets (they made the matcher worse than no offsets,
+    // optimize_light_depth.h), its light is held to the ratio bake's light without offsets.
+    const bool dropped = k[0]["aggressiveness"].get<double>() == 0;
+    const double e_ratio = k[1][dropped ? "depth_mse_harmonic" : "depth_mse_harmonic_offsets"];
     double prior_ratio = 0, prior_chosen = 0;
     for (const auto& c : k[0]["objective_candidates"]) {
       if (c["name"] == "ratio") prior_ratio = c["prior"];
@@ -67,7 +70,7 @@ TEST_F(CliObjective, DepthBeatsTheRatioBakeOnRawHarmonicErrorOnSharedMeshes) {
     EXPECT_LE(e_depth, e_ratio * (1 + prior_ratio - prior_chosen) + 1e-12) << name;
     // When the depth solver keeps the ratio light, both pipelines measured the same light with
     // the same offsets: the numbers must be equal, not merely close.
-    if (k[0]["objective_chosen"] == "ratio") {
+    if (k[0]["objective_chosen"] == (dropped ? "ratio_a0" : "ratio")) {
       EXPECT_EQ(e_depth, e_ratio) << name;
     }
     // The report's light fields are the depth solver's own record: its light is the chosen
@@ -93,7 +96,8 @@ Eigen::Vector3d Vec(const nlohmann::json& j) {
 // and a cold harmonic solve. Raw metric claims that can fail:
 //  - the chosen light's harmonic error is never worse than the initial light's (the depth
 //    objective must not make the depth read worse than the artist's start; its prior is 0
-//    there), nor than the ratio light's beyond the prior the chosen light saves;
+//    there; the start is the initial light with its offsets, or without them where they made
+//    the matcher worse), nor than the ratio light's beyond the prior the chosen light saves;
 //  - the report's numbers for each candidate are these re-measured ones (a candidate
 //    measured with another light's offsets, or warm-started into another value, fails).
 TEST_F(CliObjective, ChosenLightReMeasuredBeatsTheInitialAndTheRatioLightWithTheirOwnOffsets) {
@@ -117,17 +121,24 @@ TEST_F(CliObjective, ChosenLightReMeasuredBeatsTheInitialAndTheRatioLightWithThe
     // The same analysis as the bake's (same defaults, same size): the same ratio solution.
     ASSERT_EQ(ka.light.light, Vec(k["light_ratio"])) << name;
     ASSERT_EQ(ka.light.light_initial, Vec(k["light_initial"])) << name;
-    auto harmonic = [&](const Eigen::Vector3d& light) {
+    // Each light with its own offsets at the candidate's aggressiveness (0: without offsets).
+    auto harmonic = [&](const Eigen::Vector3d& light, double aggressiveness) {
       const OffsetResult off = ComputeOffsets(a->mesh, *ka.toon, ka.center, light, ao.offset);
-      return ka.toon->Depth(light, off.offset, ao.toon.aggressiveness).mse_harmonic;
+      return ka.toon->Depth(light, off.offset, aggressiveness).mse_harmonic;
     };
+    const double a0 = ao.toon.aggressiveness;
     const std::string chosen = k["objective_chosen"];
-    const double e_chosen = harmonic(Vec(k["light"]));
-    const double e_initial = harmonic(Vec(k["light_initial"]));
-    const double e_ratio = harmonic(Vec(k["light_ratio"]));
+    // The acceptance's start: the initial light with its offsets, or without them where
+    // they made the matcher worse (optimize_light_depth.h).
+    const std::string start = k["objective_acceptance"]["start"]["name"];
+    const double e_chosen = harmonic(Vec(k["light"]), k["aggressiveness"].get<double>());
+    const double e_initial = harmonic(Vec(k["light_initial"]), start == "initial" ? a0 : 0.0);
+    // Where the bake dropped the offsets, the ratio light is held to without its offsets too.
+    const bool dropped = k["aggressiveness"].get<double>() == 0;
+    const double e_ratio = harmonic(Vec(k["light_ratio"]), dropped ? 0.0 : a0);
     double prior_ratio = 0, prior_chosen = 0;
     for (const auto& c : k["objective_candidates"]) {
-      const double e = harmonic(Vec(c["light"]));
+      const double e = harmonic(Vec(c["light"]), c["aggressiveness"].get<double>());
       const double reported = c["depth_mse_harmonic_offsets"];
       EXPECT_NEAR(reported, e, 1e-9 * e) << name << ", candidate " << c["name"];
       if (c["name"] == "ratio") prior_ratio = c["prior"];

@@ -1,6 +1,7 @@
 // The depth objective's acceptance rule (issue 23, light/optimize_light_depth.h) end to end:
 // `bake` (default objective, depth) on shared meshes, then an INDEPENDENT re-measurement of the
-// baked file against the start — the initial light with its own offsets:
+// baked file against the start — the initial light with its own offsets, or without them where
+// the rule found the offsets to make the matcher worse (session 8; the bake's report names it):
 //  - the start's offsets computed here (ComputeOffsets on a G-buffer of the BAKED mesh, with
 //    the file's analysis record), not taken from the bake;
 //  - every image rendered by the GL reference renderer (lib/render ToonRenderer, the shaders a
@@ -19,7 +20,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "bake/read_baked.h"
 #include "depth/depth_error.h"
@@ -145,10 +148,14 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
   for (const char* name : {"spot.obj", "knot1.obj", "fandisk.obj"}) {
     ST_REQUIRE_SHARED_MESH(name);
     const fs::path glb = dir / (std::string(name) + ".glb");
+    const fs::path report = dir / (std::string(name) + ".json");
     const test::CliResult r =
         test::RunCli({"bake", test::SharedMeshPath(name).string(), "-o", glb.string(), "--size",
-                      std::to_string(bake_size) + "x" + std::to_string(bake_size), "-q"});
+                      std::to_string(bake_size) + "x" + std::to_string(bake_size), "--report",
+                      report.string(), "-q"});
     ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream report_in(report);
+    const nlohmann::json report_keyframes = nlohmann::json::parse(report_in)["inputs"][0]["keyframes"];
     Result<BakedAsset> asset = ReadBakedFile(glb);
     ASSERT_TRUE(asset.ok()) << asset.status().message();
     ASSERT_EQ(asset->keyframes[0].objective, "depth");
@@ -166,42 +173,66 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
         f.aggressiveness = Reanalysis::kDefaultAggressiveness;
         return f;
       };
-      const FrameState start = with_own_offsets(bk.light_initial);
-      // The keyframe's aggressiveness (the objective's choice) keeps the in-range share of the
-      // offsets at the a₀ they were solved for, re-measured here.
-      EXPECT_GE(re.InRange(bk.light, bk.shading_offset, bk.aggressiveness),
-                re.InRange(bk.light, bk.shading_offset, Reanalysis::kDefaultAggressiveness))
-          << name << " k" << k << " a " << bk.aggressiveness;
+      const FrameState with_offsets = with_own_offsets(bk.light_initial);
       // The start light WITHOUT offsets: on fandisk it leaves the part almost uniformly bright
-      // (docs/depth.md), clearly worse on both models; the same criterion must say so there
-      // (the test can fail).
-      FrameState plain = start;
+      // (docs/depth.md), clearly worse on the harmonic model and the matcher without lines;
+      // the same criterion must say so there (the test can fail).
+      FrameState plain = with_offsets;
       plain.aggressiveness = 0;
-      std::vector<double> bh, sh, rh, bm, sm, rm, bn, sn, bl, sl;
+      // The rule's start (its report): the initial light with its offsets, or without them
+      // where the offsets made the matcher worse (optimize_light_depth.h); the bake is held to
+      // that start, re-measured here.
+      const bool plain_start =
+          report_keyframes[k]["objective_acceptance"]["start"]["name"] == "initial_a0";
+      const double a_start = plain_start ? 0.0 : Reanalysis::kDefaultAggressiveness;
+      // The keyframe's aggressiveness (the objective's choice) keeps the in-range share of the
+      // offsets at the a₀ they were solved for, re-measured here; from the start without
+      // offsets, the bake keeps at least that start's in-range share (the issue's target:
+      // unchanged or better than front light).
+      if (!plain_start) {
+        EXPECT_GE(re.InRange(bk.light, bk.shading_offset, bk.aggressiveness),
+                  re.InRange(bk.light, bk.shading_offset, Reanalysis::kDefaultAggressiveness))
+            << name << " k" << k << " a " << bk.aggressiveness;
+      } else {
+        EXPECT_GE(re.InRange(bk.light, bk.shading_offset, bk.aggressiveness),
+                  re.InRange(bk.light_initial, bk.shading_offset, 0.0))
+            << name << " k" << k << " from the start without offsets, a " << bk.aggressiveness;
+      }
+      // b = the bake, w = the initial light with its own offsets, q = without offsets; the
+      // start is w or q (above).
+      std::vector<double> bh, sh, rh, bm, sm, rm, bn, sn, bl, sl, wh, wm, wl, ql;
       for (const int size : sizes) {
         const Models b = Measure(**renderer, baked, rig, size, true);
-        const Models s = Measure(**renderer, start, rig, size, true);
-        const Models q = Measure(**renderer, plain, rig, size);
-        std::printf("%s k%zu %d²: harmonic %.6f / start %.6f / plain %.6f, matcher %.4f / %.4f "
-                    "/ %.4f px, nearest %.6f / %.6f\n",
-                    name, k, size, b.harmonic, s.harmonic, q.harmonic, b.matcher, s.matcher,
-                    q.matcher, b.nearest, s.nearest);
+        const Models w = Measure(**renderer, with_offsets, rig, size, true);
+        const Models q = Measure(**renderer, plain, rig, size, true);
+        const Models& s = plain_start ? q : w;
+        std::printf("%s k%zu %d²: harmonic %.6f / start %.6f / with offsets %.6f / plain %.6f, "
+                    "matcher %.4f / %.4f / %.4f / %.4f px, nearest %.6f / %.6f\n",
+                    name, k, size, b.harmonic, s.harmonic, w.harmonic, q.harmonic, b.matcher,
+                    s.matcher, w.matcher, q.matcher, b.nearest, s.nearest);
         bh.push_back(b.harmonic), sh.push_back(s.harmonic), rh.push_back(q.harmonic);
         bm.push_back(b.matcher), sm.push_back(s.matcher), rm.push_back(q.matcher);
         bn.push_back(b.nearest), sn.push_back(s.nearest);
         bl.push_back(b.matcher_lines), sl.push_back(s.matcher_lines);
-        std::printf("%s k%zu %d²: matcher with the file's lines %.4f / start %.4f px\n", name, k,
-                    size, b.matcher_lines, s.matcher_lines);
+        wh.push_back(w.harmonic), wm.push_back(w.matcher), wl.push_back(w.matcher_lines);
+        ql.push_back(q.matcher_lines);
+        std::printf("%s k%zu %d²: matcher with the file's lines %.4f / start %.4f / with offsets "
+                    "%.4f / plain %.4f px\n",
+                    name, k, size, b.matcher_lines, s.matcher_lines, w.matcher_lines,
+                    q.matcher_lines);
       }
       const Pooled h = PooledChange(bh, sh), m = PooledChange(bm, sm);
-      const Pooled hr = PooledChange(rh, sh), mr = PooledChange(rm, sm);
+      const Pooled hr = PooledChange(rh, wh), mr = PooledChange(rm, wm);
       const Pooled nn = PooledChange(bn, sn);
+      std::printf("%s k%zu start %s; the initial light's offsets against none, matcher with "
+                  "lines %+.1f%%\n",
+                  name, k, plain_start ? "without offsets" : "with offsets",
+                  100 * PooledChange(wl, ql).change);
       // The objective kept the start (light and aggressiveness): the bake IS the start, and
       // the comparison below would measure only how reproducible the start's offsets are from
       // the file (fandisk: the refinement's decisions on 22 tiny segments flip at sub-quantum
       // changes; lib/shading's part of issue 23), not the objective. Printed, not asserted.
-      const bool kept = bk.light == bk.light_initial &&
-                        bk.aggressiveness == Reanalysis::kDefaultAggressiveness;
+      const bool kept = bk.light == bk.light_initial && bk.aggressiveness == a_start;
       moved += kept ? 0 : 1;
       const Pooled ml = PooledChange(bl, sl);
       std::printf("%s k%zu matcher with lines pooled %+.1f%% (se %.1f%%)\n", name, k,
