@@ -60,7 +60,8 @@ std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherSha
       images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
     }
     if (const EyeLineMasks* l = lines_of(s); l != nullptr) {
-      images[images.size() - 2] = WithLines(std::move(images[images.size() - 2]), l->left, l->color);
+      images[images.size() - 2] =
+          WithLines(std::move(images[images.size() - 2]), l->left, l->color);
       images.back() = WithLines(std::move(images.back()), l->right, l->color);
     }
   }
@@ -144,7 +145,8 @@ std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
   for (int j = 0; j < jobs; ++j) {  // one component per iteration, phase-major
     const int p = j / per_phase, i = j % per_phase, px = p % stride, py = p / stride;
     if (i < 2)
-      depth[2 * p + i] = Polyphase((i == 0 ? eyes.left : eyes.right)->depth(), w, h, stride, px, py);
+      depth[2 * p + i] =
+          Polyphase((i == 0 ? eyes.left : eyes.right)->depth(), w, h, stride, px, py);
     else
       images[p * full.size() + (i - 2)] = Polyphase(full[i - 2], stride, px, py);
   }

@@ -62,9 +62,9 @@ struct Setup {
   double radius, w, cone, min_dist, aggressiveness;
   bool both;
   OffsetResult ratio_offsets;
-  OffsetResult initial_offsets;  // the initial light's (for the check; none without offsets)
-  std::vector<double> held;  // offsets of the search (the ratio solution's, or none)
-  VertexGraph graph;         // the mesh's, built once for every candidate's offsets
+  OffsetResult initial_offsets;     // the initial light's (for the check; none without offsets)
+  std::vector<double> held;         // offsets of the search (the ratio solution's, or none)
+  VertexGraph graph;                // the mesh's, built once for every candidate's offsets
   std::vector<std::uint8_t> lines;  // CenterLines at full size
   // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
   // start without offsets draws its lines from it).
@@ -307,8 +307,8 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
   const double ref_full = R.candidates[1].offsets.mse_harmonic;
   const double e_full = ref_full > 1e-12 ? ref_full : 1.0;
   for (DepthCandidate& c : R.candidates)
-    c.objective = S.w * c.offsets.mse_harmonic / e_full +
-                  (S.both ? (1 - S.w) * c.ratio_cost : 0.0) + c.prior;
+    c.objective =
+        S.w * c.offsets.mse_harmonic / e_full + (S.both ? (1 - S.w) * c.ratio_cost : 0.0) + c.prior;
   return fields;
 }
 

@@ -362,13 +362,13 @@ void LinesMatcherStep(const AnalysisOptions& o, const MeshAnalysis& a, KeyframeA
   const MatcherShading final_image{l.light, ka.offsets.offset, ka.final_aggressiveness()};
   // The acceptance rule matched the chosen shading with its own lines already: handed
   // forward when those are these lines (the same images give the same score).
-  DepthCandidate* chosen = ka.refinement ? &ka.refinement->candidates[ka.refinement->chosen]
-                                         : nullptr;
-  const bool given =
-      o.offsets && chosen != nullptr && chosen->matched_lines &&
-      SameToonImages(final_image, {chosen->light, chosen->offset_result.offset,
-                                   chosen->aggressiveness, &chosen->eye_lines},
-                     &lines);
+  DepthCandidate* chosen =
+      ka.refinement ? &ka.refinement->candidates[ka.refinement->chosen] : nullptr;
+  const bool given = o.offsets && chosen != nullptr && chosen->matched_lines &&
+                     SameToonImages(final_image,
+                                    {chosen->light, chosen->offset_result.offset,
+                                     chosen->aggressiveness, &chosen->eye_lines},
+                                    &lines);
   if (o.offsets && !given) shadings.push_back(final_image);
   // The initial light with its OWN lines (the lines its bake would draw): handed forward from
   // the depth objective's start without offsets, else drawn from LinesStep's strokes_initial.

@@ -70,7 +70,8 @@ TEST(MatchToonStereo, TheSameImagesAreMatchedOnceAndScoredAsAlone) {
   lines.right = lines.left;
   EyeLineMasks same = lines, other = lines;
   other.left[42 * 192 + 100] = 0;
-  const MatcherShading a{light, offsets, 0.5}, a_copy{light, copy, 0.5}, weaker{light, offsets, 0.25};
+  const MatcherShading a{light, offsets, 0.5}, a_copy{light, copy, 0.5},
+      weaker{light, offsets, 0.25};
   const MatcherShading a_lined{light, offsets, 0.5, &lines}, a_same{light, copy, 0.5, &same};
   const MatcherShading a_other{light, offsets, 0.5, &other};
   EXPECT_TRUE(SameToonImages(a, a_copy));
