@@ -520,14 +520,21 @@ struct Acceptance {
     DepthCandidate& c = R.candidates[k];
     DepthCandidate& s = R.candidates[R.start];
     s.harmonic_change = s.nearest_change = s.matcher_change = s.matcher_lines_change = 0;
-    Coarse(k);
-    Coarse(R.start);
-    c.harmonic_change = PooledChange(c.harmonic_grids, s.harmonic_grids);
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    // The start's offsets against none decide on the matcher alone: the harmonic and nearest
+    // grids (8 quarter-size solves) are not measured for it (their changes stay NaN; they are
+    // measured when either shading is tested as a candidate or start later).
+    if (matcher_only) s.harmonic_change = s.nearest_change = kNaN;
+    if (!matcher_only) {
+      Coarse(k);
+      Coarse(R.start);
+    }
+    c.harmonic_change = matcher_only ? kNaN : PooledChange(c.harmonic_grids, s.harmonic_grids);
     if (!matcher_only && !(c.harmonic_change <= S.o.harmonic_tolerance)) {
       c.verdict = "rejected: harmonic";
       return false;
     }
-    c.nearest_change = PooledChange(c.nearest_grids, s.nearest_grids);
+    c.nearest_change = matcher_only ? kNaN : PooledChange(c.nearest_grids, s.nearest_grids);
     if (!matcher_only && !(c.nearest_change <= S.o.nearest_tolerance)) {
       c.verdict = "rejected: nearest";
       return false;
