@@ -264,16 +264,21 @@ void MarkBands(Problem& P) {
   std::vector<int> dist(nv, -1), depth(ns, 0);
   std::vector<std::uint32_t> front, next;
   auto banded = [&](std::int32_t s) { return s >= 0 && P.band[s] > 0; };
-  for (std::size_t v = 0; v < nv; ++v) {
-    const std::int32_t s = P.vseg[v];
-    if (!banded(s)) continue;
-    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
-      const std::int32_t b = P.vseg[P.graph.nbr[k]];
-      if (b >= 0 && b != s && (P.cut[s] || P.cut[b])) {
-        dist[v] = 0;
-        front.push_back(static_cast<std::uint32_t>(v));
-        break;
-      }
+  // Ring 0: banded vertices next to another segment across a border with a cut side. Every
+  // such border has a vertex of a cut segment on it, so only those vertices' edges are read
+  // (the distances below do not depend on the order of a ring).
+  auto seed = [&](std::uint32_t v) {
+    if (dist[v] != 0) dist[v] = 0, front.push_back(v);
+  };
+  for (std::size_t w = 0; w < nv; ++w) {
+    const std::int32_t c = P.vseg[w];
+    if (c < 0 || !P.cut[c]) continue;
+    for (std::uint32_t k = P.graph.begin[w]; k < P.graph.begin[w + 1]; ++k) {
+      const std::uint32_t u = P.graph.nbr[k];
+      const std::int32_t b = P.vseg[u];
+      if (b < 0 || b == c) continue;
+      if (banded(c)) seed(static_cast<std::uint32_t>(w));
+      if (banded(b)) seed(u);
     }
   }
   for (int d = 1; !front.empty(); ++d) {
