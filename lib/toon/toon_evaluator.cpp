@@ -342,9 +342,10 @@ DepthMetrics ToonEvaluator::Depth(const Eigen::Vector3d& light, std::span<const 
   if (!scratch.lines.empty()) {
     assert(scratch.lines.size() == shade.size());
     constexpr std::uint8_t kLineTone = 3;  // not a ToonShade: the line colour (DepthScratch)
-    // Over object pixels only: a line pixel over the background (a contour's outer half) is
-    // no surface, and as a "feature" there it fed the background's depth into the fill-in
-    // (every lined E_h = the nearest MSE = one constant, whatever the light: fandisk 256²).
+    // Over object pixels only: a line over the background (a contour's outer half) is no
+    // surface, and painted there in the line tone it hid the silhouette — a silhouette pixel
+    // under the line saw "the same tone" beside it and stopped being a feature (fandisk 256²:
+    // every lined E_h came out as one constant, whatever the light).
     constexpr auto kBackground = static_cast<std::uint8_t>(ToonShade::kBackground);
     for (std::size_t p = 0; p < shade.size(); ++p)
       if (scratch.lines[p] && shade[p] != kBackground) shade[p] = kLineTone;

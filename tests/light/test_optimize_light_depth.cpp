@@ -213,6 +213,40 @@ TEST(OptimizeLightForDepth, LineFeaturesAreTheEdgesOfTheDrawnLines) {
   EXPECT_LT(with.mse, 0.9 * without.mse) << with.mse << " vs " << without.mse;
 }
 
+// A contour line straddles the silhouette: the background meets the object there whatever is
+// drawn over it, so a silhouette pixel under a line stays a feature (session 8: line pixels
+// over the background were painted as a tone of their own, so a silhouette pixel under the
+// line saw "the same tone" beside it and stopped being a feature; on fandisk every lined
+// error came out as one constant).
+TEST(OptimizeLightForDepth, ASilhouettePixelUnderALineStaysAFeature) {
+  const SphereFixture f(128);
+  const Eigen::Vector3d light = SideLight(30);
+  const std::span<const std::uint8_t> object = f.toon.object();
+  // Object pixels within `r` pixels (in x) of the background.
+  auto near_background = [&](int p, int r) {
+    const int x = p % 128;
+    for (int d = 1; d <= r; ++d)
+      if ((x - d >= 0 && !object[p - d]) || (x + d < 128 && !object[p + d])) return true;
+    return false;
+  };
+  std::vector<std::uint8_t> lines(128 * 128, 0);
+  std::vector<int> rim;
+  for (int p = 0; p < 128 * 128; ++p) {
+    if (object[p] && near_background(p, 1)) rim.push_back(p);
+    // A 2-px line inside the silhouette and the background beside it under the line.
+    lines[p] = !object[p] || near_background(p, 2);
+  }
+  ASSERT_GT(rim.size(), 100u);
+  DepthErrorField field;
+  DepthScratch scratch;
+  scratch.lines = lines;
+  scratch.field = &field;
+  f.toon.Depth(light, {}, 0.0, scratch);
+  int lost = 0;
+  for (int p : rim) lost += field.nearest[p] != p;
+  EXPECT_EQ(lost, 0) << "of " << rim.size() << " silhouette pixels";
+}
+
 // A dented sphere with its two eyes (a wide rig), the depth problem on it with the matcher,
 // and a grazing start with the ratio solution off to the side: the acceptance rule's scene.
 struct DentedStereo {
