@@ -24,7 +24,7 @@ git clone -q --no-hardlinks "$HERE" "$TMP/src"
 T1=$(now)
 UNITY=${UNITY:-1}
 # CCACHE=0: build.sh sets no launcher; CCACHE_DISABLE=1 in case a compiler wrapper would.
-cpu() { awk '{ print $14 + $15 + $16 + $17 }' /proc/$BASHPID/stat; }  # self + waited-for children, ticks
+cpu() { awk '{ print $14 + $15 + $16 + $17 }' /proc/$$/stat; }  # this script + its waited-for children, ticks
 C1=$(cpu)
 (cd "$TMP/src" && CCACHE=0 CCACHE_DISABLE=1 BUILD_DIR=build JOBS=$JOBS TARGETS=stereotoon UNITY=$UNITY \
    bash scripts/build.sh >"$TMP/build.log" 2>&1) || { tail -40 "$TMP/build.log" >&2; exit 1; }
