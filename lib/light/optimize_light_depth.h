@@ -174,7 +174,11 @@ struct DepthObjectiveOptions {
   std::vector<double> plain_start_factors = {0.0, 0.5};
   // Test the initial light's offsets against none and start without them where they lost
   // (above); false: the start is always the initial light with its offsets (session 7's rule).
-  bool offsets_against_none = true;
+  // Off by default (docs/depth.md "No offsets as a choice", "Why it is off"): on the shared
+  // meshes it fires on fandisk alone, where it trades a with-lines gain below the matcher's
+  // 1/16-px step (0.033 -> 0.027 px) for the matcher without lines (0.033 -> 0.777 px at 512²),
+  // the in-range share (1.00 -> 0.00) and the 512² oracle-view matcher median (-24 % -> -19 %).
+  bool offsets_against_none = false;
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);

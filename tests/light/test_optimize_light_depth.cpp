@@ -285,6 +285,7 @@ struct DentedStereo {
     o.prior_weight = 0;
     o.size = 80;
     o.aggressiveness_factors.clear();
+    o.offsets_against_none = true;  // the rule under test here (off by default)
     ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);
   }
   GBuffer Render(Eye e) const {
