@@ -125,6 +125,17 @@ std::vector<fs::path> CacheEntries(const fs::path& cache) {
                                        << expected.size() << " (or they differ)";
 }
 
+// A write refused by the file system (`reason`: the OS's words): exit 4 with the path and the
+// reason on stderr, the previous file as it was, no temporary file left beside it.
+void ExpectRefusedWriteKeptThePreviousFile(const Ran& r, const fs::path& out,
+                                           const std::string& previous, const char* reason) {
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(reason), std::string::npos) << r.err;
+  EXPECT_TRUE(BytesAre(out, previous));
+  EXPECT_TRUE(TempFiles(out.parent_path()).empty());
+}
+
 std::string HostName() {
   char buf[256] = {0};
   gethostname(buf, sizeof buf - 1);
@@ -342,11 +353,7 @@ TEST_F(FileSafety, FileSizeLimitIsExit4WithPathAndReasonAndKeepsThePreviousFile)
   o.file_size_limit = 4096;  // smaller than any bake
   const Ran r = RunBin(Bake(mesh_, out, {"--no-draco"}), o);
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << " (SIGXFSZ must be ignored)";
-  EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_TRUE(BytesAre(out, previous));
-  EXPECT_TRUE(TempFiles(dir_).empty());
+  ExpectRefusedWriteKeptThePreviousFile(r, out, previous, "File too large");
 }
 
 // The curvature CSV is streamed (formatted blocks appended as they are done): a write that
@@ -360,11 +367,7 @@ TEST_F(FileSafety, StreamedCurvatureCsvOverTheFileSizeLimitKeepsThePreviousFile)
   o.file_size_limit = 3 << 20;  // past the first block (~1.8 MB), short of the whole (~9 MB)
   const Ran r = RunBin({"curvature", big.string(), "--csv", out.string(), "-q"}, o);
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << " (SIGXFSZ must be ignored)";
-  EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_TRUE(BytesAre(out, previous));
-  EXPECT_TRUE(TempFiles(dir_).empty());
+  ExpectRefusedWriteKeptThePreviousFile(r, out, previous, "File too large");
 }
 
 // libOSMesa is opened on first render (lib/gl/osmesa_library.h): without it a bake fails with
@@ -402,12 +405,8 @@ TEST_F(FileSafety, FullFileSystemIsExit4AndKeepsThePreviousFile) {
   SpawnOptions o;
   if (!have_fs) o.file_size_limit = 64 * 1024;
   const Ran r = RunBin(Bake(big, out, {"--no-draco"}), o);
-  EXPECT_EQ(r.code, 4) << r.err;
-  EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(have_fs ? "No space left on device" : "File too large"), std::string::npos)
-      << r.err;
-  EXPECT_TRUE(BytesAre(out, previous));
-  EXPECT_TRUE(TempFiles(out.parent_path()).empty());
+  ExpectRefusedWriteKeptThePreviousFile(r, out, previous,
+                                        have_fs ? "No space left on device" : "File too large");
   if (!have_fs) std::printf("no tmpfs (not root): RLIMIT_FSIZE stood in for a full disk\n");
 }
 
