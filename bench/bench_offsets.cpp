@@ -40,7 +40,10 @@ const st::MeshAnalysis* Analysis(int which) {
   return a.get();
 }
 
-void BM_Offsets(benchmark::State& state) {
+// Times `offsets(analysis, keyframe)` (one light's offsets, returning an OffsetResult) on case
+// state.range(0) at state.range(1) threads; `prepare(analysis, keyframe)` runs once before.
+template <typename Prepare, typename Offsets>
+void TimeOffsets(benchmark::State& state, Prepare prepare, Offsets offsets) {
   const st::MeshAnalysis* a = Analysis(static_cast<int>(state.range(0)));
   if (a == nullptr) {
     state.SkipWithError("shared mesh not found");
@@ -48,11 +51,10 @@ void BM_Offsets(benchmark::State& state) {
   }
   st::SetThreadCount(static_cast<int>(state.range(1)));
   const st::KeyframeAnalysis& ka = a->keyframes[0];
-  st::AnalysisOptions defaults;
-  const st::OffsetOptions& oo = defaults.offset;
+  const auto prepared = prepare(*a, ka);
   st::OffsetResult r;
   for (auto _ : state) {
-    r = st::ComputeOffsets(a->mesh, *ka.toon, ka.center, ka.final_light().light, oo);
+    r = offsets(prepared, *a, ka);
     benchmark::DoNotOptimize(r.offset.data());
   }
   state.SetLabel(std::string(kCases[state.range(0)].mesh) + " x" +
@@ -66,7 +68,35 @@ void BM_Offsets(benchmark::State& state) {
   state.counters["reachable"] = r.in_range_offsets_reachable;
   st::SetThreadCount(0);
 }
+
+void BM_Offsets(benchmark::State& state) {
+  TimeOffsets(
+      state, [](const st::MeshAnalysis&, const st::KeyframeAnalysis&) { return 0; },
+      [](int, const st::MeshAnalysis& a, const st::KeyframeAnalysis& ka) {
+        return st::ComputeOffsets(a.mesh, *ka.toon, ka.center, ka.final_light().light,
+                                  st::AnalysisOptions{}.offset);
+      });
+}
 BENCHMARK(BM_Offsets)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// One more light's offsets from a prepared setup (PrepareOffsets before the loop): what each
+// candidate light of the depth objective costs after the first
+// (lib/light/optimize_light_depth.cpp). Same bits as BM_Offsets. Arguments: case, threads.
+void BM_OffsetsPrepared(benchmark::State& state) {
+  TimeOffsets(
+      state,
+      [](const st::MeshAnalysis& a, const st::KeyframeAnalysis& ka) {
+        return st::PrepareOffsets(a.mesh, *ka.toon, ka.center, st::AnalysisOptions{}.offset);
+      },
+      [](const st::OffsetSetup& setup, const st::MeshAnalysis&, const st::KeyframeAnalysis& ka) {
+        return st::ComputeOffsets(setup, ka.final_light().light);
+      });
+}
+BENCHMARK(BM_OffsetsPrepared)
     ->ArgsProduct({{0, 1, 2, 3}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -64,7 +64,7 @@ struct Setup {
   OffsetResult ratio_offsets;
   OffsetResult initial_offsets;     // the initial light's (for the check; none without offsets)
   std::vector<double> held;         // offsets of the search (the ratio solution's, or none)
-  VertexGraph graph;                // the mesh's, built once for every candidate's offsets
+  OffsetSetup offsets_setup;        // light-independent, prepared once for every candidate
   std::vector<std::uint8_t> lines;  // CenterLines at full size
   // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
   // start without offsets draws its lines from it).
@@ -84,7 +84,7 @@ struct Setup {
     aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
     ratio_offsets = std::move(given);
     if (P.offsets) {
-      graph = BuildVertexGraph(*P.mesh);
+      offsets_setup = PrepareOffsets(*P.mesh, full, P.center, P.offset);
       SolveOffsets(ratio);
       held = ratio_offsets.offset;
     }
@@ -106,7 +106,7 @@ struct Setup {
   }
 
   OffsetResult OffsetsAt(const Eigen::Vector3d& light) const {
-    return ComputeOffsets(*P.mesh, full, P.center, light, graph, P.offset);
+    return ComputeOffsets(offsets_setup, light);
   }
   double Prior(const Eigen::Vector3d& light) const {
     return o.prior_weight * (Direction(light - c) - d0).squaredNorm();

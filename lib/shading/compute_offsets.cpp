@@ -169,23 +169,34 @@ std::vector<std::uint8_t> FarFrom(const VertexGraph& g, const std::vector<std::i
 }
 
 // Everything the refinement works on: the pixels, the vertex graph and the linear system.
+// The structure id of the setup's first smoothing system (ScreenedPoissonProblem::structure).
+constexpr std::uint64_t kFirstStructure = 1;
+
+// The light-independent parts are the prepared setup's (read only, shared by every light).
 struct Problem {
-  Problem(const Mesh& m, const ToonEvaluator& e, const OffsetOptions& opt, const VertexGraph& g)
-      : mesh(m), ev(e), toon(e.toon()), o(opt), graph(g) {}
-  const Mesh& mesh;
+  explicit Problem(const OffsetSetup& s)
+      : ev(*s.toon),
+        toon(s.toon->toon()),
+        o(s.options),
+        graph(s.graph),
+        vseg(s.segment),
+        data_weight(s.data_weight),
+        own_weight(s.own_weight) {}
   const ToonEvaluator& ev;
   const ToonParams& toon;  // t, the ratio range and a: the evaluator's, nowhere else
   const OffsetOptions& o;
   const VertexGraph& graph;  // the mesh's (BuildVertexGraph)
   std::vector<float> dot;    // per sample L·N at the light (ToonEvaluator::Dots)
-  std::vector<std::int32_t> vseg;    // per vertex segment, −1 none
+  const std::vector<std::int32_t>& vseg;   // per vertex segment, −1 none
+  const std::vector<double>& data_weight;  // 1 on assigned vertices
+  const std::vector<double>& own_weight;   // per segment: the gain prior (OwnWeight)
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
   std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
   std::vector<std::uint8_t> blend;   // per vertex: in a band at a cut border (free in the blend)
   std::vector<std::uint8_t> was_in;  // per segment: in range without offsets
   std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
-  std::vector<double> edge_weight, data_weight, vtarget;
+  std::vector<double> edge_weight, vtarget;
   std::vector<std::uint8_t> weighted_cut;  // `cut` as edge_weight last saw it (SetEdgeWeights)
   std::vector<double> x;       // offsets O: the smoothing's solution with the cut borders blended
   std::vector<double> smooth;  // the smoothing's last solution (warm start of the next one)
@@ -221,38 +232,39 @@ void CutBorders(Problem& P, const std::vector<std::uint8_t>& newly_cut) {
   }
 }
 
-// λ on every edge, 0 across a border (two different segments) when either side is cut. A cut
-// is never undone, so after the first call only the borders of segments cut since the last
-// one change (and nothing does when a round only narrowed bands).
-void SetEdgeWeights(Problem& P) {
-  const std::size_t ns = P.cut.size();
-  if (P.edge_weight.size() == P.graph.nbr.size() && P.weighted_cut.size() == ns) {
-    std::vector<std::uint8_t> newly_cut(ns);
-    bool any = false;
-    for (std::size_t s = 0; s < ns; ++s) {
-      newly_cut[s] = P.cut[s] && !P.weighted_cut[s];
-      any = any || newly_cut[s];
-    }
-    if (!any) return;
-    P.smooth_structure = 0;
-    CutBorders(P, newly_cut);
-    P.weighted_cut = P.cut;
-    return;
-  }
-  P.weighted_cut = P.cut;
-  const double lambda = P.o.smoothing * P.o.smoothing;
-  P.edge_weight.resize(P.graph.nbr.size());
-  P.smooth_structure = 0;
-  const std::int64_t n = static_cast<std::int64_t>(P.graph.vertex_count());
+// λ on every edge, 0 across a border (two different segments) when either side is cut.
+std::vector<double> EdgeWeights(const VertexGraph& g, const std::vector<std::int32_t>& vseg,
+                                const std::vector<std::uint8_t>& cut, double lambda) {
+  std::vector<double> weight(g.nbr.size());
+  const std::int64_t n = static_cast<std::int64_t>(g.vertex_count());
 #pragma omp parallel for schedule(static)
   for (std::int64_t v = 0; v < n; ++v) {
-    const std::int32_t a = P.vseg[v];
-    for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
-      const std::int32_t b = P.vseg[P.graph.nbr[k]];
+    const std::int32_t a = vseg[v];
+    for (std::uint32_t k = g.begin[v]; k < g.begin[v + 1]; ++k) {
+      const std::int32_t b = vseg[g.nbr[k]];
       const bool border = a >= 0 && b >= 0 && a != b;
-      P.edge_weight[k] = border && (P.cut[a] || P.cut[b]) ? 0.0 : lambda;
+      weight[k] = border && (cut[a] || cut[b]) ? 0.0 : lambda;
     }
   }
+  return weight;
+}
+
+// The edge weights after new cuts (EdgeWeights of the setup's cuts, then this). A cut is
+// never undone, so only the borders of segments cut since the last call change (and nothing
+// does when a round only narrowed bands).
+void SetEdgeWeights(Problem& P) {
+  const std::size_t ns = P.cut.size();
+  assert(P.edge_weight.size() == P.graph.nbr.size() && P.weighted_cut.size() == ns);
+  std::vector<std::uint8_t> newly_cut(ns);
+  bool any = false;
+  for (std::size_t s = 0; s < ns; ++s) {
+    newly_cut[s] = P.cut[s] && !P.weighted_cut[s];
+    any = any || newly_cut[s];
+  }
+  if (!any) return;
+  P.smooth_structure = 0;
+  CutBorders(P, newly_cut);
+  P.weighted_cut = P.cut;
 }
 
 // The band of every cut segment s: its vertices fewer than band[s] rings (through s) from a
@@ -391,19 +403,19 @@ std::vector<double> MeanPixelOffsets(const Problem& P) {
 
 // A segment's a-priori gain: the share of its pixels' interpolation weight that comes from
 // its own vertices (a target change reaches the rest of a pixel only through smoothing).
-std::vector<double> OwnWeight(const Problem& P) {
-  std::vector<double> gain(static_cast<std::size_t>(P.ev.segment_count()), 1.0);
+std::vector<double> OwnWeight(const ToonEvaluator& ev, const std::vector<std::int32_t>& vseg) {
+  std::vector<double> gain(static_cast<std::size_t>(ev.segment_count()), 1.0);
   const std::int64_t ns = static_cast<std::int64_t>(gain.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::int64_t s = 0; s < ns; ++s) {
     double sum = 0;
-    for (std::int64_t k = P.ev.segment_begin(s); k < P.ev.segment_end(s); ++k) {
-      const auto t = P.ev.vertices(k);
-      const auto b = P.ev.weights(k);
+    for (std::int64_t k = ev.segment_begin(s); k < ev.segment_end(s); ++k) {
+      const auto t = ev.vertices(k);
+      const auto b = ev.weights(k);
       for (int j = 0; j < 3; ++j)
-        if (P.vseg[t[j]] == static_cast<std::int32_t>(s)) sum += b[j];
+        if (vseg[t[j]] == static_cast<std::int32_t>(s)) sum += b[j];
     }
-    const std::int64_t n = P.ev.pixels(s);
+    const std::int64_t n = ev.pixels(s);
     gain[s] = n == 0 ? 1.0 : std::clamp(sum / double(n), 0.1, 1.0);
   }
   return gain;
@@ -422,7 +434,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   const double a = toon.aggressiveness;
   const double cap = o.max_offset / a;
   const std::size_t ns = target.size();
-  std::vector<double> gain = OwnWeight(P), prev_target = target, prev_mean;
+  std::vector<double> gain = P.own_weight, prev_target = target, prev_mean;
   std::vector<std::uint8_t> has_prev(ns, 0);
   std::vector<int> since(ns, 0);  // rounds since the segment's borders last changed
   std::vector<float> scratch;
@@ -504,21 +516,39 @@ std::string ValidateOffsetOptions(const OffsetOptions& o) {
 
 namespace {
 
-// Step 2 and the reachable segments: the vertex assignment, per segment its visible vertices
-// and whether it was in range without offsets. `reachable[s]`: covered by enough visible
-// vertices for a target.
-std::vector<std::uint8_t> AssignStep(const Mesh& mesh, const EyeView& eye, Problem& P,
-                                     OffsetResult& r) {
-  const std::size_t ns = static_cast<std::size_t>(P.ev.segment_count());
-  P.vseg = AssignVertices(mesh, P.ev, eye, P.o.visibility_tolerance);
-  P.was_in.resize(ns);
-  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = RatioInRange(r.ratio[s], P.toon);
-  r.visible_vertices.assign(ns, 0);
-  for (auto s : P.vseg)
-    if (s >= 0) ++r.visible_vertices[s], ++r.assigned_vertices;
-  std::vector<std::uint8_t> reachable(ns);
-  for (std::size_t s = 0; s < ns; ++s) reachable[s] = r.visible_vertices[s] >= P.o.min_vertices;
-  return reachable;
+// Step 2 and the reachable segments: the vertex assignment and per segment its visible
+// vertices (light-independent, into the setup).
+void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, OffsetSetup& S) {
+  const std::size_t ns = static_cast<std::size_t>(ev.segment_count());
+  S.segment = AssignVertices(mesh, ev, eye, S.options.visibility_tolerance);
+  S.visible_vertices.assign(ns, 0);
+  for (auto s : S.segment)
+    if (s >= 0) ++S.visible_vertices[s], ++S.assigned_vertices;
+  S.reachable.resize(ns);
+  for (std::size_t s = 0; s < ns; ++s)
+    S.reachable[s] = S.visible_vertices[s] >= S.options.min_vertices;
+}
+
+// The first smoothing system of the setup (SolveStep's start, before any light): data and
+// edge weights, the vertices beyond the fade and of cut segments held, and its assembly.
+void FirstSystemStep(OffsetSetup& S) {
+  const std::size_t nv = S.segment.size(), ns = S.visible_vertices.size();
+  const OffsetOptions& o = S.options;
+  S.data_weight.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) S.data_weight[v] = S.segment[v] >= 0 ? 1.0 : 0.0;
+  S.far = FarFrom(S.graph, S.segment, static_cast<int>(std::ceil(o.fade)));
+  S.cut.assign(ns, o.borders == OffsetBorders::kCut ? 1 : 0);
+  S.edge_weight = EdgeWeights(S.graph, S.segment, S.cut, o.smoothing * o.smoothing);
+  S.held.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v)
+    S.held[v] = S.far[v] || (S.segment[v] >= 0 && S.cut[S.segment[v]]);
+  ScreenedPoissonProblem sp;
+  sp.graph = &S.graph;
+  sp.edge_weight = S.edge_weight;
+  sp.data_weight = S.data_weight;
+  sp.held = S.held;
+  sp.structure = kFirstStructure;
+  AssembleScreenedPoisson(sp, &S.assembled);
 }
 
 // Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset
@@ -552,19 +582,21 @@ std::vector<double> TargetStep(const Problem& P, const OffsetResult& r,
 // cost the solver nothing); refinement; then the guarantee: a segment in range without
 // offsets that the smoothing still pushes out is pinned (its pixels show exactly no offset)
 // and the rest refined again; pinned segments can never fail again, so this ends.
-void SolveStep(Problem& P, std::vector<std::uint8_t> active, std::vector<double>& target,
-               OffsetResult& r) {
+void SolveStep(const OffsetSetup& S, Problem& P, std::vector<std::uint8_t> active,
+               std::vector<double>& target, OffsetResult& r) {
   const std::size_t nv = P.vseg.size(), ns = target.size();
   const OffsetOptions& o = P.o;
-  P.data_weight.resize(nv);
-  for (std::size_t v = 0; v < nv; ++v) P.data_weight[v] = P.vseg[v] >= 0 ? 1.0 : 0.0;
+  // The setup's first system, assembled (Solve finds `held` unchanged and keeps it).
   P.vtarget.assign(nv, 0.0);
-  P.pinned = FarFrom(P.graph, P.vseg, static_cast<int>(std::ceil(o.fade)));
-  P.held.assign(nv, 0);
-  P.cut.assign(ns, 0);
+  P.pinned = S.far;
+  P.held = S.held;
+  P.cut = S.cut;
+  P.weighted_cut = S.cut;
+  P.edge_weight = S.edge_weight;
+  P.smooth_ws = S.assembled;
+  P.smooth_structure = P.structures = kFirstStructure;
   P.band.assign(ns, o.cut_band);
-  if (o.borders == OffsetBorders::kCut) P.cut.assign(ns, 1), r.cut_segments = ns;
-  SetEdgeWeights(P);
+  if (o.borders == OffsetBorders::kCut) r.cut_segments = ns;
   MarkBands(P);
   Solve(P, target);
   r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
@@ -612,42 +644,59 @@ void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, O
 
 }  // namespace
 
-OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
-                            const Eigen::Vector3d& light, const OffsetOptions& o) {
-  return ComputeOffsets(mesh, ev, eye, light, BuildVertexGraph(mesh), o);
-}
-
-OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
-                            const Eigen::Vector3d& light, const VertexGraph& graph,
-                            const OffsetOptions& o) {
-  assert(graph.vertex_count() == mesh.positions.size());
+OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
+                           const OffsetOptions& o) {
   assert(ValidateOffsetOptions(o).empty());
   assert(ev.vertex_count() == mesh.positions.size());
   assert(ev.has_triangles() || ev.segment_samples() == 0);
+  OffsetSetup S;
+  S.mesh = &mesh;
+  S.toon = &ev;
+  S.options = o;
+  S.graph = BuildVertexGraph(mesh);
+  AssignStep(mesh, ev, eye, S);
+  S.own_weight = OwnWeight(ev, S.segment);
+  if (ev.toon().aggressiveness > 0 && o.method == OffsetMethod::kSolve) FirstSystemStep(S);
+  return S;
+}
+
+OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
+                            const Eigen::Vector3d& light, const OffsetOptions& o) {
+  return ComputeOffsets(PrepareOffsets(mesh, ev, eye, o), light);
+}
+
+OffsetResult ComputeOffsets(const OffsetSetup& S, const Eigen::Vector3d& light) {
+  assert(S.mesh != nullptr && S.toon != nullptr);
+  const ToonEvaluator& ev = *S.toon;
+  const OffsetOptions& o = S.options;
+  const std::size_t nv = S.segment.size(), ns = S.visible_vertices.size();
   const double a = ev.toon().aggressiveness;
   OffsetResult r;
   r.aggressiveness = a;
-  Problem P(mesh, ev, o, graph);
+  Problem P(S);
   ev.Dots(light, &P.dot);
   r.ratio = Ratios(ev, P.dot, {}, 0);
   r.in_range = ev.InRange(r.ratio);
-  const std::vector<std::uint8_t> reachable = AssignStep(mesh, eye, P, r);
-  std::vector<double> target = TargetStep(P, r, reachable);
-  P.x.assign(mesh.positions.size(), 0.0);
-  P.smooth.assign(mesh.positions.size(), 0.0);
+  P.was_in.resize(ns);
+  for (std::size_t s = 0; s < ns; ++s) P.was_in[s] = RatioInRange(r.ratio[s], P.toon);
+  r.visible_vertices = S.visible_vertices;
+  r.assigned_vertices = S.assigned_vertices;
+  std::vector<double> target = TargetStep(P, r, S.reachable);
+  P.x.assign(nv, 0.0);
+  P.smooth.assign(nv, 0.0);
   if (a > 0 && o.method == OffsetMethod::kBleed) {
-    std::vector<double> t(mesh.positions.size(), 0.0);
+    std::vector<double> t(nv, 0.0);
     for (std::size_t v = 0; v < t.size(); ++v)
       if (P.vseg[v] >= 0) t[v] = target[P.vseg[v]];
     P.x = Bleed(P.graph, std::move(t), o.bleed_iterations);
   } else if (a > 0) {
-    SolveStep(P, reachable, target, r);
+    SolveStep(S, P, S.reachable, target, r);
   }
   r.offset = P.x;
   r.segment = P.vseg;
   r.segment_target = target;
   r.solver_iterations = P.iterations;
-  MeasureStep(P, reachable, r);
+  MeasureStep(P, S.reachable, r);
   return r;
 }
 

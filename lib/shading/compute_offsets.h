@@ -45,6 +45,7 @@
 
 #include "mesh/mesh.h"
 #include "shading/build_vertex_graph.h"
+#include "shading/solve_screened_poisson.h"
 #include "toon/toon_evaluator.h"
 #include "view/camera.h"
 
@@ -131,11 +132,40 @@ std::string ValidateOffsetOptions(const OffsetOptions& o);
 OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& options = {});
 
-// The same with the mesh's vertex graph given (BuildVertexGraph(mesh): it depends on the
-// triangles only), for a caller that computes the offsets of several lights on one mesh (the
-// depth objective's candidates): identical results, one graph build instead of one per call.
-OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
-                            const Eigen::Vector3d& light, const VertexGraph& graph,
-                            const OffsetOptions& options);
+// The light-independent part of ComputeOffsets for one keyframe (mesh, toon evaluator, eye,
+// options): what steps 2–3 build before the first solve and what no light changes — the
+// vertex graph, the vertex assignment and its per-segment counts, the vertices beyond the
+// fade (held at 0), each segment's own-weight gain prior, the first edge weights and the
+// first assembly of the smoothing system. A caller that solves the offsets of several lights
+// on one keyframe (the depth objective's candidates) prepares it once; every
+// ComputeOffsets(setup, light) copies from it and never changes it, so one setup serves
+// several threads at once. Refers to `mesh` and `toon` (they must outlive it); the options
+// are copied. Results are the same bits as ComputeOffsets(mesh, toon, eye, light, options).
+struct OffsetSetup {
+  const Mesh* mesh = nullptr;
+  const ToonEvaluator* toon = nullptr;
+  OffsetOptions options;
+  VertexGraph graph;                  // BuildVertexGraph(mesh)
+  std::vector<std::int32_t> segment;  // per vertex: assigned segment, −1 none (step 2)
+  std::size_t assigned_vertices = 0;
+  std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
+  std::vector<std::uint8_t> reachable;         // per segment: ≥ min_vertices visible vertices
+  std::vector<double> own_weight;              // per segment: the refinement's a-priori gain
+  // The first smoothing system: data weight 1 on assigned vertices; the vertices beyond
+  // `fade` rings held at 0 (`far`); λ on every edge, 0 across borders of segments cut from
+  // the start (OffsetBorders::kCut: every segment); `held` = far or of a cut segment; and
+  // the solver's compact system assembled for it (empty when nothing is solved: a = 0 or
+  // OffsetMethod::kBleed).
+  std::vector<double> data_weight, edge_weight;
+  std::vector<std::uint8_t> cut, far, held;
+  ScreenedPoissonWorkspace assembled;
+};
+
+OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
+                           const OffsetOptions& options = {});
+
+// The offsets at `light` from a prepared setup (PrepareOffsets): identical results to the
+// overload above, without its light-independent work.
+OffsetResult ComputeOffsets(const OffsetSetup& setup, const Eigen::Vector3d& light);
 
 }  // namespace st

@@ -252,7 +252,21 @@ void Iterate(Compact& c, double stop, double rr_stop, int max_iterations,
   st.relative_residual = s.b;  // ‖r‖₂², normalized by the caller
 }
 
+void Assemble(const ScreenedPoissonProblem& P, Compact& c) {
+  c.structure = 0;
+  FixRows(P, static_cast<std::int64_t>(P.graph->vertex_count()), c);
+  AssembleRows(P, c);
+  c.structure = P.structure;
+}
+
 }  // namespace
+
+void AssembleScreenedPoisson(const ScreenedPoissonProblem& P, ScreenedPoissonWorkspace* ws) {
+  assert(P.graph != nullptr && ws != nullptr && P.structure != 0);
+  assert(P.edge_weight.size() == P.graph->nbr.size());
+  assert(P.data_weight.size() == P.graph->vertex_count());
+  Assemble(P, *ws);
+}
 
 double SolutionQuantum(double lo, double hi, int bits) {
   if (!(hi > lo)) return 0;
@@ -280,12 +294,7 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
   if (xv.size() != nv) xv.assign(nv, 0.0);
 
   Compact& c = *ws;
-  if (P.structure == 0 || c.structure != P.structure || c.index.size() != nv) {
-    c.structure = 0;
-    FixRows(P, static_cast<std::int64_t>(nv), c);
-    AssembleRows(P, c);
-    c.structure = P.structure;
-  }
+  if (P.structure == 0 || c.structure != P.structure || c.index.size() != nv) Assemble(P, c);
   SetFixed(P, c, xv);
   AssembleRhs(P, xv, c);
   const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());

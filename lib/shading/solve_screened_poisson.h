@@ -111,4 +111,11 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& proble
                                             std::vector<double>* x,
                                             ScreenedPoissonWorkspace* workspace);
 
+// Assembles the compact system of `problem` (its structure id must be ≠ 0) into `workspace`,
+// as a solve would: a later solve with that workspace (or a copy of it) and the same id
+// starts at its right-hand side. For a caller that prepares the first system once and
+// solves it for several right-hand sides (compute_offsets.h OffsetSetup).
+void AssembleScreenedPoisson(const ScreenedPoissonProblem& problem,
+                             ScreenedPoissonWorkspace* workspace);
+
 }  // namespace st

@@ -2,6 +2,8 @@
 // dents on several sides (Fig. 4.7), where no single light puts a shading line on every dent.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "core/parallel.h"
 #include "curvature/curvature.h"
 #include "gbuffer/render_gbuffer.h"
@@ -243,6 +245,46 @@ TEST(Offsets, DeterministicAcrossRunsAndThreads) {
   EXPECT_EQ(a.offset, b.offset);
   EXPECT_EQ(b.offset, c.offset);
   EXPECT_EQ(a.ratio_offsets, b.ratio_offsets);
+}
+
+// One prepared setup (the depth objective's per-keyframe setup) serves several lights, in any
+// order and from two threads at once, with the bits of a fresh ComputeOffsets per light: the
+// setup holds nothing a light changes. Lights chosen so that the rounds cut, narrow and pin.
+TEST(Offsets, PreparedSetupServesEveryLightWithFreshBits) {
+  const Scene& s = SharedScene();
+  const ToonEvaluator ev(s.mesh, s.g, s.seg, ToonParams{});
+  const std::vector<Eigen::Vector3d> lights = {s.center.position, Eigen::Vector3d(2.5, 1.5, 2.0),
+                                               Eigen::Vector3d(-2.0, -0.5, 2.5)};
+  auto same = [](const OffsetResult& a, const OffsetResult& b) {
+    EXPECT_EQ(a.offset, b.offset);
+    EXPECT_EQ(a.segment, b.segment);
+    EXPECT_EQ(a.segment_target, b.segment_target);
+    EXPECT_EQ(a.ratio_offsets_default, b.ratio_offsets_default);
+    EXPECT_EQ(a.visible_vertices, b.visible_vertices);
+    EXPECT_EQ(a.solver_iterations, b.solver_iterations);
+    EXPECT_EQ(a.cut_segments, b.cut_segments);
+    EXPECT_EQ(a.pinned_segments, b.pinned_segments);
+    EXPECT_EQ(a.refine_rounds, b.refine_rounds);
+  };
+  for (OffsetBorders borders : {OffsetBorders::kAdaptive, OffsetBorders::kCut}) {
+    OffsetOptions o;
+    o.borders = borders;
+    std::vector<OffsetResult> fresh;
+    std::size_t cuts = 0;
+    for (const auto& l : lights) {
+      fresh.push_back(ComputeOffsets(s.mesh, ev, s.center, l, o));
+      cuts += fresh.back().cut_segments;
+    }
+    EXPECT_GT(cuts, 0u);  // the refinement's state (cuts, bands) was exercised
+    const OffsetSetup setup = PrepareOffsets(s.mesh, ev, s.center, o);
+    for (std::size_t i = lights.size(); i-- > 0;) same(ComputeOffsets(setup, lights[i]), fresh[i]);
+    OffsetResult a, b;
+    std::thread t([&] { a = ComputeOffsets(setup, lights[1]); });
+    b = ComputeOffsets(setup, lights[2]);
+    t.join();
+    same(a, fresh[1]);
+    same(b, fresh[2]);
+  }
 }
 
 TEST(Offsets, OptionValidation) {
