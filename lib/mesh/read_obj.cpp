@@ -65,7 +65,11 @@ inline bool Blank(char c) {
   return u <= ' ' && ((kMask >> u) & 1);
 }
 
-inline bool EndOfToken(const char* p, const char* end) { return p == end || Blank(*p); }
+// A token ends at the end of the range, at white space or at a line's '\n' (the plain
+// path's whole-line readers below scan to the chunk's end; elsewhere ranges end before '\n').
+inline bool EndOfToken(const char* p, const char* end) {
+  return p == end || Blank(*p) || *p == '\n';
+}
 
 inline const char* SkipBlank(const char* p, const char* end) {
   while (p < end && Blank(*p)) ++p;
@@ -270,9 +274,83 @@ inline bool IsKey(const char* b, const char* e, const char* key, std::size_t n) 
   return static_cast<std::size_t>(e - b) == n && std::memcmp(b, key, n) == 0;
 }
 
+// ---- Whole lines without a line scan: the plain chunk reader first tries its two common
+// lines here, reading from the key to the '\n' in one pass (no memchr for the line's end, no
+// key scan). Each returns the start of the next line, or nullptr, having changed nothing,
+// when the line is anything but the plain form below; the per-line code after it then reads
+// the same line, so these only decide how fast a line is read, never what it means. A line
+// these take ends in a number and optional blanks, so it is never a continuation.
+
+// "v x y z" then optional blanks, from just after the 'v' (p) to the '\n' or `end`. Only
+// FastDecimal's numbers (the others go to from_chars in FastVertex) and no fourth token.
+inline const char* PlainVertexLine(const char* p, const char* end, double xyz[3]) {
+  for (int k = 0; k < 3; ++k) {
+    p = SkipBlank(p, end);
+    if (p == end || !FastDecimal(p, end, end, &xyz[k])) return nullptr;
+  }
+  p = SkipBlank(p, end);
+  if (p == end) return end;
+  return *p == '\n' ? p + 1 : nullptr;
+}
+
+// "f a b c ..." with 3..kSmall positive indices (1..2^32 - 1) then optional blanks, from just
+// after the 'f' (p): the 0-based corners in corner[0..*n), and `need` raised to the largest
+// index minus `before` (PlainChunk::need).
+constexpr std::size_t kSmall = 8;
+inline const char* PlainFaceLine(const char* p, const char* end, long long before, long long& need,
+                                 std::uint32_t corner[kSmall], std::size_t* n) {
+  std::size_t k = 0;
+  long long most = need;
+  while (true) {
+    p = SkipBlank(p, end);
+    if (p == end || *p == '\n') break;
+    std::uint64_t u = 0;
+    const int len = DigitRun(p, end, end, 10, u);
+    const auto v = static_cast<long long>(u);
+    if (k == kSmall || len == 0 || len > 10 || v < 1 || v > 0xffffffffLL || !EndOfToken(p, end))
+      return nullptr;
+    most = std::max(most, v - before);
+    corner[k++] = static_cast<std::uint32_t>(v - 1);
+  }
+  if (k < 3) return nullptr;
+  need = most;
+  *n = k;
+  return p == end ? end : p + 1;
+}
+
+// The line at p by the whole-line readers above, appended to c, p moved to the next line;
+// false, with nothing changed, when they do not take it.
+inline bool TakePlainLine(const char*& p, const char* end, PlainChunk& c) {
+  if (end - p < 2 || !Blank(p[1])) return false;
+  if (p[0] == 'v') {
+    double xyz[3];
+    const char* next = PlainVertexLine(p + 2, end, xyz);
+    if (!next) return false;
+    ++c.lines;
+    c.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
+    p = next;
+    return true;
+  }
+  if (p[0] != 'f') return false;
+  std::uint32_t corner[kSmall];
+  std::size_t n = 0;
+  const char* next =
+      PlainFaceLine(p + 2, end, static_cast<long long>(c.positions.size()), c.need, corner, &n);
+  if (!next) return false;
+  ++c.lines;
+  if (n > 3) ++c.polygons;
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    c.triangles.push_back({corner[0], corner[k], corner[k + 1]});
+    c.source.push_back(static_cast<std::uint32_t>(c.lines));
+  }
+  p = next;
+  return true;
+}
+
 void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
   std::vector<std::uint32_t> fv;
   while (p < end) {
+    if (TakePlainLine(p, end, c)) continue;
     const char* eol = static_cast<const char*>(std::memchr(p, '\n', static_cast<size_t>(end - p)));
     if (!eol) eol = end;
     const char* line_end = eol;
@@ -303,7 +381,6 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
     } else if (IsKey(kb, q, "f", 1)) {
       // Corners go to a small array (registers and stack, no vector bookkeeping per corner);
       // a polygon with more than kSmall corners continues in fv.
-      constexpr std::size_t kSmall = 8;
       std::uint32_t small[kSmall];
       std::size_t n = 0;
       fv.clear();

@@ -123,11 +123,17 @@ TEST(ReadObjPaths, AnythingButPlainGoesToTheGeneralReader) {
   for (const char* line :
        {"vn 0 0 1\n", "f 1/1 2/2 3/3\n", "f -1 -2 -3\n", "f 1 2 \\\n3\n", "# note \\\nf 1 2 4\n",
         "v 1 2\n", "v +1 2 3\n", "v 1e999 0 0\n", "v nan 0 0\n", "f 1 2 9\n", "f 0 1 2\n",
-        "f 1 2\n", "l 1 2\n", "vp 0.5\n", "bogus 1 2 3\n", "v 1.0e-3 2 3\n", "\\\n"}) {
+        "f 1 2\n", "l 1 2\n", "vp 0.5\n", "bogus 1 2 3\n", "v 1.0e-3 2 3\n", "\\\n",
+        // Continuations after a complete statement, and the 4th coordinate (w) that the
+        // plain path takes (through the per-line code) and ignores like the general reader.
+        "v 0 0 1 \\\n\n", "v 0 0 1\\\n\n", "f 1 2 3 \\\n\n", "f 1 2 3\\\r\n\n", "v 0 0 1 0.5\n",
+        "f 1 2 3 # c\n"}) {
     const std::string bytes = head + line + tail;
     Mesh m;
     ReadInfo info;
-    const bool exp = std::strncmp(line, "v 1.0e-3", 8) == 0;  // exponent: plain, from_chars
+    // An exponent (from_chars) or a w: plain.
+    const bool exp =
+        std::strncmp(line, "v 1.0e-3", 8) == 0 || std::strcmp(line, "v 0 0 1 0.5\n") == 0;
     EXPECT_EQ(read_detail::ReadObjPlain(bytes, {}, 2, &m, &info), exp) << line;
     CheckPaths(bytes, std::string("with '") + line + "'", false);
   }
