@@ -278,10 +278,7 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
   const bool clean = ClosedManifoldStats(mesh, parallel, used, s);
   if (clean) {
     edges = 3 * mesh.triangles.size() / 2;  // every edge in exactly two triangles
-    for (const Tri& t : mesh.triangles) {
-      uf.Union(t[0], t[1]);
-      uf.Union(t[1], t[2]);
-    }
+    detail::UniteTriangles(mesh, parallel, uf);
   } else {
     s = MeshStats{};
     s.vertices = nv;

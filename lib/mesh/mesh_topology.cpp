@@ -1,8 +1,11 @@
 #include "mesh/mesh_topology.h"
 
-#include "mesh/mesh_adjacency.h"
+#include <omp.h>
 
 #include <algorithm>
+#include <memory>
+
+#include "mesh/mesh_adjacency.h"
 
 namespace st::detail {
 
@@ -153,6 +156,32 @@ std::size_t CountFans(const Mesh& mesh, const VertexTriangles& vt, std::uint32_t
 
 UnionFind::UnionFind(std::size_t n) : parent_(n) {
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
+}
+
+namespace {
+void UniteRange(const Mesh& mesh, std::size_t b, std::size_t e, UnionFind& uf) {
+  for (std::size_t t = b; t < e; ++t) {
+    const Tri& tr = mesh.triangles[t];
+    uf.Union(tr[0], tr[1]);
+    uf.Union(tr[1], tr[2]);
+  }
+}
+}  // namespace
+
+void UniteTriangles(const Mesh& mesh, bool parallel, UnionFind& uf) {
+  const std::size_t nt = mesh.triangles.size(), nv = mesh.positions.size();
+  const int blocks = parallel ? std::clamp(omp_get_max_threads(), 1, 8) : 1;
+  if (blocks == 1) return UniteRange(mesh, 0, nt, uf);
+  std::vector<std::unique_ptr<UnionFind>> part(static_cast<std::size_t>(blocks));
+#pragma omp parallel for schedule(static, 1) num_threads(blocks)
+  for (int k = 0; k < blocks; ++k) {
+    UnionFind* f = &uf;
+    if (k > 0) f = (part[k] = std::make_unique<UnionFind>(nv)).get();
+    UniteRange(mesh, nt * k / blocks, nt * (k + 1) / blocks, *f);
+  }
+  for (std::size_t k = 1; k < part.size(); ++k)
+    for (std::uint32_t v = 0; v < nv; ++v)
+      if (!part[k]->IsRoot(v)) uf.Union(v, part[k]->Find(v));
 }
 
 VertexTriangles BuildVertexTriangles(const Mesh& mesh) {

@@ -64,10 +64,20 @@ class UnionFind {
     else
       parent_[a] = b;
   }
+  bool IsRoot(std::uint32_t a) const { return parent_[a] == a; }
 
  private:
   std::vector<std::uint32_t> parent_;
 };
+
+// Joins the vertices of every triangle in `uf` (the components through shared vertices;
+// `uf` sized for the mesh's vertices). When `parallel`, each thread (at most 8) links a
+// static block of the triangles in a union-find of its own (no shared writes: a shared one
+// lost to cache-line traffic, issue 20 session 8), the first thread's being `uf`, and every
+// vertex that a later block linked is then joined with its root there, serially (about one
+// Union per vertex and later block, instead of two per triangle). The sets, and so their
+// lowest-index roots, are those of the serial pass for any thread count.
+void UniteTriangles(const Mesh& mesh, bool parallel, UnionFind& uf);
 
 // ComputeBounds (mesh.h) of a mesh whose referenced vertices are known: used[v] != 0 for
 // every vertex a triangle names (all of them when there is no triangle). Defined beside
