@@ -35,7 +35,11 @@ class ExactPositionTableOf {
   // recorded for p, when there is none: the caller must then have p at positions[index]
   // before the next call. hash = Hash(p). A slot keeps the hash's upper half beside the
   // index, so a probe reads the position (a random access) only when that half matches.
-  std::uint32_t FindOrAdd(const P& p, std::uint32_t index, const P* positions, std::size_t hash) {
+  // `positions` is a P array, or anything whose [i] gives a P (the STL reader reads its
+  // corners straight from the file's bytes).
+  template <class Positions>
+  std::uint32_t FindOrAdd(const P& p, std::uint32_t index, const Positions& positions,
+                          std::size_t hash) {
     if (2 * (count_ + 1) > slots_.size()) Grow(positions);
     const std::size_t mask = slots_.size() - 1;
     const std::uint64_t tag = static_cast<std::uint64_t>(hash) >> 32 << 32;
@@ -49,7 +53,7 @@ class ExactPositionTableOf {
       }
       if ((slot & kTagMask) == tag) {
         const auto s = static_cast<std::uint32_t>(slot);
-        const P& q = positions[s];
+        const auto& q = positions[s];
         if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return s;
       }
       h = (h + 1) & mask;
@@ -73,7 +77,8 @@ class ExactPositionTableOf {
   static constexpr std::uint64_t kTagMask = 0xffffffff00000000ull;
   static std::uint64_t Bits(double d) { return std::bit_cast<std::uint64_t>(d + 0.0); }  // -0 → 0
   static std::uint64_t Bits(float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }
-  void Grow(const P* positions) {
+  template <class Positions>
+  void Grow(const Positions& positions) {
     std::vector<std::uint64_t> old(slots_.size() * 2, kEmpty);
     old.swap(slots_);
     const std::size_t mask = slots_.size() - 1;

@@ -111,21 +111,27 @@ detail::Float3 StlCorner(std::string_view bytes, std::size_t c) {
   return p;
 }
 
+// The file's corners as the weld table's position array: [c] reads corner c (StlCorner).
+struct FileCorners {
+  std::string_view bytes;
+  detail::Float3 operator[](std::size_t c) const { return StlCorner(bytes, c); }
+};
+
 Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
                            const ReadOptions& options, std::uint64_t count) {
-  using detail::Float3;
-  using Table = detail::ExactPositionTableOf<Float3>;
+  using Table = detail::ExactPositionTableOf<detail::Float3>;
   const std::size_t corners = 3 * count;
   if (corners >= UINT32_MAX) {  // only a budget raised far above the default lets this through
     return InvalidInput(name + ": " + std::to_string(count) +
                         " facets: more corners than 32-bit vertex indices can number");
   }
-  // Uninitialized: every element is written before it is read.
-  std::unique_ptr<Float3[]> xyz(new Float3[corners]);
+  // 12 bytes per corner (the corners themselves are read from the file where needed), each
+  // array uninitialized: every element is written before it is read. hash[c]: corner c's
+  // hash until the weld is done, then, for a first corner, its vertex number.
+  const FileCorners file{bytes};
   std::unique_ptr<std::uint64_t[]> hash(new std::uint64_t[corners]);
-  // The first corner at each corner's position, and the vertex number of a first corner.
+  // The first corner at each corner's position.
   std::unique_ptr<std::uint32_t[]> first(new std::uint32_t[corners]);
-  std::unique_ptr<std::uint32_t[]> number(new std::uint32_t[corners]);
   Mesh mesh;
   mesh.triangles.resize(count);
   mesh.triangle_source.resize(count);
@@ -136,10 +142,9 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
   {
 #pragma omp for schedule(static)
     for (std::int64_t c = 0; c < nc; ++c) {
-      const Float3 p = StlCorner(bytes, static_cast<std::size_t>(c));
+      const detail::Float3 p = file[static_cast<std::size_t>(c)];
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
         bad = std::min(bad, static_cast<std::size_t>(c));
-      xyz[c] = p;
       hash[c] = Table::Hash(p);
     }
     const auto parts = static_cast<std::size_t>(omp_get_num_threads());
@@ -148,10 +153,10 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
       Table table(corners / 6 / parts + 16);  // closed meshes: V ~ F/2 = corners/6
       for (std::size_t c = 0; c < corners; ++c)
         if ((hash[c] >> 40) % parts == part)
-          first[c] = table.FindOrAdd(xyz[c], static_cast<std::uint32_t>(c), xyz.get(), hash[c]);
+          first[c] = table.FindOrAdd(file[c], static_cast<std::uint32_t>(c), file, hash[c]);
     }
 #pragma omp single
-    firsts.assign(parts + 1, 0);
+    firsts.assign(parts + 1, 0);  // (its barrier: every hash has been used)
     const std::size_t b = corners * part / parts, e = corners * (part + 1) / parts;
     std::size_t mine = 0;
     for (std::size_t c = b; c < e; ++c) mine += first[c] == c;
@@ -165,17 +170,23 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
     std::size_t next = firsts[part];
     for (std::size_t c = b; c < e; ++c) {
       if (first[c] != c) continue;
-      number[c] = static_cast<std::uint32_t>(next);
-      mesh.positions[next++] = Eigen::Vector3d(xyz[c][0], xyz[c][1], xyz[c][2]);
+      hash[c] = next;  // the vertex number
+      const detail::Float3 p = file[c];
+      mesh.positions[next++] = Eigen::Vector3d(p[0], p[1], p[2]);
     }
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::int64_t f = 0; f < static_cast<std::int64_t>(count); ++f) {
-      for (int k = 0; k < 3; ++k) mesh.triangles[f][k] = number[first[3 * f + k]];
+      for (int k = 0; k < 3; ++k)
+        mesh.triangles[f][k] = static_cast<std::uint32_t>(hash[first[3 * f + k]]);
       mesh.triangle_source[f] = static_cast<std::uint32_t>(f);
     }
   }
-  if (bad < corners) return InvalidInput(NonFiniteFacet(name, bad / 3, xyz.get() + bad / 3 * 3));
+  if (bad < corners) {
+    const detail::Float3 facet[3] = {file[bad / 3 * 3], file[bad / 3 * 3 + 1],
+                                     file[bad / 3 * 3 + 2]};
+    return InvalidInput(NonFiniteFacet(name, bad / 3, facet));
+  }
   if (mesh.positions.size() > options.max_vertices) {
     return InvalidInput(name + ": " + std::to_string(mesh.positions.size()) +
                         " distinct vertices, above the reader's budget of " +

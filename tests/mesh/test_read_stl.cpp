@@ -2,10 +2,15 @@
 // binary/ascii detection, and one bad file per failure mode.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
+#include <map>
+#include <random>
 
+#include "core/parallel.h"
 #include "mesh/read_mesh.h"
 #include "read_test_util.h"
+#include "support/shapes.h"
 
 namespace st::test {
 namespace {
@@ -62,6 +67,58 @@ TEST(ReadStl, WeldsExactlyEqualCoordinatesOnlyAndMinusZeroIsZero) {
   EXPECT_FALSE(std::signbit(r->positions[2][0]));
   EXPECT_EQ(r->positions[3], Eigen::Vector3d(static_cast<double>(1.0000001f), 1, 0));
   EXPECT_FALSE(r->has_normals());
+}
+
+// The binary reader's parallel path (20000 facets and more: corners hashed, welded per
+// hash partition and numbered per thread block, read from the file's bytes where needed)
+// against a reference weld written here (a std::map over the float corners, vertices
+// numbered in order of first appearance), at 1, 2 and 3 threads; and the lowest non-finite
+// facet is the one reported when two are in different threads' blocks.
+TEST(ReadStl, LargeBinaryWeldsInOrderOfFirstAppearanceAtAnyThreadCount) {
+  const Mesh sphere = Icosphere(1.0, 5);  // 20480 triangles
+  std::vector<Tri> order = sphere.triangles;
+  std::shuffle(order.begin(), order.end(), std::mt19937(20));
+  std::vector<Facet> facets;
+  std::map<std::array<float, 3>, std::uint32_t> index;
+  std::vector<std::array<float, 3>> want_pos;
+  std::vector<Tri> want_tri;
+  for (const Tri& t : order) {
+    Facet f{{0, 0, 0}, {}};
+    Tri w;
+    for (int c = 0; c < 3; ++c) {
+      std::array<float, 3> p;
+      for (int k = 0; k < 3; ++k)
+        p[k] = f.v[3 * c + k] = static_cast<float>(sphere.positions[t[c]][k]);
+      auto [it, added] = index.emplace(p, static_cast<std::uint32_t>(want_pos.size()));
+      if (added) want_pos.push_back(p);
+      w[c] = it->second;
+    }
+    facets.push_back(f);
+    want_tri.push_back(w);
+  }
+  const std::string good = Binary(facets);
+  std::vector<Facet> bad_facets = facets;
+  bad_facets[17001].v[4] = std::numeric_limits<float>::infinity();
+  bad_facets[12345].v[8] = std::numeric_limits<float>::quiet_NaN();
+  const std::string bad = Binary(bad_facets);
+  for (int threads : {1, 2, 3}) {
+    SetThreadCount(threads);
+    Result<Mesh> r = ReadMeshFromMemory(good, MeshFormat::kStl, "big.stl");
+    Result<Mesh> b = ReadMeshFromMemory(bad, MeshFormat::kStl, "bad.stl");
+    SetThreadCount(0);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    ASSERT_EQ(r->vertex_count(), want_pos.size()) << threads << " threads";
+    ASSERT_EQ(r->triangles, want_tri) << threads << " threads";
+    for (std::size_t v = 0; v < want_pos.size(); ++v)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_EQ(r->positions[v][k], static_cast<double>(want_pos[v][k])) << v << " " << threads;
+    EXPECT_EQ(r->triangle_source[20479], 20479u);
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.status().message().find("bad.stl: facet 12345 (byte offset " +
+                                        std::to_string(84 + 50 * 12345) + ") corner 2"),
+              std::string::npos)
+        << b.status().message();
+  }
 }
 
 TEST(ReadStl, AsciiDetailsMultipleSolidsCaseAndNanNormals) {
