@@ -10,14 +10,16 @@ same matcher with the baked lines drawn into both eyes (`depth_matcher_lines*`, 
 summary lists the keyframes whose rule started without offsets ("No offsets as a choice").
 
   scripts/depth-study.py BINARY SHARED_DIR [--size 512] [--meshes spot,knot1] [--out DIR]
-                        [--depth-only]
+                        [--depth-only] [--extra "--objective-line-features on"]
 
 --depth-only bakes the default (depth) run alone; the thesis and ceres columns print "—".
+--extra adds bake options to every run (e.g. the depth objective's switches, docs/cli.md).
 """
 import argparse, json, os, statistics, subprocess, sys, tempfile
 
 MESHES = ["spot", "fandisk", "homer", "knot1", "kuka-kr16-robot", "stanford-bunny",
           "stanford-dragon-res2", "steins-asteroid"]
+STEP_PX = 1.0 / 16  # the matcher's sub-pixel step (OpenCV SGBM)
 RUNS = [("thesis", ["--objective", "ratio", "--solver", "thesis"]),
         ("ceres", ["--objective", "ratio", "--solver", "ceres"]),
         ("depth", ["--objective", "depth"])]
@@ -42,6 +44,7 @@ def main():
     ap.add_argument("--meshes", default=",".join(MESHES))
     ap.add_argument("--out", default=None)
     ap.add_argument("--depth-only", action="store_true")
+    ap.add_argument("--extra", default="", help="bake options added to every run")
     a = ap.parse_args()
     out = a.out or tempfile.mkdtemp(prefix="depth-study-")
     rows, change = [], {v: {"m": [], "h": [], "r": [], "worse": [], "l": [], "lworse": [],
@@ -62,7 +65,8 @@ def main():
                 views = os.path.join(out, name + "_oracle_views.json")
                 with open(views, "w") as f:
                     json.dump({"keyframes": [{"eye": ov["eye"], "target": ov["center"]}]}, f)
-            res = {r: bake(a.binary, mesh, views, a.size, extra, os.path.join(out, f"{name}_{vs}_{r}"))[0]
+            res = {r: bake(a.binary, mesh, views, a.size, extra + a.extra.split(),
+                           os.path.join(out, f"{name}_{vs}_{r}"))[0]
                    for r, extra in runs}
             d = res["depth"]
             # The rule's start without offsets (docs/depth.md "No offsets as a choice").
@@ -88,14 +92,19 @@ def main():
                     change[vs]["r"].append(vals[2] - front)
                 else:
                     rel = "%+.0f%%" % (100 * (vals[2] / front - 1)) if front > 0 else "—"
+                    # Worse by > 2 % (the issue's target), with the loss in px: below the
+                    # matcher's 1/16-px step it is marked "(< step)" (docs/depth.md, session 9).
+                    worse = "%s %+.0f%% (%+.3f px%s)" % (
+                        name, 100 * (vals[2] / front - 1), vals[2] - front,
+                        ", < step" if vals[2] - front <= STEP_PX else "")
                     if model == "matcher px":
                         change[vs]["m"].append(vals[2] / front - 1)
                         if vals[2] / front - 1 > 0.02:
-                            change[vs]["worse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
+                            change[vs]["worse"].append(worse)
                     if model == "matcher+lines px":
                         change[vs]["l"].append(vals[2] / front - 1)
                         if vals[2] / front - 1 > 0.02:
-                            change[vs]["lworse"].append("%s %+.0f%%" % (name, 100 * (vals[2] / front - 1)))
+                            change[vs]["lworse"].append(worse)
                     if model.startswith("harmonic"):
                         change[vs]["h"].append(vals[2] / front - 1)
                 print("| %s | %s | %s | %s | %s | %s |" % (

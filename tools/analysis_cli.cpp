@@ -27,6 +27,15 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
   sub.add_option("--objective-evaluations", s.objective_evaluations,
                  "depth objective: cap on reduced-size evaluations per keyframe")
       ->capture_default_str();
+  sub.add_option("--objective-line-features", s.objective_line_features,
+                 "depth objective: count the drawn lines as features in J and the acceptance "
+                 "(on|off; docs/depth.md \"Lines in the objective\")")
+      ->capture_default_str();
+  sub.add_option("--objective-offsets-test", s.objective_offsets_test,
+                 "depth objective: test the start's offsets against none on the stereo matcher "
+                 "and start without them where they lose (on|off; docs/depth.md \"No offsets as "
+                 "a choice\")")
+      ->capture_default_str();
   sub.add_option("--threshold", s.threshold, "toon threshold on L·N")->capture_default_str();
   sub.add_option("--aggressiveness", s.aggressiveness,
                  "stored default strength of the offsets, 0..1")
@@ -112,6 +121,8 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->objective.weight = s.objective_weight;
   o->objective.size = s.objective_size;
   o->objective.max_evaluations = s.objective_evaluations;
+  o->objective.line_features = s.objective_line_features;
+  o->objective.offsets_against_none = s.objective_offsets_test;
   if (!ParseLightSolver(s.solver, &o->light.solver))
     return {Code::kUsage,
             "--solver '" + s.solver + "': expected thesis, ceres, anneal or random (docs/light.md)"};

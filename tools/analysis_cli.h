@@ -20,6 +20,8 @@ struct AnalysisSettings {
   double objective_weight = DepthObjectiveOptions{}.weight;
   int objective_size = DepthObjectiveOptions{}.size;
   int objective_evaluations = DepthObjectiveOptions{}.max_evaluations;
+  bool objective_line_features = DepthObjectiveOptions{}.line_features;
+  bool objective_offsets_test = DepthObjectiveOptions{}.offsets_against_none;
   double threshold = 0.5;
   double aggressiveness = 0.5;
   int subdivide = 0;

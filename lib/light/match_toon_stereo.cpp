@@ -152,17 +152,21 @@ std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
   }
   std::vector<StereoPair> pairs;
   pairs.reserve(shadings.size() * grids);
+  std::vector<std::size_t> first(shadings.size() + 1, 0);  // each shading's first pair
   for (std::size_t k = 0; k < shadings.size(); ++k) {
-    pairs.push_back({&full[2 * k], &full[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
+    first[k] = pairs.size();
+    if (shadings[k].full_grid || phases == 0)
+      pairs.push_back({&full[2 * k], &full[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
     for (int p = 0; p < phases; ++p) {
       const std::size_t base = 2 * (p * shadings.size() + k);
       pairs.push_back({&images[base], &images[base + 1], depth[2 * p], depth[2 * p + 1]});
     }
   }
+  first.back() = pairs.size();
   const std::vector<StereoMatchScore> all = MatchStereoBatch(pairs, eyes.rig, options);
   std::vector<std::vector<StereoMatchScore>> out(shadings.size());
   for (std::size_t k = 0; k < shadings.size(); ++k)
-    out[k].assign(all.begin() + k * grids, all.begin() + (k + 1) * grids);
+    out[k].assign(all.begin() + first[k], all.begin() + first[k + 1]);
   return out;
 }
 

@@ -65,6 +65,9 @@ struct MatcherShading {
   std::span<const double> offsets;
   double aggressiveness = 0;
   const EyeLineMasks* lines = nullptr;
+  // MatchToonStereoGrids only: false when the caller has the full-resolution score already
+  // (MatchToonStereo on the same shading): its polyphase grids alone are matched.
+  bool full_grid = true;
 };
 
 // Whether two shadings give the same eye images: the same light, the same offsets ×
@@ -89,8 +92,9 @@ std::vector<StereoMatchScore> MatchToonStereo(const StereoEyes& eyes,
 // the full image is matched once more at the lower resolution, on `stride²` grids offset by a
 // full pixel from each other. Disparities of a component are the full ones / stride (the same
 // columns of both eyes are kept). Returns, per shading, 1 + stride² scores (full first);
-// stride <= 1: the full score only. Each shading is shaded once, at full resolution, with its
-// own lines (MatcherShading::lines) drawn over it when it has them.
+// stride <= 1: the full score only; a shading with `full_grid` false: its stride² polyphase
+// scores only (the full one is not matched). Each shading is shaded once, at full resolution,
+// with its own lines (MatcherShading::lines) drawn over it when it has them.
 std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
     const StereoEyes& eyes, std::span<const MatcherShading> shadings, int stride,
     const StereoMatcherOptions& options = {});

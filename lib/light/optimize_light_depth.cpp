@@ -373,48 +373,58 @@ struct Acceptance {
     R.matcher_coarse_height = std::max(1, R.matcher_height / stride);
   }
 
-  // The matcher scores of candidates[k] and the start (when not yet measured) on every grid
-  // (MatchToonStereoGrids), without and (when checked) with each one's own drawn lines, all
-  // matched in one parallel batch.
-  void Match(int k) {
-    std::vector<int> todo;
-    for (int i : {R.start, k})
-      if (!R.candidates[i].matched && (todo.empty() || todo.back() != i)) todo.push_back(i);
-    if (todo.empty()) return;
-    std::vector<EyeLineMasks> lines;
-    lines.reserve(todo.size());  // the shadings point into it
-    std::vector<MatcherShading> shadings;
-    for (int i : todo) {
-      const DepthCandidate& c = R.candidates[i];
-      shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness, nullptr});
+  // candidates[i]'s own drawn lines (DepthLightProblem::eye_lines of its field), made once.
+  const EyeLineMasks& LinesOf(int i) {
+    DepthCandidate& c = R.candidates[i];
+    if (c.eye_lines.left.empty()) {
+      c.eye_lines = S.P.eye_lines(fields[i]);
+      c.line_pixels[0] = static_cast<std::size_t>(
+          std::count(c.eye_lines.left.begin(), c.eye_lines.left.end(), 1));
+      c.line_pixels[1] = static_cast<std::size_t>(
+          std::count(c.eye_lines.right.begin(), c.eye_lines.right.end(), 1));
     }
-    if (R.matcher_lines_checked)
+    return c.eye_lines;
+  }
+
+  // The matcher scores of candidates[k] and the start (when not yet measured) on every grid
+  // (MatchToonStereoGrids; `full_only`: the full resolution alone), without and (when
+  // checked) with each one's own drawn lines, all matched in one parallel batch. A full score
+  // already measured is not matched again.
+  void Match(int k, bool full_only = false) {
+    std::vector<int> todo;
+    for (int i : {R.start, k}) {
+      const DepthCandidate& c = R.candidates[i];
+      if ((full_only ? c.matched : c.matched_grids) || (!todo.empty() && todo.back() == i))
+        continue;
+      todo.push_back(i);
+    }
+    if (todo.empty()) return;
+    std::vector<MatcherShading> shadings;
+    for (int lined = 0; lined < (R.matcher_lines_checked ? 2 : 1); ++lined)
       for (int i : todo) {
-        DepthCandidate& c = R.candidates[i];
-        lines.push_back(S.P.eye_lines(fields[i]));
-        c.line_pixels[0] = static_cast<std::size_t>(
-            std::count(lines.back().left.begin(), lines.back().left.end(), 1));
-        c.line_pixels[1] = static_cast<std::size_t>(
-            std::count(lines.back().right.begin(), lines.back().right.end(), 1));
-        shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness, &lines.back()});
+        const DepthCandidate& c = R.candidates[i];
+        shadings.push_back({c.light, c.offset_result.offset, c.aggressiveness,
+                            lined ? &LinesOf(i) : nullptr, !c.matched || full_only});
       }
     std::vector<std::vector<StereoMatchScore>> grids =
-        MatchToonStereoGrids(*S.P.eyes, shadings, S.o.check_stride, S.P.matcher);
-    auto store = [](std::vector<StereoMatchScore>&& g, StereoMatchScore& full,
-                    StereoMatchScore& coarse, std::vector<StereoMatchScore>& all) {
+        MatchToonStereoGrids(*S.P.eyes, shadings, full_only ? 1 : S.o.check_stride, S.P.matcher);
+    auto store = [&](std::vector<StereoMatchScore>&& g, StereoMatchScore& full,
+                     StereoMatchScore& coarse, std::vector<StereoMatchScore>& all, bool known) {
+      if (known) g.insert(g.begin(), full);  // (its phases alone were matched)
       full = g.front();
       coarse = g.size() > 1 ? PoolStereoScores(std::span(g).subspan(1)) : g.front();
       all = std::move(g);
     };
     for (std::size_t j = 0; j < todo.size(); ++j) {
       DepthCandidate& c = R.candidates[todo[j]];
+      const bool known = c.matched && !full_only && S.o.check_stride > 1;
+      store(std::move(grids[j]), c.matcher, c.matcher_coarse, c.matcher_grids, known);
+      if (R.matcher_lines_checked)
+        store(std::move(grids[todo.size() + j]), c.matcher_lines, c.matcher_lines_coarse,
+              c.matcher_lines_grids, known);
       c.matched = true;
-      store(std::move(grids[j]), c.matcher, c.matcher_coarse, c.matcher_grids);
-      if (!R.matcher_lines_checked) continue;
-      c.matched_lines = true;
-      store(std::move(grids[todo.size() + j]), c.matcher_lines, c.matcher_lines_coarse,
-            c.matcher_lines_grids);
-      c.eye_lines = std::move(lines[j]);
+      c.matched_lines = R.matcher_lines_checked;
+      c.matched_grids = !full_only || S.o.check_stride <= 1;
     }
   }
 
@@ -626,13 +636,34 @@ int AddVariant(Acceptance& A, int k, double a) {
   return static_cast<int>(R.candidates.size()) - 1;
 }
 
+// Whether the start's offsets cost the matcher at most the matcher's step at full resolution,
+// without and with lines (DepthObjectiveOptions::offsets_floor_px; header "The start without
+// offsets"): then they pass without the polyphase grids, which are matched only otherwise.
+// Records both losses; sets the offsets' verdict when they pass.
+bool BelowMatcherStep(Acceptance& A) {
+  DepthLightSolution& R = A.R;
+  if (!R.matcher_checked || !(A.S.o.offsets_floor_px > 0)) return false;
+  A.Match(0, /*full_only=*/true);
+  const DepthCandidate& none = R.candidates[R.start_plain];
+  DepthCandidate& with = R.candidates[0];
+  R.offsets_matcher_loss_px = with.matcher.rmse_px - none.matcher.rmse_px;
+  if (R.matcher_lines_checked)
+    R.offsets_matcher_lines_loss_px = with.matcher_lines.rmse_px - none.matcher_lines.rmse_px;
+  const double floor = A.S.o.offsets_floor_px;
+  if (!(R.offsets_matcher_loss_px <= floor) ||
+      (R.matcher_lines_checked && !(R.offsets_matcher_lines_loss_px <= floor)))
+    return false;
+  with.verdict = "accepted: no loss above the matcher's step";
+  return true;
+}
+
 // The start (header): the initial light with its offsets unless they make the stereo matcher
 // (without or with lines) worse than the same light without them; the verdict and all four
 // changes are recorded.
 void ChooseStart(Acceptance& A) {
   DepthLightSolution& R = A.R;
   R.start = R.start_plain = AddVariant(A, 0, 0.0);
-  const bool offsets_pass = A.Passes(0, /*matcher_only=*/true);
+  const bool offsets_pass = BelowMatcherStep(A) || A.Passes(0, /*matcher_only=*/true);
   DepthCandidate& with = R.candidates[0];
   R.offsets_verdict = with.verdict;
   R.offsets_harmonic_change = with.harmonic_change;
@@ -795,6 +826,8 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
   else if (std::any_of(o.plain_start_factors.begin(), o.plain_start_factors.end(),
                        [](double f) { return !(f >= 0 && f <= 1); }))
     m << "depth objective: the factors tried with the start without offsets must be in [0, 1]";
+  else if (!(o.offsets_floor_px >= 0 && o.offsets_floor_px <= 100))
+    m << "depth objective: the offsets' matcher floor must be in [0, 100] px";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
            !(o.nearest_tolerance >= 0 && o.nearest_tolerance < 1) ||
            !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) ||

@@ -76,7 +76,12 @@
 // The start without offsets (issue 23, session 8; docs/depth.md "No offsets as a choice"): with
 // offsets enabled, the initial light at aggressiveness 0 ("initial_a0", its offsets kept in the
 // record but shown at 0) is measured as a candidate too, and the start with offsets is first
-// tested against it on the stereo matcher, without and with lines (the same pooled verdicts,
+// tested against it on the stereo matcher, without and with lines. First at full resolution:
+// where the offsets cost the matcher at most its sub-pixel step (`offsets_floor_px`, 1/16 px
+// RMS; session 9), without and with lines, they pass — a relative test on RMS values near the
+// step compares quantization patterns, and the half-size grids show 2-px lines 1 px wide, so
+// the grids decide only beyond it (fandisk: lines 0.027 px without offsets, 0.036 with: a
+// "+33 %" that is 0.009 px). Otherwise on the pooled grids (the same pooled verdicts,
 // but the offsets fail only when worse than the tolerance by more than two standard errors of
 // the pooled mean, from the grids' own spread — the burden of proof is on dropping them,
 // which gives up the in-range share: a 1-standard-error test would drop good offsets on noise
@@ -159,8 +164,10 @@ struct DepthObjectiveOptions {
   // DepthLightProblem::eye_lines), [0, 1).
   double matcher_lines_tolerance = 0.03;
   // Count DepthLightProblem::line_features as features in J and the acceptance's harmonic and
-  // nearest tests (which then run without lines too). Off by default: see docs/depth.md
-  // "Lines in the objective" (on fandisk the lined E_h is higher than the plain one).
+  // nearest tests (which then run without lines too; `--objective-line-features`). Off by
+  // default: it changes J and the choices on the shared meshes, and the study with it on
+  // (docs/depth.md "Lines in the objective") decides. (Its session-7 fault, a lined E_h above
+  // the plain one on fandisk, was the lines painted over background pixels: fixed in session 8.)
   bool line_features = false;
   int check_stride = 2;  // the coarse grids: resolution / stride (1: full resolution only)
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
@@ -179,6 +186,11 @@ struct DepthObjectiveOptions {
   // 1/16-px step (0.033 -> 0.027 px) for the matcher without lines (0.033 -> 0.777 px at 512²),
   // the in-range share (1.00 -> 0.00) and the 512² oracle-view matcher median (-24 % -> -19 %).
   bool offsets_against_none = false;
+  // The start's offsets against none: a matcher loss at full resolution of at most this many
+  // pixels RMS, without and with lines, is no loss (header "The start without offsets"): the
+  // matcher's sub-pixel step (OpenCV SGBM: 1/16 px), below which a relative test on two RMS
+  // values compares quantization patterns (fandisk: 0.027 vs 0.033 px). 0: no floor.
+  double offsets_floor_px = 1.0 / 16;
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
@@ -211,7 +223,11 @@ struct DepthCandidate {
   // (measured only for the start and the candidates tested): at full resolution, pooled over
   // the polyphase grids at resolution / check_stride (PoolStereoScores), and per grid (full
   // first).
-  bool matched = false;
+  // `matched`: the full-resolution score (and with lines, `matched_lines`) is there;
+  // `matched_grids`: the polyphase grids too (the start's offsets against none measure the
+  // full resolution first and the grids only when needed; until then matcher_coarse = matcher
+  // and matcher_grids holds the full score alone).
+  bool matched = false, matched_grids = false;
   StereoMatchScore matcher, matcher_coarse;
   std::vector<StereoMatchScore> matcher_grids;
   // The same matcher with this candidate's own drawn lines (DepthLightProblem::eye_lines):
@@ -281,6 +297,10 @@ struct DepthLightSolution {
   double offsets_nearest_change = std::numeric_limits<double>::quiet_NaN();
   double offsets_matcher_change = std::numeric_limits<double>::quiet_NaN();
   double offsets_matcher_lines_change = std::numeric_limits<double>::quiet_NaN();
+  // Their full-resolution matcher loss in px RMS (with − without; NaN: not measured), without
+  // and with lines, against DepthObjectiveOptions::offsets_floor_px.
+  double offsets_matcher_loss_px = std::numeric_limits<double>::quiet_NaN();
+  double offsets_matcher_lines_loss_px = std::numeric_limits<double>::quiet_NaN();
   // The chosen aggressiveness (= best().aggressiveness; the keyframe's baked `aggressiveness`)
   // and the factors tried; a variant that was measured at full size is a candidate of its own,
   // named "<light>_a<value>" (e.g. "refined_a0.75"), with the light candidate's offsets.

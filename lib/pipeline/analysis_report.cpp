@@ -24,7 +24,7 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
     (*v)["nearest_without_lines_change"] = c.nearest_unlined_change;
   if (!c.matched) return;
   (*v)["depth_matcher_offsets"] = c.matcher.rmse_px;
-  (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
+  if (c.matched_grids) (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
   (*v)["depth_matcher_offsets_missing"] = {c.matcher.missing, c.matcher_coarse.missing};
   (*v)["depth_matcher_offsets_estimated"] = {c.matcher.rmse_estimated_px,
                                              c.matcher_coarse.rmse_estimated_px};
@@ -35,7 +35,8 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   if (!c.matched_lines) return;
   // With the candidate's own drawn lines (issue 23).
   (*v)["depth_matcher_lines_offsets"] = c.matcher_lines.rmse_px;
-  (*v)["depth_matcher_lines_offsets_coarse"] = c.matcher_lines_coarse.rmse_px;
+  if (c.matched_grids)
+    (*v)["depth_matcher_lines_offsets_coarse"] = c.matcher_lines_coarse.rmse_px;
   nlohmann::json lgrids = nlohmann::json::array();
   for (const StereoMatchScore& g : c.matcher_lines_grids) lgrids.push_back(g.rmse_px);
   (*v)["depth_matcher_lines_offsets_grids"] = std::move(lgrids);
@@ -63,12 +64,15 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
     // without offsets"): the start is the one without when they were rejected.
     nlohmann::json v = {{"verdict", r.offsets_verdict},
                         {"start", r.candidates[r.start].name},
-                        {"plain_start_factors", o.plain_start_factors}};
+                        {"plain_start_factors", o.plain_start_factors},
+                        {"floor_px", o.offsets_floor_px}};
     const std::pair<const char*, double> changes[] = {
         {"harmonic_change", r.offsets_harmonic_change},
         {"nearest_change", r.offsets_nearest_change},
         {"matcher_change", r.offsets_matcher_change},
-        {"matcher_lines_change", r.offsets_matcher_lines_change}};
+        {"matcher_lines_change", r.offsets_matcher_lines_change},
+        {"matcher_loss_px", r.offsets_matcher_loss_px},
+        {"matcher_lines_loss_px", r.offsets_matcher_lines_loss_px}};
     for (const auto& [key, value] : changes)
       if (std::isfinite(value)) v[key] = value;
     j["offsets_against_none"] = std::move(v);

@@ -73,6 +73,8 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"objective-weight", {"--objective-weight", "0.25"}},
       {"objective-size", {"--objective-size", "128"}},
       {"objective-evaluations", {"--objective-evaluations", "12"}},
+      {"objective-line-features", {"--objective-line-features", "on"}},
+      {"objective-offsets-test", {"--objective-offsets-test", "on"}},
       {"threshold", {"--threshold", "0.45"}},
       {"aggressiveness", {"--aggressiveness", "0.7"}},
       {"subdivide", {"--subdivide", "1"}},

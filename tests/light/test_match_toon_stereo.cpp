@@ -55,6 +55,17 @@ TEST(MatchToonStereo, GridsAreTheFullEyesAndTheirPolyphaseComponents) {
   }
   // stride 1: the full grid only.
   EXPECT_EQ(MatchToonStereoGrids(f.eyes, shadings, 1)[0].size(), 1u);
+  // A shading whose full score the caller has: its four components alone, the same scores.
+  MatcherShading known[] = {shadings[0], shadings[1]};
+  known[1].full_grid = false;
+  const auto phases = MatchToonStereoGrids(f.eyes, known, 2);
+  ASSERT_EQ(phases[0].size(), 5u);
+  ASSERT_EQ(phases[1].size(), 4u);
+  for (int p = 0; p < 4; ++p) {
+    EXPECT_EQ(phases[1][p].rmse_px, grids[1][p + 1].rmse_px) << p;
+    EXPECT_EQ(phases[1][p].scored_pixels, grids[1][p + 1].scored_pixels) << p;
+  }
+  EXPECT_EQ(phases[0][0].rmse_px, grids[0][0].rmse_px);
 }
 
 // Shadings that give the same images are matched once: every score equals the score of that

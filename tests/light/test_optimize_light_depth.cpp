@@ -334,7 +334,10 @@ TEST(OptimizeLightForDepth, AcceptanceTestsEachCandidateWithItsOwnLines) {
   // Here the offsets help on every model: the start is the initial light with them, and the
   // initial light without them is only the reference (no light is tried without offsets).
   EXPECT_EQ(plain.start, 0);
-  EXPECT_EQ(plain.offsets_verdict, "accepted");
+  // (They lower the matcher's RMSE at full size: no loss above its step, no grids needed.)
+  EXPECT_EQ(plain.offsets_verdict, "accepted: no loss above the matcher's step");
+  EXPECT_LT(plain.offsets_matcher_loss_px, 0);
+  EXPECT_FALSE(plain.candidates[plain.start_plain].matched_grids);
   ASSERT_GE(plain.start_plain, 0);
   EXPECT_EQ(plain.candidates[plain.start_plain].name, "initial_a0");
   EXPECT_EQ(plain.candidates[plain.start_plain].verdict, "reference: without offsets");
@@ -423,6 +426,32 @@ TEST(OptimizeLightForDepth, DropsTheOffsetsWhereTheyMakeTheMatcherWorse) {
             s3.toon->Depth(s3.ratio.light_initial, {}, 0.0).mse_harmonic);
   EXPECT_EQ(r.in_range_offsets,
             s3.toon->InRange(s3.toon->Ratios(s3.ratio.light_initial, {}, 0.0).ratio));
+}
+
+// The absolute floor of the offsets' test (issue 23, session 9): the same scene as above, where
+// the lines make the offsets lose with lines by several pixels; with a floor above that loss
+// the offsets are kept without the polyphase grids, no light is tried without offsets, and the
+// losses recorded are the full-size differences of the two shadings' scores.
+TEST(OptimizeLightForDepth, AMatcherLossBelowTheFloorKeepsTheOffsets) {
+  DentedStereo s3;
+  const DepthErrorField plain_field = s3.Field(s3.ratio.light_initial, {}, 0.0);
+  int calls = 0, plain_calls = 0;
+  s3.p.eye_lines = s3.LinesKeeping(plain_field, &calls, &plain_calls);
+  s3.o.offsets_floor_px = 100;  // above any RMSE of this scene
+  const DepthLightSolution r = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  ASSERT_GE(r.start_plain, 0);
+  EXPECT_EQ(r.start, 0);
+  EXPECT_EQ(r.offsets_verdict, "accepted: no loss above the matcher's step");
+  const DepthCandidate& none = r.candidates[r.start_plain];
+  const DepthCandidate& with = r.candidates[0];
+  ASSERT_TRUE(none.matched_lines && with.matched_lines);
+  EXPECT_FALSE(none.matched_grids);
+  EXPECT_EQ(r.offsets_matcher_lines_loss_px, with.matcher_lines.rmse_px - none.matcher_lines.rmse_px);
+  EXPECT_EQ(r.offsets_matcher_loss_px, with.matcher.rmse_px - none.matcher.rmse_px);
+  EXPECT_GT(r.offsets_matcher_lines_loss_px, 1.0);  // the loss the default floor rejects
+  for (const DepthCandidate& c : r.candidates)
+    EXPECT_TRUE(c.name != "ratio_a0" && c.name != "refined_a0") << c.name;
+  EXPECT_GT(r.aggressiveness, 0.0);
 }
 
 TEST(OptimizeLightForDepth, ValidatesOptions) {
