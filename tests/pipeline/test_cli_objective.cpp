@@ -171,6 +171,45 @@ TEST_F(CliObjective, ByteIdenticalForOneAndTwoThreads) {
   EXPECT_TRUE(out[0] == out[1]) << "--objective both differs between 1 and 2 threads";
 }
 
+// The depth objective's switches reach the analysis (issue 23, session 9): with
+// `--objective-offsets-test on` the report carries the test of the start's offsets against
+// none, its full-size losses (with − without offsets, px RMS) and the floor; the verdict is
+// the floor's exactly when both losses are at most the floor; where the offsets pass, the bake
+// is the default bake's, byte for byte (the test only adds measurements). With
+// `--objective-line-features on` the report says J counted the lines.
+TEST_F(CliObjective, TheObjectiveSwitchesReachTheReport) {
+  ST_REQUIRE_SHARED_MESH("fandisk.obj");
+  const std::string mesh = test::SharedMeshPath("fandisk.obj").string();
+  auto bake = [&](const std::string& tag, std::vector<std::string> extra) {
+    const fs::path glb = dir_ / (tag + ".glb"), report = dir_ / (tag + ".json");
+    std::vector<std::string> a = {"bake", mesh, "-o", glb.string(), "--size", "256x256",
+                                  "--objective-size", "128", "--report", report.string(), "-q"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const test::CliResult r = test::RunCli(a);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return ReadJson(report)["inputs"][0]["keyframes"][0]["objective_acceptance"];
+  };
+  const nlohmann::json plain = bake("default", {});
+  EXPECT_FALSE(plain.contains("offsets_against_none"));
+  EXPECT_EQ(plain["line_features"], false);
+  const nlohmann::json tested = bake("tested", {"--objective-offsets-test", "on"});
+  ASSERT_TRUE(tested.contains("offsets_against_none"));
+  const nlohmann::json& t = tested["offsets_against_none"];
+  std::printf("fandisk 256²: offsets against none: %s (loss %.4f px, with lines %.4f px)\n",
+              t["verdict"].get<std::string>().c_str(), t["matcher_loss_px"].get<double>(),
+              t["matcher_lines_loss_px"].get<double>());
+  EXPECT_DOUBLE_EQ(t["floor_px"].get<double>(), 1.0 / 16);
+  const bool below = t["matcher_loss_px"].get<double>() <= 1.0 / 16 &&
+                     t["matcher_lines_loss_px"].get<double>() <= 1.0 / 16;
+  EXPECT_EQ(t["verdict"] == "accepted: no loss above the matcher's step", below);
+  if (t["verdict"].get<std::string>().rfind("accepted", 0) == 0) {
+    EXPECT_EQ(t["start"], "initial");
+    EXPECT_TRUE(test::ReadAll(dir_ / "tested.glb") == test::ReadAll(dir_ / "default.glb"));
+  }
+  const nlohmann::json lined = bake("lined", {"--objective-line-features", "on"});
+  EXPECT_EQ(lined["line_features"], true);
+}
+
 TEST_F(CliObjective, BadValuesAreUsageErrors) {
   const std::string mesh = test::SharedMeshPath("spot.obj").string();
   const std::string glb = (dir_ / "x.glb").string();
@@ -178,7 +217,8 @@ TEST_F(CliObjective, BadValuesAreUsageErrors) {
        {std::vector<std::string>{"bake", mesh, "-o", glb, "--objective", "shape"},
         {"bake", mesh, "-o", glb, "--objective", "both", "--objective-weight", "1.5"},
         {"bake", mesh, "-o", glb, "--objective", "depth", "--objective-size", "4"},
-        {"light", mesh, "--objective", "nearest"}}) {
+        {"light", mesh, "--objective", "nearest"},
+        {"bake", mesh, "-o", glb, "--objective-line-features", "maybe"}}) {
     const test::CliResult r = test::RunCli(args);
     EXPECT_EQ(r.code, 1) << args[3] << " " << args.back() << ": " << r.err;
     EXPECT_FALSE(fs::exists(glb));
