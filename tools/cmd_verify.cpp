@@ -104,6 +104,10 @@ Registrar reg_verify("verify", "render every keyframe and check the stereo metri
                 sub.add_option("--ratio-tolerance", s->options.ratio_tolerance,
                                "maximum difference of a segment's re-measured bright ratio")
                     ->capture_default_str();
+                sub.add_option("--segment-match", s->options.segment_match_min,
+                               "minimum share of the bake's segment pixels whose segments the "
+                               "re-segmentation must reproduce (found by anchor pixel)")
+                    ->capture_default_str();
                 sub.add_option("--golden", s->golden, "folder of golden PNGs to compare with");
                 sub.add_flag("--update-golden", s->options.update_golden,
                              "write the golden PNGs instead of comparing");

@@ -132,6 +132,16 @@ Status ValidateBakedAsset(const BakedAsset& a) {
         !std::isfinite(f.segment_depth_threshold_world) || f.segment_min_pixels < 0 ||
         !std::isfinite(f.segment_flat_k))
       return ProcessingError("baked asset: " + kf + "analysis record has an invalid value");
+    const std::int64_t area = std::int64_t(f.analysis_width) * f.analysis_height;
+    if (f.segment_pixels.size() != f.segment_anchor.size() ||
+        (!f.segment_anchor.empty() && f.segment_anchor.size() != f.segment_ratio.size()))
+      return ProcessingError("baked asset: " + kf +
+                             "needs one segment_pixels and segment_anchor per segment_ratio");
+    for (std::size_t s = 0; s < f.segment_anchor.size(); ++s)
+      if (f.segment_pixels[s] <= 0 || f.segment_pixels[s] > area || f.segment_anchor[s] < 0 ||
+          f.segment_anchor[s] >= area)
+        return ProcessingError("baked asset: " + kf + "segment " + std::to_string(s) +
+                               "'s pixels or anchor do not fit the analysis size");
     if (!f.segment_rule.empty() && f.segment_rule != "mesh" && f.segment_rule != "depth_only")
       return ProcessingError("baked asset: " + kf + "unknown segment_rule '" + f.segment_rule + "'");
     if (k > 0 && !(f.time > a.keyframes[k - 1].time))

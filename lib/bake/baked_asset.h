@@ -95,6 +95,13 @@ struct BakedKeyframe {
   // Each segment's bright fraction with the solved light and the offsets at the default
   // aggressiveness, as the bake measured it (the toon evaluator on the G-buffer).
   std::vector<float> segment_ratio;
+  // Per segment, in segment_ratio's order: its pixel count in the analysis G-buffer and its
+  // anchor pixel (segment/segment_anchors.h: the pixel farthest from the segment's border,
+  // y · analysis_width + x, row 0 = top), so that a reader who segments the view again finds
+  // each segment by place, whatever its new label (segment/match_segments.h). Both empty in
+  // files written before they existed: readers then compare by index and need the same count.
+  std::vector<std::int64_t> segment_pixels;
+  std::vector<std::int64_t> segment_anchor;
 };
 
 struct BakedAsset {

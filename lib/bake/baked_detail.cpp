@@ -172,6 +172,10 @@ ordered_json KeyframeJson(const BakedAsset& a, std::size_t k) {
   ordered_json ratios = ordered_json::array();
   for (float r : f.segment_ratio) ratios.push_back(static_cast<double>(r));
   j["segment_ratio"] = std::move(ratios);
+  if (!f.segment_anchor.empty()) {
+    j["segment_pixels"] = f.segment_pixels;
+    j["segment_anchor"] = f.segment_anchor;
+  }
   return j;
 }
 
@@ -185,6 +189,35 @@ std::string AsText(const json& j, const std::string& what) {
 // The analysis record (docs/format.md "Analysis record"): the one reader of the parameters
 // `verify` reproduces the analysis with. Every member is optional (absent = unknown, as in
 // files written before it existed); a present member of the wrong type is an error.
+namespace {
+// `segment_pixels` and `segment_anchor` (optional, together): one entry per `segment_ratio`,
+// each a count / a pixel index inside `analysis_size` (the counts' sum within it too), checked
+// here so that readers may index the analysis image with them.
+void ParseSegmentAnchors(const json& j, const std::string& w, BakedKeyframe& f) {
+  const json* px = OptionalMember(j, "segment_pixels");
+  const json* an = OptionalMember(j, "segment_anchor");
+  if (!px && !an) return;
+  if (!px || !an) throw FormatError(w + " has segment_pixels or segment_anchor without the other");
+  const std::size_t n = f.segment_ratio.size();
+  if (!px->is_array() || !an->is_array() || px->size() != n || an->size() != n)
+    throw FormatError(w + " segment_pixels and segment_anchor must be arrays of " +
+                      std::to_string(n) + " entries (one per segment_ratio)");
+  const std::uint64_t area = std::uint64_t(f.analysis_width) * std::uint64_t(f.analysis_height);
+  std::uint64_t total = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    const std::uint64_t p = AsIndex((*px)[s], w + " segment_pixels");
+    const std::uint64_t a = AsIndex((*an)[s], w + " segment_anchor");
+    total += p;
+    if (p == 0 || p > area || total > area || a >= area)
+      throw FormatError(w + " segment " + std::to_string(s) + ": pixels " + std::to_string(p) +
+                        " / anchor " + std::to_string(a) + " do not fit the analysis_size " +
+                        std::to_string(f.analysis_width) + "x" + std::to_string(f.analysis_height));
+    f.segment_pixels.push_back(static_cast<std::int64_t>(p));
+    f.segment_anchor.push_back(static_cast<std::int64_t>(a));
+  }
+}
+}  // namespace
+
 void ParseAnalysisRecord(const json& j, const std::string& w, BakedKeyframe& f) {
   if (const json* t = OptionalMember(j, "segment_depth_threshold"))
     f.segment_depth_threshold = AsNumber(*t, w + " segment_depth_threshold");
@@ -251,6 +284,7 @@ void ParseKeyframeJson(const json& j, std::size_t k, BakedKeyframe& f) {
     for (const json& e : *r)
       f.segment_ratio.push_back(static_cast<float>(AsNumber(e, w + " segment_ratio")));
   }
+  ParseSegmentAnchors(j, w, f);
 }
 
 std::vector<std::uint32_t> ParseOffsets(const json& j, std::size_t points,

@@ -12,6 +12,7 @@
 #include "pipeline/analyze_poses.h"
 #include "pipeline/bake_analysis.h"
 #include "pipeline/draw_eye_lines.h"
+#include "segment/segment_anchors.h"
 
 namespace st {
 namespace {
@@ -112,6 +113,7 @@ Status ViewStep(const AnalysisOptions& o, const std::vector<std::size_t>& views,
     if (progress) progress("segments", static_cast<int>(k));
     ka.segments = o.segment_by_depth_only ? SegmentGBuffer(ka.gbuffer, o.segment)
                                           : SegmentGBuffer(ka.gbuffer, o.segment, a.mesh.triangles);
+    ka.segment_anchors = SegmentAnchors(ka.segments);
     // The model colour (issue 21, albedo_image.h): toon images and texture-edge features.
     AlbedoImage albedo;
     if (a.albedo && a.albedo->triangle_count() == a.mesh.triangle_count())

@@ -11,6 +11,7 @@
 // ceres solver, the lights of all keyframes are solved jointly (lib/light).
 // Deterministic: same inputs and options give identical results at any thread count.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -98,6 +99,9 @@ struct KeyframeAnalysis {
   // sizes and matrices) outlives the view step, and nothing of it the lines step.
   GBuffer gbuffer;
   Segmentation segments;
+  // SegmentAnchors(segments) (segment/segment_anchors.h): the bake's `segment_anchor`, taken
+  // before the label image is released.
+  std::vector<std::int64_t> segment_anchors;
   // The keyframe's toon evaluator of (mesh, gbuffer, segments, options.toon): every light,
   // offsets and depth measurement of this keyframe goes through it. Shared so that its
   // address survives moves of the keyframe (the light problem refers to it).

@@ -81,6 +81,11 @@ BakedAsset BakedAssetFromAnalysis(const MeshAnalysis& a, const AnalysisOptions& 
       for (const auto& s : ka.final_light().segments)
         f.segment_ratio.push_back(static_cast<float>(s.ratio));
     }
+    if (f.segment_ratio.size() == ka.segments.count() &&
+        ka.segment_anchors.size() == ka.segments.count()) {
+      f.segment_pixels = ka.segments.sizes;
+      f.segment_anchor = ka.segment_anchors;
+    }
     asset.keyframes.push_back(std::move(f));
   }
   return asset;

@@ -10,6 +10,7 @@
 #include "render/frame_state.h"
 #include "render/reanalyze_keyframe.h"
 #include "render/toon_renderer.h"
+#include "segment/match_segments.h"
 #include "toon/toon_evaluator.h"
 
 namespace st {
@@ -208,10 +209,89 @@ Status CheckMatcher(const KeyframeContext& c, const std::vector<RenderedEye>& ey
   return Status::Ok();
 }
 
+// The stored segments in `seg`: by anchor when the file has them (match_segments.h), else by
+// index when the counts agree (files written before anchors; none reproduced otherwise).
+SegmentMatch StoredSegmentsFoundAgain(const BakedKeyframe& bk, const Segmentation& seg) {
+  if (!bk.segment_anchor.empty())
+    return MatchSegmentsByAnchor(bk.segment_anchor, bk.segment_pixels, seg);
+  SegmentMatch m;
+  m.label.assign(bk.segment_ratio.size(), -1);
+  if (seg.count() != bk.segment_ratio.size()) return m;
+  for (std::size_t s = 0; s < seg.count(); ++s) {
+    m.label[s] = static_cast<std::int32_t>(s);
+    m.pixels += seg.sizes[s];
+  }
+  m.reproduced = seg.count();
+  m.pixels_reproduced = m.pixels;
+  return m;
+}
+
+// Each segment's bright fraction in the reanalysis with the stored light and offsets at the
+// stored aggressiveness (`at`), and with the toon threshold moved by ±δ (`lo`: t + δ, fewer
+// bright pixels; `hi`: t − δ), δ the L·N error the file's quantization allows: the normals'
+// (write_baked.h: ≤ 0.001 with 12-bit octahedral normals) plus the offsets' half step (≤ the
+// normals' for offset ranges up to 2) times the aggressiveness. Where L·N is nearly flat across
+// a segment, that error moves its terminator by many pixels; the stored ratio is compared with
+// the band [lo, hi], not with `at` alone.
+struct RatioBand {
+  std::vector<double> at, lo, hi;
+};
+constexpr double kStoredLdotNError = 0.001;
+
+RatioBand RemeasuredRatios(const KeyframeReanalysis& re, const BakedKeyframe& bk) {
+  std::vector<double> offsets(re.mesh.vertex_count(), 0.0);
+  if (bk.shading_offset.size() == offsets.size())
+    for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
+  const double delta = kStoredLdotNError * (1 + std::abs(bk.aggressiveness));
+  auto ratios = [&](double shift) {
+    ToonParams toon = re.toon;
+    toon.threshold += shift;
+    const ToonEvaluator ev(re.mesh, re.g, re.seg, toon);
+    return ev.Ratios(bk.light, offsets, bk.aggressiveness).ratio;
+  };
+  return {ratios(0), ratios(delta), ratios(-delta)};
+}
+
+// Per segment of `seg`: the stored pixels and bright pixels (ratio × pixels) of the group it
+// reproduces (match_segments.h; one stored segment but for merges); 0 pixels where it
+// reproduces none. Files without segment_pixels (compared by index) count the segment's own.
+struct StoredGroup {
+  double pixels = 0, bright = 0;
+};
+std::vector<StoredGroup> StoredGroups(const BakedKeyframe& bk, const SegmentMatch& match,
+                                      const Segmentation& seg) {
+  std::vector<StoredGroup> g(seg.count());
+  for (std::size_t s = 0; s < match.label.size(); ++s) {
+    const std::int32_t r = match.label[s];
+    if (r < 0) continue;
+    const double n =
+        bk.segment_pixels.empty() ? double(seg.sizes[r]) : double(bk.segment_pixels[s]);
+    g[r].pixels += n;
+    g[r].bright += n * bk.segment_ratio[s];
+  }
+  return g;
+}
+
+// How far (as a share of the stored pixels) the stored bright pixels of a group lie outside
+// what the re-measurement allows: the re-measured bright pixels of its segment within the
+// precision band, give or take the pixels that are in one of the two and not in the other
+// (|size − stored size|: each may be bright or dark).
+double BeyondPrecision(const RatioBand& band, const StoredGroup& g, std::int64_t size,
+                       std::size_t r) {
+  const double n = double(size);
+  const double outside = std::max(band.lo[r] * n - g.bright, g.bright - band.hi[r] * n);
+  return std::max(0.0, outside - std::abs(n - g.pixels)) / g.pixels;
+}
+
 // Step 4: the bake's per-segment ratios, reproduced: the center-eye G-buffer at the analysis
 // size, the segmentation with the stored parameters and rule, the toon evaluator with the
-// stored toon parameters, the stored light and offsets at the stored aggressiveness. When the
-// file's record cannot reproduce the analysis, a failure says why (never a silent skip).
+// stored toon parameters, the stored light and offsets at the stored aggressiveness. Each
+// stored segment is found again by its anchor pixel (match_segments.h); at least
+// segment_match_min of the stored segments' pixels must be in reproduced segments, and their
+// bright pixels are compared with the band the file's precision allows (RemeasuredRatios,
+// BeyondPrecision). Files without anchors (written before them) need the same segment count
+// and compare by index. When the file's record cannot reproduce the analysis, a failure says
+// why (never a silent skip).
 Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
   const BakedAsset& asset = c.asset;
   const BakedKeyframe& bk = asset.keyframes[c.k];
@@ -228,26 +308,49 @@ Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
   Result<KeyframeReanalysis> re = ReanalyzeBakedKeyframe(asset, c.k, c.rig);
   if (!re.ok()) return re.status();
   const Segmentation& seg = re->seg;
-  const int aw = bk.analysis_width, ah = bk.analysis_height;
   kv.segments = static_cast<int>(seg.count());
-  if (seg.count() != bk.segment_ratio.size())
+  const SegmentMatch match = StoredSegmentsFoundAgain(bk, seg);
+  kv.segments_reproduced = match.reproduced;
+  kv.segment_pixels_reproduced = match.share();
+  if (bk.segment_anchor.empty() && seg.count() != bk.segment_ratio.size())
     return cannot("the segmentation of the baked data has " + std::to_string(seg.count()) +
                   " segments, the bake stored " + std::to_string(bk.segment_ratio.size()));
-  std::vector<double> offsets(asset.positions.size(), 0.0);
-  if (bk.shading_offset.size() == offsets.size())
-    for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
-  const ToonEvaluator ev(re->mesh, re->g, seg, re->toon);
-  const std::vector<double> ratio = ev.Ratios(bk.light, offsets, bk.aggressiveness).ratio;
+  if (match.share() < c.o.segment_match_min)
+    return cannot("the segmentation of the baked data reproduces " +
+                  std::to_string(match.reproduced) + " of the bake's " +
+                  std::to_string(bk.segment_ratio.size()) + " segments, " +
+                  std::to_string(match.share()) + " of their pixels (at least " +
+                  std::to_string(c.o.segment_match_min) + " needed)");
+  const RatioBand band = RemeasuredRatios(*re, bk);
+  const std::vector<StoredGroup> stored = StoredGroups(bk, match, seg);
   kv.ratios_compared = true;
-  for (std::size_t s = 0; s < seg.count(); ++s)
-    kv.max_ratio_difference =
-        std::max(kv.max_ratio_difference, std::abs(ratio[s] - bk.segment_ratio[s]));
-  kv.ratio_check = std::to_string(seg.count()) + " segments at " + std::to_string(aw) + "x" +
-                   std::to_string(ah) + " (" + bk.segment_rule + ", min " +
-                   std::to_string(bk.segment_min_pixels) + " pixels)";
-  if (kv.max_ratio_difference > c.o.ratio_tolerance)
-    kv.failures.push_back(c.Where() + ": a segment's bright ratio differs by " +
-                          std::to_string(kv.max_ratio_difference) + " from the bake's");
+  std::size_t worst = 0;
+  for (std::size_t r = 0; r < seg.count(); ++r) {
+    if (stored[r].pixels == 0) continue;  // no reproduced group
+    const double ratio = stored[r].bright / stored[r].pixels;
+    kv.max_ratio_difference = std::max(kv.max_ratio_difference, std::abs(band.at[r] - ratio));
+    const double beyond = BeyondPrecision(band, stored[r], seg.sizes[r], r);
+    if (beyond > kv.max_ratio_beyond_precision) {
+      kv.max_ratio_beyond_precision = beyond;
+      worst = r;
+    }
+  }
+  kv.ratio_check = std::to_string(match.reproduced) + " of " +
+                   std::to_string(bk.segment_ratio.size()) + " segments (" +
+                   std::to_string(match.share()) + " of their pixels) at " +
+                   std::to_string(bk.analysis_width) + "x" + std::to_string(bk.analysis_height) +
+                   " (" + bk.segment_rule + ", min " + std::to_string(bk.segment_min_pixels) +
+                   " pixels)";
+  if (kv.max_ratio_beyond_precision > c.o.ratio_tolerance)
+    kv.failures.push_back(
+        c.Where() + ": a segment's bright ratio differs by " +
+        std::to_string(kv.max_ratio_beyond_precision) +
+        " from the bake's beyond what the file's precision allows (segment " +
+        std::to_string(worst) + " of the re-segmentation, " + std::to_string(seg.sizes[worst]) +
+        " pixels: stored " + std::to_string(stored[worst].bright / stored[worst].pixels) +
+        " of " + std::to_string(std::llround(stored[worst].pixels)) + " pixels, re-measured " +
+        std::to_string(band.at[worst]) + ", " + std::to_string(band.lo[worst]) + " to " +
+        std::to_string(band.hi[worst]) + " within the precision)");
   return Status::Ok();
 }
 
@@ -312,9 +415,12 @@ nlohmann::ordered_json KeyframeReport(const KeyframeVerification& kv, bool golde
   j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
                 {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
   j["segments"] = kv.segments;
+  j["segments_reproduced"] = kv.segments_reproduced;
+  j["segment_pixels_reproduced"] = kv.segment_pixels_reproduced;
   j["ratios_compared"] = kv.ratios_compared;
   j["ratio_check"] = kv.ratio_check;
   j["max_ratio_difference"] = kv.max_ratio_difference;
+  j["max_ratio_beyond_precision"] = kv.max_ratio_beyond_precision;
   if (golden) j["golden_bad_fraction"] = kv.golden_bad_fraction;
   j["failures"] = kv.failures;
   return j;
@@ -344,6 +450,8 @@ std::string ValidateVerifyOptions(const VerifyOptions& o) {
   if (!(o.mse_tolerance >= 0) || !(o.ratio_tolerance >= 0) || !(o.line_slack_px >= 0) ||
       !(o.line_match_min >= 0 && o.line_match_min <= 1))
     return "verify tolerances must be >= 0 (line match share in [0, 1])";
+  if (!(o.segment_match_min >= 0 && o.segment_match_min <= 1))
+    return "--segment-match must be a share in [0, 1]";
   return {};
 }
 

@@ -9,9 +9,11 @@
 //   depth range allows (off-axis formula, docs/views.md) ± a slack;
 // - per-segment bright ratios re-measured on a fresh segmentation of the baked data with the
 //   file's analysis record (size, segmentation parameters and rule, toon parameters; lib/bake
-//   MissingAnalysisFields), with the toon evaluator, against the ratios stored in the file. A
-//   file whose record is incomplete, or whose segmentation does not reproduce, FAILS with
-//   the reason (exit 5 at the CLI): the check is never skipped;
+//   MissingAnalysisFields), with the toon evaluator, against the ratios stored in the file;
+//   each stored segment is found again by its anchor pixel (segment/match_segments.h), so a
+//   segment more or less, or another label order, does not stop the comparison. A file whose
+//   record is incomplete, or whose segmentation reproduces less than segment_match_min of the
+//   stored segments' pixels, FAILS with the reason (exit 5 at the CLI): never skipped;
 // - optionally, golden images: the anaglyph of each keyframe against DIR/<name>_k<K>.png.
 // - the stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right pair: baked and
 //   initial without lines, and both with the baked lines (reported and bounded separately:
@@ -46,7 +48,13 @@ struct VerifyOptions {
   double mse_tolerance = 0.05;      // baked <= initial · (1 + tolerance)
   double line_match_min = 0.9;      // share of line pixels with a partner in the other eye
   double line_slack_px = 2.0;
-  double ratio_tolerance = 0.05;    // |re-measured − stored| per segment
+  // A stored ratio may lie this far outside the re-measured band (the ratio with the toon
+  // threshold moved by ± the file's L·N precision), per reproduced segment.
+  double ratio_tolerance = 0.05;
+  // Share of the stored segments' pixels whose segments the fresh segmentation must reproduce
+  // (segment/match_segments.h: found by anchor, one to one, size within 1.25×). Below it the
+  // ratios cannot be compared and verify fails.
+  double segment_match_min = 0.95;
   // Stereo-matcher model (lib/depth/stereo_matcher.h) on the left/right renders without
   // lines: baked rmse <= initial rmse · (1 + tolerance) + slack_px; < 0 disables the bound
   // (the values are reported either way, and with lines too).
@@ -80,8 +88,13 @@ struct KeyframeVerification {
   StereoMatchScore matcher_baked, matcher_initial, matcher_lines, matcher_lines_initial;
   double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
-  int segments = 0;
-  double max_ratio_difference = 0;  // over segments
+  int segments = 0;                       // of the fresh segmentation
+  std::size_t segments_reproduced = 0;    // stored segments found again (match_segments.h)
+  double segment_pixels_reproduced = 0;   // their share of the stored segments' pixels
+  double max_ratio_difference = 0;        // |re-measured − stored|, over reproduced segments
+  // How far a stored ratio lies outside the band of the re-measured ratio with the toon
+  // threshold moved by the file's L·N precision (verify_baked.cpp RemeasuredRatios): the bound.
+  double max_ratio_beyond_precision = 0;
   // True when the ratios were re-measured and compared; false only with a failure saying why
   // (an incomplete analysis record, a different segment count): never silently skipped.
   bool ratios_compared = false;

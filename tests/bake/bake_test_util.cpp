@@ -32,6 +32,10 @@ BakedAsset MakeAsset(const Mesh& mesh, int keyframes) {
     f.analysis_height = 256;
     f.segment_depth_threshold = 0.01;
     f.segment_ratio = {0.1f, 0.45f + 0.01f * k, 1.0f / 3.0f};
+    // Inside every analysis size the tests give (512 × 256 here, 320 × 240 in
+    // test_analysis_record.cpp).
+    f.segment_pixels = {64, 1000 + k, 7000};
+    f.segment_anchor = {0, 320 * 100 + 7 + k, 320 * 240 - 1};
     f.shading_offset.resize(a.vertex_count());
     f.ridge_threshold.resize(a.vertex_count());
     for (std::size_t v = 0; v < a.vertex_count(); ++v) {

@@ -49,6 +49,8 @@ void ExpectSameKeyframes(const BakedAsset& a, const BakedAsset& b) {
     EXPECT_EQ(x.analysis_height, y.analysis_height);
     EXPECT_EQ(x.segment_depth_threshold, y.segment_depth_threshold);
     EXPECT_EQ(x.segment_ratio, y.segment_ratio);
+    EXPECT_EQ(x.segment_pixels, y.segment_pixels);
+    EXPECT_EQ(x.segment_anchor, y.segment_anchor);
     EXPECT_EQ(x.shading_offset.size(), y.shading_offset.size());
     EXPECT_EQ(x.ridge_threshold.size(), y.ridge_threshold.size());
     for (const auto& [p, q] :
@@ -337,6 +339,12 @@ TEST_F(BakeFormat, WriterRejectsBrokenAssets) {
   a = asset_;
   a.keyframes[1].time = a.keyframes[0].time;
   expect_fail(a, "times not increasing");
+  a = asset_;
+  a.keyframes[0].segment_anchor.pop_back();
+  expect_fail(a, "an anchor short");
+  a = asset_;
+  a.keyframes[0].segment_anchor[1] = 512 * 256;
+  expect_fail(a, "an anchor outside the analysis size");
 }
 
 // Damaged files: every truncation and a sample of byte flips must give a clean
@@ -414,6 +422,21 @@ TEST_F(BakeFormat, ReaderRejectsLies) {
   j = j0;
   j["scenes"][0]["extras"].erase("stereotoon");
   expect_invalid(j, "not a stereotoon bake");
+  // Segment anchors must index the analysis image (readers index it with them).
+  const nlohmann::json& k0 = j0["scenes"][0]["extras"]["stereotoon"]["keyframes"][0];
+  ASSERT_TRUE(k0.contains("segment_anchor"));
+  j = j0;
+  j["scenes"][0]["extras"]["stereotoon"]["keyframes"][0]["segment_anchor"][2] = 512 * 256;
+  expect_invalid(j, "do not fit the analysis_size 512x256");
+  j = j0;
+  j["scenes"][0]["extras"]["stereotoon"]["keyframes"][0]["segment_pixels"][0] = 0;
+  expect_invalid(j, "do not fit the analysis_size");
+  j = j0;
+  j["scenes"][0]["extras"]["stereotoon"]["keyframes"][0]["segment_anchor"].erase(0);
+  expect_invalid(j, "one per segment_ratio");
+  j = j0;
+  j["scenes"][0]["extras"]["stereotoon"]["keyframes"][0].erase("segment_pixels");
+  expect_invalid(j, "without the other");
 }
 
 // Per-file curvature bits (write_baked.h): the fewest bits whose half step is at most

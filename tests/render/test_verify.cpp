@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include "bake/read_baked.h"
@@ -114,6 +115,34 @@ TEST_F(Verify, StoredRatiosThatNoLongerMatchFail) {
   ASSERT_FALSE(v->keyframes.empty());
   EXPECT_TRUE(v->keyframes[0].ratios_compared);
   EXPECT_GT(v->keyframes[0].max_ratio_difference, 0.3);
+}
+
+// Segments are found again by their anchors, not by index: the stored record in another
+// order (ratio, size and anchor together) still verifies; the ratios alone in another order
+// do not (each now meets the anchor of another segment).
+TEST_F(Verify, SegmentsAreFoundByTheirAnchorsNotByTheirIndex) {
+  Result<BakedAsset> a = ReadBakedFile(*dir_ / "spot.glb");
+  ASSERT_TRUE(a.ok());
+  BakedAsset moved = *a, ratios_only = *a;
+  for (BakedAsset* x : {&moved, &ratios_only}) {
+    BakedKeyframe& k = x->keyframes[0];
+    ASSERT_GE(k.segment_ratio.size(), 3u);
+    ASSERT_EQ(k.segment_anchor.size(), k.segment_ratio.size());
+    std::reverse(k.segment_ratio.begin(), k.segment_ratio.end());
+    if (x == &ratios_only) continue;
+    std::reverse(k.segment_pixels.begin(), k.segment_pixels.end());
+    std::reverse(k.segment_anchor.begin(), k.segment_anchor.end());
+  }
+  VerifyOptions o;
+  o.width = o.height = 256;
+  Result<Verification> v = VerifyBaked(moved, o);
+  ASSERT_TRUE(v.ok());
+  EXPECT_TRUE(v->passed) << (v->keyframes[0].failures.empty() ? "" : v->keyframes[0].failures[0]);
+  EXPECT_EQ(v->keyframes[0].segments_reproduced, a->keyframes[0].segment_ratio.size());
+  Result<Verification> w = VerifyBaked(ratios_only, o);
+  ASSERT_TRUE(w.ok());
+  EXPECT_FALSE(w->passed);
+  EXPECT_GT(w->keyframes[0].max_ratio_beyond_precision, 0.05);
 }
 
 TEST_F(Verify, MinSegmentPixelsAndDepthOnlyBakeComparesRatios) {
