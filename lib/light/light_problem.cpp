@@ -11,7 +11,11 @@
 namespace st {
 namespace {
 
-// Float sums over blocks of kBlock pixels (so the loops vectorize), double across blocks.
+// Float sums over blocks of kBlock pixels, double across blocks. Within a block the per-pixel
+// terms are computed by a loop that vectorizes (this file is compiled with -fno-math-errno,
+// lib/light/CMakeLists.txt, so that std::sqrt is one instruction and not a call that may set
+// errno) into small arrays, which are then summed in pixel order: the same float additions in
+// the same order as one scalar loop, so the results do not depend on the vector width.
 constexpr std::int64_t kBlock = 256;
 
 struct Partial {
@@ -53,11 +57,12 @@ void LightProblem::Evaluate(const Eigen::Vector3d& light, LightEvaluation* out,
     // Float sums over blocks of kBlock pixels (so the loop vectorizes), double across blocks
     // (so a million pixels lose no precision); the order is fixed by the chunk alone.
     double gx = 0, gy = 0, gz = 0;
+    alignas(64) float tx[kBlock], ty[kBlock], tz[kBlock];
     for (std::int64_t bb = b; bb < e; bb += kBlock) {
-      const std::int64_t be = std::min(bb + kBlock, e);
-      float fx = 0, fy = 0, fz = 0;
-#pragma omp simd reduction(+ : bright, fx, fy, fz)
-      for (std::int64_t i = bb; i < be; ++i) {
+      const int m = static_cast<int>(std::min(kBlock, e - bb));
+#pragma omp simd reduction(+ : bright)
+      for (int j = 0; j < m; ++j) {
+        const std::int64_t i = bb + j;
         const float dx = lx - px[i], dy = ly - py[i], dz = lz - pz[i];
         const float ll = dx * dx + dy * dy + dz * dz;
         const float len = std::sqrt(ll);
@@ -65,10 +70,12 @@ void LightProblem::Evaluate(const Eigen::Vector3d& light, LightEvaluation* out,
         bright += ToonBright(ToonDot(dx, dy, dz, nx[i], ny[i], nz[i]), 0.f, t) ? 1 : 0;
         // Eq. 4.2: (n − (l·n)/(l·l)·l) / |l|; one sqrt and one division per pixel.
         const float inv = 1.0f / len, k = ln * inv * inv;
-        fx += (nx[i] - k * dx) * inv;
-        fy += (ny[i] - k * dy) * inv;
-        fz += (nz[i] - k * dz) * inv;
+        tx[j] = (nx[i] - k * dx) * inv;
+        ty[j] = (ny[i] - k * dy) * inv;
+        tz[j] = (nz[i] - k * dz) * inv;
       }
+      float fx = 0, fy = 0, fz = 0;
+      for (int j = 0; j < m; ++j) fx += tx[j], fy += ty[j], fz += tz[j];
       gx += fx, gy += fy, gz += fz;
     }
     part[c] = {bright, gx, gy, gz};
@@ -106,11 +113,12 @@ void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double width,
     const std::int64_t b = chunks_[c].begin, e = chunks_[c].end;
     double f = 0, gx = 0, gy = 0, gz = 0;
     int bright = 0;
+    alignas(64) float tf[kBlock], tx[kBlock], ty[kBlock], tz[kBlock];
     for (std::int64_t bb = b; bb < e; bb += kBlock) {
-      const std::int64_t be = std::min(bb + kBlock, e);
-      float ff = 0, fx = 0, fy = 0, fz = 0;
-#pragma omp simd reduction(+ : ff, fx, fy, fz, bright)
-      for (std::int64_t i = bb; i < be; ++i) {
+      const int m = static_cast<int>(std::min(kBlock, e - bb));
+#pragma omp simd reduction(+ : bright)
+      for (int j = 0; j < m; ++j) {
+        const std::int64_t i = bb + j;
         const float dx = lx - px[i], dy = ly - py[i], dz = lz - pz[i];
         const float ll = dx * dx + dy * dy + dz * dz;
         const float len = std::sqrt(ll), inv = 1.0f / len;
@@ -121,14 +129,16 @@ void LightProblem::EvaluateSmooth(const Eigen::Vector3d& light, double width,
         // even a fully bright or dark segment still has a gradient pointing toward the range.
         const float x = (ln * inv - t) * inv_w;
         const float q = 1.0f / std::sqrt(1.0f + x * x);
-        ff += 0.5f + 0.5f * x * q;
+        tf[j] = 0.5f + 0.5f * x * q;
         // dS/dlight = S'(x)/width · Eq. 4.2, S'(x) = ½ (1+x²)^(−3/2).
         const float ds = 0.5f * q * q * q * inv_w * inv;
         const float k = ln * inv * inv;
-        fx += ds * (nx[i] - k * dx);
-        fy += ds * (ny[i] - k * dy);
-        fz += ds * (nz[i] - k * dz);
+        tx[j] = ds * (nx[i] - k * dx);
+        ty[j] = ds * (ny[i] - k * dy);
+        tz[j] = ds * (nz[i] - k * dz);
       }
+      float ff = 0, fx = 0, fy = 0, fz = 0;
+      for (int j = 0; j < m; ++j) ff += tf[j], fx += tx[j], fy += ty[j], fz += tz[j];
       f += ff, gx += fx, gy += fy, gz += fz;
     }
     part[c] = {bright, f, gx, gy, gz};
