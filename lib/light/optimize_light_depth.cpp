@@ -111,8 +111,14 @@ struct Setup {
   double Prior(const Eigen::Vector3d& light) const {
     return o.prior_weight * (Direction(light - c) - d0).squaredNorm();
   }
-  double RatioTerm(const Eigen::Vector3d& light) const {
-    return both ? (1 - w) * RatioCost(*P.light_problem, P.weight, light) : 0.0;
+  // J (header), the one formula of the search, the check and the variants: E_h over the
+  // ratio solution's E_h at the same resolution (`e_ref`; 1 where that is ~0), plus the ratio
+  // term C_r (`both` only) and the prior.
+  double Objective(double e, double e_ref, double ratio_cost, double prior) const {
+    return w * e / (e_ref > 1e-12 ? e_ref : 1.0) + (both ? (1 - w) * ratio_cost : 0.0) + prior;
+  }
+  double RatioCostOf(const Eigen::Vector3d& light) const {
+    return RatioCost(*P.light_problem, P.weight, light);
   }
   bool Allowed(const Eigen::Vector3d& q) const {
     return (q - c).norm() >= min_dist && AngleDeg(Direction(q - c), d0) <= cone;
@@ -157,9 +163,8 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   };
   std::vector<float> current_field;  // harmonic perceived depth at the current point
   const double e_ratio = raw_eval(ratio.light, &current_field);
-  const double e_ref = e_ratio > 1e-12 ? e_ratio : 1.0;
   auto J = [&](const Eigen::Vector3d& light, double e) {
-    return S.w * e / e_ref + S.RatioTerm(light) + S.Prior(light);
+    return S.Objective(e, e_ratio, S.both ? S.RatioCostOf(light) : 0.0, S.Prior(light));
   };
   double jx = J(out.x, e_ratio);
   R.search_start = "ratio";
@@ -267,8 +272,15 @@ void MeasureCandidate(const Setup& S, DepthCandidate& cand, HarmonicWorkspace& w
     if (plain_is_offsets) cand.plain = cand.offsets, cand.plain_measured = true;
   }
   cand.aggressiveness = S.P.offsets ? S.aggressiveness : 0.0;
-  cand.ratio_cost = RatioCost(*S.P.light_problem, S.P.weight, cand.light);
+  cand.ratio_cost = S.RatioCostOf(cand.light);
   cand.prior = S.Prior(cand.light);
+}
+
+// J of a candidate measured at full size (its `offsets`, C_r and prior): normalized by the
+// ratio solution's full-size E_h (candidates[1], measured by the check).
+double Objective(const Setup& S, const DepthLightSolution& R, const DepthCandidate& c) {
+  return S.Objective(c.offsets.mse_harmonic, R.candidates[1].offsets.mse_harmonic, c.ratio_cost,
+                     c.prior);
 }
 
 // Full resolution: initial, ratio[, refined], each with offsets computed for it, and J.
@@ -304,11 +316,7 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
                          k == 0 ? &S.initial_plain_field : nullptr);
   }
   if (moved) MeasureCandidate(S, cand[2], workspace, fields[2]);
-  const double ref_full = R.candidates[1].offsets.mse_harmonic;
-  const double e_full = ref_full > 1e-12 ? ref_full : 1.0;
-  for (DepthCandidate& c : R.candidates)
-    c.objective =
-        S.w * c.offsets.mse_harmonic / e_full + (S.both ? (1 - S.w) * c.ratio_cost : 0.0) + c.prior;
+  for (DepthCandidate& c : R.candidates) c.objective = Objective(S, R, c);
   return fields;
 }
 
@@ -605,13 +613,6 @@ DepthCandidate Variant(const DepthCandidate& base, double a) {
   return v;
 }
 
-// J of a variant of `base` measured at full size (v.offsets): base's J with its E_h term swapped.
-double VariantObjective(const Setup& S, const DepthLightSolution& R, const DepthCandidate& base,
-                        const DepthCandidate& v) {
-  return base.objective + S.w * (v.offsets.mse_harmonic - base.offsets.mse_harmonic) /
-                              std::max(R.candidates[1].offsets.mse_harmonic, 1e-12);
-}
-
 // candidates[k]'s light with its offsets at aggressiveness `a` (0: without them; header "The
 // start without offsets"), measured at full size with its final-image field (appended to
 // A.fields; the initial light's without offsets was measured by the check), appended as a
@@ -631,7 +632,7 @@ int AddVariant(Acceptance& A, int k, double a) {
     v.offsets = S.full.Depth(v.light, v.offset_result.offset, a, scratch);
     if (a == 0 && S.lines.empty()) v.plain = v.offsets, v.plain_measured = true;
   }
-  v.objective = VariantObjective(S, R, R.candidates[k], v);
+  v.objective = Objective(S, R, v);
   R.candidates.push_back(std::move(v));
   return static_cast<int>(R.candidates.size()) - 1;
 }
@@ -701,7 +702,8 @@ void AcceptCandidate(Acceptance& A) {
     if (k != R.start && R.candidates[k].verdict.rfind("rejected", 0) == 0) continue;
     if (k == R.start || A.Passes(k)) {
       R.chosen = k;
-      if (R.matcher_checked) A.Match(k);
+      // (the start untested: its full-resolution scores, the report's, without the grids)
+      if (R.matcher_checked) A.Match(k, /*full_only=*/k == R.start);
       return;
     }
   }
@@ -740,7 +742,7 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   scratch.field = &A.fields.back();
   scratch.lines = S.lines;
   v.offsets = S.full.Depth(v.light, off, best_a, scratch);
-  v.objective = VariantObjective(S, R, base, v);
+  v.objective = Objective(S, R, v);
   R.candidates.push_back(std::move(v));
   const int k = static_cast<int>(R.candidates.size()) - 1;
   for (AggressivenessTrial& t : R.aggressiveness_trials)

@@ -100,7 +100,9 @@
 // this solver renders nothing); without them only the harmonic test is applied (the record
 // says so). Cost: the harmonic values at full size are the check's own; the coarse harmonic
 // and the matcher (G pairs per shading) run for the start and the candidates tested (start +
-// chosen in the common case).
+// chosen in the common case); a start chosen with no candidate tested against it (11 of the 16
+// default bakes of the shared meshes at 512² and 1024²) is matched at full resolution only,
+// for the report (DepthCandidate::matched_grids).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -333,10 +335,7 @@ struct DepthLightSolution {
 };
 
 struct DepthLightProblem {
-  const Mesh* mesh = nullptr;
-  std::span<const Eigen::Vector3d> normals;     // per vertex (ComputeOffsets)
-  const GBuffer* gbuffer = nullptr;             // full resolution (ComputeOffsets)
-  const Segmentation* segments = nullptr;       // of gbuffer
+  const Mesh* mesh = nullptr;                   // the offsets' (ComputeOffsets, OffsetSetup)
   const LightProblem* light_problem = nullptr;  // on the keyframe's evaluator (C_r, metrics)
   EyeView center;                               // the eye the G-buffer was rendered from
   Eigen::Vector3d camera_up = Eigen::Vector3d::UnitY();

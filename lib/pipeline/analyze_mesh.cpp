@@ -246,8 +246,6 @@ void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
     KeyframeAnalysis& ka = a.keyframes[k];
     DepthLightProblem dp;
     dp.mesh = &a.mesh;
-    dp.normals = a.curvature.normal;
-    dp.segments = &ka.segments;
     dp.light_problem = &problems[k - first];
     dp.center = ka.center;
     dp.camera_up = ka.rig.center.up;

@@ -47,8 +47,6 @@ struct SphereFixture {
   DepthLightProblem Problem() const {
     DepthLightProblem p;
     p.mesh = &mesh;
-    p.gbuffer = &scene.gbuffer;
-    p.segments = &scene.segmentation;
     p.light_problem = &problem;
     p.offsets = false;
     return p;
@@ -152,9 +150,6 @@ TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithThe
   const LightProblem problem(*a.toon);
   DepthLightProblem p;
   p.mesh = &mesh;
-  p.normals = curv.normal;
-  p.gbuffer = &a.g;
-  p.segments = &a.seg;
   p.light_problem = &problem;
   p.center = eye;
   p.scene_radius = 1.0;
@@ -274,9 +269,6 @@ struct DentedStereo {
     eyes.right = std::make_shared<const ToonEvaluator>(
         EyeToonEvaluator(d.mesh, Render(Eye::kRight), ToonParams{}));
     p.mesh = &d.mesh;
-    p.normals = d.curv.normal;
-    p.gbuffer = &g;
-    p.segments = &seg;
     p.light_problem = problem.get();
     p.center = rig.View(Eye::kCenter, 1.0);
     p.scene_radius = 1.0;
@@ -452,6 +444,36 @@ TEST(OptimizeLightForDepth, AMatcherLossBelowTheFloorKeepsTheOffsets) {
   for (const DepthCandidate& c : r.candidates)
     EXPECT_TRUE(c.name != "ratio_a0" && c.name != "refined_a0") << c.name;
   EXPECT_GT(r.aggressiveness, 0.0);
+}
+
+// A start chosen with no candidate tested against it is matched at full resolution only (issue
+// 20: only a verdict reads the polyphase grids), with the same full-resolution score as when a
+// test matched its grids, and as the matcher run here on its images.
+TEST(OptimizeLightForDepth, AnUntestedStartIsMatchedAtFullResolutionOnly) {
+  DentedStereo s3;
+  s3.o.offsets_against_none = false;  // the default: the start is the initial light with offsets
+  const DepthLightSolution tested = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  ASSERT_NE(tested.chosen, tested.start) << "the scene must leave the start";
+  const DepthCandidate& a = tested.candidates[tested.start];
+  ASSERT_TRUE(a.matched && a.matched_grids);
+  const std::size_t grids = 1 + static_cast<std::size_t>(s3.o.check_stride * s3.o.check_stride);
+  EXPECT_EQ(a.matcher_grids.size(), grids);
+  EXPECT_EQ(tested.best().matcher_grids.size(), grids);
+  // Every turn's prior now outweighs any gain of the error and the distance steps are off: the
+  // start ranks first.
+  s3.o.prior_weight = 1e4;
+  s3.o.distance_step = 1.0;
+  const DepthLightSolution untested = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  ASSERT_EQ(untested.chosen, untested.start);
+  for (const DepthCandidate& c : untested.candidates)
+    EXPECT_TRUE(c.verdict == "start" || c.verdict == "not tested") << c.name << " " << c.verdict;
+  const DepthCandidate& b = untested.best();
+  ASSERT_TRUE(b.matched);
+  EXPECT_FALSE(b.matched_grids);
+  EXPECT_EQ(b.matcher_grids.size(), 1u);
+  EXPECT_EQ(b.matcher.rmse_px, a.matcher.rmse_px);
+  const MatcherShading shading{b.light, b.offset_result.offset, b.aggressiveness, nullptr};
+  EXPECT_EQ(b.matcher.rmse_px, MatchToonStereo(s3.eyes, std::span(&shading, 1))[0].rmse_px);
 }
 
 TEST(OptimizeLightForDepth, ValidatesOptions) {
