@@ -169,6 +169,14 @@ std::vector<std::uint8_t> FarFrom(const VertexGraph& g, const std::vector<std::i
 }
 
 // Everything the refinement works on: the pixels, the vertex graph and the linear system.
+// The linear solves' options (solve_screened_poisson.h) from the offsets'.
+ConjugateGradientOptions SolverOptions(const OffsetOptions& o) {
+  ConjugateGradientOptions co;
+  co.tolerance = o.solver_tolerance;
+  co.preconditioner = o.preconditioner;
+  return co;
+}
+
 // The structure id of the setup's first smoothing system (ScreenedPoissonProblem::structure).
 constexpr std::uint64_t kFirstStructure = 1;
 
@@ -340,8 +348,7 @@ void BlendBands(Problem& P) {
   sp.target = P.around;
   sp.held = P.blend_held;
   sp.structure = P.blend_structure;
-  ConjugateGradientOptions co;
-  co.tolerance = P.o.solver_tolerance;
+  const ConjugateGradientOptions co = SolverOptions(P.o);
   P.iterations += SolveScreenedPoisson(sp, co, &P.x, &P.blend_ws).iterations;
 }
 
@@ -374,8 +381,7 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   sp.target = P.vtarget;
   sp.held = P.held;
   sp.structure = P.smooth_structure;
-  ConjugateGradientOptions co;
-  co.tolerance = P.o.solver_tolerance;
+  const ConjugateGradientOptions co = SolverOptions(P.o);
   P.iterations += SolveScreenedPoisson(sp, co, &P.smooth, &P.smooth_ws).iterations;
   P.x.resize(nv);
   smooth = P.smooth.data();
@@ -548,7 +554,7 @@ void FirstSystemStep(OffsetSetup& S) {
   sp.data_weight = S.data_weight;
   sp.held = S.held;
   sp.structure = kFirstStructure;
-  AssembleScreenedPoisson(sp, &S.assembled);
+  AssembleScreenedPoisson(sp, SolverOptions(o), &S.assembled);
 }
 
 // Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset

@@ -98,6 +98,10 @@ struct OffsetOptions {
   // (L·N spans [−1, 1]: more only saturates); the stored O is up to max_offset / a.
   double max_offset = 1.0;
   double solver_tolerance = 1e-4;  // conjugate gradients, relative residual
+  // The smoothing's preconditioner (solve_screened_poisson.h): the coarse correction on the
+  // mesh graph, or Jacobi alone (the solver of sessions 3–8; the same results within the
+  // stopping rule, different last bits).
+  Preconditioner preconditioner = Preconditioner::kAggregation;
 };
 
 struct OffsetResult {

@@ -194,6 +194,21 @@ inline double Row(const Compact& c, const std::vector<double>& v, std::int64_t r
   }
 }
 
+// q = A p, returning p·q (block sums): CG's product.
+template <bool kUniform>
+double ProductDot(Compact& c) {
+  const std::vector<double>& p = c.p;
+  std::vector<double>& q = c.q;
+  return Blocks(static_cast<std::int64_t>(p.size()), c.partial, [&](std::int64_t lo, std::int64_t hi) {
+           Partial t;
+           for (std::int64_t k = lo; k < hi; ++k) {
+             q[k] = Row<kUniform>(c, p, k);
+             t.a += p[k] * q[k];
+           }
+           return t;
+         }).a;
+}
+
 // Jacobi-preconditioned CG on the compact system from x until max |z| ≤ stop (z = D⁻¹ r)
 // or ‖r‖₂² ≤ rr_stop. Three passes per iteration: q = A p with p·q; x, r with r·z, r·r
 // and max |z|; p = z + β p.
@@ -219,14 +234,7 @@ void Iterate(Compact& c, double stop, double rr_stop, int max_iterations,
   auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
   double rz = s.a;
   while (!done() && st.iterations < max_iterations) {
-    const double pq = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-                        Partial t;
-                        for (std::int64_t k = lo; k < hi; ++k) {
-                          q[k] = Row<kUniform>(c, p, k);
-                          t.a += p[k] * q[k];
-                        }
-                        return t;
-                      }).a;
+    const double pq = ProductDot<kUniform>(c);
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
     s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
@@ -254,18 +262,261 @@ void Iterate(Compact& c, double stop, double rr_stop, int max_iterations,
 
 void Assemble(const ScreenedPoissonProblem& P, Compact& c) {
   c.structure = 0;
+  c.levels.clear();  // rebuilt by the next multilevel solve
   FixRows(P, static_cast<std::int64_t>(P.graph->vertex_count()), c);
   AssembleRows(P, c);
   c.structure = P.structure;
 }
 
+// ---- aggregation preconditioner ----
+using Level = ScreenedPoissonLevel;
+constexpr std::uint32_t kNoAggregate = 0xffffffffu;
+constexpr std::int64_t kCoarsest = 256;  // rows: below, the level is the coarsest
+constexpr int kCoarsestSweeps = 8;
+constexpr double kOmega = 2.0 / 3;  // damped Jacobi
+
+// Greedy aggregation in row order (Vaněk et al.): a row whose neighbours are all free starts
+// an aggregate with them; the rows left join the aggregate of their first aggregated
+// neighbour. Serial: the same aggregates for any thread count.
+void Aggregate(std::int64_t n, const std::vector<std::uint32_t>& begin,
+               const std::vector<std::uint32_t>& col, Level& L) {
+  std::vector<std::uint32_t>& agg = L.aggregate;
+  agg.assign(static_cast<std::size_t>(n), kNoAggregate);
+  std::uint32_t nc = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (agg[i] != kNoAggregate) continue;
+    bool free = true;
+    for (std::uint32_t k = begin[i]; k < begin[i + 1] && free; ++k) free = agg[col[k]] == kNoAggregate;
+    if (!free) continue;
+    agg[i] = nc;
+    for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k) agg[col[k]] = nc;
+    ++nc;
+  }
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (agg[i] != kNoAggregate) continue;
+    for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k)
+      if (agg[col[k]] != kNoAggregate) {
+        agg[i] = agg[col[k]];
+        break;
+      }
+    if (agg[i] == kNoAggregate) agg[i] = nc++;
+  }
+  L.member_begin.assign(nc + 1, 0);
+  for (std::int64_t i = 0; i < n; ++i) ++L.member_begin[agg[i] + 1];
+  for (std::uint32_t a = 0; a < nc; ++a) L.member_begin[a + 1] += L.member_begin[a];
+  L.member.resize(static_cast<std::size_t>(n));
+  std::vector<std::uint32_t> fill(L.member_begin.begin(), L.member_begin.end() - 1);
+  for (std::int64_t i = 0; i < n; ++i) L.member[fill[agg[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+// The Galerkin system of L's aggregates over the finer system (begin, col, weight(k), diag):
+// summed member by member in row order, entries in order of first appearance.
+template <typename W>
+void Galerkin(const std::vector<std::uint32_t>& begin, const std::vector<std::uint32_t>& col,
+              W weight, const std::vector<double>& diag, Level& L) {
+  const std::size_t nc = L.member_begin.size() - 1;
+  L.begin.assign(nc + 1, 0);
+  L.col.clear();
+  L.weight.clear();
+  L.col.reserve(begin.back() / 2);
+  L.weight.reserve(begin.back() / 2);
+  L.diag.assign(nc, 0.0);
+  L.inv_diag.resize(nc);
+  std::vector<std::int64_t> pos(nc, -1);
+  std::vector<std::pair<std::uint32_t, double>> row;
+  for (std::size_t I = 0; I < nc; ++I) {
+    row.clear();
+    double d = 0;
+    for (std::uint32_t m = L.member_begin[I]; m < L.member_begin[I + 1]; ++m) {
+      const std::uint32_t i = L.member[m];
+      d += diag[i];
+      for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k) {
+        const std::uint32_t J = L.aggregate[col[k]];
+        const double w = weight(k);
+        if (J == I) {
+          d -= w;
+        } else if (pos[J] < 0) {
+          pos[J] = static_cast<std::int64_t>(row.size());
+          row.push_back({J, w});
+        } else {
+          row[static_cast<std::size_t>(pos[J])].second += w;
+        }
+      }
+    }
+    for (const auto& e : row) {
+      pos[e.first] = -1;
+      L.col.push_back(e.first);
+      L.weight.push_back(e.second);
+    }
+    L.begin[I + 1] = static_cast<std::uint32_t>(L.col.size());
+    L.diag[I] = d;
+    L.inv_diag[I] = d > 0 ? 1.0 / d : 0.0;
+  }
+  L.b.resize(nc);
+  L.x.resize(nc);
+  L.t.resize(nc);
+}
+
+void BuildLevels(Compact& c) {
+  c.levels.clear();
+  const std::int64_t m = static_cast<std::int64_t>(c.vertex.size());
+  {
+    Level L;
+    Aggregate(m, c.begin, c.col, L);
+    if (c.weight.empty())
+      Galerkin(c.begin, c.col, [&](std::uint32_t) { return double(c.uniform); }, c.diag, L);
+    else
+      Galerkin(c.begin, c.col, [&](std::uint32_t k) { return double(c.weight[k]); }, c.diag, L);
+    c.levels.push_back(std::move(L));
+  }
+  while (static_cast<std::int64_t>(c.levels.back().diag.size()) > kCoarsest && c.levels.size() < 12) {
+    const Level& F = c.levels.back();
+    const std::int64_t n = static_cast<std::int64_t>(F.diag.size());
+    Level L;
+    Aggregate(n, F.begin, F.col, L);
+    if (static_cast<std::int64_t>(L.member_begin.size() - 1) * 10 > n * 8) break;  // stalls
+    Galerkin(F.begin, F.col, [&](std::uint32_t k) { return F.weight[k]; }, F.diag, L);
+    c.levels.push_back(std::move(L));
+  }
+  c.z.resize(static_cast<std::size_t>(m));
+}
+
+inline double CoarseRow(const Level& L, const std::vector<double>& v, std::int64_t r) {
+  double s = L.diag[r] * v[r];
+  for (std::uint32_t k = L.begin[r]; k < L.begin[r + 1]; ++k) s -= L.weight[k] * v[L.col[k]];
+  return s;
+}
+
+// x_l ≈ A_l⁻¹ b_l by one symmetric V-cycle (damped Jacobi from 0, coarse correction, damped
+// Jacobi); the coarsest level by a fixed number of sweeps. Linear in b: a fixed operator.
+void CoarseCycle(std::vector<Level>& levels, std::size_t l) {
+  constexpr double omega = kOmega;
+  Level& L = levels[l];
+  const std::int64_t n = static_cast<std::int64_t>(L.diag.size());
+  const bool par = n >= kParallelMin;
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) L.x[r] = omega * L.b[r] * L.inv_diag[r];
+  if (l + 1 == levels.size()) {
+    for (int sweep = 0; sweep < kCoarsestSweeps; ++sweep) {
+      for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
+      for (std::int64_t r = 0; r < n; ++r) L.x[r] += omega * L.t[r] * L.inv_diag[r];
+    }
+    return;
+  }
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
+  Level& C = levels[l + 1];
+  const std::int64_t nc = static_cast<std::int64_t>(C.diag.size());
+#pragma omp parallel for schedule(static) if (nc >= kParallelMin)
+  for (std::int64_t I = 0; I < nc; ++I) {
+    double sum = 0;
+    for (std::uint32_t k = C.member_begin[I]; k < C.member_begin[I + 1]; ++k) sum += L.t[C.member[k]];
+    C.b[I] = sum;
+  }
+  CoarseCycle(levels, l + 1);
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) L.x[r] += C.x[C.aggregate[r]];
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) L.x[r] += omega * L.t[r] * L.inv_diag[r];
+}
+
+// z = M r on the fine (compact) system, returning r·z (block sums): the additive two-level
+// form z = ω D⁻¹ r + P M_c P^T r, M_c ≈ A_c⁻¹ one V-cycle of the coarse levels. Symmetric
+// positive definite (a sum of two, the V-cycle's damped Jacobi convergent: ω λ_max(D⁻¹A) ≤
+// 4/3 < 2 for these diagonally dominant systems), so CG stays CG. Additive rather than a
+// fine-level V-cycle: no matrix product on the fine rows (measured: 1.3× a Jacobi iteration's
+// cost, against about 3× with smoothing on the fine rows; docs/shading.md "Solver").
+template <bool kUniform>
+double Precondition(Compact& c) {
+  const std::int64_t m = static_cast<std::int64_t>(c.r.size());
+  const std::vector<double>& r = c.r;
+  std::vector<double>& z = c.z;
+  Level& C = c.levels.front();
+  const std::int64_t nc = static_cast<std::int64_t>(C.diag.size());
+#pragma omp parallel for schedule(static) if (nc >= kParallelMin)
+  for (std::int64_t I = 0; I < nc; ++I) {
+    double sum = 0;
+    for (std::uint32_t k = C.member_begin[I]; k < C.member_begin[I + 1]; ++k) sum += r[C.member[k]];
+    C.b[I] = sum;
+  }
+  CoarseCycle(c.levels, 0);
+  return Blocks(m, c.partial, [&](std::int64_t lo, std::int64_t hi) {
+           Partial s;
+           for (std::int64_t k = lo; k < hi; ++k) {
+             z[k] = kOmega * r[k] * c.inv_diag[k] + C.x[C.aggregate[k]];
+             s.a += r[k] * z[k];
+           }
+           return s;
+         }).a;
+}
+
+// CG preconditioned by Precondition (same stopping rule as Iterate: max |r_i| / A_ii, ‖r‖²).
+template <bool kUniform>
+void IterateMultilevel(Compact& c, double stop, double rr_stop, int max_iterations,
+                       ConjugateGradientStats& st) {
+  std::vector<double>& x = c.x;
+  const std::int64_t m = static_cast<std::int64_t>(x.size());
+  c.r.resize(x.size()), c.p.resize(x.size()), c.q.resize(x.size());
+  std::vector<double>&r = c.r, &p = c.p, &q = c.q, &z = c.z;
+  std::vector<Partial>& partial = c.partial;
+  Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+    Partial u;
+    for (std::int64_t k = lo; k < hi; ++k) {
+      r[k] = c.b[k] - Row<kUniform>(c, x, k);
+      u.b += r[k] * r[k];
+      u.c = std::max(u.c, std::abs(r[k] * c.inv_diag[k]));
+    }
+    return u;
+  });
+  auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
+  double rz = 0;
+  if (!done()) {
+    rz = Precondition<kUniform>(c);
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+    for (std::int64_t k = 0; k < m; ++k) p[k] = z[k];
+  }
+  while (!done() && st.iterations < max_iterations) {
+    const double pq = ProductDot<kUniform>(c);
+    if (!(pq > 0)) break;
+    const double alpha = rz / pq;
+    s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+      Partial u;
+      for (std::int64_t k = lo; k < hi; ++k) {
+        x[k] += alpha * p[k];
+        r[k] -= alpha * q[k];
+        u.b += r[k] * r[k];
+        u.c = std::max(u.c, std::abs(r[k] * c.inv_diag[k]));
+      }
+      return u;
+    });
+    ++st.iterations;
+    if (done()) break;
+    const double rz_new = Precondition<kUniform>(c);
+    const double beta = rz_new / rz;
+    rz = rz_new;
+#pragma omp parallel for schedule(static) if (m >= kParallelMin)
+    for (std::int64_t k = 0; k < m; ++k) p[k] = z[k] + beta * p[k];
+  }
+  st.max_correction = s.c;
+  st.relative_residual = s.b;
+}
+
+// Whether a solve of m free rows uses the aggregation levels.
+bool UseLevels(const ConjugateGradientOptions& o, std::int64_t m) {
+  return o.preconditioner == Preconditioner::kAggregation && m >= o.aggregation_min_rows;
+}
+
 }  // namespace
 
-void AssembleScreenedPoisson(const ScreenedPoissonProblem& P, ScreenedPoissonWorkspace* ws) {
+void AssembleScreenedPoisson(const ScreenedPoissonProblem& P, const ConjugateGradientOptions& o,
+                             ScreenedPoissonWorkspace* ws) {
   assert(P.graph != nullptr && ws != nullptr && P.structure != 0);
   assert(P.edge_weight.size() == P.graph->nbr.size());
   assert(P.data_weight.size() == P.graph->vertex_count());
   Assemble(P, *ws);
+  if (UseLevels(o, static_cast<std::int64_t>(ws->vertex.size()))) BuildLevels(*ws);
 }
 
 double SolutionQuantum(double lo, double hi, int bits) {
@@ -318,7 +569,13 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
   for (std::int64_t k = 0; k < m; ++k) c.x[k] = xv[c.vertex[k]];
   const double stop = o.quantum_fraction * st.quantum;
   const double rr_stop = o.tolerance * o.tolerance * bb;
-  if (c.weight.empty())
+  const bool multilevel = UseLevels(o, m);
+  if (multilevel && c.levels.empty()) BuildLevels(c);
+  if (multilevel && c.weight.empty())
+    IterateMultilevel<true>(c, stop, rr_stop, o.max_iterations, st);
+  else if (multilevel)
+    IterateMultilevel<false>(c, stop, rr_stop, o.max_iterations, st);
+  else if (c.weight.empty())
     Iterate<true>(c, stop, rr_stop, o.max_iterations, st);
   else
     Iterate<false>(c, stop, rr_stop, o.max_iterations, st);

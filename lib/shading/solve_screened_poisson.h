@@ -8,7 +8,8 @@
 // t the per-vertex targets. Held vertices keep exactly their target (Dirichlet); a vertex
 // with no data weight and no weighted edge is held at 0, so the system is always definite.
 //
-// Conjugate gradients with a Jacobi preconditioner on the free rows only: held rows, rows
+// Conjugate gradients on the free rows only, preconditioned by a coarse correction on the
+// mesh graph (ConjugateGradientOptions::preconditioner; Jacobi for small systems): held rows, rows
 // without any weight and zero-weight edges are dropped into a compact CSR system (vertex
 // order kept; fixed neighbours move to the right-hand side), so a small free set (the cut
 // borders' bands) costs only its size per iteration. Warm-started from the caller's x.
@@ -50,6 +51,16 @@ struct ScreenedPoissonProblem {
 struct ScreenedPoissonBlockSums {  // per-block partial sums a, b and a maximum c
   double a = 0, b = 0, c = 0;
 };
+// One coarse level of the aggregation preconditioner (ConjugateGradientOptions::
+// preconditioner): the rows of the finer level grouped into aggregates, and the Galerkin
+// system P^T A P of piecewise-constant prolongation P over them.
+struct ScreenedPoissonLevel {
+  std::vector<std::uint32_t> aggregate;                 // finer row → this level's row
+  std::vector<std::uint32_t> member_begin, member;      // this level's row → finer rows
+  std::vector<std::uint32_t> begin, col;                // off-diagonal entries (CSR)
+  std::vector<double> weight, diag, inv_diag;           // A_ij = −weight; A_ii = diag
+  std::vector<double> b, x, t;                          // V-cycle vectors
+};
 struct ScreenedPoissonWorkspace {
   std::uint64_t structure = 0;            // id the members below were assembled for
   std::vector<std::int32_t> index;        // per vertex: compact row, −1 fixed at 0, −2 held
@@ -65,7 +76,18 @@ struct ScreenedPoissonWorkspace {
   double lo = 0, hi = 0;           // range of the values the solution mixes
   std::vector<double> x, r, p, q;  // CG vectors over the compact rows
   std::vector<ScreenedPoissonBlockSums> partial, lo_hi;
+  std::vector<ScreenedPoissonLevel> levels;  // coarse levels (kAggregation; built per assembly)
+  std::vector<double> z;                     // preconditioned residual
 };
+
+// kJacobi: z = D⁻¹ r. kAggregation (session 9): a coarse correction on the mesh graph —
+// the free rows grouped greedily into aggregates (a row and its free neighbours, Vaněk et
+// al.), the Galerkin systems P^T A P of piecewise-constant P, coarsened again down to 256
+// rows; z = ω D⁻¹ r + P M_c P^T r with M_c one damped-Jacobi V-cycle over the coarse levels
+// (additive at the fine level: no extra product with the fine matrix). Built once per
+// assembly (serial, so the same for any thread count). Used for systems of at least
+// `aggregation_min_rows` free rows; the stopping rule is the same for both.
+enum class Preconditioner { kJacobi, kAggregation };
 
 struct ConjugateGradientOptions {
   // Stopping rule, tied to what the solution is for: the offsets are stored at
@@ -87,6 +109,8 @@ struct ConjugateGradientOptions {
   // its solver_tolerance, 1e-4, which on the shared meshes is reached after the rule above).
   double tolerance = 0;
   int max_iterations = 1000;
+  Preconditioner preconditioner = Preconditioner::kAggregation;
+  std::int64_t aggregation_min_rows = 4096;  // smaller systems: Jacobi (the levels cost more)
 };
 
 struct ConjugateGradientStats {
@@ -112,10 +136,12 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& proble
                                             ScreenedPoissonWorkspace* workspace);
 
 // Assembles the compact system of `problem` (its structure id must be ≠ 0) into `workspace`,
-// as a solve would: a later solve with that workspace (or a copy of it) and the same id
-// starts at its right-hand side. For a caller that prepares the first system once and
-// solves it for several right-hand sides (compute_offsets.h OffsetSetup).
+// as a solve with `options` would (with the preconditioner's levels): a later solve with
+// that workspace (or a copy of it), the same id and options starts at its right-hand side.
+// For a caller that prepares the first system once and solves it for several right-hand
+// sides (compute_offsets.h OffsetSetup).
 void AssembleScreenedPoisson(const ScreenedPoissonProblem& problem,
+                             const ConjugateGradientOptions& options,
                              ScreenedPoissonWorkspace* workspace);
 
 }  // namespace st

@@ -258,3 +258,61 @@ TEST(SolveScreenedPoisson, ReusedWorkspaceGivesTheColdSolvesBits) {
 
 }  // namespace
 }  // namespace st
+
+namespace st {
+namespace {
+
+// The aggregation preconditioner (Preconditioner::kAggregation) solves the same system: to
+// solver precision against the direct solve, within half a storage quantum with the default
+// stop, in fewer iterations than Jacobi where the offsets need it (a harmonic fill: a cap of
+// rows without data weight, whose smooth error Jacobi removes slowly), with the same bits for
+// any thread count and for a reused workspace (its levels are rebuilt when the structure
+// changes).
+TEST(SolveScreenedPoisson, AggregationPreconditionerMatchesTheDirectSolve) {
+  const Mesh m = test::Icosphere(1.0, 6);  // 40,962 vertices: several levels, parallel loops
+  System s = MakeSystem(m, 9.0);
+  for (std::size_t v = 0; v < s.data.size(); ++v)
+    if (m.positions[v].z() < -0.3) s.data[v] = 0;  // the unseen side: harmonic fill
+  const std::vector<double> ref = Reference(s);
+  double lo = INFINITY, hi = -INFINITY, mag = 0;
+  for (double v : ref) lo = std::min(lo, v), hi = std::max(hi, v), mag = std::max(mag, std::abs(v));
+  ConjugateGradientOptions jacobi, agg;
+  jacobi.preconditioner = Preconditioner::kJacobi;
+  agg.preconditioner = Preconditioner::kAggregation;
+  ConjugateGradientOptions precise = agg;
+  precise.quantum_fraction = 1e-9;
+  std::vector<double> x, y, z;
+  const ConjugateGradientStats a = SolveScreenedPoisson(s.Problem(), precise, &x);
+  double err = 0;
+  for (std::size_t v = 0; v < x.size(); ++v) err = std::max(err, std::abs(x[v] - ref[v]));
+  EXPECT_LT(err, 1e-7 * mag);
+  EXPECT_LE(a.max_correction, 1e-9 * a.quantum);
+  const ConjugateGradientStats b = SolveScreenedPoisson(s.Problem(), agg, &y);
+  const ConjugateGradientStats c = SolveScreenedPoisson(s.Problem(), jacobi, &z);
+  err = 0;
+  for (std::size_t v = 0; v < y.size(); ++v) err = std::max(err, std::abs(y[v] - ref[v]));
+  EXPECT_LT(err, 0.5 * SolutionQuantum(lo, hi, 10));
+  EXPECT_LT(2 * b.iterations, c.iterations) << "aggregation " << b.iterations << ", jacobi " << c.iterations;
+  // Thread counts, and a workspace reused across a change of structure.
+  std::vector<double> one, two;
+  SetThreadCount(1);
+  SolveScreenedPoisson(s.Problem(), agg, &one);
+  SetThreadCount(2);
+  SolveScreenedPoisson(s.Problem(), agg, &two);
+  SetThreadCount(0);
+  EXPECT_EQ(one, two);
+  ScreenedPoissonWorkspace ws;
+  for (std::uint64_t id : {3, 3, 4}) {
+    if (id == 4)
+      for (std::size_t v = 0; v < s.held.size(); ++v) s.held[v] = v % 89 == 3;
+    ScreenedPoissonProblem p = s.Problem();
+    p.structure = id;
+    std::vector<double> warm(s.target.size(), 0.0), cold = warm;
+    SolveScreenedPoisson(p, agg, &warm, &ws);
+    SolveScreenedPoisson(s.Problem(), agg, &cold);
+    EXPECT_EQ(warm, cold) << "structure " << id;
+  }
+}
+
+}  // namespace
+}  // namespace st
