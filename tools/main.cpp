@@ -3,11 +3,15 @@
 #include <iostream>
 
 #include "cli.h"
+#include "core/limit_malloc_arenas.h"
 
 int main(int argc, char** argv) {
   // Build farms run many stereotoon processes at once: OpenMP threads that spin at barriers
   // then steal each other's cores (measured: `lines` 1.5 s → 12–20 s on a loaded 2-core
   // machine). Waits are passive unless the user chose otherwise: lib/core/parallel.cpp sets
   // that before the OpenMP runtime starts (here in main would be too late).
+  // One malloc arena for all threads, before any thread starts (peak memory, issue 20:
+  // lib/core/limit_malloc_arenas.h).
+  st::LimitMallocArenas();
   return st::cli::Main(argc, argv, std::cout, std::cerr);
 }

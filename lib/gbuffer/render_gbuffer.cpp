@@ -2,7 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <pthread.h>
+
+#include <atomic>
 #include <cassert>
+#include <mutex>
 
 #include "gl/context.h"
 #include "gl/framebuffer.h"
@@ -35,6 +39,10 @@ struct GBufferRenderer::Impl {
 };
 
 namespace {
+
+// Set once a renderer was made (the shared context and the G-buffer program exist): what
+// WarmUpGBufferRenderer would do is done, or done on a thread that holds the context.
+std::atomic<bool> g_warmed_up{false};
 
 // Triangles per draw call. llvmpipe bins a draw's triangles into a "scene" of at most ~36 MB
 // and keeps a finished scene's memory, and references to the framebuffer it drew into, until
@@ -119,6 +127,7 @@ Result<std::unique_ptr<GBufferRenderer>> GBufferRenderer::Create(
   glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, stride,
                         reinterpret_cast<void*>(6 * sizeof(float)));
   if (Status s = gl::CheckGl("uploading the mesh"); !s.ok()) return s;
+  g_warmed_up.store(true);  // context and program exist, current on this thread
   return r;
 }
 
@@ -224,6 +233,40 @@ void GBufferRenderer::ReleaseBuffers() {
   m.fb_width = m.fb_height = 0;
   std::vector<float>().swap(m.staging);
   gl::ReleaseDriverScenes();  // the scenes of the last renders still hold the textures
+}
+
+namespace {
+
+// One triangle (z = 0, identity matrices: it covers the lower left half of the image) rendered
+// at 16×16: the shared context and program are made, and llvmpipe JITs the program's variants
+// for the G-buffer's attachments and vertex layout.
+Status RenderOneTriangle() {
+  Mesh mesh;
+  mesh.positions = {{-0.5, -0.5, 0.0}, {0.5, -0.5, 0.0}, {-0.5, 0.5, 0.0}};
+  mesh.triangles = {{0, 1, 2}};
+  const std::vector<Eigen::Vector3d> normals(3, Eigen::Vector3d::UnitZ());
+  const std::vector<double> k_smooth(3, 0.0);
+  Result<GBuffer> g = RenderGBuffer(mesh, normals, k_smooth, EyeView{}, 16, 16);
+  return g.ok() ? Status::Ok() : g.status();
+}
+
+}  // namespace
+
+std::future<Status> WarmUpGBufferRenderer() {
+  // A child after fork() gets a fresh context (gl/context.h): its warm-up is not done.
+  static std::once_flag fork_handler;
+  std::call_once(fork_handler,
+                 [] { pthread_atfork(nullptr, nullptr, [] { g_warmed_up.store(false); }); });
+  if (g_warmed_up.load()) {
+    std::promise<Status> done;
+    done.set_value(Status::Ok());
+    return done.get_future();
+  }
+  return std::async(std::launch::async, [] {
+    Status s = RenderOneTriangle();
+    gl::ReleaseCurrentContext();  // the caller's thread makes it current next
+    return s;
+  });
 }
 
 Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,

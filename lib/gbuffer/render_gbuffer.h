@@ -16,6 +16,7 @@
 // Output is byte-identical across runs and LP_NUM_THREADS values.
 
 #include <Eigen/Core>
+#include <future>
 #include <memory>
 #include <span>
 
@@ -53,6 +54,21 @@ class GBufferRenderer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// What a process's first G-buffer render pays once and that does not depend on the mesh,
+// started on a background thread: libOSMesa opened (with llvmpipe's libLLVM), the shared
+// context created (gl::SharedContext), the G-buffer program compiled and linked, and
+// llvmpipe's JIT of its shader variants (which happens at a program's first draw: one
+// triangle rendered at 16×16 through GBufferRenderer, same program, attachments and vertex
+// layout as every later render). The pipeline starts it before loading the mesh, so that this
+// serial work (≈ 0.2 s idle) runs beside load and curvature (issue 20, stage overlap).
+// The future is ready when the work is done and the context is current on no thread: wait for
+// it before any other GL call of the process (its destructor waits too). Its Status is for
+// information only: Create reports the same failure on the caller's thread. A process that
+// has made a renderer before (warm-up included) gets an already-ready future: the context
+// is then current on the thread that made it and stays there. Later renders give the same bytes with or
+// without it (the same code is JIT'd either way; tests/gbuffer checks it).
+std::future<Status> WarmUpGBufferRenderer();
 
 // One-shot convenience: Create + Render.
 Result<GBuffer> RenderGBuffer(const Mesh& mesh, std::span<const Eigen::Vector3d> normals,

@@ -75,6 +75,10 @@ Result<Context*> SharedContext() {
   return g_shared;
 }
 
+void ReleaseCurrentContext() {
+  OsMesaReleaseCurrent();
+}
+
 void ReleaseDriverScenes() {
   // One finished clear: llvmpipe takes its first idle scene for it and frees what that scene
   // held. (The G-buffer renderer's draws keep llvmpipe on that one scene: render_gbuffer.cpp.)

@@ -40,6 +40,12 @@ class Context {
 // between users, so every user sets the state it needs.
 Result<Context*> SharedContext();
 
+// Leaves no context current on the calling thread, so that another thread can make the shared
+// context current (a context is current on one thread at a time): for a thread that prepared
+// GL work and hands the context on (lib/gbuffer's WarmUpGBufferRenderer). Nothing when
+// libOSMesa was never opened.
+void ReleaseCurrentContext();
+
 // Frees what llvmpipe keeps of the last draws. llvmpipe bins a draw's triangles into a
 // "scene" (up to ~36 MB of 64 KiB blocks) and keeps a finished scene's blocks, and its
 // references to the framebuffer textures it drew into, until it reuses that scene for new

@@ -89,6 +89,10 @@ bool OsMesaMakeCurrentRgba8(void* ctx, unsigned char* buffer, int width, int hei
                                height) != 0;
 }
 
+void OsMesaReleaseCurrent() {
+  if (g_osmesa.make_current) g_osmesa.make_current(nullptr, nullptr, 0, 0, 0);
+}
+
 void OsMesaDestroyContext(void* ctx) {
   g_osmesa.destroy(static_cast<OSMesaContext>(ctx));
 }

@@ -25,5 +25,7 @@ void* OsMesaCreateCoreContext(int major, int minor);
 // OSMesaMakeCurrent(ctx, buffer, GL_UNSIGNED_BYTE, width, height).
 bool OsMesaMakeCurrentRgba8(void* ctx, unsigned char* buffer, int width, int height);
 void OsMesaDestroyContext(void* ctx);
+// OSMesaMakeCurrent(NULL, NULL, 0, 0, 0): no context current on the calling thread.
+void OsMesaReleaseCurrent();
 
 }  // namespace st::gl

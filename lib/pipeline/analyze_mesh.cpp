@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <utility>
 
+#include "core/parallel.h"
 #include "depth/harmonic_depth.h"
 #include "gbuffer/render_gbuffer.h"
 #include "gltf/read_gltf.h"
@@ -547,6 +549,16 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     if (progress) progress(stage, k);
   };
   MeshAnalysis a;
+  // The GL set-up that does not depend on the mesh (libOSMesa, context, G-buffer program and
+  // its JIT: ≈ 0.2 s of serial work) runs on a second thread beside load and curvature when
+  // the user allows two (stage overlap, issue 20); with one thread it is done where the
+  // renderer is created. Waited for before the first GL call here (and by the destructor on
+  // every early return). Same bytes either way.
+  std::future<Status> gl_ready;
+  if (ThreadCount() > 1) gl_ready = WarmUpGBufferRenderer();
+  auto wait_for_gl = [&] {
+    if (gl_ready.valid()) gl_ready.wait();
+  };
   report("load", -1);
   if (Status s = LoadStep(mesh_path, views_path, o, only_keyframe, a); !s.ok()) return s;
   // Keyframes that name an animation (issue 22): each analysed on its own pose.
@@ -555,8 +567,10 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
         ResolveKeyframePoses(&a, views_path.empty() ? std::string("views") : views_path.string());
     if (!poses.ok()) return poses.status();
     if (AnyAnimated(*poses)) {
-      if (only_keyframe < 0)
+      if (only_keyframe < 0) {
+        wait_for_gl();  // its analyses render on this thread
         return AnalyzePoses(std::move(a), *poses, mesh_path, views_path, o, progress);
+      }
       if (Status s = PoseAnalysisInput(&a, (*poses)[only_keyframe], views_path, o); !s.ok())
         return s;
     }
@@ -567,8 +581,13 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   a.curvature = ComputeCurvature(a.mesh, o.curvature);
   a.timings.curvature = Seconds(t0);
 
+  // Counted as G-buffer time: what is left of the GL set-up after the overlap (the whole of
+  // it with one thread) and the mesh upload.
+  t0 = Clock::now();
+  wait_for_gl();
   Result<std::unique_ptr<GBufferRenderer>> renderer =
       GBufferRenderer::Create(a.mesh, a.curvature.normal, a.curvature.K_smooth);
+  a.timings.gbuffer += Seconds(t0);
   if (!renderer.ok()) return renderer.status();
   std::optional<LinesInput> lines;
   for (const std::vector<std::size_t>& group : KeyframeGroups(o, only_keyframe, a.views)) {

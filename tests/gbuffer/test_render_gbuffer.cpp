@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <numbers>
 
 #include "gbuffer/probe_scene.h"
@@ -230,17 +232,35 @@ TEST(RenderGBuffer, ByteIdenticalAcrossRunsAndThreadCounts) {
   char expected[32];
   std::snprintf(expected, sizeof expected, "%016llx\n",
                 static_cast<unsigned long long>(test::HashGBuffer(*a)));
-  // llvmpipe reads LP_NUM_THREADS once per process: run the probe in subprocesses.
-  for (int threads : {1, 2, 3}) {
-    const std::string cmd = "LP_NUM_THREADS=" + std::to_string(threads) + " '" GBUFFER_PROBE "'";
-    FILE* p = popen(cmd.c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    char line[64] = {0};
-    const bool got = std::fgets(line, sizeof line, p) != nullptr;
-    const int rc = pclose(p);
-    ASSERT_TRUE(got && rc == 0) << cmd;
-    EXPECT_STREQ(line, expected) << "LP_NUM_THREADS=" << threads;
+  // llvmpipe reads LP_NUM_THREADS once per process: run the probe in subprocesses. With
+  // --warm-up the context, program and JIT are made on the warm-up thread and the scene is
+  // rendered on the main thread after it (the pipeline's stage overlap): the same bytes.
+  for (const char* warm_up : {"", " --warm-up"}) {
+    for (int threads : {1, 2, 3}) {
+      const std::string cmd =
+          "LP_NUM_THREADS=" + std::to_string(threads) + " '" GBUFFER_PROBE "'" + warm_up;
+      FILE* p = popen(cmd.c_str(), "r");
+      ASSERT_NE(p, nullptr);
+      char line[64] = {0};
+      const bool got = std::fgets(line, sizeof line, p) != nullptr;
+      const int rc = pclose(p);
+      ASSERT_TRUE(got && rc == 0) << cmd;
+      EXPECT_STREQ(line, expected) << cmd;
+    }
   }
+}
+
+TEST(RenderGBuffer, WarmUpIsReadyAtOnceWhenARendererExists) {
+  // A renderer made on this thread (the shared context is current here): the warm-up must not
+  // take the context to another thread, and has nothing left to do.
+  Result<GBuffer> a = test::RenderProbeScene();
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  std::future<Status> w = WarmUpGBufferRenderer();
+  EXPECT_EQ(w.wait_for(std::chrono::seconds(0)), std::future_status::ready);
+  EXPECT_TRUE(w.get().ok());
+  Result<GBuffer> b = test::RenderProbeScene();
+  ASSERT_TRUE(b.ok()) << b.status().message();
+  EXPECT_EQ(test::HashGBuffer(*a), test::HashGBuffer(*b));
 }
 
 }  // namespace
