@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "core/huge_pages.h"
+
 namespace st {
 namespace fs = std::filesystem;
 namespace {
@@ -252,7 +254,10 @@ Result<std::string> ReadFileBytes(const fs::path& path) {
   if (S_ISDIR(before.st_mode)) return InvalidInput(path.string() + ": is a directory, not a file");
   const bool regular = S_ISREG(before.st_mode);
   std::string data;
-  if (regular) data.reserve(static_cast<std::size_t>(before.st_size));
+  if (regular) {
+    data.reserve(static_cast<std::size_t>(before.st_size));
+    AdviseHugePages(data.data(), static_cast<std::size_t>(before.st_size));  // core/huge_pages.h
+  }
   std::vector<char> buf(1 << 20);
   while (true) {
     const ssize_t n = ::read(fd, buf.data(), buf.size());

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/huge_pages.h"
 #include "mesh/mesh_topology.h"
 
 namespace st {
@@ -105,6 +106,8 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& o
                   std::vector<Corner>& corner, std::size_t& degenerate) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   offset.assign(nv + 1, 0);
+  corner.reserve(3 * nt);
+  AdviseHugePages(corner.data(), 3 * nt * sizeof(Corner));  // before resize() zeroes it
   corner.resize(3 * nt);
   std::vector<std::uint32_t> count;  // thread-major: count[thread * nv + v]
   std::size_t degen = 0;

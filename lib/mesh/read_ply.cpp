@@ -21,6 +21,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
 
@@ -722,10 +723,16 @@ Result<Mesh> ReadPly(std::string_view bytes, const std::string& name, const Read
 
   Mesh mesh;
   std::vector<Eigen::Vector3d> normals;
-  mesh.positions.resize(nv);
-  if (has_normals) normals.resize(nv);
+  // Advised before their first write (core/huge_pages.h); a file of polygons may outgrow the
+  // triangles' reserve, whose reallocation is then not advised.
+  mesh.positions.reserve(nv);
   mesh.triangles.reserve(nf);
   mesh.triangle_source.reserve(nf);
+  AdviseHugePages(mesh.positions.data(), nv * sizeof(Eigen::Vector3d));
+  AdviseHugePages(mesh.triangles.data(), nf * sizeof(Tri));
+  AdviseHugePages(mesh.triangle_source.data(), nf * sizeof(std::uint32_t));
+  mesh.positions.resize(nv);
+  if (has_normals) normals.resize(nv);
   Plan plan{&name, &options, info, nv, has_normals, &mesh, &normals, {}};
   plan.corners.reserve(16);
 

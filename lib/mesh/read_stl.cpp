@@ -29,6 +29,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "mesh/exact_position_table.h"
 #include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
@@ -132,6 +133,8 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
   std::unique_ptr<std::uint64_t[]> hash(new std::uint64_t[corners]);
   // The first corner at each corner's position.
   std::unique_ptr<std::uint32_t[]> first(new std::uint32_t[corners]);
+  AdviseHugePages(hash.get(), corners * sizeof(std::uint64_t));
+  AdviseHugePages(first.get(), corners * sizeof(std::uint32_t));
   Mesh mesh;
   mesh.triangles.resize(count);
   mesh.triangle_source.resize(count);
