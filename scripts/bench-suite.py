@@ -593,9 +593,11 @@ BUDGET_STAGES = [
     ("load", "load (read + checks + repair)", 0.77, 0.045, "OBJ ≥ 300 MB/s on 13.4 MB",
      "read + checks + weld + repair are the reader rows below (the OBJ is read and parsed once since session 6: "
      "GltfFromObj takes the reader's vt records); since session 7 the checks of a closed manifold are one parallel "
-     "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 58% of what is left (~480 "
-     "instructions a line, parallel in chunks), then the serial union-find of the components (a parallel CAS "
-     "one was slower at 2 threads: session 8), the outward-volume sum, the weld's hash table and the file copy"),
+     "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 56% of what is left (~440 "
+     "instructions a line, parallel in chunks; lines read whole since session 9: 269 -> 243 M), then first-touch "
+     "page faults (~2.7 us per 4 KiB page on this VM: since session 9 the file's bytes and the checks' corner array "
+     "are on transparent huge pages, 8894 -> ~4500 faults for LoadMesh), the outward-volume sum, the weld's hash "
+     "table and the file copy; the components' union-find runs in per-thread blocks since session 9"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -742,11 +744,13 @@ BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s
                        ("stl", "binary STL", 1000, "—", "—")]
 BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked in one parallel pass over the "
                    "vertices' corner rings (ComputeMeshStats 329 M -> 133 M instructions at 369k triangles) and the "
-                   "binary STL corners are decoded, hashed and welded in parallel; left: the parse (OBJ; the serial "
-                   "binary PLY body, 24 M), a corner counting sort and fan walk, the serial union-find of the "
-                   "components (a lock-free parallel one was slower at 2 threads: cache-line traffic, session 8) "
-                   "and outward-volume sum, the weld's hash table, the file copy: ~200 M instructions for the PLY, "
-                   "where 1 GB/s allows ~7 ms on 2 cores")
+                   "binary STL corners are decoded, hashed and welded in parallel; since session 9 the components' "
+                   "union-find runs in per-thread blocks, the STL keeps 12 B per corner instead of 28 and the large "
+                   "buffers (file bytes, STL scratch, PLY arrays, the checks' corners) are on transparent huge pages "
+                   "(first-touch faults ~2.7 us per 4 KiB page on this VM: STL 18843 -> ~6500, PLY 8576 -> ~4700 "
+                   "faults); left: the parse (OBJ; the serial binary PLY body, 24 M), a corner counting sort and fan "
+                   "walk, the serial outward-volume sum, the weld's hash table, the file copy and the remaining "
+                   "faults of the mesh arrays: ~190 M instructions for the PLY, where 1 GB/s allows ~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):
