@@ -12,10 +12,11 @@ namespace st {
 namespace {
 
 // Float sums over blocks of kBlock pixels, double across blocks. Within a block the per-pixel
-// terms are computed by a loop that vectorizes (this file is compiled with -fno-math-errno,
-// lib/light/CMakeLists.txt, so that std::sqrt is one instruction and not a call that may set
-// errno) into small arrays, which are then summed in pixel order: the same float additions in
-// the same order as one scalar loop, so the results do not depend on the vector width.
+// terms are computed by a loop that vectorizes (this file is compiled with -fno-math-errno
+// -fno-trapping-math, lib/light/CMakeLists.txt, so that std::sqrt is one instruction and not a
+// call that may set errno, and the toon rule's guarded division may run unguarded and be
+// selected) into small arrays, which are then summed in pixel order: the same float additions
+// in the same order as one scalar loop, so the results do not depend on the vector width.
 constexpr std::int64_t kBlock = 256;
 
 struct Partial {
