@@ -7,6 +7,10 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/install-npm.sh
 bash scripts/build.sh
+# The unity configuration of README command 1 (scripts/check-unity.sh: its batches through the
+# compiler's front end, -Werror): a file-local name clash between two files of one batch fails
+# here, not on a user's first build. UNITY_CHECK=0 skips it.
+if [ "${UNITY_CHECK:-1}" != 0 ]; then bash scripts/check-unity.sh; fi
 # Fuzz smoke run of every reader under ASan+UBSan (scripts/fuzz.sh; docs/robustness.md),
 # before the unit tests so that CTest's summary is the last thing printed.
 FUZZ_SECONDS=${FUZZ_SECONDS:-15} bash scripts/fuzz.sh
