@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/oracle.h"
 #include "support/test_util.h"
 
 namespace st {
@@ -18,26 +19,18 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(VerifyShared, TheDefaultBakeOfEverySharedMeshPasses) {
-  const char* meshes[] = {"spot.obj",
-                          "homer.obj",
-                          "knot1.obj",
-                          "fandisk.obj",
-                          "kuka-kr16-robot.obj",
-                          "stanford-bunny.obj",
-                          "steins-asteroid.obj",
-                          "stanford-dragon-res2.obj"};
-  for (const char* m : meshes) ST_REQUIRE_SHARED_MESH(m);
+  const std::vector<std::string>& stems = test::OracleMeshNames();  // the 8 shared meshes
+  for (const std::string& m : stems) ST_REQUIRE_SHARED_MESH(m + ".obj");
   const fs::path dir = test::MakeTempDir("verify_shared");
   std::vector<std::string> bake = {"bake"};
-  for (const char* m : meshes) bake.push_back(test::SharedMeshPath(m).string());
+  for (const std::string& m : stems) bake.push_back(test::SharedMeshPath(m + ".obj").string());
   bake.insert(bake.end(), {"--out-dir", dir.string(), "--size", "384x384", "-q"});
   const test::CliResult b = test::RunBinary(bake);
   ASSERT_EQ(b.code, 0) << b.err;
-  for (const char* m : meshes) {
-    const std::string stem = fs::path(m).stem().string();
+  for (const std::string& stem : stems) {
     const fs::path report = dir / (stem + ".verify.json");
-    const test::CliResult v = test::RunBinary({"verify", (dir / (stem + ".glb")).string(), "--size",
-                                               "384x384", "--report", report.string()});
+    const test::CliResult v = test::RunBinary({"verify", (dir / (stem + ".glb")).string(),
+                                               "--size", "384x384", "--report", report.string()});
     EXPECT_EQ(v.code, 0) << stem << ": " << v.err;
     const auto j = nlohmann::json::parse(test::ReadAll(report));
     for (const auto& k : j["keyframes"]) {
