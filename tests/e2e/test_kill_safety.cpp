@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <random>
@@ -39,14 +40,20 @@ TEST(KillSafety, OutputIsAbsentOrCompleteAfterSigkill) {
   const std::vector<std::string> args = {"bake", test::SharedMeshPath("spot.obj").string(), "-o",
                                          out.string(), "--drc", (dir / "spot.drc").string(),
                                          "--size", "256x256", "-q"};
-  // A complete previous file.
+  // A complete previous file, and how long a whole run takes on this machine.
+  const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::RunBinary(args).code, 0);
+  const auto run_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          std::chrono::steady_clock::now() - start)
+                          .count();
   const std::string previous = test::ReadAll(out);
   ASSERT_TRUE(ReadBaked(previous, "previous").ok());
 
-  // Kill new bakes at seeded random moments spread over a whole run (~0.5–2 s).
+  // Kill new bakes at seeded random moments spread over a whole run, as long as the one above
+  // took (a fixed range stopped fitting when the bake got faster: session 9's CI killed only 3
+  // of 12 runs before their end with 0–1800 ms).
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_ms(0, 1800);
+  std::uniform_int_distribution<int> delay_ms(0, static_cast<int>(std::max<long long>(run_ms, 50)));
   int killed_before_end = 0;
   for (int round = 0; round < 12; ++round) {
     const pid_t p = Spawn(args);
