@@ -405,7 +405,11 @@ class Suite:
                 res[mode] = {"wall_s": stats([t[0] for t in times]), "cpu_s": stats([t[1] for t in times])}
         return res
 
-    def gbench(self, quick, programs=None):
+    def gbench(self, quick, programs=None, base_dir=None):
+        """Runs Google Benchmark programs: {program: {"seconds", "context", "benchmarks"}}. With
+        `base_dir` (the bench/ folder of a baseline build, --baseline-bench-dir), each program
+        runs once per repetition alternating with the baseline's copy (A B A B ...), so that both
+        see the same machine state, and the baseline's results are under "baseline:" + program."""
         results = {}
         for entry in programs or GBENCH:
             prog, full, qf = entry[:3]
@@ -414,27 +418,53 @@ class Suite:
             if not os.path.exists(exe):
                 log("%s not built: skipped" % prog)
                 continue
-            ckey = (prog, qf if quick else full, tuple(extra))
+            base = os.path.join(base_dir, prog) if base_dir else None
+            if base and not os.path.exists(base):
+                log("baseline %s not found: no baseline column" % base)
+                base = None
+            ckey = (prog, qf if quick else full, tuple(extra), base)
             if ckey in self.gcache:
-                results[prog] = self.gcache[ckey]
+                results.update(self.gcache[ckey])
                 continue
             if self.dry:
                 continue
-            out = os.path.join(self.tmp, prog + ".json")
-            cmd = [exe] + extra + ["--benchmark_filter=" + (qf if quick else full),
-                   "--benchmark_repetitions=%d" % self.args.runs, "--benchmark_out=" + out,
-                   "--benchmark_out_format=json"]
-            if quick:
-                cmd.append("--benchmark_min_time=0.01")
-            log("%s (%d repetitions)" % (prog, self.args.runs))
+            filt = qf if quick else full
+            log("%s (%d repetitions%s)" % (prog, self.args.runs, ", alternating with the baseline's" if base else ""))
             t0 = time.perf_counter()
-            rc, _, _, err = run_timed(cmd, timeout=max(600, self.args.timeout))
+            if base:
+                docs = {prog: [], "baseline:" + prog: []}
+                for i in range(self.args.runs):
+                    for name, program in ((prog, exe), ("baseline:" + prog, base)):
+                        d = self._gbench_run(program, extra, filt, 1, quick, "%s.%d" % (name.replace(":", "_"), i))
+                        if d is not None:
+                            docs[name].append(d)
+            else:
+                d = self._gbench_run(exe, extra, filt, self.args.runs, quick, prog)
+                docs = {prog: [d] if d is not None else []}
             elapsed = time.perf_counter() - t0
-            if rc != 0 or not os.path.exists(out):
-                self.failures.append("%s: exit %d %s" % (prog, rc, err.strip()[-300:]))
-                continue
-            data = json.load(open(out))
-            by = {}
+            got = {name: self._gbench_parse(ds, elapsed) for name, ds in docs.items() if ds}
+            results.update(got)
+            self.gcache[ckey] = got
+        return results
+
+    def _gbench_run(self, exe, extra, filt, repetitions, quick, stem):
+        """One run of a benchmark program: its JSON output, or None (a failure is recorded)."""
+        out = os.path.join(self.tmp, stem + ".json")
+        cmd = [exe] + extra + ["--benchmark_filter=" + filt, "--benchmark_repetitions=%d" % repetitions,
+                               "--benchmark_out=" + out, "--benchmark_out_format=json"]
+        if quick:
+            cmd.append("--benchmark_min_time=0.01")
+        rc, _, _, err = run_timed(cmd, timeout=max(600, self.args.timeout))
+        if rc != 0 or not os.path.exists(out):
+            self.failures.append("%s: exit %d %s" % (exe, rc, err.strip()[-300:]))
+            return None
+        return json.load(open(out))
+
+    @staticmethod
+    def _gbench_parse(docs, elapsed):
+        """The repetitions of every benchmark across one or more runs' JSON outputs: medians."""
+        by = {}
+        for data in docs:
             for b in data.get("benchmarks", []):
                 if b.get("run_type") == "aggregate" or b.get("error_occurred"):
                     continue
@@ -450,14 +480,11 @@ class Suite:
                                   "family_index", "per_family_instance_index", "label",
                                   "aggregate_name", "aggregate_unit") and isinstance(cv, (int, float)):
                         e["counters"].setdefault(ck, []).append(cv)
-            results[prog] = {"seconds": elapsed, "context": {k: data.get("context", {}).get(k) for k in (
-                "num_cpus", "mhz_per_cpu", "library_build_type")},
-                "benchmarks": {n: {"real_s": stats(e["real_s"]), "cpu_s": stats(e["cpu_s"]),
-                                   "label": e["label"],
-                                   "counters": {c: statistics.median(v) for c, v in e["counters"].items()}}
-                                for n, e in by.items()}}
-            self.gcache[ckey] = results[prog]
-        return results
+        return {"seconds": elapsed, "context": {k: docs[0].get("context", {}).get(k) for k in (
+            "num_cpus", "mhz_per_cpu", "library_build_type")},
+            "benchmarks": {n: {"real_s": stats(e["real_s"]), "cpu_s": stats(e["cpu_s"]), "label": e["label"],
+                               "counters": {c: statistics.median(v) for c, v in e["counters"].items()}}
+                           for n, e in by.items()}}
 
 
 # ----------------------------------------------------------------------------------------
@@ -680,16 +707,18 @@ BUDGET_OFFSETS_SCALING = [(1, "spot ×3, 1.48M"), (2, "stanford-dragon-res2 ×2,
 
 
 def budget_kernel_rows(suite, rows, data):
-    gres = suite.gbench(suite.args.quick, BUDGET_GBENCH)
+    gres = suite.gbench(suite.args.quick, BUDGET_GBENCH, base_dir=baseline_bench_dir(suite))
     cpu = lambda b: b["cpu_s"]["median"] if b else None  # noqa: E731
     f = lambda v: "—" if v is None else "%.3f s" % v  # noqa: E731
-    solve = lambda k: gb(gres, "bench_offsets", "BM_ScreenedPoisson/%d/1/0/iterations:3/real_time" % k)  # noqa: E731
+    solve_name = "BM_ScreenedPoisson/%d/1/0/iterations:3/real_time"
+    solve = lambda k: gb(gres, "bench_offsets", solve_name % k)  # noqa: E731
     s0 = solve(0)
+    b0 = cpu(gb(gres, "baseline:bench_offsets", solve_name % 0))
     it = lambda b: "%d CG iterations" % b["counters"]["cg_iterations"] if b else ""  # noqa: E731
-    rows.append("| offsets solve alone (CPU, 1 thread; Spot ×2, 369k, cold) | — | — | %s | | %s | %s | "
+    rows.append("| offsets solve alone (CPU, 1 thread; Spot ×2, 369k, cold) | — | %s | %s | | %s | %s | "
                 "`bench_offsets` BM_ScreenedPoisson, offsets-shaped problem; %s |" % (
-                    f(cpu(s0)), f(0.15), budget_verdict(cpu(s0), 0.15, "not analysed"), it(s0)))
-    data.append({"stage": "offsets_solve", "after_s": cpu(s0), "target_s": 0.15})
+                    f(b0), f(cpu(s0)), f(0.15), budget_verdict(cpu(s0), 0.15, "not analysed"), it(s0)))
+    data.append({"stage": "offsets_solve", "before_run_s": b0, "after_s": cpu(s0), "target_s": 0.15})
     if s0:
         cells, worst = [], 1.0
         for k, label in BUDGET_OFFSETS_SCALING:
@@ -698,7 +727,9 @@ def budget_kernel_rows(suite, rows, data):
                 continue
             per_tri = (cpu(b) / b["counters"]["triangles"]) / (cpu(s0) / s0["counters"]["triangles"])
             worst = max(worst, per_tri)
-            cells.append("%s: %.3f s, ×%.2f per triangle, %s" % (label, cpu(b), per_tri, it(b)))
+            bk = cpu(gb(gres, "baseline:bench_offsets", solve_name % k))
+            cells.append("%s: %s%.3f s, ×%.2f per triangle, %s" % (
+                label, "" if bk is None else "%.3f s → " % bk, cpu(b), per_tri, it(b)))
             data.append({"stage": "offsets_solve_scaling", "case": label, "after_s": cpu(b),
                          "per_triangle_vs_369k": per_tri})
         rows.append("| offsets solve scaling to 3M (CPU per triangle vs 369k) | ≈ n^2.1 (LDLT) | — | ×%.2f | | ×1 (linear) | %s | %s |" % (
@@ -706,9 +737,10 @@ def budget_kernel_rows(suite, rows, data):
             "iterations flat, time per triangle ×%.2f: the vectors leave the shared L3 above ~1M triangles" % worst,
             "; ".join(cells)))
     st = gb(gres, "bench_offsets", "BM_Offsets/1/1/iterations:3/real_time")
-    rows.append("| offsets stage alone (ComputeOffsets, CPU, 1 thread; Spot ×2) | 0.48 s (session 4) | — | %s | | %s | %s | "
+    bst = cpu(gb(gres, "baseline:bench_offsets", "BM_Offsets/1/1/iterations:3/real_time"))
+    rows.append("| offsets stage alone (ComputeOffsets, CPU, 1 thread; Spot ×2) | 0.48 s (session 4) | %s | %s | | %s | %s | "
                 "`bench_offsets` BM_Offsets: sampling, assignment, graph, refinement rounds with their solves; %s |" % (
-                    f(cpu(st)), f(0.15), budget_verdict(cpu(st), 0.15,
+                    f(bst), f(cpu(st)), f(0.15), budget_verdict(cpu(st), 0.15,
                                                          "the Jacobi-CG iterations of the cold solve and the first "
                                                          "two rounds are ≈ 46% of the instructions, the system's "
                                                          "assembly ≈ 15%, the vertex graph ≈ 10%, the front end's "
@@ -716,11 +748,12 @@ def budget_kernel_rows(suite, rows, data):
                                                          "the last smoothing solution, 283 → 163 CG iterations; one "
                                                          "gather per one-ring; no stronger preconditioner yet)"),
                     it(st)))
-    data.append({"stage": "offsets_stage", "after_s": cpu(st), "target_s": 0.15})
+    data.append({"stage": "offsets_stage", "before_run_s": bst, "after_s": cpu(st), "target_s": 0.15})
     h = gb(gres, "bench_harmonic", "BM_Harmonic/1024/1/1/1/real_time")
-    rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | — | %s | | %s | %s | "
+    bh = cpu(gb(gres, "baseline:bench_harmonic", "BM_Harmonic/1024/1/1/1/real_time"))
+    rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | %s | %s | | %s | %s | "
                 "`bench_harmonic`, synthetic disc image; %s |" % (
-                    f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
+                    f(bh), f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
                                                        "10 PCG iterations of a V-cycle, memory-bound: "
                                                        "the smoothing's two colours (with the restriction "
                                                        "on the way down, the prolongation on the way up) "
@@ -729,7 +762,13 @@ def budget_kernel_rows(suite, rows, data):
                                                        "(sessions 6–7), but double "
                                                        "CG vectors (float would change the bits) and "
                                                        "stride-2 sweeps that do not vectorize"), it(h)))
-    data.append({"stage": "harmonic_1024", "after_s": cpu(h), "target_s": 0.05})
+    data.append({"stage": "harmonic_1024", "before_run_s": bh, "after_s": cpu(h), "target_s": 0.05})
+
+
+def baseline_bench_dir(suite):
+    """--baseline-bench-dir: the bench/ programs of the baseline build, or None."""
+    d = getattr(suite.args, "baseline_bench_dir", None)
+    return os.path.abspath(d) if d else None
 
 
 # Issue 20's mesh readers: OBJ >= 300 MB/s, binary PLY/STL >= 1 GB/s, `inspect` and `load`
@@ -764,25 +803,29 @@ def budget_reader_rows(suite, rows, data):
         paths.append(path)
     prog = [(BUDGET_READ_PROGRAM, "BM_(Inspect|Load)File/", "BM_(Inspect|Load)File/",
              ["--mesh-files=" + ",".join(paths)])]
-    gres = suite.gbench(suite.args.quick, prog)
+    gres = suite.gbench(suite.args.quick, prog, base_dir=baseline_bench_dir(suite))
     for (ext, label, target, before_load, before_inspect), path in zip(BUDGET_READ_FORMATS, paths):
         mb = os.path.getsize(path) / 1e6
         for kind, before in (("Load", before_load), ("Inspect", before_inspect)):
-            b = gb(gres, BUDGET_READ_PROGRAM, "BM_%sFile/%s/real_time" % (kind, os.path.basename(path)))
+            name = "BM_%sFile/%s/real_time" % (kind, os.path.basename(path))
+            b = gb(gres, BUDGET_READ_PROGRAM, name)
             wall = b["real_s"]["median"] if b else None
             rate = mb / wall if wall else None
+            bb = gb(gres, "baseline:" + BUDGET_READ_PROGRAM, name)
+            base_wall = bb["real_s"]["median"] if bb else None
             if rate is None:
                 verdict = ""
             elif rate >= target:
                 verdict = "met"
             else:
-                verdict = "**missed ×%.1f** (%.0f of %d MB/s): %s" % (target / rate, rate, target, BUDGET_READ_WHY)
-            rows.append("| %s %s, %.1f MB `%s` | %s | — | %s | | %d MB/s | %s | `bench_read_mesh` BM_%sFile, wall, 2 threads |" % (
+                verdict = "**missed ×%.1f** (%.0f of %d MB/s): see \"Why the reader rows miss\" below" % (
+                    target / rate, rate, target)
+            rate_cell = lambda w: "—" if w is None else "%.3f s = %.0f MB/s" % (w, mb / w)  # noqa: E731
+            rows.append("| %s %s, %.1f MB `%s` | %s | %s | %s | | %d MB/s | %s | `bench_read_mesh` BM_%sFile, wall, 2 threads |" % (
                 label, "load (read + checks + weld + repair)" if kind == "Load" else "inspect (read + statistics + weld)",
-                mb, os.path.basename(path), before,
-                "—" if wall is None else "%.3f s = %.0f MB/s" % (wall, rate), target, verdict, kind))
-            data.append({"stage": "read_%s_%s" % (ext, kind.lower()), "after_s": wall, "mb": mb,
-                         "mb_per_s": rate, "target_mb_per_s": target})
+                mb, os.path.basename(path), before, rate_cell(base_wall), rate_cell(wall), target, verdict, kind))
+            data.append({"stage": "read_%s_%s" % (ext, kind.lower()), "before_run_s": base_wall, "after_s": wall,
+                         "mb": mb, "mb_per_s": rate, "target_mb_per_s": target})
 
 
 # Process start-up (`stereotoon --version`: dynamic loading, relocation, CLI set-up), part of
@@ -1436,6 +1479,24 @@ def self_test():
     check(len(order) == 6 and order[0::2] == [order[0]] * 3 and order[1::2] == [order[1]] * 3
           and order[0] != order[1] and len(a["runs"]) == 3 and len(b["runs"]) == 3, "interleaved bakes")
     check(fake.bake("x.obj") is a and len(order) == 6, "interleaved bakes are cached")
+    # Benchmark programs alternate with the baseline build's copy, one repetition per run.
+    with tempfile.TemporaryDirectory() as tmp:
+        for d in ("new/bench", "old"):
+            os.makedirs(os.path.join(tmp, d))
+            open(os.path.join(tmp, d, "bench_x"), "w").close()
+        gb_fake = Suite(argparse.Namespace(build_dir=os.path.join(tmp, "new"), size="64", timeout=1, meshes="m",
+                                           runs=3), tmp)
+        calls = []
+
+        def run(exe, extra, filt, reps, quick, stem):
+            calls.append((os.path.basename(os.path.dirname(exe)), reps))
+            t = 2.0 if "old" in exe else 1.0
+            return {"benchmarks": [{"name": "BM_X", "real_time": t, "cpu_time": t, "time_unit": "s"}]}
+        gb_fake._gbench_run = run
+        res = gb_fake.gbench(False, [("bench_x", ".", ".")], base_dir=os.path.join(tmp, "old"))
+        check(calls == [("bench", 1), ("old", 1)] * 3, "gbench alternates with the baseline: %r" % calls)
+        check(gb(res, "bench_x", "BM_X")["real_s"]["median"] == 1.0
+              and gb(res, "baseline:bench_x", "BM_X")["real_s"]["n"] == 3, "gbench baseline results: %r" % res)
     with tempfile.TemporaryDirectory() as tmp:
         obj = os.path.join(tmp, "d.obj")
         n = write_dented_sphere(obj)
@@ -1614,7 +1675,9 @@ def write_outputs(suite, st):
            "`bench_read_mesh --mesh-files` on that mesh as OBJ, binary PLY and binary STL (in-process, page",
            "cache); the load row runs the default bake of `spot.obj` beside one busy-loop process per core,",
            "default thread count against `--threads 1`; the first-use row is `scripts/first-use.sh` (run last;",
-           "`--no-first-use` skips it).", ""] + tb_rows + [""]
+           "`--no-first-use` skips it). With `--baseline-bench-dir`, the kernel and reader rows' \"before: this",
+           "run\" is the baseline build's `bench/` programs, each repetition alternating with the current one's.",
+           ""] + tb_rows + ["", "Why the reader rows miss: " + BUDGET_READ_WHY + ".", ""]
     md += ["### Table 1: the thesis' Table 5.1 next to ours", "",
            "The thesis' figures: its Table 5.1 (GPU, its own renderer, 64 solver iterations with a re-render",
            "each). Ours: 2-core CPU, OSMesa llvmpipe, the pixels rendered once and re-evaluated on the CPU.",
@@ -1711,6 +1774,9 @@ def main():
                                                        os.path.join(ROOT, "..", "shared", "assets", "meshes")))
     ap.add_argument("--baseline-exe", metavar="STEREOTOON", help="an older binary to time side by side in the "
                     "bake budget table (issue 20: the lead's pre-session build)")
+    ap.add_argument("--baseline-bench-dir", metavar="DIR", help="the bench/ folder of the baseline build "
+                    "(bench_offsets, bench_harmonic, bench_read_mesh): the Bake budget's kernel and reader rows "
+                    "get a \"before: this run\" column, each repetition alternating with the current build's")
     ap.add_argument("--budget-only", action="store_true", help="only the bake budget table (with its first-use row unless --no-first-use), spliced into the existing page "
                     "like --phases \"Bake budget\": the other tables stay")
     ap.add_argument("--no-first-use", dest="first_use", action="store_false", help="skip the Bake budget's fresh clone → "
