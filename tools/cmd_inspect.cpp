@@ -138,7 +138,7 @@ Registrar reg_inspect("inspect", "statistics of a mesh (OBJ/PLY/OFF/STL), a glTF
                 auto s = std::make_shared<InspectSettings>();
                 sub.add_option("FILE", s->input, "mesh or baked file")->required();
                 sub.add_flag("--json", s->json, "machine-readable output on stdout");
-                AddCommonOptions(sub, common, false);
+                AddCommonOptions(sub, common, true);  // the statistics and the weld run in parallel
                 return [s](const Io& io) { return RunInspect(*s, io); };
               });
 

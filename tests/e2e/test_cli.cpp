@@ -34,6 +34,27 @@ TEST(Cli, BadCommandLineIsExit1) {
   EXPECT_NE(r.err.find("-v and -q"), std::string::npos);
 }
 
+// inspect computes (statistics, weld) and takes --threads like every computing command: the
+// same bytes at any count, on a clean closed mesh (the one-pass check) and on a mesh of many
+// open components (the general passes), both above the statistics' parallel threshold.
+TEST(Cli, InspectTakesThreadsAndPrintsTheSameAtAnyCount) {
+  for (const char* name : {"spot.obj", "kuka-kr16-robot.obj"}) {
+    const std::string mesh = test::SharedMeshPath(name).string();
+    const auto one = test::RunBinary({"inspect", "--json", "--threads", "1", mesh});
+    ASSERT_EQ(one.code, 0) << name << ": " << one.err;
+    EXPECT_NE(one.out.find("\"triangles\""), std::string::npos);
+    for (const char* n : {"2", "3", "0"}) {
+      const auto r = test::RunBinary({"inspect", "--json", "--threads", n, mesh});
+      EXPECT_EQ(r.code, 0) << name << " --threads " << n << ": " << r.err;
+      EXPECT_EQ(r.out, one.out) << name << " --threads " << n;
+    }
+  }
+  const auto bad = test::RunBinary(
+      {"inspect", "--threads", "-1", test::SharedMeshPath("spot.obj").string()});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos);
+}
+
 TEST(Cli, MissingOrUnknownInputIsExit2) {
   auto r = test::RunBinary({"inspect", "/nonexistent/mesh.obj"});
   EXPECT_EQ(r.code, 2);
