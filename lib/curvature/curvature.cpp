@@ -28,6 +28,13 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Index = std::int64_t;  // OpenMP loop counters
 
+// Every pass hands out its iterations in chunks of this many to whichever thread is free
+// (dynamic schedule) instead of one fixed half per thread: in the bake a second thread
+// (the G-buffer warm-up) or another process shares the cores, and a static split waits
+// for the thread the scheduler parked. Each iteration still writes only its own slots, so
+// the results do not depend on which thread ran it.
+constexpr int kChunk = 2048;
+
 // Fixed-size symmetric positive definite solve by Cholesky. Only the upper triangle
 // (A[i][j], j >= i) is read, and every entry read is one the caller filled: this is where
 // trimesh2's ldltdc shortcut went wrong (it read the lower triangle before filling it,
@@ -146,8 +153,7 @@ Eigen::Vector4d MapCubic(const FrameMap& m, const Eigen::Vector4d& c) {
 }
 
 struct FaceFrame {
-  Vec3 t, n;  // t along edge 0 (p2 - p1), n the unit face normal; b = n × t
-  Vec3 b() const { return n.cross(t); }
+  Vec3 t, n, b;  // t along edge 0 (p2 - p1), n the unit face normal, b = n × t (stored: 5 uses)
 };
 
 // Pivot threshold for the per-face fits, relative to the largest diagonal entry. The
@@ -238,7 +244,7 @@ void FindBoundaryVertices(Work& w) {
   w.boundary = Uninit<std::uint8_t>(w.nv);
   w.ring = Uninit<std::uint32_t>(2 * std::size_t{w.vc.offset[w.nv]});
   w.ring_len = Uninit<std::uint32_t>(w.nv);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     bool b = false;
     w.ring_len[vi] = GatherOneRing(w.vc, w.T, vi, w.ring.get() + 2 * std::size_t{w.vc.offset[vi]}, &b);
@@ -298,7 +304,7 @@ std::array<double, 3> SplitArea(const Vec3 (&e)[3], double area, CornerAreas rul
 void FaceFramesAndCornerAreas(Work& w, CornerAreas rule) {
   w.frame = Uninit<FaceFrame>(w.nf);
   w.corner_area = Uninit<std::array<double, 3>>(w.nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
     const Tri& t = w.T[fi];
     const Vec3 e[3] = {w.P[t[2]] - w.P[t[1]], w.P[t[0]] - w.P[t[2]], w.P[t[1]] - w.P[t[0]]};
@@ -309,8 +315,9 @@ void FaceFramesAndCornerAreas(Work& w, CornerAreas rule) {
     if (c_norm > 0 && e0n > 0 && std::isfinite(c_norm)) {
       fr.t = e[0] / e0n;
       fr.n = c / c_norm;
+      fr.b = fr.n.cross(fr.t);
     } else {
-      fr.t = fr.n = Vec3::Zero();
+      fr.t = fr.n = fr.b = Vec3::Zero();
     }
     const double area = 0.5 * c_norm;
     auto& ca = w.corner_area[fi];
@@ -329,7 +336,7 @@ void VertexNormalsAndAreas(Work& w, CurvatureField& out) {
   Prepare(out.area, w.nv);
   w.referenced = Uninit<std::uint8_t>(w.nv);
   const bool from_mesh = out.report.normals_from_mesh = w.mesh.has_normals();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     const std::uint32_t b = w.vc.begin(vi), e = w.vc.end(vi);
     out.normal[vi].setZero();
@@ -380,7 +387,7 @@ void FitBoundaryNormals(const Work& w, CurvatureField& out) {
 #pragma omp parallel
   {
     std::vector<std::uint32_t> two, buf(w.ring_cap);  // per thread, rebuilt per vertex
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, kChunk)
     for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
       if (!w.boundary[vi] || !w.referenced[vi]) continue;
       // Grow k-rings from the vertex: at least the two-ring, more (up to the four-ring)
@@ -430,7 +437,7 @@ void FitBoundaryNormals(const Work& w, CurvatureField& out) {
 void FitFaceCurvature(Work& w, const CurvatureField& out) {
   w.ften = Uninit<Eigen::Vector4d>(w.nf);
   w.face_ok = Uninit<std::uint8_t>(w.nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
     const Tri& t = w.T[fi];
     const FaceFrame& fr = w.frame[fi];
@@ -438,7 +445,7 @@ void FitFaceCurvature(Work& w, const CurvatureField& out) {
     w.face_ok[fi] = 0;
     if (fr.n.isZero(0) || !w.referenced[t[0]] || !w.referenced[t[1]] || !w.referenced[t[2]])
       continue;
-    const Vec3 fb = fr.b();
+    const Vec3& fb = fr.b;
     double A[3][3] = {}, m[3] = {}, x[3];
     for (int j = 0; j < 3; ++j) {
       const int nx = (j + 1) % 3, pv = (j + 2) % 3;
@@ -480,7 +487,7 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
   w.vertex_ok = Uninit<std::uint8_t>(w.nv);
   w.cmap = Uninit<FrameMap>(3 * w.nf);
   w.corner_slot = Uninit<std::uint32_t>(3 * w.nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.k1[vi] = out.k2[vi] = 0;
     out.d1[vi].setZero();
@@ -504,7 +511,7 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
       if (!w.face_ok[f]) continue;
       const double wt = w.corner_area[f][k];
       const FaceFrame& fr = w.frame[f];
-      const FrameMap map = MapFrame(u, v, n, fr.t, fr.b(), fr.n);
+      const FrameMap map = MapFrame(u, v, n, fr.t, fr.b, fr.n);
       w.cmap[i] = map;
       w.corner_slot[w.vc.corner[i]] = i;
       double a, b, c;
@@ -561,14 +568,14 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
 // residual), giving the 4×4 normal equations below.
 void FitFaceDerivatives(Work& w, const CurvatureField& out) {
   w.face_c_ok = Uninit<std::uint8_t>(w.nf);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
     w.face_c_ok[fi] = 0;
     if (!w.face_ok[fi]) continue;
     const Tri& t = w.T[fi];
     if (!w.vertex_ok[t[0]] || !w.vertex_ok[t[1]] || !w.vertex_ok[t[2]]) continue;
     const FaceFrame& fr = w.frame[fi];
-    const Vec3 fb = fr.b();
+    const Vec3& fb = fr.b;
     double vt[3][3];  // each corner's vertex tensor in the face frame
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t v = t[k];
@@ -608,7 +615,7 @@ void FitFaceDerivatives(Work& w, const CurvatureField& out) {
 // Per vertex: each face's cubic into the (d1, d2) frame, corner-area-weighted average.
 void AverageVertexDerivatives(const Work& w, CurvatureField& out) {
   Prepare(out.dcurv, w.nv);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.dcurv[vi].setZero();
     if (!w.vertex_ok[vi]) continue;
@@ -629,14 +636,14 @@ void AverageVertexDerivatives(const Work& w, CurvatureField& out) {
 // {v} ∪ one-ring(v), `iterations` times (Jacobi style: each pass reads the previous only).
 void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out) {
   Prepare(out.K, w.nv);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) out.K[vi] = out.k1[vi] * out.k2[vi];
   Prepare(out.K_smooth, w.nv);
   std::copy(out.K.begin(), out.K.end(), out.K_smooth.begin());
   std::vector<double> next;
   if (iterations > 0) Prepare(next, w.nv);
   for (int it = 0; it < iterations; ++it) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kChunk)
     for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
       double s = out.area[vi] * out.K_smooth[vi], sw = out.area[vi];
       const std::uint32_t* ring = w.ring.get() + 2 * std::size_t{w.vc.offset[vi]};
@@ -655,7 +662,7 @@ void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out)
 // report. (Integer counts: the OpenMP reduction is exact, hence deterministic.)
 void SanitizeAndReport(const Work& w, CurvatureField& out) {
   std::size_t sanitized = 0, unref = 0, nbound = 0, no_fit = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sanitized, unref, nbound, no_fit)
+#pragma omp parallel for schedule(dynamic, kChunk) reduction(+ : sanitized, unref, nbound, no_fit)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     const auto v = static_cast<std::size_t>(vi);
     auto fix = [&](double& x) {
