@@ -209,57 +209,6 @@ double ProductDot(Compact& c) {
          }).a;
 }
 
-// Jacobi-preconditioned CG on the compact system from x until max |z| ≤ stop (z = D⁻¹ r)
-// or ‖r‖₂² ≤ rr_stop. Three passes per iteration: q = A p with p·q; x, r with r·z, r·r
-// and max |z|; p = z + β p.
-template <bool kUniform>
-void Iterate(Compact& c, double stop, double rr_stop, int max_iterations,
-             ConjugateGradientStats& st) {
-  std::vector<double>& x = c.x;
-  const std::int64_t m = static_cast<std::int64_t>(x.size());
-  c.r.resize(x.size()), c.p.resize(x.size()), c.q.resize(x.size());
-  std::vector<double>&r = c.r, &p = c.p, &q = c.q;
-  std::vector<Partial>& partial = c.partial;
-  Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-    Partial t;
-    for (std::int64_t k = lo; k < hi; ++k) {
-      r[k] = c.b[k] - Row<kUniform>(c, x, k);
-      p[k] = r[k] * c.inv_diag[k];
-      t.a += r[k] * p[k];
-      t.b += r[k] * r[k];
-      t.c = std::max(t.c, std::abs(p[k]));
-    }
-    return t;
-  });
-  auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
-  double rz = s.a;
-  while (!done() && st.iterations < max_iterations) {
-    const double pq = ProductDot<kUniform>(c);
-    if (!(pq > 0)) break;
-    const double alpha = rz / pq;
-    s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-      Partial t;
-      for (std::int64_t k = lo; k < hi; ++k) {
-        x[k] += alpha * p[k];
-        r[k] -= alpha * q[k];
-        const double z = r[k] * c.inv_diag[k];
-        t.a += r[k] * z;
-        t.b += r[k] * r[k];
-        t.c = std::max(t.c, std::abs(z));
-      }
-      return t;
-    });
-    ++st.iterations;
-    if (done()) break;
-    const double beta = s.a / rz;
-    rz = s.a;
-#pragma omp parallel for schedule(static) if (m >= kParallelMin)
-    for (std::int64_t k = 0; k < m; ++k) p[k] = r[k] * c.inv_diag[k] + beta * p[k];
-  }
-  st.max_correction = s.c;
-  st.relative_residual = s.b;  // ‖r‖₂², normalized by the caller
-}
-
 void Assemble(const ScreenedPoissonProblem& P, Compact& c) {
   c.structure = 0;
   c.levels.clear();  // rebuilt by the next multilevel solve
@@ -428,7 +377,6 @@ void CoarseCycle(std::vector<Level>& levels, std::size_t l) {
 // 4/3 < 2 for these diagonally dominant systems), so CG stays CG. Additive rather than a
 // fine-level V-cycle: no matrix product on the fine rows (measured: 1.3× a Jacobi iteration's
 // cost, against about 3× with smoothing on the fine rows; docs/shading.md "Solver").
-template <bool kUniform>
 double Precondition(Compact& c) {
   const std::int64_t m = static_cast<std::int64_t>(c.r.size());
   const std::vector<double>& r = c.r;
@@ -452,28 +400,53 @@ double Precondition(Compact& c) {
          }).a;
 }
 
-// CG preconditioned by Precondition (same stopping rule as Iterate: max |r_i| / A_ii, ‖r‖²).
-template <bool kUniform>
-void IterateMultilevel(Compact& c, double stop, double rr_stop, int max_iterations,
+// The two preconditioners as CG sees them. Jacobi is pointwise: z_k = r_k / A_kk is formed
+// row by row inside CG's own passes (no z vector, no extra pass over the rows). The
+// aggregation preconditioner is not: Apply forms z = M r over all rows (Precondition) and
+// returns r·z.
+struct JacobiPreconditioner {
+  static constexpr bool kPointwise = true;
+  static double Apply(Compact&) { return 0; }  // never called: z is formed row by row
+};
+struct AggregationPreconditioner {
+  static constexpr bool kPointwise = false;
+  static double Apply(Compact& c) { return Precondition(c); }
+};
+
+// Preconditioned CG on the compact system from x until max_i |r_i| / A_ii ≤ stop or
+// ‖r‖₂² ≤ rr_stop (the same rule for every preconditioner M). Per iteration: q = A p with
+// p·q; x, r with r·r and max |r_i| / A_ii (and r·z when M is pointwise); z = M r with r·z
+// (M not pointwise); p = z + β p.
+template <bool kUniform, typename M>
+void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iterations,
                        ConjugateGradientStats& st) {
   std::vector<double>& x = c.x;
   const std::int64_t m = static_cast<std::int64_t>(x.size());
   c.r.resize(x.size()), c.p.resize(x.size()), c.q.resize(x.size());
   std::vector<double>&r = c.r, &p = c.p, &q = c.q, &z = c.z;
   std::vector<Partial>& partial = c.partial;
+  // One pass: the residual's sums (a = r·z when pointwise, b = r·r, c = max |r_i| / A_ii).
+  auto residual_sums = [&](std::int64_t lo, std::int64_t hi) {
+    Partial t;
+    for (std::int64_t k = lo; k < hi; ++k) {
+      const double zk = r[k] * c.inv_diag[k];
+      if constexpr (M::kPointwise) t.a += r[k] * zk;
+      t.b += r[k] * r[k];
+      t.c = std::max(t.c, std::abs(zk));
+    }
+    return t;
+  };
   Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-    Partial u;
     for (std::int64_t k = lo; k < hi; ++k) {
       r[k] = c.b[k] - Row<kUniform>(c, x, k);
-      u.b += r[k] * r[k];
-      u.c = std::max(u.c, std::abs(r[k] * c.inv_diag[k]));
+      if constexpr (M::kPointwise) p[k] = r[k] * c.inv_diag[k];
     }
-    return u;
+    return residual_sums(lo, hi);
   });
   auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
-  double rz = 0;
-  if (!done()) {
-    rz = Precondition<kUniform>(c);
+  double rz = s.a;
+  if (!M::kPointwise && !done()) {
+    rz = M::Apply(c);
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::int64_t k = 0; k < m; ++k) p[k] = z[k];
   }
@@ -482,25 +455,27 @@ void IterateMultilevel(Compact& c, double stop, double rr_stop, int max_iteratio
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
     s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-      Partial u;
       for (std::int64_t k = lo; k < hi; ++k) {
         x[k] += alpha * p[k];
         r[k] -= alpha * q[k];
-        u.b += r[k] * r[k];
-        u.c = std::max(u.c, std::abs(r[k] * c.inv_diag[k]));
       }
-      return u;
+      return residual_sums(lo, hi);
     });
     ++st.iterations;
     if (done()) break;
-    const double rz_new = Precondition<kUniform>(c);
+    const double rz_new = M::kPointwise ? s.a : M::Apply(c);
     const double beta = rz_new / rz;
     rz = rz_new;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
-    for (std::int64_t k = 0; k < m; ++k) p[k] = z[k] + beta * p[k];
+    for (std::int64_t k = 0; k < m; ++k) {
+      if constexpr (M::kPointwise)
+        p[k] = r[k] * c.inv_diag[k] + beta * p[k];
+      else
+        p[k] = z[k] + beta * p[k];
+    }
   }
   st.max_correction = s.c;
-  st.relative_residual = s.b;
+  st.relative_residual = s.b;  // ‖r‖₂², normalized by the caller
 }
 
 // Whether a solve of m free rows uses the aggregation levels.
@@ -572,13 +547,13 @@ ConjugateGradientStats SolveScreenedPoisson(const ScreenedPoissonProblem& P,
   const bool multilevel = UseLevels(o, m);
   if (multilevel && c.levels.empty()) BuildLevels(c);
   if (multilevel && c.weight.empty())
-    IterateMultilevel<true>(c, stop, rr_stop, o.max_iterations, st);
+    ConjugateGradient<true, AggregationPreconditioner>(c, stop, rr_stop, o.max_iterations, st);
   else if (multilevel)
-    IterateMultilevel<false>(c, stop, rr_stop, o.max_iterations, st);
+    ConjugateGradient<false, AggregationPreconditioner>(c, stop, rr_stop, o.max_iterations, st);
   else if (c.weight.empty())
-    Iterate<true>(c, stop, rr_stop, o.max_iterations, st);
+    ConjugateGradient<true, JacobiPreconditioner>(c, stop, rr_stop, o.max_iterations, st);
   else
-    Iterate<false>(c, stop, rr_stop, o.max_iterations, st);
+    ConjugateGradient<false, JacobiPreconditioner>(c, stop, rr_stop, o.max_iterations, st);
   st.relative_residual = bb > 0 ? std::sqrt(st.relative_residual / bb) : 0.0;
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
   for (std::int64_t k = 0; k < m; ++k) xv[c.vertex[k]] = c.x[k];
