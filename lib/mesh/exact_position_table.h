@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "mesh/mesh.h"
 
 namespace st::detail {
@@ -28,7 +29,7 @@ class ExactPositionTableOf {
   explicit ExactPositionTableOf(std::size_t expected_vertices) {
     std::size_t cap = 64;
     while (cap < 2 * expected_vertices) cap *= 2;
-    slots_.assign(cap, kEmpty);
+    slots_ = EmptySlots(cap);
   }
 
   // The first index (of those recorded before) whose position equals p; `index` itself, now
@@ -79,7 +80,7 @@ class ExactPositionTableOf {
   static std::uint64_t Bits(float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }
   template <class Positions>
   void Grow(const Positions& positions) {
-    std::vector<std::uint64_t> old(slots_.size() * 2, kEmpty);
+    std::vector<std::uint64_t> old = EmptySlots(slots_.size() * 2);
     old.swap(slots_);
     const std::size_t mask = slots_.size() - 1;
     for (std::uint64_t slot : old) {
@@ -88,6 +89,14 @@ class ExactPositionTableOf {
       while (slots_[h] != kEmpty) h = (h + 1) & mask;
       slots_[h] = slot;
     }
+  }
+  // n empty slots, on transparent huge pages where the table is large (core/huge_pages.h).
+  static std::vector<std::uint64_t> EmptySlots(std::size_t n) {
+    std::vector<std::uint64_t> v;
+    v.reserve(n);
+    AdviseHugePages(v.data(), n * sizeof(std::uint64_t));
+    v.assign(n, kEmpty);
+    return v;
   }
   std::vector<std::uint64_t> slots_;
   std::size_t count_ = 0;

@@ -15,6 +15,8 @@
 // nothing. In ascii files each element is one line (as every writer does); that makes a wrong
 // count show up at the line where it goes wrong instead of shifting every later value.
 
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -330,12 +332,42 @@ Status ReadAsciiBody(const std::vector<Element>& elements, const Element* vertex
   return Status::Ok();
 }
 
+// Elements from which the fast paths below split their loop over the threads.
+constexpr std::uint64_t kParallelElements = 20000;
+
+// The first element of [b, e) that `take` refuses (take(i) stores element i and says whether
+// it took it), or e: static blocks over the threads (each stops at its first refusal); the
+// answer is the lowest refusal, the same for any thread count. Blocks after that refusal may
+// have stored elements too; the caller treats everything from the answer on as not read.
+template <class Take>
+std::uint64_t FirstRefused(std::uint64_t b, std::uint64_t e, Take take) {
+  if (e - b < kParallelElements) {
+    for (std::uint64_t i = b; i < e; ++i)
+      if (!take(i)) return i;
+    return e;
+  }
+  std::uint64_t first = e;
+#pragma omp parallel reduction(min : first)
+  {
+    const auto parts = static_cast<std::uint64_t>(omp_get_num_threads());
+    const auto part = static_cast<std::uint64_t>(omp_get_thread_num());
+    const std::uint64_t lo = b + (e - b) * part / parts, hi = b + (e - b) * (part + 1) / parts;
+    for (std::uint64_t i = lo; i < hi; ++i)
+      if (!take(i)) {
+        first = i;
+        break;
+      }
+  }
+  return first;
+}
+
 // Fast paths of the binary body for what nearly every writer produces, in the machine's byte
 // order: vertices whose x y z (and nx ny nz) are float, and faces that are exactly one list
 // of uchar-counted int/uint indices. Each reads from element `i` on and returns the index at
 // which it stops: the end, or the first element it does not take (a non-finite coordinate,
 // a face that is not a triangle, an index out of range, the budget, the end of the bytes);
 // the general loop then reads that element on, so every message stays the general code's.
+// Both split their elements over the threads (FirstRefused): the same result for any count.
 std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q,
                             std::uint64_t i, Plan& plan) {
   std::size_t off[6] = {0, 0, 0, 0, 0, 0};
@@ -351,18 +383,23 @@ std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q
   if (!all_float) return i;
   const int n = plan.has_normals ? 6 : 3;
   Eigen::Vector3d* pos = plan.mesh->positions.data();
-  for (q += i * stride; i < el.count; ++i, q += stride) {
+  Eigen::Vector3d* nrm = plan.has_normals ? plan.normals->data() : nullptr;
+  return FirstRefused(i, el.count, [=](std::uint64_t v) {
+    const char* r = q + v * stride;
     float f[6];
-    for (int k = 0; k < n; ++k) std::memcpy(&f[k], q + off[k], 4);
+    for (int k = 0; k < n; ++k) std::memcpy(&f[k], r + off[k], 4);
     bool finite = true;
     for (int k = 0; k < n; ++k) finite = finite && std::isfinite(f[k]);
-    if (!finite) return i;
-    pos[i] = Eigen::Vector3d(f[0], f[1], f[2]);
-    if (plan.has_normals) (*plan.normals)[i] = Eigen::Vector3d(f[3], f[4], f[5]);
-  }
-  return i;
+    if (!finite) return false;
+    pos[v] = Eigen::Vector3d(f[0], f[1], f[2]);
+    if (nrm) nrm[v] = Eigen::Vector3d(f[3], f[4], f[5]);
+    return true;
+  });
 }
 
+// Triangles as 13-byte records (count 3, three indices) from face i on: the records that fit
+// in the bytes left and in the triangle budget are decoded in parallel into triangles sized
+// for them, then the arrays are cut back to the ones taken (FirstRefused).
 std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
                             std::uint64_t i, Plan& plan) {
   if (el.props.size() != 1) return i;
@@ -373,17 +410,31 @@ std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
   Mesh& m = *plan.mesh;
   const std::uint32_t sign = p.type == PType::kI32 ? 0x80000000u : 0u;  // negative: not taken
   const std::uint64_t nv = plan.vertex_count;
+  const std::size_t base = m.triangles.size();
   const std::uint64_t room = plan.options->max_faces - std::min<std::uint64_t>(
-                                                          plan.options->max_faces, m.triangles.size());
-  const std::uint64_t last = el.count - i <= room ? el.count : i + room;
-  for (; i < last && end - q >= 13 && static_cast<std::uint8_t>(*q) == 3; ++i, q += 13) {
+                                                          plan.options->max_faces, base);
+  const std::uint64_t fit = static_cast<std::uint64_t>(end - q) / 13;
+  const std::uint64_t last = i + std::min({el.count - i, room, fit});
+  m.triangles.resize(base + (last - i));
+  m.triangle_source.resize(base + (last - i));
+  Tri* tri = m.triangles.data() + base;
+  std::uint32_t* src = m.triangle_source.data() + base;
+  const char* r0 = q;
+  const std::uint64_t stop = FirstRefused(i, last, [&](std::uint64_t f) {
+    const char* r = r0 + (f - i) * 13;
     std::uint32_t c[3];
-    std::memcpy(c, q + 1, 12);
-    if (((c[0] | c[1] | c[2]) & sign) || c[0] >= nv || c[1] >= nv || c[2] >= nv) break;
-    m.triangles.push_back({c[0], c[1], c[2]});
-    m.triangle_source.push_back(static_cast<std::uint32_t>(i));
-  }
-  return i;
+    std::memcpy(c, r + 1, 12);
+    if (static_cast<std::uint8_t>(*r) != 3 || ((c[0] | c[1] | c[2]) & sign) || c[0] >= nv ||
+        c[1] >= nv || c[2] >= nv)
+      return false;
+    tri[f - i] = {c[0], c[1], c[2]};
+    src[f - i] = static_cast<std::uint32_t>(f);
+    return true;
+  });
+  m.triangles.resize(base + (stop - i));
+  m.triangle_source.resize(base + (stop - i));
+  q += (stop - i) * 13;
+  return stop;
 }
 
 Status ReadBinaryBody(const std::vector<Element>& elements, const Element* vertex_el,

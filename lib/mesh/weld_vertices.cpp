@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numeric>
 
+#include "core/huge_pages.h"
 #include "mesh/exact_position_table.h"
 #include "mesh/mesh_topology.h"
 
@@ -22,7 +23,10 @@ namespace {
 void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
   using detail::ExactPositionTable;
   const auto n = static_cast<std::int64_t>(mesh.positions.size());
-  std::vector<std::size_t> hash(mesh.positions.size());
+  std::vector<std::size_t> hash;
+  hash.reserve(mesh.positions.size());
+  AdviseHugePages(hash.data(), mesh.positions.size() * sizeof(std::size_t));  // before its first write
+  hash.resize(mesh.positions.size());
   const bool parallel = n >= 50000;
 #pragma omp parallel if (parallel)
   {

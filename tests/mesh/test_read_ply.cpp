@@ -7,8 +7,10 @@
 #include <limits>
 #include <vector>
 
+#include "core/parallel.h"
 #include "mesh/read_mesh.h"
 #include "read_test_util.h"
+#include "support/shapes.h"
 
 namespace st::test {
 namespace {
@@ -172,6 +174,80 @@ TEST(ReadPly, BinaryFastLoopsHandOverMidFile) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.status().message().find("vertex 3 has a non-finite coordinate y"), std::string::npos)
       << r.status().message();
+}
+
+// Above 20000 elements the fast loops split their elements over the threads: the same mesh
+// as the ascii reader's (separate code) at 1, 2 and 3 threads, with quads in the second and
+// third thirds (handed over at the first one); with bad elements in several blocks, the
+// lowest one is reported, as the serial loop would.
+TEST(ReadPly, LargeBinarySplitOverThreadsHandsOverAtTheFirstRefusal) {
+  const Mesh sphere = Icosphere(1.0, 6);  // 40962 vertices, 81920 triangles
+  std::vector<std::vector<std::uint32_t>> faces;
+  for (const Tri& t : sphere.triangles) faces.push_back({t[0], t[1], t[2]});
+  faces.insert(faces.begin() + 60000, {3, 1, 4, 1});
+  faces.insert(faces.begin() + 30000, {5, 9, 2, 6});
+  auto header = [&](const std::string& format) {
+    return "ply\nformat " + format + " 1.0\nelement vertex " +
+           std::to_string(sphere.vertex_count()) +
+           "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+           std::to_string(faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  };
+  std::string ascii = header("ascii"), binary = header("binary_little_endian");
+  const std::size_t body = binary.size();
+  char num[32];
+  for (const Eigen::Vector3d& p : sphere.positions) {
+    for (int k = 0; k < 3; ++k) {
+      const float f = static_cast<float>(p[k]);
+      Put<float>(binary, f, false);
+      std::snprintf(num, sizeof num, "%.17g%c", static_cast<double>(f), k < 2 ? ' ' : '\n');
+      ascii += num;
+    }
+  }
+  std::vector<std::size_t> face_at;  // byte offset of each face record in `binary`
+  for (const auto& f : faces) {
+    face_at.push_back(binary.size());
+    Put<std::uint8_t>(binary, static_cast<std::uint8_t>(f.size()), false);
+    ascii += std::to_string(f.size());
+    for (std::uint32_t v : f) {
+      Put<std::int32_t>(binary, static_cast<std::int32_t>(v), false);
+      ascii += ' ';
+      ascii += std::to_string(v);
+    }
+    ascii += "\n";
+  }
+  Result<Mesh> a = ReadMeshFromMemory(ascii, MeshFormat::kPly, "a.ply");
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_EQ(a->triangle_count(), 81924u);
+  std::string bad_vertex = binary, bad_face = binary;
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
+  std::memcpy(&bad_vertex[body + 12 * 30000 + 4], &nan, 4);  // in the second half
+  std::memcpy(&bad_vertex[body + 12 * 10000 + 8], &inf, 4);  // the lowest, in the first half
+  const std::int32_t out_of_range = 40962, negative = -7;
+  std::memcpy(&bad_face[face_at[70000] + 5], &out_of_range, 4);
+  std::memcpy(&bad_face[face_at[50000] + 9], &negative, 4);
+  for (int threads : {1, 2, 3}) {
+    SetThreadCount(threads);
+    ReadInfo info;
+    Result<Mesh> b = ReadMeshFromMemory(binary, MeshFormat::kPly, "b.ply", {}, &info);
+    Result<Mesh> v = ReadMeshFromMemory(bad_vertex, MeshFormat::kPly, "v.ply");
+    Result<Mesh> f = ReadMeshFromMemory(bad_face, MeshFormat::kPly, "f.ply");
+    SetThreadCount(0);
+    ASSERT_TRUE(b.ok()) << b.status().message();
+    EXPECT_EQ(b->positions, a->positions) << threads << " threads";
+    EXPECT_EQ(b->triangles, a->triangles) << threads << " threads";
+    EXPECT_EQ(info.polygons_triangulated, 2u);
+    ASSERT_EQ(b->triangle_source.size(), 81924u);
+    EXPECT_EQ(b->triangle_source[29999], 29999u);
+    EXPECT_EQ(b->triangle_source[30001], 30000u);  // the quad's two triangles
+    EXPECT_EQ(b->triangle_source[81923], 81921u);
+    ASSERT_FALSE(v.ok());
+    EXPECT_NE(v.status().message().find("vertex 10000 has a non-finite coordinate z"),
+              std::string::npos)
+        << threads << " threads: " << v.status().message();
+    ASSERT_FALSE(f.ok());
+    EXPECT_NE(f.status().message().find("face 50000 uses vertex -7"), std::string::npos)
+        << threads << " threads: " << f.status().message();
+  }
 }
 
 TEST(ReadPly, DoubleKeepsAllDigits) {
