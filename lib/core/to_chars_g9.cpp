@@ -30,11 +30,13 @@ char* Fallback(char* out, double x) {
 // The 9 significant digits of a (> 0) as an integer m in [1e8, 1e9) and the decimal exponent
 // e (a ≈ m · 10^(e-8)), correctly rounded; false when the fast product cannot decide.
 bool NineDigits(double a, std::uint32_t* m, int* e) {
-  if (!(a >= 1e-35 && a <= 1e30)) return false;  // 8 - e10 below stays in [-22, 44]
-  // a in [2^b, 2^(b+1)) with b its unbiased binary exponent (a is normal here);
-  // floor(log10(a)) is floor(b · log10(2)) or one more; 78913 / 2^18 is log10(2) to within
-  // 2e-7, exact as a floor for |b| < 1650 (the arithmetic shift floors negative products).
+  // a in [2^b, 2^(b+1)) with b its unbiased binary exponent; floor(log10(a)) is
+  // floor(b · log10(2)) or one more; 78913 / 2^18 is log10(2) to within 2e-7, exact as a
+  // floor for |b| < 1650 (the arithmetic shift floors negative products).
   const int b = static_cast<int>((std::bit_cast<std::uint64_t>(a) >> 52) & 0x7ff) - 1023;
+  // a in [2^-116, 2^100) (about [1.2e-35, 1.3e30]; normal, finite): 8 - e10 below stays in
+  // [-22, 44]. One unsigned comparison.
+  if (static_cast<unsigned>(b + 116) >= 216u) return false;
   int e10 = (b * 78913) >> 18;
   double q = Scale(a, 8 - e10);
   if (q >= 1e9) {
@@ -58,28 +60,27 @@ bool NineDigits(double a, std::uint32_t* m, int* e) {
   return true;
 }
 
-// "00" to "99": two digits per table read.
-constexpr char kDigitPairs[201] =
-    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-    "8081828384858687888990919293949596979899";
-
-// m (in [1e8, 1e9)) as 9 ASCII digits at d[0..8].
-void NineDigitChars(std::uint32_t m, char* d) {
-  d[0] = static_cast<char>('0' + m / 100000000);
-  m %= 100000000;
-  const std::uint32_t hi = m / 10000, lo = m % 10000;
-  std::memcpy(d + 1, kDigitPairs + 2 * (hi / 100), 2);
-  std::memcpy(d + 3, kDigitPairs + 2 * (hi % 100), 2);
-  std::memcpy(d + 5, kDigitPairs + 2 * (lo / 100), 2);
-  std::memcpy(d + 7, kDigitPairs + 2 * (lo % 100), 2);
+// r (< 10^8) as its 8 decimal digits, one per byte, the most significant in the lowest byte
+// (memory order), as values 0..9: SWAR, each step on all lanes of one 64-bit word. Split in
+// two 4-digit halves (32-bit lanes), each half in two 2-digit quarters (16-bit lanes), each
+// quarter in two digits (8-bit lanes); x / 100 as (x · 10486) >> 20 (exact for x < 43699) and
+// x / 10 as (x · 103) >> 10 (exact for x < 179), masked to the lane so that no lane's bits
+// reach the next.
+static_assert(std::endian::native == std::endian::little, "the digit word is stored byte by byte");
+std::uint64_t EightDigits(std::uint32_t r) {
+  const std::uint64_t halves = r / 10000 | static_cast<std::uint64_t>(r % 10000) << 32;
+  const std::uint64_t hundreds = (halves * 10486) >> 20 & 0x0000007f0000007full;
+  const std::uint64_t quarters = hundreds | (halves - hundreds * 100) << 16;
+  const std::uint64_t tens = (quarters * 103) >> 10 & 0x000f000f000f000full;
+  return tens | (quarters - tens * 10) << 8;
 }
 
 }  // namespace
 
-// The text is laid out with fixed-size copies (no length-dependent memcpy calls): each may
-// write past the returned end, within the 24 characters the caller provides (the longest
-// fast-path text, "-0.000123456789" style, plus the copies' overhang is 18).
+// The text is laid out with fixed-size 8-byte copies of the digit word (no length-dependent
+// memcpy calls): each may write past the returned end, within the 24 characters the caller
+// provides (the longest fast-path text, "-0.000123456789" style, plus the copies' overhang is
+// 18).
 char* ToCharsG9(char* out, double x) {
   if (x == 0) {  // also -0
     *out = '0';
@@ -88,29 +89,34 @@ char* ToCharsG9(char* out, double x) {
   std::uint32_t m = 0;
   int e = 0;
   if (!NineDigits(std::fabs(x), &m, &e)) return Fallback(out, x);
-  char d[17] = {};  // 9 digits, then 8 bytes the fixed-size copies may read
-  NineDigitChars(m, d);
-  int nd = 9;                     // significant digits left after removing trailing zeros
-  while (d[nd - 1] == '0') --nd;  // d[0] is not '0'
+  const std::uint32_t lead = m / 100000000;  // 1..9
+  const std::uint64_t digits = EightDigits(m - lead * 100000000);
+  // Significant digits after removing trailing zeros: the zero bytes at the word's top.
+  const int nd = digits ? 9 - (std::countl_zero(digits) >> 3) : 1;
+  const std::uint64_t text = digits + 0x3030303030303030ull;  // the 8 digits as ASCII
   char* p = out;
   *p = '-';
   p += x < 0;
+  const char first = static_cast<char>('0' + lead);
   if (e >= 0 && e < 9) {  // fixed notation, point after digit e (none when nd <= e + 1)
-    std::memcpy(p, d, 9);
+    p[0] = first;
+    std::memcpy(p + 1, &text, 8);
     if (nd <= e + 1) return p + e + 1;
     p[e + 1] = '.';
-    std::memcpy(p + e + 2, d + e + 1, 8);
+    const std::uint64_t rest = text >> (8 * e);  // e <= 7 here: the digits after the point
+    std::memcpy(p + e + 2, &rest, 8);
     return p + nd + 1;
   }
   if (e < 0 && e >= -4) {  // fixed notation "0.", -e - 1 zeros, the digits
     std::memcpy(p, "0.000000", 8);
-    std::memcpy(p + 1 - e, d, 9);
+    p[1 - e] = first;
+    std::memcpy(p + 2 - e, &text, 8);
     return p + 1 - e + nd;
   }
-  p[0] = d[0];  // scientific: d.dddde±XX
+  p[0] = first;  // scientific: d.dddde±XX
   if (nd > 1) {
     p[1] = '.';
-    std::memcpy(p + 2, d + 1, 8);
+    std::memcpy(p + 2, &text, 8);
     p += nd + 1;
   } else {
     p += 1;
@@ -119,7 +125,8 @@ char* ToCharsG9(char* out, double x) {
   *p++ = e < 0 ? '-' : '+';
   const int ae = e < 0 ? -e : e;
   if (ae >= 100) *p++ = static_cast<char>('0' + ae / 100);
-  std::memcpy(p, kDigitPairs + 2 * (ae % 100), 2);
+  p[0] = static_cast<char>('0' + ae % 100 / 10);
+  p[1] = static_cast<char>('0' + ae % 10);
   return p + 2;
 }
 

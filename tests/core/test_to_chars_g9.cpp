@@ -67,7 +67,10 @@ TEST(ToCharsG9, TiesPowersOfTenAndNeighbours) {
   // Decimals with 10 significant digits ending in 5 (ties or their nearest doubles), 9-digit
   // values, powers of ten and 999999999·10^k, each with its neighbours a few ulps away.
   std::mt19937_64 rng(5);
-  std::vector<double> base = {1, 10, 0.1, 1e-5, 1e-4, 1e8, 1e9, 1e-35, 1e30, 0.5, 2.5};
+  // The fast path's binary range [2^-116, 2^100) and its ends, too.
+  std::vector<double> base = {1,   10,  0.1, 1e-5, 1e-4, 1e8, 1e9, 1e-35, 1e30, 0.5, 2.5,
+                              std::ldexp(1.0, -116), std::ldexp(1.0, 100), std::ldexp(1.5, 99),
+                              std::ldexp(1.5, -117)};
   for (int k = -36; k <= 31; ++k) {
     base.push_back(std::pow(10.0, k));
     base.push_back(999999999.0 * std::pow(10.0, k - 8));
