@@ -294,11 +294,6 @@ void OffsetsStep(const AnalysisOptions& o, std::size_t first, const ProgressFn& 
   a.timings.offsets += Seconds(t0);
 }
 
-// Step 6, per keyframe: both perceived-depth metrics of the initial light, the solved light
-// and the solved light + offsets (handed forward from the depth solver's record when it ran);
-// the final image's nearest-feature field for the lines; the stereo-matcher model of the same
-// three shadings on the view stage's eyes (match_toon_stereo.h; the solved light + offsets
-// handed forward from the acceptance rule when it matched them).
 // The depth objective's start without offsets when its matcher numbers were measured (it is
 // the report's initial shading: the initial light without offsets), else null.
 const DepthCandidate* MatchedPlainStart(const KeyframeAnalysis& ka) {
@@ -307,7 +302,13 @@ const DepthCandidate* MatchedPlainStart(const KeyframeAnalysis& ka) {
   return c.matched ? &c : nullptr;
 }
 
-void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) {
+// Step 6, per keyframe: both perceived-depth metrics of the initial light, the solved light
+// and the solved light + offsets (handed forward from the depth solver's record when it ran);
+// the final image's nearest-feature field for the lines. Then DepthMatcherStep: the
+// stereo-matcher model of the same three shadings on the view stage's eyes
+// (match_toon_stereo.h; the solved light + offsets handed forward from the acceptance rule
+// when it matched them).
+void DepthStep(const AnalysisOptions& o, KeyframeAnalysis& ka) {
   const ToonEvaluator& ev = *ka.toon;
   const DepthCandidate* s0 = MatchedPlainStart(ka);
   // The initial light's own field, for its own lines in the lines matcher (LinesStep).
@@ -334,8 +335,18 @@ void DepthStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) 
     ka.depth_light = ev.Depth(l.light, {}, 0.0, o.offsets ? DepthScratch{} : keep);
     ka.depth_offsets = o.offsets ? ev.Depth(l.light, offsets, aggr, keep) : ka.depth_light;
   }
+}
+
+// Step 6's stereo-matcher model, per keyframe (report-only: no later stage reads it, so the
+// bake's last keyframe may run it beside the encode, MeasurePendingReportMetrics).
+void DepthMatcherStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) {
   if (!o.matcher || !ka.eyes) return;
   const auto tm = Clock::now();
+  const DepthCandidate* s0 = MatchedPlainStart(ka);
+  const std::span<const double> offsets =
+      o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>();
+  const double aggr = o.offsets ? ka.final_aggressiveness() : 0.0;
+  const LightSolution& l = ka.final_light();
   const bool given = ka.refinement && ka.refinement->best().matched;
   // Handed forward from the depth objective where it matched them: the chosen shading, and
   // the initial light without offsets (its start without offsets).
@@ -416,6 +427,17 @@ void ReleaseCenterImages(KeyframeAnalysis& ka) {
   }
 }
 
+// Step 8 and the end of the keyframe's image-sized records: the lines matcher (with the
+// matcher on), then the eyes, whose memory is freed before the next keyframe (measured).
+void LinesMatcherAndRelease(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysis& ka) {
+  if (o.matcher && ka.eyes) {
+    const auto t0 = Clock::now();
+    LinesMatcherStep(o, a, ka);
+    a.timings.matcher_lines += Seconds(t0);
+  }
+  ka.eyes.reset();
+}
+
 // Step 7, per keyframe: depth-adaptive ridge threshold of the final image's field, apparent
 // ridges, strokes (LinesAtField); contours and borders from the keyframe's line base.
 void LinesStep(const AnalysisOptions& o, const MeshAnalysis& a, const LinesInput& in,
@@ -452,9 +474,11 @@ std::vector<std::vector<std::size_t>> KeyframeGroups(const AnalysisOptions& o, i
 
 // Steps 2–8 for one group of keyframes, appended to a.keyframes; stops after
 // AnalysisOptions::last_stage.
+// defer_last: the report-only stereo-matcher measures of the group's last keyframe are left
+// for MeasurePendingReportMetrics (AnalysisOptions::defer_report_metrics).
 Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& views,
                     GBufferRenderer& renderer, const ProgressFn& progress,
-                    std::optional<LinesInput>& lines, MeshAnalysis& a) {
+                    std::optional<LinesInput>& lines, bool defer_last, MeshAnalysis& a) {
   const std::size_t first = a.keyframes.size();
   if (Status s = ViewStep(o, views, renderer, progress, a); !s.ok()) return s;
   // The view stage made the group's full-size renders (centre and eyes; the depth solver and
@@ -499,9 +523,12 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
   if (o.last_stage == "offsets") return Status::Ok();
 
   for (std::size_t k = first; k < a.keyframes.size(); ++k) {
+    const bool defer = defer_last && k + 1 == a.keyframes.size() && o.matcher &&
+                       a.keyframes[k].eyes != nullptr;
     auto t0 = Clock::now();
     if (progress) progress("depth", static_cast<int>(k));
-    DepthStep(o, a, a.keyframes[k]);
+    DepthStep(o, a.keyframes[k]);
+    if (!defer) DepthMatcherStep(o, a, a.keyframes[k]);
     a.timings.depth += Seconds(t0);
     t0 = Clock::now();
     if (progress) progress("lines", static_cast<int>(k));
@@ -511,13 +538,13 @@ Status AnalyzeGroup(const AnalysisOptions& o, const std::vector<std::size_t>& vi
     if (k + 1 == a.keyframes.size()) lines->edges = MeshEdges{};  // (if still alive)
     if (!o.keep_images) ReleaseCenterImages(a.keyframes[k]);
     a.timings.lines += Seconds(t0);
-    if (o.matcher && a.keyframes[k].eyes) {
-      t0 = Clock::now();
-      if (progress) progress("matcher_lines", static_cast<int>(k));
-      LinesMatcherStep(o, a, a.keyframes[k]);
-      a.timings.matcher_lines += Seconds(t0);
+    if (defer) {
+      a.keyframes[k].report_metrics_pending = true;  // eyes kept for them
+      continue;
     }
-    a.keyframes[k].eyes.reset();  // measured: their memory is freed before the next keyframe
+    if (progress && o.matcher && a.keyframes[k].eyes)
+      progress("matcher_lines", static_cast<int>(k));
+    LinesMatcherAndRelease(o, a, a.keyframes[k]);
   }
   return Status::Ok();
 }
@@ -590,10 +617,31 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   a.timings.gbuffer += Seconds(t0);
   if (!renderer.ok()) return renderer.status();
   std::optional<LinesInput> lines;
-  for (const std::vector<std::size_t>& group : KeyframeGroups(o, only_keyframe, a.views)) {
-    if (Status s = AnalyzeGroup(o, group, **renderer, progress, lines, a); !s.ok()) return s;
+  const std::vector<std::vector<std::size_t>> groups = KeyframeGroups(o, only_keyframe, a.views);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    // Only a whole analysis defers (AnalyzePoses' per-keyframe calls do not: their eyes would
+    // all stay alive until the end).
+    const bool defer = o.defer_report_metrics && only_keyframe < 0 && g + 1 == groups.size();
+    if (Status s = AnalyzeGroup(o, groups[g], **renderer, progress, lines, defer, a); !s.ok())
+      return s;
   }
   return a;
+}
+
+bool HasPendingReportMetrics(const MeshAnalysis& a) {
+  return std::any_of(a.keyframes.begin(), a.keyframes.end(),
+                     [](const KeyframeAnalysis& ka) { return ka.report_metrics_pending; });
+}
+
+void MeasurePendingReportMetrics(const AnalysisOptions& o, MeshAnalysis& a) {
+  for (KeyframeAnalysis& ka : a.keyframes) {
+    if (!ka.report_metrics_pending) continue;
+    const auto t0 = Clock::now();
+    DepthMatcherStep(o, a, ka);
+    a.timings.depth += Seconds(t0);  // the matcher is part of the depth stage
+    LinesMatcherAndRelease(o, a, ka);
+    ka.report_metrics_pending = false;
+  }
 }
 
 }  // namespace st

@@ -79,6 +79,12 @@ struct AnalysisOptions {
   // so that what the bake keeps (offsets, lines, numbers) is all that outlives the analysis
   // (peak memory, issue 20). The debug commands keep them (they draw from them).
   bool keep_images = true;
+  // true (the bake with two or more threads): the last keyframe's stereo-matcher measures of
+  // the depth and lines-matcher steps — report-only, nothing baked reads them — are left to
+  // MeasurePendingReportMetrics, so that the caller runs them beside its serial encode (stage
+  // overlap, issue 20). The numbers are the same either way; that keyframe's eyes live until
+  // then. AnalyzePoses' per-keyframe analyses never defer.
+  bool defer_report_metrics = false;
 };
 
 std::string ValidateAnalysisOptions(const AnalysisOptions& o);
@@ -132,6 +138,9 @@ struct KeyframeAnalysis {
   // (draw_eye_lines.h; report `depth_matcher_lines*`), and the line pixels of each eye.
   StereoMatchScore matcher_lines_initial, matcher_lines_light, matcher_lines_offsets;
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
+  // The matcher numbers above (and line_pixels_*) are not measured yet: the eyes are kept for
+  // MeasurePendingReportMetrics (AnalysisOptions::defer_report_metrics).
+  bool report_metrics_pending = false;
   DepthErrorField depth_field;        // of the final image (solved light + offsets), for -> lines
   // The initial light's own lines, for `depth_matcher_lines_initial` (the lines its bake would
   // draw: from its own field without offsets, DepthStep -> LinesStep, then released), when the
@@ -180,5 +189,13 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
                                  const std::filesystem::path& views_path,
                                  const AnalysisOptions& options, int only_keyframe = -1,
                                  const ProgressFn& progress = nullptr);
+
+// AnalysisOptions::defer_report_metrics: whether some keyframe's matcher numbers are pending,
+// and their measurement (the same `options` as the analysis). It writes only those numbers,
+// line_pixels_*, the timings and the pending keyframes' eyes and initial-light strokes, and
+// reads nothing that the bake's encode writes: it may run beside BakedAssetFromAnalysis and
+// the encode of the same analysis (bake_batch.cpp). Once it returns, the analysis is complete.
+bool HasPendingReportMetrics(const MeshAnalysis& a);
+void MeasurePendingReportMetrics(const AnalysisOptions& options, MeshAnalysis& a);
 
 }  // namespace st

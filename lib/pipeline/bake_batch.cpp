@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.h"
 #include "core/parallel.h"
+#include "core/run_beside.h"
 #include "core/run_child_processes.h"
 #include "gltf/write_enriched_gltf.h"
 #include "pipeline/analysis_report.h"
@@ -181,6 +182,10 @@ int BakeOne(const BakeBatchSettings& s, const BakeJob& job, const BakeMessages& 
     progress = [&](const std::string& stage, int k) { m.progress(label, stage, k); };
   AnalysisOptions analysis = s.analysis;
   analysis.keep_images = false;  // nothing image-sized is baked (peak memory, issue 20)
+  // Stage overlap (issue 20): with two threads or more, the last keyframe's report-only
+  // matcher measures run on ThreadCount() - 1 threads beside the serial Draco encode.
+  const int threads = ThreadCount();
+  analysis.defer_report_metrics = threads > 1;
   Result<MeshAnalysis> a = AnalyzeMesh(job.input, s.views, analysis, -1, progress);
   if (progress && m.progress_done) m.progress_done();
   if (!a.ok()) return fail(a.status());
@@ -189,9 +194,13 @@ int BakeOne(const BakeBatchSettings& s, const BakeJob& job, const BakeMessages& 
 
   // Encode everything in memory first, so that a failure writes nothing.
   const auto te = std::chrono::steady_clock::now();
+  std::future<void> metrics;
+  if (HasPendingReportMetrics(*a))
+    metrics = RunBeside(threads - 1, [&] { MeasurePendingReportMetrics(analysis, *a); });
   Result<BakedFiles> files = EncodeOutputs(*a, s, job);
-  if (!files.ok()) return fail(files.status());
   const double encode_s = Since(te);
+  if (metrics.valid()) metrics.get();  // the analysis is complete from here on
+  if (!files.ok()) return fail(files.status());
   const std::string glb_bytes(files->glb.begin(), files->glb.end()),
       drc_bytes(files->drc.begin(), files->drc.end());
   files = BakedFiles{};  // one copy of the bytes at a time
