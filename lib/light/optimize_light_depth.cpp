@@ -63,6 +63,8 @@ struct Setup {
   bool both;
   OffsetResult ratio_offsets;
   OffsetResult initial_offsets;     // the initial light's (for the check; none without offsets)
+  // The other ratio solvers' lights (DepthObjectiveOptions::other_solvers): name, light.
+  std::vector<std::pair<std::string, Eigen::Vector3d>> other_lights;
   std::vector<double> held;         // offsets of the search (the ratio solution's, or none)
   OffsetSetup offsets_setup;        // light-independent, prepared once for every candidate
   std::vector<std::uint8_t> lines;  // CenterLines at full size
@@ -83,12 +85,34 @@ struct Setup {
     min_dist = o.min_distance * radius;
     aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
     ratio_offsets = std::move(given);
+    SolveOtherLights(ratio);
     if (P.offsets) {
       offsets_setup = PrepareOffsets(*P.mesh, full, P.center, P.offset);
       SolveOffsets(ratio);
       held = ratio_offsets.offset;
     }
     lines = CenterLines(P, full);
+  }
+  // Each other ratio solver's light from the same start on the keyframe's light problem (the
+  // light a `--solver <name>` bake of this keyframe has), unless it is the ratio solution's
+  // solver or its light is the initial or the ratio solution's.
+  void SolveOtherLights(const LightSolution& ratio) {
+    for (LightSolver solver : o.other_solvers) {
+      const std::string name = LightSolverName(solver);
+      if (name == ratio.solver) continue;
+      LightOptions lo;
+      lo.solver = solver;
+      lo.weight = P.weight;
+      lo.scene_radius = radius;
+      lo.scene_center = c;
+      lo.start_light = ratio.light_initial;
+      const Eigen::Vector3d l = OptimizeLight(*P.light_problem, lo).light;
+      bool known = (l - ratio.light).norm() <= 1e-12 * radius ||
+                   (l - ratio.light_initial).norm() <= 1e-12 * radius;
+      for (const auto& other : other_lights)
+        known = known || (l - other.second).norm() <= 1e-12 * radius;
+      if (!known) other_lights.emplace_back(name, l);
+    }
   }
   // The ratio solution's offsets (unless given) and the initial light's, which the search
   // does not change: two independent solves, one per thread (each serial, so no barrier
@@ -289,9 +313,11 @@ double Objective(const Setup& S, const DepthLightSolution& R, const DepthCandida
 // per thread (each serial), then the refined light's measurement.
 std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& ratio,
                                              const Eigen::Vector3d& x, DepthLightSolution& R) {
-  const bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
-                     (x - ratio.light_initial).norm() > 1e-12 * S.radius;
-  const std::size_t first = R.candidates.size(), n = moved ? 3 : 2;
+  bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
+               (x - ratio.light_initial).norm() > 1e-12 * S.radius;
+  for (const auto& other : S.other_lights)
+    moved = moved && (x - other.second).norm() > 1e-12 * S.radius;
+  const std::size_t first = R.candidates.size(), n = (moved ? 3 : 2) + S.other_lights.size();
   R.candidates.resize(first + n);
   DepthCandidate* cand = &R.candidates[first];
   cand[0].name = "initial", cand[0].light = ratio.light_initial;
@@ -301,21 +327,28 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     cand[1].offset_result = std::move(S.ratio_offsets);
   }
   if (moved) cand[2].name = "refined", cand[2].light = x;
+  for (std::size_t j = 0; j < S.other_lights.size(); ++j) {
+    DepthCandidate& other = cand[n - S.other_lights.size() + j];
+    other.name = S.other_lights[j].first;
+    other.light = S.other_lights[j].second;
+  }
   std::vector<DepthErrorField> fields(n);
   HarmonicWorkspace workspace;
-  const bool solve_refined = moved && S.P.offsets;
-  // Fixed roles: the offsets solve on the thread that solved the initial light's in the setup
-  // (it reuses that thread's freed scratch), the measurements on the main thread.
-#pragma omp parallel num_threads(2) if (solve_refined && ThreadCount() > 1)
+  const bool solve_more = n > 2 && S.P.offsets;
+  // Fixed roles: the offsets solves (refined, then the other solvers' lights) on the thread
+  // that solved the initial light's in the setup (it reuses that thread's freed scratch), the
+  // measurements of the initial light and the ratio solution on the main thread.
+#pragma omp parallel num_threads(2) if (solve_more && ThreadCount() > 1)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    if (solve_refined && (t == 1 || nt == 1)) cand[2].offset_result = S.OffsetsAt(x);
+    if (solve_more && (t == 1 || nt == 1))
+      for (std::size_t k = 2; k < n; ++k) cand[k].offset_result = S.OffsetsAt(cand[k].light);
     if (t == 0)
       for (int k = 0; k < 2; ++k)
         MeasureCandidate(S, cand[k], workspace, fields[k],
                          k == 0 ? &S.initial_plain_field : nullptr);
   }
-  if (moved) MeasureCandidate(S, cand[2], workspace, fields[2]);
+  for (std::size_t k = 2; k < n; ++k) MeasureCandidate(S, cand[k], workspace, fields[k]);
   for (DepthCandidate& c : R.candidates) c.objective = Objective(S, R, c);
   return fields;
 }
@@ -530,6 +563,19 @@ struct Acceptance {
     return "";
   }
 
+  // verify's bound (header): candidates[k]'s E_h without lines at full size against the
+  // initial light's without offsets; records the change, sets the verdict when it fails.
+  bool FrontPasses(int k) {
+    DepthCandidate& c = R.candidates[k];
+    if (std::isinf(S.o.front_harmonic_tolerance)) return true;
+    const double front = R.candidates[0].plain.mse_harmonic;
+    MeasureUnlined(S, c);
+    c.front_harmonic_change = front > 0 ? c.offsets_unlined.mse_harmonic / front - 1 : 0.0;
+    if (c.front_harmonic_change <= S.o.front_harmonic_tolerance) return true;
+    c.verdict = "rejected: harmonic against front";
+    return false;
+  }
+
   // Whether candidates[k] (not the start) is no worse than the start on every model beyond
   // the noise (header); sets its verdict and pooled changes. `matcher_only` (the start's
   // offsets against none, header): the harmonic and nearest changes are measured, not tested,
@@ -543,6 +589,7 @@ struct Acceptance {
     // grids (8 quarter-size solves) are not measured for it (their changes stay NaN; they are
     // measured when either shading is tested as a candidate or start later).
     if (matcher_only) s.harmonic_change = s.nearest_change = kNaN;
+    if (!matcher_only && !FrontPasses(k)) return false;
     if (!matcher_only) {
       Coarse(k);
       Coarse(R.start);
@@ -681,22 +728,35 @@ void ChooseStart(Acceptance& A) {
   R.candidates[R.start].verdict = "start";
 }
 
+// verify's bound on the start (header): the initial light with offsets that fails it gives
+// way to the initial light without them ("initial_a0", made here unless ChooseStart made it).
+void StartWithinVerifysBound(Acceptance& A) {
+  DepthLightSolution& R = A.R;
+  if (R.start != 0 || !A.S.P.offsets || A.FrontPasses(0)) return;
+  if (R.start_plain < 0) R.start_plain = AddVariant(A, 0, 0.0);
+  R.offsets_verdict = R.candidates[0].verdict;
+  R.start = R.start_plain;
+  R.candidates[R.start].verdict = "start";
+  R.candidates[R.start].front_harmonic_change = 0;  // (front itself)
+}
+
 // The acceptance rule (header): the first candidate by J that is no worse than the start on
 // every model; the start always passes (measured for the record). With offsets, the start is
-// chosen first (ChooseStart); when it is the one without offsets, the other lights are tried
-// without theirs too. A candidate already rejected (the start's offsets) is not tested again.
+// chosen first (ChooseStart, verify's bound); when it is the one without offsets, the other
+// lights are tried without theirs too. A candidate already rejected (the start's offsets) is
+// not tested again.
 void AcceptCandidate(Acceptance& A) {
   DepthLightSolution& R = A.R;
   R.candidates[R.start].verdict = "start";
-  if (A.S.P.offsets && A.S.o.offsets_against_none) {
-    ChooseStart(A);
-    const int lights = R.start_plain;  // initial, ratio[, refined]
-    if (R.start == R.start_plain)
-      for (int k = 0; k < lights; ++k)
-        for (double f : A.S.o.plain_start_factors) {
-          const double a = std::clamp(R.candidates[k].aggressiveness * f, 0.0, 1.0);
-          if (a > 0 || k > 0) AddVariant(A, k, a);  // (the initial at 0 is the start)
-        }
+  if (A.S.P.offsets && A.S.o.offsets_against_none) ChooseStart(A);
+  StartWithinVerifysBound(A);
+  if (R.start_plain >= 0 && R.start == R.start_plain) {
+    const int lights = R.start_plain;  // initial, ratio[, refined][, other solvers']
+    for (int k = 0; k < lights; ++k)
+      for (double f : A.S.o.plain_start_factors) {
+        const double a = std::clamp(R.candidates[k].aggressiveness * f, 0.0, 1.0);
+        if (a > 0 || k > 0) AddVariant(A, k, a);  // (the initial at 0 is the start)
+      }
   }
   for (int k : RankCandidates(R)) {
     if (k != R.start && R.candidates[k].verdict.rfind("rejected", 0) == 0) continue;
@@ -828,6 +888,8 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
   else if (std::any_of(o.plain_start_factors.begin(), o.plain_start_factors.end(),
                        [](double f) { return !(f >= 0 && f <= 1); }))
     m << "depth objective: the factors tried with the start without offsets must be in [0, 1]";
+  else if (!(o.front_harmonic_tolerance > -1))
+    m << "depth objective: verify's bound's tolerance must be > -1 (infinity: off)";
   else if (!(o.offsets_floor_px >= 0 && o.offsets_floor_px <= 100))
     m << "depth objective: the offsets' matcher floor must be in [0, 100] px";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||

@@ -94,15 +94,25 @@
 // tried without its offsets ("ratio_a0", "refined_a0") and at half strength ("initial_a0.25",
 // ...; DepthObjectiveOptions::plain_start_factors), all ranked by J and tested on every model
 // against that start. So a bake never keeps offsets that make the matcher worse than the
-// same light without them, and can keep a light while dropping its offsets. The matcher RMSE counts a missing estimate as 1 px
-// (stereo_matcher.h): at 1024² the full-range cost made the verdict one on coverage.
-// The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view stage:
-// this solver renders nothing); without them only the harmonic test is applied (the record
+// same light without them, and can keep a light while dropping its offsets. The matcher RMSE counts
+// a missing estimate as 1 px (stereo_matcher.h): at 1024² the full-range cost made the verdict one
+// on coverage. The matcher needs the keyframe's eyes (DepthLightProblem::eyes, rendered by the view
+// stage: this solver renders nothing); without them only the harmonic test is applied (the record
 // says so). Cost: the harmonic values at full size are the check's own; the coarse harmonic
 // and the matcher (G pairs per shading) run for the start and the candidates tested (start +
 // chosen in the common case); a start chosen with no candidate tested against it (11 of the 16
 // default bakes of the shared meshes at 512² and 1024²) is matched at full resolution only,
 // for the report (DepthCandidate::matched_grids).
+// verify's bound (issue 23, session 10): `verify` gates a bake on its center-eye harmonic MSE
+// against the initial light without offsets ("front"), one render at the bake's size. The rule
+// above compares candidates with the start, which carries offsets, so nothing tied the choice
+// to that bound (Spot at 192²: its start, chosen, was within it by luck). Every candidate, the
+// start included, is therefore also kept only when its E_h without lines at full size is at
+// most front's × (1 + front_harmonic_tolerance) — both numbers are the check's own, so the test
+// costs no solve without line features. A start with offsets that fails it is replaced by the
+// initial light without offsets, and every light is then tried without and with half its
+// offsets, as when the offsets lost on the matcher. `verify` gates the same center eye; the
+// left and right eyes' harmonic values are reported there, not gated (docs/rendering.md).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -158,6 +168,16 @@ struct DepthObjectiveOptions {
   // Start the search from the initial light instead of the ratio solution when it scores
   // better at the reduced resolution (both are start candidates).
   bool start_from_better = true;
+  // Further candidates of the full-resolution check (issue 23, session 10; docs/depth.md
+  // "Other solvers' lights as candidates"): each of these ratio solvers is run on the
+  // keyframe's light problem from the same start (OptimizeLight, its default options with the
+  // problem's weight and scene frame: the light a `--objective ratio --solver <name>` bake
+  // has), its light measured with its own offsets, ranked by J and tested by the acceptance
+  // rule like the others (candidate "<name>"). Skipped when it is the ratio solution's solver
+  // or its light is the initial, the ratio or another one's. The thesis walk (§5.0.2) ends
+  // far from the ceres solution on several shared meshes, where its light with offsets beat
+  // every other candidate on both depth models.
+  std::vector<LightSolver> other_solvers = {LightSolver::kThesis};
   // The acceptance rule (above; `depth` only).
   double harmonic_tolerance = 0.03;  // the pooled harmonic verdict's noise tolerance, [0, 1)
   double nearest_tolerance = 0.03;   // the pooled nearest-feature verdict's, [0, 1)
@@ -193,13 +213,21 @@ struct DepthObjectiveOptions {
   // matcher's sub-pixel step (OpenCV SGBM: 1/16 px), below which a relative test on two RMS
   // values compares quantization patterns (fandisk: 0.027 vs 0.033 px). 0: no floor.
   double offsets_floor_px = 1.0 / 16;
+  // verify's bound (issue 23, session 10; header "verify's bound", docs/depth.md): a candidate,
+  // the start included, is kept only when its center-eye E_h without lines at full size is at
+  // most the initial light's without offsets × (1 + this); a start with offsets that fails is
+  // replaced by the initial light without them (header "The start without offsets"). `verify`
+  // gates the bake on the same comparison (lib/render verify_baked.h, --mse-tolerance 0.05 on
+  // GL renders of the center eye); half its tolerance leaves a margin for the renderer against
+  // the toon evaluator. > -1; infinity: off.
+  double front_harmonic_tolerance = 0.025;
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
 
 // One light measured at full resolution in the final check.
 struct DepthCandidate {
-  std::string name;  // "initial" | "ratio" | "refined"
+  std::string name;  // "initial" | "ratio" | "refined" | an other solver's ("thesis") | variants
   Eigen::Vector3d light = Eigen::Vector3d::Zero();
   // Without offsets: measured for the initial light (the depth stage's `*_initial` numbers)
   // and the chosen candidate (its `depth_mse*` without offsets), not for the others, whose
@@ -253,13 +281,16 @@ struct DepthCandidate {
   double nearest_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_lines_change = std::numeric_limits<double>::quiet_NaN();
+  // verify's bound: E_h without lines at full size over the initial light's without offsets,
+  // − 1 (NaN: not tested).
+  double front_harmonic_change = std::numeric_limits<double>::quiet_NaN();
   // With line features counted: the harmonic and nearest verdicts above are the lined ones;
   // these are the same without lines (NaN: not tested, or no line features).
   double harmonic_unlined_change = std::numeric_limits<double>::quiet_NaN();
   double nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
   // "start" | "accepted" | "rejected: harmonic" | "rejected: nearest" | "rejected: matcher" |
   // "rejected: matcher with lines" | "rejected: harmonic without lines" |
-  // "rejected: nearest without lines" |
+  // "rejected: nearest without lines" | "rejected: harmonic against front" (verify's bound) |
   // "rejected: objective"
   // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
   // "argmin" (no acceptance rule: `both`) | "reference: without offsets" (initial_a0 when the
@@ -285,7 +316,8 @@ struct DepthLightSolution {
   // search (start, then every accepted point; hard ratios per segment, full resolution).
   LightSolution solution;
   int chosen = 0;                          // index into candidates
-  // initial, ratio[, refined][, initial_a0[, ratio_a0[, refined_a0]]][, aggressiveness variant]
+  // initial, ratio[, refined][, other solvers' lights ("thesis")][, initial_a0[, ratio_a0[,
+  // refined_a0[, thesis_a0]]]][, aggressiveness variant]
   std::vector<DepthCandidate> candidates;
   // The acceptance's start: candidates[0] (initial, with offsets) or, when those offsets lost
   // against no offsets, start_plain.

@@ -22,6 +22,8 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
     (*v)["harmonic_without_lines_change"] = c.harmonic_unlined_change;
   if (std::isfinite(c.nearest_unlined_change))
     (*v)["nearest_without_lines_change"] = c.nearest_unlined_change;
+  if (std::isfinite(c.front_harmonic_change))
+    (*v)["front_harmonic_change"] = c.front_harmonic_change;
   if (!c.matched) return;
   (*v)["depth_matcher_offsets"] = c.matcher.rmse_px;
   if (c.matched_grids) (*v)["depth_matcher_offsets_coarse"] = c.matcher_coarse.rmse_px;
@@ -54,6 +56,7 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
                       {"chosen", values(r.best())},
                       {"harmonic_tolerance", o.harmonic_tolerance},
                       {"nearest_tolerance", o.nearest_tolerance},
+                      {"front_harmonic_tolerance", o.front_harmonic_tolerance},
                       {"check_stride", o.check_stride},
                       {"matcher_checked", r.matcher_checked},
                       {"matcher_lines_checked", r.matcher_lines_checked},

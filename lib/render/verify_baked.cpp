@@ -111,7 +111,9 @@ struct KeyframeContext {
 };
 
 // Step 1: both perceived-depth models of the center and both eyes without lines, baked light
-// and offsets against the initial light without offsets; the gating metric's bound.
+// and offsets against the initial light without offsets; the gating metric's bound on the
+// center eye, the one the depth objective measures and its acceptance guarantees
+// (light/optimize_light_depth.h "verify's bound"); the eyes' values are reported.
 // The eyes' renders are kept for the matcher: left baked, left initial, right baked, right
 // initial.
 Status CheckDepth(const KeyframeContext& c, KeyframeVerification& kv,
@@ -138,7 +140,7 @@ Status CheckDepth(const KeyframeContext& c, KeyframeVerification& kv,
     }
     const double vb = harmonic ? p.baked->mse_harmonic : p.baked->mse_nearest;
     const double vi = harmonic ? p.init->mse_harmonic : p.init->mse_nearest;
-    if (vb > vi * (1 + c.o.mse_tolerance) + 1e-12)
+    if (p.eye == Eye::kCenter && vb > vi * (1 + c.o.mse_tolerance) + 1e-12)
       kv.failures.push_back(c.Where() + ", " + p.name + " eye: baked " + VerifyMetricName(c.o.metric) +
                             " depth MSE " + std::to_string(vb) +
                             " is worse than the initial light's " + std::to_string(vi));

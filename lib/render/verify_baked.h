@@ -19,8 +19,10 @@
 //   initial without lines, and both with the baked lines (reported and bounded separately:
 //   lines are what players see);
 // Bounds (options): the baked solution must not be worse than the initial light on the
-// chosen metric (harmonic by default) beyond a tolerance, nor on the matcher's RMS disparity
-// error, without lines and with lines; lines must match; ratios agree.
+// chosen metric (harmonic by default) beyond a tolerance in the center eye (the eye the depth
+// objective measures and its acceptance guarantees; the left and right eyes are reported),
+// nor on the matcher's RMS disparity error of the eye pair, without lines and with lines;
+// lines must match; ratios agree.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>

@@ -112,7 +112,8 @@ TEST(OptimizeLightForDepth, KeepsTheStartWhenNothingIsBetter) {
   EXPECT_EQ(a.light(), start);
   EXPECT_EQ(a.solution.light_last, start);
   EXPECT_EQ(a.solution.iterations, 0);
-  EXPECT_EQ(a.candidates.size(), 2u);  // initial and ratio, both the start: nothing refined
+  // initial and ratio, both the start[, the thesis solver's light]: nothing refined
+  for (const DepthCandidate& c : a.candidates) EXPECT_NE(c.name, "refined");
   EXPECT_EQ(f.Harmonic(a.light()), f.Harmonic(start));
   // Thread invariance of the whole record.
   EXPECT_EQ(a.light(), b.light());
@@ -120,6 +121,43 @@ TEST(OptimizeLightForDepth, KeepsTheStartWhenNothingIsBetter) {
   ASSERT_EQ(a.candidates.size(), b.candidates.size());
   for (std::size_t k = 0; k < a.candidates.size(); ++k)
     EXPECT_EQ(a.candidates[k].objective, b.candidates[k].objective);
+}
+
+// DepthObjectiveOptions::other_solvers: the thesis solver's light, solved here from the same
+// start, is a candidate of the full-size check. With no search move (one evaluation) it is the
+// only light that leaves the start; it is chosen because it is better on the raw metric,
+// re-measured on a ray cast at another size; without other solvers the start comes back; a
+// ratio solution that is the thesis solver's adds no candidate.
+TEST(OptimizeLightForDepth, TheThesisSolversLightIsACandidate) {
+  const SphereFixture f(128);
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 0;
+  o.max_evaluations = 1;  // the search evaluates its start alone: no refined light
+  const Eigen::Vector3d side = SideLight(70);
+  const DepthLightSolution r = OptimizeLightForDepth(f.Problem(), StartAt(side), {}, o);
+  LightOptions lo;
+  lo.solver = LightSolver::kThesis;
+  lo.scene_radius = 1.0;
+  lo.start_light = side;
+  const Eigen::Vector3d thesis = OptimizeLight(f.problem, lo).light;
+  ASSERT_GT((thesis - side).norm(), 1e-3);
+  ASSERT_EQ(r.candidates.size(), 3u);
+  const DepthCandidate& t = r.candidates[2];
+  EXPECT_EQ(t.name, "thesis");
+  EXPECT_EQ(t.light, thesis);
+  EXPECT_EQ(t.offsets.mse_harmonic, f.Harmonic(thesis));  // measured as every candidate
+  EXPECT_EQ(r.best().name, "thesis");
+  const SphereFixture check(200);
+  EXPECT_LT(check.Harmonic(thesis), check.Harmonic(side));
+  o.other_solvers = {};
+  const DepthLightSolution none = OptimizeLightForDepth(f.Problem(), StartAt(side), {}, o);
+  EXPECT_EQ(none.candidates.size(), 2u);
+  EXPECT_EQ(none.light(), side);
+  LightSolution by_thesis = StartAt(side);
+  by_thesis.solver = "thesis";
+  o.other_solvers = {LightSolver::kThesis};
+  EXPECT_EQ(OptimizeLightForDepth(f.Problem(), by_thesis, {}, o).candidates.size(), 2u);
 }
 
 // A dented sphere through the GL G-buffer, with offsets: the chosen light's harmonic error
@@ -444,6 +482,47 @@ TEST(OptimizeLightForDepth, AMatcherLossBelowTheFloorKeepsTheOffsets) {
   for (const DepthCandidate& c : r.candidates)
     EXPECT_TRUE(c.name != "ratio_a0" && c.name != "refined_a0") << c.name;
   EXPECT_GT(r.aggressiveness, 0.0);
+}
+
+// verify's bound (issue 23, session 10): every candidate, the start included, keeps its
+// center-eye E_h without lines at most the initial light's without offsets × (1 + tolerance).
+// With the tolerance just below the start's own change, the start with offsets fails and the
+// initial light without offsets becomes the start; the chosen shading, re-measured here (its
+// offsets recomputed by ComputeOffsets), is within the bound of the initial light measured
+// here.
+TEST(OptimizeLightForDepth, EveryChoiceKeepsVerifysBound) {
+  DentedStereo s3;
+  s3.o.offsets_against_none = false;  // the default
+  const DepthLightSolution a = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  const double front = s3.toon->Depth(s3.ratio.light_initial, {}, 0.0).mse_harmonic;
+  const OffsetResult initial_offsets =
+      ComputeOffsets(s3.d.mesh, *s3.toon, s3.p.center, s3.ratio.light_initial, s3.p.offset);
+  const double aggressiveness = s3.toon->toon().aggressiveness;
+  const double with =
+      s3.toon->Depth(s3.ratio.light_initial, initial_offsets.offset, aggressiveness).mse_harmonic;
+  ASSERT_EQ(a.start, 0);
+  EXPECT_DOUBLE_EQ(a.candidates[0].front_harmonic_change, with / front - 1);
+  s3.o.front_harmonic_tolerance = with / front - 1 - 0.01;
+  const DepthLightSolution b = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  ASSERT_GE(b.start_plain, 0);
+  EXPECT_EQ(b.start, b.start_plain);
+  EXPECT_EQ(b.candidates[b.start].name, "initial_a0");
+  EXPECT_EQ(b.candidates[0].verdict, "rejected: harmonic against front");
+  EXPECT_EQ(b.offsets_verdict, "rejected: harmonic against front");
+  const DepthCandidate& c = b.best();
+  const std::vector<double> offsets =
+      c.aggressiveness > 0
+          ? ComputeOffsets(s3.d.mesh, *s3.toon, s3.p.center, c.light, s3.p.offset).offset
+          : std::vector<double>{};
+  const double chosen = s3.toon->Depth(c.light, offsets, c.aggressiveness).mse_harmonic;
+  EXPECT_LE(chosen, front * (1 + s3.o.front_harmonic_tolerance)) << c.name;
+  EXPECT_EQ(b.candidates[b.start].front_harmonic_change, 0.0);  // front itself
+  for (const DepthCandidate& k : b.candidates)
+    if (k.verdict == "accepted") {
+      EXPECT_LE(k.front_harmonic_change, s3.o.front_harmonic_tolerance) << k.name;
+    }
+  s3.o.front_harmonic_tolerance = -1;
+  EXPECT_NE(ValidateDepthObjectiveOptions(s3.o), "");
 }
 
 // A start chosen with no candidate tested against it is matched at full resolution only (issue

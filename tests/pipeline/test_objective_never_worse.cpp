@@ -28,9 +28,11 @@
 #include "depth/depth_error.h"
 #include "depth/harmonic_depth.h"
 #include "depth/stereo_matcher.h"
-#include "render/reanalyze_keyframe.h"
+#include "light/optimize_light_depth.h"
 #include "render/frame_state.h"
+#include "render/reanalyze_keyframe.h"
 #include "render/toon_renderer.h"
+#include "render/verify_baked.h"
 #include "shading/compute_offsets.h"
 #include "support/test_util.h"
 #include "toon/toon_evaluator.h"
@@ -274,6 +276,39 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
   }
   // The test must test the objective somewhere: at least one keyframe left the start.
   EXPECT_GE(moved, 1);
+  fs::remove_all(dir);
+}
+
+// verify's bound (issue 23, session 10; optimize_light_depth.h "verify's bound"): the default
+// bake of Spot at 192² — its start used to fail verify on the left and right eyes, which no
+// stage measured — passes `verify` at the bake's size; verify's own GL renders of the center
+// eye keep the bound, and the bake's chosen candidate reports its change against front within
+// the acceptance's tolerance, which is inside verify's.
+TEST(ObjectiveNeverWorse, VerifysHarmonicBoundHoldsAtTheBakesSize) {
+  ST_REQUIRE_SHARED_MESH("spot.obj");
+  const fs::path dir = test::MakeTempDir("verify_bound");
+  const fs::path glb = dir / "spot.glb", report = dir / "spot.json", vr = dir / "verify.json";
+  const test::CliResult b =
+      test::RunCli({"bake", test::SharedMeshPath("spot.obj").string(), "-o", glb.string(), "--size",
+                    "192x192", "--report", report.string(), "-q"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  const test::CliResult v =
+      test::RunCli({"verify", glb.string(), "--size", "192x192", "--report", vr.string()});
+  EXPECT_EQ(v.code, 0) << v.err;
+  const nlohmann::json vk = nlohmann::json::parse(test::ReadAll(vr))["keyframes"][0];
+  const double tolerance = VerifyOptions{}.mse_tolerance;
+  EXPECT_LE(vk["center"]["baked"]["depth_mse_harmonic"].get<double>(),
+            vk["center"]["initial"]["depth_mse_harmonic"].get<double>() * (1 + tolerance));
+  for (const char* eye : {"left", "right"})  // reported, not gated
+    EXPECT_GT(vk[eye]["baked"]["depth_mse_harmonic"].get<double>(), 0) << eye;
+  const nlohmann::json k =
+      nlohmann::json::parse(test::ReadAll(report))["inputs"][0]["keyframes"][0];
+  const double own = DepthObjectiveOptions{}.front_harmonic_tolerance;
+  EXPECT_LT(own, tolerance);
+  EXPECT_EQ(k["objective_acceptance"]["front_harmonic_tolerance"].get<double>(), own);
+  const nlohmann::json& chosen = k["objective_acceptance"]["chosen"];
+  ASSERT_TRUE(chosen.contains("front_harmonic_change")) << chosen.dump();
+  EXPECT_LE(chosen["front_harmonic_change"].get<double>(), own);
   fs::remove_all(dir);
 }
 
