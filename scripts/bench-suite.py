@@ -787,9 +787,11 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "union-find runs in per-thread blocks, the STL keeps 12 B per corner instead of 28 and the large "
                    "buffers (file bytes, STL scratch, PLY arrays, the checks' corners) are on transparent huge pages "
                    "(first-touch faults ~2.7 us per 4 KiB page on this VM: STL 18843 -> ~6500, PLY 8576 -> ~4700 "
-                   "faults); left: the parse (OBJ; the serial binary PLY body, 24 M), a corner counting sort and fan "
-                   "walk, the serial outward-volume sum, the weld's hash table, the file copy and the remaining "
-                   "faults of the mesh arrays: ~190 M instructions for the PLY, where 1 GB/s allows ~7 ms on 2 cores")
+                   "faults); since session 10 the binary PLY body (24 M instructions) is split over the threads and "
+                   "the weld's hash tables are on huge pages; left: the OBJ parse (~17 instructions a byte), a corner "
+                   "counting sort and fan walk (~150 a vertex), the serial outward-volume sum, the file copy and the "
+                   "remaining faults of the mesh arrays (glibc.malloc.hugetlb=1 halves them: a process-wide choice): "
+                   "~138 M main-thread instructions for the PLY at 2 threads, where 1 GB/s allows ~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):
