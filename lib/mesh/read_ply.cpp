@@ -415,6 +415,8 @@ std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
                                                           plan.options->max_faces, base);
   const std::uint64_t fit = static_cast<std::uint64_t>(end - q) / 13;
   const std::uint64_t last = i + std::min({el.count - i, room, fit});
+  // A file of polygons (a quad first) goes to the general loop without sizing the arrays.
+  if (last == i || static_cast<std::uint8_t>(*q) != 3) return i;
   m.triangles.resize(base + (last - i));
   m.triangle_source.resize(base + (last - i));
   Tri* tri = m.triangles.data() + base;
