@@ -33,9 +33,9 @@
 // (recomputing offsets costs a sparse solve on the mesh per evaluation); each harmonic solve is
 // warm-started from the current point's perceived depth.
 //
-// Full-resolution check: the initial light, the ratio solution and the refined light are
-// measured on the keyframe's evaluator (each with offsets computed for it when offsets are
-// enabled) and ranked by J. These full-resolution measurements ARE the depth stage's numbers
+// Full-resolution check: the initial light, the ratio solution, the refined light and the
+// other solvers' lights (other_solvers: the thesis walk's) measured on the keyframe's
+// evaluator (each with its own offsets when enabled), ranked by J: the depth stage's numbers
 // for the chosen light (the pipeline hands them forward, never re-measures). The measurement
 // without offsets is made only where it is read: the initial light's (in the check) and the
 // chosen light's (after the choice).
