@@ -289,16 +289,12 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
     edges = GeneralStats(mesh, parallel, used, he, uf, s);
   }
 
-  // Components numbered in order of their lowest used vertex; `comp` holds every used
-  // vertex's number (one Find per vertex; the genus below only looks numbers up).
-  std::vector<std::uint32_t> comp_of(nv, UINT32_MAX), comp(nv, UINT32_MAX);
+  // Components, numbered in order of their lowest used vertex: a set's root is its lowest
+  // vertex (UnionFind), used when any member is (only triangles' corners are joined), so the
+  // count is the used roots' (a read-only pass: no Find, no per-vertex array).
   std::size_t ncomp = 0;
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (!used[v]) continue;
-    std::uint32_t r = uf.Find(static_cast<std::uint32_t>(v));
-    if (comp_of[r] == UINT32_MAX) comp_of[r] = static_cast<std::uint32_t>(ncomp++);
-    comp[v] = comp_of[r];
-  }
+  for (std::size_t v = 0; v < nv; ++v)
+    if (used[v] && uf.IsRoot(static_cast<std::uint32_t>(v))) ++ncomp;
   s.components = ncomp;
 
   // Genus from the Euler characteristic of each component (closed, manifold meshes only).
@@ -310,6 +306,14 @@ MeshStats ComputeMeshStats(const Mesh& mesh) {
       E[0] = static_cast<long long>(edges);
       F[0] = static_cast<long long>(mesh.triangles.size());
     } else {
+      // Every used vertex's component number (its root's: the root comes first).
+      std::vector<std::uint32_t> comp(nv, UINT32_MAX);
+      std::uint32_t next = 0;
+      for (std::size_t v = 0; v < nv; ++v) {
+        if (!used[v]) continue;
+        const std::uint32_t r = uf.Find(static_cast<std::uint32_t>(v));
+        comp[v] = r == v ? next++ : comp[r];
+      }
       for (std::size_t v = 0; v < nv; ++v)
         if (used[v]) ++V[comp[v]];
       for (const Tri& t : mesh.triangles) ++F[comp[t[0]]];
