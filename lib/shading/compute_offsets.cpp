@@ -188,6 +188,8 @@ struct Problem {
         o(s.options),
         graph(s.graph),
         vseg(s.segment),
+        segment_vertex_begin(s.segment_vertex_begin),
+        segment_vertex(s.segment_vertex),
         data_weight(s.data_weight),
         own_weight(s.own_weight) {}
   const ToonEvaluator& ev;
@@ -196,11 +198,17 @@ struct Problem {
   const VertexGraph& graph;  // the mesh's (BuildVertexGraph)
   std::vector<float> dot;    // per sample L·N at the light (ToonEvaluator::Dots)
   const std::vector<std::int32_t>& vseg;   // per vertex segment, −1 none
+  const std::vector<std::uint32_t>& segment_vertex_begin;  // per segment its vertices (CSR)
+  const std::vector<std::uint32_t>& segment_vertex;
   const std::vector<double>& data_weight;  // 1 on assigned vertices
   const std::vector<double>& own_weight;   // per segment: the gain prior (OwnWeight)
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
   std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
-  std::vector<std::uint8_t> blend;   // per vertex: in a band at a cut border (free in the blend)
+  std::vector<std::uint32_t> blend_list;  // the vertices in a band at a cut border (free in the blend), ascending
+  // MarkBands' scratch: per vertex its ring distance (−1 unreached; reset after each call) and
+  // the vertices reached, ring by ring.
+  std::vector<int> dist;
+  std::vector<std::uint32_t> reached;
   std::vector<std::uint8_t> was_in;  // per segment: in range without offsets
   std::vector<std::uint8_t> pinned;  // per vertex: held at 0 (guards a segment in range)
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
@@ -217,7 +225,8 @@ struct Problem {
   ScreenedPoissonWorkspace smooth_ws, blend_ws;
   std::uint64_t smooth_structure = 0, blend_structure = 0, structures = 0;
   std::vector<double> unit, none, around;  // the blend's weights and targets
-  std::vector<std::uint8_t> blend_held;
+  std::vector<std::uint8_t> blend_held;  // 0 on blend_prev's vertices, 1 elsewhere
+  std::vector<std::uint32_t> blend_prev;  // blend_list as blend_held last saw it
 };
 
 // Every edge across the border of a newly cut segment: 0 both ways (the graph is symmetric
@@ -277,48 +286,59 @@ void SetEdgeWeights(Problem& P) {
 
 // The band of every cut segment s: its vertices fewer than band[s] rings (through s) from a
 // vertex of another segment, never s's deepest ring (a segment too thin for its band keeps
-// its innermost vertices held). Pinned vertices are never in a band.
+// its innermost vertices held). Pinned vertices are never in a band. Reads only the cut
+// segments' vertices and the rings it reaches (not every vertex of the mesh).
 void MarkBands(Problem& P) {
   const std::size_t nv = P.vseg.size(), ns = P.cut.size();
-  P.blend.assign(nv, 0);
-  std::vector<int> dist(nv, -1), depth(ns, 0);
-  std::vector<std::uint32_t> front, next;
+  if (P.dist.size() != nv) P.dist.assign(nv, -1);
+  P.blend_list.clear();
+  std::vector<int>& dist = P.dist;
+  std::vector<int> depth(ns, 0);
+  std::vector<std::uint32_t>& reached = P.reached;
+  reached.clear();
   auto banded = [&](std::int32_t s) { return s >= 0 && P.band[s] > 0; };
   // Ring 0: banded vertices next to another segment across a border with a cut side. Every
   // such border has a vertex of a cut segment on it, so only those vertices' edges are read
   // (the distances below do not depend on the order of a ring).
   auto seed = [&](std::uint32_t v) {
-    if (dist[v] != 0) dist[v] = 0, front.push_back(v);
+    if (dist[v] != 0) dist[v] = 0, reached.push_back(v);
   };
-  for (std::size_t w = 0; w < nv; ++w) {
-    const std::int32_t c = P.vseg[w];
-    if (c < 0 || !P.cut[c]) continue;
-    for (std::uint32_t k = P.graph.begin[w]; k < P.graph.begin[w + 1]; ++k) {
-      const std::uint32_t u = P.graph.nbr[k];
-      const std::int32_t b = P.vseg[u];
-      if (b < 0 || b == c) continue;
-      if (banded(c)) seed(static_cast<std::uint32_t>(w));
-      if (banded(b)) seed(u);
+  for (std::size_t c = 0; c < ns; ++c) {
+    if (!P.cut[c]) continue;
+    for (std::uint32_t i = P.segment_vertex_begin[c]; i < P.segment_vertex_begin[c + 1]; ++i) {
+      const std::uint32_t w = P.segment_vertex[i];
+      for (std::uint32_t k = P.graph.begin[w]; k < P.graph.begin[w + 1]; ++k) {
+        const std::uint32_t u = P.graph.nbr[k];
+        const std::int32_t b = P.vseg[u];
+        if (b < 0 || b == static_cast<std::int32_t>(c)) continue;
+        if (banded(static_cast<std::int32_t>(c))) seed(w);
+        if (banded(b)) seed(u);
+      }
     }
   }
-  for (int d = 1; !front.empty(); ++d) {
-    next.clear();
-    for (std::uint32_t v : front)
+  // Rings 1, 2, ... through each vertex's own segment: reached[ring_begin, ring_end) is ring d − 1.
+  for (std::size_t ring_begin = 0, d = 1; ring_begin < reached.size(); ++d) {
+    const std::size_t ring_end = reached.size();
+    for (std::size_t i = ring_begin; i < ring_end; ++i) {
+      const std::uint32_t v = reached[i];
       for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k) {
         const std::uint32_t u = P.graph.nbr[k];
         if (dist[u] < 0 && P.vseg[u] == P.vseg[v]) {
-          dist[u] = d;
-          depth[P.vseg[u]] = d;
-          next.push_back(u);
+          dist[u] = static_cast<int>(d);
+          depth[P.vseg[u]] = static_cast<int>(d);
+          reached.push_back(u);
         }
       }
-    front.swap(next);
+    }
+    ring_begin = ring_end;
   }
-  for (std::size_t v = 0; v < nv; ++v) {
+  for (std::uint32_t v : reached) {
     const std::int32_t s = P.vseg[v];
-    if (banded(s) && dist[v] >= 0 && dist[v] < std::min(P.band[s], depth[s]) && !P.pinned[v])
-      P.blend[v] = 1;
+    if (banded(s) && dist[v] < std::min(P.band[s], depth[s]) && !P.pinned[v])
+      P.blend_list.push_back(v);
   }
+  for (std::uint32_t v : reached) dist[v] = -1;
+  std::sort(P.blend_list.begin(), P.blend_list.end());
 }
 
 // The blend of the cut borders: the band vertices are solved for the harmonic (uniform
@@ -326,17 +346,14 @@ void MarkBands(Problem& P) {
 // the segment's interior at its target, the neighbours' vertices where the solve put them.
 // The neighbours' vertices do not move; only what a cut segment's side shows changes.
 void BlendBands(Problem& P) {
-  if (std::find(P.blend.begin(), P.blend.end(), 1) == P.blend.end()) return;
+  if (P.blend_list.empty()) return;
   const std::size_t nv = P.vseg.size();
-  bool same = P.blend_held.size() == nv && P.blend_structure != 0;
-  P.blend_held.resize(nv);
-  const std::uint8_t* blend = P.blend.data();  // (byte stores alias: keep the pointers local)
-  std::uint8_t* blend_held = P.blend_held.data();
-  for (std::size_t v = 0; v < nv; ++v) {
-    const std::uint8_t h = !blend[v];
-    same &= blend_held[v] == h;
-    blend_held[v] = h;
-  }
+  // blend_held: 0 in the band, 1 elsewhere, updated at the vertices that left or joined it only.
+  const bool same = P.blend_held.size() == nv && P.blend_structure != 0 && P.blend_list == P.blend_prev;
+  if (P.blend_held.size() != nv) P.blend_held.assign(nv, 1);
+  for (std::uint32_t v : P.blend_prev) P.blend_held[v] = 1;
+  for (std::uint32_t v : P.blend_list) P.blend_held[v] = 0;
+  P.blend_prev = P.blend_list;
   if (!same) P.blend_structure = ++P.structures;
   P.unit.resize(P.graph.nbr.size(), 1.0);
   P.none.resize(nv, 0.0);
@@ -530,6 +547,13 @@ void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, O
   S.visible_vertices.assign(ns, 0);
   for (auto s : S.segment)
     if (s >= 0) ++S.visible_vertices[s], ++S.assigned_vertices;
+  S.segment_vertex_begin.assign(ns + 1, 0);
+  for (std::size_t s = 0; s < ns; ++s)
+    S.segment_vertex_begin[s + 1] = S.segment_vertex_begin[s] + static_cast<std::uint32_t>(S.visible_vertices[s]);
+  S.segment_vertex.resize(S.assigned_vertices);
+  std::vector<std::uint32_t> fill(S.segment_vertex_begin.begin(), S.segment_vertex_begin.end() - 1);
+  for (std::size_t v = 0; v < S.segment.size(); ++v)
+    if (S.segment[v] >= 0) S.segment_vertex[fill[S.segment[v]]++] = static_cast<std::uint32_t>(v);
   S.reachable.resize(ns);
   for (std::size_t s = 0; s < ns; ++s)
     S.reachable[s] = S.visible_vertices[s] >= S.options.min_vertices;

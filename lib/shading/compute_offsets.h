@@ -153,6 +153,9 @@ struct OffsetSetup {
   std::vector<std::int32_t> segment;  // per vertex: assigned segment, −1 none (step 2)
   std::size_t assigned_vertices = 0;
   std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
+  // Per segment its assigned vertices, ascending (CSR: segment s owns
+  // segment_vertex[segment_vertex_begin[s] .. segment_vertex_begin[s + 1])).
+  std::vector<std::uint32_t> segment_vertex_begin, segment_vertex;
   std::vector<std::uint8_t> reachable;         // per segment: ≥ min_vertices visible vertices
   std::vector<double> own_weight;              // per segment: the refinement's a-priori gain
   // The first smoothing system: data weight 1 on assigned vertices; the vertices beyond
