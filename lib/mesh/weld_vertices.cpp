@@ -96,13 +96,12 @@ WeldResult WeldVertices(Mesh& mesh, const WeldOptions& o) {
   } else {
     GroupExact(mesh, r.representative);
   }
+  for (std::uint32_t i = 0; i < n; ++i) r.copies_joined += r.representative[i] != i;
+  if (r.copies_joined == 0) return r;  // the usual input: no group sizes needed
   std::vector<std::uint32_t> group_size(n, 0);
   for (std::uint32_t i = 0; i < n; ++i) ++group_size[r.representative[i]];
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (r.representative[i] != i) ++r.copies_joined;
+  for (std::uint32_t i = 0; i < n; ++i)
     if (r.representative[i] == i && group_size[i] > 1) ++r.groups_welded;
-  }
-  if (r.copies_joined == 0) return r;
   for (Tri& t : mesh.triangles)
     for (std::uint32_t& v : t) v = r.representative[v];
   if (mesh.has_normals()) {

@@ -36,8 +36,7 @@ std::vector<std::uint32_t> ReferenceRepresentatives(const std::vector<Eigen::Vec
 TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
   std::mt19937 rng(7);
   Mesh m;
-  const std::size_t n = 120000;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < 120000; ++i) {
     // Coordinates from a small set, so that many vertices coincide; some zeros negative.
     Eigen::Vector3d q;
     for (int k = 0; k < 3; ++k) {
@@ -45,7 +44,9 @@ TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
       q[k] = c == 0 && rng() % 2 ? -0.0 : 0.125 * c;
     }
     m.positions.push_back(q);
+    if (i % 1000 == 0) m.positions.emplace_back(1000.0 + i, 0, 0);  // alone: a group of one
   }
+  const std::size_t n = m.positions.size();
   for (std::uint32_t i = 0; i + 2 < n; i += 3) m.triangles.push_back({i, i + 1, i + 2});
   const std::vector<std::uint32_t> want = ReferenceRepresentatives(m.positions);
   const std::size_t joined = n - static_cast<std::size_t>(std::count_if(
@@ -53,6 +54,11 @@ TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
                                        return r == i++;
                                      }));
   ASSERT_GT(joined, n / 2);
+  // Groups of two or more: the representatives that some other vertex points to.
+  std::vector<char> has_copy(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (want[i] != i) has_copy[want[i]] = 1;
+  const auto groups = static_cast<std::size_t>(std::count(has_copy.begin(), has_copy.end(), 1));
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2, 3}) {
     omp_set_num_threads(threads);
@@ -60,10 +66,26 @@ TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
     const WeldResult r = WeldVertices(w, {});
     EXPECT_EQ(r.representative, want) << threads << " threads";
     EXPECT_EQ(r.copies_joined, joined);
+    EXPECT_EQ(r.groups_welded, groups);
     for (std::size_t t = 0; t < w.triangles.size(); ++t)
       for (int k = 0; k < 3; ++k) ASSERT_EQ(w.triangles[t][k], want[m.triangles[t][k]]);
   }
   omp_set_num_threads(saved);
+}
+
+// Nothing to weld (distinct positions): no copies, no groups, every vertex its own, the
+// triangles untouched.
+TEST(WeldVertices, DistinctPositionsWeldNothing) {
+  Mesh m;
+  for (int i = 0; i < 60000; ++i) m.positions.emplace_back(0.5 * i, 0.25 * (i % 7), -1.0 * (i % 3));
+  for (std::uint32_t i = 0; i + 2 < 60000; i += 3) m.triangles.push_back({i, i + 2, i + 1});
+  const std::vector<Tri> before = m.triangles;
+  const WeldResult r = WeldVertices(m, {});
+  EXPECT_EQ(r.copies_joined, 0u);
+  EXPECT_EQ(r.groups_welded, 0u);
+  ASSERT_EQ(r.representative.size(), 60000u);
+  for (std::uint32_t i = 0; i < 60000; ++i) ASSERT_EQ(r.representative[i], i);
+  EXPECT_EQ(m.triangles, before);
 }
 
 }  // namespace
