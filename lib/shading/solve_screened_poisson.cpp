@@ -425,23 +425,22 @@ void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iteratio
   c.r.resize(x.size()), c.p.resize(x.size()), c.q.resize(x.size());
   std::vector<double>&r = c.r, &p = c.p, &q = c.q, &z = c.z;
   std::vector<Partial>& partial = c.partial;
-  // One pass: the residual's sums (a = r·z when pointwise, b = r·r, c = max |r_i| / A_ii).
-  auto residual_sums = [&](std::int64_t lo, std::int64_t hi) {
-    Partial t;
-    for (std::int64_t k = lo; k < hi; ++k) {
-      const double zk = r[k] * c.inv_diag[k];
-      if constexpr (M::kPointwise) t.a += r[k] * zk;
-      t.b += r[k] * r[k];
-      t.c = std::max(t.c, std::abs(zk));
-    }
-    return t;
+  // Row k's share of the residual's sums (a = r·z when pointwise, b = r·r, c = max |r_i| / A_ii),
+  // added in the same pass that updates r (one pass over the rows, as before session 10).
+  auto add_residual = [&](Partial& t, std::int64_t k) {
+    const double zk = r[k] * c.inv_diag[k];
+    if constexpr (M::kPointwise) t.a += r[k] * zk;
+    t.b += r[k] * r[k];
+    t.c = std::max(t.c, std::abs(zk));
   };
   Partial s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+    Partial t;
     for (std::int64_t k = lo; k < hi; ++k) {
       r[k] = c.b[k] - Row<kUniform>(c, x, k);
       if constexpr (M::kPointwise) p[k] = r[k] * c.inv_diag[k];
+      add_residual(t, k);
     }
-    return residual_sums(lo, hi);
+    return t;
   });
   auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
   double rz = s.a;
@@ -455,11 +454,13 @@ void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iteratio
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
     s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
+      Partial t;
       for (std::int64_t k = lo; k < hi; ++k) {
         x[k] += alpha * p[k];
         r[k] -= alpha * q[k];
+        add_residual(t, k);
       }
-      return residual_sums(lo, hi);
+      return t;
     });
     ++st.iterations;
     if (done()) break;
