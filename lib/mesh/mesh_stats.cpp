@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/huge_pages.h"
 #include "mesh/mesh_topology.h"
@@ -109,7 +110,8 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& o
   corner.reserve(3 * nt);
   AdviseHugePages(corner.data(), 3 * nt * sizeof(Corner));  // before resize() zeroes it
   corner.resize(3 * nt);
-  std::vector<std::uint32_t> count;  // thread-major: count[thread * nv + v]
+  // Thread-major: count[thread * nv + v]; each thread zeroes (and so first touches) its own.
+  std::unique_ptr<std::uint32_t[]> count;
   std::size_t degen = 0;
   // At most 8 count arrays (32 B per vertex): `--threads 64` must not ask for 64 of them.
   const int threads = std::min(8, omp_get_max_threads());
@@ -118,9 +120,10 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& o
     const std::size_t threads = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t id = static_cast<std::size_t>(omp_get_thread_num());
 #pragma omp single
-    count.assign(threads * nv, 0);
+    count.reset(new std::uint32_t[threads * nv]);
     const std::size_t b = nt * id / threads, e = nt * (id + 1) / threads;
-    std::uint32_t* c = count.data() + id * nv;
+    std::uint32_t* c = count.get() + id * nv;
+    std::fill_n(c, nv, 0u);
     for (std::size_t t = b; t < e; ++t) {
       const Tri& tr = mesh.triangles[t];
       ++c[tr[0]];
