@@ -317,7 +317,10 @@ void MarkBands(Problem& P) {
     }
   }
   // Rings 1, 2, ... through each vertex's own segment: reached[ring_begin, ring_end) is ring d − 1.
-  for (std::size_t ring_begin = 0, d = 1; ring_begin < reached.size(); ++d) {
+  // Only up to ring cut_band: a band is never wider (band[s] ≤ cut_band), so depth[s] capped
+  // there decides min(band[s], depth[s]) as the segment's full depth would.
+  const std::size_t rings = static_cast<std::size_t>(std::max(P.o.cut_band, 0));
+  for (std::size_t ring_begin = 0, d = 1; ring_begin < reached.size() && d <= rings; ++d) {
     const std::size_t ring_end = reached.size();
     for (std::size_t i = ring_begin; i < ring_end; ++i) {
       const std::uint32_t v = reached[i];
