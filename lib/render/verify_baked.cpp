@@ -245,12 +245,11 @@ RatioBand RemeasuredRatios(const KeyframeReanalysis& re, const BakedKeyframe& bk
   if (bk.shading_offset.size() == offsets.size())
     for (std::size_t v = 0; v < offsets.size(); ++v) offsets[v] = bk.shading_offset[v];
   const double delta = kStoredLdotNError * (1 + std::abs(bk.aggressiveness));
-  auto ratios = [&](double shift) {
-    ToonParams toon = re.toon;
-    toon.threshold += shift;
-    const ToonEvaluator ev(re.mesh, re.g, re.seg, toon);
-    return ev.Ratios(bk.light, offsets, bk.aggressiveness).ratio;
-  };
+  const ToonEvaluator ev(re.mesh, re.g, re.seg, re.toon);
+  std::vector<float> dot, term;
+  ev.Dots(bk.light, &dot);
+  ev.OffsetTerms(offsets, bk.aggressiveness, &term);  // zeros when a = 0: as Ratios
+  auto ratios = [&](double shift) { return ev.RatiosFrom(dot, term, shift).ratio; };
   return {ratios(0), ratios(delta), ratios(-delta)};
 }
 

@@ -235,10 +235,11 @@ void ToonEvaluator::OffsetTerms(std::span<const double> offsets, double aggressi
 }
 
 ToonRatios ToonEvaluator::RatiosFrom(std::span<const float> dot,
-                                     std::span<const float> offset_term) const {
+                                     std::span<const float> offset_term,
+                                     double threshold_shift) const {
   assert(static_cast<std::int64_t>(dot.size()) >= segment_samples());
   const bool with_offsets = !offset_term.empty();
-  const float t = static_cast<float>(toon_.threshold);
+  const float t = static_cast<float>(toon_.threshold + threshold_shift);
   const int n_chunks = static_cast<int>(chunks_.size());
   std::vector<std::int64_t> part(n_chunks, 0);
 #pragma omp parallel for schedule(static)
@@ -280,13 +281,25 @@ std::vector<std::uint8_t> ToonEvaluator::Shade(const Eigen::Vector3d& light,
   const float lx = static_cast<float>(light.x()), ly = static_cast<float>(light.y()),
               lz = static_cast<float>(light.z()), t = static_cast<float>(toon_.threshold),
               a = static_cast<float>(aggressiveness);
-  const std::int64_t n = samples();
+  // Per block of samples: the dots in one vectorized loop, the offset terms (a gather per
+  // vertex), then the scatter to the image; the same float operations per sample as one
+  // fused loop, so the same shade.
+  constexpr std::int64_t kBlock = 512;
+  const std::int64_t n = samples(), blocks = (n + kBlock - 1) / kBlock;
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < n; ++k) {
-    const float d = ToonDot(lx - px_[k], ly - py_[k], lz - pz_[k], nx_[k], ny_[k], nz_[k]);
-    const float o = with_offsets ? a * Offset(k, offsets) : 0.f;
-    shade[pixel_[k]] =
-        static_cast<std::uint8_t>(ToonBright(d, o, t) ? ToonShade::kBright : ToonShade::kDark);
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const std::int64_t k0 = b * kBlock, m = std::min(kBlock, n - k0);
+    float d[kBlock], o[kBlock];
+    const float *X = px_.data() + k0, *Y = py_.data() + k0, *Z = pz_.data() + k0,
+                *NX = nx_.data() + k0, *NY = ny_.data() + k0, *NZ = nz_.data() + k0;
+#pragma omp simd
+    for (std::int64_t j = 0; j < m; ++j)
+      d[j] = ToonDot(lx - X[j], ly - Y[j], lz - Z[j], NX[j], NY[j], NZ[j]);
+    for (std::int64_t j = 0; j < m; ++j) o[j] = with_offsets ? a * Offset(k0 + j, offsets) : 0.f;
+    const std::uint32_t* pix = pixel_.data() + k0;
+    for (std::int64_t j = 0; j < m; ++j)
+      shade[pix[j]] = static_cast<std::uint8_t>(ToonBright(d[j], o[j], t) ? ToonShade::kBright
+                                                                          : ToonShade::kDark);
   }
   return shade;
 }

@@ -169,7 +169,11 @@ class ToonEvaluator {
                     double aggressiveness) const;
   // The same from precomputed Dots (and optional OffsetTerms, empty: none); what an
   // iterative caller (the offsets refinement) uses to avoid recomputing L·N.
-  ToonRatios RatiosFrom(std::span<const float> dot, std::span<const float> offset_term) const;
+  // `threshold_shift`: the rule's threshold is toon().threshold + threshold_shift (rounded to
+  // float as the rule's t), the same counts as an evaluator built with that threshold: what
+  // `verify` uses to bound the ratios by the file's L·N precision with one evaluator.
+  ToonRatios RatiosFrom(std::span<const float> dot, std::span<const float> offset_term,
+                        double threshold_shift = 0) const;
   // InRangeShare of the ratios with this evaluator's segment pixels and toon params.
   double InRange(std::span<const double> ratio) const;
 

@@ -74,6 +74,36 @@ TEST(ToonEvaluator, RatiosWithOffsetsMatchTheLinearFieldByHand) {
   EXPECT_EQ(ev.InRange(ev.Ratios(kHighLight, offsets, 0.9).ratio), 1.0);
 }
 
+// verify's precision band (lib/render verify_baked.cpp): one evaluator, its threshold moved
+// by a shift, counts what the linear field gives by hand and what an evaluator built with the
+// moved threshold counts; Shade (a dot pass, then a scatter) marks the same pixels bright.
+TEST(ToonEvaluator, ThresholdShiftCountsAsAnEvaluatorWithThatThreshold) {
+  const QuadScene q(32);
+  const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
+  const std::vector<double> offsets = {0, -1, -1, 0};  // O(p) = −u
+  const double a = 0.6;
+  std::vector<float> dot, term;
+  ev.Dots(kHighLight, &dot);
+  ev.OffsetTerms(offsets, a, &term);
+  // bright ⇔ 1 − a·u > 0.5 + shift ⇔ u < (0.5 − shift) / a: 32, 27, 24, 16 of 32 columns.
+  const std::vector<std::pair<double, int>> cases = {{-0.1, 32}, {0, 27}, {0.05, 24}, {0.2, 16}};
+  for (const auto& [shift, columns] : cases) {
+    const ToonRatios r = ev.RatiosFrom(dot, term, shift);
+    ToonParams moved;
+    moved.threshold += shift;
+    const ToonRatios want = ToonEvaluator(q.mesh, q.g, q.seg, moved).Ratios(kHighLight, offsets, a);
+    for (int s = 0; s < 2; ++s) {
+      EXPECT_EQ(r.bright[s], columns * 16) << "shift " << shift << " segment " << s;
+      EXPECT_EQ(r.bright[s], want.bright[s]) << "shift " << shift << " segment " << s;
+    }
+  }
+  const std::vector<std::uint8_t> shade = ev.Shade(kHighLight, offsets, a);
+  for (std::size_t i = 0; i < q.g.pixel_count(); ++i) {
+    const auto want = q.U(i) < 0.5 / a ? ToonShade::kBright : ToonShade::kDark;
+    ASSERT_EQ(shade[i], static_cast<std::uint8_t>(want)) << "pixel " << i;
+  }
+}
+
 TEST(ToonEvaluator, OffsetsInterpolateOverEachPixelsOwnTriangle) {
   const QuadScene q(16);
   const ToonEvaluator ev(q.mesh, q.g, q.seg, ToonParams{});
