@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 namespace st {
 namespace {
@@ -85,8 +86,13 @@ void ComputeDistanceTransform(int width, int height, std::span<const std::uint8_
       auto f = [&](std::int64_t x, std::int64_t i) { return (x - i) * (x - i) + g2[i]; };
       // Sep(i, u): the last x where i is at least as good as u (i < u), so ties go to the
       // smaller column.
+      // The quotient in double: the numerator is an integer below 2^53 and the divisor below
+      // 2^17, so the rounded quotient is never within rounding of the next integer when the
+      // exact one is not an integer: its floor is FloorDiv's, at a fraction of a 64-bit idiv.
       auto sep = [&](std::int64_t i, std::int64_t u) {
-        return FloorDiv(u * u - i * i + g2[u] - g2[i], 2 * (u - i));
+        const std::int64_t a = u * u - i * i + g2[u] - g2[i], b = 2 * (u - i);
+        assert(FloorDiv(a, b) == static_cast<std::int64_t>(std::floor(double(a) / double(b))));
+        return static_cast<std::int64_t>(std::floor(double(a) / double(b)));
       };
       int q = 0;
       s[0] = 0;

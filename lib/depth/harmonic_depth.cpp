@@ -7,6 +7,9 @@
 #include <cmath>
 
 #include <omp.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace st {
 namespace {
@@ -102,7 +105,9 @@ struct HarmonicWorkspace::Impl {
   std::vector<std::int64_t> row_free, row_featureless;
   std::vector<std::uint8_t> is_free, co, cf;
   std::vector<Level> levels;
-  std::vector<double> rhs, x, r, p, Ap, rows, rows2, rows3;
+  std::vector<double> rhs, rows, rows2, rows3;
+  std::vector<double> x;        // the solution
+  std::vector<float> e, p, Ap;  // a refinement step's PCG vectors (r is level 0's b)
   std::vector<float> cd, cfall, cwarm;
   HarmonicDepth crop;  // the solve on the bounding box
 };
@@ -146,9 +151,44 @@ void Coarsen(const Level& f, Level& c) {
 // Row sums of r·x over each row's span, in x order: the preconditioned residual's dot,
 // fused into the V-cycle's last sweep (the row is final once its last colour is done).
 struct RowDot {
-  const std::vector<double>* r = nullptr;
+  const std::vector<float>* r = nullptr;
   std::vector<double>* rows = nullptr;
 };
+
+// A dot product's partial sums over a row span in kLanes fixed lanes (lane = offset from the
+// span's start mod kLanes; a scalar tail in lane 0), combined pairwise: a fixed order of float
+// additions for any thread count, which the compiler vectorizes (one chain per lane).
+constexpr int kLanes = 8;
+struct Lanes {
+  float v[kLanes] = {};
+  double Total() const {
+    return double((v[0] + v[4]) + (v[1] + v[5])) + double((v[2] + v[6]) + (v[3] + v[7]));
+  }
+};
+
+#if defined(__SSE2__)
+// A sweep updates every second cell of a row: four of them (i, i + 2, i + 4, i + 6) per SSE
+// vector, their operands taken from two unaligned loads of eight floats each (Even: lanes
+// 0, 2, 4, 6; Odd: 1, 3, 5, 7). Each lane computes what the scalar loop computes for its cell,
+// the same float operations in the same order (no FMA without -mfma), so the same bits; the
+// four results are stored one by one (the other colour's cells are never written).
+inline __m128 Even(const float* p) {
+  return _mm_shuffle_ps(_mm_loadu_ps(p), _mm_loadu_ps(p + 4), _MM_SHUFFLE(2, 0, 2, 0));
+}
+inline __m128 Odd(const float* p) {
+  return _mm_shuffle_ps(_mm_loadu_ps(p), _mm_loadu_ps(p + 4), _MM_SHUFFLE(3, 1, 3, 1));
+}
+// [before₃, v₀, v₁, v₂].
+inline __m128 ShiftInLast(__m128 before, __m128 v) {
+  const __m128 t = _mm_shuffle_ps(before, v, _MM_SHUFFLE(0, 0, 3, 3));  // b3 b3 v0 v0
+  return _mm_shuffle_ps(t, v, _MM_SHUFFLE(2, 1, 2, 0));                  // b3 v0 v1 v2
+}
+inline void StoreEven(float* p, __m128 v) {
+  alignas(16) float t[4];
+  _mm_store_ps(t, v);
+  p[0] = t[0], p[2] = t[1], p[4] = t[2], p[6] = t[3];
+}
+#endif
 
 // One row of a red-black Gauss–Seidel sweep of one colour on A x = b (the row's span): each
 // x_i from its four neighbours (its own old value is never read).
@@ -159,7 +199,25 @@ inline void RelaxRow(Level& L, int y, int colour) {
     float* X = L.x.data();
     const float *B = L.b.data(), *R = L.wr.data(), *D = L.wd.data(), *I = L.inv.data();
     const std::size_t w = L.w;
-    for (std::size_t i = std::size_t(y) * w + x0, e = std::size_t(y) * w + L.hi[y]; i < e; i += 2)
+    std::size_t i = std::size_t(y) * w + x0;
+    const std::size_t e = std::size_t(y) * w + L.hi[y];
+#if defined(__SSE2__)
+    // Four cells while the loads (up to i + 7, and i + 7 below) stay inside the row's span.
+    // The left neighbours are the right ones shifted by a lane (the first from the vector
+    // before): a load over the cells just stored would wait for those stores.
+    __m128 right_before = _mm_set1_ps(X[i - 1]);
+    for (; i + 8 <= e; i += 8) {
+      const __m128 right = Odd(X + i);
+      const __m128 left = ShiftInLast(right_before, right);
+      right_before = right;
+      __m128 s = _mm_add_ps(Even(B + i), _mm_mul_ps(Even(R + i), right));
+      s = _mm_add_ps(s, _mm_mul_ps(Odd(R + i - 2), left));
+      s = _mm_add_ps(s, _mm_mul_ps(Even(D + i), Even(X + i + w)));
+      s = _mm_add_ps(s, _mm_mul_ps(Even(D + i - w), Even(X + i - w)));
+      StoreEven(X + i, _mm_mul_ps(s, Even(I + i)));
+    }
+#endif
+    for (; i < e; i += 2)
       X[i] =
           (B[i] + R[i] * X[i + 1] + R[i - 1] * X[i - 1] + D[i] * X[i + w] + D[i - w] * X[i - w]) *
           I[i];
@@ -222,7 +280,30 @@ inline void RelaxRowCorrected(Level& L, const Level& C, int y) {
     if (xa == 0 && xa < xb) cell(0, 0, 0), xa += 2;
     if (xb == int(w) && ((xb - 1 - x0) & 1) == 0 && xb - 1 >= xa)
       cell(xb - 1, (xb - 2) >> 1, std::min(xb >> 1, cw - 1)), xb -= 1;
-    for (int xx = xa; xx < xb; xx += 2) {
+    int xx = xa;
+#if defined(__SSE2__)
+    // Four cells as RelaxRow's vectors; their coarse cells cx … cx + 3 are consecutive.
+    if (xx + 8 <= xb) {
+      const __m128 kk = _mm_set1_ps(k);
+      __m128 right_before = _mm_set1_ps(X[std::size_t(y) * w + xx - 1]);
+      for (; xx + 8 <= xb; xx += 8) {
+        const std::size_t i = std::size_t(y) * w + xx;
+        const int cx = xx >> 1;
+        const __m128 right = Odd(X + i);
+        const __m128 left = ShiftInLast(right_before, right);
+        right_before = right;
+        const __m128 cr = _mm_loadu_ps(c_row + cx + odd), cl = _mm_loadu_ps(c_row + cx - 1 + odd);
+        const __m128 cd = _mm_loadu_ps(c_down + cx), cu = _mm_loadu_ps(c_up + cx);
+        __m128 s = _mm_add_ps(Even(B + i), _mm_mul_ps(Even(R + i), _mm_add_ps(right, _mm_mul_ps(kk, cr))));
+        s = _mm_add_ps(s, _mm_mul_ps(Odd(R + i - 2), _mm_add_ps(left, _mm_mul_ps(kk, cl))));
+        s = _mm_add_ps(s, _mm_mul_ps(Even(D + i), _mm_add_ps(Even(X + i + w), _mm_mul_ps(kk, cd))));
+        s = _mm_add_ps(s,
+                       _mm_mul_ps(Even(D + i - w), _mm_add_ps(Even(X + i - w), _mm_mul_ps(kk, cu))));
+        StoreEven(X + i, _mm_mul_ps(s, Even(I + i)));
+      }
+    }
+#endif
+    for (; xx < xb; xx += 2) {
       const int cx = xx >> 1;
       cell(xx, cx - 1 + odd, cx + odd);
     }
@@ -246,10 +327,14 @@ inline void RelaxRowCorrected(Level& L, const Level& C, int y) {
 }
 
 inline void RowDotOf(const Level& L, int y, RowDot dot) {
-  double t = 0;
-  const std::size_t base = std::size_t(y) * L.w;
-  for (int x = L.lo[y]; x < L.hi[y]; ++x) t += (*dot.r)[base + x] * L.x[base + x];
-  (*dot.rows)[y] = t;
+  Lanes t;
+  const float *r = dot.r->data(), *x = L.x.data();
+  std::size_t i = std::size_t(y) * L.w + L.lo[y];
+  const std::size_t e = std::size_t(y) * L.w + L.hi[y];
+  for (; i + kLanes <= e; i += kLanes)
+    for (int j = 0; j < kLanes; ++j) t.v[j] += r[i + j] * x[i + j];
+  for (; i < e; ++i) t.v[0] += r[i] * x[i];
+  (*dot.rows)[y] = t.Total();
 }
 
 // Two passes over rows 0..h−1 fused into one: lag(y) needs lead(y−1..y+1) done and must run
@@ -550,32 +635,40 @@ void Solve(int width, int height, std::span<const float> depth,
       ++count;
     }
 
-  // PCG on the free pixels (inactive cells stay 0 in every vector). Two passes per
-  // iteration besides the V-cycle, each one parallel region that also yields its dot
-  // products as per-row partials: (1) the previous iteration's x += αp, then p = z + βp,
-  // with (2) Ap and p·Ap one row behind (LaggedRows); (3) r −= αAp, the float copy of r the
-  // V-cycle reads, r·r and r·z_old; (4) r·z_new is fused into the V-cycle's last sweep. z is
-  // the V-cycle's own float result F.x (no copy). The last x += αp after the loop.
-  std::vector<double>&x = ws.x, &r = ws.r, &p = ws.p, &Ap = ws.Ap, &rows = ws.rows,
-  &rows2 = ws.rows2;
-  for (std::vector<double>* v : {&x, &r, &p, &Ap}) v->resize(n);
+  // Mixed precision (iterative refinement): the solution x and its residual b − A x in double,
+  // the correction e of each refinement step (A e = r) by PCG in float — half the memory
+  // traffic, twice the SIMD lanes — until r has shrunk by kStepReduction (well inside float
+  // precision) or to the goal; then x += e and the true residual again. At the default
+  // tolerance one step does; tighter tolerances take more (the tests ask for 1e-9).
+  // Inside a step (inactive cells stay 0 in every vector; r is level 0's right-hand side F.b
+  // itself, which the V-cycle reads and never writes): two passes per iteration besides the
+  // V-cycle, each one parallel region that also yields its dot products as per-row partials
+  // (Lanes, vectorized): (1) the previous iteration's e += αp, then p = z + βp, with (2) Ap
+  // and p·Ap one row behind (LaggedRows); (3) r −= αAp, r·r and r·z_old; (4) r·z_new is fused
+  // into the V-cycle's last sweep. z is the V-cycle's result F.x (no copy). The scalars (α,
+  // β, the norms) are formed in double from the row partials.
+  constexpr double kStepReduction = 1e-4;
+  std::vector<double>& x = ws.x;
+  std::vector<float>&e = ws.e, &r = F.b, &p = ws.p, &Ap = ws.Ap;
+  std::vector<double>&rows = ws.rows, &rows2 = ws.rows2, &rows3 = ws.rows3;
+  x.resize(n);
+  for (std::vector<float>* v : {&e, &p, &Ap}) v->resize(n);
   rows.assign(height, 0.0);
   rows2.assign(height, 0.0);
-  std::vector<double>& rows3 = ws.rows3;
   rows3.assign(height, 0.0);
   const bool par = n >= kParallelCells;
 #pragma omp parallel for schedule(static) if (par)
   for (int y = 0; y < height; ++y)
-    for (std::size_t i = std::size_t(y) * width, e = i + width; i < e; ++i) {
+    for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
       x[i] = is_free[i] ? (!warm_start.empty() ? warm_start[i] : fallback[i]) : 0.0;
-      r[i] = p[i] = Ap[i] = 0.0;
+      e[i] = p[i] = Ap[i] = 0.f;
     }
   auto row_sum = [&](const std::vector<double>& partial) {
     double t = 0;
     for (int y = 0; y < height; ++y) t += partial[y];
     return t;
   };
-  // z = M⁻¹ F.b into F.x (Jacobi: diagonal scaling) and the row sums of r·z into `dot_rows`.
+  // z = M⁻¹ r into F.x (Jacobi: diagonal scaling) and the row sums of r·z into `dot_rows`.
   auto precondition = [&](std::vector<double>& dot_rows) {
     if (o.multigrid) {
       VCycle(levels, 0, count, RowDot{&r, &dot_rows});
@@ -585,119 +678,153 @@ void Solve(int width, int height, std::span<const float> depth,
         double t = 0;
         for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
           const std::size_t i = std::size_t(y) * width + xx;
-          F.x[i] = is_free[i] ? F.b[i] / F.diag[i] : 0.f;
-          t += r[i] * F.x[i];
+          F.x[i] = is_free[i] ? r[i] / F.diag[i] : 0.f;
+          t += double(r[i]) * F.x[i];
         }
         dot_rows[y] = t;
       }
     }
   };
-  // r = rhs − A x, its float copy and the norms of rhs and r.
-#pragma omp parallel for schedule(static) if (par)
-  for (int y = 0; y < height; ++y) {
+  // The true residual of row y in double, stored in float as the next step's right-hand side
+  // (cells outside the spans: 0 from Finish); ‖r‖² and ‖rhs‖² of the row into rows2 / rows.
+  auto residual_row = [&](int y) {
     double bb = 0, rr = 0;
     for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
       const std::size_t i = std::size_t(y) * width + xx;
       const double ri = is_free[i] ? rhs[i] - F.Apply(x, xx, y) : 0.0;
-      r[i] = ri;
-      F.b[i] = static_cast<float>(ri);
+      r[i] = static_cast<float>(ri);
       bb += rhs[i] * rhs[i];
       rr += ri * ri;
     }
     rows[y] = bb;
     rows2[y] = rr;
-  }
+  };
+#pragma omp parallel for schedule(static) if (par)
+  for (int y = 0; y < height; ++y) residual_row(y);
   const double bnorm = std::sqrt(row_sum(rows));
   double rnorm = std::sqrt(row_sum(rows2));
   const double goal = o.tolerance * (bnorm > 0 ? bnorm : 1.0);
-  if (out.free_pixels > 0 && rnorm > goal) {
+  int used = 0;  // PCG iterations of all steps
+  while (out.free_pixels > 0 && rnorm > goal && used < o.max_iterations) {
+    const double step_goal = std::max(goal, kStepReduction * rnorm);
+    int step_iterations = 0;
+    double step_rnorm = rnorm;
     precondition(rows);  // z and r·z
     double rz = row_sum(rows);
-    double beta = 0;
+    float beta = 0;
     bool first = true;  // p = z (a copy), later p = z + βp
-    // x += αp is deferred to the next p update (before p is overwritten: the same products in
-    // the same order), which reads p anyway; the last one after the loop.
-    double alpha_pending = 0;
+    // e += αp is deferred to the next p update (before p is overwritten), which reads p
+    // anyway; the last one with the step's x += e.
+    float alpha_pending = 0;
     bool pending = false;
-    for (int it = 1; it <= o.max_iterations; ++it) {
+    while (used + step_iterations < o.max_iterations) {
       // (1) p = z + βp and (2) Ap with p·Ap, one pass (Ap's row lags p's by one).
       auto update_p = [&](int y) {
-        const std::size_t base = std::size_t(y) * width;
+        const std::size_t b0 = std::size_t(y) * width + F.lo[y],
+                          b1 = std::size_t(y) * width + F.hi[y];
+        float *E = e.data(), *P = p.data();
+        const float* Z = F.x.data();
+        const float a = alpha_pending, bt = beta;
         if (first)
-          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) p[base + xx] = F.x[base + xx];
+          for (std::size_t i = b0; i < b1; ++i) P[i] = Z[i];
         else if (pending)
-          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
-            x[base + xx] += alpha_pending * p[base + xx];
-            p[base + xx] = F.x[base + xx] + beta * p[base + xx];
+          for (std::size_t i = b0; i < b1; ++i) {
+            E[i] += a * P[i];
+            P[i] = Z[i] + bt * P[i];
           }
         else
-          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx)
-            p[base + xx] = F.x[base + xx] + beta * p[base + xx];
+          for (std::size_t i = b0; i < b1; ++i) P[i] = Z[i] + bt * P[i];
       };
       auto apply_p = [&](int y) {
-        double s = 0;
+        Lanes t;
+        const float* P = p.data();
+        float* AP = Ap.data();
+        std::size_t i = std::size_t(y) * width + F.lo[y];
+        const std::size_t end = std::size_t(y) * width + F.hi[y];
         if (y > 0 && y + 1 < height) {
           // Interior row: branch-free (a non-free cell has zero weights and p = 0: Ap = 0).
-          const double* P = p.data();
-          for (std::size_t i = std::size_t(y) * width + F.lo[y],
-                           e = std::size_t(y) * width + F.hi[y];
-               i < e; ++i) {
-            const double a = F.ApplyInterior(P, i);
-            Ap[i] = a;
-            s += P[i] * a;
+          for (; i + kLanes <= end; i += kLanes)
+            for (int j = 0; j < kLanes; ++j) {
+              const float a = F.ApplyInterior(P, i + j);
+              AP[i + j] = a;
+              t.v[j] += P[i + j] * a;
+            }
+          for (; i < end; ++i) {
+            const float a = F.ApplyInterior(P, i);
+            AP[i] = a;
+            t.v[0] += P[i] * a;
           }
         } else {
-          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
-            const std::size_t i = std::size_t(y) * width + xx;
-            const double a = is_free[i] ? F.Apply(p, xx, y) : 0.0;
-            Ap[i] = a;
-            s += p[i] * a;
+          for (int xx = F.lo[y]; xx < F.hi[y]; ++xx, ++i) {
+            const float a = is_free[i] ? F.Apply(p, xx, y) : 0.f;
+            AP[i] = a;
+            t.v[0] += P[i] * a;
           }
         }
-        rows[y] = s;
+        rows[y] = t.Total();
       };
       LaggedRows(height, par, update_p, apply_p);
       first = false;
       pending = false;
       const double pAp = row_sum(rows);
       if (!(pAp > 0)) break;
-      const double alpha = rz / pAp;
+      const float alpha = static_cast<float>(rz / pAp);
       alpha_pending = alpha;
       pending = true;
-      // (3) r, the V-cycle's right-hand side, r·r and r·z_old (x += αp: deferred, above).
+      // (3) r −= αAp (the V-cycle's right-hand side), r·r and r·z_old (e += αp: deferred).
 #pragma omp parallel for schedule(static) if (par)
       for (int y = 0; y < height; ++y) {
-        double rr = 0, rzo = 0;
-        for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
-          const std::size_t i = std::size_t(y) * width + xx;
-          const double ri = r[i] - alpha * Ap[i];
-          r[i] = ri;
-          F.b[i] = static_cast<float>(ri);
-          rr += ri * ri;
-          rzo += ri * F.x[i];
+        Lanes rr, rzo;
+        float* R = r.data();
+        const float *AP = Ap.data(), *Z = F.x.data();
+        std::size_t i = std::size_t(y) * width + F.lo[y];
+        const std::size_t end = std::size_t(y) * width + F.hi[y];
+        for (; i + kLanes <= end; i += kLanes)
+          for (int j = 0; j < kLanes; ++j) {
+            const float ri = R[i + j] - alpha * AP[i + j];
+            R[i + j] = ri;
+            rr.v[j] += ri * ri;
+            rzo.v[j] += ri * Z[i + j];
+          }
+        for (; i < end; ++i) {
+          const float ri = R[i] - alpha * AP[i];
+          R[i] = ri;
+          rr.v[0] += ri * ri;
+          rzo.v[0] += ri * Z[i];
         }
-        rows[y] = rr;
-        rows2[y] = rzo;
+        rows[y] = rr.Total();
+        rows2[y] = rzo.Total();
       }
-      out.iterations = it;
-      rnorm = std::sqrt(row_sum(rows));
-      if (rnorm <= goal) break;
+      ++step_iterations;
+      step_rnorm = std::sqrt(row_sum(rows));
+      if (step_rnorm <= step_goal) break;
       // Flexible (Polak–Ribière) β = r·(z_new − z_old) / (r_old·z_old): robust to the float
       // V-cycle's rounding, which makes the preconditioner very slightly non-constant.
       const double r_zold = row_sum(rows2);
       precondition(rows3);  // (4) z_new and r·z_new, fused into the last sweep
       const double rz_new = row_sum(rows3);
-      beta = (rz_new - r_zold) / rz;
+      beta = static_cast<float>((rz_new - r_zold) / rz);
       rz = rz_new;
     }
-    if (pending) {
-#pragma omp parallel for schedule(static) if (par)
-      for (int y = 0; y < height; ++y)
-        for (std::size_t i = std::size_t(y) * width + F.lo[y], e = std::size_t(y) * width + F.hi[y];
-             i < e; ++i)
-          x[i] += alpha_pending * p[i];
-    }
+    used += step_iterations;
+    if (step_iterations == 0) break;  // no progress possible (breakdown)
+    // x += e (with the pending e += αp; e cleared for the next step), then the true
+    // residual one row behind.
+    LaggedRows(
+        height, par,
+        [&](int y) {
+          for (std::size_t i = std::size_t(y) * width + F.lo[y],
+                           end = std::size_t(y) * width + F.hi[y];
+               i < end; ++i) {
+            const float ei = pending ? e[i] + alpha_pending * p[i] : e[i];
+            x[i] += ei;
+            e[i] = 0.f;
+          }
+        },
+        residual_row);
+    rnorm = std::sqrt(row_sum(rows2));
   }
+  out.iterations = used;
   out.relative_residual = bnorm > 0 ? rnorm / bnorm : rnorm;
 
   // Perceived depth and its error.

@@ -9,13 +9,16 @@
 // Solver: conjugate gradients on the free pixels, preconditioned with one symmetric V-cycle
 // of an aggregation multigrid (2×2 blocks, Galerkin coarse operators with piecewise-constant
 // interpolation, red-black Gauss–Seidel: red→black before, black→red after the coarse
-// correction, so the preconditioner is symmetric; its levels are stored in float and the
-// outer CG, in double, uses the flexible Polak–Ribière β, which tolerates the float
-// rounding). Grids below 65536 cells run serially. Started from `warm_start` when given
+// correction, so the preconditioner is symmetric; its levels are stored in float; the CG
+// uses the flexible Polak–Ribière β, which tolerates the float rounding). Mixed precision
+// (iterative refinement, session 10): the solution and its true residual are kept in double,
+// each correction is solved by the PCG in float until the residual has shrunk by 1e-4 (or to
+// the goal), then added and the true residual formed again; one step at the default
+// tolerance. Grids below 65536 cells run serially. Started from `warm_start` when given
 // (e.g. the previous light's solution inside an optimizer), else from the nearest-feature
-// values. Stops when ‖r‖₂ <= tolerance · ‖b‖₂ (b: the Dirichlet right-hand side).
-// Every reduction is a per-row partial combined in row order: identical results for any
-// thread count.
+// values. Stops when the true residual ‖b − A u‖₂ <= tolerance · ‖b‖₂ (b: the Dirichlet
+// right-hand side; `relative_residual` reports it). Every reduction is a per-row partial in
+// fixed lanes combined in row order: identical results for any thread count.
 //
 // Layout as gbuffer.h (row-major, row 0 top); depth in world units.
 
@@ -39,8 +42,8 @@ struct HarmonicDepth {
   std::vector<float> error;            // perceived − actual; 0 outside the object
   std::size_t free_pixels = 0;         // unknowns of the solve
   std::size_t featureless_pixels = 0;  // object pixels in regions without features
-  int iterations = 0;
-  double relative_residual = 0;
+  int iterations = 0;            // PCG iterations (all refinement steps)
+  double relative_residual = 0;  // of the true residual ‖b − A u‖ / ‖b‖
   double mse = 0;             // mean error² over object pixels
   double normalized_mse = 0;  // mse / depth range² (the bake report's depth_mse_harmonic)
 };
@@ -54,7 +57,7 @@ HarmonicDepth ComputeHarmonicDepth(int width, int height, std::span<const float>
                                    const HarmonicOptions& options = {},
                                    std::span<const float> warm_start = {});
 
-// Scratch memory of the solver (every array of a solve, ~60 bytes per bounding-box pixel),
+// Scratch memory of the solver (every array of a solve, ~50 bytes per bounding-box pixel),
 // kept between calls: at 1024² a solve into fresh memory spent about half its time in page
 // faults and zeroing (docs/depth.md). Callers that solve many images (an optimizer, the
 // pipeline's keyframes) keep one per thread; results do not depend on what it held before.
