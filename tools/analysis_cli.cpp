@@ -36,6 +36,12 @@ void AddAnalysisOptions(CLI::App& sub, AnalysisSettings& s) {
                  "and start without them where they lose (on|off; docs/depth.md \"No offsets as "
                  "a choice\")")
       ->capture_default_str();
+  sub.add_option("--objective-front-bound", s.objective_front_bound,
+                 "depth objective: keep a shading only when, at full resolution, it is no worse "
+                 "than the front light without offsets on the stereo matcher (without and with "
+                 "lines) and the harmonic model (on|off; docs/depth.md \"The front light as a "
+                 "bound\")")
+      ->capture_default_str();
   sub.add_option("--threshold", s.threshold, "toon threshold on L·N")->capture_default_str();
   sub.add_option("--aggressiveness", s.aggressiveness,
                  "stored default strength of the offsets, 0..1")
@@ -123,6 +129,7 @@ Status ToAnalysisOptions(const AnalysisSettings& s, AnalysisOptions* o) {
   o->objective.max_evaluations = s.objective_evaluations;
   o->objective.line_features = s.objective_line_features;
   o->objective.offsets_against_none = s.objective_offsets_test;
+  o->objective.front_bound = s.objective_front_bound;
   if (!ParseLightSolver(s.solver, &o->light.solver))
     return {Code::kUsage,
             "--solver '" + s.solver + "': expected thesis, ceres, anneal or random (docs/light.md)"};

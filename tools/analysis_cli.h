@@ -22,6 +22,7 @@ struct AnalysisSettings {
   int objective_evaluations = DepthObjectiveOptions{}.max_evaluations;
   bool objective_line_features = DepthObjectiveOptions{}.line_features;
   bool objective_offsets_test = DepthObjectiveOptions{}.offsets_against_none;
+  bool objective_front_bound = DepthObjectiveOptions{}.front_bound;
   double threshold = 0.5;
   double aggressiveness = 0.5;
   int subdivide = 0;

@@ -565,15 +565,48 @@ struct Acceptance {
 
   // verify's bound (header): candidates[k]'s E_h without lines at full size against the
   // initial light's without offsets; records the change, sets the verdict when it fails.
+  // Off with the front light's bound (`front_bound` false: session 9's rule).
   bool FrontPasses(int k) {
     DepthCandidate& c = R.candidates[k];
-    if (std::isinf(S.o.front_harmonic_tolerance)) return true;
+    if (!S.o.front_bound || std::isinf(S.o.front_harmonic_tolerance)) return true;
     const double front = R.candidates[0].plain.mse_harmonic;
     MeasureUnlined(S, c);
     c.front_harmonic_change = front > 0 ? c.offsets_unlined.mse_harmonic / front - 1 : 0.0;
     if (c.front_harmonic_change <= S.o.front_harmonic_tolerance) return true;
     c.verdict = "rejected: harmonic against front";
     return false;
+  }
+
+  // The front light's candidate (header "The front light bounds the choice"): the initial
+  // light without offsets (with offsets, "initial_a0"; without, the initial light itself).
+  int Front() const { return S.P.offsets ? R.start_plain : 0; }
+
+  // Whether candidates[k] keeps the front light's in-range share and is no worse than it on
+  // the stereo matcher at full resolution, without and with lines (header "The front light
+  // bounds the choice"; the harmonic model is verify's bound, FrontPasses): "" when it is,
+  // else what it is worse on. Matches both at full resolution where not yet matched (the
+  // front light's scores are the depth stage's `depth_matcher*_initial`).
+  std::string FrontVerdict(int k) {
+    const int f = Front();
+    if (!S.o.front_bound || k == f) return "";
+    auto in_range = [&](const DepthCandidate& c) {
+      return S.full.InRange(S.full.Ratios(c.light, c.offset_result.offset, c.aggressiveness).ratio);
+    };
+    if (!(in_range(R.candidates[k]) >= in_range(R.candidates[f]))) return "in-range share";
+    if (!R.matcher_checked) return "";
+    Match(f, /*full_only=*/true);
+    Match(k, /*full_only=*/true);
+    const DepthCandidate& c = R.candidates[k];
+    const DepthCandidate& front = R.candidates[f];
+    // (an RMSE within the matcher's sub-pixel step is at its resolution: no loss)
+    auto worse = [&](double value, double reference) {
+      return !(value <= reference * (1 + S.o.front_matcher_tolerance) ||
+               value <= S.o.offsets_floor_px);
+    };
+    if (worse(c.matcher.rmse_px, front.matcher.rmse_px)) return "matcher";
+    if (R.matcher_lines_checked && worse(c.matcher_lines.rmse_px, front.matcher_lines.rmse_px))
+      return "matcher with lines";
+    return "";
   }
 
   // Whether candidates[k] (not the start) is no worse than the start on every model beyond
@@ -728,12 +761,22 @@ void ChooseStart(Acceptance& A) {
   R.candidates[R.start].verdict = "start";
 }
 
-// verify's bound on the start (header): the initial light with offsets that fails it gives
-// way to the initial light without them ("initial_a0", made here unless ChooseStart made it).
-void StartWithinVerifysBound(Acceptance& A) {
+// The front light's bound on the start (header "The front light bounds the choice", verify's
+// bound): the initial light with offsets that fails it — E_h against front (FrontPasses), then
+// the in-range share and the matcher without and with lines (FrontVerdict) — gives way to the
+// initial light without them ("initial_a0", made here unless ChooseStart made it; it is the
+// front light, measured for the bound either way). The verdict is recorded.
+void StartWithinFrontBound(Acceptance& A) {
   DepthLightSolution& R = A.R;
-  if (R.start != 0 || !A.S.P.offsets || A.FrontPasses(0)) return;
-  if (R.start_plain < 0) R.start_plain = AddVariant(A, 0, 0.0);
+  if (R.start != 0 || !A.S.P.offsets || !A.S.o.front_bound) return;
+  if (R.start_plain < 0) {
+    R.start_plain = AddVariant(A, 0, 0.0);
+    R.candidates[R.start_plain].verdict = "reference: without offsets";
+  }
+  std::string v = A.FrontPasses(0) ? A.FrontVerdict(0) : "harmonic";
+  R.front_verdict = v.empty() ? "accepted" : "rejected: " + v;
+  if (v.empty()) return;
+  if (v != "harmonic") R.candidates[0].verdict = "rejected: worse than front light (" + v + ")";
   R.offsets_verdict = R.candidates[0].verdict;
   R.start = R.start_plain;
   R.candidates[R.start].verdict = "start";
@@ -742,14 +785,14 @@ void StartWithinVerifysBound(Acceptance& A) {
 
 // The acceptance rule (header): the first candidate by J that is no worse than the start on
 // every model; the start always passes (measured for the record). With offsets, the start is
-// chosen first (ChooseStart, verify's bound); when it is the one without offsets, the other
-// lights are tried without theirs too. A candidate already rejected (the start's offsets) is
+// chosen first (ChooseStart, the front light's bound); when it is the one without offsets, the
+// other lights are tried without theirs too. A candidate already rejected (the start's offsets) is
 // not tested again.
 void AcceptCandidate(Acceptance& A) {
   DepthLightSolution& R = A.R;
   R.candidates[R.start].verdict = "start";
   if (A.S.P.offsets && A.S.o.offsets_against_none) ChooseStart(A);
-  StartWithinVerifysBound(A);
+  StartWithinFrontBound(A);
   if (R.start_plain >= 0 && R.start == R.start_plain) {
     const int lights = R.start_plain;  // initial, ratio[, refined][, other solvers']
     for (int k = 0; k < lights; ++k)
@@ -761,6 +804,11 @@ void AcceptCandidate(Acceptance& A) {
   for (int k : RankCandidates(R)) {
     if (k != R.start && R.candidates[k].verdict.rfind("rejected", 0) == 0) continue;
     if (k == R.start || A.Passes(k)) {
+      if (k != R.start && A.S.o.front_bound)
+        if (const std::string v = A.FrontVerdict(k); !v.empty()) {
+          R.candidates[k].verdict = "rejected: worse than front light (" + v + ")";
+          continue;
+        }
       R.chosen = k;
       // (the start untested: its full-resolution scores, the report's, without the grids)
       if (R.matcher_checked) A.Match(k, /*full_only=*/k == R.start);
@@ -811,7 +859,13 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
     R.candidates[k].verdict = "rejected: objective";
     return;
   }
-  if (A.Passes(k)) R.chosen = k;
+  if (!A.Passes(k)) return;
+  if (S.o.front_bound)
+    if (const std::string v = A.FrontVerdict(k); !v.empty()) {
+      R.candidates[k].verdict = "rejected: worse than front light (" + v + ")";
+      return;
+    }
+  R.chosen = k;
 }
 
 // The chosen light's record in the light stage's format.
@@ -892,6 +946,8 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
     m << "depth objective: verify's bound's tolerance must be > -1 (infinity: off)";
   else if (!(o.offsets_floor_px >= 0 && o.offsets_floor_px <= 100))
     m << "depth objective: the offsets' matcher floor must be in [0, 100] px";
+  else if (!(o.front_matcher_tolerance >= 0 && o.front_matcher_tolerance < 1))
+    m << "depth objective: the front light bound's matcher tolerance must be in [0, 1)";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||
            !(o.nearest_tolerance >= 0 && o.nearest_tolerance < 1) ||
            !(o.matcher_tolerance >= 0 && o.matcher_tolerance < 1) ||

@@ -113,6 +113,27 @@
 // initial light without offsets, and every light is then tried without and with half its
 // offsets, as when the offsets lost on the matcher. `verify` gates the same center eye; the
 // left and right eyes' harmonic values are reported there, not gated (docs/rendering.md).
+// The front light bounds the choice (issue 23's targets are stated against it; session 10,
+// docs/depth.md "The front light as a bound"): verify's bound is its harmonic part. With
+// offsets and the matcher, the initial light without offsets ("initial_a0": the thesis' front
+// light, the report's `*_initial` shading) is also matched at full resolution, and a shading is
+// kept only when, at full resolution, it keeps at least the front light's in-range share (the
+// issue's "in-range share unchanged or better"), passes verify's bound (E_h) and is no worse
+// than the front light on the stereo matcher without lines and with each one's own lines (by at
+// most `front_matcher_tolerance`, 2 %: the issue's "worse by > 2 % on none"; an RMSE within the
+// matcher's sub-pixel step, `offsets_floor_px`, is at its resolution and passes: fandisk's
+// lines, 0.027 px without offsets and 0.033 with). The pooled verdicts above compare a candidate
+// with the start on five grids, four of them at half size; they can pass offsets that the full-size
+// images, the ones a viewer sees, show worse than no offsets (a bumped torus of held-out
+// meshes: matcher 0.498 → 0.679 px at 512², pooled change +10 % within its two standard
+// errors). The start is tested first (E_h, then in-range share and matcher): when its offsets
+// fail the bound, the start is the front light itself, and every light is also tried without its
+// offsets and at half strength (as for "The start without offsets"). A candidate that passes
+// the pooled tests but not the bound is rejected ("rejected: worse than front light"). The
+// front light passes trivially, so a bake is never worse than the front light on these
+// models at full resolution. The nearest-feature model is not bounded (it disagrees with the
+// two others on its own: docs/depth.md). The front light's full-resolution matches are the
+// depth stage's `depth_matcher*_initial` (handed forward, not matched again).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -221,6 +242,12 @@ struct DepthObjectiveOptions {
   // GL renders of the center eye); half its tolerance leaves a margin for the renderer against
   // the toon evaluator. > -1; infinity: off.
   double front_harmonic_tolerance = 0.025;
+  // The front light as a bound on the choice (header "The front light bounds the choice":
+  // verify's bound above, the in-range share and the matcher); false: neither, session 9's
+  // rule (`--objective-front-bound off`).
+  bool front_bound = true;
+  // Its matcher tolerance at full resolution, without and with lines (the issue's 2 %), [0, 1).
+  double front_matcher_tolerance = 0.02;
 };
 
 std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o);
@@ -327,6 +354,9 @@ struct DepthLightSolution {
   // changes: exp mean log(with / without) − 1, NaN: not tested).
   int start_plain = -1;
   std::string offsets_verdict;  // "accepted" | "rejected: <model>" | "" (not tested)
+  // The start's test against the front light at full resolution (header "The front light
+  // bounds the choice"): "" (not tested), "accepted" or "rejected: <model>".
+  std::string front_verdict;
   double offsets_harmonic_change = std::numeric_limits<double>::quiet_NaN();
   double offsets_nearest_change = std::numeric_limits<double>::quiet_NaN();
   double offsets_matcher_change = std::numeric_limits<double>::quiet_NaN();

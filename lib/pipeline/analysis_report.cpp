@@ -62,7 +62,13 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
                       {"matcher_lines_checked", r.matcher_lines_checked},
                       {"line_features", r.line_features},
                       {"time_accept", r.seconds_accept}};
-  if (r.start_plain >= 0) {
+  if (!r.front_verdict.empty())  // optimize_light_depth.h "The front light bounds the choice"
+    j["front_bound"] = {{"verdict", r.front_verdict},
+                        {"matcher_tolerance", o.front_matcher_tolerance},
+                        {"floor_px", o.offsets_floor_px},
+                        {"harmonic_tolerance", o.front_harmonic_tolerance},
+                        {"start", r.candidates[r.start].name}};
+  if (r.start_plain >= 0 && !r.offsets_verdict.empty()) {
     // The initial light's offsets against no offsets (optimize_light_depth.h "The start
     // without offsets"): the start is the one without when they were rejected.
     nlohmann::json v = {{"verdict", r.offsets_verdict},

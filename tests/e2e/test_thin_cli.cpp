@@ -75,6 +75,7 @@ TEST_F(ThinCli, EveryOptionThatCanChangeTheOutputChangesTheCacheKey) {
       {"objective-evaluations", {"--objective-evaluations", "12"}},
       {"objective-line-features", {"--objective-line-features", "on"}},
       {"objective-offsets-test", {"--objective-offsets-test", "on"}},
+      {"objective-front-bound", {"--objective-front-bound", "off"}},
       {"threshold", {"--threshold", "0.45"}},
       {"aggressiveness", {"--aggressiveness", "0.7"}},
       {"subdivide", {"--subdivide", "1"}},

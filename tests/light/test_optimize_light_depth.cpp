@@ -544,8 +544,12 @@ TEST(OptimizeLightForDepth, AnUntestedStartIsMatchedAtFullResolutionOnly) {
   s3.o.distance_step = 1.0;
   const DepthLightSolution untested = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
   ASSERT_EQ(untested.chosen, untested.start);
+  // (the front light without offsets is measured for the bound, not tested: header "The front
+  // light bounds the choice")
   for (const DepthCandidate& c : untested.candidates)
-    EXPECT_TRUE(c.verdict == "start" || c.verdict == "not tested") << c.name << " " << c.verdict;
+    EXPECT_TRUE(c.verdict == "start" || c.verdict == "not tested" ||
+                (c.name == "initial_a0" && c.verdict == "reference: without offsets"))
+        << c.name << " " << c.verdict;
   const DepthCandidate& b = untested.best();
   ASSERT_TRUE(b.matched);
   EXPECT_FALSE(b.matched_grids);
@@ -560,6 +564,9 @@ TEST(OptimizeLightForDepth, ValidatesOptions) {
   EXPECT_EQ(ValidateDepthObjectiveOptions(o), "");
   o.weight = 1.5;
   EXPECT_NE(ValidateDepthObjectiveOptions(o).find("--objective-weight"), std::string::npos);
+  o = {};
+  o.front_matcher_tolerance = 1.0;
+  EXPECT_NE(ValidateDepthObjectiveOptions(o).find("front light bound"), std::string::npos);
   o = {};
   o.size = 8;
   EXPECT_NE(ValidateDepthObjectiveOptions(o).find("--objective-size"), std::string::npos);

@@ -312,5 +312,101 @@ TEST(ObjectiveNeverWorse, VerifysHarmonicBoundHoldsAtTheBakesSize) {
   fs::remove_all(dir);
 }
 
+// A torus of major radius 1 whose tube radius 0.35 is bumped by 15 % × sin 3u × cos 2v
+// (96 × 48 quads, 9,216 triangles; none of the shared meshes). Its front light's offsets put
+// every segment in range and make the full-size images read worse in depth than the same
+// light without them (384²: matcher 0.402 → 0.465 px, harmonic +12 %), while the acceptance's
+// pooled grids, four of them at half size, let them pass (optimize_light_depth.h "The front
+// light bounds the choice").
+void WriteBumpedTorus(const fs::path& path) {
+  constexpr int nu = 96, nv = 48;
+  constexpr double kPi = 3.14159265358979323846;
+  std::ofstream out(path);
+  char line[96];
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
+      const double r = 0.35 * (1 + 0.15 * std::sin(3 * u) * std::cos(2 * v));
+      std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", (1 + r * std::cos(v)) * std::cos(u),
+                    r * std::sin(v), (1 + r * std::cos(v)) * std::sin(u));
+      out << line;
+    }
+  auto index = [](int i, int j) { return (i % nu) * nv + (j % nv) + 1; };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const int a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
+      out << "f " << a << ' ' << c << ' ' << b << "\nf " << a << ' ' << d << ' ' << c << '\n';
+    }
+}
+
+// The front light bounds the bake (issue 23's targets: never worse than the front light):
+// the default bake of the bumped torus against the front light WITHOUT offsets, both
+// re-measured here on GL renders at five sizes around the bake's (harmonic, matcher without
+// and with the file's lines), pooled as above; and the same bake with the bound off
+// (`--objective-front-bound off`, session 9's rule), which must fail the same test: the
+// offsets it keeps make the torus read worse than no offsets.
+TEST(ObjectiveNeverWorse, FrontLightBoundsTheBakeOnABumpedTorus) {
+  const fs::path dir = test::MakeTempDir("front_bound");
+  const fs::path mesh = dir / "torus.obj";
+  WriteBumpedTorus(mesh);
+  constexpr int kBakeSize = 384;
+  std::vector<int> sizes;
+  for (const int sixteenths : {14, 15, 16, 17, 18}) sizes.push_back(kBakeSize * sixteenths / 16);
+  for (const char* bound : {"on", "off"}) {
+    const fs::path glb = dir / (std::string("torus_") + bound + ".glb");
+    const fs::path report = dir / (std::string("torus_") + bound + ".json");
+    const test::CliResult r =
+        test::RunCli({"bake", mesh.string(), "-o", glb.string(), "--size",
+                      std::to_string(kBakeSize) + "x" + std::to_string(kBakeSize), "--report",
+                      report.string(), "--objective-front-bound", bound, "-q"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream report_in(report);
+    const nlohmann::json k0 = nlohmann::json::parse(report_in)["inputs"][0]["keyframes"][0];
+    Result<BakedAsset> asset = ReadBakedFile(glb);
+    ASSERT_TRUE(asset.ok()) << asset.status().message();
+    Result<std::unique_ptr<ToonRenderer>> renderer = ToonRenderer::Create(*asset);
+    ASSERT_TRUE(renderer.ok()) << renderer.status().message();
+    const FrameState baked = FrameAtKeyframe(*asset, 0);
+    const StereoRig rig = FrameRig(baked, AssetBounds(*asset));
+    FrameState front = baked;  // the initial light without offsets
+    front.light = asset->keyframes[0].light_initial;
+    front.aggressiveness = 0;
+    std::vector<double> bh, fh, bm, fm, bl, fl;
+    for (const int size : sizes) {
+      const Models b = Measure(**renderer, baked, rig, size, true);
+      const Models f = Measure(**renderer, front, rig, size, true);
+      std::printf(
+          "bound %s %d²: harmonic %.6f / front %.6f, matcher %.4f / %.4f px, with lines "
+          "%.4f / %.4f px\n",
+          bound, size, b.harmonic, f.harmonic, b.matcher, f.matcher, b.matcher_lines,
+          f.matcher_lines);
+      bh.push_back(b.harmonic), fh.push_back(f.harmonic), bm.push_back(b.matcher);
+      fm.push_back(f.matcher), bl.push_back(b.matcher_lines), fl.push_back(f.matcher_lines);
+    }
+    const Pooled h = PooledChange(bh, fh), m = PooledChange(bm, fm), ml = PooledChange(bl, fl);
+    std::printf(
+        "bound %s: chosen %s; against the front light harmonic %+.1f%% (se %.1f%%), "
+        "matcher %+.1f%% (se %.1f%%), with lines %+.1f%% (se %.1f%%)\n",
+        bound, k0["objective_chosen"].get<std::string>().c_str(), 100 * h.change,
+        100 * h.standard_error, 100 * m.change, 100 * m.standard_error, 100 * ml.change,
+        100 * ml.standard_error);
+    if (std::string(bound) == "on") {
+      EXPECT_TRUE(NoWorse(h)) << "harmonic " << h.change << " se " << h.standard_error;
+      EXPECT_TRUE(NoWorse(m)) << "matcher " << m.change << " se " << m.standard_error;
+      EXPECT_TRUE(NoWorse(ml)) << "matcher with lines " << ml.change << " se " << ml.standard_error;
+      EXPECT_EQ(k0["objective_acceptance"]["front_bound"]["verdict"].get<std::string>().rfind(
+                    "rejected", 0),
+                0u)
+          << k0["objective_acceptance"]["front_bound"].dump();
+    } else {
+      EXPECT_FALSE(NoWorse(h) && NoWorse(m))
+          << "without the bound the torus keeps offsets that read worse than none: harmonic "
+          << h.change << ", matcher " << m.change;
+      EXPECT_FALSE(k0["objective_acceptance"].contains("front_bound"));
+    }
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace st
