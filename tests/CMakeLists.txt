@@ -14,12 +14,43 @@ target_compile_definitions(st_test_support PUBLIC
   STEREOTOON_BINARY="$<TARGET_FILE:stereotoon>")
 
 # One test executable per stage: tests/<stage>/CMakeLists.txt defines it with st_add_test.
+# Only the executables that use the CLI link it (issue 20: otherwise a lib/mesh test builds
+# every stage library and the CLI after any change): those whose sources, or the headers
+# beside them, name RunCli, RunBinary, st::cli or STEREOTOON_BINARY. They compile
+# support/run_cli.cpp, link st_cli and build after the stereotoon binary. The scanned files
+# are configure dependencies: a test that starts using the CLI re-runs cmake by itself.
+function(st_uses_cli out)
+  set(files)
+  foreach(src ${ARGN})
+    get_filename_component(abs ${src} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    get_filename_component(dir ${abs} DIRECTORY)
+    file(GLOB headers ${dir}/*.h)
+    list(APPEND files ${abs} ${headers})
+  endforeach()
+  list(REMOVE_DUPLICATES files)
+  set(uses FALSE)
+  foreach(f ${files})
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+    file(STRINGS ${f} hits REGEX "RunCli|RunBinary|cli::|STEREOTOON_BINARY")
+    if(hits)
+      set(uses TRUE)
+    endif()
+  endforeach()
+  set(${out} ${uses} PARENT_SCOPE)
+endfunction()
+
 function(st_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  # st_cli is an OBJECT library: linked directly so that every command's registrar is in.
-  target_link_libraries(${name} PRIVATE st_test_support st_cli ${ARG_LIBS} GTest::gtest_main)
-  add_dependencies(${name} stereotoon)
+  st_uses_cli(uses_cli ${ARG_SOURCES})
+  if(uses_cli)
+    # st_cli is an OBJECT library: linked directly so that every command's registrar is in.
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/run_cli.cpp)
+    target_link_libraries(${name} PRIVATE st_test_support st_cli ${ARG_LIBS} GTest::gtest_main)
+    add_dependencies(${name} stereotoon)
+  else()
+    target_link_libraries(${name} PRIVATE st_test_support ${ARG_LIBS} GTest::gtest_main)
+  endif()
   # PASSIVE: ctest -j runs test processes side by side on 2 cores; spinning OpenMP workers then
   # turn every barrier into a wait for a descheduled thread (a 128² refinement: 15 s spinning,
   # 0.5 s passive). Every executable linking st_core sets the same itself (lib/core/parallel.cpp).

@@ -11,18 +11,7 @@
 #include <random>
 #include <sstream>
 
-#include "cli.h"
-
 namespace st::test {
-
-CliResult RunCli(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  CliResult r;
-  r.code = st::cli::Main(args, out, err);
-  r.out = out.str();
-  r.err = err.str();
-  return r;
-}
 
 namespace {
 std::string Quote(const std::string& s) {
@@ -46,9 +35,16 @@ std::string Slurp(const std::filesystem::path& p) {
 CliResult RunBinary(const std::vector<std::string>& args) {
   auto dir = MakeTempDir("run");
   std::string cmd = Quote(STEREOTOON_BINARY);
-  for (const auto& a : args) cmd += " " + Quote(a);
-  cmd +=
-      " >" + Quote((dir / "out").string()) + " 2>" + Quote((dir / "err").string()) + " </dev/null";
+  // Appended piecewise: GCC 12's -Wrestrict misfires on "literal" + std::string once inlined.
+  for (const auto& a : args) {
+    cmd += ' ';
+    cmd += Quote(a);
+  }
+  cmd += " >";
+  cmd += Quote((dir / "out").string());
+  cmd += " 2>";
+  cmd += Quote((dir / "err").string());
+  cmd += " </dev/null";
   int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
