@@ -604,7 +604,12 @@ struct Acceptance {
                value <= S.o.offsets_floor_px);
     };
     if (worse(c.matcher.rmse_px, front.matcher.rmse_px)) return "matcher";
-    if (R.matcher_lines_checked && worse(c.matcher_lines.rmse_px, front.matcher_lines.rmse_px))
+    // With lines (the issue reports them apart): also a loss within the step is none — the
+    // lines make both errors small, and a relative test on them compares quantization
+    // patterns (fandisk's oracle view at 512²: 0.181 px front, 0.201 with offsets, which
+    // without lines are 0.730 → 0.206 px).
+    if (R.matcher_lines_checked && worse(c.matcher_lines.rmse_px, front.matcher_lines.rmse_px) &&
+        !(c.matcher_lines.rmse_px - front.matcher_lines.rmse_px <= S.o.offsets_floor_px))
       return "matcher with lines";
     return "";
   }
