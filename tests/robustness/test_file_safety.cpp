@@ -323,7 +323,17 @@ TEST_F(FileSafety, CacheSizeCapEvictsTheLeastRecentlyUsed) {
   ASSERT_TRUE(fs::exists(entry(0)) && fs::exists(entry(1)));
   const std::uint64_t size = fs::file_size(entry(0)) + fs::file_size(entry(1));
   bake(0);  // a hit: a is now more recently used than b
-  const std::uint64_t cap = size + fs::file_size(entry(0)) / 2;
+  // c's entry size, from a bake into another cache (entries differ in size: their reports list
+  // each keyframe's candidates): the cap then needs b evicted, and a and c fit.
+  const fs::path other = dir_ / "other_cache";
+  {
+    const Ran r = RunBin(Bake(meshes[2], dir_ / "y.glb", {"--cache", other.string()}));
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const std::uint64_t size_c =
+      fs::file_size(other / keys[2].substr(0, 2) / (keys[2] + ".bake"));
+  const std::uint64_t cap = fs::file_size(entry(0)) + size_c + fs::file_size(entry(1)) / 2;
+  ASSERT_LT(cap, size + size_c);
   bake(2, {"--cache-max-bytes", std::to_string(cap)});
   EXPECT_TRUE(fs::exists(entry(0)));
   EXPECT_FALSE(fs::exists(entry(1))) << "the least recently used entry is evicted";
