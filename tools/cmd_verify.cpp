@@ -15,7 +15,7 @@ struct VerifySettings {
   std::string input;
   std::string report;
   VerifyOptions options;
-  std::string size = "512x512";
+  std::string size = "bake";  // WxH, or each keyframe at its analysis size
   std::string metric = "harmonic";
   std::string golden;
 };
@@ -24,8 +24,9 @@ int RunVerify(VerifySettings s, const Io& io) {
   if (Status st = CheckOutputsAgainstInputs({{"input", s.input}}, {{"--report", s.report}});
       !st.ok())
     return io.Fail(st);
-  int w = 0, h = 0;
-  if (Status st = ParseSize("--size", s.size, &w, &h); !st.ok()) return io.Fail(st);
+  int w = 0, h = 0;  // 0 × 0: each keyframe at its analysis size (verify_baked.h)
+  if (s.size != "bake")
+    if (Status st = ParseSize("--size", s.size, &w, &h); !st.ok()) return io.Fail(st);
   s.options.width = w;
   s.options.height = h;
   if (!ParseVerifyMetric(s.metric, &s.options.metric))
@@ -84,7 +85,10 @@ Registrar reg_verify("verify", "render every keyframe and check the stereo metri
                 auto s = std::make_shared<VerifySettings>();
                 sub.add_option("BAKED", s->input, "baked .glb or .drc")->required();
                 sub.add_option("--report", s->report, "metrics as JSON");
-                sub.add_option("--size", s->size, "render size WxH")->capture_default_str();
+                sub.add_option("--size", s->size,
+                               "render size WxH, or bake: each keyframe at the size it was "
+                               "analysed at")
+                    ->capture_default_str();
                 sub.add_option("--metric", s->metric, "gating metric: harmonic | nearest")
                     ->capture_default_str();
                 sub.add_option("--mse-tolerance", s->options.mse_tolerance,

@@ -446,8 +446,9 @@ const char* VerifyMetricName(VerifyMetric m) {
 std::string ValidateVerifyOptions(const VerifyOptions& o) {
   if (o.metric != VerifyMetric::kHarmonic && o.metric != VerifyMetric::kNearest)
     return "unknown --metric (use harmonic or nearest)";
-  if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-    return "--size must be between 16x16 and 8192x8192";
+  const bool from_bake = o.width == 0 && o.height == 0;
+  if (!from_bake && (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192))
+    return "--size must be between 16x16 and 8192x8192 (or bake)";
   if (!(o.mse_tolerance >= 0) || !(o.ratio_tolerance >= 0) || !(o.line_slack_px >= 0) ||
       !(o.line_match_min >= 0 && o.line_match_min <= 1))
     return "verify tolerances must be >= 0 (line match share in [0, 1])";
@@ -455,6 +456,20 @@ std::string ValidateVerifyOptions(const VerifyOptions& o) {
     return "--segment-match must be a share in [0, 1]";
   return {};
 }
+
+namespace {
+// The options of keyframe k: the given size, or (0 × 0) the keyframe's analysis size.
+VerifyOptions KeyframeOptions(const VerifyOptions& o, const BakedKeyframe& kf) {
+  VerifyOptions ko = o;
+  if (o.width == 0 && o.height == 0) {
+    const bool recorded = kf.analysis_width >= 16 && kf.analysis_height >= 16 &&
+                          kf.analysis_width <= 8192 && kf.analysis_height <= 8192;
+    ko.width = recorded ? kf.analysis_width : kVerifyFallbackSize;
+    ko.height = recorded ? kf.analysis_height : kVerifyFallbackSize;
+  }
+  return ko;
+}
+}  // namespace
 
 Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o,
                                  const SurfaceAlbedo* albedo) {
@@ -464,12 +479,23 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
   if (!renderer.ok()) return renderer.status();
   const Bounds bounds = AssetBounds(asset);
   out.report["metric"] = VerifyMetricName(o.metric);
-  out.report["size"] = {o.width, o.height};
+  // The size of every check: the option's, or (size_from "bake") keyframe 0's analysis size;
+  // each keyframe's own is in keyframes[k].size.
+  const VerifyOptions first =
+      asset.keyframes.empty() ? o : KeyframeOptions(o, asset.keyframes.front());
+  out.report["size"] = {first.width, first.height};
+  out.report["size_from"] = o.width == 0 && o.height == 0 ? "bake" : "option";
   out.report["keyframes"] = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < asset.keyframes.size(); ++k) {
+    const VerifyOptions ko = KeyframeOptions(o, asset.keyframes[k]);
     const FrameState f = FrameAtKeyframe(asset, k);
-    const KeyframeContext c{asset, o, **renderer, k, f, FrameRig(f, bounds),
-                            static_cast<double>(o.width) / o.height};
+    const KeyframeContext c{asset,
+                            ko,
+                            **renderer,
+                            k,
+                            f,
+                            FrameRig(f, bounds),
+                            static_cast<double>(ko.width) / ko.height};
     KeyframeVerification kv;
     kv.time = f.time;
     std::vector<RenderedEye> eyes;
@@ -481,6 +507,7 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
     if (!o.golden_dir.empty())
       if (Status s = CheckGolden(c, kv, out); !s.ok()) return s;
     out.report["keyframes"].push_back(KeyframeReport(kv, !o.golden_dir.empty()));
+    out.report["keyframes"].back()["size"] = {ko.width, ko.height};
     if (!kv.failures.empty()) out.passed = false;
     out.keyframes.push_back(std::move(kv));
   }

@@ -37,6 +37,9 @@
 
 namespace st {
 
+// verify's render size for a keyframe whose file records no analysis size.
+inline constexpr int kVerifyFallbackSize = 512;
+
 // The gating perceived-depth model (docs/depth.md).
 enum class VerifyMetric { kHarmonic, kNearest };
 // "harmonic" | "nearest"; false for anything else (an unknown metric is an error).
@@ -44,8 +47,13 @@ bool ParseVerifyMetric(const std::string& text, VerifyMetric* out);
 const char* VerifyMetricName(VerifyMetric m);
 
 struct VerifyOptions {
-  int width = 512;
-  int height = 512;
+  // Render size of every check, pixels. 0 × 0 (the CLI's default, `--size bake`): each
+  // keyframe at its own analysis size (BakedKeyframe::analysis_width/height), the size whose
+  // bounds the depth objective's acceptance guarantees (light/optimize_light_depth.h
+  // "verify's bound"); a keyframe without an analysis size (files written before the record
+  // existed) is checked at kVerifyFallbackSize² (and fails on its missing record anyway).
+  int width = 0;
+  int height = 0;
   VerifyMetric metric = VerifyMetric::kHarmonic;  // the gating metric
   double mse_tolerance = 0.05;      // baked <= initial · (1 + tolerance)
   double line_match_min = 0.9;      // share of line pixels with a partner in the other eye

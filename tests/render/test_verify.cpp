@@ -191,6 +191,36 @@ TEST_F(Verify, AnIncompleteAnalysisRecordFailsWithTheReasonInsteadOfSkipping) {
   EXPECT_NE(r.err.find("cannot re-measure the segment ratios"), std::string::npos) << r.err;
 }
 
+// Without --size, every keyframe is checked at the size it was analysed at (the fixture's
+// 256², where the depth objective's acceptance holds its bounds), not at a fixed 512²: the
+// report says so and its numbers are those of an explicit --size 256x256 run; an explicit
+// size still wins.
+TEST_F(Verify, WithoutSizeEachKeyframeIsCheckedAtItsAnalysisSize) {
+  const fs::path dflt = *dir_ / "default_size.json", given = *dir_ / "given_size.json",
+                 other = *dir_ / "other_size.json";
+  const std::string glb = (*dir_ / "spot.glb").string();
+  ASSERT_EQ(test::RunBinary({"verify", glb, "--report", dflt.string(), "-q"}).code, 0);
+  ASSERT_EQ(
+      test::RunBinary({"verify", glb, "--size", "256x256", "--report", given.string(), "-q"}).code,
+      0);
+  ASSERT_EQ(
+      test::RunBinary({"verify", glb, "--size", "192x192", "--report", other.string(), "-q"}).code,
+      0);
+  const nlohmann::json d = nlohmann::json::parse(test::ReadAll(dflt));
+  const nlohmann::json g = nlohmann::json::parse(test::ReadAll(given));
+  const nlohmann::json o = nlohmann::json::parse(test::ReadAll(other));
+  EXPECT_EQ(d["size_from"], "bake");
+  EXPECT_EQ(g["size_from"], "option");
+  EXPECT_EQ(d["size"], nlohmann::json::array({256, 256}));
+  ASSERT_EQ(d["keyframes"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(d["keyframes"][k]["size"], nlohmann::json::array({256, 256}));
+    EXPECT_EQ(o["keyframes"][k]["size"], nlohmann::json::array({192, 192}));
+    EXPECT_EQ(d["keyframes"][k]["matcher"], g["keyframes"][k]["matcher"]) << k;
+    EXPECT_NE(d["keyframes"][k]["matcher"], o["keyframes"][k]["matcher"]) << k;
+  }
+}
+
 TEST_F(Verify, AnUnknownMetricIsAnError) {
   auto r = test::RunBinary({"verify", (*dir_ / "spot.glb").string(), "--metric", "closest"});
   EXPECT_EQ(r.code, 1) << r.out << r.err;
