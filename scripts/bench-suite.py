@@ -754,14 +754,16 @@ def budget_kernel_rows(suite, rows, data):
     rows.append("| harmonic fill-in 1024² (CPU, 1 thread) | 0.220 s | %s | %s | | %s | %s | "
                 "`bench_harmonic`, synthetic disc image; %s |" % (
                     f(bh), f(cpu(h)), f(0.05), budget_verdict(cpu(h), 0.05,
-                                                       "10 PCG iterations of a V-cycle, memory-bound: "
-                                                       "the smoothing's two colours (with the restriction "
-                                                       "on the way down, the prolongation on the way up) "
-                                                       "and p/Ap fused into one pass each, regions on row "
-                                                       "runs, no clearing passes, a vectorized restriction "
-                                                       "(sessions 6–7), but double "
-                                                       "CG vectors (float would change the bits) and "
-                                                       "stride-2 sweeps that do not vectorize"), it(h)))
+                                                       "10 PCG iterations of a V-cycle (≈ 4 ms each) after "
+                                                       "≈ 11 ms of setup, memory-bound: each iteration streams "
+                                                       "≈ 27 float arrays of the 534k-cell crop (≈ 23 MB "
+                                                       "touched, more than this machine's share of L3); "
+                                                       "passes fused (sessions 6–7), mixed precision "
+                                                       "(session 10), the dot-product lanes in SSE and no "
+                                                       "clearing inside the spans (session 11: −21 % "
+                                                       "instructions, same bits); left: level-0 "
+                                                       "coefficients packed into a byte per cell, a red/black "
+                                                       "split of the coefficients"), it(h)))
     data.append({"stage": "harmonic_1024", "before_run_s": bh, "after_s": cpu(h), "target_s": 0.05})
 
 

@@ -37,8 +37,10 @@ struct Level {
   std::vector<int> lo, hi;
   std::size_t n() const { return std::size_t(w) * h; }
   void Finish() {
-    // Every cell and row written below; x and b cleared there too (cells outside the spans
-    // stay 0: the sweeps read them with zero weights).
+    // Every cell and row written below; x and b cleared outside the spans (they stay 0 there:
+    // the sweeps read them with zero weights). Inside the spans every pass writes them
+    // before it reads them (the first colour from x = 0, b from the residual or the
+    // restriction), so what a previous solve left there is never seen.
     diag.resize(n());
     inv.resize(n());
     lo.resize(h);
@@ -47,8 +49,6 @@ struct Level {
     b.resize(n());
 #pragma omp parallel for schedule(static) if (n() >= kParallelCells)
     for (int y = 0; y < h; ++y) {
-      std::fill_n(x.data() + std::size_t(y) * w, w, 0.f);
-      std::fill_n(b.data() + std::size_t(y) * w, w, 0.f);
       int first = w, last = -1;
       for (int xx = 0; xx < w; ++xx) {
         const std::size_t i = std::size_t(y) * w + xx;
@@ -61,6 +61,10 @@ struct Level {
       }
       lo[y] = last >= 0 ? first : 0;
       hi[y] = last + 1;
+      for (float* v : {x.data() + std::size_t(y) * w, b.data() + std::size_t(y) * w}) {
+        std::fill(v, v + lo[y], 0.f);
+        std::fill(v + hi[y], v + w, 0.f);
+      }
     }
   }
   // (A v)_i at an active cell, in v's precision.
@@ -83,6 +87,16 @@ struct Level {
     return diag[i] * v[i] - wr[i] * v[i + 1] - wr[i - 1] * v[i - 1] - wd[i] * v[i + w] -
            wd[i - w] * v[i - w];
   }
+#if defined(__SSE2__)
+  // ApplyInterior of cells i … i + 3 (float), the same operations in the same order per lane.
+  __m128 ApplyInterior4(const float* v, std::size_t i) const {
+    __m128 s = _mm_mul_ps(_mm_loadu_ps(diag.data() + i), _mm_loadu_ps(v + i));
+    s = _mm_sub_ps(s, _mm_mul_ps(_mm_loadu_ps(wr.data() + i), _mm_loadu_ps(v + i + 1)));
+    s = _mm_sub_ps(s, _mm_mul_ps(_mm_loadu_ps(wr.data() + i - 1), _mm_loadu_ps(v + i - 1)));
+    s = _mm_sub_ps(s, _mm_mul_ps(_mm_loadu_ps(wd.data() + i), _mm_loadu_ps(v + i + w)));
+    return _mm_sub_ps(s, _mm_mul_ps(_mm_loadu_ps(wd.data() + i - w), _mm_loadu_ps(v + i - w)));
+  }
+#endif
 };
 
 constexpr std::size_t kMaxLevels = 16;
@@ -167,6 +181,23 @@ struct Lanes {
 };
 
 #if defined(__SSE2__)
+// Lanes as two SSE accumulators (lanes 0–3 and 4–7) for loops over kLanes cells at a time:
+// lane j adds the products of cells i + j, as the scalar form does (the compiler kept that
+// form scalar). Stored back before the scalar tail adds to lane 0.
+struct LaneSums {
+  __m128 lo = _mm_setzero_ps(), hi = _mm_setzero_ps();
+  void Add(__m128 a, __m128 b) {
+    lo = _mm_add_ps(lo, a);
+    hi = _mm_add_ps(hi, b);
+  }
+  void Store(Lanes& t) const {
+    _mm_storeu_ps(t.v, lo);
+    _mm_storeu_ps(t.v + 4, hi);
+  }
+};
+#endif
+
+#if defined(__SSE2__)
 // A sweep updates every second cell of a row: four of them (i, i + 2, i + 4, i + 6) per SSE
 // vector, their operands taken from two unaligned loads of eight floats each (Even: lanes
 // 0, 2, 4, 6; Odd: 1, 3, 5, 7). Each lane computes what the scalar loop computes for its cell,
@@ -243,8 +274,16 @@ inline void RelaxRowFromZero(Level& L, int y, int colour) {
   const bool any_neighbour = L.w > 1 || L.h > 1;
   float* X = L.x.data();
   const float *B = L.b.data(), *I = L.inv.data();
-  for (std::size_t i = std::size_t(y) * L.w + x0, e = std::size_t(y) * L.w + L.hi[y]; i < e; i += 2)
-    X[i] = (any_neighbour ? B[i] + 0.f : B[i]) * I[i];
+  std::size_t i = std::size_t(y) * L.w + x0;
+  const std::size_t e = std::size_t(y) * L.w + L.hi[y];
+#if defined(__SSE2__)
+  if (any_neighbour) {
+    const __m128 zero = _mm_setzero_ps();
+    for (; i + 8 <= e; i += 8)
+      StoreEven(X + i, _mm_mul_ps(_mm_add_ps(Even(B + i), zero), Even(I + i)));
+  }
+#endif
+  for (; i < e; i += 2) X[i] = (any_neighbour ? B[i] + 0.f : B[i]) * I[i];
 }
 
 // The post-smoothing's first colour (black) right after the coarse correction x += k·P C.x
@@ -331,8 +370,16 @@ inline void RowDotOf(const Level& L, int y, RowDot dot) {
   const float *r = dot.r->data(), *x = L.x.data();
   std::size_t i = std::size_t(y) * L.w + L.lo[y];
   const std::size_t e = std::size_t(y) * L.w + L.hi[y];
+#if defined(__SSE2__)
+  LaneSums sums;
+  for (; i + kLanes <= e; i += kLanes)
+    sums.Add(_mm_mul_ps(_mm_loadu_ps(r + i), _mm_loadu_ps(x + i)),
+             _mm_mul_ps(_mm_loadu_ps(r + i + 4), _mm_loadu_ps(x + i + 4)));
+  sums.Store(t);
+#else
   for (; i + kLanes <= e; i += kLanes)
     for (int j = 0; j < kLanes; ++j) t.v[j] += r[i + j] * x[i + j];
+#endif
   for (; i < e; ++i) t.v[0] += r[i] * x[i];
   (*dot.rows)[y] = t.Total();
 }
@@ -366,23 +413,35 @@ void RestrictRow(const Level& L, Level& C, int Y) {
   int X = C.lo[Y];
   if (Y >= 1 && 2 * Y + 2 < L.h) {
     // Both child rows interior, both child columns inside (2X + 1 < w): no checks (an inactive
-    // cell's residual is exactly 0). The fine residuals of a chunk of columns first, one
-    // contiguous (vectorized) loop per child row, then each block's four summed in the
-    // order (r_i + r_i+1) + r_j + r_j+1, as one cell at a time would.
-    constexpr int kChunk = 32;  // coarse cells per chunk (2·32 fine residuals per row, on the stack)
+    // cell's residual is exactly 0). Each block's four fine residuals summed in the order
+    // (r_i + r_i+1) + r_j + r_j+1.
     const int X_end = std::min(C.hi[Y], L.w / 2);
     const float* v = L.x.data();
     const float* b = L.b.data();
-    float r0[2 * kChunk], r1[2 * kChunk];
-    while (X < X_end) {
-      const int m = std::min(kChunk, X_end - X);
-      const std::size_t i = std::size_t(2 * Y) * L.w + 2 * X, j = i + L.w;
-      for (int k = 0; k < 2 * m; ++k) r0[k] = b[i + k] - L.ApplyInterior(v, i + k);
-      for (int k = 0; k < 2 * m; ++k) r1[k] = b[j + k] - L.ApplyInterior(v, j + k);
-      float* out = C.b.data() + std::size_t(Y) * C.w + X;
-      for (int k = 0; k < m; ++k) out[k] = r0[2 * k] + r0[2 * k + 1] + r1[2 * k] + r1[2 * k + 1];
-      X += m;
+    float* out = C.b.data() + std::size_t(Y) * C.w;
+    const std::size_t row0 = std::size_t(2 * Y) * L.w, row1 = row0 + L.w;
+    auto block = [&](std::size_t i, std::size_t j) {
+      return b[i] - L.ApplyInterior(v, i) + (b[i + 1] - L.ApplyInterior(v, i + 1)) +
+             (b[j] - L.ApplyInterior(v, j)) + (b[j + 1] - L.ApplyInterior(v, j + 1));
+    };
+#if defined(__SSE2__)
+    // Four blocks at a time: the fine residuals of eight cells per child row, then the
+    // blocks' pairs gathered (even and odd lanes) and summed in the scalar order.
+    auto residual4 = [&](std::size_t i) {
+      return _mm_sub_ps(_mm_loadu_ps(b + i), L.ApplyInterior4(v, i));
+    };
+    for (; X + 4 <= X_end; X += 4) {
+      const std::size_t i = row0 + 2 * X, j = row1 + 2 * X;
+      const __m128 a0 = residual4(i), a1 = residual4(i + 4);
+      const __m128 c0 = residual4(j), c1 = residual4(j + 4);
+      const __m128 even_a = _mm_shuffle_ps(a0, a1, _MM_SHUFFLE(2, 0, 2, 0));
+      const __m128 odd_a = _mm_shuffle_ps(a0, a1, _MM_SHUFFLE(3, 1, 3, 1));
+      const __m128 even_c = _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(2, 0, 2, 0));
+      const __m128 odd_c = _mm_shuffle_ps(c0, c1, _MM_SHUFFLE(3, 1, 3, 1));
+      _mm_storeu_ps(out + X, _mm_add_ps(_mm_add_ps(_mm_add_ps(even_a, odd_a), even_c), odd_c));
     }
+#endif
+    for (; X < X_end; ++X) out[X] = block(row0 + 2 * X, row1 + 2 * X);
   }
   for (; X < C.hi[Y]; ++X) {
     float s = 0;
@@ -689,9 +748,14 @@ void Solve(int width, int height, std::span<const float> depth,
   // (cells outside the spans: 0 from Finish); ‖r‖² and ‖rhs‖² of the row into rows2 / rows.
   auto residual_row = [&](int y) {
     double bb = 0, rr = 0;
+    const bool interior = y > 0 && y + 1 < height;
     for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
       const std::size_t i = std::size_t(y) * width + xx;
-      const double ri = is_free[i] ? rhs[i] - F.Apply(x, xx, y) : 0.0;
+      // On interior rows without the checks: a cell that is not free has zero weights,
+      // rhs 0 and x 0, so its residual is 0 − (±0) = +0, as the checked form's 0.
+      const double ri = interior     ? rhs[i] - F.ApplyInterior(x.data(), i)
+                        : is_free[i] ? rhs[i] - F.Apply(x, xx, y)
+                                     : 0.0;
       r[i] = static_cast<float>(ri);
       bb += rhs[i] * rhs[i];
       rr += ri * ri;
@@ -743,12 +807,23 @@ void Solve(int width, int height, std::span<const float> depth,
         const std::size_t end = std::size_t(y) * width + F.hi[y];
         if (y > 0 && y + 1 < height) {
           // Interior row: branch-free (a non-free cell has zero weights and p = 0: Ap = 0).
+#if defined(__SSE2__)
+          LaneSums sums;
+          for (; i + kLanes <= end; i += kLanes) {
+            const __m128 a0 = F.ApplyInterior4(P, i), a1 = F.ApplyInterior4(P, i + 4);
+            _mm_storeu_ps(AP + i, a0);
+            _mm_storeu_ps(AP + i + 4, a1);
+            sums.Add(_mm_mul_ps(_mm_loadu_ps(P + i), a0), _mm_mul_ps(_mm_loadu_ps(P + i + 4), a1));
+          }
+          sums.Store(t);
+#else
           for (; i + kLanes <= end; i += kLanes)
             for (int j = 0; j < kLanes; ++j) {
               const float a = F.ApplyInterior(P, i + j);
               AP[i + j] = a;
               t.v[j] += P[i + j] * a;
             }
+#endif
           for (; i < end; ++i) {
             const float a = F.ApplyInterior(P, i);
             AP[i] = a;
@@ -779,6 +854,21 @@ void Solve(int width, int height, std::span<const float> depth,
         const float *AP = Ap.data(), *Z = F.x.data();
         std::size_t i = std::size_t(y) * width + F.lo[y];
         const std::size_t end = std::size_t(y) * width + F.hi[y];
+#if defined(__SSE2__)
+        const __m128 va = _mm_set1_ps(alpha);
+        LaneSums rr_sums, rz_sums;
+        for (; i + kLanes <= end; i += kLanes) {
+          const __m128 r0 = _mm_sub_ps(_mm_loadu_ps(R + i), _mm_mul_ps(va, _mm_loadu_ps(AP + i)));
+          const __m128 r1 =
+              _mm_sub_ps(_mm_loadu_ps(R + i + 4), _mm_mul_ps(va, _mm_loadu_ps(AP + i + 4)));
+          _mm_storeu_ps(R + i, r0);
+          _mm_storeu_ps(R + i + 4, r1);
+          rr_sums.Add(_mm_mul_ps(r0, r0), _mm_mul_ps(r1, r1));
+          rz_sums.Add(_mm_mul_ps(r0, _mm_loadu_ps(Z + i)), _mm_mul_ps(r1, _mm_loadu_ps(Z + i + 4)));
+        }
+        rr_sums.Store(rr);
+        rz_sums.Store(rzo);
+#else
         for (; i + kLanes <= end; i += kLanes)
           for (int j = 0; j < kLanes; ++j) {
             const float ri = R[i + j] - alpha * AP[i + j];
@@ -786,6 +876,7 @@ void Solve(int width, int height, std::span<const float> depth,
             rr.v[j] += ri * ri;
             rzo.v[j] += ri * Z[i + j];
           }
+#endif
         for (; i < end; ++i) {
           const float ri = R[i] - alpha * AP[i];
           R[i] = ri;
@@ -905,16 +996,15 @@ void ComputeHarmonicDepth(int width, int height, std::span<const float> depth,
   ws.co.resize(cn);
   ws.cf.resize(cn);
 #pragma omp parallel for schedule(static) if (cn >= kParallelCells)
-  for (int y = 0; y < ch; ++y)
-    for (int x = 0; x < cw; ++x) {
-      const std::size_t i = std::size_t(y + y0) * width + (x + x0), j = std::size_t(y) * cw + x;
-      ws.cd[j] = depth[i];
-      ws.co[j] = object[i];
-      ws.cf[j] = feature[i];
-      const std::int32_t q = nearest.nearest[i];
-      ws.cfall[j] = q >= 0 ? depth[q] : depth[i];
-      if (!warm_start.empty()) ws.cwarm[j] = warm_start[i];
-    }
+  for (int y = 0; y < ch; ++y) {
+    const std::size_t i0 = std::size_t(y + y0) * width + x0, j0 = std::size_t(y) * cw;
+    std::copy_n(depth.data() + i0, cw, ws.cd.data() + j0);
+    std::copy_n(object.data() + i0, cw, ws.co.data() + j0);
+    std::copy_n(feature.data() + i0, cw, ws.cf.data() + j0);
+    if (!warm_start.empty()) std::copy_n(warm_start.data() + i0, cw, ws.cwarm.data() + j0);
+    const std::int32_t* q = nearest.nearest.data() + i0;
+    for (int x = 0; x < cw; ++x) ws.cfall[j0 + x] = q[x] >= 0 ? depth[q[x]] : depth[i0 + x];
+  }
   Solve(cw, ch, ws.cd, ws.co, ws.cf, ws.cfall, o, ws.cwarm, ws);
   const HarmonicDepth& c = ws.crop;
   out.free_pixels = c.free_pixels;
