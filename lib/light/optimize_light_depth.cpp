@@ -581,6 +581,18 @@ struct Acceptance {
   // light without offsets (with offsets, "initial_a0"; without, the initial light itself).
   int Front() const { return S.P.offsets ? R.start_plain : 0; }
 
+  // A shading's in-range share at full size with its offsets × its aggressiveness.
+  double InRangeOf(const DepthCandidate& c) const {
+    return S.full.InRange(S.full.Ratios(c.light, c.offset_result.offset, c.aggressiveness).ratio);
+  }
+  // The front light's in-range share, measured once per keyframe (the front light is fixed
+  // once the start is chosen: Front()) for every FrontVerdict.
+  double FrontInRange() {
+    if (!front_in_range) front_in_range = InRangeOf(R.candidates[Front()]);
+    return *front_in_range;
+  }
+  std::optional<double> front_in_range;
+
   // Whether candidates[k] keeps the front light's in-range share and is no worse than it on
   // the stereo matcher at full resolution, without and with lines (header "The front light
   // bounds the choice"; the harmonic model is verify's bound, FrontPasses): "" when it is,
@@ -589,28 +601,27 @@ struct Acceptance {
   std::string FrontVerdict(int k) {
     const int f = Front();
     if (!S.o.front_bound || k == f) return "";
-    auto in_range = [&](const DepthCandidate& c) {
-      return S.full.InRange(S.full.Ratios(c.light, c.offset_result.offset, c.aggressiveness).ratio);
-    };
-    if (!(in_range(R.candidates[k]) >= in_range(R.candidates[f]))) return "in-range share";
+    if (!(InRangeOf(R.candidates[k]) >= FrontInRange())) return "in-range share";
     if (!R.matcher_checked) return "";
     Match(f, /*full_only=*/true);
     Match(k, /*full_only=*/true);
     const DepthCandidate& c = R.candidates[k];
     const DepthCandidate& front = R.candidates[f];
-    // (an RMSE within the matcher's sub-pixel step is at its resolution: no loss)
-    auto worse = [&](double value, double reference) {
-      return !(value <= reference * (1 + S.o.front_matcher_tolerance) ||
-               value <= S.o.offsets_floor_px);
-    };
-    if (worse(c.matcher.rmse_px, front.matcher.rmse_px)) return "matcher";
-    // With lines (the issue reports them apart): also a loss within the step is none — the
-    // lines make both errors small, and a relative test on them compares quantization
-    // patterns (fandisk's oracle view at 512²: 0.181 px front, 0.201 with offsets, which
-    // without lines are 0.730 → 0.206 px).
-    if (R.matcher_lines_checked && worse(c.matcher_lines.rmse_px, front.matcher_lines.rmse_px) &&
-        !(c.matcher_lines.rmse_px - front.matcher_lines.rmse_px <= S.o.offsets_floor_px))
-      return "matcher with lines";
+    const double step = S.o.offsets_floor_px, tolerance = S.o.front_matcher_tolerance;
+    // Without lines: at most `tolerance` worse, or an RMSE within the matcher's sub-pixel
+    // step (at its resolution: no loss).
+    const double value = c.matcher.rmse_px, reference = front.matcher.rmse_px;
+    if (!(value <= reference * (1 + tolerance) || value <= step)) return "matcher";
+    // With lines (the issue reports them apart): at most `tolerance` worse, or a loss within
+    // the step — the lines make both errors small, and a relative test on them compares
+    // quantization patterns (fandisk's oracle view at 512²: 0.181 px front, 0.201 with
+    // offsets, which without lines are 0.730 → 0.206 px). (A lined RMSE within the step is
+    // such a loss: RMSEs are >= 0.)
+    if (R.matcher_lines_checked) {
+      const double lined = c.matcher_lines.rmse_px, lined_ref = front.matcher_lines.rmse_px;
+      if (!(lined <= lined_ref * (1 + tolerance) || lined - lined_ref <= step))
+        return "matcher with lines";
+    }
     return "";
   }
 
@@ -680,6 +691,11 @@ struct Acceptance {
     return n > 0 ? std::expm1(sum / n) : 0.0;
   }
 };
+
+// The verdict of a shading that the front light's bound rejects on `what` (FrontVerdict).
+std::string WorseThanFront(const std::string& what) {
+  return "rejected: worse than front light (" + what + ")";
+}
 
 // A variant of `base`: its light and offsets shown at aggressiveness `a` ("<name>_a<a>"), with
 // what does not depend on a (C_r, prior, the numbers without offsets); the caller measures it.
@@ -781,7 +797,7 @@ void StartWithinFrontBound(Acceptance& A) {
   std::string v = A.FrontPasses(0) ? A.FrontVerdict(0) : "harmonic";
   R.front_verdict = v.empty() ? "accepted" : "rejected: " + v;
   if (v.empty()) return;
-  if (v != "harmonic") R.candidates[0].verdict = "rejected: worse than front light (" + v + ")";
+  if (v != "harmonic") R.candidates[0].verdict = WorseThanFront(v);
   R.offsets_verdict = R.candidates[0].verdict;
   R.start = R.start_plain;
   R.candidates[R.start].verdict = "start";
@@ -811,7 +827,7 @@ void AcceptCandidate(Acceptance& A) {
     if (k == R.start || A.Passes(k)) {
       if (k != R.start && A.S.o.front_bound)
         if (const std::string v = A.FrontVerdict(k); !v.empty()) {
-          R.candidates[k].verdict = "rejected: worse than front light (" + v + ")";
+          R.candidates[k].verdict = WorseThanFront(v);
           continue;
         }
       R.chosen = k;
@@ -867,7 +883,7 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   if (!A.Passes(k)) return;
   if (S.o.front_bound)
     if (const std::string v = A.FrontVerdict(k); !v.empty()) {
-      R.candidates[k].verdict = "rejected: worse than front light (" + v + ")";
+      R.candidates[k].verdict = WorseThanFront(v);
       return;
     }
   R.chosen = k;
