@@ -622,9 +622,11 @@ BUDGET_STAGES = [
      "GltfFromObj takes the reader's vt records); since session 7 the checks of a closed manifold are one parallel "
      "pass (LoadMesh 671 M -> 463 M instructions, callgrind); the parse is 56% of what is left (~440 "
      "instructions a line, parallel in chunks; lines read whole since session 9: 269 -> 243 M), then first-touch "
-     "page faults (~2.7 us per 4 KiB page on this VM: since session 9 the file's bytes and the checks' corner array "
-     "are on transparent huge pages, 8894 -> ~4500 faults for LoadMesh), the outward-volume sum, the weld's hash "
-     "table and the file copy; the components' union-find runs in per-thread blocks since session 9"),
+     "page faults (~2.7 us per 4 KiB page on this VM idle, up to 22 under load: since session 11 every block of "
+     "1 MiB or more that the mesh stage allocates is 2 MiB aligned on transparent huge pages, "
+     "lib/core/large_blocks_on_huge_pages.h, LoadMesh 5674 -> 1463 faults in a fresh process, and the file "
+     "is read without a bounce buffer), the outward-volume sum and the weld's hash table; the components' "
+     "union-find runs in per-thread blocks since session 9"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -790,10 +792,15 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "buffers (file bytes, STL scratch, PLY arrays, the checks' corners) are on transparent huge pages "
                    "(first-touch faults ~2.7 us per 4 KiB page on this VM: STL 18843 -> ~6500, PLY 8576 -> ~4700 "
                    "faults); since session 10 the binary PLY body (24 M instructions) is split over the threads and "
-                   "the weld's hash tables are on huge pages; left: the OBJ parse (~17 instructions a byte), a corner "
-                   "counting sort and fan walk (~150 a vertex), the serial outward-volume sum, the file copy and the "
-                   "remaining faults of the mesh arrays (glibc.malloc.hugetlb=1 halves them: a process-wide choice): "
-                   "~138 M main-thread instructions for the PLY at 2 threads, where 1 GB/s allows ~7 ms on 2 cores")
+                   "the weld's hash tables are on huge pages; since session 11 every block of 1 MiB or more that the mesh "
+                   "stage allocates (file bytes, mesh arrays, scratch) starts on a 2 MiB boundary and is advised "
+                   "whole (lib/core/large_blocks_on_huge_pages.h: LoadMesh page faults per iteration PLY 3367 -> 412, "
+                   "STL 459 -> 346, OBJ 4132 -> 583; fresh process PLY 4493 -> 1160, STL 7106 -> 1171); left: the "
+                   "binary STL's corner weld (~100 instructions a corner: decode, hash, a table probe and a compare "
+                   "read from the file), the OBJ parse (~17 instructions a byte), a corner counting sort and fan walk "
+                   "(~150 a vertex), the serial outward-volume sum and the 4 KiB faults of the vertex-sized arrays "
+                   "below 1 MiB (~180 each): ~138 M main-thread instructions for the PLY at 2 threads, where 1 GB/s "
+                   "allows ~7 ms on 2 cores")
 
 
 def budget_reader_rows(suite, rows, data):

@@ -254,22 +254,50 @@ Result<std::string> ReadFileBytes(const fs::path& path) {
   if (S_ISDIR(before.st_mode)) return InvalidInput(path.string() + ": is a directory, not a file");
   const bool regular = S_ISREG(before.st_mode);
   std::string data;
+  auto read_error = [&](int e) {
+    return InvalidInput(path.string() + ": read error after " + std::to_string(data.size()) +
+                        " bytes (" + ErrnoText(e) +
+                        "): the file or its device is damaged or unavailable");
+  };
   if (regular) {
-    data.reserve(static_cast<std::size_t>(before.st_size));
-    AdviseHugePages(data.data(), static_cast<std::size_t>(before.st_size));  // core/huge_pages.h
-  }
-  std::vector<char> buf(1 << 20);
-  while (true) {
-    const ssize_t n = ::read(fd, buf.data(), buf.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int e = errno;
-      return InvalidInput(path.string() + ": read error after " + std::to_string(data.size()) +
-                          " bytes (" + ErrnoText(e) +
-                          "): the file or its device is damaged or unavailable");
+    // Straight into the string (no bounce buffer, one copy): sized from fstat, then one byte
+    // more is asked for, so that a file that grew is seen as changed below.
+    const auto size = static_cast<std::size_t>(before.st_size);
+    data.reserve(size);
+    AdviseHugePages(data.data(), size);  // core/huge_pages.h, before resize() first touches it
+    data.resize(size);
+    std::size_t got = 0;
+    while (got < size) {
+      const ssize_t n = ::read(fd, data.data() + got, size - got);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const int e = errno;
+        data.resize(got);
+        return read_error(e);
+      }
+      if (n == 0) break;
+      got += static_cast<std::size_t>(n);
     }
-    if (n == 0) break;
-    data.append(buf.data(), static_cast<std::size_t>(n));
+    data.resize(got);
+    char more = 0;
+    while (got == size) {
+      const ssize_t n = ::read(fd, &more, 1);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) return read_error(errno);
+      if (n == 1) data.push_back(more);
+      break;
+    }
+  } else {
+    std::vector<char> buf(1 << 20);
+    while (true) {
+      const ssize_t n = ::read(fd, buf.data(), buf.size());
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        return read_error(errno);
+      }
+      if (n == 0) break;
+      data.append(buf.data(), static_cast<std::size_t>(n));
+    }
   }
   if (regular) {
     struct stat after {};

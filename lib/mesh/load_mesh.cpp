@@ -1,9 +1,12 @@
 #include "mesh/load_mesh.h"
 
+#include "core/large_blocks_on_huge_pages.h"
+
 namespace st {
 
 Result<LoadedMesh> PrepareLoadedMesh(Mesh mesh, ReadInfo read_info, const std::string& name,
                                      const LoadOptions& options) {
+  const LargeBlocksOnHugePages huge_pages;  // core/large_blocks_on_huge_pages.h
   LoadedMesh out;
   out.mesh = std::move(mesh);
   out.read_info = std::move(read_info);

@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "core/huge_pages.h"
+#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/mesh_topology.h"
 
 namespace st {
@@ -271,15 +272,16 @@ std::size_t GeneralStats(const Mesh& mesh, bool parallel, std::vector<char>& use
 }  // namespace
 
 MeshStats ComputeMeshStats(const Mesh& mesh) {
+  const LargeBlocksOnHugePages huge_pages;  // the corners (core/large_blocks_on_huge_pages.h)
   MeshStats s;
   const std::size_t nv = mesh.positions.size();
   s.vertices = nv;
   s.triangles = mesh.triangles.size();
 
   std::vector<char> used;
-  std::vector<HalfEdge> he;          // the general path's sorted half-edges
-  std::size_t edges = 0;             // distinct edges
-  detail::UnionFind uf(nv);          // components: triangles connected through a vertex
+  std::vector<HalfEdge> he;  // the general path's sorted half-edges
+  std::size_t edges = 0;     // distinct edges
+  detail::UnionFind uf(nv);  // components: triangles connected through a vertex
   const bool parallel = mesh.triangles.size() >= 20000;
   const bool clean = ClosedManifoldStats(mesh, parallel, used, s);
   if (clean) {

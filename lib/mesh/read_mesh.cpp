@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/atomic_file.h"
+#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/mesh_topology.h"
 
 namespace st {
@@ -63,6 +64,7 @@ const char* MeshFormatName(MeshFormat f) {
 
 Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const std::string& name,
                                 const ReadOptions& options, ReadInfo* info, ObjTexCoords* obj_uv) {
+  const LargeBlocksOnHugePages huge_pages;  // the mesh arrays (core/large_blocks_on_huge_pages.h)
   ReadInfo local;
   ReadInfo* inf = info ? info : &local;
   *inf = ReadInfo{};
@@ -83,13 +85,14 @@ Result<Mesh> ReadMeshFromMemory(std::string_view bytes, MeshFormat format, const
   }
 }
 
-Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& options,
-                      ReadInfo* info, ObjTexCoords* obj_uv) {
+Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& options, ReadInfo* info,
+                      ObjTexCoords* obj_uv) {
   MeshFormat f = MeshFormatFromPath(path);
   if (f == MeshFormat::kUnknown) {
     return InvalidInput(path.string() +
                         ": unknown mesh format: use a file ending in .obj, .ply, .off or .stl");
   }
+  const LargeBlocksOnHugePages huge_pages;  // the file's bytes too
   Result<std::string> bytes = ReadFileBytes(path);
   if (!bytes.ok()) return bytes.status();
   return ReadMeshFromMemory(*bytes, f, path.string(), options, info, obj_uv);
@@ -97,8 +100,8 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
 
 namespace {
 // Min and max over the used vertices of [b, e) in index order; false when there is none.
-bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t b,
-                   std::int64_t e, Bounds& out, bool& finite) {
+bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t b, std::int64_t e,
+                   Bounds& out, bool& finite) {
   bool first = true;
   for (std::int64_t i = b; i < e; ++i) {
     if (!used[i]) continue;

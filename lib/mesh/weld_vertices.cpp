@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "core/huge_pages.h"
+#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/exact_position_table.h"
 #include "mesh/mesh_topology.h"
 
@@ -25,7 +26,8 @@ void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
   const auto n = static_cast<std::int64_t>(mesh.positions.size());
   std::vector<std::size_t> hash;
   hash.reserve(mesh.positions.size());
-  AdviseHugePages(hash.data(), mesh.positions.size() * sizeof(std::size_t));  // before its first write
+  AdviseHugePages(hash.data(),
+                  mesh.positions.size() * sizeof(std::size_t));  // before its first write
   hash.resize(mesh.positions.size());
   const bool parallel = n >= 50000;
 #pragma omp parallel if (parallel)
@@ -83,6 +85,7 @@ WeldResult IdentityWeld(std::size_t n) {
 }
 
 WeldResult WeldVertices(Mesh& mesh, const WeldOptions& o) {
+  const LargeBlocksOnHugePages huge_pages;  // hashes, tables (core/large_blocks_on_huge_pages.h)
   const std::size_t n = mesh.positions.size();
   WeldResult r = IdentityWeld(n);
   if (!o.enabled || n == 0) return r;

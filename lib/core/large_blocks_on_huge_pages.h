@@ -1,0 +1,53 @@
+#pragma once
+// Large blocks on transparent huge pages while a scope is open (issue 20: first-touch page
+// faults of the mesh stage). While any LargeBlocksOnHugePages object lives, every
+// `operator new` of at least kLargeBlockBytes (1 MiB: std::vector, std::string and
+// std::unique_ptr<T[]> storage, i.e. a reader's file bytes and arrays, the mesh arrays, the
+// checks' and the weld's scratch) is a malloc block whose start is 2 MiB aligned
+// (posix_memalign) and whose whole 2 MiB pages are advised as transparent huge pages
+// (MADV_HUGEPAGE, core/huge_pages.h) before anything is written to it, so that first touching
+// it takes one page fault per 2 MiB instead of one per 4 KiB. It is an ordinary malloc block
+// otherwise: delete frees it, and malloc reuses its memory later (advised pages stay advised).
+//
+// Why: on the 2-core VM of docs/benchmarks.md a first-touched 4 KiB page costs ~2.7 µs idle
+// and up to 22 µs under load; a first-touched huge page 0.24 µs per 4 KiB (64 MB, best of 7,
+// load 7). malloc hands out a large block 16 bytes past a 4 KiB-aligned start, so advice given
+// after malloc (AdviseHugePages) covers only the whole huge pages inside the block: a 4.4 MB
+// array gets one or two and the rest faults 4 KiB at a time, a 1.5 MB one none. glibc's own
+// switch (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) can only be set before the process starts,
+// and for all of it.
+//
+// Why a scope and not the whole process: the mesh stage allocates its large blocks once per
+// mesh, where first touch is the cost; the later stages reuse heap memory between keyframes.
+// A first version that gave every large block of the process a mapping of its own (unmapped
+// on delete) raised the budget bake's page faults 68.3k -> 96.1k and its peak RSS by 13 MB.
+//
+// Memory: a block's tail beyond its last whole huge page is a huge page too when it is at
+// least half of one, 4 KiB pages otherwise (so a block of 1 to 2 MiB is one huge page): at
+// most 1 MiB beyond the request, resident only once touched. Only advice: where the kernel
+// declines (transparent_hugepage "never", no free huge page) the pages are 4 KiB ones.
+// Outputs never depend on it.
+//
+// The replaced `operator new(std::size_t)` is in large_blocks_on_huge_pages.cpp (libstdc++'s
+// array and nothrow forms call it; its operator delete is std::free); with no scope open it is
+// malloc. It is left out of sanitizer builds, whose runtimes must see every allocation. Scopes
+// may nest and may be opened on any thread; a block that any thread asks for while one is open
+// is a large block.
+
+#include <cstddef>
+
+namespace st {
+
+inline constexpr std::size_t kLargeBlockBytes = std::size_t{1} << 20;
+
+class LargeBlocksOnHugePages {
+ public:
+  LargeBlocksOnHugePages();
+  ~LargeBlocksOnHugePages();
+  LargeBlocksOnHugePages(const LargeBlocksOnHugePages&) = delete;
+  LargeBlocksOnHugePages& operator=(const LargeBlocksOnHugePages&) = delete;
+  // False in sanitizer builds and off Linux, where a scope changes nothing.
+  static bool Available();
+};
+
+}  // namespace st
