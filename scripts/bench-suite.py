@@ -638,15 +638,17 @@ BUDGET_STAGES = [
     ("segments", "segments", 0.06, None, "", ""),
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
-     "four candidates' own offsets at full size (the ratio solution, the initial light, the refined and the thesis "
-     "light: 4 ComputeOffsets, ≈ 2.8 G of the objective's ≈ 8 G instructions on the budget mesh, callgrind), five cold "
-     "full-size harmonic solves and EDTs (≈ 1.4 G), the front light's bound's four full-size matches (the initial "
-     "light with and without its offsets, without and with its own lines: ≈ 2.2 G, since session 10) and the search "
-     "on the subsampled evaluator (≈ 0.6 G, its poll points one serial solve per thread); the setup solves two "
-     "offsets side by side, and since session 11 the check runs the further lights' offsets solves, the measurements "
-     "and the bound's matches as serial tasks shared by the threads (busier thread 3.02 -> 2.84 G for check + bound; "
-     "docs/benchmarks.md \"Depth objective, session 11\"). Each candidate's numbers are cold solves by contract "
-     "(tests/pipeline/test_cli_objective.cpp)"),
+     "each candidate's own offsets at full size (3 ComputeOffsets: ≈ half of the objective's "
+     "instructions, their CG iterations most of it) and its cold harmonic solve and EDT, then the "
+     "acceptance rule's matcher (5 grids per shading, with and without the drawn lines since session 7: "
+     "≈ 27% of the instructions on Spot ×2, was 13%) and harmonic checks "
+     "(issue 23); the search on the subsampled evaluator is ≈ 12%. Session 6: plain measurements only "
+     "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
+     "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
+     "without serial setup passes (−21% instructions), the EDT on the object's bounding box; warm starts between candidates not done (each candidate's numbers "
+     "are cold by contract: tests/pipeline/test_cli_objective.cpp). Session 8: the initial light's offsets solved beside the ratio "
+     "solution's and the refined light's beside the other measurements (one serial solve per thread, no shared barriers), the "
+     "acceptance's start shaded once for its matches with and without lines"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),

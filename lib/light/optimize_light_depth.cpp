@@ -52,21 +52,6 @@ DepthScratch WithLines(DepthScratch scratch, std::span<const std::uint8_t> lines
   return scratch;
 }
 
-// The line pixels of each eye's mask (left, right).
-void CountLinePixels(const EyeLineMasks& lines, std::size_t out[2]) {
-  out[0] = static_cast<std::size_t>(std::count(lines.left.begin(), lines.left.end(), 1));
-  out[1] = static_cast<std::size_t>(std::count(lines.right.begin(), lines.right.end(), 1));
-}
-
-// One shading's full-size matcher scores made ahead of the acceptance (Setup::ahead): the
-// scores without and with its own lines, those lines and their pixel counts per eye.
-struct AheadMatch {
-  bool done = false;
-  StereoMatchScore plain, lined;
-  EyeLineMasks lines;
-  std::size_t line_pixels[2] = {0, 0};
-};
-
 // What every step of one solve shares: the scene frame, the objective's terms, the held
 // offsets of the search, the line features at full size.
 struct Setup {
@@ -86,12 +71,6 @@ struct Setup {
   // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
   // start without offsets draws its lines from it).
   DepthErrorField initial_plain_field;
-  // The initial light's full-size matches, with its offsets ([0], candidates[0]) and without
-  // ([1], "initial_a0", the front light), without and with each one's own lines: the matches
-  // the front light's bound on the start makes (Acceptance::FrontVerdict), made ahead by the
-  // check beside its measurements (CheckCandidates) and taken by Acceptance::Match when it
-  // needs them (AheadMatch::done: made).
-  AheadMatch ahead[2];
 
   Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
         const DepthObjectiveOptions& opt)
@@ -328,31 +307,10 @@ double Objective(const Setup& S, const DepthLightSolution& R, const DepthCandida
                      c.prior);
 }
 
-// Whether the check makes the initial light's full-size matches ahead (Setup::ahead): the
-// acceptance rule with offsets, the front light's bound and the eyes, and no line features
-// (the front light's lines are drawn from the check's field without lines, as the acceptance's
-// "initial_a0" has it only then).
-bool MatchesAhead(const Setup& S) {
-  return S.o.objective == LightObjective::kDepth && S.P.offsets && S.o.front_bound &&
-         S.lines.empty() && S.P.eyes != nullptr && !S.P.eyes->empty();
-}
-
-// The initial light's full-size matcher score with its offsets (`front` false; candidates[0]'s
-// shading) or without them (`front`: the shading of its variant "initial_a0", Variant: the
-// same offsets at aggressiveness 0), with `lines` drawn or none: what Acceptance::Match
-// measures for them at full resolution (a match depends on its images only).
-StereoMatchScore MatchAhead(const Setup& S, const DepthCandidate& initial, bool front,
-                            const EyeLineMasks* lines) {
-  const MatcherShading shading{initial.light, initial.offset_result.offset,
-                               front ? 0.0 : S.aggressiveness, lines, true};
-  return MatchToonStereoGrids(*S.P.eyes, std::span(&shading, 1), 1, S.P.matcher).front().front();
-}
-
-// Full resolution: initial, ratio[, refined][, other solvers' lights], each with offsets
-// computed for it, and J. Returns each candidate's nearest-feature field (the chosen one's is
-// kept for the lines). The further lights' offsets solves, the measurements and the initial
-// light's matches ahead (Setup::ahead) are independent tasks, each serial, shared by the
-// threads (below).
+// Full resolution: initial, ratio[, refined], each with offsets computed for it, and J.
+// Returns each candidate's nearest-feature field (the chosen one's is kept for the lines).
+// The refined light's offsets and the other candidates' measurements are independent: one
+// per thread (each serial), then the refined light's measurement.
 std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& ratio,
                                              const Eigen::Vector3d& x, DepthLightSolution& R) {
   bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
@@ -375,52 +333,22 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     other.light = S.other_lights[j].second;
   }
   std::vector<DepthErrorField> fields(n);
-  // One harmonic workspace per thread (results do not depend on what it held).
-  std::vector<HarmonicWorkspace> workspaces(2);
-  auto workspace = [&]() -> HarmonicWorkspace& {
-    return workspaces[static_cast<std::size_t>(omp_get_thread_num()) % workspaces.size()];
-  };
+  HarmonicWorkspace workspace;
   const bool solve_more = n > 2 && S.P.offsets;
-  const bool ahead = MatchesAhead(S);
-  // Tasks, each serial (no barrier between threads inside them; results do not depend on
-  // which thread runs which, or in what order): each further light's offsets solve and then
-  // its measurement; the initial light's and the ratio solution's measurements; with `ahead`,
-  // the initial light's four full-size matches of the front light's bound (Setup::ahead),
-  // those with lines after the initial light's measurement (their lines are drawn from its
-  // fields). The longest chains first.
-#pragma omp parallel num_threads(2) if ((solve_more || ahead) && ThreadCount() > 1)
-#pragma omp single
+  // Fixed roles: the offsets solves (refined, then the other solvers' lights) on the thread
+  // that solved the initial light's in the setup (it reuses that thread's freed scratch), the
+  // measurements of the initial light and the ratio solution on the main thread.
+#pragma omp parallel num_threads(2) if (solve_more && ThreadCount() > 1)
   {
-    [[maybe_unused]] int initial_measured = 0;  // (a dependence tag)
-    for (std::size_t k = 2; k < n; ++k) {
-#pragma omp task firstprivate(k)
-      {
-        if (S.P.offsets) cand[k].offset_result = S.OffsetsAt(cand[k].light);
-        MeasureCandidate(S, cand[k], workspace(), fields[k]);
-      }
-    }
-#pragma omp task depend(out : initial_measured)
-    MeasureCandidate(S, cand[0], workspace(), fields[0], &S.initial_plain_field);
-#pragma omp task
-    MeasureCandidate(S, cand[1], workspace(), fields[1]);
-    if (ahead) {
-      for (int j = 0; j < 2; ++j) {
-#pragma omp task firstprivate(j)
-        S.ahead[j].plain = MatchAhead(S, cand[0], j == 1, nullptr);
-      }
-      if (S.P.eye_lines)
-        for (int j = 0; j < 2; ++j) {
-#pragma omp task firstprivate(j) depend(in : initial_measured)
-          {
-            AheadMatch& m = S.ahead[j];
-            m.lines = S.P.eye_lines(j == 0 ? fields[0] : S.initial_plain_field);
-            CountLinePixels(m.lines, m.line_pixels);
-            m.lined = MatchAhead(S, cand[0], j == 1, &m.lines);
-          }
-        }
-    }
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (solve_more && (t == 1 || nt == 1))
+      for (std::size_t k = 2; k < n; ++k) cand[k].offset_result = S.OffsetsAt(cand[k].light);
+    if (t == 0)
+      for (int k = 0; k < 2; ++k)
+        MeasureCandidate(S, cand[k], workspace, fields[k],
+                         k == 0 ? &S.initial_plain_field : nullptr);
   }
-  for (AheadMatch& m : S.ahead) m.done = ahead;
+  for (std::size_t k = 2; k < n; ++k) MeasureCandidate(S, cand[k], workspace, fields[k]);
   for (DepthCandidate& c : R.candidates) c.objective = Objective(S, R, c);
   return fields;
 }
@@ -473,17 +401,9 @@ struct Acceptance {
   std::vector<ToonEvaluator> coarse_phases;       // the polyphase grids, built when first needed
   std::vector<std::vector<std::uint8_t>> coarse_lines;  // CenterLines of each
   DepthErrorField initial_plain_field;  // Setup's, moved in (the start without offsets' lines)
-  // Setup's matches made ahead, moved in: [0] candidates[0]'s, [1] the initial light's without
-  // offsets (candidates[plain_initial], AddVariant; -1: not made yet).
-  AheadMatch ahead[2];
-  int plain_initial = -1;
 
   Acceptance(Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
-      : S(s),
-        R(r),
-        fields(f),
-        initial_plain_field(std::move(s.initial_plain_field)),
-        ahead{std::move(s.ahead[0]), std::move(s.ahead[1])} {
+      : S(s), R(r), fields(f), initial_plain_field(std::move(s.initial_plain_field)) {
     R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
     R.matcher_lines_checked = R.matcher_checked && static_cast<bool>(S.P.eye_lines);
     if (!R.matcher_checked) return;
@@ -499,7 +419,10 @@ struct Acceptance {
     DepthCandidate& c = R.candidates[i];
     if (c.eye_lines.left.empty()) {
       c.eye_lines = S.P.eye_lines(fields[i]);
-      CountLinePixels(c.eye_lines, c.line_pixels);
+      c.line_pixels[0] = static_cast<std::size_t>(
+          std::count(c.eye_lines.left.begin(), c.eye_lines.left.end(), 1));
+      c.line_pixels[1] = static_cast<std::size_t>(
+          std::count(c.eye_lines.right.begin(), c.eye_lines.right.end(), 1));
     }
     return c.eye_lines;
   }
@@ -509,7 +432,6 @@ struct Acceptance {
   // checked) with each one's own drawn lines, all matched in one parallel batch. A full score
   // already measured is not matched again.
   void Match(int k, bool full_only = false) {
-    for (int i : {R.start, k}) TakeAhead(i);
     std::vector<int> todo;
     for (int i : {R.start, k}) {
       const DepthCandidate& c = R.candidates[i];
@@ -545,29 +467,6 @@ struct Acceptance {
       c.matched_lines = R.matcher_lines_checked;
       c.matched_grids = !full_only || S.o.check_stride <= 1;
     }
-  }
-
-  // candidates[i]'s full-resolution scores from the check's matches (Setup::ahead) when they
-  // were made for its shading and it is not matched yet: stored as Match(i, true) stores its
-  // own (the same images, the same scores), with its lines.
-  void TakeAhead(int i) {
-    const int j = i == 0 ? 0 : i == plain_initial ? 1 : -1;
-    DepthCandidate& c = R.candidates[i];
-    if (j < 0 || !ahead[j].done || c.matched) return;
-    AheadMatch& m = ahead[j];
-    c.matcher = c.matcher_coarse = m.plain;
-    c.matcher_grids = {m.plain};
-    if (R.matcher_lines_checked) {
-      c.eye_lines = std::move(m.lines);
-      c.line_pixels[0] = m.line_pixels[0];
-      c.line_pixels[1] = m.line_pixels[1];
-      c.matcher_lines = c.matcher_lines_coarse = m.lined;
-      c.matcher_lines_grids = {m.lined};
-    }
-    c.matched = true;
-    c.matched_lines = R.matcher_lines_checked;
-    c.matched_grids = S.o.check_stride <= 1;
-    m.done = false;
   }
 
   // The pooled change of a candidate's per-grid matcher RMSE against the start's.
@@ -824,7 +723,6 @@ int AddVariant(Acceptance& A, int k, double a) {
   DepthLightSolution& R = A.R;
   DepthCandidate v = Variant(R.candidates[k], a);
   A.fields.emplace_back();
-  if (k == 0 && a == 0) A.plain_initial = static_cast<int>(R.candidates.size());
   if (k == 0 && a == 0 && S.lines.empty() && v.plain_measured) {
     v.offsets = v.plain;
     A.fields.back() = std::move(A.initial_plain_field);

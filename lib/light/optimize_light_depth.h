@@ -136,12 +136,7 @@
 // front light passes trivially, so a bake is never worse than the front light on these
 // models at full resolution. The nearest-feature model is not bounded (it disagrees with the
 // two others on its own: docs/depth.md). The front light's full-resolution matches are the
-// depth stage's `depth_matcher*_initial` (handed forward, not matched again). Schedule (issue
-// 20, session 11): these four full-size matches of the bound on the start (the initial light
-// with and without its offsets, without and with each one's own lines) do not depend on the
-// check's outcome, so the check makes them (without line features) as tasks beside its offsets
-// solves and measurements, one serial task per thread, and the acceptance takes them when it
-// needs them (never otherwise: a record shows only the matches its rule made).
+// depth stage's `depth_matcher*_initial` (handed forward, not matched again).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
