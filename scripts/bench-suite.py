@@ -638,17 +638,17 @@ BUDGET_STAGES = [
     ("segments", "segments", 0.06, None, "", ""),
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
-     "each candidate's own offsets at full size (3 ComputeOffsets: ≈ half of the objective's "
-     "instructions, their CG iterations most of it) and its cold harmonic solve and EDT, then the "
-     "acceptance rule's matcher (5 grids per shading, with and without the drawn lines since session 7: "
-     "≈ 27% of the instructions on Spot ×2, was 13%) and harmonic checks "
-     "(issue 23); the search on the subsampled evaluator is ≈ 12%. Session 6: plain measurements only "
-     "where read, one vertex graph for all candidates, fused harmonic sweeps. Session 7: the search's "
-     "poll points solved in parallel (one serial reduced-size solve per thread), the harmonic solve "
-     "without serial setup passes (−21% instructions), the EDT on the object's bounding box; warm starts between candidates not done (each candidate's numbers "
-     "are cold by contract: tests/pipeline/test_cli_objective.cpp). Session 8: the initial light's offsets solved beside the ratio "
-     "solution's and the refined light's beside the other measurements (one serial solve per thread, no shared barriers), the "
-     "acceptance's start shaded once for its matches with and without lines"),
+     "four candidates' own offsets at full size (the ratio solution, the initial, the refined and, since session 10, "
+     "the thesis light: 4 ComputeOffsets, ≈ 2.8 G of the objective's ≈ 8 G instructions on the budget mesh, "
+     "callgrind), five cold full-size harmonic solves and EDTs (≈ 1.4 G), the front light's bound's four full-size "
+     "matches after the check (the initial light with and without its offsets, without and with its own lines, "
+     "≈ 2.2 G, and their lines drawn serially, since session 10; ab83e1d had run the front light's beside the Draco "
+     "encode) and the search on the subsampled evaluator (≈ 0.6 G, its poll points one serial solve per thread). "
+     "The check's roles are fixed: one thread solves the refined and thesis offsets (1.30 G) while the other "
+     "measures three shadings (0.83 G) and waits; making the bound's matches tasks beside them cut the critical "
+     "path 3.02 -> 2.84 G but raised the 4-keyframe peak RSS 427 -> 494 MB, reverted (docs/benchmarks.md "
+     "\"Depth objective, session 11\"). Each candidate's numbers are cold solves by contract "
+     "(tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
