@@ -736,7 +736,12 @@ def budget_kernel_rows(suite, rows, data):
                          "per_triangle_vs_369k": per_tri})
         rows.append("| offsets solve scaling to 3M (CPU per triangle vs 369k) | ≈ n^2.1 (LDLT) | — | ×%.2f | | ×1 (linear) | %s | %s |" % (
             worst, "met (iterations flat)" if worst <= 1.25 else
-            "iterations flat, time per triangle ×%.2f: the vectors leave the shared L3 above ~1M triangles" % worst,
+            "time per triangle ×%.2f (session 11, docs/shading.md \"Why the solve is not linear in n\"): "
+            "the cost per row-iteration ≈ ×1.7 from the Loop-subdivided mesh's scattered vertex order (a "
+            "whole-mesh breadth-first renumbering took the dragon's to Spot ×2's: measured, not built), "
+            "iterations 24 → 30 (breadth-first aggregation: 25, but twice the coarse rows, not faster), "
+            "the cold workspace's assembly, levels and first touch of ≈ 120 MB ≈ ×7.6 per triangle "
+            "(page faults on this VM)" % worst,
             "; ".join(cells)))
     st = gb(gres, "bench_offsets", "BM_Offsets/1/1/iterations:3/real_time")
     bst = cpu(gb(gres, "baseline:bench_offsets", "BM_Offsets/1/1/iterations:3/real_time"))
@@ -762,7 +767,7 @@ def budget_kernel_rows(suite, rows, data):
                                                        "touched, more than this machine's share of L3); "
                                                        "passes fused (sessions 6–7), mixed precision "
                                                        "(session 10), the dot-product lanes in SSE and no "
-                                                       "clearing inside the spans (session 11: −21 % "
+                                                       "clearing inside the spans (session 11: −23 % "
                                                        "instructions, same bits); left: level-0 "
                                                        "coefficients packed into a byte per cell, a red/black "
                                                        "split of the coefficients"), it(h)))

@@ -142,8 +142,23 @@ void Coarsen(const Level& f, Level& c) {
   c.wd.resize(c.n());
   c.g.resize(c.n());
 #pragma omp parallel for schedule(static) if (c.n() >= kParallelCells)
-  for (int Y = 0; Y < c.h; ++Y)
-    for (int X = 0; X < c.w; ++X) {
+  for (int Y = 0; Y < c.h; ++Y) {
+    int X = 0;
+    if (Y + 1 < c.h) {
+      // Blocks with a coarse cell to the right and below: all four fine cells exist, and the
+      // sums below are the general loop's (its first term added to 0, the weights ≥ 0).
+      const std::size_t row = std::size_t(2 * Y) * f.w;
+      const float *g0 = f.g.data() + row, *g1 = g0 + f.w;
+      const float *r0 = f.wr.data() + row, *r1 = r0 + f.w, *d1 = f.wd.data() + row + f.w;
+      float *cg = c.g.data() + std::size_t(Y) * c.w, *cr = c.wr.data() + std::size_t(Y) * c.w,
+            *cd = c.wd.data() + std::size_t(Y) * c.w;
+      for (; X + 1 < c.w; ++X) {
+        cg[X] = g0[2 * X] + g0[2 * X + 1] + g1[2 * X] + g1[2 * X + 1];
+        cr[X] = r0[2 * X + 1] + r1[2 * X + 1];
+        cd[X] = d1[2 * X] + d1[2 * X + 1];
+      }
+    }
+    for (; X < c.w; ++X) {
       const std::size_t I = std::size_t(Y) * c.w + X;
       float g = 0, wr = 0, wd = 0;
       for (int dy = 0; dy < 2; ++dy)
@@ -159,6 +174,7 @@ void Coarsen(const Level& f, Level& c) {
       c.wr[I] = X + 1 < c.w ? wr : 0.f;
       c.wd[I] = Y + 1 < c.h ? wd : 0.f;
     }
+  }
   c.Finish();
 }
 
