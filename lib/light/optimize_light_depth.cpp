@@ -65,7 +65,8 @@ struct Setup {
   OffsetResult initial_offsets;     // the initial light's (for the check; none without offsets)
   // The other ratio solvers' lights (DepthObjectiveOptions::other_solvers): name, light.
   std::vector<std::pair<std::string, Eigen::Vector3d>> other_lights;
-  std::vector<double> held;         // offsets of the search (the ratio solution's, or none)
+  std::vector<double> held;         // the ratio solution's offsets (or none; the search's
+                                    // when it starts there)
   OffsetSetup offsets_setup;        // light-independent, prepared once for every candidate
   std::vector<std::uint8_t> lines;  // CenterLines at full size
   // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
@@ -157,7 +158,7 @@ struct Search {
   std::vector<std::uint8_t> lines;        // CenterLines at its size
 };
 
-// Compass search at the reduced resolution, offsets held at the ratio solution's.
+// Compass search at the reduced resolution, offsets held at its start's own (header "Search").
 Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolution& R) {
   const DepthObjectiveOptions& o = S.o;
   const int side = std::max(S.full.width(), S.full.height());
@@ -170,23 +171,27 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   // One harmonic workspace per thread, reused by every evaluation (results do not depend on
   // what it held).
   std::vector<HarmonicWorkspace> workspaces(static_cast<std::size_t>(std::max(1, ThreadCount())));
+  // The offsets held by the search: the start's own (header "Search"), the ratio solution's
+  // until the start is chosen.
+  std::span<const double> held = S.held;
   // E_h of one light, warm-started from and returning its field; counted by the caller.
   auto solve = [&](const Eigen::Vector3d& light, std::vector<float>* field,
-                   HarmonicWorkspace& workspace) {
+                   HarmonicWorkspace& workspace, std::span<const double> offsets) {
     DepthScratch scratch;
     scratch.perceived = field;
     scratch.workspace = &workspace;
     scratch.lines = out.lines;
-    return reduced.Depth(light, S.held, S.aggressiveness, scratch);
+    return reduced.Depth(light, offsets, S.aggressiveness, scratch);
   };
-  auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field) {
-    const DepthMetrics m = solve(light, field, workspaces.front());
+  auto raw_eval = [&](const Eigen::Vector3d& light, std::vector<float>* field,
+                      std::span<const double> offsets) {
+    const DepthMetrics m = solve(light, field, workspaces.front(), offsets);
     ++R.evaluations;
     R.harmonic_iterations += m.harmonic_iterations;
     return m.mse_harmonic;
   };
   std::vector<float> current_field;  // harmonic perceived depth at the current point
-  const double e_ratio = raw_eval(ratio.light, &current_field);
+  const double e_ratio = raw_eval(ratio.light, &current_field, held);
   auto J = [&](const Eigen::Vector3d& light, double e) {
     return S.Objective(e, e_ratio, S.both ? S.RatioCostOf(light) : 0.0, S.Prior(light));
   };
@@ -195,12 +200,17 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
   const bool initial_ok = (ratio.light_initial - S.c).norm() >= S.min_dist;
   if (o.start_from_better && initial_ok && R.evaluations < o.max_evaluations &&
       (ratio.light_initial - ratio.light).norm() > 1e-9 * S.radius) {
+    // The initial light with its own offsets (the setup's; the check measures it with them):
+    // judged with the ratio solution's, its J was the ratio light's offsets misplaced.
+    const std::span<const double> own =
+        S.P.offsets ? std::span<const double>(S.initial_offsets.offset) : held;
     std::vector<float> initial_field = current_field;
-    const double ji = J(ratio.light_initial, raw_eval(ratio.light_initial, &initial_field));
+    const double ji = J(ratio.light_initial, raw_eval(ratio.light_initial, &initial_field, own));
     if (ji < jx) {
       out.x = ratio.light_initial;
       jx = ji;
       current_field = std::move(initial_field);
+      held = own;
       R.search_start = "initial";
     }
   }
@@ -240,9 +250,9 @@ Search CompassSearch(const Setup& S, const LightSolution& ratio, DepthLightSolut
     const int n_todo = static_cast<int>(todo.size());
 #pragma omp parallel for schedule(dynamic, 1) if (n_todo > 1)
     for (int j = 0; j < n_todo; ++j)
-      metrics[j] = solve(polls[todo[j]], &fields[j],
-                         workspaces[static_cast<std::size_t>(omp_get_thread_num()) %
-                                    workspaces.size()]);
+      metrics[j] = solve(
+          polls[todo[j]], &fields[j],
+          workspaces[static_cast<std::size_t>(omp_get_thread_num()) % workspaces.size()], held);
     int best = -1;
     double jbest = jx;
     std::vector<float> best_field;

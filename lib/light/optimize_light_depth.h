@@ -29,9 +29,15 @@
 // product) and scales the distance by f^±1, moves to the best improving poll point, and
 // halves θ (f → √f) when none improves. Evaluations run at a reduced resolution: the keyframe's
 // own toon evaluator subsampled by an integer stride (ToonEvaluator::Subsampled, longest side
-// about `size`; no second G-buffer render), with the offsets of the ratio solution held fixed
+// about `size`; no second G-buffer render), with the offsets of the search's START held fixed
 // (recomputing offsets costs a sparse solve on the mesh per evaluation); each harmonic solve is
-// warm-started from the current point's perceived depth.
+// warm-started from the current point's perceived depth. The start is the ratio solution or
+// the initial light (`start_from_better`), whichever has the lower J at the reduced size, each
+// judged with its OWN offsets (both solved by the setup; the check measures each with its own):
+// until session 10 both were judged with the ratio solution's offsets, which misplace the
+// initial light's tones, so the search refined around the ratio light where the initial light
+// with its own offsets was better (issue 23, session 11; docs/depth.md "The search's start
+// with its own offsets").
 //
 // Full-resolution check: the initial light, the ratio solution, the refined light and the
 // other solvers' lights (other_solvers: the thesis walk's) measured on the keyframe's
@@ -190,7 +196,8 @@ struct DepthObjectiveOptions {
   double prior_weight = 0.1;    // λ (units above)
   double min_distance = 1.0;    // scene radii from the center
   // Start the search from the initial light instead of the ratio solution when it scores
-  // better at the reduced resolution (both are start candidates).
+  // better at the reduced resolution (both are start candidates, each with its own offsets;
+  // the search then holds the start's).
   bool start_from_better = true;
   // Further candidates of the full-resolution check (issue 23, session 10; docs/depth.md
   // "Other solvers' lights as candidates"): each of these ratio solvers is run on the

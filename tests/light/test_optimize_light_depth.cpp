@@ -221,6 +221,57 @@ TEST(OptimizeLightForDepth, ChosenLightWithItsOffsetsBeatsInitialAndRatioWithThe
   EXPECT_LE(chosen, 1.03 * side);
 }
 
+// The search's start (issue 23, session 11; header "Search"): the ratio solution and the
+// initial light are compared at the reduced size each with its OWN offsets (what the check
+// then measures), and the search holds the chosen start's. Re-measured here on the reduced
+// evaluator with offsets computed here: the search's first J is the better of the two, and the
+// initial light judged with the ratio solution's offsets (session 10's search) would have
+// scored otherwise — so the test fails on a search that misplaces the offsets.
+TEST(OptimizeLightForDepth, TheSearchStartsFromTheBetterLightWithItsOwnOffsets) {
+  const DentedScene d;
+  const EyeView eye = d.rig.View(Eye::kCenter, 1.0);
+  Result<GBuffer> g = RenderGBuffer(d.mesh, d.curv.normal, d.curv.K_smooth, eye, 160, 160);
+  ASSERT_TRUE(g.ok()) << g.status().message();
+  const Segmentation seg = SegmentGBuffer(*g, {}, d.mesh.triangles);
+  const ToonEvaluator toon(d.mesh, *g, seg, ToonParams{});
+  const LightProblem problem(toon);
+  DepthLightProblem p;
+  p.mesh = &d.mesh;
+  p.light_problem = &problem;
+  p.center = eye;
+  p.scene_radius = 1.0;
+  DepthObjectiveOptions o;
+  o.objective = LightObjective::kDepth;
+  o.prior_weight = 0;  // J = E_h / E_h(ratio) at the reduced size
+  o.size = 80;         // stride 2
+  o.other_solvers = {};
+  LightSolution ratio = StartAt(d.kf.eye);       // front light: the initial
+  ratio.light = Eigen::Vector3d(1.6, 1.4, 2.2);  // a ratio solution off to the side
+  const DepthLightSolution r = OptimizeLightForDepth(p, ratio, {}, o);
+
+  const ToonEvaluator reduced = toon.Subsampled(2);
+  const double a = toon.toon().aggressiveness;
+  auto reduced_harmonic = [&](const Eigen::Vector3d& light, const Eigen::Vector3d& offsets_of) {
+    const OffsetResult off = ComputeOffsets(d.mesh, toon, eye, offsets_of);
+    return reduced.Depth(light, off.offset, a).mse_harmonic;
+  };
+  const double e_ratio = reduced_harmonic(ratio.light, ratio.light);
+  const double j_own = reduced_harmonic(ratio.light_initial, ratio.light_initial) / e_ratio;
+  const double j_held = reduced_harmonic(ratio.light_initial, ratio.light) / e_ratio;
+  std::printf(
+      "reduced J: ratio 1, initial with its own offsets %.4f, with the ratio light's %.4f; "
+      "search start %s at %.4f\n",
+      j_own, j_held, r.search_start.c_str(), r.objective_reduced_start);
+  // The case separates the two searches: the initial light is the better start with its own
+  // offsets, and its J with the ratio light's differs by more than the PCG's tolerance.
+  ASSERT_LT(j_own, 1.0);
+  ASSERT_GT(std::abs(j_held - j_own), 0.02 * j_own);
+  EXPECT_EQ(r.search_start, "initial");
+  // (the search warm-starts the initial light's solve from the ratio light's field)
+  EXPECT_NEAR(r.objective_reduced_start, j_own, 0.005 * j_own);
+  EXPECT_LE(r.objective_reduced_end, r.objective_reduced_start);
+}
+
 // Lines counted as features (issue 23, DepthScratch::lines): the evaluator's metrics with a
 // line mask equal the metrics of the toon IMAGE with the lines painted black over it, found
 // by the image path (FindFeaturePixels on the RGB image, ComputeDepthError) — and a line
