@@ -1003,22 +1003,25 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "≈ 100 MB of the peak is not heap (shared libraries' pages, llvmpipe's JIT); the heap "
-                       "peak is the view stage's eye renders (G-buffers, llvmpipe's framebuffer, three "
-                       "evaluators: 1024² records that do not grow with the mesh; docs/benchmarks.md "
-                       "\"Memory (session 7)\")")))
+                       "≈ 80 MB of the peak is not heap (libLLVM's and Mesa's pages, ≈ 65 MB of them at "
+                       "process start); the heap at the peak is the keyframe's 1024² records — its three "
+                       "evaluators, the depth objective's candidate fields and eye images, OpenCV SGBM "
+                       "cost volumes (≤ 64 MiB at once) — which do not grow with the mesh "
+                       "(docs/benchmarks.md \"Memory (session 11)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     rec4, base4 = budget_keyframes_bakes(suite, 1)
     ra4, rb4 = rss(rec4), rss(base4)
     rows.append("| peak RSS per triangle, 4 keyframes (same bake, `--views` with 4 views around the mesh) | — | %s | %s | | %s | %s | "
-                "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\") |" % (
+                "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\", \"Memory (session 11)\") |" % (
                     fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
                     budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
-                                   "keyframe 1's own peak (a side view; 443 MB baked alone, before the session-8 "
-                                   "G-buffer release): one OpenCV SGBM match of ≈ 68 MB on top of its evaluators "
-                                   "and eyes, and ≈ 65 MB of process start-up (libLLVM) — not growth between "
-                                   "keyframes (docs/benchmarks.md \"Memory (session 8)\")")))
+                                   "one keyframe's own peak, in its depth objective's acceptance (keyframes 2 "
+                                   "and 3 since session 11, within a few MB of each other): two full-size "
+                                   "OpenCV SGBM matches at once (≤ 64 MiB of cost volumes) on top of the "
+                                   "keyframe's three evaluators (≈ 53 MB) and the candidates' fields and eye "
+                                   "images, and ≈ 80 MB outside the heap (libLLVM, Mesa) — not growth between "
+                                   "keyframes (docs/benchmarks.md \"Memory (session 11)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):

@@ -38,6 +38,7 @@ struct DepthErrorField {
   int height = 0;
   std::vector<float> error;           // perceived − actual; 0 outside the object
   std::vector<std::int32_t> nearest;  // nearest feature pixel, -1 outside the object / none
+                                      // (empty: not kept, DepthScratch::field_without_nearest)
   std::size_t object_pixels = 0;
   std::size_t feature_pixels = 0;
   double depth_min = 0, depth_max = 0;  // over object pixels

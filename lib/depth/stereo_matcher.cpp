@@ -22,11 +22,11 @@ bool Covered(float z) {
   return std::isfinite(z) && z > 0;
 }
 
-// Luma of one pixel (Rec. 601 weights in 8-bit fixed point); grey images pass through.
+// Luma of one pixel (StereoLuma); grey images pass through.
 std::uint8_t Grey(const Image8& img, int x, int y) {
   const std::uint8_t* p = img.at(x, y);
   if (img.channels < 3) return p[0];
-  return static_cast<std::uint8_t>((77 * p[0] + 150 * p[1] + 29 * p[2] + 128) >> 8);
+  return StereoLuma(p[0], p[1], p[2]);
 }
 
 // Peak memory (issue 20): in MODE_HH, cv::StereoSGBM::compute allocates full cost volumes,
@@ -108,7 +108,31 @@ int RoundUp16(int n) {
   return (n + 15) / 16 * 16;
 }
 
+// A pair's polyphase component of a full-size depth image (StereoPair::stride).
+std::vector<float> DepthComponent(std::span<const float> full, int full_width, int width,
+                                  int height, const StereoPair& p) {
+  std::vector<float> out(static_cast<std::size_t>(width) * height);
+  for (int y = 0; y < height; ++y) {
+    const float* in = full.data() + static_cast<std::size_t>(y * p.stride + p.phase_y) * full_width;
+    float* o = out.data() + static_cast<std::size_t>(y) * width;
+    for (int x = 0; x < width; ++x) o[x] = in[x * p.stride + p.phase_x];
+  }
+  return out;
+}
+
 }  // namespace
+
+Image8 StereoGreyImage(const Image8& image) {
+  Image8 out(image.width, image.height, 1);
+  const std::size_t n = out.pixels.size(), c = static_cast<std::size_t>(image.channels);
+  const std::uint8_t* p = image.pixels.data();
+  if (c < 3)
+    for (std::size_t i = 0; i < n; ++i) out.pixels[i] = p[i * c];
+  else
+    for (std::size_t i = 0; i < n; ++i)
+      out.pixels[i] = StereoLuma(p[i * c], p[i * c + 1], p[i * c + 2]);
+  return out;
+}
 
 double StereoDisparityPx(const StereoRig& rig, int height, double depth) {
   assert(depth > 0);
@@ -137,10 +161,22 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   std::call_once(cv_threads, [] { cv::setNumThreads(0); });  // our threads, not OpenCV's
   const Image8& L = *pair.left;
   const Image8& R = *pair.right;
-  const int w = L.width, h = L.height;
+  const int sg = pair.stride, sx = pair.phase_x, sy = pair.phase_y;  // the grid (StereoPair)
+  assert(sg >= 1 && sx >= 0 && sx < sg && sy >= 0 && sy < sg);
+  assert(R.width == L.width && R.height == L.height &&
+         pair.left_depth.size() == static_cast<std::size_t>(L.width) * L.height &&
+         pair.right_depth.size() == pair.left_depth.size());
+  const int w = L.width / sg, h = L.height / sg;
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  assert(R.width == w && R.height == h && pair.left_depth.size() == n &&
-         pair.right_depth.size() == n);
+  // The component's depths (the full ones when the grid is every pixel).
+  std::vector<float> left_component, right_component;
+  std::span<const float> left_depth = pair.left_depth, right_depth = pair.right_depth;
+  if (sg > 1) {
+    left_component = DepthComponent(pair.left_depth, L.width, w, h, pair);
+    right_component = DepthComponent(pair.right_depth, L.width, w, h, pair);
+    left_depth = left_component;
+    right_depth = right_component;
+  }
   StereoMatchScore s;
   if (field != nullptr) {
     field->width = w;
@@ -158,15 +194,15 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
-      if (Covered(pair.left_depth[i])) {
-        const double d = StereoDisparityPx(rig, h, pair.left_depth[i]);
+      if (Covered(left_depth[i])) {
+        const double d = StereoDisparityPx(rig, h, left_depth[i]);
         truth[i] = static_cast<float>(d);
         dmin = std::min(dmin, d);
         dmax = std::max(dmax, d);
         box.Add(x, y);
       }
-      if (Covered(pair.right_depth[i])) {
-        const double d = StereoDisparityPx(rig, h, pair.right_depth[i]);
+      if (Covered(right_depth[i])) {
+        const double d = StereoDisparityPx(rig, h, right_depth[i]);
         search_lo = std::min(search_lo, d);
         search_hi = std::max(search_hi, d);
         box.Add(x, y);
@@ -197,9 +233,9 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
   cv::Mat left(ch, cw, CV_8UC1), right(ch, cw, CV_8UC1);
   for (int y = 0; y < ch; ++y)
     for (int x = 0; x < cw; ++x) {
-      const int xi = std::clamp(cx0 + x, 0, w - 1);
-      left.at<std::uint8_t>(y, x) = Grey(L, xi, cy0 + y);
-      right.at<std::uint8_t>(y, x) = Grey(R, xi, cy0 + y);
+      const int xi = std::clamp(cx0 + x, 0, w - 1) * sg + sx, yi = (cy0 + y) * sg + sy;
+      left.at<std::uint8_t>(y, x) = Grey(L, xi, yi);
+      right.at<std::uint8_t>(y, x) = Grey(R, xi, yi);
     }
   const int area = o.block_size * o.block_size;
   cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
@@ -240,13 +276,13 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * w + x;
       if (!away[i]) continue;
-      const double z = pair.left_depth[i], d = truth[i];
+      const double z = left_depth[i], d = truth[i];
       // Visible in the right eye: the right pixel(s) at x − d show this depth.
       const double xr = x - d;
       bool visible = false;
       for (int xi : {static_cast<int>(std::floor(xr)), static_cast<int>(std::ceil(xr))}) {
         if (xi < 0 || xi >= w) continue;
-        const float zr = pair.right_depth[static_cast<std::size_t>(y) * w + xi];
+        const float zr = right_depth[static_cast<std::size_t>(y) * w + xi];
         visible = visible || (Covered(zr) && std::abs(zr - z) <= o.occlusion_tolerance * z);
       }
       if (!visible) continue;

@@ -87,13 +87,29 @@ struct StereoMatcherOptions {
 
 std::string ValidateStereoMatcherOptions(const StereoMatcherOptions& o);
 
+// The grey level the matcher sees of an RGB pixel: Rec. 601 luma in 8-bit fixed point. An
+// image of 1 or 2 channels is matched on its first one.
+inline std::uint8_t StereoLuma(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  return static_cast<std::uint8_t>((77 * r + 150 * g + 29 * b + 128) >> 8);
+}
+// `image` as the matcher sees it, one channel (StereoLuma of each pixel; a 1- or 2-channel
+// image's first channel): matched, the same scores as `image`, in a third of an RGB image's
+// memory (issue 20: what holds many shaded images for the matcher holds these).
+Image8 StereoGreyImage(const Image8& image);
+
 // One keyframe's stereo pair. Images RGB (or grey), same size; depths linear, one per pixel,
 // <= 0 (or not finite) for background, e.g. GBuffer::depth or RenderedEye::depth.
+// `stride` > 1: the pair matched is the images' and depths' polyphase component at (phase_x,
+// phase_y) — the pixels (x·stride + phase_x, y·stride + phase_y) for x < width / stride,
+// y < height / stride, an image of that size — read in place: the same scores as a pair of
+// those components copied out, without holding the copies (issue 20, memory: the acceptance
+// rule's grids, MatchToonStereoGrids, held 33 MB of them at 1024²). 0 <= phase < stride.
 struct StereoPair {
   const Image8* left = nullptr;
   const Image8* right = nullptr;
   std::span<const float> left_depth;
   std::span<const float> right_depth;
+  int stride = 1, phase_x = 0, phase_y = 0;
 };
 
 struct StereoMatchScore {

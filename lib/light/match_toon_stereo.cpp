@@ -3,6 +3,7 @@
 #include "light/match_toon_stereo.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace st {
@@ -27,20 +28,24 @@ StereoEyes SubsampleEyes(const StereoEyes& eyes, int stride) {
 
 namespace {
 
-// Line pixels in the line colour (as the GL line pass writes u_color to an 8-bit target).
+// Line pixels of a grey image (StereoGreyImage) in the line colour's grey: the grey of the
+// colour the GL line pass writes (u_color to an 8-bit target) over an RGB image.
 Image8 WithLines(Image8 image, const std::vector<std::uint8_t>& mask, const Eigen::Vector3d& c) {
+  assert(image.channels == 1 && mask.size() == image.pixels.size());
+  std::uint8_t rgb[3];
+  for (int k = 0; k < 3; ++k)
+    rgb[k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+  const std::uint8_t grey = StereoLuma(rgb[0], rgb[1], rgb[2]);
   for (std::size_t i = 0; i < mask.size(); ++i)
-    if (mask[i])
-      for (int k = 0; k < image.channels && k < 3; ++k)
-        image.pixels[i * image.channels + k] =
-            static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+    if (mask[i]) image.pixels[i] = grey;
   return image;
 }
 
-// Left and right toon images of each shading at full resolution, interleaved; with the
-// shading's own lines or else `lines`, the lines drawn over them. A shading that differs from
-// an earlier one without lines only in its lines is not shaded again: its images are that
-// one's, copied before its lines are drawn.
+// Left and right toon images of each shading at full resolution, interleaved, as the matcher
+// sees them (StereoGreyImage: the same scores in a third of the memory; a batch holds 2 per
+// shading, issue 20); with the shading's own lines or else `lines`, the lines drawn over them.
+// A shading that differs from an earlier one without lines only in its lines is not shaded
+// again: its images are that one's, copied before its lines are drawn.
 std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings,
                               const EyeLineMasks* lines = nullptr) {
   std::vector<Image8> images;
@@ -56,8 +61,10 @@ std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherSha
       images.push_back(images[2 * j]), images.push_back(images[2 * j + 1]);
     } else {
       const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
-      images.push_back(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a)));
-      images.push_back(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a)));
+      images.push_back(
+          StereoGreyImage(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a))));
+      images.push_back(
+          StereoGreyImage(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a))));
     }
     if (const EyeLineMasks* l = lines_of(s); l != nullptr) {
       images[images.size() - 2] =
@@ -66,29 +73,6 @@ std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherSha
     }
   }
   return images;
-}
-
-// Every stride-th pixel of an image from (px, py): width/stride × height/stride.
-Image8 Polyphase(const Image8& img, int stride, int px, int py) {
-  Image8 out(img.width / stride, img.height / stride, img.channels);
-  const int c = img.channels;
-  for (int y = 0; y < out.height; ++y) {
-    const std::uint8_t* in = img.at(px, y * stride + py);
-    std::uint8_t* o = out.at(0, y);
-    for (int x = 0; x < out.width; ++x)
-      for (int ch = 0; ch < c; ++ch) o[x * c + ch] = in[x * stride * c + ch];
-  }
-  return out;
-}
-
-std::vector<float> Polyphase(std::span<const float> v, int w, int h, int stride, int px, int py) {
-  const int ws = w / stride, hs = h / stride;
-  std::vector<float> out(static_cast<std::size_t>(ws) * hs);
-  for (int y = 0; y < hs; ++y)
-    for (int x = 0; x < ws; ++x)
-      out[static_cast<std::size_t>(y) * ws + x] =
-          v[static_cast<std::size_t>(y * stride + py) * w + (x * stride + px)];
-  return out;
 }
 
 }  // namespace
@@ -137,29 +121,21 @@ std::vector<std::vector<StereoMatchScore>> MatchToonStereoGrids(
   if (stride < 1 || w / stride < 1 || h / stride < 1) stride = 1;
   const int phases = stride > 1 ? stride * stride : 0, grids = 1 + phases;
   const std::vector<Image8> full = ShadeEyes(eyes, shadings);
-  // Per phase: the two eyes' depths (shared by every shading), then each shading's images.
-  std::vector<std::vector<float>> depth(2 * phases);
-  std::vector<Image8> images(full.size() * phases);
-  const int per_phase = 2 + static_cast<int>(full.size()), jobs = phases * per_phase;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int j = 0; j < jobs; ++j) {  // one component per iteration, phase-major
-    const int p = j / per_phase, i = j % per_phase, px = p % stride, py = p / stride;
-    if (i < 2)
-      depth[2 * p + i] =
-          Polyphase((i == 0 ? eyes.left : eyes.right)->depth(), w, h, stride, px, py);
-    else
-      images[p * full.size() + (i - 2)] = Polyphase(full[i - 2], stride, px, py);
-  }
+  // The polyphase components are read in place by the matcher (StereoPair::stride), not
+  // copied out: the full images and depths are all a batch holds (issue 20, memory).
   std::vector<StereoPair> pairs;
   pairs.reserve(shadings.size() * grids);
   std::vector<std::size_t> first(shadings.size() + 1, 0);  // each shading's first pair
   for (std::size_t k = 0; k < shadings.size(); ++k) {
     first[k] = pairs.size();
-    if (shadings[k].full_grid || phases == 0)
-      pairs.push_back({&full[2 * k], &full[2 * k + 1], eyes.left->depth(), eyes.right->depth()});
+    const StereoPair whole{&full[2 * k], &full[2 * k + 1], eyes.left->depth(), eyes.right->depth()};
+    if (shadings[k].full_grid || phases == 0) pairs.push_back(whole);
     for (int p = 0; p < phases; ++p) {
-      const std::size_t base = 2 * (p * shadings.size() + k);
-      pairs.push_back({&images[base], &images[base + 1], depth[2 * p], depth[2 * p + 1]});
+      StereoPair component = whole;
+      component.stride = stride;
+      component.phase_x = p % stride;
+      component.phase_y = p / stride;
+      pairs.push_back(component);
     }
   }
   first.back() = pairs.size();

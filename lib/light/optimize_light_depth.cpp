@@ -292,11 +292,13 @@ void MeasureCandidate(const Setup& S, DepthCandidate& cand, HarmonicWorkspace& w
   scratch.workspace = &workspace;
   scratch.lines = S.lines;
   scratch.field = &field;
+  scratch.field_without_nearest = true;  // (held for the lines: their error only)
   const bool plain_is_offsets = !S.P.offsets && S.lines.empty();
   if (cand.name == "initial" && !plain_is_offsets) {
     DepthScratch plain;
     plain.workspace = &workspace;
     plain.field = plain_field;  // (the acceptance's start without offsets draws its lines)
+    plain.field_without_nearest = true;
     cand.plain = S.full.Depth(cand.light, {}, 0.0, plain), cand.plain_measured = true;
   }
   if (S.P.offsets) {
@@ -739,6 +741,7 @@ int AddVariant(Acceptance& A, int k, double a) {
   } else {
     DepthScratch scratch;
     scratch.field = &A.fields.back();
+    scratch.field_without_nearest = true;
     scratch.lines = S.lines;
     v.offsets = S.full.Depth(v.light, v.offset_result.offset, a, scratch);
     if (a == 0 && S.lines.empty()) v.plain = v.offsets, v.plain_measured = true;
@@ -879,6 +882,7 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
   A.fields.emplace_back();
   DepthScratch scratch;
   scratch.field = &A.fields.back();
+  scratch.field_without_nearest = true;
   scratch.lines = S.lines;
   v.offsets = S.full.Depth(v.light, off, best_a, scratch);
   v.objective = Objective(S, R, v);
@@ -1026,6 +1030,9 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   R.seconds_search = Seconds(t0);
   const auto t1 = Clock::now();
   std::vector<DepthErrorField> fields = CheckCandidates(S, ratio, search.x, R);
+  // Every candidate's offsets are solved: the offsets' setup (28 MB at 369k triangles) is not
+  // alive through the acceptance's matches, where a keyframe's peak is (issue 20, memory).
+  S.offsets_setup = OffsetSetup{};
 #if defined(__GLIBC__)
   // The concurrent solves of the setup and the check freed their scratch into each thread's
   // malloc arena, where the main thread's later allocations (the acceptance's matches, the

@@ -400,7 +400,9 @@ struct DepthLightSolution {
   std::string search_start;            // "ratio" | "initial"
   double seconds_search = 0, seconds_check = 0;
   // The chosen candidate's final image (its light with its offsets) nearest-feature field:
-  // handed forward to the lines stage's depth-adaptive threshold, never re-measured.
+  // handed forward to the lines stage's depth-adaptive threshold, never re-measured. Without
+  // its `nearest` map (DepthScratch::field_without_nearest), as every field held here and in
+  // `eye_lines`' argument: the threshold reads the error only.
   DepthErrorField field;
   const Eigen::Vector3d& light() const { return solution.light; }
   const DepthCandidate& best() const { return candidates[chosen]; }

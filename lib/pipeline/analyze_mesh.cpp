@@ -81,11 +81,12 @@ bool NeedsEyes(const AnalysisOptions& o) {
 }
 
 // Without AnalysisOptions::keep_images, once the segmentation and the toon evaluator are made:
-// of the centre G-buffer only its depth image is read again (the lines' adaptive threshold),
-// so its other per-pixel arrays (35 of its 39 MB at 1024²) go before the eye renders instead
-// of living through the light, depth and matcher stages, where a keyframe's peak is (issue
-// 20, memory). Sizes and matrices stay.
-void KeepCenterDepthOnly(GBuffer& g) {
+// no per-pixel array of the centre G-buffer is read again (the lines' adaptive threshold reads
+// the evaluator's exact copy of its depth, ToonEvaluator::depth()), so all of them (39 MB at
+// 1024²) go before the eye renders instead of living through the light, depth and matcher
+// stages, where a keyframe's peak is (issue 20, memory). Sizes and matrices stay.
+void KeepCenterSizesOnly(GBuffer& g) {
+  std::vector<float>().swap(g.depth);
   std::vector<Eigen::Vector3f>().swap(g.position);
   std::vector<Eigen::Vector3f>().swap(g.normal);
   std::vector<float>().swap(g.k_smooth);
@@ -122,7 +123,7 @@ Status ViewStep(const AnalysisOptions& o, const std::vector<std::size_t>& views,
       albedo = ComputeAlbedoImage(a.mesh, ka.gbuffer, *a.albedo);
     ka.toon = std::make_shared<const ToonEvaluator>(a.mesh, ka.gbuffer, ka.segments, o.toon,
                                                     albedo.empty() ? nullptr : &albedo);
-    if (!o.keep_images) KeepCenterDepthOnly(ka.gbuffer);
+    if (!o.keep_images) KeepCenterSizesOnly(ka.gbuffer);
     a.timings.segments += Seconds(t0);
     if (NeedsEyes(o) && o.last_stage != "segments") {
       t0 = Clock::now();
@@ -200,7 +201,7 @@ FieldLines LinesAtField(const AnalysisOptions& o, const MeshAnalysis& a, const L
   FieldLines out;
   AdaptiveThresholdOptions ao = o.adaptive;
   ao.threshold = o.ridges.threshold;
-  out.threshold = ComputeAdaptiveThreshold(a.mesh, field, ka.gbuffer.depth, ka.toon->object(),
+  out.threshold = ComputeAdaptiveThreshold(a.mesh, field, ka.toon->depth(), ka.toon->object(),
                                            ka.center.view, ka.center.projection, ao);
   RidgeOptions ro = o.ridges;
   ro.feature_size = in.feature_size;
@@ -315,6 +316,7 @@ void DepthStep(const AnalysisOptions& o, KeyframeAnalysis& ka) {
   const bool initial_lines = o.matcher && ka.eyes && !(s0 && s0->matched_lines);
   DepthScratch keep_initial;
   keep_initial.field = initial_lines ? &ka.depth_field_initial : nullptr;
+  keep_initial.field_without_nearest = true;  // (the lines read its error only)
   const std::span<const double> offsets =
       o.offsets ? std::span<const double>(ka.offsets.offset) : std::span<const double>();
   const double aggr = o.offsets ? ka.final_aggressiveness() : 0.0;
@@ -331,6 +333,7 @@ void DepthStep(const AnalysisOptions& o, KeyframeAnalysis& ka) {
   } else {
     DepthScratch keep;
     keep.field = &ka.depth_field;
+    keep.field_without_nearest = true;
     ka.depth_initial = ev.Depth(l.light_initial, {}, 0.0, keep_initial);
     ka.depth_light = ev.Depth(l.light, {}, 0.0, o.offsets ? DepthScratch{} : keep);
     ka.depth_offsets = o.offsets ? ev.Depth(l.light, offsets, aggr, keep) : ka.depth_light;

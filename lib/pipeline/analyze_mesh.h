@@ -101,8 +101,8 @@ struct KeyframeAnalysis {
   Keyframe keyframe;
   StereoRig rig;
   EyeView center;
-  // The centre G-buffer. Without AnalysisOptions::keep_images only its depth image (and its
-  // sizes and matrices) outlives the view step, and nothing of it the lines step.
+  // The centre G-buffer. Without AnalysisOptions::keep_images only its sizes and matrices
+  // outlive the view step (the evaluator holds the depth), and nothing of it the lines step.
   GBuffer gbuffer;
   Segmentation segments;
   // SegmentAnchors(segments) (segment/segment_anchors.h): the bake's `segment_anchor`, taken

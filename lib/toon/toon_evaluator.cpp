@@ -378,7 +378,10 @@ DepthMetrics ToonEvaluator::Depth(const Eigen::Vector3d& light, std::span<const 
   m.feature_fraction = f.object_pixels ? double(f.feature_pixels) / double(f.object_pixels) : 0.0;
   m.harmonic_iterations = hd.iterations;
   if (scratch.perceived != nullptr) *scratch.perceived = std::move(hd.perceived);
-  if (scratch.field != nullptr) *scratch.field = std::move(f);
+  if (scratch.field != nullptr) {
+    if (scratch.field_without_nearest) std::vector<std::int32_t>().swap(f.nearest);
+    *scratch.field = std::move(f);
+  }
   return m;
 }
 

@@ -77,11 +77,16 @@ struct DepthMetrics {
 // of this image, 1 per line pixel (the evaluator's size; lines/draw_lines.h), painted over the
 // shade in a tone of their own before the features are found, so a line's edges count as
 // features as the colour changes of the shading do; empty: the image without lines.
+// `field_without_nearest`: `field` is stored without its `nearest` index map (left empty):
+// the lines stage's threshold reads only its `error` and statistics, so callers that hold
+// fields for it (the depth objective's candidates, the pipeline's depth stage) keep 4 of their
+// 8 bytes a pixel (4 MB each at 1024²; issue 20, memory). No number changes.
 struct DepthScratch {
   std::vector<float>* perceived = nullptr;
   HarmonicWorkspace* workspace = nullptr;
   DepthErrorField* field = nullptr;
   std::span<const std::uint8_t> lines;
+  bool field_without_nearest = false;
 };
 
 // Shade of an image pixel.
