@@ -1,6 +1,7 @@
 #pragma once
 // Shared by tests/mesh/test_read_*.cpp: the reference cube of tests/data/good/ (written by
-// tests/data/make_mesh_files.py) and the check every bad file must pass.
+// tests/data/make_mesh_files.py) and the check every bad file (bad_mesh_files.h) must pass in
+// the library; the command line's is tests/mesh/cli/test_mesh_cli.cpp (test_mesh links no CLI).
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "mesh/bad_mesh_files.h"
 #include "mesh/read_mesh.h"
 #include "support/test_util.h"
 
@@ -50,21 +52,6 @@ inline Mesh ReadGood(const std::string& file, ReadInfo* info = nullptr) {
   return std::move(r).value();
 }
 
-// One bad file: `location` is what must follow the path in the message (":12: " for text,
-// ": face 4" / ": vertex 3" for binary), `what` a piece of the explanation.
-struct BadFile {
-  const char* file;
-  const char* location;
-  const char* what;
-};
-
-inline std::string BadFileTestName(const ::testing::TestParamInfo<BadFile>& p) {
-  std::string n = p.param.file;
-  for (char& c : n)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return n;
-}
-
 inline void ExpectBadFile(const BadFile& b) {
   const auto path = DataPath(std::string("bad/") + b.file);
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
@@ -75,12 +62,7 @@ inline void ExpectBadFile(const BadFile& b) {
   const std::string where = path.string() + b.location;
   EXPECT_EQ(msg.rfind(where, 0), 0u) << "message does not start with '" << where << "': " << msg;
   EXPECT_NE(msg.find(b.what), std::string::npos) << "no '" << b.what << "' in: " << msg;
-
-  // The same through the command line: exit 2, "error:" and the message on stderr, no stdout.
-  CliResult cli = RunCli({"inspect", path.string()});
-  EXPECT_EQ(cli.code, 2) << cli.err;
-  EXPECT_NE(cli.err.find("error: " + where), std::string::npos) << cli.err;
-  EXPECT_EQ(cli.out, "");
+  // (The same through the command line: tests/mesh/cli/test_mesh_cli.cpp.)
 }
 
 }  // namespace st::test

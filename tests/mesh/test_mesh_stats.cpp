@@ -1,7 +1,6 @@
-// inspect statistics against ../shared/assets/meshes/SOURCES.md, and hand-made topologies.
+// Mesh statistics of hand-made topologies and the shared Spot (`inspect`'s numbers through the
+// command line against ../shared/assets/meshes/SOURCES.md: tests/mesh/cli/test_mesh_cli.cpp).
 #include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -17,64 +16,7 @@
 namespace st {
 namespace {
 
-struct Expected {
-  const char* file;
-  std::size_t vertices, used, triangles;
-  bool closed;
-  std::size_t loops, boundary_edges, nm_edges, nm_verts;
-  bool oriented;
-  std::size_t components;
-  int genus;  // -1: null
-  std::size_t duplicates, unreferenced;
-};
-
-// Copied from the table in SOURCES.md (the source of truth for these files).
-const Expected kTable[] = {
-    {"fandisk.obj", 6475, 6475, 12946, true, 0, 0, 0, 0, true, 1, 0, 0, 0},
-    {"homer.obj", 6002, 6002, 12000, true, 0, 0, 0, 0, true, 1, 0, 0, 0},
-    {"knot1.obj", 3200, 3200, 6400, true, 0, 0, 0, 0, true, 1, 1, 0, 0},
-    {"kuka-kr16-robot.obj", 12193, 12193, 24027, false, 31, 367, 0, 8, true, 25, -1, 0, 0},
-    {"spot.obj", 11533, 11533, 23062, true, 0, 0, 0, 0, true, 1, 0, 0, 0},
-    {"stanford-bunny.obj", 35947, 34834, 69451, false, 5, 223, 0, 0, true, 1, -1, 0, 1113},
-    {"stanford-dragon-res2.obj", 100250, 100207, 202520, true, 0, 0, 2534, 16, true, 7, -1, 1489,
-     43},
-    {"steins-asteroid.obj", 29074, 29074, 58144, true, 0, 0, 0, 0, true, 1, 0, 0, 0},
-};
-
-class SharedMeshStats : public ::testing::TestWithParam<Expected> {};
-
-TEST_P(SharedMeshStats, MatchesSourcesTable) {
-  const Expected& e = GetParam();
-  ST_REQUIRE_SHARED_MESH(e.file);
-  auto r = test::RunCli({"inspect", "--json", test::SharedMeshPath(e.file).string()});
-  ASSERT_EQ(r.code, 0) << r.err;
-  auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["vertices"], e.vertices);
-  EXPECT_EQ(j["vertices_used"], e.used);
-  EXPECT_EQ(j["unreferenced_vertices"], e.unreferenced);
-  EXPECT_EQ(j["triangles"], e.triangles);
-  EXPECT_EQ(j["closed"], e.closed);
-  EXPECT_EQ(j["boundary_loops"], e.loops);
-  EXPECT_EQ(j["boundary_edges"], e.boundary_edges);
-  EXPECT_EQ(j["nonmanifold_edges"], e.nm_edges);
-  EXPECT_EQ(j["nonmanifold_vertices"], e.nm_verts);
-  EXPECT_EQ(j["oriented"], e.oriented);
-  EXPECT_EQ(j["components"], e.components);
-  EXPECT_EQ(j["duplicate_triangles"], e.duplicates);
-  EXPECT_EQ(j["degenerate_triangles"], 0);
-  if (e.genus < 0)
-    EXPECT_TRUE(j["genus"].is_null());
-  else
-    EXPECT_EQ(j["genus"], e.genus);
-}
-
-INSTANTIATE_TEST_SUITE_P(All, SharedMeshStats, ::testing::ValuesIn(kTable),
-                         [](const auto& info) {
-                           std::string n = info.param.file;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+// (The shared meshes' `inspect --json` against SOURCES.md: tests/mesh/cli/test_mesh_cli.cpp.)
 
 TEST(MeshStats, SpotBoundingBoxMatchesSources) {
   Result<Mesh> m = ReadMesh(test::SharedMeshPath("spot.obj"));

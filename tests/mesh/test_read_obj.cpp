@@ -55,19 +55,8 @@ TEST_P(ReadObjBad, RefusedWithLocation) {
   ExpectBadFile(GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, ReadObjBad,
-    ::testing::Values(BadFile{"nan_vertex.obj", ":3: ", "non-finite coordinate 'nan'"},
-                      BadFile{"inf_vertex.obj", ":4: ", "non-finite coordinate '-inf'"},
-                      BadFile{"index_out_of_range.obj", ":5: ", "face uses vertex 4"},
-                      BadFile{"index_zero.obj", ":4: ", "vertex index 0"},
-                      BadFile{"two_vertex_face.obj", ":5: ", "face has 2 corner(s)"},
-                      BadFile{"non_numeric.obj", ":2: ", "'zero' is not a number"},
-                      BadFile{"no_faces.obj", ": ", "no faces"},
-                      BadFile{"empty.obj", ": ", "file is empty"},
-                      BadFile{"binary_garbage.obj", ":1: ", "unknown OBJ statement"},
-                      BadFile{"non_utf8.obj", ":3: ", "'1?' is not a number"}),
-    [](const auto& p) { return BadFileTestName(p); });
+INSTANTIATE_TEST_SUITE_P(Files, ReadObjBad, ::testing::ValuesIn(kBadObjFiles),
+                         [](const auto& p) { return BadFileTestName(p); });
 
 // The same cube written in every format reads as the same mesh: same vertex order, bit-equal
 // coordinates, same triangles (STL by welding, PLY/OFF/OBJ by their vertex records).

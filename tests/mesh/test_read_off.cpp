@@ -101,20 +101,8 @@ TEST_P(ReadOffBad, RefusedWithLocation) {
   ExpectBadFile(GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, ReadOffBad,
-    ::testing::Values(
-        BadFile{"bad_magic.off", ":1: ", "not an OFF file"},
-        BadFile{"bad_counts.off", ":2: ", "bad counts line '3 one 0'"},
-        BadFile{"too_few_vertices.off", ":7: ", "vertex 3 has 4 values"},
-        BadFile{"too_few_faces.off", ":6: ", "end of file at face 1 of 2"},
-        BadFile{"index_out_of_range.off", ":7: ", "face 1 uses vertex 3"},
-        BadFile{"two_corner_face.off", ":7: ", "face 1 has 2 corner(s)"},
-        BadFile{"nan_coordinate.off", ":4: ", "vertex 1 has a non-finite coordinate z = nan"},
-        BadFile{"trailing_garbage.off", ":7: ", "after the last face"},
-        BadFile{"no_faces.off", ":2: ", "0 faces"},
-        BadFile{"huge_count.off", ":2: ", "4000000000 vertices, above the reader's budget"}),
-    [](const auto& p) { return BadFileTestName(p); });
+INSTANTIATE_TEST_SUITE_P(Files, ReadOffBad, ::testing::ValuesIn(kBadOffFiles),
+                         [](const auto& p) { return BadFileTestName(p); });
 
 }  // namespace
 }  // namespace st::test

@@ -365,26 +365,8 @@ TEST_P(ReadPlyBad, RefusedWithLocation) {
   ExpectBadFile(GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, ReadPlyBad,
-    ::testing::Values(
-        BadFile{"bad_magic.ply", ":1: ", "not a PLY file"},
-        BadFile{"bad_format.ply", ":2: ", "unknown PLY format 'binary_middle_endian'"},
-        BadFile{"missing_end_header.ply", ":9: ", "'end_header' missing"},
-        BadFile{"unknown_property_type.ply", ":5: ", "unknown property type 'real'"},
-        BadFile{"vertex_count_lies.ply", ":13: ", "vertex 3 has more values than the header"},
-        BadFile{"face_index_out_of_range.ply", ":13: ", "face 0 uses vertex 3"},
-        BadFile{"two_corner_face.ply", ":13: ", "face 0 has 2 corner(s)"},
-        BadFile{"nan_coordinate.ply", ":11: ", "vertex 1 has a non-finite coordinate y = nan"},
-        BadFile{"trailing_garbage.ply", ":14: ", "after the last element"},
-        BadFile{"no_face_element.ply", ": ", "no 'face' element"},
-        BadFile{"huge_count.ply", ":3: ", "4000000000 vertices, above the reader's budget"},
-        BadFile{"count_exceeds_file.ply", ": vertex 3 of 50000000 (byte offset 36", "truncated"},
-        BadFile{"binary_truncated.ply", ": face 5 of 6 (byte offset 181", "truncated"},
-        BadFile{"binary_truncated_vertices.ply", ": vertex 5 of 8 (byte offset 60", "truncated"},
-        BadFile{"binary_index_out_of_range.ply", ": face 4 ", "uses vertex 8"},
-        BadFile{"binary_inf.ply", ": vertex 6 ", "non-finite coordinate x = inf"}),
-    [](const auto& p) { return BadFileTestName(p); });
+INSTANTIATE_TEST_SUITE_P(Files, ReadPlyBad, ::testing::ValuesIn(kBadPlyFiles),
+                         [](const auto& p) { return BadFileTestName(p); });
 
 }  // namespace
 }  // namespace st::test

@@ -164,19 +164,8 @@ TEST_P(ReadStlBad, RefusedWithLocation) {
   ExpectBadFile(GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, ReadStlBad,
-    ::testing::Values(
-        BadFile{"binary_truncated.stl", ": binary STL header",
-                "should be 84 + 50 x 12 = 684 bytes, but it is 664 bytes"},
-        BadFile{"huge_count.stl", ": binary STL header",
-                "declares 4000000000 facets, so the file should be 84 + 50 x 4000000000"},
-        BadFile{"binary_nan.stl", ": facet 5 (byte offset 334)", "non-finite coordinate y = nan"},
-        BadFile{"ascii_missing_endloop.stl", ":14: ", "expected 'endloop' after the third vertex"},
-        BadFile{"nan_coordinate.stl", ":6: ", "facet 0 corner 2 has a non-finite coordinate"},
-        BadFile{"ascii_no_endsolid.stl", ":16: ", "expected 'endsolid'"},
-        BadFile{"too_short.stl", ": 14 bytes", "too short for a binary STL"}),
-    [](const auto& p) { return BadFileTestName(p); });
+INSTANTIATE_TEST_SUITE_P(Files, ReadStlBad, ::testing::ValuesIn(kBadStlFiles),
+                         [](const auto& p) { return BadFileTestName(p); });
 
 }  // namespace
 }  // namespace st::test
