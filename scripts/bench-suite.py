@@ -1016,12 +1016,12 @@ def table_budget(suite, runs):
                 "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\", \"Memory (session 11)\") |" % (
                     fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
                     budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
-                                   "one keyframe's own peak, in its depth objective's acceptance (keyframes 2 "
-                                   "and 3 since session 11, within a few MB of each other): two full-size "
-                                   "OpenCV SGBM matches at once (≤ 64 MiB of cost volumes) on top of the "
-                                   "keyframe's three evaluators (≈ 53 MB) and the candidates' fields and eye "
-                                   "images, and ≈ 80 MB outside the heap (libLLVM, Mesa) — not growth between "
-                                   "keyframes (docs/benchmarks.md \"Memory (session 11)\")")))
+                                   "timing-dependent since a1a4e18: when the last keyframe's deferred report "
+                                   "matches (SGBM cost volumes, its eyes) coincide with the Draco encode, ≈ 405 MB; "
+                                   "before it (session 11's memory changes on 1ad7cf8) a keyframe's depth-objective "
+                                   "acceptance, ≈ 385 MB (two full-size SGBM matches at once beside the "
+                                   "keyframe's three evaluators); ≈ 80 MB outside the heap (libLLVM, Mesa) "
+                                   "(docs/benchmarks.md \"Memory (session 11)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):
