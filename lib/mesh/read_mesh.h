@@ -55,6 +55,10 @@ struct ReadInfo {
   MeshFormat format = MeshFormat::kUnknown;
   std::size_t polygons_triangulated = 0;  // faces with > 3 corners
   bool normals_from_file = false;
+  // No two vertices at exactly the same position (== on each coordinate): the STL reader,
+  // which makes its vertices by that weld, says so, and LoadMesh's exact weld then joins none
+  // without looking (issue 20: the weld's hashes and tables for 184k vertices).
+  bool positions_distinct = false;
   std::vector<std::string> notes;  // e.g. why file normals were not used
 };
 
@@ -63,10 +67,11 @@ struct ReadInfo {
 // once. Indices are 0-based; only the OBJ reader fills it (when given one), and only on
 // success.
 struct ObjTexCoords {
-  std::vector<float> vt;             // u, v per `vt` record (a missing v is 0)
-  std::vector<long long> vertex_vt;  // per vertex record: the first vt a corner pairs it with, or -1
-  bool consistent = true;            // no vertex paired with two vt of different (u, v)
-  bool all_corners_have_vt = true;   // every face corner names a vt
+  std::vector<float> vt;  // u, v per `vt` record (a missing v is 0)
+  std::vector<long long>
+      vertex_vt;                    // per vertex record: the first vt a corner pairs it with, or -1
+  bool consistent = true;           // no vertex paired with two vt of different (u, v)
+  bool all_corners_have_vt = true;  // every face corner names a vt
   std::vector<std::string> mtllibs;  // every name after every `mtllib`, in file order
   std::string usemtl;                // the first `usemtl`'s name ("" when none)
 };

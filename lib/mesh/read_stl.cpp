@@ -348,6 +348,9 @@ Result<Mesh> ReadStl(std::string_view bytes, const std::string& name, const Read
                      ReadInfo* info) {
   ReadInfo local_info;  // the per-format entry points may be called without one
   if (!info) info = &local_info;
+  // Both readers make the vertices by the exact weld (read_mesh.h ReadInfo); a failed read
+  // gives no mesh the flag could describe.
+  info->positions_distinct = true;
   std::uint64_t count = 0;
   if (bytes.size() >= 84) {
     std::uint32_t u;

@@ -8,7 +8,9 @@
 #include <random>
 
 #include "core/parallel.h"
+#include "mesh/load_mesh.h"
 #include "mesh/read_mesh.h"
+#include "mesh/weld_vertices.h"
 #include "read_test_util.h"
 #include "support/shapes.h"
 
@@ -67,6 +69,41 @@ TEST(ReadStl, WeldsExactlyEqualCoordinatesOnlyAndMinusZeroIsZero) {
   EXPECT_FALSE(std::signbit(r->positions[2][0]));
   EXPECT_EQ(r->positions[3], Eigen::Vector3d(static_cast<double>(1.0000001f), 1, 0));
   EXPECT_FALSE(r->has_normals());
+}
+
+// The reader says its vertices are distinct (ReadInfo::positions_distinct), and LoadMesh's
+// exact weld then skips its search: the identity it takes must be what WeldVertices finds on
+// the same mesh (nothing to join: -0.0 and 0.0 are one vertex already); a tolerance weld still
+// searches and joins the two points 1e-7 apart.
+TEST(ReadStl, VerticesAreDistinctSoTheExactWeldOfLoadJoinsNone) {
+  std::vector<Facet> f = {
+      {{0, 0, 0}, {0, 0, 0, 1, 0, 0, 0, 1, 0}},
+      {{0, 0, 0}, {-0.0f, 1, -0.0f, 1, 0, 0, 1.0000001f, 1, 0}},
+      {{0, 0, 0}, {1.0000001f, 1, 0, 1, 0, 0, 1, 1, 0}},
+  };
+  for (const std::string& bytes : {Binary(f), Binary(f, "solid x")}) {
+    ReadInfo info;
+    Result<Mesh> r = ReadMeshFromMemory(bytes, MeshFormat::kStl, "mem.stl", {}, &info);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_TRUE(info.positions_distinct);
+    Mesh copy = *r;
+    const WeldResult searched = WeldVertices(copy, WeldOptions{});
+    EXPECT_EQ(searched.copies_joined, 0u);
+    Result<LoadedMesh> exact = PrepareLoadedMesh(*r, info, "mem.stl", LoadOptions{});
+    ASSERT_TRUE(exact.ok()) << exact.status().message();
+    EXPECT_EQ(exact->weld.representative, searched.representative);
+    EXPECT_EQ(exact->weld.copies_joined, 0u);
+    LoadOptions near;
+    near.weld.tolerance = 1e-5;
+    Result<LoadedMesh> joined = PrepareLoadedMesh(*r, info, "mem.stl", near);
+    ASSERT_TRUE(joined.ok()) << joined.status().message();
+    EXPECT_EQ(joined->weld.copies_joined, 1u);
+  }
+  ReadInfo obj;
+  ASSERT_TRUE(ReadMeshFromMemory("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", MeshFormat::kObj, "m.obj",
+                                 {}, &obj)
+                  .ok());
+  EXPECT_FALSE(obj.positions_distinct);  // only the STL reader says so
 }
 
 // The binary reader's parallel path (20000 facets and more: corners hashed, welded per
