@@ -5,19 +5,26 @@
     python3 scripts/readme-figures.py OUT_DIR --write FILE    # write it (main-job.sh does)
     python3 scripts/readme-figures.py OUT_DIR --splice README.md
     python3 scripts/readme-figures.py OUT_DIR --check README.md  # exit 1 when README differs
+    python3 scripts/readme-figures.py OUT_DIR --images docs/images  # README's pictures
 
 OUT_DIR is the main job's output folder (scripts/main-job.sh): the fragment is computed from
 its bake report (spot_report.json). --splice replaces what README.md holds between the
 markers <!-- main-job-figures:begin --> and <!-- main-job-figures:end -->; --check is what
 the test MainJob.ReadmeFiguresAreTheLatestBakes runs. After a change that moves the
 numbers: run the main job, then --splice, and commit README.md with the change.
+--images copies the main job's renders that README shows (PICTURES) into the folder, so the
+pictures and the figures come from the same bake.
 """
 import json
 import pathlib
+import shutil
 import sys
 
 BEGIN = "<!-- main-job-figures:begin -->"
 END = "<!-- main-job-figures:end -->"
+# The main job's renders README.md shows (scripts/main-job.sh writes them into OUT_DIR).
+PICTURES = ["spot_anaglyph.png", "spot_before.png", "spot_after.png",
+            "spot_textured_before.png", "spot_textured_after.png"]
 
 
 def pct(x):
@@ -25,7 +32,10 @@ def pct(x):
 
 
 def fragment(out_dir):
-    report = json.loads((pathlib.Path(out_dir) / "spot_report.json").read_text())
+    path = pathlib.Path(out_dir) / "spot_report.json"
+    if not path.is_file():
+        raise SystemExit(f"readme-figures: {path} not found: run scripts/main-job.sh first")
+    report = json.loads(path.read_text())
     keyframes = report["inputs"][0]["keyframes"]
     depth = " and ".join(
         f"from {k['depth_mse_harmonic_initial']:.4f} to {k['depth_mse_harmonic_offsets']:.4f} "
@@ -57,6 +67,14 @@ def main(argv):
         path.write_text(frag)
     elif mode == "--splice":
         path.write_text(splice(path.read_text(), frag))
+    elif mode == "--images":
+        missing = [p for p in PICTURES if not (pathlib.Path(argv[1]) / p).is_file()]
+        if missing:
+            sys.stderr.write(f"readme-figures: {argv[1]} lacks {', '.join(missing)}: "
+                             f"run scripts/main-job.sh first\n")
+            return 1
+        for p in PICTURES:
+            shutil.copyfile(pathlib.Path(argv[1]) / p, path / p)
     elif mode == "--check":
         text = path.read_text()
         if splice(text, frag) != text:

@@ -39,11 +39,12 @@ nlohmann::ordered_json MetricsJson(const EyeMetrics& m) {
 
 // Share of `a`'s line pixels with a line pixel of `b` in the same row at x + d,
 // d ∈ [dmin − slack, dmax + slack] (disparity of b relative to a).
-double LineMatch(const RenderedEye& a, const RenderedEye& b, double dmin, double dmax,
-                 double slack, std::size_t* count) {
+double LineMatch(const RenderedEye& a, const RenderedEye& b, double dmin, double dmax, double slack,
+                 std::size_t* count) {
   const int w = a.image.width, h = a.image.height;
   std::size_t total = 0, matched = 0;
-  const int lo = static_cast<int>(std::floor(dmin - slack)), hi = static_cast<int>(std::ceil(dmax + slack));
+  const int lo = static_cast<int>(std::floor(dmin - slack)),
+            hi = static_cast<int>(std::ceil(dmax + slack));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       if (!a.lines[static_cast<std::size_t>(y) * w + x]) continue;
@@ -141,8 +142,8 @@ Status CheckDepth(const KeyframeContext& c, KeyframeVerification& kv,
     const double vb = harmonic ? p.baked->mse_harmonic : p.baked->mse_nearest;
     const double vi = harmonic ? p.init->mse_harmonic : p.init->mse_nearest;
     if (p.eye == Eye::kCenter && vb > vi * (1 + c.o.mse_tolerance) + 1e-12)
-      kv.failures.push_back(c.Where() + ", " + p.name + " eye: baked " + VerifyMetricName(c.o.metric) +
-                            " depth MSE " + std::to_string(vb) +
+      kv.failures.push_back(c.Where() + ", " + p.name + " eye: baked " +
+                            VerifyMetricName(c.o.metric) + " depth MSE " + std::to_string(vb) +
                             " is worse than the initial light's " + std::to_string(vi));
   }
   return Status::Ok();
@@ -166,8 +167,8 @@ Status CheckLines(const KeyframeContext& c, KeyframeVerification& kv, RenderedEy
     // Screen disparity, right minus left (camera.h): the matcher's formula, negated.
     auto disp = [&](double z) { return -StereoDisparityPx(c.rig, c.o.height, z); };
     const double d0 = disp(dmin), d1 = disp(dmax);
-    kv.line_match_left = LineMatch(*ll, *rl, std::min(d0, d1), std::max(d0, d1),
-                                   c.o.line_slack_px, &kv.line_pixels_left);
+    kv.line_match_left = LineMatch(*ll, *rl, std::min(d0, d1), std::max(d0, d1), c.o.line_slack_px,
+                                   &kv.line_pixels_left);
     kv.line_match_right = LineMatch(*rl, *ll, -std::max(d0, d1), -std::min(d0, d1),
                                     c.o.line_slack_px, &kv.line_pixels_right);
   }
@@ -336,20 +337,19 @@ Status CheckRatios(const KeyframeContext& c, KeyframeVerification& kv) {
       worst = r;
     }
   }
-  kv.ratio_check = std::to_string(match.reproduced) + " of " +
-                   std::to_string(bk.segment_ratio.size()) + " segments (" +
-                   std::to_string(match.share()) + " of their pixels) at " +
-                   std::to_string(bk.analysis_width) + "x" + std::to_string(bk.analysis_height) +
-                   " (" + bk.segment_rule + ", min " + std::to_string(bk.segment_min_pixels) +
-                   " pixels)";
+  kv.ratio_check =
+      std::to_string(match.reproduced) + " of " + std::to_string(bk.segment_ratio.size()) +
+      " segments (" + std::to_string(match.share()) + " of their pixels) at " +
+      std::to_string(bk.analysis_width) + "x" + std::to_string(bk.analysis_height) + " (" +
+      bk.segment_rule + ", min " + std::to_string(bk.segment_min_pixels) + " pixels)";
   if (kv.max_ratio_beyond_precision > c.o.ratio_tolerance)
     kv.failures.push_back(
         c.Where() + ": a segment's bright ratio differs by " +
         std::to_string(kv.max_ratio_beyond_precision) +
         " from the bake's beyond what the file's precision allows (segment " +
         std::to_string(worst) + " of the re-segmentation, " + std::to_string(seg.sizes[worst]) +
-        " pixels: stored " + std::to_string(stored[worst].bright / stored[worst].pixels) +
-        " of " + std::to_string(std::llround(stored[worst].pixels)) + " pixels, re-measured " +
+        " pixels: stored " + std::to_string(stored[worst].bright / stored[worst].pixels) + " of " +
+        std::to_string(std::llround(stored[worst].pixels)) + " pixels, re-measured " +
         std::to_string(band.at[worst]) + ", " + std::to_string(band.lo[worst]) + " to " +
         std::to_string(band.hi[worst]) + " within the precision)");
   return Status::Ok();
@@ -372,8 +372,10 @@ Status CheckGolden(const KeyframeContext& c, KeyframeVerification& kv, Verificat
   }
   Result<Image8> gold = ReadPng(gp);
   if (!gold.ok())
-    return InvalidInput(gp.string() + ": golden image missing or unreadable (create it with "
-                        "--update-golden): " + gold.status().message());
+    return InvalidInput(gp.string() +
+                        ": golden image missing or unreadable (create it with "
+                        "--update-golden): " +
+                        gold.status().message());
   if (gold->width != ana.width || gold->height != ana.height || gold->channels != 3) {
     kv.golden_bad_fraction = 1.0;
   } else {
@@ -400,7 +402,8 @@ Status CheckGolden(const KeyframeContext& c, KeyframeVerification& kv, Verificat
 nlohmann::ordered_json KeyframeReport(const KeyframeVerification& kv, bool golden) {
   nlohmann::ordered_json j;
   j["time"] = kv.time;
-  j["center"] = {{"baked", MetricsJson(kv.center_baked)}, {"initial", MetricsJson(kv.center_initial)}};
+  j["center"] = {{"baked", MetricsJson(kv.center_baked)},
+                 {"initial", MetricsJson(kv.center_initial)}};
   j["left"] = {{"baked", MetricsJson(kv.left_baked)}, {"initial", MetricsJson(kv.left_initial)}};
   j["right"] = {{"baked", MetricsJson(kv.right_baked)}, {"initial", MetricsJson(kv.right_initial)}};
   auto mj = [](const StereoMatchScore& m) {
@@ -413,8 +416,10 @@ nlohmann::ordered_json KeyframeReport(const KeyframeVerification& kv, bool golde
                   {"initial", mj(kv.matcher_initial)},
                   {"baked_lines", mj(kv.matcher_lines)},
                   {"initial_lines", mj(kv.matcher_lines_initial)}};
-  j["lines"] = {{"pixels_left", kv.line_pixels_left}, {"pixels_right", kv.line_pixels_right},
-                {"match_left", kv.line_match_left}, {"match_right", kv.line_match_right}};
+  j["lines"] = {{"pixels_left", kv.line_pixels_left},
+                {"pixels_right", kv.line_pixels_right},
+                {"match_left", kv.line_match_left},
+                {"match_right", kv.line_match_right}};
   j["segments"] = kv.segments;
   j["segments_reproduced"] = kv.segments_reproduced;
   j["segment_pixels_reproduced"] = kv.segment_pixels_reproduced;
@@ -443,11 +448,14 @@ const char* VerifyMetricName(VerifyMetric m) {
   return m == VerifyMetric::kNearest ? "nearest" : "harmonic";
 }
 
+bool SizeFromBake(const VerifyOptions& o) {
+  return o.width == 0 && o.height == 0;
+}
+
 std::string ValidateVerifyOptions(const VerifyOptions& o) {
   if (o.metric != VerifyMetric::kHarmonic && o.metric != VerifyMetric::kNearest)
     return "unknown --metric (use harmonic or nearest)";
-  const bool from_bake = o.width == 0 && o.height == 0;
-  if (!from_bake && (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192))
+  if (!SizeFromBake(o) && (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192))
     return "--size must be between 16x16 and 8192x8192 (or bake)";
   if (!(o.mse_tolerance >= 0) || !(o.ratio_tolerance >= 0) || !(o.line_slack_px >= 0) ||
       !(o.line_match_min >= 0 && o.line_match_min <= 1))
@@ -461,7 +469,7 @@ namespace {
 // The options of keyframe k: the given size, or (0 × 0) the keyframe's analysis size.
 VerifyOptions KeyframeOptions(const VerifyOptions& o, const BakedKeyframe& kf) {
   VerifyOptions ko = o;
-  if (o.width == 0 && o.height == 0) {
+  if (SizeFromBake(o)) {
     const bool recorded = kf.analysis_width >= 16 && kf.analysis_height >= 16 &&
                           kf.analysis_width <= 8192 && kf.analysis_height <= 8192;
     ko.width = recorded ? kf.analysis_width : kVerifyFallbackSize;
@@ -479,15 +487,17 @@ Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& o
   if (!renderer.ok()) return renderer.status();
   const Bounds bounds = AssetBounds(asset);
   out.report["metric"] = VerifyMetricName(o.metric);
+  std::vector<VerifyOptions> keyframe_options;
+  for (const BakedKeyframe& kf : asset.keyframes)
+    keyframe_options.push_back(KeyframeOptions(o, kf));
   // The size of every check: the option's, or (size_from "bake") keyframe 0's analysis size;
   // each keyframe's own is in keyframes[k].size.
-  const VerifyOptions first =
-      asset.keyframes.empty() ? o : KeyframeOptions(o, asset.keyframes.front());
+  const VerifyOptions& first = keyframe_options.empty() ? o : keyframe_options.front();
   out.report["size"] = {first.width, first.height};
-  out.report["size_from"] = o.width == 0 && o.height == 0 ? "bake" : "option";
+  out.report["size_from"] = SizeFromBake(o) ? "bake" : "option";
   out.report["keyframes"] = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < asset.keyframes.size(); ++k) {
-    const VerifyOptions ko = KeyframeOptions(o, asset.keyframes[k]);
+    const VerifyOptions& ko = keyframe_options[k];
     const FrameState f = FrameAtKeyframe(asset, k);
     const KeyframeContext c{asset,
                             ko,

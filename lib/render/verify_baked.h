@@ -55,8 +55,8 @@ struct VerifyOptions {
   int width = 0;
   int height = 0;
   VerifyMetric metric = VerifyMetric::kHarmonic;  // the gating metric
-  double mse_tolerance = 0.05;      // baked <= initial · (1 + tolerance)
-  double line_match_min = 0.9;      // share of line pixels with a partner in the other eye
+  double mse_tolerance = 0.05;                    // baked <= initial · (1 + tolerance)
+  double line_match_min = 0.9;  // share of line pixels with a partner in the other eye
   double line_slack_px = 2.0;
   // A stored ratio may lie this far outside the re-measured band (the ratio with the toon
   // threshold moved by ± the file's L·N precision), per reproduced segment.
@@ -74,10 +74,10 @@ struct VerifyOptions {
   // baked-with-lines rmse <= initial-with-lines rmse · (1 + tolerance) + slack_px; < 0 disables.
   double matcher_lines_tolerance = 0.05;
   double matcher_lines_slack_px = 0.05;
-  std::filesystem::path golden_dir; // empty: no golden check
+  std::filesystem::path golden_dir;  // empty: no golden check
   std::string golden_name = "golden";
-  bool update_golden = false;       // write the goldens instead of comparing
-  int golden_channel_tolerance = 2; // per-channel difference allowed
+  bool update_golden = false;              // write the goldens instead of comparing
+  int golden_channel_tolerance = 2;        // per-channel difference allowed
   double golden_max_bad_fraction = 0.002;  // share of pixels allowed beyond it
   // Added to the keyframe numbers of messages and golden names (VerifyBakedPoses verifies
   // keyframe k of an animated bake as a one-keyframe asset: its number is k, not 0).
@@ -98,10 +98,10 @@ struct KeyframeVerification {
   StereoMatchScore matcher_baked, matcher_initial, matcher_lines, matcher_lines_initial;
   double line_match_left = 1, line_match_right = 1;  // 1 when there are no lines
   std::size_t line_pixels_left = 0, line_pixels_right = 0;
-  int segments = 0;                       // of the fresh segmentation
-  std::size_t segments_reproduced = 0;    // stored segments found again (match_segments.h)
-  double segment_pixels_reproduced = 0;   // their share of the stored segments' pixels
-  double max_ratio_difference = 0;        // |re-measured − stored|, over reproduced segments
+  int segments = 0;                      // of the fresh segmentation
+  std::size_t segments_reproduced = 0;   // stored segments found again (match_segments.h)
+  double segment_pixels_reproduced = 0;  // their share of the stored segments' pixels
+  double max_ratio_difference = 0;       // |re-measured − stored|, over reproduced segments
   // How far a stored ratio lies outside the band of the re-measured ratio with the toon
   // threshold moved by the file's L·N precision (verify_baked.cpp RemeasuredRatios): the bound.
   double max_ratio_beyond_precision = 0;
@@ -122,11 +122,15 @@ struct Verification {
 
 // Empty when valid, else what is wrong (naming the option).
 std::string ValidateVerifyOptions(const VerifyOptions& options);
+// True when the options leave the size to the bake (0 × 0, `--size bake`): each keyframe is
+// checked at its own analysis size.
+bool SizeFromBake(const VerifyOptions& options);
 
-// Code::kUsage for invalid options, Code::kProcessing when GL fails, kOutput when a golden/diff image cannot be written,
-// kInvalidInput when a golden image is missing or unreadable. `albedo` (the enriched glTF's base
-// colour, surface_albedo.h; null or empty: the two tones alone) is drawn by every GL render of the
-// check, as `render` draws it, so the golden images of a textured asset show its texture.
+// Code::kUsage for invalid options, Code::kProcessing when GL fails, kOutput when a golden/diff
+// image cannot be written, kInvalidInput when a golden image is missing or unreadable. `albedo`
+// (the enriched glTF's base colour, surface_albedo.h; null or empty: the two tones alone) is drawn
+// by every GL render of the check, as `render` draws it, so the golden images of a textured asset
+// show its texture.
 Result<Verification> VerifyBaked(const BakedAsset& asset, const VerifyOptions& options,
                                  const SurfaceAlbedo* albedo = nullptr);
 

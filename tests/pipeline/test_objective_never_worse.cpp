@@ -60,8 +60,7 @@ Models Measure(ToonRenderer& renderer, const FrameState& f, const StereoRig& rig
   const std::vector<std::uint8_t> feat = FindFeaturePixels(c->image, c->object);
   const DepthErrorField nearest = ComputeDepthError(size, size, c->depth, c->object, feat);
   m.nearest = nearest.normalized_mse;
-  m.harmonic =
-      ComputeHarmonicDepth(size, size, c->depth, c->object, feat, nearest).normalized_mse;
+  m.harmonic = ComputeHarmonicDepth(size, size, c->depth, c->object, feat, nearest).normalized_mse;
   Result<RenderedEye> l = renderer.Render(f, rig.View(Eye::kLeft, 1.0), f.light, ro);
   Result<RenderedEye> r = renderer.Render(f, rig.View(Eye::kRight, 1.0), f.light, ro);
   EXPECT_TRUE(l.ok() && r.ok());
@@ -157,7 +156,8 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
                       report.string(), "-q"});
     ASSERT_EQ(r.code, 0) << r.err;
     std::ifstream report_in(report);
-    const nlohmann::json report_keyframes = nlohmann::json::parse(report_in)["inputs"][0]["keyframes"];
+    const nlohmann::json report_keyframes =
+        nlohmann::json::parse(report_in)["inputs"][0]["keyframes"];
     Result<BakedAsset> asset = ReadBakedFile(glb);
     ASSERT_TRUE(asset.ok()) << asset.status().message();
     ASSERT_EQ(asset->keyframes[0].objective, "depth");
@@ -208,28 +208,30 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
         const Models w = Measure(**renderer, with_offsets, rig, size, true);
         const Models q = Measure(**renderer, plain, rig, size, true);
         const Models& s = plain_start ? q : w;
-        std::printf("%s k%zu %d²: harmonic %.6f / start %.6f / with offsets %.6f / plain %.6f, "
-                    "matcher %.4f / %.4f / %.4f / %.4f px, nearest %.6f / %.6f\n",
-                    name, k, size, b.harmonic, s.harmonic, w.harmonic, q.harmonic, b.matcher,
-                    s.matcher, w.matcher, q.matcher, b.nearest, s.nearest);
+        std::printf(
+            "%s k%zu %d²: harmonic %.6f / start %.6f / with offsets %.6f / plain %.6f, "
+            "matcher %.4f / %.4f / %.4f / %.4f px, nearest %.6f / %.6f\n",
+            name, k, size, b.harmonic, s.harmonic, w.harmonic, q.harmonic, b.matcher, s.matcher,
+            w.matcher, q.matcher, b.nearest, s.nearest);
         bh.push_back(b.harmonic), sh.push_back(s.harmonic), rh.push_back(q.harmonic);
         bm.push_back(b.matcher), sm.push_back(s.matcher), rm.push_back(q.matcher);
         bn.push_back(b.nearest), sn.push_back(s.nearest);
         bl.push_back(b.matcher_lines), sl.push_back(s.matcher_lines);
         wh.push_back(w.harmonic), wm.push_back(w.matcher), wl.push_back(w.matcher_lines);
         ql.push_back(q.matcher_lines);
-        std::printf("%s k%zu %d²: matcher with the file's lines %.4f / start %.4f / with offsets "
-                    "%.4f / plain %.4f px\n",
-                    name, k, size, b.matcher_lines, s.matcher_lines, w.matcher_lines,
-                    q.matcher_lines);
+        std::printf(
+            "%s k%zu %d²: matcher with the file's lines %.4f / start %.4f / with offsets "
+            "%.4f / plain %.4f px\n",
+            name, k, size, b.matcher_lines, s.matcher_lines, w.matcher_lines, q.matcher_lines);
       }
       const Pooled h = PooledChange(bh, sh), m = PooledChange(bm, sm);
       const Pooled hr = PooledChange(rh, wh), mr = PooledChange(rm, wm);
       const Pooled nn = PooledChange(bn, sn);
-      std::printf("%s k%zu start %s; the initial light's offsets against none, matcher with "
-                  "lines %+.1f%%\n",
-                  name, k, plain_start ? "without offsets" : "with offsets",
-                  100 * PooledChange(wl, ql).change);
+      std::printf(
+          "%s k%zu start %s; the initial light's offsets against none, matcher with "
+          "lines %+.1f%%\n",
+          name, k, plain_start ? "without offsets" : "with offsets",
+          100 * PooledChange(wl, ql).change);
       // The objective kept the start (light and aggressiveness): the bake IS the start, and
       // the comparison below would measure only how reproducible the start's offsets are from
       // the file (fandisk: the refinement's decisions on 22 tiny segments flip at sub-quantum
@@ -243,8 +245,8 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
         EXPECT_TRUE(NoWorse(ml)) << name << " k" << k << " matcher with lines " << ml.change
                                  << " se " << ml.standard_error;
       }
-      std::printf("%s k%zu nearest-feature pooled %+.1f%% (se %.1f%%)\n", name, k,
-                  100 * nn.change, 100 * nn.standard_error);
+      std::printf("%s k%zu nearest-feature pooled %+.1f%% (se %.1f%%)\n", name, k, 100 * nn.change,
+                  100 * nn.standard_error);
       // The nearest-feature model (the third; the rule tests it too). Not asserted on fandisk:
       // there the start's offsets are not reproducible from the baked file (22 tiny segments
       // whose refinement decisions flip at sub-quantum input changes; the same light's offsets
@@ -255,10 +257,11 @@ TEST(ObjectiveNeverWorse, BakedShadingNoWorseThanTheStartOnIndependentMeasuremen
         EXPECT_TRUE(NoWorse(nn)) << name << " k" << k << " nearest " << nn.change << " se "
                                  << nn.standard_error;
       }
-      std::printf("%s k%zu pooled over %zu sizes: harmonic %+.1f%% (se %.1f%%), matcher %+.1f%% "
-                  "(se %.1f%%); start without offsets harmonic %+.1f%%, matcher %+.1f%%\n",
-                  name, k, sizes.size(), 100 * h.change, 100 * h.standard_error, 100 * m.change,
-                  100 * m.standard_error, 100 * hr.change, 100 * mr.change);
+      std::printf(
+          "%s k%zu pooled over %zu sizes: harmonic %+.1f%% (se %.1f%%), matcher %+.1f%% "
+          "(se %.1f%%); start without offsets harmonic %+.1f%%, matcher %+.1f%%\n",
+          name, k, sizes.size(), 100 * h.change, 100 * h.standard_error, 100 * m.change,
+          100 * m.standard_error, 100 * hr.change, 100 * mr.change);
       if (kept) {
         std::printf("%s k%zu kept the start light: offsets reproducibility only, not asserted\n",
                     name, k);
@@ -317,26 +320,13 @@ TEST(ObjectiveNeverWorse, VerifysHarmonicBoundHoldsAtTheBakesSize) {
 // every segment in range and make the full-size images read worse in depth than the same
 // light without them (384²: matcher 0.402 → 0.465 px, harmonic +12 %), while the acceptance's
 // pooled grids, four of them at half size, let them pass (optimize_light_depth.h "The front
-// light bounds the choice").
+// light bounds the choice"). Written by scripts/study_meshes.py, the one writer the held-out
+// study (scripts/heldout-study.py) uses too.
 void WriteBumpedTorus(const fs::path& path) {
-  constexpr int nu = 96, nv = 48;
-  constexpr double kPi = 3.14159265358979323846;
-  std::ofstream out(path);
-  char line[96];
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
-      const double r = 0.35 * (1 + 0.15 * std::sin(3 * u) * std::cos(2 * v));
-      std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", (1 + r * std::cos(v)) * std::cos(u),
-                    r * std::sin(v), (1 + r * std::cos(v)) * std::sin(u));
-      out << line;
-    }
-  auto index = [](int i, int j) { return (i % nu) * nv + (j % nv) + 1; };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const int a = index(i, j), b = index(i + 1, j), c = index(i + 1, j + 1), d = index(i, j + 1);
-      out << "f " << a << ' ' << c << ' ' << b << "\nf " << a << ' ' << d << ' ' << c << '\n';
-    }
+  const std::string command = "python3 '" + std::string(STEREOTOON_SOURCE_DIR) +
+                              "/scripts/study_meshes.py' torus '" + path.string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  ASSERT_TRUE(fs::is_regular_file(path)) << path;
 }
 
 // The front light bounds the bake (issue 23's targets: never worse than the front light):
@@ -348,7 +338,7 @@ void WriteBumpedTorus(const fs::path& path) {
 TEST(ObjectiveNeverWorse, FrontLightBoundsTheBakeOnABumpedTorus) {
   const fs::path dir = test::MakeTempDir("front_bound");
   const fs::path mesh = dir / "torus.obj";
-  WriteBumpedTorus(mesh);
+  ASSERT_NO_FATAL_FAILURE(WriteBumpedTorus(mesh));
   constexpr int kBakeSize = 384;
   std::vector<int> sizes;
   for (const int sixteenths : {14, 15, 16, 17, 18}) sizes.push_back(kBakeSize * sixteenths / 16);
