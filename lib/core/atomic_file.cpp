@@ -1,10 +1,12 @@
 #include "core/atomic_file.h"
 
 #include <fcntl.h>
+#include <omp.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -237,82 +239,160 @@ Status WriteFileAtomic(const fs::path& path, std::string_view text) {
                                           text.size()));
 }
 
-Result<std::string> ReadFileBytes(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
+namespace {
+
+// The checks and messages both readers below share.
+struct OpenedFile {
+  int fd = -1;
+  struct stat before {};
+  ~OpenedFile() {
+    if (fd >= 0) ::close(fd);
+  }
+  bool regular() const { return S_ISREG(before.st_mode); }
+};
+
+Status OpenForReading(const fs::path& path, OpenedFile& f) {
+  f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (f.fd < 0) {
     const int e = errno;
     if (e == ENOENT) return InvalidInput(path.string() + ": no such file: check the path");
     return InvalidInput(path.string() + ": cannot open for reading (" + ErrnoText(e) + ")");
   }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat before {};
-  if (::fstat(fd, &before) != 0)
+  if (::fstat(f.fd, &f.before) != 0)
     return InvalidInput(path.string() + ": cannot examine the file (" + ErrnoText(errno) + ")");
-  if (S_ISDIR(before.st_mode)) return InvalidInput(path.string() + ": is a directory, not a file");
-  const bool regular = S_ISREG(before.st_mode);
+  if (S_ISDIR(f.before.st_mode))
+    return InvalidInput(path.string() + ": is a directory, not a file");
+  return Status::Ok();
+}
+
+Status ReadError(const fs::path& path, std::size_t got, int e) {
+  return InvalidInput(path.string() + ": read error after " + std::to_string(got) + " bytes (" +
+                      ErrnoText(e) + "): the file or its device is damaged or unavailable");
+}
+
+// A regular file read whole: `got` bytes, counting the one asked for beyond its size at open.
+Status UnchangedSince(const fs::path& path, const OpenedFile& f, std::size_t got) {
+  struct stat after {};
+  const bool changed = ::fstat(f.fd, &after) != 0 || after.st_size != f.before.st_size ||
+                       got != static_cast<std::size_t>(f.before.st_size) ||
+                       after.st_mtim.tv_sec != f.before.st_mtim.tv_sec ||
+                       after.st_mtim.tv_nsec != f.before.st_mtim.tv_nsec;
+  if (changed)
+    return InvalidInput(path.string() + ": the file changed while it was read (" +
+                        std::to_string(f.before.st_size) + " bytes when opened, " +
+                        std::to_string(got) +
+                        " read): another program is writing or truncating it; retry when it "
+                        "is done");
+  return Status::Ok();
+}
+
+// A pipe or FIFO, to its end.
+Status ReadStream(const fs::path& path, const OpenedFile& f, std::string& data) {
+  std::vector<char> buf(1 << 20);
+  while (true) {
+    const ssize_t n = ::read(f.fd, buf.data(), buf.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return ReadError(path, data.size(), errno);
+    }
+    if (n == 0) return Status::Ok();
+    data.append(buf.data(), static_cast<std::size_t>(n));
+  }
+}
+
+// [offset, offset + n) of the file into p: *got bytes (fewer at the file's end); 0, or the
+// errno of a failed read after *got bytes.
+int ReadAt(int fd, char* p, std::size_t n, std::size_t offset, std::size_t* got) {
+  *got = 0;
+  while (*got < n) {
+    const ssize_t r = ::pread(fd, p + *got, n - *got, static_cast<off_t>(offset + *got));
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (r == 0) break;
+    *got += static_cast<std::size_t>(r);
+  }
+  return 0;
+}
+
+}  // namespace
+
+Result<std::string> ReadFileBytes(const fs::path& path) {
+  OpenedFile f;
+  if (Status s = OpenForReading(path, f); !s.ok()) return s;
   std::string data;
-  auto read_error = [&](int e) {
-    return InvalidInput(path.string() + ": read error after " + std::to_string(data.size()) +
-                        " bytes (" + ErrnoText(e) +
-                        "): the file or its device is damaged or unavailable");
-  };
-  if (regular) {
-    // Straight into the string (no bounce buffer, one copy): sized from fstat, then one byte
-    // more is asked for, so that a file that grew is seen as changed below.
-    const auto size = static_cast<std::size_t>(before.st_size);
-    data.reserve(size);
-    AdviseHugePages(data.data(), size);  // core/huge_pages.h, before resize() first touches it
-    data.resize(size);
-    std::size_t got = 0;
-    while (got < size) {
-      const ssize_t n = ::read(fd, data.data() + got, size - got);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const int e = errno;
-        data.resize(got);
-        return read_error(e);
-      }
-      if (n == 0) break;
-      got += static_cast<std::size_t>(n);
-    }
-    data.resize(got);
+  if (!f.regular()) {
+    if (Status s = ReadStream(path, f, data); !s.ok()) return s;
+    return data;
+  }
+  // Straight into the string (no bounce buffer, one copy): sized from fstat, then one byte
+  // more is asked for, so that a file that grew is seen as changed below.
+  const auto size = static_cast<std::size_t>(f.before.st_size);
+  data.reserve(size);
+  AdviseHugePages(data.data(), size);  // core/huge_pages.h, before resize() first touches it
+  data.resize(size);
+  std::size_t got = 0;
+  if (const int e = ReadAt(f.fd, data.data(), size, 0, &got); e) return ReadError(path, got, e);
+  data.resize(got);
+  if (got == size) {
     char more = 0;
-    while (got == size) {
-      const ssize_t n = ::read(fd, &more, 1);
-      if (n < 0 && errno == EINTR) continue;
-      if (n < 0) return read_error(errno);
-      if (n == 1) data.push_back(more);
-      break;
-    }
-  } else {
-    std::vector<char> buf(1 << 20);
-    while (true) {
-      const ssize_t n = ::read(fd, buf.data(), buf.size());
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return read_error(errno);
-      }
-      if (n == 0) break;
-      data.append(buf.data(), static_cast<std::size_t>(n));
-    }
+    std::size_t n = 0;
+    if (const int e = ReadAt(f.fd, &more, 1, size, &n); e) return ReadError(path, size, e);
+    if (n == 1) data.push_back(more);
   }
-  if (regular) {
-    struct stat after {};
-    const bool changed = ::fstat(fd, &after) != 0 || after.st_size != before.st_size ||
-                         data.size() != static_cast<std::size_t>(before.st_size) ||
-                         after.st_mtim.tv_sec != before.st_mtim.tv_sec ||
-                         after.st_mtim.tv_nsec != before.st_mtim.tv_nsec;
-    if (changed)
-      return InvalidInput(path.string() + ": the file changed while it was read (" +
-                          std::to_string(before.st_size) + " bytes when opened, " +
-                          std::to_string(data.size()) +
-                          " read): another program is writing or truncating it; retry when it "
-                          "is done");
-  }
+  if (Status s = UnchangedSince(path, f, data.size()); !s.ok()) return s;
   return data;
+}
+
+Result<FileBytes> ReadFileInParallel(const fs::path& path) {
+  OpenedFile f;
+  if (Status s = OpenForReading(path, f); !s.ok()) return s;
+  FileBytes out;
+  if (!f.regular()) {
+    std::string data;
+    if (Status s = ReadStream(path, f, data); !s.ok()) return s;
+    out.size = data.size();
+    out.data.reset(new char[std::max<std::size_t>(out.size, 1)]);
+    std::memcpy(out.data.get(), data.data(), out.size);
+    return out;
+  }
+  const auto size = static_cast<std::size_t>(f.before.st_size);
+  out.data.reset(new char[std::max<std::size_t>(size, 1)]);  // not zeroed
+  AdviseHugePages(out.data.get(), size);  // (done already when a LargeBlocksOnHugePages is open)
+  // Blocks start on whole huge pages of the buffer, so no two threads fault the same one.
+  const auto base = reinterpret_cast<std::uintptr_t>(out.data.get());
+  const int threads = static_cast<int>(
+      std::clamp<std::size_t>(std::min<std::size_t>(static_cast<std::size_t>(omp_get_max_threads()),
+                                                    size / kParallelReadBlockBytes),
+                              1, 64));
+  std::vector<std::size_t> cut(static_cast<std::size_t>(threads) + 1, size);
+  cut[0] = 0;
+  for (int k = 1; k < threads; ++k) {
+    const std::uintptr_t at = (base + size * k / threads) & ~(kHugePageBytes - 1);
+    cut[k] = std::max(cut[k - 1], static_cast<std::size_t>(at > base ? at - base : 0));
+  }
+  std::vector<std::size_t> got(static_cast<std::size_t>(threads), 0);
+  std::vector<int> error(static_cast<std::size_t>(threads), 0);
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+  for (int k = 0; k < threads; ++k)
+    error[k] = ReadAt(f.fd, out.data.get() + cut[k], cut[k + 1] - cut[k], cut[k], &got[k]);
+  // In file order, as one read would meet them: an error, else the bytes up to a short block.
+  std::size_t total = 0;
+  for (int k = 0; k < threads; ++k) {
+    total = cut[k] + got[k];
+    if (error[k]) return ReadError(path, total, error[k]);
+    if (total < cut[k + 1]) break;
+  }
+  if (total == size) {
+    char more = 0;
+    std::size_t n = 0;
+    if (const int e = ReadAt(f.fd, &more, 1, size, &n); e) return ReadError(path, size, e);
+    total += n;
+  }
+  if (Status s = UnchangedSince(path, f, total); !s.ok()) return s;
+  out.size = size;
+  return out;
 }
 
 }  // namespace st

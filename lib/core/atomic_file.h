@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -71,5 +72,23 @@ void IgnoreFileSizeSignal();
 // error (with the system's reason), or a regular file that changed size while it was read
 // (another program is writing or truncating it: retry when it is done).
 Result<std::string> ReadFileBytes(const std::filesystem::path& path);
+
+// A file's bytes in a buffer of their own (ReadFileInParallel).
+struct FileBytes {
+  std::unique_ptr<char[]> data;  // at least one byte, even for an empty file
+  std::size_t size = 0;
+  std::string_view view() const { return {data.get(), size}; }
+};
+// ReadFileBytes' contract and messages (and the same bytes), for the mesh readers' large
+// inputs (issue 20): the buffer is not zero-filled before the read (std::string's resize
+// writes every byte once more than the read does), and a regular file of at least two
+// kParallelReadBlockBytes is read by up to omp_get_max_threads() threads at once, each
+// pread(2)-ing one block of the file (blocks start on the buffer's 2 MiB pages, so each
+// thread also takes the first-touch faults and the kernel's zeroing of its own pages). A read
+// error is reported in the first block that failed (after the bytes before it in the file), a
+// short block (the file shrank) as a changed file. Pipes and FIFOs are read to their end by the
+// calling thread. Call it outside parallel regions (nested regions get one thread: a serial read).
+inline constexpr std::size_t kParallelReadBlockBytes = std::size_t{1} << 21;
+Result<FileBytes> ReadFileInParallel(const std::filesystem::path& path);
 
 }  // namespace st

@@ -28,14 +28,17 @@ namespace st {
 #if ST_LARGE_BLOCKS
 namespace {
 
-std::atomic<int> g_scopes{0};  // live LargeBlocksOnHugePages objects
+std::atomic<int> g_scopes{0};         // live LargeBlocksOnHugePages objects
+std::atomic<int> g_vertex_scopes{0};  // those of them opened with kVertexArrayBytes
 
 // A large block: 2 MiB aligned from malloc's posix_memalign (so std::free releases it, and
 // malloc reuses it afterwards as any other block), its size rounded up to whole huge pages
 // when the tail beyond the last one is at least half of one, advised before its first write.
-void* AllocateLarge(std::size_t n) {
+// In a scratch scope (kVertexArrayBytes) every block is whole huge pages.
+void* AllocateLarge(std::size_t n, bool whole) {
   const std::size_t tail = n % kHugePageBytes;
-  const std::size_t len = tail >= kHugePageBytes / 2 ? n - tail + kHugePageBytes : n;
+  const std::size_t len =
+      tail != 0 && (whole || tail >= kHugePageBytes / 2) ? n - tail + kHugePageBytes : n;
   void* p = nullptr;
   if (::posix_memalign(&p, kHugePageBytes, len) != 0) return nullptr;
   AdviseHugePages(p, len);
@@ -43,8 +46,11 @@ void* AllocateLarge(std::size_t n) {
 }
 
 void* Allocate(std::size_t n) {
-  if (n >= kLargeBlockBytes && g_scopes.load(std::memory_order_relaxed) > 0)
-    if (void* p = AllocateLarge(n)) return p;
+  if (n >= kVertexArrayBytes && g_scopes.load(std::memory_order_relaxed) > 0) {
+    const bool scratch = g_vertex_scopes.load(std::memory_order_relaxed) > 0;
+    if (n >= kLargeBlockBytes || scratch)
+      if (void* p = AllocateLarge(n, scratch)) return p;
+  }
   while (true) {
     if (void* p = std::malloc(n ? n : 1)) return p;
     std::new_handler h = std::get_new_handler();
@@ -55,11 +61,14 @@ void* Allocate(std::size_t n) {
 
 }  // namespace
 
-LargeBlocksOnHugePages::LargeBlocksOnHugePages() {
+LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest)
+    : vertex_arrays_(smallest < kLargeBlockBytes) {
+  if (vertex_arrays_) g_vertex_scopes.fetch_add(1, std::memory_order_relaxed);
   g_scopes.fetch_add(1, std::memory_order_relaxed);
 }
 LargeBlocksOnHugePages::~LargeBlocksOnHugePages() {
   g_scopes.fetch_sub(1, std::memory_order_relaxed);
+  if (vertex_arrays_) g_vertex_scopes.fetch_sub(1, std::memory_order_relaxed);
 }
 bool LargeBlocksOnHugePages::Available() {
   return true;
@@ -67,7 +76,8 @@ bool LargeBlocksOnHugePages::Available() {
 
 #else
 
-LargeBlocksOnHugePages::LargeBlocksOnHugePages() = default;
+LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest)
+    : vertex_arrays_(smallest < kLargeBlockBytes) {}
 LargeBlocksOnHugePages::~LargeBlocksOnHugePages() = default;
 bool LargeBlocksOnHugePages::Available() {
   return false;

@@ -38,16 +38,34 @@
 
 namespace st {
 
+//
+// Scratch scopes (session 12): a scope opened with kVertexArrayBytes as `smallest` also
+// makes every block of 512 KiB to 1 MiB a large block, and rounds every large block up to
+// whole huge pages, tail included. That is for code whose blocks all die with the scope
+// (ComputeMeshStats' union-finds, corner offsets and used flags, 738 KB each at 184k
+// vertices, the OBJ reader's later chunks, the file's bytes: most of a fresh LoadMesh's
+// ~1340 page faults of 4 KiB, ~2.7 µs each idle): one 2 MiB fault instead of up to 256 small
+// ones, at the price of up to 1.5 MiB more per block while it lives. The same process-wide reach as
+// the large blocks: while such a scope is open, every thread's blocks of that size are huge-page
+// blocks too (in a bake, the G-buffer warm-up thread's beside the load stage; its blocks of that
+// size are few). Blocks that outlive the scope (the mesh's own arrays, a LoadedMesh's maps) are
+// allocated outside such scopes, so the resident size after the mesh stage is unchanged.
+
 inline constexpr std::size_t kLargeBlockBytes = std::size_t{1} << 20;
+inline constexpr std::size_t kVertexArrayBytes = std::size_t{1} << 19;
 
 class LargeBlocksOnHugePages {
  public:
-  LargeBlocksOnHugePages();
+  // `smallest`: kLargeBlockBytes, or kVertexArrayBytes for scratch-only code (above).
+  explicit LargeBlocksOnHugePages(std::size_t smallest = kLargeBlockBytes);
   ~LargeBlocksOnHugePages();
   LargeBlocksOnHugePages(const LargeBlocksOnHugePages&) = delete;
   LargeBlocksOnHugePages& operator=(const LargeBlocksOnHugePages&) = delete;
   // False in sanitizer builds and off Linux, where a scope changes nothing.
   static bool Available();
+
+ private:
+  bool vertex_arrays_ = false;
 };
 
 }  // namespace st

@@ -61,6 +61,14 @@ class ExactPositionTableOf {
     }
   }
 
+  // Which of `parts` threads owns a hash (the parallel welds split their positions by it, so
+  // that equal positions meet in one table): the upper 32 bits scaled to [0, parts), a
+  // multiply and a shift where `% parts` was a 64-bit division per position and thread.
+  // Any function of the hash gives the same groups; parts <= 2^31.
+  static std::size_t Part(std::size_t hash, std::size_t parts) {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(hash) >> 32) * parts >> 32);
+  }
+
   // Equal positions have equal hashes (-0.0 hashes as 0.0).
   static std::size_t Hash(const P& p) {
     std::uint64_t h = Bits(p[0]) * 0x9e3779b97f4a7c15ull;

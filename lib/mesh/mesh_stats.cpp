@@ -103,14 +103,15 @@ struct Corner {
 // Vertex -> its corners (x, y), CSR, by a counting sort split over (at most 8) threads: each
 // thread counts and then scatters its own static range of triangles (per-thread counts, so
 // no atomics). The order inside a vertex's range depends on the thread count; nothing below
-// depends on that order. Also counts the degenerate triangles (a per-triangle sum).
-void BuildCorners(const Mesh& mesh, bool parallel, std::vector<std::uint32_t>& offset,
-                  std::vector<Corner>& corner, std::size_t& degenerate) {
+// depends on that order. Also counts the degenerate triangles (a per-triangle sum). Both
+// arrays are left uninitialized until written here (every element is): no serial zero fill of
+// 8.8 MB of corners at 369k triangles, whose pages the scattering threads first touch instead.
+void BuildCorners(const Mesh& mesh, bool parallel, std::unique_ptr<std::uint32_t[]>& offset,
+                  std::unique_ptr<Corner[]>& corner, std::size_t& degenerate) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
-  offset.assign(nv + 1, 0);
-  corner.reserve(3 * nt);
-  AdviseHugePages(corner.data(), 3 * nt * sizeof(Corner));  // before resize() zeroes it
-  corner.resize(3 * nt);
+  offset.reset(new std::uint32_t[nv + 1]);
+  corner.reset(new Corner[3 * nt]);
+  AdviseHugePages(corner.get(), 3 * nt * sizeof(Corner));  // (a large block is advised already)
   // Thread-major: count[thread * nv + v]; each thread zeroes (and so first touches) its own.
   std::unique_ptr<std::uint32_t[]> count;
   std::size_t degen = 0;
@@ -206,8 +207,8 @@ bool IsClosedFan(const Corner* c, std::uint32_t n, std::uint32_t v, std::vector<
 bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& used, MeshStats& s) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   if (nt == 0 || 3 * nt >= UINT32_MAX || nv >= UINT32_MAX) return false;
-  std::vector<std::uint32_t> offset;
-  std::vector<Corner> corner;
+  std::unique_ptr<std::uint32_t[]> offset;
+  std::unique_ptr<Corner[]> corner;
   BuildCorners(mesh, parallel, offset, corner, s.degenerate_triangles);
   used.assign(nv, 0);
   const std::int64_t n = static_cast<std::int64_t>(nv);
@@ -221,7 +222,7 @@ bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& use
       if (k == 0) continue;
       used[v] = 1;
       ++used_count;
-      if (!IsClosedFan(corner.data() + b, k, static_cast<std::uint32_t>(v), scratch)) ++bad;
+      if (!IsClosedFan(corner.get() + b, k, static_cast<std::uint32_t>(v), scratch)) ++bad;
     }
   }
   if (bad) return false;
@@ -272,7 +273,9 @@ std::size_t GeneralStats(const Mesh& mesh, bool parallel, std::vector<char>& use
 }  // namespace
 
 MeshStats ComputeMeshStats(const Mesh& mesh) {
-  const LargeBlocksOnHugePages huge_pages;  // the corners (core/large_blocks_on_huge_pages.h)
+  // The corners, and (kVertexArrayBytes) the union-finds, offsets and flags of 4 B or 1 B per
+  // vertex: all scratch (core/large_blocks_on_huge_pages.h).
+  const LargeBlocksOnHugePages huge_pages(kVertexArrayBytes);
   MeshStats s;
   const std::size_t nv = mesh.positions.size();
   s.vertices = nv;

@@ -92,10 +92,14 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
     return InvalidInput(path.string() +
                         ": unknown mesh format: use a file ending in .obj, .ply, .off or .stl");
   }
-  const LargeBlocksOnHugePages huge_pages;  // the file's bytes too
-  Result<std::string> bytes = ReadFileBytes(path);
+  // The file's bytes: not zero-filled first, read by the threads block by block
+  // (core/atomic_file.h), scratch on whole huge pages (core/large_blocks_on_huge_pages.h).
+  Result<FileBytes> bytes = [&] {
+    const LargeBlocksOnHugePages scratch(kVertexArrayBytes);
+    return ReadFileInParallel(path);
+  }();
   if (!bytes.ok()) return bytes.status();
-  return ReadMeshFromMemory(*bytes, f, path.string(), options, info, obj_uv);
+  return ReadMeshFromMemory(bytes->view(), f, path.string(), options, info, obj_uv);
 }
 
 namespace {

@@ -19,9 +19,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
 
@@ -244,7 +246,8 @@ void PairCornersWithVt(const std::vector<long long>& fv, const std::vector<long 
     long long& slot = uv.vertex_vt[static_cast<std::size_t>(fv[k])];
     if (slot < 0)
       slot = t;
-    else if (slot != t && (uv.vt[2 * slot] != uv.vt[2 * t] || uv.vt[2 * slot + 1] != uv.vt[2 * t + 1]))
+    else if (slot != t &&
+             (uv.vt[2 * slot] != uv.vt[2 * t] || uv.vt[2 * slot + 1] != uv.vt[2 * t + 1]))
       uv.consistent = false;
   }
 }
@@ -260,10 +263,10 @@ void PairCornersWithVt(const std::vector<long long>& fv, const std::vector<long 
 
 struct PlainChunk {
   std::vector<Eigen::Vector3d> positions;
-  std::vector<Tri> triangles;             // 0-based (OBJ's positive indices are absolute)
-  std::vector<std::uint32_t> source;      // line numbers within the chunk (1-based)
+  std::vector<Tri> triangles;         // 0-based (OBJ's positive indices are absolute)
+  std::vector<std::uint32_t> source;  // line numbers within the chunk (1-based)
   std::size_t lines = 0;
-  std::size_t polygons = 0;               // faces with more than 3 corners
+  std::size_t polygons = 0;  // faces with more than 3 corners
   // The largest (index - vertices before the line in this chunk) of any face: the chunk's
   // faces are in range when the earlier chunks define at least this many vertices.
   long long need = 0;
@@ -356,7 +359,8 @@ void ReadPlainChunk(const char* p, const char* end, PlainChunk& c) {
     const char* line_end = eol;
     // A continuation (even of a comment or a blank line) is the general code's.
     const std::size_t len = static_cast<std::size_t>(line_end - p);
-    if (len > 0 && (line_end[-1] == '\\' || (len >= 2 && line_end[-1] == '\r' && line_end[-2] == '\\'))) {
+    if (len > 0 &&
+        (line_end[-1] == '\\' || (len >= 2 && line_end[-1] == '\r' && line_end[-2] == '\\'))) {
       c.plain = false;
       return;
     }
@@ -439,20 +443,28 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
   cut[n] = e;
   for (std::size_t i = 1; i < n; ++i) {
     const char* at = std::max(cut[i - 1], b + bytes.size() / n * i);
-    const char* nl = at < e ? static_cast<const char*>(std::memchr(at, '\n', static_cast<size_t>(e - at))) : nullptr;
+    const char* nl =
+        at < e ? static_cast<const char*>(std::memchr(at, '\n', static_cast<size_t>(e - at)))
+               : nullptr;
     cut[i] = nl ? nl + 1 : e;
   }
   std::vector<PlainChunk> chunk(n);
+  // The later chunks' arrays are scratch (copied into the first's): vertex-sized ones on a
+  // huge page too (core/large_blocks_on_huge_pages.h). The first chunk's become the mesh's.
+  std::optional<LargeBlocksOnHugePages> scratch;
   for (std::size_t i = 0; i < n; ++i) {
+    if (i == 1) scratch.emplace(kVertexArrayBytes);
     // Closed meshes: ~28 bytes per "v" line and twice as many ~20-byte "f" lines. The first
     // chunk reserves for the whole file (untouched capacity costs no pages): the others are
     // appended to it.
-    const std::size_t bytes_i = i == 0 ? bytes.size() : static_cast<std::size_t>(cut[i + 1] - cut[i]);
+    const std::size_t bytes_i =
+        i == 0 ? bytes.size() : static_cast<std::size_t>(cut[i + 1] - cut[i]);
     const std::size_t guess = bytes_i / 68 + 16;
     chunk[i].positions.reserve(guess);
     chunk[i].triangles.reserve(2 * guess);
     chunk[i].source.reserve(2 * guess);
   }
+  scratch.reset();
 #pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(n)) if (n > 1)
   for (std::size_t i = 0; i < n; ++i) ReadPlainChunk(cut[i], cut[i + 1], chunk[i]);
 
@@ -541,13 +553,13 @@ Result<Mesh> ReadObjGeneral(std::string_view bytes, const std::string& name,
         continue;
       }
     } else if (key == "f") {
-      fast_face = FastFace(c.p, c.end, static_cast<long long>(mesh.positions.size()),
-                           static_cast<long long>(vt_count), static_cast<long long>(vn.size()),
-                           fv, ft, fn);
+      fast_face =
+          FastFace(c.p, c.end, static_cast<long long>(mesh.positions.size()),
+                   static_cast<long long>(vt_count), static_cast<long long>(vn.size()), fv, ft, fn);
       if (fast_face && mesh.triangles.empty()) {
         // Closed meshes have about twice as many triangles as vertices.
-        mesh.triangles.reserve(std::min<std::size_t>(2 * mesh.positions.size() + 16,
-                                                     options.max_faces));
+        mesh.triangles.reserve(
+            std::min<std::size_t>(2 * mesh.positions.size() + 16, options.max_faces));
         mesh.triangle_source.reserve(mesh.triangles.capacity());
       }
     }
@@ -769,8 +781,8 @@ Result<Mesh> ReadObj(std::string_view bytes, const std::string& name, const Read
   constexpr std::size_t kMinChunk = std::size_t{1} << 20;
   const std::size_t threads = static_cast<std::size_t>(std::max(1, omp_get_max_threads()));
   Mesh mesh;
-  if (read_detail::ReadObjPlain(bytes, options, std::min(threads, bytes.size() / kMinChunk),
-                                &mesh, info)) {
+  if (read_detail::ReadObjPlain(bytes, options, std::min(threads, bytes.size() / kMinChunk), &mesh,
+                                info)) {
     // A plain file's faces name no vt: there are no texture coordinates to carry.
     if (uv) {
       *uv = ObjTexCoords{};

@@ -155,7 +155,7 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
     {
       Table table(corners / 6 / parts + 16);  // closed meshes: V ~ F/2 = corners/6
       for (std::size_t c = 0; c < corners; ++c)
-        if ((hash[c] >> 40) % parts == part)
+        if (Table::Part(hash[c], parts) == part)
           first[c] = table.FindOrAdd(file[c], static_cast<std::uint32_t>(c), file, hash[c]);
     }
 #pragma omp single

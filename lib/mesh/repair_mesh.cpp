@@ -7,6 +7,7 @@
 #include "mesh/repair_mesh.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "mesh/mesh_stats.h"
@@ -114,18 +115,59 @@ std::size_t SplitFans(Mesh& mesh, const std::vector<std::uint32_t>& mate,
   return copies;
 }
 
+// One triangle's term of the signed volume (times 6): the same expression everywhere below.
+inline double VolumeTerm(const Mesh& mesh, const Tri& t) {
+  return mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]]));
+}
+
+// Whether the sum of every triangle's VolumeTerm in triangle order (one serial pass: the
+// general case's sum for one component) is negative, found in parallel when the sign is
+// certain (issue 20: the serial pass was ~12 M instructions at 369k triangles on the load's
+// critical path). Fixed chunks of triangles (independent of the thread count) are summed in
+// order, with the sum A of the terms' magnitudes. Any summation order of n terms is within
+// γ(n-1)·Σ|term| of their exact sum (γ(k) = k·u / (1 - k·u), u = 2^-53; Higham, "Accuracy
+// and Stability of Numerical Algorithms", 2nd ed., §4.2), so where the chunked sum S has
+// |S| > 4·n·u·A (which exceeds 2·γ(n)·Σ|term| for n < 2^50), the exact sum and the serial
+// sum both have S's sign. Otherwise (a volume near zero, or a non-finite term) the serial pass
+// decides: the same answer as the serial pass for every mesh.
+bool VolumeIsNegative(const Mesh& mesh) {
+  constexpr std::int64_t kChunk = 8192;
+  const auto nt = static_cast<std::int64_t>(mesh.triangles.size());
+  const std::int64_t chunks = (nt + kChunk - 1) / kChunk;
+  std::vector<double> sum(static_cast<std::size_t>(chunks)), size(sum.size());
+#pragma omp parallel for schedule(static) if (nt >= 20000)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    double s = 0, a = 0;
+    for (std::int64_t t = c * kChunk; t < std::min(nt, (c + 1) * kChunk); ++t) {
+      const double x = VolumeTerm(mesh, mesh.triangles[t]);
+      s += x;
+      a += std::abs(x);
+    }
+    sum[c] = s;
+    size[c] = a;
+  }
+  double s = 0, a = 0;
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    s += sum[c];
+    a += size[c];
+  }
+  const double u = std::ldexp(1.0, -53);
+  if (std::isfinite(s) && std::isfinite(a) && std::abs(s) > 4.0 * static_cast<double>(nt) * u * a)
+    return s < 0;
+  double volume = 0;
+  for (const Tri& t : mesh.triangles) volume += VolumeTerm(mesh, t);
+  return volume < 0;
+}
+
 // A closed, oriented, manifold mesh without degenerate or duplicate triangles: steps (1)-(5)
 // change nothing and every component is consistently wound, so only (6)'s outward flip of
 // components with negative volume remains. Without non-manifold vertices, components through
 // shared vertices are the components through paired edges that (6) walks.
 std::size_t OrientCleanClosed(Mesh& mesh, std::size_t components) {
   if (components == 1) {
-    // One component (the usual input): its volume is the sum below in triangle order, as in
-    // the general case; no union-find needed.
-    double volume = 0;
-    for (const Tri& t : mesh.triangles)
-      volume += mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]]));
-    if (!(volume < 0)) return 0;
+    // One component (the usual input): its volume is the sum in triangle order, as in the
+    // general case (VolumeIsNegative); no union-find needed.
+    if (!VolumeIsNegative(mesh)) return 0;
     for (Tri& t : mesh.triangles) std::swap(t[1], t[2]);
     return mesh.triangles.size();
   }
@@ -135,9 +177,7 @@ std::size_t OrientCleanClosed(Mesh& mesh, std::size_t components) {
     uf.Union(t[1], t[2]);
   }
   std::vector<double> volume(mesh.positions.size(), 0.0);
-  for (const Tri& t : mesh.triangles)
-    volume[uf.Find(t[0])] +=
-        mesh.positions[t[0]].dot(mesh.positions[t[1]].cross(mesh.positions[t[2]]));
+  for (const Tri& t : mesh.triangles) volume[uf.Find(t[0])] += VolumeTerm(mesh, t);
   std::size_t flipped = 0;
   for (Tri& t : mesh.triangles)
     if (volume[uf.Find(t[0])] < 0) {
@@ -166,16 +206,21 @@ Status RepairMesh(Mesh& mesh, const std::string& name, const RepairOptions& opti
   if (options.strict) {
     const MeshStats s = stats ? *stats : ComputeMeshStats(mesh);
     std::vector<std::string> bad;
-    if (s.degenerate_triangles) bad.push_back(std::to_string(s.degenerate_triangles) + " degenerate triangles");
-    if (s.duplicate_triangles) bad.push_back(std::to_string(s.duplicate_triangles) + " duplicate triangles");
-    if (s.nonmanifold_edges) bad.push_back(std::to_string(s.nonmanifold_edges) + " non-manifold edges");
-    if (s.nonmanifold_vertices) bad.push_back(std::to_string(s.nonmanifold_vertices) + " non-manifold vertices");
+    if (s.degenerate_triangles)
+      bad.push_back(std::to_string(s.degenerate_triangles) + " degenerate triangles");
+    if (s.duplicate_triangles)
+      bad.push_back(std::to_string(s.duplicate_triangles) + " duplicate triangles");
+    if (s.nonmanifold_edges)
+      bad.push_back(std::to_string(s.nonmanifold_edges) + " non-manifold edges");
+    if (s.nonmanifold_vertices)
+      bad.push_back(std::to_string(s.nonmanifold_vertices) + " non-manifold vertices");
     if (!s.oriented) bad.push_back("inconsistent orientation");
     if (!bad.empty()) {
       std::string m = name + ": mesh needs repair (";
       for (size_t i = 0; i < bad.size(); ++i) m += (i ? ", " : "") + bad[i];
-      return InvalidInput(m + ") and --strict refuses to repair: fix it in the modelling tool, "
-                              "or drop --strict to let stereotoon repair it");
+      return InvalidInput(m +
+                          ") and --strict refuses to repair: fix it in the modelling tool, "
+                          "or drop --strict to let stereotoon repair it");
     }
   }
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <numeric>
 
 #include "core/huge_pages.h"
@@ -24,11 +25,10 @@ namespace {
 void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
   using detail::ExactPositionTable;
   const auto n = static_cast<std::int64_t>(mesh.positions.size());
-  std::vector<std::size_t> hash;
-  hash.reserve(mesh.positions.size());
-  AdviseHugePages(hash.data(),
+  // Uninitialized (each element is written by the first loop): no serial zero fill.
+  std::unique_ptr<std::size_t[]> hash(new std::size_t[mesh.positions.size()]);
+  AdviseHugePages(hash.get(),
                   mesh.positions.size() * sizeof(std::size_t));  // before its first write
-  hash.resize(mesh.positions.size());
   const bool parallel = n >= 50000;
 #pragma omp parallel if (parallel)
   {
@@ -38,7 +38,7 @@ void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
     const auto part = static_cast<std::size_t>(omp_get_thread_num());
     ExactPositionTable table(mesh.positions.size() / parts + 16);
     for (std::int64_t i = 0; i < n; ++i)
-      if ((hash[i] >> 40) % parts == part)
+      if (ExactPositionTable::Part(hash[i], parts) == part)
         rep[i] = table.FindOrAdd(mesh.positions[i], static_cast<std::uint32_t>(i),
                                  mesh.positions.data(), hash[i]);
   }

@@ -64,5 +64,27 @@ TEST(LargeBlocksOnHugePages, LargeVectorsInAScopeStartOnAnAdvisedHugePage) {
   EXPECT_EQ(after.back(), 7u);
 }
 
+// A scratch scope (kVertexArrayBytes) also takes blocks of 512 KiB to 1 MiB, each one whole
+// advised huge page; a plain scope leaves them to malloc.
+TEST(LargeBlocksOnHugePages, ScratchScopesTakeVertexSizedBlocks) {
+  if (!LargeBlocksOnHugePages::Available()) GTEST_SKIP() << "sanitizer build or not Linux";
+  std::vector<std::uint32_t> plain, scratch;
+  {
+    const LargeBlocksOnHugePages scope;
+    plain.resize(700000 / 4);
+  }
+  {
+    const LargeBlocksOnHugePages scope(kVertexArrayBytes);
+    scratch.resize(700000 / 4);
+    std::vector<char> small(400000);  // below kVertexArrayBytes: malloc's
+    EXPECT_FALSE(Aligned(small.data()) && VmFlagsAt(small.data()).find(" hg") != std::string::npos);
+  }
+  EXPECT_FALSE(Aligned(plain.data()));
+  ASSERT_TRUE(Aligned(scratch.data()));
+  EXPECT_NE(VmFlagsAt(scratch.data()).find(" hg"), std::string::npos) << VmFlagsAt(scratch.data());
+  for (std::size_t i = 0; i < scratch.size(); i += 1024) scratch[i] = static_cast<std::uint32_t>(i);
+  EXPECT_EQ(scratch[1024 * 5], 1024u * 5);
+}
+
 }  // namespace
 }  // namespace st

@@ -88,6 +88,37 @@ TEST(Repair, InsideOutClosedMeshIsTurnedOutward) {
   EXPECT_EQ(m.triangles, test::Icosphere(1, 1).triangles);
 }
 
+// The clean shortcut decides a closed component's outward side from chunked parallel sums
+// when their sign is certain, else from the serial sum: both against the full repair's
+// serial sum, on a sphere large enough for several chunks and threads (20,480 triangles),
+// outward and inside out, and on a thin far-away slab whose volume is lost in the terms'
+// rounding (the serial sum decides; whichever sign it has, both paths must agree).
+TEST(Repair, OutwardCheckOfACleanMeshEqualsTheSerialSum) {
+  Mesh big = test::Icosphere(1, 5);
+  Mesh inverted = big;
+  for (auto& t : inverted.triangles) std::swap(t[1], t[2]);
+  Mesh slab = big;
+  for (auto& p : slab.positions)
+    p = Eigen::Vector3d(p.x(), p.y(), 1e-13 * p.z()) + Eigen::Vector3d::Constant(1e7);
+  Mesh slab_inverted = slab;
+  for (auto& t : slab_inverted.triangles) std::swap(t[1], t[2]);
+  for (const Mesh* input : {&big, &inverted, &slab, &slab_inverted}) {
+    Mesh full = *input, quick = *input;
+    RepairReport rf, rq;
+    const MeshStats stats = ComputeMeshStats(*input);
+    ASSERT_TRUE(stats.closed && stats.oriented && stats.components == 1);
+    ASSERT_TRUE(RepairMesh(full, "full", {}, &rf).ok());
+    ASSERT_TRUE(RepairMesh(quick, "quick", {}, &rq, &stats).ok());
+    EXPECT_EQ(rq.triangles_flipped, rf.triangles_flipped);
+    EXPECT_EQ(quick.triangles, full.triangles);
+  }
+  RepairReport r;
+  const MeshStats stats = ComputeMeshStats(inverted);
+  ASSERT_TRUE(RepairMesh(inverted, "inverted", {}, &r, &stats).ok());
+  EXPECT_EQ(r.triangles_flipped, big.triangles.size());
+  EXPECT_EQ(inverted.triangles, big.triangles);
+}
+
 TEST(Repair, PinchedVertexIsSplit) {
   Mesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
