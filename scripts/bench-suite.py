@@ -626,7 +626,11 @@ BUDGET_STAGES = [
      "1 MiB or more that the mesh stage allocates is 2 MiB aligned on transparent huge pages, "
      "lib/core/large_blocks_on_huge_pages.h, LoadMesh 5674 -> 1463 faults in a fresh process, and the file "
      "is read without a bounce buffer), the outward-volume sum and the weld's hash table; the components' "
-     "union-find runs in per-thread blocks since session 9"),
+     "union-find runs in per-thread blocks since session 9; since session 12 the file is read by the threads "
+     "without a zero fill, the outward sum is parallel, the corners are not zero-filled and the vertex-sized "
+     "scratch is on huge pages (main thread of LoadMesh 251.8 -> 221.0 M instructions, fresh-process faults "
+     "1340 -> 590-941); in the bake the G-buffer warm-up thread takes one of the two cores beside the stage "
+     "(docs/benchmarks.md \"Session 12 (issue 20, io)\")"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -800,12 +804,16 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "the weld's hash tables are on huge pages; since session 11 every block of 1 MiB or more that the mesh "
                    "stage allocates (file bytes, mesh arrays, scratch) starts on a 2 MiB boundary and is advised "
                    "whole (lib/core/large_blocks_on_huge_pages.h: LoadMesh page faults per iteration PLY 3367 -> 412, "
-                   "STL 459 -> 346, OBJ 4132 -> 583; fresh process PLY 4493 -> 1160, STL 7106 -> 1171); left: the "
+                   "STL 459 -> 346, OBJ 4132 -> 583; fresh process PLY 4493 -> 1160, STL 7106 -> 1171); then left: the "
                    "binary STL's corner weld (~100 instructions a corner: decode, hash, a table probe and a compare "
                    "read from the file), the OBJ parse (~17 instructions a byte), a corner counting sort and fan walk "
                    "(~150 a vertex), the serial outward-volume sum and the 4 KiB faults of the vertex-sized arrays "
-                   "below 1 MiB (~180 each): ~138 M main-thread instructions for the PLY at 2 threads, where 1 GB/s "
-                   "allows ~7 ms on 2 cores")
+                   "below 1 MiB (~180 each); since session 12 (docs/benchmarks.md \"Session 12 (issue 20, io)\") the file is "
+                   "pread by the threads into a buffer that is not zero-filled, the welds own a hash by multiply-shift "
+                   "(no division per corner), the outward sum is parallel, and the checks' vertex-sized scratch is on "
+                   "huge pages: main-thread instructions PLY 131.5 -> 107.1 M, STL 224.9 -> 191.5 M (LoadMesh), "
+                   "where 1 GB/s allows ~7 ms on 2 cores for the PLY; left: the corner weld and decode, the fan "
+                   "walk, the long-lived identity maps' faults")
 
 
 def budget_reader_rows(suite, rows, data):
