@@ -1011,25 +1011,26 @@ def table_budget(suite, runs):
     rows.append("| peak RSS per triangle | 0.9–1.1 KB | %s | %s | | %s | %s | whole process (`wait4` ru_maxrss) |" % (
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
-                       "≈ 80 MB of the peak is not heap (libLLVM's and Mesa's pages, ≈ 65 MB of them at "
-                       "process start); the heap at the peak is the keyframe's 1024² records — its three "
-                       "evaluators, the depth objective's candidate fields and eye images, OpenCV SGBM "
-                       "cost volumes (≤ 64 MiB at once) — which do not grow with the mesh "
-                       "(docs/benchmarks.md \"Memory (session 11)\")")))
+                       "the peak is the view stage's renders (llvmpipe's framebuffers and textures, "
+                       "the G-buffers, the evaluators), with ≈ 70 MB of library pages (libLLVM's code "
+                       "≈ 47 MB of them, released only after that stage since session 12); the later "
+                       "stages' heap is the keyframe's 1024² records, which do not grow with the mesh "
+                       "(docs/benchmarks.md \"Memory (session 12)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     rec4, base4 = budget_keyframes_bakes(suite, 1)
     ra4, rb4 = rss(rec4), rss(base4)
     rows.append("| peak RSS per triangle, 4 keyframes (same bake, `--views` with 4 views around the mesh) | — | %s | %s | | %s | %s | "
-                "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\", \"Memory (session 11)\") |" % (
+                "keyframes analysed one by one since session 6 (docs/benchmarks.md \"Memory (session 6)\", \"Memory (session 12)\") |" % (
                     fk(rb4), fk(ra4), fk(BUDGET_RSS_KB_PER_TRIANGLE),
                     budget_verdict(ra4, BUDGET_RSS_KB_PER_TRIANGLE,
-                                   "timing-dependent since a1a4e18: when the last keyframe's deferred report "
-                                   "matches (SGBM cost volumes, its eyes) coincide with the Draco encode, ≈ 405 MB; "
-                                   "before it (session 11's memory changes on 1ad7cf8) a keyframe's depth-objective "
-                                   "acceptance, ≈ 385 MB (two full-size SGBM matches at once beside the "
-                                   "keyframe's three evaluators); ≈ 80 MB outside the heap (libLLVM, Mesa) "
-                                   "(docs/benchmarks.md \"Memory (session 11)\")")))
+                                   "the peak is a keyframe's depth objective (keyframe 2 or 3, within ≈ 5 MB "
+                                   "of each other: the check's offsets solves beside its measurements, then "
+                                   "the acceptance's full-size SGBM matches beside the three evaluators); "
+                                   "the last keyframe's deferred matches beside the Draco encode stay "
+                                   "≈ 30 MB below it since libLLVM's ≈ 47 MB of code pages leave the "
+                                   "resident set after each view stage (session 12); ≈ 25 MB of library "
+                                   "pages outside the heap (docs/benchmarks.md \"Memory (session 12)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle_4_keyframes", "before_run": rb4, "after": ra4,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})
     for name, r in (("baseline", base), ("after", rec)):

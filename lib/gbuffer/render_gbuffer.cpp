@@ -8,6 +8,7 @@
 #include <cassert>
 #include <mutex>
 
+#include "core/release_mapped_code.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
 #include "gl/gl.h"
@@ -233,6 +234,9 @@ void GBufferRenderer::ReleaseBuffers() {
   m.fb_width = m.fb_height = 0;
   std::vector<float>().swap(m.staging);
   gl::ReleaseDriverScenes();  // the scenes of the last renders still hold the textures
+  // llvmpipe's compiler ran for this program's variants; until the next render compiles
+  // again, its code pages need not be resident (≈ 47 MB at the stages after the view stage).
+  ReleaseMappedCode("/libLLVM");
 }
 
 namespace {

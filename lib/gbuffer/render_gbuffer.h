@@ -45,8 +45,9 @@ class GBufferRenderer {
   // Frees the framebuffer and the read-back buffer (≈ 64 B per pixel: 67 MB at 1024², most
   // of it llvmpipe's textures) while the mesh stays uploaded; the next Render re-creates
   // them. Also has llvmpipe free the binned triangles of the last renders, which hold those
-  // textures (gl::ReleaseDriverScenes). For callers done with full-size renders for a while
-  // (the pipeline after its view stage).
+  // textures (gl::ReleaseDriverScenes), and drops libLLVM's resident code pages (llvmpipe's
+  // compiler, ≈ 47 MB; core/release_mapped_code.h), mapped back if a later render compiles.
+  // For callers done with full-size renders for a while (the pipeline after its view stage).
   void ReleaseBuffers();
 
  private:
@@ -66,8 +67,8 @@ class GBufferRenderer {
 // it before any other GL call of the process (its destructor waits too). Its Status is for
 // information only: Create reports the same failure on the caller's thread. A process that
 // has made a renderer before (warm-up included) gets an already-ready future: the context
-// is then current on the thread that made it and stays there. Later renders give the same bytes with or
-// without it (the same code is JIT'd either way; tests/gbuffer checks it).
+// is then current on the thread that made it and stays there. Later renders give the same bytes
+// with or without it (the same code is JIT'd either way; tests/gbuffer checks it).
 std::future<Status> WarmUpGBufferRenderer();
 
 // One-shot convenience: Create + Render.
