@@ -95,7 +95,9 @@ def log(msg):
 def run_timed(cmd, timeout=None, cwd=None, usage=None):
     """Runs cmd; returns (exit code, wall s, CPU s of the child, stderr text). With a dict
     `usage`, also sets usage["maxrss_kb"], the child's own peak RSS (os.wait4: RUSAGE_CHILDREN's
-    maximum would be over every child so far)."""
+    maximum would be over every child so far), and usage["voluntary_switches"], its voluntary
+    context switches (a thread that sleeps at a barrier makes one: about 45 for a 1-thread
+    bake of spot.obj, about 1,400 with 2 threads, so they tell the thread count a run used)."""
     t0 = time.perf_counter()
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=cwd)
     timer = threading.Timer(timeout, p.kill) if timeout else None  # our own child, by its id
@@ -118,6 +120,7 @@ def run_timed(cmd, timeout=None, cwd=None, usage=None):
         return (-1, wall, 0.0, "timed out after %s s" % timeout)
     if usage is not None:
         usage["maxrss_kb"] = ru.ru_maxrss
+        usage["voluntary_switches"] = ru.ru_nvcsw
     return (p.returncode, wall, ru.ru_utime + ru.ru_stime, err.decode(errors="replace"))
 
 
@@ -331,7 +334,8 @@ class Suite:
             return
         report = json.load(open(rep))["inputs"][0]
         rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
-                            "load_1min": load, "maxrss_kb": usage.get("maxrss_kb")})
+                            "load_1min": load, "maxrss_kb": usage.get("maxrss_kb"),
+                            "voluntary_switches": usage.get("voluntary_switches")})
         if "report" not in rec:
             rec["report"] = report
             rec["glb_bytes"] = os.path.getsize(glb)
@@ -345,6 +349,7 @@ class Suite:
         rec["wall_s"] = stats([r["wall_s"] for r in rec["runs"]])
         rec["cpu_s"] = stats([r["cpu_s"] for r in rec["runs"]])
         rec["maxrss_kb"] = stats([r.get("maxrss_kb") for r in rec["runs"]])
+        rec["voluntary_switches"] = stats([r.get("voluntary_switches") for r in rec["runs"]])
         names = sorted({k for r in rec["runs"] for k in r["timings_s"]})
         rec["timings_s"] = {n: stats([r["timings_s"].get(n) for r in rec["runs"]]) for n in names}
         r0 = rec["report"]
@@ -933,19 +938,35 @@ def budget_threads_rows(suite, rows, data, runs):
                 p.wait()
     default, one = suite.load_bakes.get("default"), suite.load_bakes.get("one")
     w = lambda r: r["wall_s"]["median"] if r and r.get("wall_s") else None  # noqa: E731
+    c = lambda r: r["cpu_s"]["median"] if r and r.get("cpu_s") else None  # noqa: E731
+    vs = lambda r: (r.get("voluntary_switches") or {}).get("median") if r else None  # noqa: E731
     wd, w1 = w(default), w(one)
+    # Why (session 12, docs/benchmarks.md "Threads under load, session 12"): since then the
+    # default count also counts the threads runnable elsewhere at its start (/proc/loadavg's
+    # running field), which sees the busy loops at once; before, only the 1-minute load
+    # average, which had risen by 0.16 at most 2 s after they started, so on a machine idle
+    # until then the default took both cores beside two busy loops: ~1,400 barrier sleeps,
+    # each a wait for a parked partner. The voluntary switches tell the count each column ran.
+    why = ("the default count is slower than 1 thread under this load; same configuration when "
+           "the default's voluntary switches are the 1-thread run's (~45), else it took 2 threads")
     if wd is None or w1 is None:
         verdict = ""
     elif wd <= 1.05 * w1:
         verdict = "met (default / 1 thread = %.2f)" % (wd / w1)
     else:
-        verdict = "**missed ×%.2f**: the default count is slower than 1 thread under this load" % (wd / w1)
+        verdict = "**missed ×%.2f**: %s" % (wd / w1, why)
     loads = [x["load_1min"] for r in (default, one) if r for x in r.get("runs", [])]
+    fc = lambda v: "—" if v is None else "%.2f s" % v  # noqa: E731
+    fv = lambda v: "—" if v is None else "%.0f" % v  # noqa: E731
     rows.append("| default threads under load (%d busy loops; %s default bake) | 2 threads slower than 1 (OpenMP spinning) | — | "
-                "default %s / 1 thread %s wall | | default ≤ 1 thread | %s | load %.1f–%.1f during the runs |" % (
+                "default %s / 1 thread %s wall | | default ≤ 1 thread | %s | load %.1f–%.1f during the runs; CPU %s / %s, "
+                "voluntary context switches %s / %s (default / 1 thread) |" % (
                     n, BUDGET_LOAD_MESH, "—" if wd is None else "%.2f s" % wd, "—" if w1 is None else "%.2f s" % w1,
-                    verdict, min(loads) if loads else float("nan"), max(loads) if loads else float("nan")))
-    data.append({"stage": "threads_under_load", "busy_loops": n, "default_wall_s": wd, "one_thread_wall_s": w1})
+                    verdict, min(loads) if loads else float("nan"), max(loads) if loads else float("nan"),
+                    fc(c(default)), fc(c(one)), fv(vs(default)), fv(vs(one))))
+    data.append({"stage": "threads_under_load", "busy_loops": n, "default_wall_s": wd, "one_thread_wall_s": w1,
+                 "default_cpu_s": c(default), "one_thread_cpu_s": c(one),
+                 "default_voluntary_switches": vs(default), "one_thread_voluntary_switches": vs(one)})
 
 
 # Fresh clone → first .glb (scripts/first-use.sh: clone, build the stereotoon target without

@@ -2,10 +2,13 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <thread>
 
 namespace st {
 namespace {
@@ -50,11 +53,23 @@ __attribute__((section(".preinit_array"), used)) void (*const kPassiveOpenMpWait
 int DefaultThreadCount() {
   const int procs = omp_get_num_procs();
   double load = 0;
-  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-    if (std::fscanf(f, "%lf", &load) != 1) load = 0;
+  int others_now = -1;  // runnable threads elsewhere right now; -1 unread
+  // /proc/loadavg: "1-min 5-min 15-min running/total last-pid". `running` counts this thread
+  // too. Three reads 1 ms apart, the smallest count kept: a thread that runs only for an
+  // instant is not taken for a busy core, one that computes is runnable in every read.
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    if (!f) break;
+    double l1 = 0;
+    int running = 0;
+    if (std::fscanf(f, "%lf %*f %*f %d/", &l1, &running) == 2) {
+      load = l1;
+      others_now = others_now < 0 ? running - 1 : std::min(others_now, running - 1);
+    }
     std::fclose(f);
   }
-  return ThreadsForLoad(procs, load);
+  return ThreadsForLoad(procs, std::max(load, static_cast<double>(others_now)));
 }
 
 int ThreadsForLoad(int procs, double load) {

@@ -38,10 +38,16 @@ namespace st {
 void SetThreadCount(int n);
 int ThreadCount();
 
-// The cores no other process is using: the core count minus the 1-minute load average
-// (/proc/loadavg) rounded, at least 1. On a busy machine a second thread only waits at every
-// barrier for a partner that the scheduler has parked (measured in docs/benchmarks.md
-// "Threads under load"); results do not depend on the count, only the time does.
+// The cores no other process is using: the core count minus the busy cores elsewhere, at
+// least 1. Busy cores: the larger of the 1-minute load average and the threads runnable
+// elsewhere right now (the running count of /proc/loadavg less this thread, the smallest of
+// three reads 1 ms apart), rounded. The load average alone lags: it follows the runnable count
+// with a 1-minute time constant, updated every 5 s, so two busy processes started 2 s before
+// have raised it by 0.16 at most, and on a machine idle until then a run started beside them
+// took both cores and shared each with a busy loop (the Bake budget's threads-under-load row). On a
+// busy machine a second thread only waits at every barrier for a partner that the scheduler has
+// parked (measured in docs/benchmarks.md "Threads under load"); results do not depend on the count,
+// only the time does.
 int DefaultThreadCount();
 // The rule itself: procs cores, load runnable processes elsewhere.
 int ThreadsForLoad(int procs, double load);

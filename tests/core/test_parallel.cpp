@@ -1,10 +1,14 @@
 // Threading policy (lib/core/parallel.h): the load-aware default thread count and the
 // passive OpenMP waits every executable gets before the runtime starts.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/parallel.h"
 
@@ -20,6 +24,26 @@ TEST(Parallel, DefaultLeavesBusyCoresAlone) {
   EXPECT_EQ(ThreadsForLoad(1, 0.0), 1);
   EXPECT_EQ(ThreadsForLoad(4, -1.0), 4);  // unreadable load: treated as idle
   EXPECT_GE(DefaultThreadCount(), 1);
+}
+
+// Threads that compute are busy cores at once, before the 1-minute load average has seen
+// them: with one spinning thread per core beside it, the default is one thread.
+TEST(Parallel, DefaultSeesThreadsRunningNow) {
+  const int procs = omp_get_num_procs();
+  std::atomic<bool> stop{false};
+  std::atomic<int> started{0};
+  std::vector<std::thread> busy;
+  for (int i = 0; i < procs; ++i)
+    busy.emplace_back([&] {
+      started.fetch_add(1);
+      while (!stop.load(std::memory_order_relaxed)) {
+      }
+    });
+  while (started.load() < procs) std::this_thread::yield();
+  const int n = DefaultThreadCount();
+  stop = true;
+  for (std::thread& t : busy) t.join();
+  EXPECT_EQ(n, 1) << procs << " threads spinning";
 }
 
 std::string Capture(const std::string& cmd) {
