@@ -1033,9 +1033,10 @@ def table_budget(suite, runs):
         fk(rb), fk(ra), fk(BUDGET_RSS_KB_PER_TRIANGLE),
         budget_verdict(ra, BUDGET_RSS_KB_PER_TRIANGLE,
                        "the peak is the view stage's renders (llvmpipe's framebuffers and textures, "
-                       "the G-buffers, the evaluators), with ≈ 70 MB of library pages (libLLVM's code "
-                       "≈ 47 MB of them, released only after that stage since session 12); the later "
-                       "stages' heap is the keyframe's 1024² records, which do not grow with the mesh "
+                       "the G-buffers, the evaluators) or the depth objective's check; outside the heap "
+                       "≈ 25 MB of library pages since session 12 (libLLVM's ≈ 47 MB of code pages "
+                       "leave the resident set after the GL warm-up and after each view stage); the "
+                       "heap is the keyframe's 1024² records, which do not grow with the mesh "
                        "(docs/benchmarks.md \"Memory (session 12)\")")))
     data.append({"stage": "peak_rss_kb_per_triangle", "before_run": rb, "after": ra,
                  "target": BUDGET_RSS_KB_PER_TRIANGLE})

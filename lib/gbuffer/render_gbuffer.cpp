@@ -269,6 +269,9 @@ std::future<Status> WarmUpGBufferRenderer() {
   return std::async(std::launch::async, [] {
     Status s = RenderOneTriangle();
     gl::ReleaseCurrentContext();  // the caller's thread makes it current next
+    // The variants are compiled: libLLVM's code pages need not be resident through the load,
+    // curvature and the first renders (what those still run of it is mapped back on use).
+    ReleaseMappedCode("/libLLVM");
     return s;
   });
 }
