@@ -835,20 +835,58 @@ void AcceptCandidate(Acceptance& A) {
         if (a > 0 || k > 0) AddVariant(A, k, a);  // (the initial at 0 is the start)
       }
   }
+  // The first candidate by J that passes; then, with the matcher, the candidates ranked after
+  // it whose J is within the harmonic verdict's tolerance of its J (a tie on J: header
+  // "Ties on J") whose full-resolution matcher RMSE is lower than the chosen one's are tested
+  // too, and one whose pooled matcher change against the start is lower than the chosen one's
+  // by more than the matcher's tolerance replaces it.
+  int first = -1;
   for (int k : RankCandidates(R)) {
-    if (k != R.start && R.candidates[k].verdict.rfind("rejected", 0) == 0) continue;
+    DepthCandidate& c = R.candidates[k];
+    if (first >= 0 &&
+        !(c.objective <= R.candidates[first].objective * (1 + A.S.o.harmonic_tolerance)))
+      break;
+    if (k != R.start && c.verdict.rfind("rejected", 0) == 0) continue;
+    if (first >= 0) {
+      // A tie is tested only when its full-resolution matcher RMSE (the image a viewer sees,
+      // two matches) is lower than the chosen one's: the pooled grids are matched only then.
+      A.Match(R.chosen, /*full_only=*/true);
+      A.Match(k, /*full_only=*/true);
+      if (!(c.matcher.rmse_px < R.candidates[R.chosen].matcher.rmse_px)) {
+        if (k != R.start) c.verdict = "not tested: tie on J, higher matcher at full resolution";
+        continue;
+      }
+    }
     if (k == R.start || A.Passes(k)) {
       if (k != R.start && A.S.o.front_bound)
         if (const std::string v = A.FrontVerdict(k); !v.empty()) {
-          R.candidates[k].verdict = WorseThanFront(v);
+          c.verdict = WorseThanFront(v);
           continue;
         }
-      R.chosen = k;
-      // (the start untested: its full-resolution scores, the report's, without the grids)
-      if (R.matcher_checked) A.Match(k, /*full_only=*/k == R.start);
-      return;
+      if (first < 0) {
+        first = R.chosen = k;
+        if (!R.matcher_checked || !A.S.o.matcher_ties) break;
+        continue;
+      }
+      // (a start ranked second was matched on its grids by Passes(first), its change is 0)
+      if (k == R.start) A.Match(k);
+      const double change = k == R.start ? 0.0 : c.matcher_change;
+      const DepthCandidate& best = R.candidates[R.chosen];
+      const double best_change = R.chosen == R.start ? 0.0 : best.matcher_change;
+      // Lower beyond the matcher verdict's own noise (matcher_tolerance): within it the two
+      // are tied on the matcher too, and J's order stands.
+      if ((1 + change) * (1 + A.S.o.matcher_tolerance) < 1 + best_change) {
+        R.candidates[R.chosen].verdict =
+            R.chosen == R.start ? "start" : "accepted: tie on J, higher matcher";
+        R.chosen = k;
+        if (k != R.start) c.verdict = "accepted: tie on J, lower matcher";
+      } else if (k != R.start) {
+        c.verdict = "accepted: tie on J, higher matcher";
+      }
     }
   }
+  // (the start untested: its full-resolution scores, the report's, without the grids)
+  if (R.matcher_checked && first >= 0) A.Match(R.chosen, /*full_only=*/R.chosen == R.start);
 }
 
 // Per-keyframe aggressiveness (header): the chosen light's offsets shown at a₀·f for each

@@ -143,6 +143,20 @@
 // models at full resolution. The nearest-feature model is not bounded (it disagrees with the
 // two others on its own: docs/depth.md). The front light's full-resolution matches are the
 // depth stage's `depth_matcher*_initial` (handed forward, not matched again).
+// Ties on J (issue 23, session 12; `matcher_ties`, docs/depth.md "Session 12: ties on J"): J
+// is the harmonic model's, and two J within the harmonic verdict's tolerance (3 %) are within
+// that model's grid noise, so J alone does not rank them. With the matcher, the candidates
+// ranked after the first one that passes whose J is within harmonic_tolerance of its J are
+// matched at full resolution (the image a viewer sees; with and without lines), and those
+// whose RMSE there is lower than the chosen one's are tested (the same tests and the same
+// front bound; the others are "not tested: tie on J, higher matcher at full resolution", so
+// the pooled grids are matched only for a tie that can change the choice), in J's order. One
+// that passes replaces the chosen one when its pooled matcher change against the start (its
+// five grids, the verdict's own measure; the start's change is 0) is lower by more than the
+// matcher verdict's tolerance, (1 + change)·(1 + matcher_tolerance) < 1 + the chosen one's —
+// within it the two are tied on the matcher too, and J's order stands: "accepted: tie on J,
+// lower matcher" (chosen), the others "accepted: tie on J, higher matcher". No constant is
+// added (the two ties are the verdicts' tolerances).
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -223,6 +237,11 @@ struct DepthObjectiveOptions {
   // the plain one on fandisk, was the lines painted over background pixels: fixed in session 8.)
   bool line_features = false;
   int check_stride = 2;  // the coarse grids: resolution / stride (1: full resolution only)
+  // Ties on J broken by the stereo matcher (header "Ties on J"; needs the eyes): the
+  // candidates whose J is within harmonic_tolerance of the first passing one's are tested too,
+  // and one with a pooled matcher change lower by more than matcher_tolerance wins; false: the
+  // first passing one (session 11's rule).
+  bool matcher_ties = true;
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
   // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
   // the toon params' aggressiveness the offsets were solved for; empty: a₀ only.
@@ -329,7 +348,10 @@ struct DepthCandidate {
   // "rejected: matcher with lines" | "rejected: harmonic without lines" |
   // "rejected: nearest without lines" | "rejected: harmonic against front" (verify's bound) |
   // "rejected: objective"
-  // (an aggressiveness variant with no lower J) | "not tested" (ranked after the chosen one) |
+  // (an aggressiveness variant with no lower J) | "accepted: tie on J, lower matcher" (chosen)
+  // and "accepted: tie on J, higher matcher" (header "Ties on J") | "not tested: tie on J,
+  // higher matcher at full resolution" | "not tested" (ranked after the chosen one, beyond a
+  // tie) |
   // "argmin" (no acceptance rule: `both`) | "reference: without offsets" (initial_a0 when the
   // offsets passed against it and the start is the initial light with offsets).
   std::string verdict = "not tested";

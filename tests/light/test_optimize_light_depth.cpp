@@ -610,6 +610,57 @@ TEST(OptimizeLightForDepth, AnUntestedStartIsMatchedAtFullResolutionOnly) {
   EXPECT_EQ(b.matcher.rmse_px, MatchToonStereo(s3.eyes, std::span(&shading, 1))[0].rmse_px);
 }
 
+// Ties on J (issue 23, session 12): candidates whose J is within the harmonic verdict's
+// tolerance of the first passing one's are tested too, and the one with the lowest pooled
+// matcher change against the start is chosen. With a wide tolerance every passing candidate is
+// a tie here; the pooled change of each accepted candidate against the start is re-measured
+// in the test (MatchToonStereoGrids on the full resolution and its polyphase grids, exp of the
+// mean log ratio of the RMSEs): the chosen one's is the lowest of them, and strictly lower than
+// that of the first passing candidate by J (the choice without ties).
+TEST(OptimizeLightForDepth, TiesOnJAreBrokenByTheMatcher) {
+  DentedStereo s3;
+  s3.o.offsets_against_none = false;  // the default
+  s3.o.harmonic_tolerance = s3.o.nearest_tolerance = 0.9;
+  const DepthLightSolution r = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  const DepthCandidate& start = r.candidates[r.start];
+  auto grids = [&](const DepthCandidate& c) {
+    const MatcherShading sh{c.light, c.offset_result.offset, c.aggressiveness, nullptr};
+    return MatchToonStereoGrids(s3.eyes, std::span(&sh, 1), s3.o.check_stride)[0];
+  };
+  const std::vector<StereoMatchScore> s = grids(start);
+  auto pooled = [&](const DepthCandidate& c) {
+    const std::vector<StereoMatchScore> g = grids(c);
+    double sum = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) sum += std::log(g[i].rmse_px / s[i].rmse_px);
+    return std::expm1(sum / static_cast<double>(g.size()));
+  };
+  // The first passing candidate by J (ranked by the record's J; its verdict names the tie).
+  int first = -1;
+  double chosen_change = 0, first_change = 0;
+  const double chosen_j = r.best().objective;
+  int accepted = 0;
+  for (int k = 0; k < static_cast<int>(r.candidates.size()); ++k) {
+    const DepthCandidate& c = r.candidates[k];
+    const bool passed = k == r.start || c.verdict.rfind("accepted", 0) == 0;
+    std::printf("%s J %.4f %s\n", c.name.c_str(), c.objective, c.verdict.c_str());
+    if (!passed) continue;
+    ++accepted;
+    const double change = k == r.start ? 0.0 : pooled(c);
+    std::printf("  pooled matcher change (here) %+.2f%%\n", 100 * change);
+    if (k == r.chosen) chosen_change = change;
+    if (first < 0 || c.objective < r.candidates[first].objective) first = k, first_change = change;
+  }
+  ASSERT_GE(accepted, 2) << "the scene must have a tie";
+  ASSERT_NE(first, r.chosen) << "the first by J must not be the matcher's best here";
+  EXPECT_LT((1 + chosen_change) * (1 + s3.o.matcher_tolerance), 1 + first_change);
+  for (int k = 0; k < static_cast<int>(r.candidates.size()); ++k) {
+    const DepthCandidate& c = r.candidates[k];
+    if (k == r.chosen || (k != r.start && c.verdict.rfind("accepted", 0) != 0)) continue;
+    EXPECT_LE(chosen_change, k == r.start ? 0.0 : pooled(c)) << c.name;
+  }
+  EXPECT_GE(chosen_j, r.candidates[first].objective);
+}
+
 TEST(OptimizeLightForDepth, ValidatesOptions) {
   DepthObjectiveOptions o;
   EXPECT_EQ(ValidateDepthObjectiveOptions(o), "");
