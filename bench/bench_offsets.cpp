@@ -15,6 +15,7 @@
 #include "mesh/subdivide_loop.h"
 #include "pipeline/analyze_mesh.h"
 #include "shading/build_vertex_graph.h"
+#include "shading/locality_order.h"
 #include "shading/solve_screened_poisson.h"
 
 namespace {
@@ -108,7 +109,10 @@ BENCHMARK(BM_OffsetsPrepared)
 // beyond it, the rest is held at 0; λ = 3² on every edge, cut around one cell. Meshes: spot
 // ×2 / ×3 Loop steps (369k / 1.48M triangles), stanford-dragon-res2 ×2 (3.2M). Case 0–2,
 // threads, warm (1: started from the solution of targets 0.02 lower in one cell, as a
-// refinement round is).
+// refinement round is). As the offsets stage solves it (session 12): in the stage's vertex
+// numbering (breadth-first from 2^18 vertices: spot ×3 and the dragon) and on one workspace
+// kept across the solves (each still assembles and builds its levels; the first one also
+// allocates and first-touches it).
 struct SolveCase {
   st::Mesh mesh;
   st::VertexGraph graph;
@@ -127,11 +131,19 @@ const SolveCase* MakeSolveCase(int which) {
   c->mesh = st::SubdivideLoop(loaded->mesh, k.subdivide);
   c->graph = st::BuildVertexGraph(c->mesh);
   const std::size_t n = c->mesh.positions.size();
-  Eigen::Vector3d lo = c->mesh.positions[0], hi = lo;
-  for (const auto& p : c->mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  // In the offsets stage's vertex numbering (compute_offsets.h OffsetOptions::
+  // locality_min_vertices): what its solves see.
+  std::vector<Eigen::Vector3d> position = c->mesh.positions;
+  if (n >= st::OffsetOptions{}.locality_min_vertices) {
+    const std::vector<std::uint32_t> order = st::LocalityOrder(c->graph);
+    c->graph = st::RenumberVertexGraph(c->graph, order, st::InverseOrder(order));
+    for (std::size_t i = 0; i < n; ++i) position[i] = c->mesh.positions[order[i]];
+  }
+  Eigen::Vector3d lo = position[0], hi = lo;
+  for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Vector3d cell = (hi - lo) / 4;
   auto cell_of = [&](std::size_t v) {
-    const Eigen::Vector3d q = (c->mesh.positions[v] - lo).cwiseQuotient(cell);
+    const Eigen::Vector3d q = (position[v] - lo).cwiseQuotient(cell);
     return int(q.x()) + 5 * int(q.y()) + 25 * int(q.z());
   };
   const double zmid = 0.5 * (lo.z() + hi.z());
@@ -141,7 +153,7 @@ const SolveCase* MakeSolveCase(int which) {
   std::vector<int> dist(n, -1);
   std::vector<std::uint32_t> front, next;
   for (std::size_t v = 0; v < n; ++v) {
-    const bool seen = c->mesh.positions[v].z() > zmid;
+    const bool seen = position[v].z() > zmid;
     c->data[v] = seen ? 1.0 : 0.0;
     const int id = cell_of(v);
     c->target[v] = seen ? 0.1 * ((id * 7) % 11) - 0.5 : 0.0;
@@ -183,9 +195,12 @@ void BM_ScreenedPoisson(benchmark::State& state) {
   }
   std::vector<double> x;
   st::ConjugateGradientStats st;
+  // One workspace for every solve, as the offsets stage keeps (session 12); structure 0, so
+  // each solve still assembles the system and builds its levels.
+  st::ScreenedPoissonWorkspace ws;
   for (auto _ : state) {
     x = start;
-    st = st::SolveScreenedPoisson(p, {}, &x);
+    st = st::SolveScreenedPoisson(p, {}, &x, &ws);
     benchmark::DoNotOptimize(x.data());
   }
   state.SetLabel(std::string(kCases[state.range(0) + 1].mesh) + " x" +

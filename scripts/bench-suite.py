@@ -745,12 +745,12 @@ def budget_kernel_rows(suite, rows, data):
                          "per_triangle_vs_369k": per_tri})
         rows.append("| offsets solve scaling to 3M (CPU per triangle vs 369k) | ≈ n^2.1 (LDLT) | — | ×%.2f | | ×1 (linear) | %s | %s |" % (
             worst, "met (iterations flat)" if worst <= 1.25 else
-            "time per triangle ×%.2f (session 11, docs/shading.md \"Why the solve is not linear in n\"): "
-            "the cost per row-iteration ≈ ×1.7 from the Loop-subdivided mesh's scattered vertex order (a "
-            "whole-mesh breadth-first renumbering took the dragon's to Spot ×2's: measured, not built), "
-            "iterations 24 → 30 (breadth-first aggregation: 25, but twice the coarse rows, not faster), "
-            "the cold workspace's assembly, levels and first touch of ≈ 120 MB ≈ ×7.6 per triangle "
-            "(page faults on this VM)" % worst,
+            "time per triangle ×%.2f (session 12, docs/shading.md \"Vertex order\"): since session 12 the stage "
+            "solves meshes of ≥ 2^18 vertices in a breadth-first vertex order (the Loop-subdivided order put 62%% "
+            "of the dragon's edges > 4096 rows apart) and keeps its workspace across solves, and so does this "
+            "benchmark: the dragon's solve −33%% against 88d1d49 at load 8–11, 30 → 25 CG iterations; what is left "
+            "is the streaming passes over its 723k free rows (≈ 100 MB, from DRAM; Spot ×2's 83k stay in the "
+            "L3), not page faults (an untimed first solve left the ratio as it was)" % worst,
             "; ".join(cells)))
     st = gb(gres, "bench_offsets", "BM_Offsets/1/1/iterations:3/real_time")
     bst = cpu(gb(gres, "baseline:bench_offsets", "BM_Offsets/1/1/iterations:3/real_time"))

@@ -2,12 +2,14 @@
 // See compute_offsets.h for the steps; docs/shading.md for what differs from the thesis.
 #include "shading/compute_offsets.h"
 
-#include "shading/build_vertex_graph.h"
-#include "shading/solve_screened_poisson.h"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <mutex>
+
+#include "shading/build_vertex_graph.h"
+#include "shading/locality_order.h"
+#include "shading/solve_screened_poisson.h"
 
 namespace st {
 namespace {
@@ -180,28 +182,14 @@ ConjugateGradientOptions SolverOptions(const OffsetOptions& o) {
 // The structure id of the setup's first smoothing system (ScreenedPoissonProblem::structure).
 constexpr std::uint64_t kFirstStructure = 1;
 
-// The light-independent parts are the prepared setup's (read only, shared by every light).
-struct Problem {
-  explicit Problem(const OffsetSetup& s)
-      : ev(*s.toon),
-        toon(s.toon->toon()),
-        o(s.options),
-        graph(s.graph),
-        vseg(s.segment),
-        segment_vertex_begin(s.segment_vertex_begin),
-        segment_vertex(s.segment_vertex),
-        data_weight(s.data_weight),
-        own_weight(s.own_weight) {}
-  const ToonEvaluator& ev;
-  const ToonParams& toon;  // t, the ratio range and a: the evaluator's, nowhere else
-  const OffsetOptions& o;
-  const VertexGraph& graph;  // the mesh's (BuildVertexGraph)
-  std::vector<float> dot;    // per sample L·N at the light (ToonEvaluator::Dots)
-  const std::vector<std::int32_t>& vseg;   // per vertex segment, −1 none
-  const std::vector<std::uint32_t>& segment_vertex_begin;  // per segment its vertices (CSR)
-  const std::vector<std::uint32_t>& segment_vertex;
-  const std::vector<double>& data_weight;  // 1 on assigned vertices
-  const std::vector<double>& own_weight;   // per segment: the gain prior (OwnWeight)
+// What a call of ComputeOffsets(setup, light) allocates and fills: the refinement's per-vertex
+// and per-segment arrays and the solves' workspaces. The setup's pool (OffsetScratchPool)
+// keeps it for the next call on that setup, whose arrays then keep their size: no allocation,
+// zero fill or first touch again (session 12). Every member is written before it is read in
+// each call (or, for MarkBands' `dist` and the blend's `blend_held` / `blend_prev`, left in a
+// state every call starts from), so a reused scratch gives the bits of a fresh one.
+struct OffsetScratch {
+  std::vector<float> dot;            // per sample L·N at the light (ToonEvaluator::Dots)
   std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
   std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
   std::vector<std::uint32_t> blend_list;  // the vertices in a band at a cut border (free in the blend), ascending
@@ -217,17 +205,112 @@ struct Problem {
   std::vector<double> x;       // offsets O: the smoothing's solution with the cut borders blended
   std::vector<double> smooth;  // the smoothing's last solution (warm start of the next one)
   std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
-  int iterations = 0;
-  // The solves' workspaces, and the ids of the structure each system was last assembled for
-  // (ScreenedPoissonProblem::structure; 0 = changed since): the smoothing's (held, edge
-  // weights) and the blend's (its band) change only with cuts, pins and narrowing, so the
-  // rounds in between only rebuild the right-hand side.
+  std::vector<double> x_mesh;    // x in the mesh's vertex numbering (OffsetSetup::order only)
+  // The solves' workspaces (the smoothing's starts each call as a copy of the setup's first
+  // system; the blend's is assembled afresh in each call: SolveStep clears its id).
   ScreenedPoissonWorkspace smooth_ws, blend_ws;
-  std::uint64_t smooth_structure = 0, blend_structure = 0, structures = 0;
-  std::vector<double> unit, none, around;  // the blend's weights and targets
+  std::vector<double> around;            // the blend's targets
   std::vector<std::uint8_t> blend_held;  // 0 on blend_prev's vertices, 1 elsewhere
   std::vector<std::uint32_t> blend_prev;  // blend_list as blend_held last saw it
 };
+
+}  // namespace
+
+// The scratch of the calls that ran on a setup, for the next ones. One is kept: the depth
+// objective's two calls at once (the ratio solution's and the initial light's) leave one for
+// its two later ones, which run one after the other; a second kept scratch (≈ 35 MB at 369k
+// triangles) would lie idle through the search and the check, beside their own memory.
+struct OffsetScratchPool {
+  std::mutex mutex;
+  std::vector<OffsetScratch> free;
+};
+
+namespace {
+
+constexpr std::size_t kPooledScratch = 1;
+
+OffsetScratch TakeScratch(const OffsetSetup& S) {
+  OffsetScratch s;
+  if (S.scratch) {
+    const std::lock_guard<std::mutex> lock(S.scratch->mutex);
+    if (!S.scratch->free.empty()) {
+      s = std::move(S.scratch->free.back());
+      S.scratch->free.pop_back();
+    }
+  }
+  return s;
+}
+
+void ReturnScratch(const OffsetSetup& S, OffsetScratch&& s) {
+  if (!S.scratch) return;
+  const std::lock_guard<std::mutex> lock(S.scratch->mutex);
+  if (S.scratch->free.size() < kPooledScratch) S.scratch->free.push_back(std::move(s));
+}
+
+// The light-independent parts are the prepared setup's (read only, shared by every light);
+// the rest is the call's scratch (taken from the setup's pool).
+struct Problem : OffsetScratch {
+  Problem(const OffsetSetup& s, OffsetScratch&& scratch)
+      : OffsetScratch(std::move(scratch)),
+        ev(*s.toon),
+        toon(s.toon->toon()),
+        o(s.options),
+        graph(s.graph),
+        vseg(s.segment),
+        segment_vertex_begin(s.segment_vertex_begin),
+        segment_vertex(s.segment_vertex),
+        data_weight(s.data_weight),
+        own_weight(s.own_weight),
+        order(s.order),
+        rank(s.rank),
+        unit(s.unit_weight),
+        none(s.no_weight) {}
+  const ToonEvaluator& ev;
+  const ToonParams& toon;  // t, the ratio range and a: the evaluator's, nowhere else
+  const OffsetOptions& o;
+  const VertexGraph& graph;                                // the mesh's (BuildVertexGraph)
+  const std::vector<std::int32_t>& vseg;                   // per vertex segment, −1 none
+  const std::vector<std::uint32_t>& segment_vertex_begin;  // per segment its vertices (CSR)
+  const std::vector<std::uint32_t>& segment_vertex;
+  const std::vector<double>& data_weight;  // 1 on assigned vertices
+  const std::vector<double>& own_weight;   // per segment: the gain prior (OwnWeight)
+  // The stage's vertex numbering (OffsetSetup::order): stage vertex → mesh vertex and back;
+  // both empty when it is the mesh's. Every per-vertex array here is in the stage's numbering;
+  // the evaluator's samples name mesh vertices.
+  const std::vector<std::uint32_t>& order;
+  const std::vector<std::uint32_t>& rank;
+  const std::vector<double>& unit;  // the blend's edge weights (all 1)
+  const std::vector<double>& none;  // the blend's data weights (all 0)
+  int iterations = 0;
+  // The ids of the structure each system was last assembled for (ScreenedPoissonProblem::
+  // structure; 0 = changed since): the smoothing's (held, edge weights) and the blend's (its
+  // band) change only with cuts, pins and narrowing, so the rounds in between only rebuild
+  // the right-hand side.
+  std::uint64_t smooth_structure = 0, blend_structure = 0, structures = 0;
+};
+
+// A per-vertex array of the stage in the mesh's numbering (a copy, or `v` itself when the
+// numbering is the mesh's).
+template <typename T>
+std::vector<T> InMeshOrder(const Problem& P, const std::vector<T>& v) {
+  if (P.order.empty()) return v;
+  std::vector<T> out(v.size());
+  const std::int64_t n = static_cast<std::int64_t>(v.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) out[P.order[i]] = v[i];
+  return out;
+}
+
+// The offsets x as the evaluator reads them (per mesh vertex): x itself, or scattered into
+// P.x_mesh through the stage's order.
+std::span<const double> MeshX(Problem& P) {
+  if (P.order.empty()) return P.x;
+  const std::int64_t n = static_cast<std::int64_t>(P.x.size());
+  P.x_mesh.resize(P.x.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) P.x_mesh[P.order[i]] = P.x[i];
+  return P.x_mesh;
+}
 
 // Every edge across the border of a newly cut segment: 0 both ways (the graph is symmetric
 // and each vertex's neighbours ascend, so the reverse entry is found by bisection).
@@ -358,8 +441,6 @@ void BlendBands(Problem& P) {
   for (std::uint32_t v : P.blend_list) P.blend_held[v] = 0;
   P.blend_prev = P.blend_list;
   if (!same) P.blend_structure = ++P.structures;
-  P.unit.resize(P.graph.nbr.size(), 1.0);
-  P.none.resize(nv, 0.0);
   P.around.assign(P.x.begin(), P.x.end());
   ScreenedPoissonProblem sp;
   sp.graph = &P.graph;
@@ -466,7 +547,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
   std::vector<float> scratch;
   int done = 0;
   for (int it = 0; it < rounds; ++it, ++done) {
-    GatherOffsets(P.ev, P.x, a, P.off, P.term);
+    GatherOffsets(P.ev, MeshX(P), a, P.off, P.term);
     const auto now = P.ev.RatiosFrom(P.dot, P.term).ratio;
     const auto mean = MeanPixelOffsets(P);
     bool changed = false, cuts = false;
@@ -520,7 +601,7 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
 // its ratio without offsets.
 void Pin(Problem& P, std::size_t s) {
   for (std::int64_t k = P.ev.segment_begin(static_cast<int>(s)); k < P.ev.segment_end(static_cast<int>(s)); ++k)
-    for (std::uint32_t v : P.ev.vertices(k)) P.pinned[v] = 1;
+    for (std::uint32_t v : P.ev.vertices(k)) P.pinned[P.rank.empty() ? v : P.rank[v]] = 1;
 }
 
 }  // namespace
@@ -547,6 +628,12 @@ namespace {
 void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, OffsetSetup& S) {
   const std::size_t ns = static_cast<std::size_t>(ev.segment_count());
   S.segment = AssignVertices(mesh, ev, eye, S.options.visibility_tolerance);
+  S.own_weight = OwnWeight(ev, S.segment);  // reads the samples' (mesh) vertices
+  if (!S.order.empty()) {
+    std::vector<std::int32_t> stage(S.segment.size());
+    for (std::size_t i = 0; i < stage.size(); ++i) stage[i] = S.segment[S.order[i]];
+    S.segment = std::move(stage);
+  }
   S.visible_vertices.assign(ns, 0);
   for (auto s : S.segment)
     if (s >= 0) ++S.visible_vertices[s], ++S.assigned_vertices;
@@ -582,6 +669,8 @@ void FirstSystemStep(OffsetSetup& S) {
   sp.held = S.held;
   sp.structure = kFirstStructure;
   AssembleScreenedPoisson(sp, SolverOptions(o), &S.assembled);
+  S.unit_weight.assign(S.graph.nbr.size(), 1.0);
+  S.no_weight.assign(nv, 0.0);
 }
 
 // Step 1: per-segment targets (thesis §4.3: "the dot products ... are sorted ... the offset
@@ -627,6 +716,7 @@ void SolveStep(const OffsetSetup& S, Problem& P, std::vector<std::uint8_t> activ
   P.weighted_cut = S.cut;
   P.edge_weight = S.edge_weight;
   P.smooth_ws = S.assembled;
+  P.blend_ws.structure = 0;  // a scratch's blend system is of an earlier call's band
   P.smooth_structure = P.structures = kFirstStructure;
   P.band.assign(ns, o.cut_band);
   if (o.borders == OffsetBorders::kCut) r.cut_segments = ns;
@@ -634,7 +724,7 @@ void SolveStep(const OffsetSetup& S, Problem& P, std::vector<std::uint8_t> activ
   Solve(P, target);
   r.refine_rounds = Refine(P, active, o.refine_iterations, target, &r.cut_segments);
   for (;;) {
-    GatherOffsets(P.ev, P.x, P.toon.aggressiveness, P.off, P.term);
+    GatherOffsets(P.ev, MeshX(P), P.toon.aggressiveness, P.off, P.term);
     const auto now = P.ev.RatiosFrom(P.dot, P.term).ratio;
     bool any = false;
     for (std::size_t s = 0; s < ns; ++s)
@@ -669,10 +759,11 @@ void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, O
       if (RatioInRange(r.ratio_offsets_default[s], P.toon)) ++ok;
     }
   r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
-  const std::size_t nv = r.offset.size();
+  // Over the stage's graph and numbering (P.x is r.offset in it; a max in any order is exact).
+  const std::size_t nv = P.x.size();
   for (std::size_t v = 0; v < nv; ++v)
     for (std::uint32_t k = P.graph.begin[v]; k < P.graph.begin[v + 1]; ++k)
-      r.max_edge_jump = std::max(r.max_edge_jump, std::abs(r.offset[v] - r.offset[P.graph.nbr[k]]));
+      r.max_edge_jump = std::max(r.max_edge_jump, std::abs(P.x[v] - P.x[P.graph.nbr[k]]));
 }
 
 }  // namespace
@@ -686,9 +777,14 @@ OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeV
   S.mesh = &mesh;
   S.toon = &ev;
   S.options = o;
+  S.scratch = std::make_shared<OffsetScratchPool>();
   S.graph = BuildVertexGraph(mesh);
+  if (mesh.vertex_count() >= o.locality_min_vertices) {
+    S.order = LocalityOrder(S.graph);
+    S.rank = InverseOrder(S.order);
+    S.graph = RenumberVertexGraph(S.graph, S.order, S.rank);
+  }
   AssignStep(mesh, ev, eye, S);
-  S.own_weight = OwnWeight(ev, S.segment);
   if (ev.toon().aggressiveness > 0 && o.method == OffsetMethod::kSolve) FirstSystemStep(S);
   return S;
 }
@@ -706,7 +802,7 @@ OffsetResult ComputeOffsets(const OffsetSetup& S, const Eigen::Vector3d& light) 
   const double a = ev.toon().aggressiveness;
   OffsetResult r;
   r.aggressiveness = a;
-  Problem P(S);
+  Problem P(S, TakeScratch(S));
   ev.Dots(light, &P.dot);
   r.ratio = Ratios(ev, P.dot, {}, 0);
   r.in_range = ev.InRange(r.ratio);
@@ -725,11 +821,12 @@ OffsetResult ComputeOffsets(const OffsetSetup& S, const Eigen::Vector3d& light) 
   } else if (a > 0) {
     SolveStep(S, P, S.reachable, target, r);
   }
-  r.offset = P.x;
-  r.segment = P.vseg;
+  r.offset = InMeshOrder(P, P.x);
+  r.segment = InMeshOrder(P, P.vseg);
   r.segment_target = target;
   r.solver_iterations = P.iterations;
   MeasureStep(P, S.reachable, r);
+  ReturnScratch(S, std::move(static_cast<OffsetScratch&>(P)));
   return r;
 }
 

@@ -39,6 +39,7 @@
 // Deterministic for any thread count (fixed-order sums; parallel loops gather).
 
 #include <Eigen/Core>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -102,6 +103,14 @@ struct OffsetOptions {
   // mesh graph, or Jacobi alone (the solver of sessions 3–8; the same results within the
   // stopping rule, different last bits).
   Preconditioner preconditioner = Preconditioner::kAggregation;
+  // Meshes of at least this many vertices are solved in a breadth-first vertex order
+  // (locality_order.h; OffsetSetup::order): the stage's per-vertex arrays and its solves'
+  // rows follow it, and the results are mapped back to the mesh's vertices. Below, the
+  // mesh's own order (session 12: 2^18 keeps every shared mesh and the 369k-triangle budget
+  // mesh in it, bit for bit; the solver's arrays of a larger mesh no longer fit the 32 MB L3,
+  // where the order decides the cost of every neighbour gather: docs/shading.md "Vertex order").
+  // The order changes the solves' sums, so results move within the solver's stopping rule.
+  std::size_t locality_min_vertices = std::size_t{1} << 18;
 };
 
 struct OffsetResult {
@@ -145,11 +154,17 @@ OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const E
 // ComputeOffsets(setup, light) copies from it and never changes it, so one setup serves
 // several threads at once. Refers to `mesh` and `toon` (they must outlive it); the options
 // are copied. Results are the same bits as ComputeOffsets(mesh, toon, eye, light, options).
+struct OffsetScratchPool;  // compute_offsets.cpp
 struct OffsetSetup {
   const Mesh* mesh = nullptr;
   const ToonEvaluator* toon = nullptr;
   OffsetOptions options;
-  VertexGraph graph;                  // BuildVertexGraph(mesh)
+  // The stage's vertex numbering (OffsetOptions::locality_min_vertices): order[i] = the mesh
+  // vertex that is the stage's vertex i, rank its inverse; both empty when the stage uses the
+  // mesh's numbering. Every per-vertex member below is in the stage's numbering; results
+  // (OffsetResult) are per mesh vertex.
+  std::vector<std::uint32_t> order, rank;
+  VertexGraph graph;                  // BuildVertexGraph(mesh), renumbered by `order`
   std::vector<std::int32_t> segment;  // per vertex: assigned segment, −1 none (step 2)
   std::size_t assigned_vertices = 0;
   std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
@@ -166,6 +181,15 @@ struct OffsetSetup {
   std::vector<double> data_weight, edge_weight;
   std::vector<std::uint8_t> cut, far, held;
   ScreenedPoissonWorkspace assembled;
+  // The blend of the cut borders' weights (harmonic on the uniform Laplacian: 1 on every edge,
+  // no data weight), the same for every light.
+  std::vector<double> unit_weight, no_weight;
+  // What ComputeOffsets(setup, light) allocates and fills (the solves' workspaces, the
+  // refinement's arrays), kept for the next call on this setup — one, the last returned — so
+  // that later lights reuse it instead of allocating, zero-filling and first-touching it again
+  // (session 12). Thread-safe (a call that finds none makes its own); never changes a result
+  // (a reused scratch gives a fresh one's bits); freed with the setup (a copy shares it).
+  std::shared_ptr<OffsetScratchPool> scratch;
 };
 
 OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,

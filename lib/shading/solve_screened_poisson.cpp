@@ -69,21 +69,25 @@ void FixRows(const ScreenedPoissonProblem& P, std::int64_t n, Compact& c) {
     }
     return Partial{};
   });
-  std::int32_t m = 0;
-  for (std::int64_t i = 0; i < n; ++i)
-    if (index[i] >= 0) index[i] = m++;
-  c.vertex.resize(static_cast<std::size_t>(m));
-  for (std::int64_t i = 0; i < n; ++i)
-    if (index[i] >= 0) c.vertex[static_cast<std::size_t>(index[i])] = static_cast<std::uint32_t>(i);
+  c.vertex.clear();
+  c.fixed_vertex.clear();
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (index[i] >= 0) {
+      index[i] = static_cast<std::int32_t>(c.vertex.size());
+      c.vertex.push_back(static_cast<std::uint32_t>(i));
+    } else {
+      c.fixed_vertex.push_back(static_cast<std::uint32_t>(i));
+    }
+  }
 }
 
 // The fixed rows' values in x (held: the target; no weight at all: 0).
 void SetFixed(const ScreenedPoissonProblem& P, const Compact& c, std::vector<double>& x) {
-  const std::int64_t n = static_cast<std::int64_t>(x.size());
+  const std::int64_t n = static_cast<std::int64_t>(c.fixed_vertex.size());
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (c.index[i] == kFixedZero) x[i] = 0;
-    if (c.index[i] == kHeld) x[i] = P.target[i];
+  for (std::int64_t k = 0; k < n; ++k) {
+    const std::uint32_t i = c.fixed_vertex[k];
+    x[i] = c.index[i] == kHeld ? P.target[i] : 0.0;
   }
 }
 

@@ -65,6 +65,7 @@ struct ScreenedPoissonWorkspace {
   std::uint64_t structure = 0;            // id the members below were assembled for
   std::vector<std::int32_t> index;        // per vertex: compact row, −1 fixed at 0, −2 held
   std::vector<std::uint32_t> vertex;      // compact row → vertex
+  std::vector<std::uint32_t> fixed_vertex;  // the other vertices (index < 0), ascending
   std::vector<std::uint32_t> begin, col;  // CSR over compact rows
   std::vector<float> weight;              // λ_ij per entry; empty: all `uniform`
   float uniform = 0;

@@ -249,7 +249,9 @@ TEST(Offsets, DeterministicAcrossRunsAndThreads) {
 
 // One prepared setup (the depth objective's per-keyframe setup) serves several lights, in any
 // order and from two threads at once, with the bits of a fresh ComputeOffsets per light: the
-// setup holds nothing a light changes. Lights chosen so that the rounds cut, narrow and pin.
+// setup holds nothing a light changes, and the scratch it keeps for later calls (session 12:
+// the calls in reverse order reuse the first one's, the two threads one each) gives a fresh
+// scratch's bits. Lights chosen so that the rounds cut, narrow and pin.
 TEST(Offsets, PreparedSetupServesEveryLightWithFreshBits) {
   const Scene& s = SharedScene();
   const ToonEvaluator ev(s.mesh, s.g, s.seg, ToonParams{});
@@ -284,6 +286,45 @@ TEST(Offsets, PreparedSetupServesEveryLightWithFreshBits) {
     t.join();
     same(a, fresh[1]);
     same(b, fresh[2]);
+  }
+}
+
+// The breadth-first stage order (OffsetOptions::locality_min_vertices, forced on here: the
+// default keeps meshes this small in their own order) solves the same problem with its sums
+// in another order: results are per mesh vertex, and agree with the mesh order's within the
+// solver's accuracy; the bits are the same for any thread count. An order left unmapped (the
+// stage's numbering taken for the mesh's) moves offsets by their whole range.
+TEST(Offsets, BreadthFirstStageOrderGivesTheMeshOrdersOffsets) {
+  const Scene& s = SharedScene();
+  const ToonEvaluator ev(s.mesh, s.g, s.seg, ToonParams{});
+  const std::vector<Eigen::Vector3d> lights = {s.center.position, Eigen::Vector3d(2.5, 1.5, 2.0)};
+  for (const auto& light : lights) {
+    OffsetOptions mesh_order, bfs;
+    bfs.locality_min_vertices = 0;
+    const OffsetResult a = ComputeOffsets(s.mesh, ev, s.center, light, mesh_order);
+    SetThreadCount(1);
+    const OffsetResult b = ComputeOffsets(s.mesh, ev, s.center, light, bfs);
+    SetThreadCount(2);
+    const OffsetResult c = ComputeOffsets(s.mesh, ev, s.center, light, bfs);
+    SetThreadCount(0);
+    EXPECT_EQ(b.offset, c.offset);
+    EXPECT_EQ(b.segment_target, c.segment_target);
+    EXPECT_EQ(a.segment, b.segment);  // the assignment, per mesh vertex
+    EXPECT_EQ(a.visible_vertices, b.visible_vertices);
+    EXPECT_EQ(a.ratio, b.ratio);
+    EXPECT_EQ(a.in_range_offsets_default, b.in_range_offsets_default);
+    EXPECT_EQ(a.cut_segments, b.cut_segments);
+    ASSERT_EQ(a.offset.size(), b.offset.size());
+    double lo = 0, hi = 0, diff = 0;
+    for (std::size_t v = 0; v < a.offset.size(); ++v) {
+      lo = std::min(lo, a.offset[v]), hi = std::max(hi, a.offset[v]);
+      diff = std::max(diff, std::abs(a.offset[v] - b.offset[v]));
+    }
+    EXPECT_GT(hi - lo, 0.1);
+    // Storage quanta (10 bits over the range): the stopping rule leaves ≲ 0.2 of one each way.
+    EXPECT_LT(diff / ((hi - lo) / 1023), 2.0) << "light " << light.transpose();
+    for (std::size_t seg = 0; seg < a.ratio_offsets_default.size(); ++seg)
+      EXPECT_NEAR(a.ratio_offsets_default[seg], b.ratio_offsets_default[seg], 0.01) << seg;
   }
 }
 
