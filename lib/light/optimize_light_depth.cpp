@@ -3,15 +3,17 @@
 // See the header.
 #include "light/optimize_light_depth.h"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <sstream>
-
-#include <omp.h>
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -86,7 +88,7 @@ struct Setup {
     min_dist = o.min_distance * radius;
     aggressiveness = P.offsets ? full.toon().aggressiveness : 0.0;
     ratio_offsets = std::move(given);
-    SolveOtherLights(ratio);
+    // (The other solvers' lights: CheckCandidates, beside the refined light's offsets.)
     if (P.offsets) {
       offsets_setup = PrepareOffsets(*P.mesh, full, P.center, P.offset);
       SolveOffsets(ratio);
@@ -319,18 +321,24 @@ double Objective(const Setup& S, const DepthLightSolution& R, const DepthCandida
                      c.prior);
 }
 
-// Full resolution: initial, ratio[, refined], each with offsets computed for it, and J.
-// Returns each candidate's nearest-feature field (the chosen one's is kept for the lines).
-// The refined light's offsets and the other candidates' measurements are independent: one
-// per thread (each serial), then the refined light's measurement.
+// Full resolution: initial, ratio[, refined][, the other solvers' lights], each with offsets
+// computed for it, and J. Returns each candidate's nearest-feature field (the chosen one's is
+// kept for the lines). Fixed roles, as the setup's: one thread walks the other solvers (their
+// lights, Setup::SolveOtherLights) and then measures the initial light and the ratio solution,
+// the other solves the refined light's offsets and then, once the walk is done, the other
+// lights' (on the thread that solved the initial light's in the setup: it reuses that thread's
+// freed scratch); then the refined and other lights are measured. Each task is serial, so the
+// numbers do not depend on the thread count; the walk rarely keeps the second thread waiting
+// (it is about a third of one offsets solve).
 std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& ratio,
                                              const Eigen::Vector3d& x, DepthLightSolution& R) {
-  bool moved = (x - ratio.light).norm() > 1e-12 * S.radius &&
-               (x - ratio.light_initial).norm() > 1e-12 * S.radius;
-  for (const auto& other : S.other_lights)
-    moved = moved && (x - other.second).norm() > 1e-12 * S.radius;
-  const std::size_t first = R.candidates.size(), n = (moved ? 3 : 2) + S.other_lights.size();
-  R.candidates.resize(first + n);
+  auto differs = [&](const Eigen::Vector3d& l) { return (x - l).norm() > 1e-12 * S.radius; };
+  // The refined light is a candidate when the search moved off the ratio and initial lights
+  // and onto none of the other solvers' lights (known after the walk; its offsets are solved
+  // beside the walk and dropped in that case).
+  const bool moved_off_start = differs(ratio.light) && differs(ratio.light_initial);
+  const std::size_t first = R.candidates.size();
+  R.candidates.resize(first + 2);
   DepthCandidate* cand = &R.candidates[first];
   cand[0].name = "initial", cand[0].light = ratio.light_initial;
   cand[1].name = "ratio", cand[1].light = ratio.light;
@@ -338,29 +346,50 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
     cand[0].offset_result = std::move(S.initial_offsets);
     cand[1].offset_result = std::move(S.ratio_offsets);
   }
-  if (moved) cand[2].name = "refined", cand[2].light = x;
-  for (std::size_t j = 0; j < S.other_lights.size(); ++j) {
-    DepthCandidate& other = cand[n - S.other_lights.size() + j];
-    other.name = S.other_lights[j].first;
-    other.light = S.other_lights[j].second;
-  }
-  std::vector<DepthErrorField> fields(n);
+  std::vector<DepthErrorField> fields(2);
   HarmonicWorkspace workspace;
-  const bool solve_more = n > 2 && S.P.offsets;
-  // Fixed roles: the offsets solves (refined, then the other solvers' lights) on the thread
-  // that solved the initial light's in the setup (it reuses that thread's freed scratch), the
-  // measurements of the initial light and the ratio solution on the main thread.
-#pragma omp parallel num_threads(2) if (solve_more && ThreadCount() > 1)
+  OffsetResult refined_offsets;
+  std::vector<OffsetResult> other_offsets;
+  std::atomic<bool> walked{false};
+  const bool solve = S.P.offsets && (moved_off_start || !S.o.other_solvers.empty());
+#pragma omp parallel num_threads(2) if (solve && ThreadCount() > 1)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    if (solve_more && (t == 1 || nt == 1))
-      for (std::size_t k = 2; k < n; ++k) cand[k].offset_result = S.OffsetsAt(cand[k].light);
+    if (t == 0) {
+      S.SolveOtherLights(ratio);
+      walked.store(true, std::memory_order_release);
+      walked.notify_all();
+    }
+    if (solve && (t == 1 || nt == 1)) {
+      if (moved_off_start) refined_offsets = S.OffsetsAt(x);
+      walked.wait(false, std::memory_order_acquire);
+      other_offsets.resize(S.other_lights.size());
+      for (std::size_t j = 0; j < S.other_lights.size(); ++j)
+        other_offsets[j] = S.OffsetsAt(S.other_lights[j].second);
+    }
     if (t == 0)
       for (int k = 0; k < 2; ++k)
         MeasureCandidate(S, cand[k], workspace, fields[k],
                          k == 0 ? &S.initial_plain_field : nullptr);
   }
-  for (std::size_t k = 2; k < n; ++k) MeasureCandidate(S, cand[k], workspace, fields[k]);
+  bool moved = moved_off_start;
+  for (const auto& other : S.other_lights) moved = moved && differs(other.second);
+  if (moved) {
+    DepthCandidate refined;
+    refined.name = "refined", refined.light = x;
+    refined.offset_result = std::move(refined_offsets);
+    R.candidates.push_back(std::move(refined));
+  }
+  for (std::size_t j = 0; j < S.other_lights.size(); ++j) {
+    DepthCandidate other;
+    other.name = S.other_lights[j].first;
+    other.light = S.other_lights[j].second;
+    if (S.P.offsets) other.offset_result = std::move(other_offsets[j]);
+    R.candidates.push_back(std::move(other));
+  }
+  fields.resize(R.candidates.size() - first);
+  for (std::size_t k = first + 2; k < R.candidates.size(); ++k)
+    MeasureCandidate(S, R.candidates[k], workspace, fields[k - first]);
   for (DepthCandidate& c : R.candidates) c.objective = Objective(S, R, c);
   return fields;
 }
@@ -443,15 +472,27 @@ struct Acceptance {
   // (MatchToonStereoGrids; `full_only`: the full resolution alone), without and (when
   // checked) with each one's own drawn lines, all matched in one parallel batch. A full score
   // already measured is not matched again.
-  void Match(int k, bool full_only = false) {
+  void Match(int k, bool full_only = false) { Match({R.start, k}, full_only); }
+  // The same for any two candidates (`which`; the front light's bound matches the front light
+  // and a candidate in one batch). Their lines not yet drawn are drawn in parallel, one
+  // shading per thread (each serial: the lines are the same for any thread count).
+  void Match(std::array<int, 2> which, bool full_only) {
     std::vector<int> todo;
-    for (int i : {R.start, k}) {
+    for (int i : which) {
       const DepthCandidate& c = R.candidates[i];
       if ((full_only ? c.matched : c.matched_grids) || (!todo.empty() && todo.back() == i))
         continue;
       todo.push_back(i);
     }
     if (todo.empty()) return;
+    if (R.matcher_lines_checked) {
+      std::vector<int> undrawn;
+      for (int i : todo)
+        if (R.candidates[i].eye_lines.left.empty()) undrawn.push_back(i);
+      const int n_undrawn = static_cast<int>(undrawn.size());
+#pragma omp parallel for schedule(static, 1) num_threads(2) if (n_undrawn > 1 && ThreadCount() > 1)
+      for (int j = 0; j < n_undrawn; ++j) LinesOf(undrawn[j]);
+    }
     std::vector<MatcherShading> shadings;
     for (int lined = 0; lined < (R.matcher_lines_checked ? 2 : 1); ++lined)
       for (int i : todo) {
@@ -615,8 +656,7 @@ struct Acceptance {
     if (!S.o.front_bound || k == f) return "";
     if (!(InRangeOf(R.candidates[k]) >= FrontInRange())) return "in-range share";
     if (!R.matcher_checked) return "";
-    Match(f, /*full_only=*/true);
-    Match(k, /*full_only=*/true);
+    Match({f, k}, /*full_only=*/true);
     const DepthCandidate& c = R.candidates[k];
     const DepthCandidate& front = R.candidates[f];
     const double step = S.o.offsets_floor_px, tolerance = S.o.front_matcher_tolerance;
