@@ -40,7 +40,11 @@
 //
 // Speed: the match runs on the bounding box of both eyes' object pixels with a margin, over
 // the disparity range of the object's depths (plus a slack) rounded up to OpenCV's multiple of
-// 16; the background outside is uniform, so the crop changes nothing but the time.
+// 16; the background outside is uniform, so the crop changes nothing but the time. All but the
+// match itself — the true disparities, the search range and crop, the scored pixels — reads the
+// depths and the grid only: a batch (MatchStereoBatch) makes it once for the pairs that share
+// them (the shadings of one keyframe's eyes; issue 20: ≈ 70 M of a 1024² match's ≈ 550 M
+// instructions), in passes parallel over the rows.
 // Determinism: MODE_HH is one serial pass of OpenCV's code and OpenCV's own thread pool is
 // switched off (cv::setNumThreads(0), once): the result is identical for any thread count;
 // callers parallelize over independent matches (MatchStereoBatch).
@@ -137,7 +141,8 @@ StereoMatchScore MatchStereo(const StereoPair& pair, const StereoRig& rig,
                              StereoMatchField* field = nullptr);
 
 // Several independent pairs (same rig), in parallel over the pairs (OpenMP, one serial match
-// per thread); identical to calling MatchStereo on each.
+// per thread; the geometry of pairs with the same depth arrays and grid made once);
+// identical to calling MatchStereo on each.
 std::vector<StereoMatchScore> MatchStereoBatch(std::span<const StereoPair> pairs,
                                                const StereoRig& rig,
                                                const StereoMatcherOptions& options = {});

@@ -352,14 +352,21 @@ void DepthMatcherStep(const AnalysisOptions& o, MeshAnalysis& a, KeyframeAnalysi
   const LightSolution& l = ka.final_light();
   const bool given = ka.refinement && ka.refinement->best().matched;
   // Handed forward from the depth objective where it matched them: the chosen shading, and
-  // the initial light without offsets (its start without offsets).
-  std::vector<MatcherShading> shadings = {{l.light, {}, 0.0}};
+  // the initial light without offsets (its start without offsets), which is also the solved
+  // light without offsets when the solver kept the initial light (the same images).
+  const bool light_given = s0 && l.light == l.light_initial;
+  std::vector<MatcherShading> shadings;
+  if (!light_given) shadings.push_back({l.light, {}, 0.0});
   if (!s0) shadings.push_back({l.light_initial, {}, 0.0});
   if (o.offsets && !given) shadings.push_back({l.light, offsets, aggr});
-  const std::vector<StereoMatchScore> m = MatchToonStereo(*ka.eyes, shadings, o.matcher_options);
-  ka.matcher_light = m[0];
+  const std::vector<StereoMatchScore> m =
+      shadings.empty() ? std::vector<StereoMatchScore>{}
+                       : MatchToonStereo(*ka.eyes, shadings, o.matcher_options);
+  ka.matcher_light = light_given ? s0->matcher : m[0];
   ka.matcher_initial = s0 ? s0->matcher : m[1];
-  ka.matcher_offsets = given ? ka.refinement->best().matcher : o.offsets ? m.back() : m[0];
+  ka.matcher_offsets = given       ? ka.refinement->best().matcher
+                       : o.offsets ? m.back()
+                                   : ka.matcher_light;
   a.timings.matcher += Seconds(tm);
 }
 
