@@ -45,33 +45,43 @@ Image8 WithLines(Image8 image, const std::vector<std::uint8_t>& mask, const Eige
 // sees them (StereoGreyImage: the same scores in a third of the memory; a batch holds 2 per
 // shading, issue 20); with the shading's own lines or else `lines`, the lines drawn over them.
 // A shading that differs from an earlier one without lines only in its lines is not shaded
-// again: its images are that one's, copied before its lines are drawn.
+// again: its images are that one's, copied before its lines are drawn. The eyes are shaded in
+// parallel, one image per thread (each serial; issue 20), then copied, then lined in parallel.
 std::vector<Image8> ShadeEyes(const StereoEyes& eyes, std::span<const MatcherShading> shadings,
                               const EyeLineMasks* lines = nullptr) {
-  std::vector<Image8> images;
-  images.reserve(2 * shadings.size());
+  const std::size_t n = shadings.size();
   auto lines_of = [&](const MatcherShading& s) { return s.lines != nullptr ? s.lines : lines; };
-  for (std::size_t k = 0; k < shadings.size(); ++k) {
+  // Each shading's images: its own (source[k] == k) or an earlier unlined one's.
+  std::vector<std::size_t> source(n), shaded;
+  for (std::size_t k = 0; k < n; ++k) {
     const MatcherShading& s = shadings[k];
     const MatcherShading unlined{s.light, s.offsets, s.aggressiveness, nullptr};
     std::size_t j = 0;
     while (j < k && (lines_of(shadings[j]) != nullptr || !SameToonImages(shadings[j], unlined)))
       ++j;
-    if (j < k) {
-      images.push_back(images[2 * j]), images.push_back(images[2 * j + 1]);
-    } else {
-      const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
-      images.push_back(
-          StereoGreyImage(eyes.left->ToonImage(eyes.left->Shade(s.light, s.offsets, a))));
-      images.push_back(
-          StereoGreyImage(eyes.right->ToonImage(eyes.right->Shade(s.light, s.offsets, a))));
-    }
-    if (const EyeLineMasks* l = lines_of(s); l != nullptr) {
-      images[images.size() - 2] =
-          WithLines(std::move(images[images.size() - 2]), l->left, l->color);
-      images.back() = WithLines(std::move(images.back()), l->right, l->color);
-    }
+    source[k] = j;
+    if (j == k) shaded.push_back(k);
   }
+  std::vector<Image8> images(2 * n);
+  const int units = static_cast<int>(2 * shaded.size());
+#pragma omp parallel for schedule(dynamic, 1) if (units > 1)
+  for (int u = 0; u < units; ++u) {
+    const MatcherShading& s = shadings[shaded[static_cast<std::size_t>(u / 2)]];
+    const ToonEvaluator& eye = u % 2 == 0 ? *eyes.left : *eyes.right;
+    const double a = s.offsets.empty() ? 0.0 : s.aggressiveness;
+    images[2 * shaded[static_cast<std::size_t>(u / 2)] + u % 2] =
+        StereoGreyImage(eye.ToonImage(eye.Shade(s.light, s.offsets, a)));
+  }
+  for (std::size_t k = 0; k < n; ++k)
+    if (source[k] != k)
+      images[2 * k] = images[2 * source[k]], images[2 * k + 1] = images[2 * source[k] + 1];
+  const int lined = static_cast<int>(2 * n);
+#pragma omp parallel for schedule(dynamic, 1) if (lined > 1)
+  for (int u = 0; u < lined; ++u)
+    if (const EyeLineMasks* l = lines_of(shadings[static_cast<std::size_t>(u / 2)]); l != nullptr)
+      images[static_cast<std::size_t>(u)] =
+          WithLines(std::move(images[static_cast<std::size_t>(u)]), u % 2 == 0 ? l->left : l->right,
+                    l->color);
   return images;
 }
 

@@ -74,6 +74,10 @@ struct Setup {
   // The initial light's field without offsets and lines (CheckCandidates; the acceptance's
   // start without offsets draws its lines from it).
   DepthErrorField initial_plain_field;
+  // The drawn lines (DepthLightProblem::eye_lines) of that field and of the initial light's
+  // final image (its offsets), drawn by the check beside the other lights' offsets solves for
+  // the acceptance, which draws them first (the front light's bound); empty: not drawn.
+  EyeLineMasks initial_plain_lines, initial_lines;
 
   Setup(const DepthLightProblem& p, const LightSolution& ratio, OffsetResult given,
         const DepthObjectiveOptions& opt)
@@ -350,8 +354,20 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
   HarmonicWorkspace workspace;
   OffsetResult refined_offsets;
   std::vector<OffsetResult> other_offsets;
-  std::atomic<bool> walked{false};
+  std::atomic<bool> walked{false}, measured{false};
   const bool solve = S.P.offsets && (moved_off_start || !S.o.other_solvers.empty());
+  // The lines the acceptance draws first (Setup::initial_plain_lines, initial_lines), drawn by
+  // whichever thread is free once the initial light is measured: the acceptance with offsets
+  // and the matcher with lines tests the initial light's offsets against its plain shading on
+  // the matcher (the front light's bound, or the offsets against none), which draws both.
+  const bool draw = S.P.offsets && S.o.objective == LightObjective::kDepth && S.P.eyes &&
+                    !S.P.eyes->empty() && static_cast<bool>(S.P.eye_lines) &&
+                    (S.o.front_bound || S.o.offsets_against_none);
+  std::vector<std::pair<const DepthErrorField*, EyeLineMasks*>> to_draw;
+  if (draw && S.lines.empty())  // (with line features its field is measured anew)
+    to_draw.emplace_back(&S.initial_plain_field, &S.initial_plain_lines);
+  if (draw) to_draw.emplace_back(&fields[0], &S.initial_lines);
+  const int n_draw = static_cast<int>(to_draw.size());
 #pragma omp parallel num_threads(2) if (solve && ThreadCount() > 1)
   {
     const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -367,10 +383,16 @@ std::vector<DepthErrorField> CheckCandidates(Setup& S, const LightSolution& rati
       for (std::size_t j = 0; j < S.other_lights.size(); ++j)
         other_offsets[j] = S.OffsetsAt(S.other_lights[j].second);
     }
-    if (t == 0)
+    if (t == 0) {
       for (int k = 0; k < 2; ++k)
         MeasureCandidate(S, cand[k], workspace, fields[k],
                          k == 0 ? &S.initial_plain_field : nullptr);
+      measured.store(true, std::memory_order_release);
+      measured.notify_all();
+    }
+    measured.wait(false, std::memory_order_acquire);
+#pragma omp for schedule(dynamic, 1)
+    for (int j = 0; j < n_draw; ++j) *to_draw[j].second = S.P.eye_lines(*to_draw[j].first);
   }
   bool moved = moved_off_start;
   for (const auto& other : S.other_lights) moved = moved && differs(other.second);
@@ -442,9 +464,18 @@ struct Acceptance {
   std::vector<ToonEvaluator> coarse_phases;       // the polyphase grids, built when first needed
   std::vector<std::vector<std::uint8_t>> coarse_lines;  // CenterLines of each
   DepthErrorField initial_plain_field;  // Setup's, moved in (the start without offsets' lines)
+  // Setup's lines of that field and of candidates[0]'s, moved in; the candidate that took the
+  // field (AddVariant; -1: none yet).
+  EyeLineMasks initial_plain_lines, initial_lines;
+  int plain_field_candidate = -1;
 
   Acceptance(Setup& s, DepthLightSolution& r, std::vector<DepthErrorField>& f)
-      : S(s), R(r), fields(f), initial_plain_field(std::move(s.initial_plain_field)) {
+      : S(s),
+        R(r),
+        fields(f),
+        initial_plain_field(std::move(s.initial_plain_field)),
+        initial_plain_lines(std::move(s.initial_plain_lines)),
+        initial_lines(std::move(s.initial_lines)) {
     R.matcher_checked = S.P.eyes != nullptr && !S.P.eyes->empty();
     R.matcher_lines_checked = R.matcher_checked && static_cast<bool>(S.P.eye_lines);
     if (!R.matcher_checked) return;
@@ -459,7 +490,11 @@ struct Acceptance {
   const EyeLineMasks& LinesOf(int i) {
     DepthCandidate& c = R.candidates[i];
     if (c.eye_lines.left.empty()) {
-      c.eye_lines = S.P.eye_lines(fields[i]);
+      EyeLineMasks* drawn = i == 0                       ? &initial_lines
+                            : i == plain_field_candidate ? &initial_plain_lines
+                                                         : nullptr;
+      c.eye_lines =
+          drawn != nullptr && !drawn->left.empty() ? std::move(*drawn) : S.P.eye_lines(fields[i]);
       c.line_pixels[0] = static_cast<std::size_t>(
           std::count(c.eye_lines.left.begin(), c.eye_lines.left.end(), 1));
       c.line_pixels[1] = static_cast<std::size_t>(
@@ -778,6 +813,7 @@ int AddVariant(Acceptance& A, int k, double a) {
   if (k == 0 && a == 0 && S.lines.empty() && v.plain_measured) {
     v.offsets = v.plain;
     A.fields.back() = std::move(A.initial_plain_field);
+    A.plain_field_candidate = static_cast<int>(R.candidates.size());
   } else {
     DepthScratch scratch;
     scratch.field = &A.fields.back();
