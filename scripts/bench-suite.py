@@ -649,15 +649,14 @@ BUDGET_STAGES = [
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",
      "four candidates' own offsets at full size (the ratio solution, the initial, the refined and, since session 10, "
      "the thesis light: 4 ComputeOffsets, ≈ 2.8 G of the objective's ≈ 8 G instructions on the budget mesh, "
-     "callgrind), five cold full-size harmonic solves and EDTs (≈ 1.4 G), the front light's bound's four full-size "
-     "matches after the check (the initial light with and without its offsets, without and with its own lines, "
-     "≈ 2.2 G, and their lines drawn serially, since session 10; ab83e1d had run the front light's beside the Draco "
-     "encode) and the search on the subsampled evaluator (≈ 0.6 G, its poll points one serial solve per thread). "
-     "The check's roles are fixed: one thread solves the refined and thesis offsets (1.30 G) while the other "
-     "measures three shadings (0.83 G) and waits; making the bound's matches tasks beside them cut the critical "
-     "path 3.02 -> 2.84 G but raised the 4-keyframe peak RSS 427 -> 494 MB, reverted (docs/benchmarks.md "
-     "\"Depth objective, session 11\"). Each candidate's numbers are cold solves by contract "
-     "(tests/pipeline/test_cli_objective.cpp)"),
+     "callgrind), five cold full-size harmonic solves and EDTs (≈ 1.2 G), the front light's bound's four full-size "
+     "SGBM matches after the check (the initial light with and without its offsets, without and with its own lines, "
+     "≈ 0.48 G each in OpenCV's code; since session 12 their geometry is made once per batch) and the search on the "
+     "subsampled evaluator (≈ 0.6 G). The check's roles are fixed: one thread solves the refined and thesis offsets "
+     "(1.33 G) while the other walks the thesis solver and measures three shadings (0.92 G, session 12); critical path "
+     "4.52 -> 4.15 G in session 12 (callgrind per thread, docs/benchmarks.md \"Depth objective, session 12\"); "
+     "making the bound's matches tasks beside the solves raised the 4-keyframe peak RSS (session 11, reverted). Each "
+     "candidate's numbers are cold solves by contract (tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
