@@ -653,8 +653,8 @@ BUDGET_STAGES = [
      "SGBM matches after the check (the initial light with and without its offsets, without and with its own lines, "
      "≈ 0.48 G each in OpenCV's code; since session 12 their geometry is made once per batch) and the search on the "
      "subsampled evaluator (≈ 0.6 G). The check's roles are fixed: one thread solves the refined and thesis offsets "
-     "(1.33 G) while the other walks the thesis solver and measures three shadings (0.92 G, session 12); critical path "
-     "4.52 -> 4.15 G in session 12 (callgrind per thread, docs/benchmarks.md \"Depth objective, session 12\"); "
+     "(1.33 G) while the other walks the thesis solver, measures three shadings and draws the bound's first lines (1.19 G, "
+     "session 12); critical path 4.52 -> 3.96 G in session 12 (callgrind per thread, docs/benchmarks.md \"Depth objective, session 12\"); "
      "making the bound's matches tasks beside the solves raised the 4-keyframe peak RSS (session 11, reverted). Each "
      "candidate's numbers are cold solves by contract (tests/pipeline/test_cli_objective.cpp)"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
