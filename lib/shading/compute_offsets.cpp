@@ -182,6 +182,10 @@ ConjugateGradientOptions SolverOptions(const OffsetOptions& o) {
 // The structure id of the setup's first smoothing system (ScreenedPoissonProblem::structure).
 constexpr std::uint64_t kFirstStructure = 1;
 
+}  // namespace
+
+// (Outside the anonymous namespace: OffsetScratchPool, declared in the header, holds it; GCC's
+// -Wsubobject-linkage refuses an internal type there in the unity build.)
 // What a call of ComputeOffsets(setup, light) allocates and fills: the refinement's per-vertex
 // and per-segment arrays and the solves' workspaces. The setup's pool (OffsetScratchPool)
 // keeps it for the next call on that setup, whose arrays then keep their size: no allocation,
@@ -213,8 +217,6 @@ struct OffsetScratch {
   std::vector<std::uint8_t> blend_held;  // 0 on blend_prev's vertices, 1 elsewhere
   std::vector<std::uint32_t> blend_prev;  // blend_list as blend_held last saw it
 };
-
-}  // namespace
 
 // The scratch of the calls that ran on a setup, for the next ones. One is kept: the depth
 // objective's two calls at once (the ratio solution's and the initial light's) leave one for
