@@ -1148,10 +1148,11 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   // alive through the acceptance's matches, where a keyframe's peak is (issue 20, memory).
   S.offsets_setup = OffsetSetup{};
 #if defined(__GLIBC__)
-  // The concurrent solves of the setup and the check freed their scratch into each thread's
-  // malloc arena, where the main thread's later allocations (the acceptance's matches, the
-  // next stages) do not reuse it: returned to the system so that it does not add to the
-  // bake's peak (issue 20, memory).
+  // The concurrent solves of the setup and the check freed their scratch into the heap (one
+  // malloc arena since session 9, core/limit_malloc_arenas.h): its free pages are returned to
+  // the system before the acceptance's matches (issue 20, memory). Session 12 measured its
+  // cost, ≈ 8k page faults per keyframe when the pages are touched again; whether it still
+  // lowers the peak with one arena was not measured.
   if (ThreadCount() > 1) malloc_trim(0);
 #endif
   R.seconds_check = Seconds(t1);

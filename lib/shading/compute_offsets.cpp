@@ -75,7 +75,8 @@ double QuantileOffset(std::vector<float>& values, double want, double t) {
   const std::size_t k = n - keep;  // values[k..n) bright
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   const float hi = values[k];
-  const float lo = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k));
+  const float lo =
+      *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k));
   return t - 0.5 * (static_cast<double>(lo) + static_cast<double>(hi));
 }
 
@@ -193,10 +194,11 @@ constexpr std::uint64_t kFirstStructure = 1;
 // each call (or, for MarkBands' `dist` and the blend's `blend_held` / `blend_prev`, left in a
 // state every call starts from), so a reused scratch gives the bits of a fresh one.
 struct OffsetScratch {
-  std::vector<float> dot;            // per sample L·N at the light (ToonEvaluator::Dots)
-  std::vector<std::uint8_t> cut;     // per segment: borders cut, its vertices held at its target
-  std::vector<int> band;             // per cut segment: rings of its side blended (cut_band)
-  std::vector<std::uint32_t> blend_list;  // the vertices in a band at a cut border (free in the blend), ascending
+  std::vector<float> dot;         // per sample L·N at the light (ToonEvaluator::Dots)
+  std::vector<std::uint8_t> cut;  // per segment: borders cut, its vertices held at its target
+  std::vector<int> band;          // per cut segment: rings of its side blended (cut_band)
+  // The vertices in a band at a cut border (free in the blend), ascending.
+  std::vector<std::uint32_t> blend_list;
   // MarkBands' scratch: per vertex its ring distance (−1 unreached; reset after each call) and
   // the vertices reached, ring by ring.
   std::vector<int> dist;
@@ -206,15 +208,15 @@ struct OffsetScratch {
   std::vector<std::uint8_t> held;    // per vertex: pinned, or of a cut segment
   std::vector<double> edge_weight, vtarget;
   std::vector<std::uint8_t> weighted_cut;  // `cut` as edge_weight last saw it (SetEdgeWeights)
-  std::vector<double> x;       // offsets O: the smoothing's solution with the cut borders blended
-  std::vector<double> smooth;  // the smoothing's last solution (warm start of the next one)
+  std::vector<double> x;         // offsets O: the smoothing's solution with the cut borders blended
+  std::vector<double> smooth;    // the smoothing's last solution (warm start of the next one)
   std::vector<float> off, term;  // GatherOffsets of x: per segment sample O and a·O
   std::vector<double> x_mesh;    // x in the mesh's vertex numbering (OffsetSetup::order only)
   // The solves' workspaces (the smoothing's starts each call as a copy of the setup's first
   // system; the blend's is assembled afresh in each call: SolveStep clears its id).
   ScreenedPoissonWorkspace smooth_ws, blend_ws;
-  std::vector<double> around;            // the blend's targets
-  std::vector<std::uint8_t> blend_held;  // 0 on blend_prev's vertices, 1 elsewhere
+  std::vector<double> around;             // the blend's targets
+  std::vector<std::uint8_t> blend_held;   // 0 on blend_prev's vertices, 1 elsewhere
   std::vector<std::uint32_t> blend_prev;  // blend_list as blend_held last saw it
 };
 
@@ -291,15 +293,22 @@ struct Problem : OffsetScratch {
   std::uint64_t smooth_structure = 0, blend_structure = 0, structures = 0;
 };
 
+// out[order[i]] = v[i]: a per-vertex array of the stage written in the mesh's numbering.
+template <typename T>
+void ScatterToMesh(const std::vector<std::uint32_t>& order, std::span<const T> v,
+                   std::span<T> out) {
+  const std::int64_t n = static_cast<std::int64_t>(v.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) out[order[i]] = v[i];
+}
+
 // A per-vertex array of the stage in the mesh's numbering (a copy, or `v` itself when the
 // numbering is the mesh's).
 template <typename T>
 std::vector<T> InMeshOrder(const Problem& P, const std::vector<T>& v) {
   if (P.order.empty()) return v;
   std::vector<T> out(v.size());
-  const std::int64_t n = static_cast<std::int64_t>(v.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) out[P.order[i]] = v[i];
+  ScatterToMesh<T>(P.order, v, out);
   return out;
 }
 
@@ -307,10 +316,8 @@ std::vector<T> InMeshOrder(const Problem& P, const std::vector<T>& v) {
 // P.x_mesh through the stage's order.
 std::span<const double> MeshX(Problem& P) {
   if (P.order.empty()) return P.x;
-  const std::int64_t n = static_cast<std::int64_t>(P.x.size());
   P.x_mesh.resize(P.x.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) P.x_mesh[P.order[i]] = P.x[i];
+  ScatterToMesh<double>(P.order, P.x, P.x_mesh);
   return P.x_mesh;
 }
 
@@ -437,7 +444,8 @@ void BlendBands(Problem& P) {
   if (P.blend_list.empty()) return;
   const std::size_t nv = P.vseg.size();
   // blend_held: 0 in the band, 1 elsewhere, updated at the vertices that left or joined it only.
-  const bool same = P.blend_held.size() == nv && P.blend_structure != 0 && P.blend_list == P.blend_prev;
+  const bool same =
+      P.blend_held.size() == nv && P.blend_structure != 0 && P.blend_list == P.blend_prev;
   if (P.blend_held.size() != nv) P.blend_held.assign(nv, 1);
   for (std::uint32_t v : P.blend_prev) P.blend_held[v] = 1;
   for (std::uint32_t v : P.blend_list) P.blend_held[v] = 0;
@@ -555,7 +563,8 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
     bool changed = false, cuts = false;
     for (std::size_t s = 0; s < ns; ++s) {
       if (has_prev[s] && std::abs(a * (target[s] - prev_target[s])) > 1e-4)
-        gain[s] = std::clamp((mean[s] - prev_mean[s]) / (a * (target[s] - prev_target[s])), 0.05, 1.0);
+        gain[s] =
+            std::clamp((mean[s] - prev_mean[s]) / (a * (target[s] - prev_target[s])), 0.05, 1.0);
       prev_target[s] = target[s];
       has_prev[s] = 1;
       if (RatioInRange(now[s], toon)) continue;
@@ -602,7 +611,8 @@ int Refine(Problem& P, const std::vector<std::uint8_t>& active, int rounds,
 // Holds every vertex of the triangles under segment s's pixels at exactly 0, so s shows
 // its ratio without offsets.
 void Pin(Problem& P, std::size_t s) {
-  for (std::int64_t k = P.ev.segment_begin(static_cast<int>(s)); k < P.ev.segment_end(static_cast<int>(s)); ++k)
+  for (std::int64_t k = P.ev.segment_begin(static_cast<int>(s));
+       k < P.ev.segment_end(static_cast<int>(s)); ++k)
     for (std::uint32_t v : P.ev.vertices(k)) P.pinned[P.rank.empty() ? v : P.rank[v]] = 1;
 }
 
@@ -619,7 +629,8 @@ std::string ValidateOffsetOptions(const OffsetOptions& o) {
   if (o.cut_band < 0) return "--offset-cut-band must be >= 0 (rings)";
   if (o.min_vertices < 0) return "minimum vertices must be >= 0";
   if (!(o.max_offset > 0)) return "maximum offset must be > 0";
-  if (!(o.solver_tolerance > 0 && o.solver_tolerance < 1)) return "solver tolerance must be in (0, 1)";
+  if (!(o.solver_tolerance > 0 && o.solver_tolerance < 1))
+    return "solver tolerance must be in (0, 1)";
   return {};
 }
 
@@ -641,7 +652,8 @@ void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, O
     if (s >= 0) ++S.visible_vertices[s], ++S.assigned_vertices;
   S.segment_vertex_begin.assign(ns + 1, 0);
   for (std::size_t s = 0; s < ns; ++s)
-    S.segment_vertex_begin[s + 1] = S.segment_vertex_begin[s] + static_cast<std::uint32_t>(S.visible_vertices[s]);
+    S.segment_vertex_begin[s + 1] =
+        S.segment_vertex_begin[s] + static_cast<std::uint32_t>(S.visible_vertices[s]);
   S.segment_vertex.resize(S.assigned_vertices);
   std::vector<std::uint32_t> fill(S.segment_vertex_begin.begin(), S.segment_vertex_begin.end() - 1);
   for (std::size_t v = 0; v < S.segment.size(); ++v)
@@ -760,7 +772,8 @@ void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, O
       ++r.reachable_segments;
       if (RatioInRange(r.ratio_offsets_default[s], P.toon)) ++ok;
     }
-  r.in_range_offsets_reachable = r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
+  r.in_range_offsets_reachable =
+      r.reachable_segments ? double(ok) / double(r.reachable_segments) : 1.0;
   // Over the stage's graph and numbering (P.x is r.offset in it; a max in any order is exact).
   const std::size_t nv = P.x.size();
   for (std::size_t v = 0; v < nv; ++v)
