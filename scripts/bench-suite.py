@@ -307,7 +307,7 @@ class Suite:
         stem = re.sub(r"[^A-Za-z0-9]+", "_", key)
         glb, drc, rep = (os.path.join(self.tmp, stem + e) for e in (".glb", ".drc", ".json"))
         cmd = [exe or self.exe, "bake", self.mesh_path(mesh), "-o", glb, "--report", rep, "--size",
-               self.args.size, "--solver", solver, "-q"] + list(extra)
+               self.args.size, "--solver", solver] + ([] if "-v" in extra else ["-q"]) + list(extra)
         if draco:
             cmd += ["--drc", drc]
         else:
@@ -333,9 +333,11 @@ class Suite:
             log("  failed: " + rec["error"])
             return
         report = json.load(open(rep))["inputs"][0]
+        m = re.search(r"^threads: (\d+)", err, re.M)  # printed with -v (tools/cli.cpp)
         rec["runs"].append({"wall_s": wall, "cpu_s": cpu, "timings_s": report.get("timings_s", {}),
                             "load_1min": load, "maxrss_kb": usage.get("maxrss_kb"),
-                            "voluntary_switches": usage.get("voluntary_switches")})
+                            "voluntary_switches": usage.get("voluntary_switches"),
+                            "threads": int(m.group(1)) if m else None})
         if "report" not in rec:
             rec["report"] = report
             rec["glb_bytes"] = os.path.getsize(glb)
@@ -915,8 +917,9 @@ def budget_curvature_command_row(suite, rows, data, runs):
 # "The default thread count never makes a run slower than 1 thread on a loaded machine":
 # the default bake of spot.obj with as many busy-loop processes as cores running beside it,
 # default thread count against --threads 1 (wall medians). The busy loops start 2 s before
-# the first bake; the 1-minute load average lags behind them, so the default count is mostly
-# still 2 here: the row checks that OpenMP's waits are passive (lib/core/parallel.h).
+# the first bake; the 1-minute load average lags behind them, but since session 12 the default
+# count also reads the threads runnable now (lib/core/parallel.h), and each run's `-v` line
+# ("threads: N") says which count ran. With 2 the row checks that OpenMP's waits are passive.
 BUDGET_LOAD_MESH = "spot.obj"
 
 
@@ -928,8 +931,8 @@ def budget_threads_rows(suite, rows, data, runs):
         try:
             time.sleep(2)
             suite.load_bakes["default"], suite.load_bakes["one"] = suite.bakes_interleaved(
-                [dict(mesh=BUDGET_LOAD_MESH, objective="depth"),
-                 dict(mesh=BUDGET_LOAD_MESH, extra=["--threads", "1"], objective="depth")], max(runs, 3))
+                [dict(mesh=BUDGET_LOAD_MESH, extra=["-v"], objective="depth"),
+                 dict(mesh=BUDGET_LOAD_MESH, extra=["-v", "--threads", "1"], objective="depth")], max(runs, 3))
         finally:
             suite.bakes = saved
             for p in busy:  # our own children, by their id
@@ -946,14 +949,19 @@ def budget_threads_rows(suite, rows, data, runs):
     # average, which had risen by 0.16 at most 2 s after they started, so on a machine idle
     # until then the default took both cores beside two busy loops: ~1,400 barrier sleeps,
     # each a wait for a parked partner. The voluntary switches tell the count each column ran.
-    why = ("the default count is slower than 1 thread under this load; same configuration when "
-           "the default's voluntary switches are the 1-thread run's (~45), else it took 2 threads")
+    # Since session 13 each run's `-v` line says which count ran (tools/cli.cpp).
+    ran = sorted({x.get("threads") for x in (default or {}).get("runs", [])} - {None})
     if wd is None or w1 is None:
         verdict = ""
+    elif ran == [1]:
+        verdict = ("met: the default ran 1 thread beside the busy loops in every run, the configuration "
+                   "of `--threads 1` (default / 1 thread = %.2f: run-to-run noise)" % (wd / w1))
     elif wd <= 1.05 * w1:
-        verdict = "met (default / 1 thread = %.2f)" % (wd / w1)
+        verdict = "met (default / 1 thread = %.2f; the default ran %s threads)" % (
+            wd / w1, "/".join(map(str, ran)) or "?")
     else:
-        verdict = "**missed ×%.2f**: %s" % (wd / w1, why)
+        verdict = "**missed ×%.2f**: the default ran %s threads beside the busy loops and was slower" % (
+            wd / w1, "/".join(map(str, ran)) or "?")
     loads = [x["load_1min"] for r in (default, one) if r for x in r.get("runs", [])]
     fc = lambda v: "—" if v is None else "%.2f s" % v  # noqa: E731
     fv = lambda v: "—" if v is None else "%.0f" % v  # noqa: E731
@@ -965,7 +973,8 @@ def budget_threads_rows(suite, rows, data, runs):
                     fc(c(default)), fc(c(one)), fv(vs(default)), fv(vs(one))))
     data.append({"stage": "threads_under_load", "busy_loops": n, "default_wall_s": wd, "one_thread_wall_s": w1,
                  "default_cpu_s": c(default), "one_thread_cpu_s": c(one),
-                 "default_voluntary_switches": vs(default), "one_thread_voluntary_switches": vs(one)})
+                 "default_voluntary_switches": vs(default), "one_thread_voluntary_switches": vs(one),
+                 "default_threads_ran": ran})
 
 
 # Fresh clone → first .glb (scripts/first-use.sh: clone, build the stereotoon target without

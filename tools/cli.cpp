@@ -42,7 +42,8 @@ Registrar::Registrar(std::string name, std::string help, int order, Setup setup)
 void AddCommonOptions(CLI::App& sub, CommonOptions& common, bool computes) {
   if (computes) {
     sub.add_option("--threads", common.threads,
-                   "worker threads (0 = the cores other processes leave idle); results are identical for any count")
+                   "worker threads (0 = the cores other processes leave idle); results are "
+                   "identical for any count")
         ->check(CLI::Range(0, 1024));
   }
   // Every command reads untrusted files (issue 11, docs/robustness.md "Limits").
@@ -157,6 +158,11 @@ int Main(int argc, const char* const* argv, std::ostream& out, std::ostream& err
   Io io{out, err, common.quiet ? 0 : (common.verbose ? 2 : 1),
         static_cast<bool>(::isatty(STDERR_FILENO)) && &err == &std::cerr};
   SetThreadCount(common.threads);
+  // Which count ran (the default one follows the load: lib/core/parallel.h); the Bake budget's
+  // threads-under-load row reads this line to tell the two configurations apart.
+  io.Verbose(
+      "threads: " + std::to_string(ThreadCount()) +
+      (common.threads > 0 ? " (--threads)" : " (default: the cores no other process is using)"));
   // The input budget for this command only: tests call Main repeatedly in one process.
   struct BudgetScope {
     explicit BudgetScope(std::uint64_t n) {
