@@ -14,8 +14,7 @@
 #include "mesh/load_mesh.h"
 #include "mesh/subdivide_loop.h"
 #include "pipeline/analyze_mesh.h"
-#include "shading/build_vertex_graph.h"
-#include "shading/locality_order.h"
+#include "shading/compute_offsets.h"
 #include "shading/solve_screened_poisson.h"
 
 namespace {
@@ -84,6 +83,30 @@ BENCHMARK(BM_Offsets)
     ->UseRealTime()
     ->Iterations(3);
 
+// One keyframe's first light, as the pipeline runs it since session 13: the mesh's record
+// (PrepareOffsetMesh: numbering and vertex graph) made once before the loop, then per
+// iteration the keyframe's setup from it and one light's offsets. BM_Offsets minus this is
+// the per-mesh part. Same bits as BM_Offsets. Arguments: case, threads.
+void BM_OffsetsKeyframe(benchmark::State& state) {
+  TimeOffsets(
+      state,
+      [](const st::MeshAnalysis& a, const st::KeyframeAnalysis&) {
+        return std::make_shared<const st::OffsetMesh>(
+            st::PrepareOffsetMesh(a.mesh, st::AnalysisOptions{}.offset));
+      },
+      [](const std::shared_ptr<const st::OffsetMesh>& record, const st::MeshAnalysis& a,
+         const st::KeyframeAnalysis& ka) {
+        return st::ComputeOffsets(
+            st::PrepareOffsets(a.mesh, *ka.toon, ka.center, st::AnalysisOptions{}.offset, record),
+            ka.final_light().light);
+      });
+}
+BENCHMARK(BM_OffsetsKeyframe)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
 // One more light's offsets from a prepared setup (PrepareOffsets before the loop): what each
 // candidate light of the depth objective costs after the first
 // (lib/light/optimize_light_depth.cpp). Same bits as BM_Offsets. Arguments: case, threads.
@@ -129,16 +152,14 @@ const SolveCase* MakeSolveCase(int which) {
   if (!loaded.ok()) return nullptr;
   c = std::make_unique<SolveCase>();
   c->mesh = st::SubdivideLoop(loaded->mesh, k.subdivide);
-  c->graph = st::BuildVertexGraph(c->mesh);
   const std::size_t n = c->mesh.positions.size();
-  // In the offsets stage's vertex numbering (compute_offsets.h OffsetOptions::
-  // locality_min_vertices): what its solves see.
+  // In the offsets stage's vertex numbering and graph (compute_offsets.h PrepareOffsetMesh):
+  // what its solves see.
+  st::OffsetMesh record = st::PrepareOffsetMesh(c->mesh, st::OffsetOptions{});
+  c->graph = std::move(record.graph);
   std::vector<Eigen::Vector3d> position = c->mesh.positions;
-  if (n >= st::OffsetOptions{}.locality_min_vertices) {
-    const std::vector<std::uint32_t> order = st::LocalityOrder(c->graph);
-    c->graph = st::RenumberVertexGraph(c->graph, order, st::InverseOrder(order));
-    for (std::size_t i = 0; i < n; ++i) position[i] = c->mesh.positions[order[i]];
-  }
+  for (std::size_t i = 0; i < record.order.size(); ++i)
+    position[i] = c->mesh.positions[record.order[i]];
   Eigen::Vector3d lo = position[0], hi = lo;
   for (const auto& p : position) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Vector3d cell = (hi - lo) / 4;
@@ -164,7 +185,8 @@ const SolveCase* MakeSolveCase(int which) {
     next.clear();
     for (auto v : front)
       for (auto kk = c->graph.begin[v]; kk < c->graph.begin[v + 1]; ++kk)
-        if (dist[c->graph.nbr[kk]] < 0) dist[c->graph.nbr[kk]] = d, next.push_back(c->graph.nbr[kk]);
+        if (dist[c->graph.nbr[kk]] < 0)
+          dist[c->graph.nbr[kk]] = d, next.push_back(c->graph.nbr[kk]);
     front.swap(next);
   }
   c->held.resize(n);

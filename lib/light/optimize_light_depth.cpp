@@ -94,7 +94,7 @@ struct Setup {
     ratio_offsets = std::move(given);
     // (The other solvers' lights: CheckCandidates, beside the refined light's offsets.)
     if (P.offsets) {
-      offsets_setup = PrepareOffsets(*P.mesh, full, P.center, P.offset);
+      offsets_setup = PrepareOffsets(*P.mesh, full, P.center, P.offset, P.offset_mesh);
       SolveOffsets(ratio);
       held = ratio_offsets.offset;
     }

@@ -440,6 +440,8 @@ struct DepthLightProblem {
   SegmentWeight weight = SegmentWeight::kConstant;  // of C_r, as the ratio solvers'
   bool offsets = true;  // compute offsets (options below), applied × toon().aggressiveness
   OffsetOptions offset;
+  // The mesh's offsets record (PrepareOffsetMesh(*mesh, offset)), shared; null: made here.
+  std::shared_ptr<const OffsetMesh> offset_mesh;
   // The keyframe's stereo eyes at the bake's resolution (view stage; match_toon_stereo.h), for
   // the acceptance rule's matcher test; null: harmonic test only.
   const StereoEyes* eyes = nullptr;

@@ -257,6 +257,7 @@ void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
     dp.weight = o.light.weight;
     dp.offsets = o.offsets;
     dp.offset = o.offset;
+    dp.offset_mesh = a.offset_mesh;
     dp.eyes = ka.eyes.get();
     dp.matcher = o.matcher_options;
     // The keyframe's lines (issue 23, optimize_light_depth.h): the light-independent ones as
@@ -290,7 +291,9 @@ void OffsetsStep(const AnalysisOptions& o, std::size_t first, const ProgressFn& 
       ka.offsets = ka.refinement->best().offset_result;  // computed by the refinement
       continue;
     }
-    ka.offsets = ComputeOffsets(a.mesh, *ka.toon, ka.center, ka.final_light().light, o.offset);
+    ka.offsets =
+        ComputeOffsets(PrepareOffsets(a.mesh, *ka.toon, ka.center, o.offset, a.offset_mesh),
+                       ka.final_light().light);
   }
   a.timings.offsets += Seconds(t0);
 }
@@ -614,6 +617,13 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   }
 
   auto t0 = Clock::now();
+  // The offsets' per-mesh record (numbering and vertex graph: compute_offsets.h), once for
+  // every keyframe; timed as offsets.
+  if (o.offsets && o.last_stage != "segments") {
+    a.offset_mesh = std::make_shared<const OffsetMesh>(PrepareOffsetMesh(a.mesh, o.offset));
+    a.timings.offsets += Seconds(t0);
+    t0 = Clock::now();
+  }
   report("curvature", -1);
   a.curvature = ComputeCurvature(a.mesh, o.curvature);
   a.timings.curvature = Seconds(t0);
@@ -635,6 +645,7 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
     if (Status s = AnalyzeGroup(o, groups[g], **renderer, progress, lines, defer, a); !s.ok())
       return s;
   }
+  a.offset_mesh.reset();  // every keyframe's offsets are solved
   return a;
 }
 

@@ -173,6 +173,11 @@ struct MeshAnalysis {
   std::shared_ptr<const SurfaceAlbedo> albedo;
   Mesh mesh;          // what was processed (after subdivision)
   Bounds bounds;
+  // The offsets stage's per-mesh record (compute_offsets.h PrepareOffsetMesh: its vertex
+  // numbering and graph), made once before the first keyframe when offsets are computed and
+  // read by every keyframe's offsets (the depth objective's and the offsets step's); released
+  // when the keyframes are analysed (null after AnalyzeMesh returns).
+  std::shared_ptr<const OffsetMesh> offset_mesh;
   CurvatureField curvature;
   Views views;
   std::vector<KeyframeAnalysis> keyframes;

@@ -259,14 +259,14 @@ struct Problem : OffsetScratch {
         ev(*s.toon),
         toon(s.toon->toon()),
         o(s.options),
-        graph(s.graph),
+        graph(s.vertices->graph),
         vseg(s.segment),
         segment_vertex_begin(s.segment_vertex_begin),
         segment_vertex(s.segment_vertex),
         data_weight(s.data_weight),
         own_weight(s.own_weight),
-        order(s.order),
-        rank(s.rank),
+        order(s.vertices->order),
+        rank(s.vertices->rank),
         unit(s.unit_weight),
         none(s.no_weight) {}
   const ToonEvaluator& ev;
@@ -642,9 +642,10 @@ void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, O
   const std::size_t ns = static_cast<std::size_t>(ev.segment_count());
   S.segment = AssignVertices(mesh, ev, eye, S.options.visibility_tolerance);
   S.own_weight = OwnWeight(ev, S.segment);  // reads the samples' (mesh) vertices
-  if (!S.order.empty()) {
+  const std::vector<std::uint32_t>& order = S.vertices->order;
+  if (!order.empty()) {
     std::vector<std::int32_t> stage(S.segment.size());
-    for (std::size_t i = 0; i < stage.size(); ++i) stage[i] = S.segment[S.order[i]];
+    for (std::size_t i = 0; i < stage.size(); ++i) stage[i] = S.segment[order[i]];
     S.segment = std::move(stage);
   }
   S.visible_vertices.assign(ns, 0);
@@ -668,22 +669,23 @@ void AssignStep(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye, O
 void FirstSystemStep(OffsetSetup& S) {
   const std::size_t nv = S.segment.size(), ns = S.visible_vertices.size();
   const OffsetOptions& o = S.options;
+  const VertexGraph& graph = S.vertices->graph;
   S.data_weight.resize(nv);
   for (std::size_t v = 0; v < nv; ++v) S.data_weight[v] = S.segment[v] >= 0 ? 1.0 : 0.0;
-  S.far = FarFrom(S.graph, S.segment, static_cast<int>(std::ceil(o.fade)));
+  S.far = FarFrom(graph, S.segment, static_cast<int>(std::ceil(o.fade)));
   S.cut.assign(ns, o.borders == OffsetBorders::kCut ? 1 : 0);
-  S.edge_weight = EdgeWeights(S.graph, S.segment, S.cut, o.smoothing * o.smoothing);
+  S.edge_weight = EdgeWeights(graph, S.segment, S.cut, o.smoothing * o.smoothing);
   S.held.resize(nv);
   for (std::size_t v = 0; v < nv; ++v)
     S.held[v] = S.far[v] || (S.segment[v] >= 0 && S.cut[S.segment[v]]);
   ScreenedPoissonProblem sp;
-  sp.graph = &S.graph;
+  sp.graph = &graph;
   sp.edge_weight = S.edge_weight;
   sp.data_weight = S.data_weight;
   sp.held = S.held;
   sp.structure = kFirstStructure;
   AssembleScreenedPoisson(sp, SolverOptions(o), &S.assembled);
-  S.unit_weight.assign(S.graph.nbr.size(), 1.0);
+  S.unit_weight.assign(graph.nbr.size(), 1.0);
   S.no_weight.assign(nv, 0.0);
 }
 
@@ -783,8 +785,19 @@ void MeasureStep(const Problem& P, const std::vector<std::uint8_t>& reachable, O
 
 }  // namespace
 
+OffsetMesh PrepareOffsetMesh(const Mesh& mesh, const OffsetOptions& o) {
+  OffsetMesh m;
+  if (mesh.vertex_count() >= o.locality_min_vertices) {
+    m.graph = BuildVertexGraph(mesh, &m.order);
+    m.rank = InverseOrder(m.order);
+  } else {
+    m.graph = BuildVertexGraph(mesh);
+  }
+  return m;
+}
+
 OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeView& eye,
-                           const OffsetOptions& o) {
+                           const OffsetOptions& o, std::shared_ptr<const OffsetMesh> mesh_record) {
   assert(ValidateOffsetOptions(o).empty());
   assert(ev.vertex_count() == mesh.positions.size());
   assert(ev.has_triangles() || ev.segment_samples() == 0);
@@ -793,12 +806,11 @@ OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& ev, const EyeV
   S.toon = &ev;
   S.options = o;
   S.scratch = std::make_shared<OffsetScratchPool>();
-  S.graph = BuildVertexGraph(mesh);
-  if (mesh.vertex_count() >= o.locality_min_vertices) {
-    S.order = LocalityOrder(S.graph);
-    S.rank = InverseOrder(S.order);
-    S.graph = RenumberVertexGraph(S.graph, S.order, S.rank);
-  }
+  S.vertices = mesh_record ? std::move(mesh_record)
+                           : std::make_shared<const OffsetMesh>(PrepareOffsetMesh(mesh, o));
+  // The record is of this mesh's triangles and of these options' numbering.
+  assert(S.vertices->graph.vertex_count() == mesh.vertex_count());
+  assert(S.vertices->order.empty() == (mesh.vertex_count() < o.locality_min_vertices));
   AssignStep(mesh, ev, eye, S);
   if (ev.toon().aggressiveness > 0 && o.method == OffsetMethod::kSolve) FirstSystemStep(S);
   return S;

@@ -114,24 +114,24 @@ struct OffsetOptions {
 };
 
 struct OffsetResult {
-  double aggressiveness = 0;           // what the offsets were solved for
-  std::vector<double> offset;          // per vertex O, stored at full strength (a runtime adds a·O)
-  std::vector<std::int32_t> segment;   // per vertex: assigned segment, −1 none
+  double aggressiveness = 0;          // what the offsets were solved for
+  std::vector<double> offset;         // per vertex O, stored at full strength (a runtime adds a·O)
+  std::vector<std::int32_t> segment;  // per vertex: assigned segment, −1 none
   std::size_t assigned_vertices = 0;
   std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
   std::vector<double> segment_target;  // per segment: the target offset finally used (O units)
   std::vector<double> ratio;           // per segment: bright fraction without offsets
   std::vector<double> ratio_offsets;   // per segment: with the offsets at a = 1
   std::vector<double> ratio_offsets_default;  // ... at a = aggressiveness (what is baked)
-  double in_range = 0;                  // fractions of segments in range
-  double in_range_offsets = 0;          // a = 1
-  double in_range_offsets_default = 0;  // a = aggressiveness
+  double in_range = 0;                        // fractions of segments in range
+  double in_range_offsets = 0;                // a = 1
+  double in_range_offsets_default = 0;        // a = aggressiveness
   // At a = aggressiveness, over the segments with ≥ min_vertices visible vertices.
   double in_range_offsets_reachable = 0;
   std::size_t reachable_segments = 0;
-  std::size_t cut_segments = 0;     // segments whose borders the smoothing cut
+  std::size_t cut_segments = 0;       // segments whose borders the smoothing cut
   std::size_t hard_cut_segments = 0;  // ... of which narrowed to no band (a step on one edge)
-  std::size_t pinned_segments = 0;  // in-range segments held at exactly no offset
+  std::size_t pinned_segments = 0;    // in-range segments held at exactly no offset
   int refine_rounds = 0;
   int solver_iterations = 0;  // conjugate-gradient iterations over all solves
   double max_edge_jump = 0;   // max |O_i − O_j| over mesh edges (continuity diagnostic)
@@ -145,6 +145,24 @@ std::string ValidateOffsetOptions(const OffsetOptions& o);
 OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
                             const Eigen::Vector3d& light, const OffsetOptions& options = {});
 
+// The stage's per-mesh record (docs/shading.md "Vertex order"): what depends on the mesh's
+// triangles and the options only, and so on no keyframe — the stage's vertex numbering and the
+// vertex graph built in it. Made once per mesh (the pipeline's mesh stage, before any keyframe;
+// MeshAnalysis::offset_mesh) and read by every keyframe's PrepareOffsets; never changed after.
+// A posed keyframe's mesh has the rest pose's triangles, so the record serves it too.
+struct OffsetMesh {
+  // The stage's vertex numbering (OffsetOptions::locality_min_vertices): order[i] = the mesh
+  // vertex that is the stage's vertex i, rank its inverse; both empty when the stage uses the
+  // mesh's numbering.
+  std::vector<std::uint32_t> order, rank;
+  // BuildVertexGraph(mesh) in the stage's numbering (built directly in it: build_vertex_graph.h).
+  VertexGraph graph;
+};
+
+// O(triangles): the graph (parallel) and, for a mesh of at least
+// options.locality_min_vertices vertices, the breadth-first order (serial walk).
+OffsetMesh PrepareOffsetMesh(const Mesh& mesh, const OffsetOptions& options = {});
+
 // The light-independent part of ComputeOffsets for one keyframe (mesh, toon evaluator, eye,
 // options): what steps 2–3 build before the first solve and what no light changes — the
 // vertex graph, the vertex assignment and its per-segment counts, the vertices beyond the
@@ -154,25 +172,25 @@ OffsetResult ComputeOffsets(const Mesh& mesh, const ToonEvaluator& toon, const E
 // ComputeOffsets(setup, light) copies from it and never changes it, so one setup serves
 // several threads at once. Refers to `mesh` and `toon` (they must outlive it); the options
 // are copied. Results are the same bits as ComputeOffsets(mesh, toon, eye, light, options).
+// The per-mesh part (OffsetMesh: numbering and graph) is the caller's record when given
+// (shared, not copied), else made here.
 struct OffsetScratchPool;  // compute_offsets.cpp
 struct OffsetSetup {
   const Mesh* mesh = nullptr;
   const ToonEvaluator* toon = nullptr;
   OffsetOptions options;
-  // The stage's vertex numbering (OffsetOptions::locality_min_vertices): order[i] = the mesh
-  // vertex that is the stage's vertex i, rank its inverse; both empty when the stage uses the
-  // mesh's numbering. Every per-vertex member below is in the stage's numbering; results
-  // (OffsetResult) are per mesh vertex.
-  std::vector<std::uint32_t> order, rank;
-  VertexGraph graph;                  // BuildVertexGraph(mesh), renumbered by `order`
+  // The per-mesh record: the stage's numbering (vertices->order, ->rank) and its graph. Every
+  // per-vertex member below is in the stage's numbering; results (OffsetResult) are per mesh
+  // vertex.
+  std::shared_ptr<const OffsetMesh> vertices;
   std::vector<std::int32_t> segment;  // per vertex: assigned segment, −1 none (step 2)
   std::size_t assigned_vertices = 0;
   std::vector<std::int32_t> visible_vertices;  // per segment: vertices assigned to it
   // Per segment its assigned vertices, ascending (CSR: segment s owns
   // segment_vertex[segment_vertex_begin[s] .. segment_vertex_begin[s + 1])).
   std::vector<std::uint32_t> segment_vertex_begin, segment_vertex;
-  std::vector<std::uint8_t> reachable;         // per segment: ≥ min_vertices visible vertices
-  std::vector<double> own_weight;              // per segment: the refinement's a-priori gain
+  std::vector<std::uint8_t> reachable;  // per segment: ≥ min_vertices visible vertices
+  std::vector<double> own_weight;       // per segment: the refinement's a-priori gain
   // The first smoothing system: data weight 1 on assigned vertices; the vertices beyond
   // `fade` rings held at 0 (`far`); λ on every edge, 0 across borders of segments cut from
   // the start (OffsetBorders::kCut: every segment); `held` = far or of a cut segment; and
@@ -192,8 +210,11 @@ struct OffsetSetup {
   std::shared_ptr<OffsetScratchPool> scratch;
 };
 
+// `mesh_record`: PrepareOffsetMesh(mesh, options) of this mesh (or of the mesh whose
+// triangles it has), or null.
 OffsetSetup PrepareOffsets(const Mesh& mesh, const ToonEvaluator& toon, const EyeView& eye,
-                           const OffsetOptions& options = {});
+                           const OffsetOptions& options = {},
+                           std::shared_ptr<const OffsetMesh> mesh_record = nullptr);
 
 // The offsets at `light` from a prepared setup (PrepareOffsets): identical results to the
 // overload above, without its light-independent work.

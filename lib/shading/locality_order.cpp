@@ -6,26 +6,9 @@
 namespace st {
 
 std::vector<std::uint32_t> LocalityOrder(const VertexGraph& g) {
-  const std::size_t n = g.vertex_count();
-  std::vector<std::uint32_t> order;
-  order.reserve(n);
-  std::vector<std::uint8_t> seen(n, 0);
-  for (std::size_t start = 0; start < n; ++start) {
-    if (seen[start]) continue;
-    seen[start] = 1;
-    // `order` is the queue: [head, size) are reached and not yet expanded.
-    std::size_t head = order.size();
-    order.push_back(static_cast<std::uint32_t>(start));
-    for (; head < order.size(); ++head) {
-      const std::uint32_t v = order[head];
-      for (std::uint32_t k = g.begin[v]; k < g.begin[v + 1]; ++k) {
-        const std::uint32_t u = g.nbr[k];
-        if (!seen[u]) seen[u] = 1, order.push_back(u);
-      }
-    }
-  }
-  assert(order.size() == n);
-  return order;
+  return LocalityOrderOf(g.vertex_count(), [&g](std::size_t v) {
+    return std::span<const std::uint32_t>(g.nbr.data() + g.begin[v], g.begin[v + 1] - g.begin[v]);
+  });
 }
 
 std::vector<std::uint32_t> InverseOrder(const std::vector<std::uint32_t>& order) {

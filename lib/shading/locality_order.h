@@ -9,7 +9,9 @@
 // vertices) to the dragon (1.6M). Breadth-first order puts every vertex's neighbours within
 // about one front (a few thousand rows on a surface mesh) of it.
 
+#include <cassert>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "shading/build_vertex_graph.h"
@@ -21,6 +23,28 @@ namespace st {
 // vertex at position i; a permutation of 0 .. vertex_count − 1. Deterministic, O(V + E),
 // serial.
 std::vector<std::uint32_t> LocalityOrder(const VertexGraph& graph);
+
+// The same walk over `n` vertices whose neighbours `neighbours(v)` gives (a span, ascending;
+// symmetric): LocalityOrder(graph) is LocalityOrderOf over graph's rows. For a builder that
+// has the rings before any graph (build_vertex_graph.h BuildVertexGraph with an order).
+template <typename Neighbours>
+std::vector<std::uint32_t> LocalityOrderOf(std::size_t n, const Neighbours& neighbours) {
+  std::vector<std::uint32_t> order;
+  order.reserve(n);
+  std::vector<std::uint8_t> seen(n, 0);
+  for (std::size_t start = 0; start < n; ++start) {
+    if (seen[start]) continue;
+    seen[start] = 1;
+    // `order` is the queue: [head, size) are reached and not yet expanded.
+    std::size_t head = order.size();
+    order.push_back(static_cast<std::uint32_t>(start));
+    for (; head < order.size(); ++head)
+      for (const std::uint32_t u : std::span<const std::uint32_t>(neighbours(order[head])))
+        if (!seen[u]) seen[u] = 1, order.push_back(u);
+  }
+  assert(order.size() == n);
+  return order;
+}
 
 // `graph` renumbered: vertex i of the result is order[i] of `graph` (rank = the inverse:
 // rank[order[i]] = i), each vertex's neighbours ascending in the new numbers, as

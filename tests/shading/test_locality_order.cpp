@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/parallel.h"
 #include "mesh/subdivide_loop.h"
 #include "shading/build_vertex_graph.h"
 #include "shading/locality_order.h"
@@ -45,6 +46,26 @@ TEST(LocalityOrder, IsABreadthFirstPermutationAndKeepsTheGraph) {
       if (depth[j] < 0) depth[j] = depth[i] + 1;
     }
   }
+}
+
+// The graph built directly in the breadth-first numbering (BuildVertexGraph with an order: no
+// graph in the mesh's numbering) is the mesh's graph renumbered, entry for entry, in the order
+// LocalityOrder takes on the mesh's graph; the same for any thread count.
+TEST(LocalityOrder, GraphBuiltInTheOrderIsTheRenumberedGraph) {
+  const Mesh mesh = SubdivideLoop(test::DentedSphere(1.0, 3, {}), 1);
+  const VertexGraph g = BuildVertexGraph(mesh);
+  const std::vector<std::uint32_t> order = LocalityOrder(g);
+  const VertexGraph want = RenumberVertexGraph(g, order, InverseOrder(order));
+  for (int threads : {1, 2}) {
+    SetThreadCount(threads);
+    std::vector<std::uint32_t> got_order;
+    const VertexGraph got = BuildVertexGraph(mesh, &got_order);
+    EXPECT_EQ(got_order, order) << threads;
+    EXPECT_EQ(got.begin, want.begin) << threads;
+    EXPECT_EQ(got.nbr, want.nbr) << threads;
+  }
+  SetThreadCount(0);
+  EXPECT_NE(order.back(), static_cast<std::uint32_t>(order.size() - 1));  // a real reorder
 }
 
 // Why it exists: on a Loop-subdivided mesh the mesh's own order puts most neighbours far

@@ -199,17 +199,16 @@ TEST(Offsets, CutBordersBlendOverABand) {
   hard.cut_band = 0;
   OffsetOptions band = hard;
   band.cut_band = 2;
-  const OffsetResult a =
-      Offsets(s, hard);
-  const OffsetResult b =
-      Offsets(s, band);
+  const OffsetResult a = Offsets(s, hard);
+  const OffsetResult b = Offsets(s, band);
   // Over the edges between two visible vertices, where the steps are seen.
   auto visible_jump = [&](const OffsetResult& r) {
     double m = 0;
     for (const Tri& t : s.mesh.triangles)
       for (int e = 0; e < 3; ++e) {
         const auto u = t[e], v = t[(e + 1) % 3];
-        if (r.segment[u] >= 0 && r.segment[v] >= 0) m = std::max(m, std::abs(r.offset[u] - r.offset[v]));
+        if (r.segment[u] >= 0 && r.segment[v] >= 0)
+          m = std::max(m, std::abs(r.offset[u] - r.offset[v]));
       }
     return m;
   };
@@ -230,7 +229,7 @@ TEST(Offsets, BleedOptionRunsAndIsWeakerThanSolve) {
   bleed.method = OffsetMethod::kBleed;
   OffsetResult b = Offsets(s, bleed);
   OffsetResult p = Offsets(s);
-  EXPECT_GT(b.in_range_offsets_default, b.in_range);  // bleeding helps ...
+  EXPECT_GT(b.in_range_offsets_default, b.in_range);                  // bleeding helps ...
   EXPECT_GE(p.in_range_offsets_default, b.in_range_offsets_default);  // ... the solve more
 }
 
@@ -286,6 +285,14 @@ TEST(Offsets, PreparedSetupServesEveryLightWithFreshBits) {
     t.join();
     same(a, fresh[1]);
     same(b, fresh[2]);
+    // The per-mesh record (PrepareOffsetMesh), made once and shared by two keyframes' setups
+    // (here two setups of one keyframe), gives the same bits as a setup that makes its own.
+    const auto record = std::make_shared<const OffsetMesh>(PrepareOffsetMesh(s.mesh, o));
+    const OffsetSetup first = PrepareOffsets(s.mesh, ev, s.center, o, record);
+    const OffsetSetup second = PrepareOffsets(s.mesh, ev, s.center, o, record);
+    EXPECT_EQ(first.vertices.get(), record.get());
+    same(ComputeOffsets(first, lights[0]), fresh[0]);
+    same(ComputeOffsets(second, lights[2]), fresh[2]);
   }
 }
 
@@ -308,6 +315,13 @@ TEST(Offsets, BreadthFirstStageOrderGivesTheMeshOrdersOffsets) {
     const OffsetResult c = ComputeOffsets(s.mesh, ev, s.center, light, bfs);
     SetThreadCount(0);
     EXPECT_EQ(b.offset, c.offset);
+    // From the per-mesh record (the order and the graph built in it, once per mesh): the same.
+    const auto record = std::make_shared<const OffsetMesh>(PrepareOffsetMesh(s.mesh, bfs));
+    ASSERT_EQ(record->order.size(), s.mesh.vertex_count());
+    const OffsetResult d = ComputeOffsets(PrepareOffsets(s.mesh, ev, s.center, bfs, record), light);
+    EXPECT_EQ(b.offset, d.offset);
+    EXPECT_EQ(b.segment_target, d.segment_target);
+    EXPECT_EQ(b.solver_iterations, d.solver_iterations);
     EXPECT_EQ(b.segment_target, c.segment_target);
     EXPECT_EQ(a.segment, b.segment);  // the assignment, per mesh vertex
     EXPECT_EQ(a.visible_vertices, b.visible_vertices);
