@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "core/limit_malloc_arenas.h"
+#include "core/reuse_large_heap_blocks.h"
 
 int main(int argc, char** argv) {
   // Build farms run many stereotoon processes at once: OpenMP threads that spin at barriers
@@ -13,5 +14,8 @@ int main(int argc, char** argv) {
   // One malloc arena for all threads, before any thread starts (peak memory, issue 20:
   // lib/core/limit_malloc_arenas.h).
   st::LimitMallocArenas();
+  // Blocks of 32 to 64 MiB (the stereo matcher's cost volumes) reuse heap memory instead of
+  // being faulted in anew for every match (lib/core/reuse_large_heap_blocks.h).
+  st::ReuseLargeHeapBlocks();
   return st::cli::Main(argc, argv, std::cout, std::cerr);
 }

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <future>
 #include <utility>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "core/parallel.h"
 #include "depth/harmonic_depth.h"
@@ -639,6 +642,12 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   std::optional<LinesInput> lines;
   const std::vector<std::vector<std::size_t>> groups = KeyframeGroups(o, only_keyframe, a.views);
   for (std::size_t g = 0; g < groups.size(); ++g) {
+#if defined(__GLIBC__)
+    // The previous group's image-sized records are freed: the heap's free pages go back to the
+    // system before this group's are made, so that the free memory the heap keeps for reuse
+    // (up to 64 MiB, core/reuse_large_heap_blocks.h) does not add to this group's peak.
+    if (g > 0) malloc_trim(0);
+#endif
     // Only a whole analysis defers (AnalyzePoses' per-keyframe calls do not: their eyes would
     // all stay alive until the end).
     const bool defer = o.defer_report_metrics && only_keyframe < 0 && g + 1 == groups.size();
