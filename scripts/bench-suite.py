@@ -645,7 +645,12 @@ BUDGET_STAGES = [
      "that, not code (identical machine code in both binaries), moved it 0.112 → 0.150 s in session 6's run "
      "(docs/benchmarks.md \"Curvature stage time\")"),
     ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, "",
-     "llvmpipe context creation and shader JIT, once per process"),
+     "the first render of the mesh, not the set-up: context creation and shader JIT (≈ 0.36 s of CPU) run "
+     "beside load and curvature since session 9 and are done before the stage starts (its wait measured "
+     "0.1 ms, the mesh upload 3–16 ms); the render is ≈ 0.12 s of CPU (llvmpipe, 2 threads) plus, the "
+     "first time, the first touch of its textures and read-back arrays (≈ 100 MB, 21k page faults; since "
+     "session 13 the ≈ 53 MB of read-back arrays are on huge pages: 9.4k faults, the rest llvmpipe's own "
+     "textures, allocated where its heap puts them) (docs/benchmarks.md \"G-buffer, session 13\")"),
     ("segments", "segments", 0.06, None, "", ""),
     ("light", "light", 0.13, None, "", ""),
     ("light_depth", "depth objective (offsets inside)", 3.77, 0.50, "",

@@ -1,13 +1,14 @@
 #include "gbuffer/render_gbuffer.h"
 
-#include <Eigen/Geometry>
-#include <algorithm>
 #include <pthread.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cassert>
 #include <mutex>
 
+#include "core/large_blocks_on_huge_pages.h"
 #include "core/release_mapped_code.h"
 #include "gl/context.h"
 #include "gl/framebuffer.h"
@@ -149,6 +150,10 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
     m.fb = std::move(*fb);
     m.fb_width = width;
     m.fb_height = height;
+    // The staging buffer and the G-buffer's arrays (below) are ~53 MB at 1024², first touched
+    // by the first render: on huge pages, 13k fewer page faults in it (core/
+    // large_blocks_on_huge_pages.h; docs/benchmarks.md "G-buffer, session 13").
+    LargeBlocksOnHugePages huge_pages;
     m.staging.resize(4 * std::size_t(width) * height);
   }
   m.fb.Bind();
@@ -173,21 +178,26 @@ Status GBufferRenderer::Render(const EyeView& eye, int width, int height, GBuffe
 
   GBuffer& g = *out;
   if (g.width != width || g.height != height || g.triangle.size() != g.pixel_count() ||
-      g.back_facing.size() != g.pixel_count())
+      g.back_facing.size() != g.pixel_count()) {
+    LargeBlocksOnHugePages huge_pages;
     g.Resize(width, height);
+  }
   g.eye = eye.position;
   g.view = eye.view;
   g.projection = eye.projection;
   // GL rows are bottom-up; gbuffer.h wants row 0 = top. Triangle ids first (in place, rows
   // swapped), then each float attachment through the staging buffer.
   m.fb.ReadRaw(3, g.triangle.data());
+#pragma omp parallel for schedule(static)
   for (int y = 0; y < height / 2; ++y)
     std::swap_ranges(g.triangle.begin() + std::ptrdiff_t(y) * width,
                      g.triangle.begin() + std::ptrdiff_t(y + 1) * width,
                      g.triangle.begin() + std::ptrdiff_t(height - 1 - y) * width);
   const float* st = m.staging.data();
   // f(i, j): pixel i of the G-buffer from pixel j of the staging buffer; background zeros.
+  // Rows in parallel: each pixel is written by its own iteration (core/parallel.h).
   auto each = [&](auto f, auto background) {
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
         const std::size_t i = std::size_t(y) * width + x;
