@@ -500,8 +500,9 @@ void Solve(Problem& P, const std::vector<double>& seg_target) {
   for (std::size_t v = 0; v < nv; ++v)
     x[v] = smooth[v] = std::isfinite(smooth[v]) ? smooth[v] : 0.0;
   BlendBands(P);
-  for (double& v : P.x)
-    if (!std::isfinite(v)) v = 0.0;
+  // Only the blend's free rows (in its band) can have changed since the loop above.
+  for (std::uint32_t v : P.blend_list)
+    if (!std::isfinite(P.x[v])) P.x[v] = 0.0;
 }
 
 // Mean of a·O over each segment's pixels (from P.off: GatherOffsets of P.x first).

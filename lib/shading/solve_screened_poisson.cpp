@@ -198,19 +198,68 @@ inline double Row(const Compact& c, const std::vector<double>& v, std::int64_t r
   }
 }
 
+// Rows [lo, hi) of q = A p and their share of p·q. Row<kUniform>'s sums, row after row with
+// every array as a local pointer (parameters: nothing a store to q could alias is reloaded)
+// and each row's entries following the last row's (its begin is the last row's end): the
+// same additions in the same order, so the same bits, with half the instructions per row
+// outside the entries' loop (session 13).
+template <bool kUniform>
+double ProductRows(const std::uint32_t* begin, const std::uint32_t* col, const float* weight,
+                   const double* diag, double u, const double* p, double* q, std::int64_t lo,
+                   std::int64_t hi) {
+  double dot = 0;
+  const std::uint32_t* j = col + begin[lo];  // the next entry
+  for (std::int64_t r = lo; r < hi; ++r) {
+    const std::uint32_t* const end = col + begin[r + 1];
+    double s;
+    if constexpr (kUniform) {
+      // The entries in order, the last (up to) 8 through one jump into the switch (most rows
+      // of a triangle mesh have 4–8 free neighbours): no loop test per entry.
+      double sum = 0;
+      for (; end - j > 8; ++j) sum += p[*j];
+      // clang-format off
+      switch (end - j) {
+        case 8: sum += p[end[-8]]; [[fallthrough]];
+        case 7: sum += p[end[-7]]; [[fallthrough]];
+        case 6: sum += p[end[-6]]; [[fallthrough]];
+        case 5: sum += p[end[-5]]; [[fallthrough]];
+        case 4: sum += p[end[-4]]; [[fallthrough]];
+        case 3: sum += p[end[-3]]; [[fallthrough]];
+        case 2: sum += p[end[-2]]; [[fallthrough]];
+        case 1: sum += p[end[-1]]; [[fallthrough]];
+        default: break;
+      }
+      // clang-format on
+      j = end;
+      s = diag[r] * p[r] - u * sum;
+    } else {
+      const float* w = weight + (j - col);
+      s = diag[r] * p[r];
+      for (; j < end; ++j, ++w) s -= *w * p[*j];
+    }
+    q[r] = s;
+    dot += p[r] * s;
+  }
+  return dot;
+}
+
 // q = A p, returning p·q (block sums): CG's product.
 template <bool kUniform>
 double ProductDot(Compact& c) {
-  const std::vector<double>& p = c.p;
-  std::vector<double>& q = c.q;
-  return Blocks(static_cast<std::int64_t>(p.size()), c.partial, [&](std::int64_t lo, std::int64_t hi) {
-           Partial t;
-           for (std::int64_t k = lo; k < hi; ++k) {
-             q[k] = Row<kUniform>(c, p, k);
-             t.a += p[k] * q[k];
-           }
-           return t;
-         }).a;
+  const std::uint32_t* begin = c.begin.data();
+  const std::uint32_t* col = c.col.data();
+  const float* weight = c.weight.data();
+  const double* diag = c.diag.data();
+  const double* p = c.p.data();
+  double* q = c.q.data();
+  const double u = c.uniform;
+  return Blocks(static_cast<std::int64_t>(c.p.size()), c.partial,
+                [=](std::int64_t lo, std::int64_t hi) {
+                  Partial t;
+                  t.a = ProductRows<kUniform>(begin, col, weight, diag, u, p, q, lo, hi);
+                  return t;
+                })
+      .a;
 }
 
 void Assemble(const ScreenedPoissonProblem& P, Compact& c) {
@@ -239,7 +288,8 @@ void Aggregate(std::int64_t n, const std::vector<std::uint32_t>& begin,
   for (std::int64_t i = 0; i < n; ++i) {
     if (agg[i] != kNoAggregate) continue;
     bool free = true;
-    for (std::uint32_t k = begin[i]; k < begin[i + 1] && free; ++k) free = agg[col[k]] == kNoAggregate;
+    for (std::uint32_t k = begin[i]; k < begin[i + 1] && free; ++k)
+      free = agg[col[k]] == kNoAggregate;
     if (!free) continue;
     agg[i] = nc;
     for (std::uint32_t k = begin[i]; k < begin[i + 1]; ++k) agg[col[k]] = nc;
@@ -317,27 +367,55 @@ void BuildLevels(Compact& c) {
     Level L;
     Aggregate(m, c.begin, c.col, L);
     if (c.weight.empty())
-      Galerkin(c.begin, c.col, [&](std::uint32_t) { return double(c.uniform); }, c.diag, L);
+      Galerkin(
+          c.begin, c.col, [&](std::uint32_t) { return double(c.uniform); }, c.diag, L);
     else
-      Galerkin(c.begin, c.col, [&](std::uint32_t k) { return double(c.weight[k]); }, c.diag, L);
+      Galerkin(
+          c.begin, c.col, [&](std::uint32_t k) { return double(c.weight[k]); }, c.diag, L);
     c.levels.push_back(std::move(L));
   }
-  while (static_cast<std::int64_t>(c.levels.back().diag.size()) > kCoarsest && c.levels.size() < 12) {
+  while (static_cast<std::int64_t>(c.levels.back().diag.size()) > kCoarsest &&
+         c.levels.size() < 12) {
     const Level& F = c.levels.back();
     const std::int64_t n = static_cast<std::int64_t>(F.diag.size());
     Level L;
     Aggregate(n, F.begin, F.col, L);
     if (static_cast<std::int64_t>(L.member_begin.size() - 1) * 10 > n * 8) break;  // stalls
-    Galerkin(F.begin, F.col, [&](std::uint32_t k) { return F.weight[k]; }, F.diag, L);
+    Galerkin(
+        F.begin, F.col, [&](std::uint32_t k) { return F.weight[k]; }, F.diag, L);
     c.levels.push_back(std::move(L));
   }
   c.z.resize(static_cast<std::size_t>(m));
 }
 
-inline double CoarseRow(const Level& L, const std::vector<double>& v, std::int64_t r) {
-  double s = L.diag[r] * v[r];
-  for (std::uint32_t k = L.begin[r]; k < L.begin[r + 1]; ++k) s -= L.weight[k] * v[L.col[k]];
-  return s;
+// t = b − A x on a coarse level (each row: the diagonal term first, then the entries in
+// order), every array a local pointer (nothing reloaded per row; the same bits).
+void CoarseResidual(Level& L, bool par) {
+  const std::int64_t n = static_cast<std::int64_t>(L.diag.size());
+  const std::uint32_t *begin = L.begin.data(), *col = L.col.data();
+  const double *weight = L.weight.data(), *diag = L.diag.data(), *b = L.b.data();
+  const double* x = L.x.data();
+  double* t = L.t.data();
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t r = 0; r < n; ++r) {
+    double s = diag[r] * x[r];
+    for (std::uint32_t k = begin[r]; k < begin[r + 1]; ++k) s -= weight[k] * x[col[k]];
+    t[r] = b[r] - s;
+  }
+}
+
+// C.b = P^T v: each aggregate's sum over its members (ascending), from 0.
+void Restrict(const double* v, Level& C) {
+  const std::int64_t nc = static_cast<std::int64_t>(C.diag.size());
+  const std::uint32_t* member_begin = C.member_begin.data();
+  const std::uint32_t* member = C.member.data();
+  double* b = C.b.data();
+#pragma omp parallel for schedule(static) if (nc >= kParallelMin)
+  for (std::int64_t I = 0; I < nc; ++I) {
+    double sum = 0;
+    for (std::uint32_t k = member_begin[I]; k < member_begin[I + 1]; ++k) sum += v[member[k]];
+    b[I] = sum;
+  }
 }
 
 // x_l ≈ A_l⁻¹ b_l by one symmetric V-cycle (damped Jacobi from 0, coarse correction, damped
@@ -347,32 +425,29 @@ void CoarseCycle(std::vector<Level>& levels, std::size_t l) {
   Level& L = levels[l];
   const std::int64_t n = static_cast<std::int64_t>(L.diag.size());
   const bool par = n >= kParallelMin;
+  // The level's vectors as locals (the same operations in the same order).
+  double *x = L.x.data(), *t = L.t.data();
+  const double *b = L.b.data(), *inv_diag = L.inv_diag.data();
 #pragma omp parallel for schedule(static) if (par)
-  for (std::int64_t r = 0; r < n; ++r) L.x[r] = omega * L.b[r] * L.inv_diag[r];
+  for (std::int64_t r = 0; r < n; ++r) x[r] = omega * b[r] * inv_diag[r];
   if (l + 1 == levels.size()) {
     for (int sweep = 0; sweep < kCoarsestSweeps; ++sweep) {
-      for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
-      for (std::int64_t r = 0; r < n; ++r) L.x[r] += omega * L.t[r] * L.inv_diag[r];
+      CoarseResidual(L, false);
+      for (std::int64_t r = 0; r < n; ++r) x[r] += omega * t[r] * inv_diag[r];
     }
     return;
   }
-#pragma omp parallel for schedule(static) if (par)
-  for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
+  CoarseResidual(L, par);
   Level& C = levels[l + 1];
-  const std::int64_t nc = static_cast<std::int64_t>(C.diag.size());
-#pragma omp parallel for schedule(static) if (nc >= kParallelMin)
-  for (std::int64_t I = 0; I < nc; ++I) {
-    double sum = 0;
-    for (std::uint32_t k = C.member_begin[I]; k < C.member_begin[I + 1]; ++k) sum += L.t[C.member[k]];
-    C.b[I] = sum;
-  }
+  Restrict(t, C);
   CoarseCycle(levels, l + 1);
+  const double* cx = C.x.data();
+  const std::uint32_t* aggregate = C.aggregate.data();
 #pragma omp parallel for schedule(static) if (par)
-  for (std::int64_t r = 0; r < n; ++r) L.x[r] += C.x[C.aggregate[r]];
+  for (std::int64_t r = 0; r < n; ++r) x[r] += cx[aggregate[r]];
+  CoarseResidual(L, par);
 #pragma omp parallel for schedule(static) if (par)
-  for (std::int64_t r = 0; r < n; ++r) L.t[r] = L.b[r] - CoarseRow(L, L.x, r);
-#pragma omp parallel for schedule(static) if (par)
-  for (std::int64_t r = 0; r < n; ++r) L.x[r] += omega * L.t[r] * L.inv_diag[r];
+  for (std::int64_t r = 0; r < n; ++r) x[r] += omega * t[r] * inv_diag[r];
 }
 
 // z = M r on the fine (compact) system, returning r·z (block sums): the additive two-level
@@ -383,25 +458,24 @@ void CoarseCycle(std::vector<Level>& levels, std::size_t l) {
 // cost, against about 3× with smoothing on the fine rows; docs/shading.md "Solver").
 double Precondition(Compact& c) {
   const std::int64_t m = static_cast<std::int64_t>(c.r.size());
-  const std::vector<double>& r = c.r;
-  std::vector<double>& z = c.z;
+  const double* r = c.r.data();
+  double* z = c.z.data();
+  const float* inv_diag = c.inv_diag.data();
   Level& C = c.levels.front();
-  const std::int64_t nc = static_cast<std::int64_t>(C.diag.size());
-#pragma omp parallel for schedule(static) if (nc >= kParallelMin)
-  for (std::int64_t I = 0; I < nc; ++I) {
-    double sum = 0;
-    for (std::uint32_t k = C.member_begin[I]; k < C.member_begin[I + 1]; ++k) sum += r[C.member[k]];
-    C.b[I] = sum;
-  }
+  Restrict(r, C);
   CoarseCycle(c.levels, 0);
-  return Blocks(m, c.partial, [&](std::int64_t lo, std::int64_t hi) {
-           Partial s;
-           for (std::int64_t k = lo; k < hi; ++k) {
-             z[k] = kOmega * r[k] * c.inv_diag[k] + C.x[C.aggregate[k]];
-             s.a += r[k] * z[k];
-           }
-           return s;
-         }).a;
+  const double* cx = C.x.data();
+  const std::uint32_t* aggregate = C.aggregate.data();
+  return Blocks(m, c.partial,
+                [=](std::int64_t lo, std::int64_t hi) {
+                  Partial s;
+                  for (std::int64_t k = lo; k < hi; ++k) {
+                    z[k] = kOmega * r[k] * inv_diag[k] + cx[aggregate[k]];
+                    s.a += r[k] * z[k];
+                  }
+                  return s;
+                })
+      .a;
 }
 
 // The two preconditioners as CG sees them. Jacobi is pointwise: z_k = r_k / A_kk is formed
@@ -416,6 +490,24 @@ struct AggregationPreconditioner {
   static constexpr bool kPointwise = false;
   static double Apply(Compact& c) { return Precondition(c); }
 };
+
+// Rows [lo, hi) of CG's update x += α p, r −= α q, with their share of the residual's sums
+// (a = r·z when pointwise, b = r·r, c = max |r_i| / A_ii: add_residual's), every array a
+// parameter so that nothing is reloaded per row (the same operations in the same order).
+template <bool kPointwise>
+Partial UpdateRows(double alpha, const double* p, const double* q, const float* inv_diag, double* x,
+                   double* r, std::int64_t lo, std::int64_t hi) {
+  double a = 0, b = 0, c = 0;
+  for (std::int64_t k = lo; k < hi; ++k) {
+    x[k] += alpha * p[k];
+    const double rk = r[k] -= alpha * q[k];
+    const double zk = rk * inv_diag[k];
+    if constexpr (kPointwise) a += rk * zk;
+    b += rk * rk;
+    c = std::max(c, std::abs(zk));
+  }
+  return Partial{a, b, c};
+}
 
 // Preconditioned CG on the compact system from x until max_i |r_i| / A_ii ≤ stop or
 // ‖r‖₂² ≤ rr_stop (the same rule for every preconditioner M). Per iteration: q = A p with
@@ -453,30 +545,29 @@ void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iteratio
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::int64_t k = 0; k < m; ++k) p[k] = z[k];
   }
+  // The passes below with the vectors' data as locals (no reload per row; same bits).
+  double *xd = x.data(), *rd = r.data(), *pd = p.data();
+  const double* qd = q.data();
+  const float* inv_diag = c.inv_diag.data();
   while (!done() && st.iterations < max_iterations) {
     const double pq = ProductDot<kUniform>(c);
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
-    s = Blocks(m, partial, [&](std::int64_t lo, std::int64_t hi) {
-      Partial t;
-      for (std::int64_t k = lo; k < hi; ++k) {
-        x[k] += alpha * p[k];
-        r[k] -= alpha * q[k];
-        add_residual(t, k);
-      }
-      return t;
+    s = Blocks(m, partial, [=](std::int64_t lo, std::int64_t hi) {
+      return UpdateRows<M::kPointwise>(alpha, pd, qd, inv_diag, xd, rd, lo, hi);
     });
     ++st.iterations;
     if (done()) break;
     const double rz_new = M::kPointwise ? s.a : M::Apply(c);
     const double beta = rz_new / rz;
     rz = rz_new;
+    const double* zd = z.data();
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::int64_t k = 0; k < m; ++k) {
       if constexpr (M::kPointwise)
-        p[k] = r[k] * c.inv_diag[k] + beta * p[k];
+        pd[k] = rd[k] * inv_diag[k] + beta * pd[k];
       else
-        p[k] = z[k] + beta * p[k];
+        pd[k] = zd[k] + beta * pd[k];
     }
   }
   st.max_correction = s.c;
