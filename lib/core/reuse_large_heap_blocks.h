@@ -16,9 +16,9 @@
 // What it sets: the mmap threshold to 64 MiB and the trim threshold (the free memory at the top
 // of the heap that free() keeps before returning it) to 64 MiB, which is where glibc's dynamic
 // rule puts the trim threshold once a 32 MiB block has been freed. Blocks above 64 MiB are still
-// mappings of their own. Between keyframes the pipeline returns the heap's free pages
-// (malloc_trim, analyze_mesh.cpp), so that what one keyframe freed does not add to the next
-// one's peak.
+// mappings of their own. The pipeline returns the heap's free pages (malloc_trim,
+// analyze_mesh.cpp) after each keyframe's depth objective and before each keyframe group after
+// the first, so that the volumes kept for reuse do not add to a later stage's peak.
 //
 // Call once at the start of main (the dynamic threshold is then off for the whole process).
 // Outputs never depend on it. Returns false when nothing was changed: not glibc, or the user set

@@ -239,6 +239,13 @@ void LightStep(const AnalysisOptions& o, std::size_t first, std::vector<LightPro
   a.timings.light += Seconds(t0);
 }
 
+// The heap's free pages back to the system (glibc's malloc_trim; elsewhere nothing).
+void ReturnFreeHeapPages() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 // Step 4 (--objective depth|both): the depth solver from each keyframe's ratio solution, on
 // the keyframe's evaluator (optimize_light_depth.h). Its record is handed forward as is.
 void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
@@ -277,6 +284,12 @@ void DepthObjectiveStep(const AnalysisOptions& o, std::size_t first,
       };
     }
     ka.refinement = OptimizeLightForDepth(dp, ka.light, OffsetResult{}, o.objective);
+    // Its matches' cost volumes are freed into the heap, which keeps up to 64 MiB of them for
+    // the next match (core/reuse_large_heap_blocks.h): returned here, so that the later stages'
+    // records do not add to them (the peak RSS of a bake). (Returning the earlier stages' free
+    // pages before the objective too cost ≈ 12k faults in its setup and check for ≈ 2 MB of
+    // the check's peak: not done.)
+    ReturnFreeHeapPages();
   }
   a.timings.light_depth += Seconds(t0);
 }
@@ -642,12 +655,10 @@ Result<MeshAnalysis> AnalyzeMesh(const std::filesystem::path& mesh_path,
   std::optional<LinesInput> lines;
   const std::vector<std::vector<std::size_t>> groups = KeyframeGroups(o, only_keyframe, a.views);
   for (std::size_t g = 0; g < groups.size(); ++g) {
-#if defined(__GLIBC__)
     // The previous group's image-sized records are freed: the heap's free pages go back to the
     // system before this group's are made, so that the free memory the heap keeps for reuse
     // (up to 64 MiB, core/reuse_large_heap_blocks.h) does not add to this group's peak.
-    if (g > 0) malloc_trim(0);
-#endif
+    if (g > 0) ReturnFreeHeapPages();
     // Only a whole analysis defers (AnalyzePoses' per-keyframe calls do not: their eyes would
     // all stay alive until the end).
     const bool defer = o.defer_report_metrics && only_keyframe < 0 && g + 1 == groups.size();
