@@ -663,7 +663,10 @@ BUDGET_STAGES = [
      "(1.33 G) while the other walks the thesis solver, measures three shadings and draws the bound's first lines (1.19 G, "
      "session 12); critical path 4.52 -> 3.96 G in session 12 (callgrind per thread, docs/benchmarks.md \"Depth objective, session 12\"); "
      "making the bound's matches tasks beside the solves raised the 4-keyframe peak RSS (session 11, reverted). Each "
-     "candidate's numbers are cold solves by contract (tests/pipeline/test_cli_objective.cpp)"),
+     "candidate's numbers are cold solves by contract (tests/pipeline/test_cli_objective.cpp). Since session 13 "
+     "the SGBM cost volumes (33.6 MB a full-size match here, above glibc's 32 MiB mmap ceiling) reuse heap memory "
+     "(lib/core/reuse_large_heap_blocks.h): the objective's page faults 51k -> 23.5k, ~2.7 us each idle "
+     "(docs/benchmarks.md \"Depth objective, session 13\")"),
     ("offsets", "offsets (outside the objective)", None, 0.15, "0.15 s target at 346k",
      "inside the depth objective in a default bake; timed alone by the offsets kernel rows below"),
     ("depth", "depth metrics (harmonic + matcher)", 0.29, None, "harmonic ≤ 50 ms each", ""),
