@@ -10,17 +10,16 @@
 
 #include "curvature/curvature.h"
 
-#include "mesh/mesh_adjacency.h"
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
+#include "core/huge_pages.h"
+#include "core/large_blocks_on_huge_pages.h"
+#include "mesh/mesh_adjacency.h"
 
 namespace st {
 namespace {
@@ -169,37 +168,36 @@ constexpr int kFit = 5;
 constexpr std::size_t kMinFitPoints = 9;
 constexpr int kMaxRings = 4;
 
-// Storage that is fully written by a parallel pass before it is read: no value
+// Scratch that is fully written by a parallel pass before it is read: no value
 // initialisation, so pages are first touched by the worker threads, not by a serial memset
-// (page faults cost ~10 µs each on the benchmark VM: a measurable share of the run time).
-// Large buffers also ask for transparent huge pages (the VM's THP mode is "madvise"): one
-// fault per 2 MB instead of 512. Advisory only; a no-op where unsupported. The measured
-// effect is in docs/benchmarks.md ("## Curvature").
-void AdviseHugePages(const void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  if (bytes < 2 * kHuge) return;
-  const auto a = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t b = (a + kHuge - 1) & ~(kHuge - 1), e = (a + bytes) & ~(kHuge - 1);
-  if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
-#else
-  (void)p;
-  (void)bytes;
-#endif
-}
-
+// (a first-touched 4 KiB page costs 2.7-22 µs on the benchmark VM, docs/benchmarks.md).
+// Each array of 512 KiB or more is taken in a scratch scope (core/large_blocks_on_huge_pages.h,
+// session 13): its start is 2 MiB aligned and all of it, tail rounded up, is advised as
+// transparent huge pages before the first write (the VM's THP mode is "madvise"), one fault
+// per 2 MiB. Advice after malloc (session 5) covered only each block's whole huge pages
+// (malloc's blocks start 16 bytes past a 4 KiB page), and every array's head and tail, up to
+// 2 MiB each, faulted 4 KiB at a time: most of the stage's 6.3-7.0k faults on Spot ×2, 3.1-3.6k
+// after (docs/benchmarks.md "Curvature faults, session 13"). The rounding (up to 2 MiB an
+// array) is resident only while the stage runs; freed, the blocks are malloc's heap again for
+// the later stages (one mapping for all the scratch, tried, left them fresh memory to fault:
+// +20k faults in a 4-keyframe bake). The scope is open only around the allocation itself.
 template <class T>
 std::unique_ptr<T[]> Uninit(std::size_t n) {
-  std::unique_ptr<T[]> p(new T[n]);
-  AdviseHugePages(p.get(), n * sizeof(T));
-  return p;
+  const LargeBlocksOnHugePages scratch(kVertexArrayBytes);
+  return std::unique_ptr<T[]>(new T[n]);
 }
 
 // Output vectors: reserve, advise, then size (Eigen types: no initialisation; doubles are
-// zeroed by resize, after the advice).
+// zeroed by resize, after the advice). They outlive the stage (a bake keeps them to the end),
+// so they are taken in an output scope (core/large_blocks_on_huge_pages.h): a block of at
+// least 2 MiB starts on an advised huge page and keeps its tail in 4 KiB pages, resident
+// only where written; smaller ones are malloc's.
 template <class T>
 void Prepare(std::vector<T>& v, std::size_t n) {
-  v.reserve(n);
+  {
+    const LargeBlocksOnHugePages output(kLargeBlockBytes, HugePageTails::kSmallPages);
+    v.reserve(n);
+  }
   AdviseHugePages(v.data(), n * sizeof(T));
   v.resize(n);
 }
@@ -230,7 +228,11 @@ struct Work {
   std::unique_ptr<std::uint32_t[]> corner_slot;
 
   Work(const Mesh& m)
-      : mesh(m), P(m.positions), T(m.triangles), nv(m.positions.size()), nf(m.triangles.size()),
+      : mesh(m),
+        P(m.positions),
+        T(m.triangles),
+        nv(m.positions.size()),
+        nf(m.triangles.size()),
         vc(BuildVertexCorners(m)) {
     ring_cap = 2 * static_cast<std::size_t>(vc.max_valence);
   }
@@ -247,7 +249,8 @@ void FindBoundaryVertices(Work& w) {
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     bool b = false;
-    w.ring_len[vi] = GatherOneRing(w.vc, w.T, vi, w.ring.get() + 2 * std::size_t{w.vc.offset[vi]}, &b);
+    w.ring_len[vi] =
+        GatherOneRing(w.vc, w.T, vi, w.ring.get() + 2 * std::size_t{w.vc.offset[vi]}, &b);
     w.boundary[vi] = b;
   }
 }
@@ -639,21 +642,28 @@ void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out)
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) out.K[vi] = out.k1[vi] * out.k2[vi];
   Prepare(out.K_smooth, w.nv);
-  std::copy(out.K.begin(), out.K.end(), out.K_smooth.begin());
-  std::vector<double> next;
-  if (iterations > 0) Prepare(next, w.nv);
+  if (iterations == 0) {
+    std::copy(out.K.begin(), out.K.end(), out.K_smooth.begin());
+    return;
+  }
+  // Pass `it` reads the previous pass's values (the first reads K itself) and writes K_smooth
+  // or a scratch array, chosen so that the last pass writes K_smooth: no copy of K, no
+  // second output-sized vector.
+  const std::unique_ptr<double[]> spare = iterations > 1 ? Uninit<double>(w.nv) : nullptr;
+  const double* src = out.K.data();
   for (int it = 0; it < iterations; ++it) {
+    double* const dst = (iterations - 1 - it) % 2 == 0 ? out.K_smooth.data() : spare.get();
 #pragma omp parallel for schedule(dynamic, kChunk)
     for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
-      double s = out.area[vi] * out.K_smooth[vi], sw = out.area[vi];
+      double s = out.area[vi] * src[vi], sw = out.area[vi];
       const std::uint32_t* ring = w.ring.get() + 2 * std::size_t{w.vc.offset[vi]};
       for (std::uint32_t i = 0; i < w.ring_len[vi]; ++i) {
-        s += out.area[ring[i]] * out.K_smooth[ring[i]];
+        s += out.area[ring[i]] * src[ring[i]];
         sw += out.area[ring[i]];
       }
-      next[vi] = sw > 0 ? s / sw : out.K_smooth[vi];
+      dst[vi] = sw > 0 ? s / sw : src[vi];
     }
-    out.K_smooth.swap(next);
+    src = dst;
   }
 }
 

@@ -733,11 +733,17 @@ void Solve(int width, int height, std::span<const float> depth,
   rows3.assign(height, 0.0);
   const bool par = n >= kParallelCells;
 #pragma omp parallel for schedule(static) if (par)
-  for (int y = 0; y < height; ++y)
-    for (std::size_t i = std::size_t(y) * width, end = i + width; i < end; ++i) {
-      x[i] = is_free[i] ? (!warm_start.empty() ? warm_start[i] : fallback[i]) : 0.0;
-      e[i] = p[i] = Ap[i] = 0.f;
+  for (int y = 0; y < height; ++y) {
+    const std::size_t b0 = std::size_t(y) * width;
+    const float* start = (!warm_start.empty() ? warm_start.data() : fallback.data()) + b0;
+    const std::uint8_t* fr = is_free.data() + b0;
+    double* xr = x.data() + b0;
+    float *er = e.data() + b0, *pr = p.data() + b0, *ar = Ap.data() + b0;
+    for (int i = 0; i < width; ++i) {
+      xr[i] = fr[i] ? double(start[i]) : 0.0;
+      er[i] = pr[i] = ar[i] = 0.f;
     }
+  }
   auto row_sum = [&](const std::vector<double>& partial) {
     double t = 0;
     for (int y = 0; y < height; ++y) t += partial[y];
@@ -764,17 +770,24 @@ void Solve(int width, int height, std::span<const float> depth,
   // (cells outside the spans: 0 from Finish); ‖r‖² and ‖rhs‖² of the row into rows2 / rows.
   auto residual_row = [&](int y) {
     double bb = 0, rr = 0;
-    const bool interior = y > 0 && y + 1 < height;
-    for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
-      const std::size_t i = std::size_t(y) * width + xx;
-      // On interior rows without the checks: a cell that is not free has zero weights,
-      // rhs 0 and x 0, so its residual is 0 − (±0) = +0, as the checked form's 0.
-      const double ri = interior     ? rhs[i] - F.ApplyInterior(x.data(), i)
-                        : is_free[i] ? rhs[i] - F.Apply(x, xx, y)
-                                     : 0.0;
-      r[i] = static_cast<float>(ri);
-      bb += rhs[i] * rhs[i];
-      rr += ri * ri;
+    const std::size_t b0 = std::size_t(y) * width;
+    if (y > 0 && y + 1 < height) {
+      // Interior rows without the checks: a cell that is not free has zero weights, rhs 0
+      // and x 0, so its residual is 0 − (±0) = +0, as the checked form's 0.
+      for (std::size_t i = b0 + F.lo[y], end = b0 + F.hi[y]; i < end; ++i) {
+        const double ri = rhs[i] - F.ApplyInterior(x.data(), i);
+        r[i] = static_cast<float>(ri);
+        bb += rhs[i] * rhs[i];
+        rr += ri * ri;
+      }
+    } else {
+      for (int xx = F.lo[y]; xx < F.hi[y]; ++xx) {
+        const std::size_t i = b0 + xx;
+        const double ri = is_free[i] ? rhs[i] - F.Apply(x, xx, y) : 0.0;
+        r[i] = static_cast<float>(ri);
+        bb += rhs[i] * rhs[i];
+        rr += ri * ri;
+      }
     }
     rows[y] = bb;
     rows2[y] = rr;

@@ -26,15 +26,43 @@ VertexCorners BuildVertexCorners(const std::vector<Tri>& triangles, std::size_t 
   return vc;
 }
 
+namespace {
+
+// Inserts x into the sorted list a[0, n).
+inline void InsertSorted(std::uint32_t* a, std::uint32_t n, std::uint32_t x) {
+  while (n > 0 && a[n - 1] > x) {
+    a[n] = a[n - 1];
+    --n;
+  }
+  a[n] = x;
+}
+
+}  // namespace
+
 std::uint32_t GatherOneRing(const VertexCorners& vc, const std::vector<Tri>& T, std::size_t v,
                             std::uint32_t* buf, bool* boundary) {
-  std::uint32_t len = 0;
-  for (std::uint32_t i = vc.begin(v); i < vc.end(v); ++i) {
-    const std::uint32_t f = vc.corner[i] / 3, k = vc.corner[i] % 3;
-    buf[len++] = T[f][(k + 1) % 3];
-    buf[len++] = T[f][(k + 2) % 3];
+  // Each corner's next vertex (in the triangle's order) sorted into buf[0, n), its previous
+  // one into buf[n, 2n): two insertion sorts of the valence (~6) instead of one of twice it.
+  const std::uint32_t b = vc.begin(v), n = vc.end(v) - b;
+  std::uint32_t* const prev = buf + n;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t c = vc.corner[b + i], f = c / 3, k = c % 3;
+    InsertSorted(buf, i, T[f][k == 2 ? 0 : k + 1]);
+    InsertSorted(prev, i, T[f][k == 0 ? 2 : k - 1]);
   }
-  std::sort(buf, buf + len);
+  // A consistently oriented closed fan: both lists hold the same vertices, none twice, so
+  // every neighbour is seen exactly twice and buf[0, n) is the one-ring.
+  bool fan = true;
+  for (std::uint32_t i = 0; i < n && fan; ++i)
+    fan = buf[i] == prev[i] && (i == 0 || buf[i - 1] < buf[i]);
+  if (fan) {
+    if (boundary) *boundary = false;
+    return n;
+  }
+  // Otherwise (a boundary, a repeated vertex, mixed orientation): the merged sorted list,
+  // unique, with a neighbour seen once marking a boundary.
+  const std::uint32_t len = 2 * n;
+  for (std::uint32_t i = n; i < len; ++i) InsertSorted(buf, i, buf[i]);
   std::uint32_t w = 0;
   bool bnd = false;
   for (std::uint32_t i = 0; i < len;) {

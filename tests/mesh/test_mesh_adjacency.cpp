@@ -85,8 +85,8 @@ TEST(SortedHalfEdges, IsTheFullSortByKeyTriangleCornerForAnyThreadCount) {
   }
 }
 
-TEST(VertexAdjacency, CornersTrianglesAndOneRingsMatchSets) {
-  const Mesh m = AwkwardMesh(12, 5);
+// Corners, triangles per vertex, one-rings and boundary flags against std::set / std::map.
+void ExpectAdjacencyMatchesSets(const Mesh& m) {
   const std::size_t nv = m.positions.size();
   std::vector<std::vector<std::uint32_t>> corners(nv), tris(nv);
   std::vector<std::set<std::uint32_t>> ring(nv);
@@ -120,6 +120,26 @@ TEST(VertexAdjacency, CornersTrianglesAndOneRingsMatchSets) {
     for (const auto& [u, count] : seen[v]) once = once || count == 1;
     EXPECT_EQ(boundary, once) << v;
   }
+}
+
+TEST(VertexAdjacency, CornersTrianglesAndOneRingsMatchSets) {
+  ExpectAdjacencyMatchesSets(AwkwardMesh(12, 5));
+}
+
+// A closed, consistently oriented mesh: every vertex takes GatherOneRing's fan path (each
+// neighbour once as a next and once as a previous vertex); the awkward mesh above takes the
+// merged path at its flips, fin, repeated vertex and border.
+TEST(VertexAdjacency, OneRingsOfAClosedOrientedMeshMatchSets) {
+  Mesh octahedron;
+  octahedron.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  octahedron.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                          {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  const Mesh m = SubdivideLoop(octahedron, 3);
+  std::set<std::pair<std::uint32_t, std::uint32_t>> directed;  // oriented: each edge once
+  for (const Tri& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ASSERT_TRUE(directed.insert({t[k], t[(k + 1) % 3]}).second);
+  for (const auto& [a, b] : directed) ASSERT_TRUE(directed.count({b, a}));  // closed
+  ExpectAdjacencyMatchesSets(m);
 }
 
 // Loop subdivision against a reference that finds the edges with a std::map and numbers
