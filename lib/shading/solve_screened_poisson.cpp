@@ -1,5 +1,7 @@
 #include "shading/solve_screened_poisson.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -17,13 +19,8 @@ constexpr std::int64_t kParallelMin = 32768;
 // for any thread count (a max is exact in any order).
 using Partial = ScreenedPoissonBlockSums;
 
-template <typename F>
-Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
-  const std::int64_t nb = (n + kBlock - 1) / kBlock;
-  partial.resize(static_cast<std::size_t>(nb));
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
-  for (std::int64_t b = 0; b < nb; ++b)
-    partial[static_cast<std::size_t>(b)] = f(b * kBlock, std::min(n, (b + 1) * kBlock));
+// The per-block partials added in block order (c is a max).
+Partial SumInOrder(const std::vector<Partial>& partial) {
   Partial s;
   for (const Partial& p : partial) {
     s.a += p.a;
@@ -31,6 +28,27 @@ Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
     s.c = std::max(s.c, p.c);  // c is a max
   }
   return s;
+}
+
+template <typename F>
+Partial Blocks(std::int64_t n, std::vector<Partial>& partial, F f) {
+  const std::int64_t nb = (n + kBlock - 1) / kBlock;
+  partial.resize(static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+  for (std::int64_t b = 0; b < nb; ++b)
+    partial[static_cast<std::size_t>(b)] = f(b * kBlock, std::min(n, (b + 1) * kBlock));
+  return SumInOrder(partial);
+}
+
+// Blocks in block order on this thread (the same partial sums and order as Blocks), for a pass
+// whose rows also accumulate across blocks (UpdateRows with the restriction).
+template <typename F>
+Partial SerialBlocks(std::int64_t n, std::vector<Partial>& partial, F f) {
+  const std::int64_t nb = (n + kBlock - 1) / kBlock;
+  partial.resize(static_cast<std::size_t>(nb));
+  for (std::int64_t b = 0; b < nb; ++b)
+    partial[static_cast<std::size_t>(b)] = f(b * kBlock, std::min(n, (b + 1) * kBlock));
+  return SumInOrder(partial);
 }
 
 // The free rows as their own system (the workspace's members): rows renumbered 0..m in
@@ -456,13 +474,14 @@ void CoarseCycle(std::vector<Level>& levels, std::size_t l) {
 // 4/3 < 2 for these diagonally dominant systems), so CG stays CG. Additive rather than a
 // fine-level V-cycle: no matrix product on the fine rows (measured: 1.3× a Jacobi iteration's
 // cost, against about 3× with smoothing on the fine rows; docs/shading.md "Solver").
-double Precondition(Compact& c) {
+// `restricted`: C.b = P^T r already (CG's update pass folded it in).
+double Precondition(Compact& c, bool restricted) {
   const std::int64_t m = static_cast<std::int64_t>(c.r.size());
   const double* r = c.r.data();
   double* z = c.z.data();
   const float* inv_diag = c.inv_diag.data();
   Level& C = c.levels.front();
-  Restrict(r, C);
+  if (!restricted) Restrict(r, C);
   CoarseCycle(c.levels, 0);
   const double* cx = C.x.data();
   const std::uint32_t* aggregate = C.aggregate.data();
@@ -484,19 +503,24 @@ double Precondition(Compact& c) {
 // returns r·z.
 struct JacobiPreconditioner {
   static constexpr bool kPointwise = true;
-  static double Apply(Compact&) { return 0; }  // never called: z is formed row by row
+  static double Apply(Compact&, bool) { return 0; }  // never called: z is formed row by row
 };
 struct AggregationPreconditioner {
   static constexpr bool kPointwise = false;
-  static double Apply(Compact& c) { return Precondition(c); }
+  static double Apply(Compact& c, bool restricted) { return Precondition(c, restricted); }
 };
 
 // Rows [lo, hi) of CG's update x += α p, r −= α q, with their share of the residual's sums
 // (a = r·z when pointwise, b = r·r, c = max |r_i| / A_ii: add_residual's), every array a
 // parameter so that nothing is reloaded per row (the same operations in the same order).
-template <bool kPointwise>
+// kRestrict: each new r_k also added to its aggregate's coarse right-hand side (cb[aggregate[k]],
+// zeroed before the pass): run over the rows in order, that is Restrict's sum, each
+// aggregate's members ascending from 0, so the same bits without the restriction's own pass
+// over r (serial passes only: SerialBlocks).
+template <bool kPointwise, bool kRestrict>
 Partial UpdateRows(double alpha, const double* p, const double* q, const float* inv_diag, double* x,
-                   double* r, std::int64_t lo, std::int64_t hi) {
+                   double* r, const std::uint32_t* aggregate, double* cb, std::int64_t lo,
+                   std::int64_t hi) {
   double a = 0, b = 0, c = 0;
   for (std::int64_t k = lo; k < hi; ++k) {
     x[k] += alpha * p[k];
@@ -505,6 +529,7 @@ Partial UpdateRows(double alpha, const double* p, const double* q, const float* 
     if constexpr (kPointwise) a += rk * zk;
     b += rk * rk;
     c = std::max(c, std::abs(zk));
+    if constexpr (kRestrict) cb[aggregate[k]] += rk;
   }
   return Partial{a, b, c};
 }
@@ -541,7 +566,7 @@ void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iteratio
   auto done = [&] { return s.c <= stop || s.b <= rr_stop; };
   double rz = s.a;
   if (!M::kPointwise && !done()) {
-    rz = M::Apply(c);
+    rz = M::Apply(c, false);
 #pragma omp parallel for schedule(static) if (m >= kParallelMin)
     for (std::int64_t k = 0; k < m; ++k) p[k] = z[k];
   }
@@ -549,16 +574,34 @@ void ConjugateGradient(Compact& c, double stop, double rr_stop, int max_iteratio
   double *xd = x.data(), *rd = r.data(), *pd = p.data();
   const double* qd = q.data();
   const float* inv_diag = c.inv_diag.data();
+  // Where the passes run on this thread alone (a small system, one thread, or inside another
+  // parallel region: the bake's offsets solves), the update pass also forms the coarse
+  // right-hand side P^T r (UpdateRows kRestrict): one pass over r less per iteration, the same
+  // bits as the parallel passes (session 13).
+  const bool fold =
+      !M::kPointwise && (m < kParallelMin || omp_get_max_threads() == 1 || omp_in_parallel());
+  const std::uint32_t* aggregate = fold ? c.levels.front().aggregate.data() : nullptr;
+  double* cb = fold ? c.levels.front().b.data() : nullptr;
+  const std::size_t nc = fold ? c.levels.front().b.size() : 0;
   while (!done() && st.iterations < max_iterations) {
     const double pq = ProductDot<kUniform>(c);
     if (!(pq > 0)) break;
     const double alpha = rz / pq;
-    s = Blocks(m, partial, [=](std::int64_t lo, std::int64_t hi) {
-      return UpdateRows<M::kPointwise>(alpha, pd, qd, inv_diag, xd, rd, lo, hi);
-    });
+    if (fold) {
+      std::fill(cb, cb + nc, 0.0);
+      s = SerialBlocks(m, partial, [=](std::int64_t lo, std::int64_t hi) {
+        return UpdateRows<M::kPointwise, true>(alpha, pd, qd, inv_diag, xd, rd, aggregate, cb, lo,
+                                               hi);
+      });
+    } else {
+      s = Blocks(m, partial, [=](std::int64_t lo, std::int64_t hi) {
+        return UpdateRows<M::kPointwise, false>(alpha, pd, qd, inv_diag, xd, rd, nullptr, nullptr,
+                                                lo, hi);
+      });
+    }
     ++st.iterations;
     if (done()) break;
-    const double rz_new = M::kPointwise ? s.a : M::Apply(c);
+    const double rz_new = M::kPointwise ? s.a : M::Apply(c, fold);
     const double beta = rz_new / rz;
     rz = rz_new;
     const double* zd = z.data();
