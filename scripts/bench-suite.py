@@ -634,10 +634,11 @@ BUDGET_STAGES = [
      "lib/core/large_blocks_on_huge_pages.h, LoadMesh 5674 -> 1463 faults in a fresh process, and the file "
      "is read without a bounce buffer), the outward-volume sum and the weld's hash table; the components' "
      "union-find runs in per-thread blocks since session 9; since session 12 the file is read by the threads "
-     "without a zero fill, the outward sum is parallel, the corners are not zero-filled and the vertex-sized "
-     "scratch is on huge pages (main thread of LoadMesh 251.8 -> 221.0 M instructions, fresh-process faults "
-     "1340 -> 590-941); in the bake the G-buffer warm-up thread takes one of the two cores beside the stage "
-     "(docs/benchmarks.md \"Session 12 (issue 20, io)\")"),
+     "without a zero fill, the outward sum is parallel and the corners are not zero-filled (main thread of "
+     "LoadMesh 251.8 -> 221.0 M instructions); session 12's vertex-sized scratch on whole huge pages "
+     "(fresh-process faults 1340 -> 590-941) was taken out of the mesh stage in session 13: it fragmented glibc's heap, so "
+     "repeated loads first-touched fresh memory (docs/benchmarks.md \"Session 13 (issue 20, io)\"); in the "
+     "bake the G-buffer warm-up thread takes one of the two cores beside the stage"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions); the stage first-touches ≈ 106 MB, and on "
@@ -824,9 +825,12 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "(~150 a vertex), the serial outward-volume sum and the 4 KiB faults of the vertex-sized arrays "
                    "below 1 MiB (~180 each); since session 12 (docs/benchmarks.md \"Session 12 (issue 20, io)\") the file is "
                    "pread by the threads into a buffer that is not zero-filled, the welds own a hash by multiply-shift "
-                   "(no division per corner), the outward sum is parallel, and the checks' vertex-sized scratch is on "
-                   "huge pages: main-thread instructions PLY 131.5 -> 107.1 M, STL 224.9 -> 191.5 M (LoadMesh), "
-                   "where 1 GB/s allows ~7 ms on 2 cores for the PLY; left: the corner weld and decode, the fan "
+                   "(no division per corner) and the outward sum is parallel: main-thread instructions PLY 131.5 -> "
+                   "107.1 M, STL 224.9 -> 191.5 M (LoadMesh), where 1 GB/s allows ~7 ms on 2 cores for the PLY; "
+                   "session 12's scratch scopes (vertex-sized blocks rounded up to whole huge pages) were taken out of the mesh stage in "
+                   "session 13: they broke glibc's heap into pieces the next iteration's blocks did not fit, so "
+                   "the first ~10 iterations each first-touched ~12 MB of fresh memory (OBJ inspect 313 -> 250 MB/s; "
+                   "docs/benchmarks.md \"Session 13 (issue 20, io)\"); left: the corner weld and decode, the fan "
                    "walk, the long-lived identity maps' faults")
 
 

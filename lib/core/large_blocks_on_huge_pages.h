@@ -50,6 +50,12 @@ namespace st {
 // blocks too (in a bake, the G-buffer warm-up thread's beside the load stage; its blocks of that
 // size are few). Blocks that outlive the scope (the mesh's own arrays, a LoadedMesh's maps) are
 // allocated outside such scopes, so the resident size after the mesh stage is unchanged.
+// Session 13: the mesh stage opens none any more. Its scratch blocks (2 MiB aligned, whole
+// huge pages, made between the mesh's own arrays) left glibc's heap in pieces that the next
+// load's blocks did not fit: a process loading spot-loop2 again and again grew its heap by
+// ~12 MB a load for about ten loads (61 -> 250 MB resident), each load first-touching fresh
+// memory (the kernel's page clearing 42% of the CPU samples; the OBJ inspect row 313 -> 250
+// MB/s). A scope run once per process does not meet that; one run per mesh of a batch may.
 
 //
 // Output scopes (session 13): a scope opened with HugePageTails::kSmallPages aligns and

@@ -273,9 +273,7 @@ std::size_t GeneralStats(const Mesh& mesh, bool parallel, std::vector<char>& use
 }  // namespace
 
 MeshStats ComputeMeshStats(const Mesh& mesh) {
-  // The corners, and (kVertexArrayBytes) the union-finds, offsets and flags of 4 B or 1 B per
-  // vertex: all scratch (core/large_blocks_on_huge_pages.h).
-  const LargeBlocksOnHugePages huge_pages(kVertexArrayBytes);
+  const LargeBlocksOnHugePages huge_pages;  // the corners (core/large_blocks_on_huge_pages.h)
   MeshStats s;
   const std::size_t nv = mesh.positions.size();
   s.vertices = nv;

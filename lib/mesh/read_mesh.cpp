@@ -93,9 +93,9 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
                         ": unknown mesh format: use a file ending in .obj, .ply, .off or .stl");
   }
   // The file's bytes: not zero-filled first, read by the threads block by block
-  // (core/atomic_file.h), scratch on whole huge pages (core/large_blocks_on_huge_pages.h).
+  // (core/atomic_file.h), a large block (core/large_blocks_on_huge_pages.h).
   Result<FileBytes> bytes = [&] {
-    const LargeBlocksOnHugePages scratch(kVertexArrayBytes);
+    const LargeBlocksOnHugePages huge_pages;
     return ReadFileInParallel(path);
   }();
   if (!bytes.ok()) return bytes.status();

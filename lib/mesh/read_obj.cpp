@@ -19,11 +19,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/read_detail.h"
 #include "mesh/read_mesh.h"
 
@@ -449,11 +447,7 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
     cut[i] = nl ? nl + 1 : e;
   }
   std::vector<PlainChunk> chunk(n);
-  // The later chunks' arrays are scratch (copied into the first's): vertex-sized ones on a
-  // huge page too (core/large_blocks_on_huge_pages.h). The first chunk's become the mesh's.
-  std::optional<LargeBlocksOnHugePages> scratch;
   for (std::size_t i = 0; i < n; ++i) {
-    if (i == 1) scratch.emplace(kVertexArrayBytes);
     // Closed meshes: ~28 bytes per "v" line and twice as many ~20-byte "f" lines. The first
     // chunk reserves for the whole file (untouched capacity costs no pages): the others are
     // appended to it.
@@ -464,8 +458,7 @@ bool ReadObjPlain(std::string_view bytes, const ReadOptions& options, std::size_
     chunk[i].triangles.reserve(2 * guess);
     chunk[i].source.reserve(2 * guess);
   }
-  scratch.reset();
-#pragma omp parallel for schedule(static, 1) num_threads(static_cast<int>(n)) if (n > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(static_cast <int>(n)) if (n > 1)
   for (std::size_t i = 0; i < n; ++i) ReadPlainChunk(cut[i], cut[i + 1], chunk[i]);
 
   std::size_t nv = 0, nt = 0, polygons = 0;
