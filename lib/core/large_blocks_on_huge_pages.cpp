@@ -28,19 +28,17 @@ namespace st {
 #if ST_LARGE_BLOCKS
 namespace {
 
-std::atomic<int> g_scopes{0};             // live LargeBlocksOnHugePages objects
-std::atomic<int> g_vertex_scopes{0};      // those of them opened with kVertexArrayBytes
-std::atomic<int> g_small_tail_scopes{0};  // those opened with HugePageTails::kSmallPages
+std::atomic<int> g_scopes{0};         // live LargeBlocksOnHugePages objects
+std::atomic<int> g_vertex_scopes{0};  // those of them opened with kVertexArrayBytes
 
 // A large block: 2 MiB aligned from malloc's posix_memalign (so std::free releases it, and
 // malloc reuses it afterwards as any other block), its size rounded up to whole huge pages
 // when the tail beyond the last one is at least half of one, advised before its first write.
-// In a scratch scope (kVertexArrayBytes) every block is whole huge pages; while a
-// HugePageTails::kSmallPages scope is open (and no scratch scope), no tail is rounded.
-void* AllocateLarge(std::size_t n, bool whole, bool small_tails) {
+// In a scratch scope (kVertexArrayBytes) every block is whole huge pages.
+void* AllocateLarge(std::size_t n, bool whole) {
   const std::size_t tail = n % kHugePageBytes;
-  const bool round = whole || (!small_tails && tail >= kHugePageBytes / 2);
-  const std::size_t len = tail != 0 && round ? n - tail + kHugePageBytes : n;
+  const std::size_t len =
+      tail != 0 && (whole || tail >= kHugePageBytes / 2) ? n - tail + kHugePageBytes : n;
   void* p = nullptr;
   if (::posix_memalign(&p, kHugePageBytes, len) != 0) return nullptr;
   AdviseHugePages(p, len);
@@ -50,10 +48,8 @@ void* AllocateLarge(std::size_t n, bool whole, bool small_tails) {
 void* Allocate(std::size_t n) {
   if (n >= kVertexArrayBytes && g_scopes.load(std::memory_order_relaxed) > 0) {
     const bool scratch = g_vertex_scopes.load(std::memory_order_relaxed) > 0;
-    const bool small_tails = g_small_tail_scopes.load(std::memory_order_relaxed) > 0;
-    // Below one huge page, a block whose tail stays in 4 KiB pages gains nothing.
-    if ((n >= kLargeBlockBytes || scratch) && (scratch || !small_tails || n >= kHugePageBytes))
-      if (void* p = AllocateLarge(n, scratch, small_tails)) return p;
+    if (n >= kLargeBlockBytes || scratch)
+      if (void* p = AllocateLarge(n, scratch)) return p;
   }
   while (true) {
     if (void* p = std::malloc(n ? n : 1)) return p;
@@ -65,16 +61,13 @@ void* Allocate(std::size_t n) {
 
 }  // namespace
 
-LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest, HugePageTails tails)
-    : vertex_arrays_(smallest < kLargeBlockBytes),
-      small_tails_(tails == HugePageTails::kSmallPages) {
+LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest)
+    : vertex_arrays_(smallest < kLargeBlockBytes) {
   if (vertex_arrays_) g_vertex_scopes.fetch_add(1, std::memory_order_relaxed);
-  if (small_tails_) g_small_tail_scopes.fetch_add(1, std::memory_order_relaxed);
   g_scopes.fetch_add(1, std::memory_order_relaxed);
 }
 LargeBlocksOnHugePages::~LargeBlocksOnHugePages() {
   g_scopes.fetch_sub(1, std::memory_order_relaxed);
-  if (small_tails_) g_small_tail_scopes.fetch_sub(1, std::memory_order_relaxed);
   if (vertex_arrays_) g_vertex_scopes.fetch_sub(1, std::memory_order_relaxed);
 }
 bool LargeBlocksOnHugePages::Available() {
@@ -83,9 +76,8 @@ bool LargeBlocksOnHugePages::Available() {
 
 #else
 
-LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest, HugePageTails tails)
-    : vertex_arrays_(smallest < kLargeBlockBytes),
-      small_tails_(tails == HugePageTails::kSmallPages) {}
+LargeBlocksOnHugePages::LargeBlocksOnHugePages(std::size_t smallest)
+    : vertex_arrays_(smallest < kLargeBlockBytes) {}
 LargeBlocksOnHugePages::~LargeBlocksOnHugePages() = default;
 bool LargeBlocksOnHugePages::Available() {
   return false;

@@ -57,29 +57,13 @@ namespace st {
 // memory (the kernel's page clearing 42% of the CPU samples; the OBJ inspect row 313 -> 250
 // MB/s). A scope run once per process does not meet that; one run per mesh of a batch may.
 
-//
-// Output scopes (session 13): a scope opened with HugePageTails::kSmallPages aligns and
-// advises blocks of at least one huge page as above but never rounds a tail: the block's last
-// partial huge page stays in 4 KiB pages, faulted only where written. That is for arrays that
-// outlive the scope and stay resident (the curvature stage's CurvatureField, kept through a
-// bake): a rounded tail would cost up to 2 MiB of resident memory each for the rest of the
-// process. Blocks below one huge page are malloc's there (alignment alone saves no fault).
-// While such a scope is open (and no scratch scope), other threads' large blocks keep their
-// tails in small pages too; a scratch scope's rule (whole huge pages) wins over it.
-
 inline constexpr std::size_t kLargeBlockBytes = std::size_t{1} << 20;
 inline constexpr std::size_t kVertexArrayBytes = std::size_t{1} << 19;
-
-enum class HugePageTails {
-  kRoundedFromHalf,  // the default: a tail of at least half a huge page is a huge page
-  kSmallPages,       // output scopes: never rounded (above)
-};
 
 class LargeBlocksOnHugePages {
  public:
   // `smallest`: kLargeBlockBytes, or kVertexArrayBytes for scratch-only code (above).
-  explicit LargeBlocksOnHugePages(std::size_t smallest = kLargeBlockBytes,
-                                  HugePageTails tails = HugePageTails::kRoundedFromHalf);
+  explicit LargeBlocksOnHugePages(std::size_t smallest = kLargeBlockBytes);
   ~LargeBlocksOnHugePages();
   LargeBlocksOnHugePages(const LargeBlocksOnHugePages&) = delete;
   LargeBlocksOnHugePages& operator=(const LargeBlocksOnHugePages&) = delete;
@@ -88,7 +72,6 @@ class LargeBlocksOnHugePages {
 
  private:
   bool vertex_arrays_ = false;
-  bool small_tails_ = false;
 };
 
 }  // namespace st

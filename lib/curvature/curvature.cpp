@@ -18,7 +18,6 @@
 #include <memory>
 
 #include "core/huge_pages.h"
-#include "core/large_blocks_on_huge_pages.h"
 #include "mesh/mesh_adjacency.h"
 
 namespace st {
@@ -168,37 +167,31 @@ constexpr int kFit = 5;
 constexpr std::size_t kMinFitPoints = 9;
 constexpr int kMaxRings = 4;
 
-// Scratch that is fully written by a parallel pass before it is read: no value
+// Storage that is fully written by a parallel pass before it is read: no value
 // initialisation, so pages are first touched by the worker threads, not by a serial memset
-// (a first-touched 4 KiB page costs 2.7-22 µs on the benchmark VM, docs/benchmarks.md).
-// Each array of 512 KiB or more is taken in a scratch scope (core/large_blocks_on_huge_pages.h,
-// session 13): its start is 2 MiB aligned and all of it, tail rounded up, is advised as
-// transparent huge pages before the first write (the VM's THP mode is "madvise"), one fault
-// per 2 MiB. Advice after malloc (session 5) covered only each block's whole huge pages
-// (malloc's blocks start 16 bytes past a 4 KiB page), and every array's head and tail, up to
-// 2 MiB each, faulted 4 KiB at a time: most of the stage's 6.3-7.0k faults on Spot ×2, 3.1-3.6k
-// after (docs/benchmarks.md "Curvature faults, session 13"). The rounding (up to 2 MiB an
-// array) is resident only while the stage runs; freed, the blocks are malloc's heap again for
-// the later stages (one mapping for all the scratch, tried, left them fresh memory to fault:
-// +20k faults in a 4-keyframe bake). The scope is open only around the allocation itself.
+// (a first-touched 4 KiB page costs 2.7-22 µs on the benchmark VM: a measurable share of the
+// run time). Buffers of 4 MiB or more also ask for transparent huge pages over their whole
+// 2 MiB pages (core/huge_pages.h; the VM's THP mode is "madvise"): one fault per 2 MB instead
+// of 512. Advisory only; a no-op where unsupported. Measured in docs/benchmarks.md
+// ("## Curvature", "Curvature faults, session 13": aligned, wholly advised blocks halved the
+// stage's faults but raised the bake's peak RSS by ~20 MB, and were not kept).
+void AdviseLarge(void* p, std::size_t bytes) {
+  if (bytes >= 2 * kHugePageBytes) AdviseHugePages(p, bytes);
+}
+
 template <class T>
 std::unique_ptr<T[]> Uninit(std::size_t n) {
-  const LargeBlocksOnHugePages scratch(kVertexArrayBytes);
-  return std::unique_ptr<T[]>(new T[n]);
+  std::unique_ptr<T[]> p(new T[n]);
+  AdviseLarge(p.get(), n * sizeof(T));
+  return p;
 }
 
 // Output vectors: reserve, advise, then size (Eigen types: no initialisation; doubles are
-// zeroed by resize, after the advice). They outlive the stage (a bake keeps them to the end),
-// so they are taken in an output scope (core/large_blocks_on_huge_pages.h): a block of at
-// least 2 MiB starts on an advised huge page and keeps its tail in 4 KiB pages, resident
-// only where written; smaller ones are malloc's.
+// zeroed by resize, after the advice).
 template <class T>
 void Prepare(std::vector<T>& v, std::size_t n) {
-  {
-    const LargeBlocksOnHugePages output(kLargeBlockBytes, HugePageTails::kSmallPages);
-    v.reserve(n);
-  }
-  AdviseHugePages(v.data(), n * sizeof(T));
+  v.reserve(n);
+  AdviseLarge(v.data(), n * sizeof(T));
   v.resize(n);
 }
 

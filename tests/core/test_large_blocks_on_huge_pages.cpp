@@ -86,30 +86,5 @@ TEST(LargeBlocksOnHugePages, ScratchScopesTakeVertexSizedBlocks) {
   EXPECT_EQ(scratch[1024 * 5], 1024u * 5);
 }
 
-// An output scope (HugePageTails::kSmallPages) aligns and advises a block of at least one
-// huge page but leaves its tail unadvised (4 KiB pages); blocks under 2 MiB are malloc's.
-TEST(LargeBlocksOnHugePages, OutputScopesKeepTailsInSmallPages) {
-  if (!LargeBlocksOnHugePages::Available()) GTEST_SKIP() << "sanitizer build or not Linux";
-  std::vector<std::uint32_t> big, small;
-  {
-    const LargeBlocksOnHugePages scope(kLargeBlockBytes, HugePageTails::kSmallPages);
-    // 18 whole huge pages and a tail of almost 1.5 MiB (which the default scope rounds up);
-    // above glibc's largest mmap threshold
-    // (32 MiB), so a fresh mapping whatever earlier tests advised.
-    big.resize((75 << 19) / 4 - 1000);
-    small.resize((3 << 19) / 4);  // 1.5 MiB: not worth aligning
-  }
-  ASSERT_TRUE(Aligned(big.data()));
-  EXPECT_NE(VmFlagsAt(big.data()).find(" hg"), std::string::npos) << VmFlagsAt(big.data());
-  // The default scope would round a tail of at least half a huge page up and advise it.
-  EXPECT_EQ(VmFlagsAt(big.data() + big.size() - 1).find(" hg"), std::string::npos)
-      << VmFlagsAt(big.data() + big.size() - 1);
-  EXPECT_FALSE(Aligned(small.data()));
-  for (std::size_t i = 0; i < big.size(); i += 1024) big[i] = static_cast<std::uint32_t>(i);
-  EXPECT_EQ(big[1024 * 7], 1024u * 7);
-  EXPECT_EQ(big[big.size() - 1 - (big.size() - 1) % 1024],
-            big.size() - 1 - (big.size() - 1) % 1024);
-}
-
 }  // namespace
 }  // namespace st
