@@ -755,7 +755,8 @@ def budget_kernel_rows(suite, rows, data):
                          "per_triangle_vs_369k": per_tri})
         rows.append("| offsets solve scaling to 3M (CPU per triangle vs 369k) | ≈ n^2.1 (LDLT) | — | ×%.2f | | ×1 (linear) | %s | %s |" % (
             worst, "met (iterations flat)" if worst <= 1.25 else
-            "time per triangle ×%.2f (session 12, docs/shading.md \"Vertex order\"): since session 12 the stage "
+            "time per triangle ×%.2f, instructions per triangle ×1.11 (callgrind, session 13: the solve is "
+            "linear in work; the rest is memory, below) (session 12, docs/shading.md \"Vertex order\"): since session 12 the stage "
             "solves meshes of ≥ 2^18 vertices in a breadth-first vertex order (the Loop-subdivided order put 62%% "
             "of the dragon's edges > 4096 rows apart) and keeps its workspace across solves, and so does this "
             "benchmark: the dragon's solve −33%% against 88d1d49 at load 8–11, 30 → 25 CG iterations; what is left "
@@ -1024,12 +1025,14 @@ def table_budget(suite, runs):
     total_after = cell(rec, "total")
     for key, label, before, target, note, why in BUDGET_STAGES:
         a, b = cell(rec, key), cell(base, key)
-        if key == "offsets" and a is not None and a < 0.001 and cell(rec, "light_depth"):
-            # The depth objective computes the offsets of every candidate itself.
-            rows.append("| %s | %s | %s | inside the depth objective | | %s | not timed alone | %s |" % (
-                label, f(before), f(b), f(target), note))
+        if key == "offsets" and cell(rec, "light_depth"):
+            # The depth objective computes the offsets of every candidate itself; since session 13
+            # the stage's time is the per-mesh record (numbering and vertex graph, made once before
+            # curvature: lib/shading/compute_offsets.h OffsetMesh).
+            rows.append("| %s | %s | %s | %s (the per-mesh record; the solves are inside the depth objective) "
+                        "| | %s | not timed alone | %s |" % (label, f(before), f(b), f(a), f(target), note))
             data.append({"stage": key, "before_issue_s": before, "before_run_s": b, "after_s": None,
-                         "target_s": target, "inside": "light_depth"})
+                         "record_s": a, "target_s": target, "inside": "light_depth"})
             continue
         share = "%.0f%%" % (100 * a / total_after) if a is not None and total_after and key != "total" else ""
         rows.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
