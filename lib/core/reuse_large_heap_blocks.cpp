@@ -23,4 +23,10 @@ bool ReuseLargeHeapBlocks() {
 #endif
 }
 
+void ReturnFreeHeapPages() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 }  // namespace st

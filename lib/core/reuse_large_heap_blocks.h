@@ -33,4 +33,10 @@ inline constexpr std::size_t kHeapLargeBlockBytes = std::size_t{64} << 20;
 
 bool ReuseLargeHeapBlocks();
 
+// The heap's free pages back to the system (glibc's malloc_trim(0); elsewhere nothing): the
+// one place the pipeline gives back what this policy lets the heap keep (after a keyframe's
+// depth objective, before each keyframe group after the first, and inside the objective
+// before its acceptance's matches).
+void ReturnFreeHeapPages();
+
 }  // namespace st

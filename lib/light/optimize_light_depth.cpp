@@ -14,11 +14,9 @@
 #include <limits>
 #include <optional>
 #include <sstream>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include "core/parallel.h"
+#include "core/reuse_large_heap_blocks.h"
 
 namespace st {
 namespace {
@@ -1147,14 +1145,12 @@ DepthLightSolution OptimizeLightForDepth(const DepthLightProblem& P, const Light
   // Every candidate's offsets are solved: the offsets' setup (28 MB at 369k triangles) is not
   // alive through the acceptance's matches, where a keyframe's peak is (issue 20, memory).
   S.offsets_setup = OffsetSetup{};
-#if defined(__GLIBC__)
   // The concurrent solves of the setup and the check freed their scratch into the heap (one
   // malloc arena since session 9, core/limit_malloc_arenas.h): its free pages are returned to
   // the system before the acceptance's matches (issue 20, memory). Session 12 measured its
   // cost, ≈ 8k page faults per keyframe when the pages are touched again; whether it still
   // lowers the peak with one arena was not measured.
-  if (ThreadCount() > 1) malloc_trim(0);
-#endif
+  if (ThreadCount() > 1) ReturnFreeHeapPages();
   R.seconds_check = Seconds(t1);
   const auto t2 = Clock::now();
   R.acceptance = o.objective == LightObjective::kDepth;

@@ -4,11 +4,9 @@
 #include <chrono>
 #include <future>
 #include <utility>
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
 
 #include "core/parallel.h"
+#include "core/reuse_large_heap_blocks.h"
 #include "depth/harmonic_depth.h"
 #include "gbuffer/render_gbuffer.h"
 #include "gltf/read_gltf.h"
@@ -237,13 +235,6 @@ void LightStep(const AnalysisOptions& o, std::size_t first, std::vector<LightPro
   std::vector<LightSolution> sol = OptimizeLightKeyframes(ptrs, frames, opts, o.coherent_weight);
   for (std::size_t k = 0; k < sol.size(); ++k) a.keyframes[first + k].light = std::move(sol[k]);
   a.timings.light += Seconds(t0);
-}
-
-// The heap's free pages back to the system (glibc's malloc_trim; elsewhere nothing).
-void ReturnFreeHeapPages() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
 }
 
 // Step 4 (--objective depth|both): the depth solver from each keyframe's ratio solution, on
