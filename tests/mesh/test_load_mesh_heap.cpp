@@ -4,6 +4,18 @@
 // own arrays) left glibc's heap in pieces that the next load's aligned blocks did not fit, so
 // it grew ~12 MB a load for ten loads (spot-loop2.obj: 61 -> 250 MB resident), each load
 // first-touching fresh pages (docs/benchmarks.md "Session 13 (issue 20, io)").
+//
+// The loads run on one thread. With more, the heap's size depends on the scheduler: a thread
+// that finds its arena locked by another is given a further arena (glibc's arena_get2), so on
+// a loaded machine the same ten loads were spread over more arenas and held 44 -> 135 MB in one
+// of twelve runs (four busy loops beside the test on two cores; the project's CI failed on it).
+// The layout that the scratch scopes broke is one arena's, so one thread shows it (the tool
+// itself keeps every thread in one arena, core/limit_malloc_arenas.h, but in a test binary
+// the OpenMP threads of earlier tests may hold arenas of their own already). Where the
+// heap starts is random (ASLR), and so is how the 2 MiB-aligned blocks fall in it: with the
+// scratch scopes 10 of 14 runs grew by 10-16 MB a load to the tenth (49 -> 179 MB), the others
+// levelled off at 77 MB from the fourth load; without them every run levels off at 54-55 MB
+// by the fourth load (36 MB after the first).
 #include <gtest/gtest.h>
 #include <malloc.h>
 
@@ -15,6 +27,7 @@
 #include <string>
 
 #include "core/large_blocks_on_huge_pages.h"
+#include "core/parallel.h"
 #include "mesh/load_mesh.h"
 #include "mesh/read_mesh.h"
 #include "mesh/subdivide_loop.h"
@@ -43,6 +56,13 @@ void WriteBinaryPly(const Mesh& m, const std::filesystem::path& path) {
   std::ofstream(path, std::ios::binary) << s;
 }
 
+// Sets the thread count for a scope and restores it.
+struct ThreadCountScope {
+  explicit ThreadCountScope(int n) : before(ThreadCount()) { SetThreadCount(n); }
+  ~ThreadCountScope() { SetThreadCount(before); }
+  const int before;
+};
+
 // Bytes glibc holds for the heap: the main arena, other arenas and mmapped blocks.
 std::size_t HeapBytes() {
   const struct mallinfo2 m = mallinfo2();
@@ -59,20 +79,21 @@ TEST(LoadMesh, RepeatedLoadsReuseTheHeap) {
   ASSERT_TRUE(spot.ok()) << spot.status().message();
   const Mesh fine = SubdivideLoop(*spot, 2);
   WriteBinaryPly(fine, path);
-  std::size_t after_first = 0, most = 0;
+  const ThreadCountScope one_thread(1);
+  std::size_t heap[10] = {}, most = 0;
   for (int i = 0; i < 10; ++i) {
     {  // freed before measuring, as a batch frees each mesh
       Result<LoadedMesh> m = LoadMesh(path);
       ASSERT_TRUE(m.ok()) << m.status().message();
       EXPECT_EQ(m->mesh.triangle_count(), fine.triangle_count());
     }
-    if (i == 0) after_first = HeapBytes();
-    most = std::max(most, HeapBytes());
+    heap[i] = HeapBytes();
+    most = std::max(most, heap[i]);
   }
-  // Ten loads hold at most 2.5 times what one did: 43 -> 77 MB here, a plateau from the sixth
-  // load on (the scratch scopes: 52 -> 184 MB, still growing at the tenth).
-  EXPECT_LE(most, after_first * 5 / 2)
-      << "heap after 1 load " << after_first << " B, most after 10: " << most << " B";
+  // Ten loads hold at most 2.5 times what one did, and the last four took no more than 2 MiB.
+  EXPECT_LE(most, heap[0] * 5 / 2) << "heap after 1 load " << heap[0] << " B, most " << most;
+  EXPECT_LE(heap[9], heap[5] + (std::size_t{2} << 20))
+      << "heap after 6 loads " << heap[5] << " B, after 10 " << heap[9] << " B: still growing";
   std::filesystem::remove_all(dir);
 }
 
