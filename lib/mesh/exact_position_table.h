@@ -11,6 +11,7 @@
 // reader, which welds the file's float corners before converting them (float -> double is
 // exact and one-to-one, so the groups are the same).
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -67,6 +68,25 @@ class ExactPositionTableOf {
   // Any function of the hash gives the same groups; parts <= 2^31.
   static std::size_t Part(std::size_t hash, std::size_t parts) {
     return static_cast<std::size_t>((static_cast<std::uint64_t>(hash) >> 32) * parts >> 32);
+  }
+
+  // take(i) for every i < n whose hash[i] is `part`'s (Part), in increasing order: a round of
+  // indices listed without a branch, then taken (whether an index is this part's is a coin
+  // toss, a branch the processor mispredicted half the time: issue 20 session 14).
+  template <class H, class Take>
+  static void ForEachOfPart(std::size_t n, const H* hash, std::size_t parts, std::size_t part,
+                            Take take) {
+    constexpr std::size_t kRound = 2048;  // 8 KiB of indices: in the L1 cache
+    std::uint32_t mine[kRound];
+    for (std::size_t r = 0; r < n; r += kRound) {
+      const std::size_t end = std::min(n, r + kRound);
+      std::size_t m = 0;
+      for (std::size_t i = r; i < end; ++i) {
+        mine[m] = static_cast<std::uint32_t>(i);
+        m += Part(hash[i], parts) == part;
+      }
+      for (std::size_t k = 0; k < m; ++k) take(mine[k]);
+    }
   }
 
   // Equal positions have equal hashes (-0.0 hashes as 0.0).

@@ -10,8 +10,12 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <memory>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "core/huge_pages.h"
 #include "core/large_blocks_on_huge_pages.h"
@@ -100,18 +104,29 @@ struct Corner {
   std::uint32_t x, y;
 };
 
+// Corners past the last one, so that IsClosedFan's 8-corner loads stay inside the array: they
+// hold kNoVertex, which no corner names.
+constexpr std::size_t kCornerPad = 8;
+constexpr std::uint32_t kNoVertex = UINT32_MAX;
+
 // Vertex -> its corners (x, y), CSR, by a counting sort split over (at most 8) threads: each
 // thread counts and then scatters its own static range of triangles (per-thread counts, so
-// no atomics). The order inside a vertex's range depends on the thread count; nothing below
-// depends on that order. Also counts the degenerate triangles (a per-triangle sum). Both
-// arrays are left uninitialized until written here (every element is): no serial zero fill of
-// 8.8 MB of corners at 369k triangles, whose pages the scattering threads first touch instead.
+// no atomics); the prefix sum between the two is split over the threads by vertex blocks (a
+// block's total first, then its offsets from the blocks' prefix: issue 20 session 14, it was
+// one thread's ~2 M instructions at 184k vertices while the others waited). The order inside
+// a vertex's range depends on the thread count; nothing below depends on that order. Also
+// counts the degenerate triangles (a per-triangle sum). Both arrays are left uninitialized
+// until written here (every element is): no serial zero fill of 8.8 MB of corners at 369k
+// triangles, whose pages the scattering threads first touch instead. `corner` has kCornerPad
+// more elements than corners, set to kNoVertex.
 void BuildCorners(const Mesh& mesh, bool parallel, std::unique_ptr<std::uint32_t[]>& offset,
                   std::unique_ptr<Corner[]>& corner, std::size_t& degenerate) {
   const std::size_t nv = mesh.positions.size(), nt = mesh.triangles.size();
   offset.reset(new std::uint32_t[nv + 1]);
-  corner.reset(new Corner[3 * nt]);
+  corner.reset(new Corner[3 * nt + kCornerPad]);
   AdviseHugePages(corner.get(), 3 * nt * sizeof(Corner));  // (a large block is advised already)
+  std::fill_n(corner.get() + 3 * nt, kCornerPad, Corner{kNoVertex, kNoVertex});
+  std::vector<std::uint32_t> block_base;  // per vertex block: its first corner
   // Thread-major: count[thread * nv + v]; each thread zeroes (and so first touches) its own.
   std::unique_ptr<std::uint32_t[]> count;
   std::size_t degen = 0;
@@ -133,20 +148,29 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::unique_ptr<std::uint32_t
       ++c[tr[2]];
       if (detail::IsDegenerate(mesh, tr)) ++degen;
     }
+#pragma omp single
+    block_base.assign(threads + 1, 0);
+    // (the single's barrier: every count is made.) This thread's block of vertices: its total,
+    // the blocks' prefix, then the offsets and every thread's cursor in the block.
+    const std::size_t vb = nv * id / threads, ve = nv * (id + 1) / threads;
+    std::uint32_t total = 0;
+    for (std::size_t k = 0; k < threads; ++k)
+      for (std::size_t v = vb; v < ve; ++v) total += count[k * nv + v];
+    block_base[id + 1] = total;
 #pragma omp barrier
 #pragma omp single
-    {
-      std::uint32_t run = 0;
-      for (std::size_t v = 0; v < nv; ++v) {
-        offset[v] = run;
-        for (std::size_t k = 0; k < threads; ++k) {
-          const std::uint32_t n = count[k * nv + v];
-          count[k * nv + v] = run;
-          run += n;
-        }
+    for (std::size_t k = 0; k < threads; ++k) block_base[k + 1] += block_base[k];
+    std::uint32_t run = block_base[id];
+    for (std::size_t v = vb; v < ve; ++v) {
+      offset[v] = run;
+      for (std::size_t k = 0; k < threads; ++k) {
+        const std::uint32_t n = count[k * nv + v];
+        count[k * nv + v] = run;
+        run += n;
       }
-      offset[nv] = run;
     }
+    if (id + 1 == threads) offset[nv] = run;
+#pragma omp barrier
     for (std::size_t t = b; t < e; ++t) {
       const Tri& tr = mesh.triangles[t];
       corner[c[tr[0]]++] = {tr[1], tr[2]};
@@ -157,6 +181,52 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::unique_ptr<std::uint32_t
   degenerate = degen;
 }
 
+#if defined(__SSE2__)
+// IsClosedFan (below) for 3 <= n <= 8 corners at c (which kCornerPad keeps readable 8 corners
+// on), the same answer without a data-dependent branch: the 8 corners' x in two registers,
+// the lanes from n on set to kNoVertex, so that each step of the walk finds the first j with
+// x_j = want by one compare and a lowest set bit (issue 20 session 14: the scalar search's
+// exit was a mispredicted branch per step, ~290 instructions a vertex).
+bool IsClosedFanOf8(const Corner* c, std::uint32_t n, std::uint32_t v) {
+  static_assert(sizeof(Corner) == 8);
+  const auto* p = reinterpret_cast<const __m128i*>(c);
+  const __m128 c01 = _mm_castsi128_ps(_mm_loadu_si128(p)),
+               c23 = _mm_castsi128_ps(_mm_loadu_si128(p + 1)),
+               c45 = _mm_castsi128_ps(_mm_loadu_si128(p + 2)),
+               c67 = _mm_castsi128_ps(_mm_loadu_si128(p + 3));
+  const __m128i ones = _mm_set1_epi32(-1);
+  const __m128i nn = _mm_set1_epi32(static_cast<int>(n));
+  const __m128i in0 = _mm_cmpgt_epi32(nn, _mm_setr_epi32(0, 1, 2, 3));
+  const __m128i in1 = _mm_cmpgt_epi32(nn, _mm_setr_epi32(4, 5, 6, 7));
+  __m128i x0 = _mm_castps_si128(_mm_shuffle_ps(c01, c23, _MM_SHUFFLE(2, 0, 2, 0)));
+  __m128i x1 = _mm_castps_si128(_mm_shuffle_ps(c45, c67, _MM_SHUFFLE(2, 0, 2, 0)));
+  const __m128i y0 = _mm_castps_si128(_mm_shuffle_ps(c01, c23, _MM_SHUFFLE(3, 1, 3, 1)));
+  const __m128i y1 = _mm_castps_si128(_mm_shuffle_ps(c45, c67, _MM_SHUFFLE(3, 1, 3, 1)));
+  // A corner that names v, or whose x is its y.
+  const __m128i vv = _mm_set1_epi32(static_cast<int>(v));
+  const __m128i bad0 = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi32(x0, vv), _mm_cmpeq_epi32(y0, vv)),
+                                    _mm_cmpeq_epi32(x0, y0));
+  const __m128i bad1 = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi32(x1, vv), _mm_cmpeq_epi32(y1, vv)),
+                                    _mm_cmpeq_epi32(x1, y1));
+  if (_mm_movemask_epi8(_mm_or_si128(_mm_and_si128(bad0, in0), _mm_and_si128(bad1, in1))))
+    return false;
+  x0 = _mm_or_si128(x0, _mm_xor_si128(in0, ones));  // lanes >= n: kNoVertex
+  x1 = _mm_or_si128(x1, _mm_xor_si128(in1, ones));
+  std::uint32_t at = 0;
+  for (std::uint32_t step = 1; step <= n; ++step) {
+    const __m128i want = _mm_set1_epi32(static_cast<int>(c[at].y));
+    const unsigned m =
+        static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x0, want)))) |
+        static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x1, want)))) << 4;
+    if (m == 0) return false;
+    const auto j = static_cast<std::uint32_t>(std::countr_zero(m));
+    if ((j == 0) != (step == n)) return false;
+    at = j;
+  }
+  return true;
+}
+#endif
+
 // True when the n >= 3 corners (v, x_i, y_i) of v form one closed fan: y_i = x_j for exactly
 // one j, and following i -> j from the first corner visits all n before it returns. Then the
 // x_i are distinct, and so are the y_i: every edge v-w lies in exactly two triangles of v,
@@ -164,6 +234,9 @@ void BuildCorners(const Mesh& mesh, bool parallel, std::unique_ptr<std::uint32_t
 // `scratch` serves fans of more than 32 triangles (a cone's apex).
 bool IsClosedFan(const Corner* c, std::uint32_t n, std::uint32_t v, std::vector<Corner>& scratch) {
   if (n < 3) return false;
+#if defined(__SSE2__)
+  if (n <= 8) return IsClosedFanOf8(c, n, v);
+#endif
   for (std::uint32_t i = 0; i < n; ++i)
     if (c[i].x == v || c[i].y == v || c[i].x == c[i].y) return false;
   if (n <= 32) {
@@ -210,25 +283,37 @@ bool ClosedManifoldStats(const Mesh& mesh, bool parallel, std::vector<char>& use
   std::unique_ptr<std::uint32_t[]> offset;
   std::unique_ptr<Corner[]> corner;
   BuildCorners(mesh, parallel, offset, corner, s.degenerate_triangles);
-  used.assign(nv, 0);
-  const std::int64_t n = static_cast<std::int64_t>(nv);
+  used.resize(nv);  // every element written below
   std::size_t bad = 0, used_count = 0;
-#pragma omp parallel if (parallel) reduction(+ : bad, used_count)
+  bool finite = true;
+  // The bounds of the used vertices in the same pass (session 14; BoundsOfUsed's pass
+  // before): per block of vertices in index order, merged in block order (mesh.h ComputeBounds:
+  // the zero kept of 0.0 and -0.0 is the one pass's).
+  std::vector<detail::PointBounds> part;
+#pragma omp parallel if (parallel) reduction(+ : bad, used_count) reduction(&& : finite)
   {
+    const auto blocks = static_cast<std::size_t>(omp_get_num_threads());
+    const auto id = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    part.resize(blocks);
     std::vector<Corner> scratch;
-#pragma omp for schedule(static)
-    for (std::int64_t v = 0; v < n; ++v) {
+    detail::PointBounds box;
+    for (std::size_t v = nv * id / blocks, e = nv * (id + 1) / blocks; v < e; ++v) {
       const std::uint32_t b = offset[v], k = offset[v + 1] - b;
+      used[v] = k != 0;
       if (k == 0) continue;
-      used[v] = 1;
       ++used_count;
       if (!IsClosedFan(corner.get() + b, k, static_cast<std::uint32_t>(v), scratch)) ++bad;
+      box.Add(mesh.positions[v]);
     }
+    finite = finite && box.finite;
+    part[id] = box;
   }
   if (bad) return false;
   s.vertices_used = used_count;
   s.unreferenced_vertices = nv - used_count;
-  s.bbox = detail::BoundsOfUsed(mesh, used, parallel);
+  // A non-finite coordinate (no reader lets one through): BoundsOfUsed's one pass.
+  s.bbox = finite ? detail::MergeInOrder(part) : detail::BoundsOfUsed(mesh, used, parallel);
   s.closed = s.oriented = true;  // boundary, non-manifold and duplicate counts stay 0
   return true;
 }

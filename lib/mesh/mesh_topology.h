@@ -15,10 +15,10 @@
 namespace st::detail {
 
 struct HalfEdge {
-  std::uint64_t key;     // (min << 32) | max of the two vertices
-  std::uint32_t tri;     // triangle index
-  std::uint8_t corner;   // edge from corner k to corner k+1
-  bool forward;          // traversed min -> max
+  std::uint64_t key;    // (min << 32) | max of the two vertices
+  std::uint32_t tri;    // triangle index
+  std::uint8_t corner;  // edge from corner k to corner k+1
+  bool forward;         // traversed min -> max
 };
 
 // All half-edges sorted by (key, tri, corner): the project's one edge builder. The half-edges
@@ -33,8 +33,12 @@ inline std::vector<HalfEdge> SortedHalfEdges(const Mesh& mesh) {
   return SortedHalfEdges(mesh.triangles);
 }
 
-inline std::uint32_t KeyLo(std::uint64_t k) { return static_cast<std::uint32_t>(k >> 32); }
-inline std::uint32_t KeyHi(std::uint64_t k) { return static_cast<std::uint32_t>(k); }
+inline std::uint32_t KeyLo(std::uint64_t k) {
+  return static_cast<std::uint32_t>(k >> 32);
+}
+inline std::uint32_t KeyHi(std::uint64_t k) {
+  return static_cast<std::uint32_t>(k);
+}
 
 // A repeated corner or exactly zero area (inline: every check of every triangle calls it).
 inline bool IsDegenerate(const Mesh& mesh, const Tri& t) {
@@ -78,6 +82,27 @@ class UnionFind {
 // Union per vertex and later block, instead of two per triangle). The sets, and so their
 // lowest-index roots, are those of the serial pass for any thread count.
 void UniteTriangles(const Mesh& mesh, bool parallel, UnionFind& uf);
+
+// Min and max of points met in index order (a block of ComputeBounds): of two equal values
+// (0.0 and -0.0) the first stays. `finite`: no coordinate met was inf or nan.
+struct PointBounds {
+  Bounds box;
+  bool any = false;
+  bool finite = true;
+  void Add(const Eigen::Vector3d& p) {  // inline: once per vertex
+    finite = finite && p.allFinite();
+    if (!any) {
+      box.min = box.max = p;
+      any = true;
+    } else {
+      box.min = box.min.cwiseMin(p);
+      box.max = box.max.cwiseMax(p);
+    }
+  }
+};
+// Blocks of consecutive vertices merged in block order: the bounds of one pass in index order
+// when every block is finite.
+Bounds MergeInOrder(const std::vector<PointBounds>& blocks);
 
 // ComputeBounds (mesh.h) of a mesh whose referenced vertices are known: used[v] != 0 for
 // every vertex a triangle names (all of them when there is no triangle). Defined beside

@@ -102,24 +102,30 @@ Result<Mesh> ReadMesh(const std::filesystem::path& path, const ReadOptions& opti
   return ReadMeshFromMemory(bytes->view(), f, path.string(), options, info, obj_uv);
 }
 
-namespace {
-// Min and max over the used vertices of [b, e) in index order; false when there is none.
-bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t b, std::int64_t e,
-                   Bounds& out, bool& finite) {
+Bounds detail::MergeInOrder(const std::vector<PointBounds>& blocks) {
+  Bounds b;
   bool first = true;
-  for (std::int64_t i = b; i < e; ++i) {
-    if (!used[i]) continue;
-    const Eigen::Vector3d& p = mesh.positions[i];
-    finite = finite && p.allFinite();
+  for (const PointBounds& k : blocks) {
+    if (!k.any) continue;
     if (first) {
-      out.min = out.max = p;
+      b = k.box;
       first = false;
     } else {
-      out.min = out.min.cwiseMin(p);
-      out.max = out.max.cwiseMax(p);
+      b.min = b.min.cwiseMin(k.box.min);
+      b.max = b.max.cwiseMax(k.box.max);
     }
   }
-  return !first;
+  return b;
+}
+
+namespace {
+// The used vertices of [b, e) in index order.
+detail::PointBounds BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t b,
+                                  std::int64_t e) {
+  detail::PointBounds out;
+  for (std::int64_t i = b; i < e; ++i)
+    if (used[i]) out.Add(mesh.positions[i]);
+  return out;
 }
 }  // namespace
 
@@ -130,30 +136,15 @@ bool BoundsOfRange(const Mesh& mesh, const std::vector<char>& used, std::int64_t
 Bounds detail::BoundsOfUsed(const Mesh& mesh, const std::vector<char>& used, bool parallel) {
   const auto n = static_cast<std::int64_t>(mesh.positions.size());
   const std::int64_t blocks = parallel ? std::max(1, omp_get_max_threads()) : 1;
-  std::vector<Bounds> part(static_cast<std::size_t>(blocks));
-  std::vector<char> any(part.size(), 0);
+  std::vector<PointBounds> part(static_cast<std::size_t>(blocks));
   bool finite = true;
 #pragma omp parallel for schedule(static, 1) if (parallel) reduction(&& : finite)
-  for (std::int64_t k = 0; k < blocks; ++k)
-    any[k] = BoundsOfRange(mesh, used, n * k / blocks, n * (k + 1) / blocks, part[k], finite);
-  Bounds b;
-  if (!finite) {
-    bool unused = true;
-    BoundsOfRange(mesh, used, 0, n, b, unused);
-    return b;
+  for (std::int64_t k = 0; k < blocks; ++k) {
+    part[k] = BoundsOfRange(mesh, used, n * k / blocks, n * (k + 1) / blocks);
+    finite = finite && part[k].finite;
   }
-  bool first = true;
-  for (std::size_t k = 0; k < part.size(); ++k) {
-    if (!any[k]) continue;
-    if (first) {
-      b = part[k];
-      first = false;
-    } else {
-      b.min = b.min.cwiseMin(part[k].min);
-      b.max = b.max.cwiseMax(part[k].max);
-    }
-  }
-  return b;
+  if (!finite) return BoundsOfRange(mesh, used, 0, n).box;
+  return MergeInOrder(part);
 }
 
 // The referenced vertices marked in parallel (relaxed atomic stores of the same 1: no data

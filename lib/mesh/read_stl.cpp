@@ -99,9 +99,8 @@ std::string NonFiniteFacet(const std::string& name, std::uint64_t f, const detai
   return name + ": facet " + std::to_string(f) + ": non-finite coordinate";  // not reached
 }
 
-// Corner c of the file (facet c / 3), its coordinates with -0.0 taken as 0.0.
-detail::Float3 StlCorner(std::string_view bytes, std::size_t c) {
-  const char* at = bytes.data() + 84 + 50 * (c / 3) + 12 + 12 * (c % 3);
+// The corner at `at` in the file, its coordinates with -0.0 taken as 0.0.
+detail::Float3 StlCornerAt(const char* at) {
   detail::Float3 p;
   for (int k = 0; k < 3; ++k) {
     std::uint32_t u;
@@ -112,10 +111,14 @@ detail::Float3 StlCorner(std::string_view bytes, std::size_t c) {
   return p;
 }
 
-// The file's corners as the weld table's position array: [c] reads corner c (StlCorner).
+// The file's corners as the weld table's position array: [c] reads corner c, of facet c / 3
+// (a 32-bit division by 3, which compiles to a multiply and a shift: corners < 2^32).
 struct FileCorners {
   std::string_view bytes;
-  detail::Float3 operator[](std::size_t c) const { return StlCorner(bytes, c); }
+  detail::Float3 operator[](std::uint32_t c) const {
+    const std::uint32_t f = c / 3;
+    return StlCornerAt(bytes.data() + 84 + 50 * std::size_t{f} + 12 + 12 * (c - 3 * f));
+  }
 };
 
 Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
@@ -140,23 +143,26 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
   mesh.triangle_source.resize(count);
   std::vector<std::size_t> firsts;  // per thread: first appearances in its block, then the base
   std::size_t bad = corners;        // the lowest corner with a non-finite coordinate
-  const std::int64_t nc = static_cast<std::int64_t>(corners);
+  const auto nf = static_cast<std::int64_t>(count);
 #pragma omp parallel if (count >= 20000) reduction(min : bad)
   {
 #pragma omp for schedule(static)
-    for (std::int64_t c = 0; c < nc; ++c) {
-      const detail::Float3 p = file[static_cast<std::size_t>(c)];
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        bad = std::min(bad, static_cast<std::size_t>(c));
-      hash[c] = Table::Hash(p);
+    for (std::int64_t f = 0; f < nf; ++f) {
+      const char* at = bytes.data() + 84 + 50 * f + 12;
+      for (std::int64_t k = 0; k < 3; ++k) {
+        const detail::Float3 p = StlCornerAt(at + 12 * k);
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+          bad = std::min(bad, static_cast<std::size_t>(3 * f + k));
+        hash[3 * f + k] = Table::Hash(p);
+      }
     }
     const auto parts = static_cast<std::size_t>(omp_get_num_threads());
     const auto part = static_cast<std::size_t>(omp_get_thread_num());
     {
       Table table(corners / 6 / parts + 16);  // closed meshes: V ~ F/2 = corners/6
-      for (std::size_t c = 0; c < corners; ++c)
-        if (Table::Part(hash[c], parts) == part)
-          first[c] = table.FindOrAdd(file[c], static_cast<std::uint32_t>(c), file, hash[c]);
+      Table::ForEachOfPart(corners, hash.get(), parts, part, [&](std::uint32_t c) {
+        first[c] = table.FindOrAdd(file[c], c, file, hash[c]);
+      });
     }
 #pragma omp single
     firsts.assign(parts + 1, 0);  // (its barrier: every hash has been used)
@@ -174,7 +180,7 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
     for (std::size_t c = b; c < e; ++c) {
       if (first[c] != c) continue;
       hash[c] = next;  // the vertex number
-      const detail::Float3 p = file[c];
+      const detail::Float3 p = file[static_cast<std::uint32_t>(c)];
       mesh.positions[next++] = Eigen::Vector3d(p[0], p[1], p[2]);
     }
 #pragma omp barrier
@@ -186,8 +192,8 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
     }
   }
   if (bad < corners) {
-    const detail::Float3 facet[3] = {file[bad / 3 * 3], file[bad / 3 * 3 + 1],
-                                     file[bad / 3 * 3 + 2]};
+    const auto c0 = static_cast<std::uint32_t>(bad / 3 * 3);
+    const detail::Float3 facet[3] = {file[c0], file[c0 + 1], file[c0 + 2]};
     return InvalidInput(NonFiniteFacet(name, bad / 3, facet));
   }
   if (mesh.positions.size() > options.max_vertices) {

@@ -37,10 +37,10 @@ void GroupExact(const Mesh& mesh, std::vector<std::uint32_t>& rep) {
     const auto parts = static_cast<std::size_t>(omp_get_num_threads());
     const auto part = static_cast<std::size_t>(omp_get_thread_num());
     ExactPositionTable table(mesh.positions.size() / parts + 16);
-    for (std::int64_t i = 0; i < n; ++i)
-      if (ExactPositionTable::Part(hash[i], parts) == part)
-        rep[i] = table.FindOrAdd(mesh.positions[i], static_cast<std::uint32_t>(i),
-                                 mesh.positions.data(), hash[i]);
+    ExactPositionTable::ForEachOfPart(
+        mesh.positions.size(), hash.get(), parts, part, [&](std::uint32_t i) {
+          rep[i] = table.FindOrAdd(mesh.positions[i], i, mesh.positions.data(), hash[i]);
+        });
   }
 }
 

@@ -67,7 +67,7 @@ TEST(MeshStats, FlippedTriangleIsNotOriented) {
 
 TEST(MeshStats, DegenerateAndDuplicateCounted) {
   Mesh m = test::Icosphere(1, 1);
-  m.triangles.push_back({0, 0, 1});            // repeated corner
+  m.triangles.push_back({0, 0, 1});  // repeated corner
   m.positions.push_back({2, 0, 0});
   m.positions.push_back({3, 0, 0});
   m.positions.push_back({4, 0, 0});
@@ -75,12 +75,11 @@ TEST(MeshStats, DegenerateAndDuplicateCounted) {
   m.triangles.push_back({n - 3, n - 2, n - 1});  // collinear: zero area
   m.triangles.push_back(m.triangles[5]);         // duplicate
   Tri rot = {m.triangles[6][1], m.triangles[6][2], m.triangles[6][0]};
-  m.triangles.push_back(rot);                    // duplicate, rotated
+  m.triangles.push_back(rot);  // duplicate, rotated
   MeshStats s = ComputeMeshStats(m);
   EXPECT_EQ(s.degenerate_triangles, 2u);
   EXPECT_EQ(s.duplicate_triangles, 2u);
 }
-
 
 // The closed-manifold pass (ClosedManifoldStats) and the general passes must agree. Each mesh
 // below is measured at 1 and 2 threads (the pass splits its counting sort over the threads)
@@ -134,8 +133,8 @@ TEST(MeshStats, LargeClosedMeshesAtOneAndTwoThreads) {
     EXPECT_EQ(*s.genus, 0);
   }
   // Two spheres, a torus and an unused vertex: 3 components, genus 0 + 0 + 1.
-  Mesh parts = Concat(Concat(test::Icosphere(1, 5), test::Torus(3, 0.5, 96, 48)),
-                      test::Icosphere(0.5, 4));
+  Mesh parts =
+      Concat(Concat(test::Icosphere(1, 5), test::Torus(3, 0.5, 96, 48)), test::Icosphere(0.5, 4));
   parts.positions.push_back({9, 9, 9});
   for (int threads : {1, 2}) {
     const MeshStats s = StatsAt(parts, threads);
@@ -255,6 +254,111 @@ TEST(MeshStats, BoundsKeepTheFirstSignedZeroAtAnyThreadCount) {
     const Bounds b = ComputeBounds(m);
     SetThreadCount(0);
     EXPECT_EQ(std::signbit(b.min.x()), std::signbit(ref.min.x())) << threads;
+  }
+}
+
+// The closed-manifold pass (its 8-corner fan walk, session 14) against the general passes, on
+// meshes whose vertices have 3 to 12 corners: closed cones (apex and bottom centre of n
+// corners), two cones pinched at a shared apex (one vertex of a + b corners in two fans), and
+// seeded random edits of them and of an icosphere (a triangle flipped, removed or repeated, a
+// corner renamed to another vertex or to the triangle's next corner). The reference is the same
+// mesh with a separate open triangle added (inside its bounds), which sends it through the general
+// passes: every count but those the triangle adds must agree.
+MeshStats WithOpenTriangle(const Mesh& m) {
+  Mesh open = m;
+  const auto n = static_cast<std::uint32_t>(open.positions.size());
+  const Eigen::Vector3d c = ComputeBounds(m).center();  // inside the bounds, which stay
+  open.positions.push_back(c);
+  open.positions.push_back(c + Eigen::Vector3d(1e-3, 0, 0));
+  open.positions.push_back(c + Eigen::Vector3d(0, 1e-3, 0));
+  open.triangles.push_back({n, n + 1, n + 2});
+  MeshStats s = ComputeMeshStats(open);
+  EXPECT_FALSE(s.closed);
+  s.vertices -= 3;
+  s.vertices_used -= 3;
+  s.triangles -= 1;
+  s.components -= 1;
+  s.boundary_edges -= 3;
+  s.boundary_loops -= 1;
+  s.closed = s.boundary_edges == 0;
+  return s;
+}
+
+void ExpectSameStats(const MeshStats& a, const MeshStats& b, const std::string& what) {
+  EXPECT_EQ(a.vertices_used, b.vertices_used) << what;
+  EXPECT_EQ(a.components, b.components) << what;
+  EXPECT_EQ(a.boundary_edges, b.boundary_edges) << what;
+  EXPECT_EQ(a.boundary_loops, b.boundary_loops) << what;
+  EXPECT_EQ(a.nonmanifold_edges, b.nonmanifold_edges) << what;
+  EXPECT_EQ(a.nonmanifold_vertices, b.nonmanifold_vertices) << what;
+  EXPECT_EQ(a.degenerate_triangles, b.degenerate_triangles) << what;
+  EXPECT_EQ(a.duplicate_triangles, b.duplicate_triangles) << what;
+  EXPECT_EQ(a.closed, b.closed) << what;
+  EXPECT_EQ(a.oriented, b.oriented) << what;
+  EXPECT_EQ(a.bbox.min, b.bbox.min) << what;
+  EXPECT_EQ(a.bbox.max, b.bbox.max) << what;
+}
+
+TEST(MeshStats, FansOfThreeToTwelveCornersAgreeWithTheGeneralPasses) {
+  std::vector<std::pair<std::string, Mesh>> meshes;
+  for (std::uint32_t n = 3; n <= 12; ++n) {
+    meshes.emplace_back("cone " + std::to_string(n), ClosedCone(n));
+    for (std::uint32_t b = 3; b + n <= 12; ++b) {
+      // Two cones sharing the apex: the second's apex is renumbered to vertex 0.
+      const Mesh up = ClosedCone(n);
+      Mesh down = ClosedCone(b);
+      for (auto& p : down.positions) p.z() = 2 - p.z();  // mirrored: apex on the first's
+      Mesh pinched = Concat(up, down);
+      const auto off = static_cast<std::uint32_t>(up.positions.size());
+      for (Tri& t : pinched.triangles)
+        for (auto& v : t)
+          if (v == off) v = 0;
+      for (std::size_t t = up.triangles.size(); t < pinched.triangles.size(); ++t)
+        std::swap(pinched.triangles[t][1], pinched.triangles[t][2]);  // outward after the mirror
+      meshes.emplace_back("pinched " + std::to_string(n) + "+" + std::to_string(b), pinched);
+    }
+  }
+  std::mt19937 rng(14);
+  const std::size_t plain = meshes.size();
+  for (std::size_t i = 0; i < plain + 1; ++i) {
+    const Mesh base = i < plain ? meshes[i].second : test::Icosphere(1, 2);
+    for (int edit = 0; edit < 10; ++edit) {
+      Mesh m = base;
+      const auto nt = static_cast<std::uint32_t>(m.triangles.size());
+      const std::uint32_t t = std::uniform_int_distribution<std::uint32_t>(0, nt - 1)(rng);
+      switch (edit % 5) {
+        case 0:
+          std::swap(m.triangles[t][0], m.triangles[t][1]);
+          break;
+        case 1:
+          m.triangles.erase(m.triangles.begin() + t);
+          break;
+        case 2:
+          m.triangles.push_back(m.triangles[t]);
+          break;
+        case 3: {  // one corner of t renamed to another vertex of the mesh
+          const auto nv = static_cast<std::uint32_t>(m.positions.size());
+          m.triangles[t][edit % 3] = std::uniform_int_distribution<std::uint32_t>(0, nv - 1)(rng);
+          break;
+        }
+        default:  // a repeated corner: (v, v, a)
+          m.triangles[t][edit % 3] = m.triangles[t][(edit + 1) % 3];
+          break;
+      }
+      meshes.emplace_back("edit " + std::to_string(edit) + " of mesh " + std::to_string(i), m);
+    }
+  }
+  for (const auto& [what, m] : meshes) {
+    const MeshStats s = ComputeMeshStats(m);
+    ExpectSameStats(s, WithOpenTriangle(m), what);
+    if (what.rfind("cone", 0) == 0) {
+      EXPECT_TRUE(s.closed && s.oriented && s.nonmanifold_vertices == 0) << what;
+      EXPECT_EQ(s.genus, 0) << what;
+    }
+    if (what.rfind("pinched", 0) == 0) {
+      EXPECT_EQ(s.nonmanifold_vertices, 1u) << what;
+      EXPECT_TRUE(s.closed && s.oriented) << what;
+    }
   }
 }
 
