@@ -33,6 +33,19 @@ using Index = std::int64_t;  // OpenMP loop counters
 // the results do not depend on which thread ran it.
 constexpr int kChunk = 2048;
 
+// Two lanes of doubles (GCC/Clang vector extension): +, -, *, / act on each lane alone, with
+// the same IEEE operations as on a double, so a formula written once for T = double and for
+// T = Lanes gives the same bits in every lane (no FMA contraction: the build targets x86-64
+// without -march). Used to run two corners (or faces) of a pass side by side in SSE2 registers.
+using Lanes = double __attribute__((vector_size(16)));
+
+// x · y in the order Eigen's Vector3d::dot sums it with SSE2 ((x0 y0 + x1 y1) + x2 y2), for
+// T = double or Lanes.
+template <class T>
+[[gnu::always_inline]] inline T Dot3(T x0, T x1, T x2, T y0, T y1, T y2) {
+  return (x0 * y0 + x1 * y1) + x2 * y2;
+}
+
 // Fixed-size symmetric positive definite solve by Cholesky. Only the upper triangle
 // (A[i][j], j >= i) is read, and every entry read is one the caller filled: this is where
 // trimesh2's ldltdc shortcut went wrong (it read the lower triangle before filling it,
@@ -98,6 +111,32 @@ bool SolveTridiagonalSpd(const double (&a)[N], const double (&b)[N - 1], const d
   return true;
 }
 
+// SolveTridiagonalSpd for two systems in Lanes: the same operations per lane; ok[l] is what
+// the one-system solve would have returned for lane l (its x is then the same).
+template <int N>
+void SolveTridiagonalSpd2(const Lanes (&a)[N], const Lanes (&b)[N - 1], const Lanes (&rhs)[N],
+                          Lanes (&x)[N], double rel_tol, bool (&ok)[2]) {
+  Lanes max_diag = {0, 0};
+  for (int i = 0; i < N; ++i)
+    for (int l = 0; l < 2; ++l) max_diag[l] = std::max(max_diag[l], a[i][l]);
+  for (int l = 0; l < 2; ++l) ok[l] = max_diag[l] > 0 && std::isfinite(max_diag[l]);
+  const Lanes tol = rel_tol * max_diag;
+  Lanes inv_d[N], lo[N], y[N];
+  Lanes d = a[0];
+  for (int l = 0; l < 2; ++l) ok[l] = ok[l] && d[l] > tol[l];
+  inv_d[0] = 1.0 / d;
+  y[0] = rhs[0];
+  for (int i = 1; i < N; ++i) {
+    lo[i] = b[i - 1] * inv_d[i - 1];
+    d = a[i] - lo[i] * b[i - 1];
+    for (int l = 0; l < 2; ++l) ok[l] = ok[l] && d[l] > tol[l];
+    inv_d[i] = 1.0 / d;
+    y[i] = rhs[i] - lo[i] * y[i - 1];
+  }
+  x[N - 1] = y[N - 1] * inv_d[N - 1];
+  for (int i = N - 2; i >= 0; --i) x[i] = y[i] * inv_d[i] - lo[i + 1] * x[i + 1];
+}
+
 // A unit vector perpendicular to unit `n` (used only when the preferred edge is parallel
 // to the normal, which a sane mesh never produces).
 Vec3 AnyPerpendicular(const Vec3& n) {
@@ -113,6 +152,33 @@ Vec3 AnyPerpendicular(const Vec3& n) {
 struct FrameMap {
   double u1, v1, u2, v2;
 };
+
+// MapFrame (below) for two corners of one vertex at once: tu, tv, tn are the vertex's (the
+// same in both lanes), f the two faces' frames in lane 0 and 1; the same operations per lane as
+// MapFrame's general case. Returns false when either lane is a fold (MapFrame's special case):
+// the caller maps both corners one by one then.
+struct FrameLanes {
+  Lanes ux, uy, uz, vx, vy, vz, nx, ny, nz;  // tu, tv, tn, each coordinate in both lanes
+};
+struct FaceLanes {
+  Lanes fu[3], fv[3], fn[3];
+};
+[[gnu::always_inline]] inline bool MapFrame2(const FrameLanes& t, const FaceLanes& f, Lanes& u1,
+                                             Lanes& v1, Lanes& u2, Lanes& v2) {
+  const Lanes d = Dot3(t.nx, t.ny, t.nz, f.fn[0], f.fn[1], f.fn[2]);
+  if (!(d[0] > -1 + 1e-12) || !(d[1] > -1 + 1e-12)) return false;
+  const Lanes q = 1.0 / (1.0 + d);
+  const Lanes a = Dot3(t.ux, t.uy, t.uz, f.fn[0], f.fn[1], f.fn[2]) * q;
+  const Lanes b = Dot3(t.vx, t.vy, t.vz, f.fn[0], f.fn[1], f.fn[2]) * q;
+  const Lanes nu = Dot3(t.nx, t.ny, t.nz, f.fu[0], f.fu[1], f.fu[2]);
+  const Lanes nv = Dot3(t.nx, t.ny, t.nz, f.fv[0], f.fv[1], f.fv[2]);
+  u1 = Dot3(t.ux, t.uy, t.uz, f.fu[0], f.fu[1], f.fu[2]) - a * nu;
+  v1 = Dot3(t.ux, t.uy, t.uz, f.fv[0], f.fv[1], f.fv[2]) - a * nv;
+  u2 = Dot3(t.vx, t.vy, t.vz, f.fu[0], f.fu[1], f.fu[2]) - b * nu;
+  v2 = Dot3(t.vx, t.vy, t.vz, f.fv[0], f.fv[1], f.fv[2]) - b * nv;
+  return true;
+}
+
 // Expanded with s·fu = (tn·fu)/(1 + d) (fn ⊥ fu): nine dot products, no temporaries; this
 // runs 3× per face in three passes and dominates the profile.
 [[gnu::always_inline]] inline FrameMap MapFrame(const Vec3& tu, const Vec3& tv, const Vec3& tn,
@@ -130,24 +196,31 @@ struct FrameMap {
 
 // Second fundamental form (ku, kuv, kv) given in the "from" frame, expressed in the frame
 // whose vectors have coordinates m.(u1,v1), m.(u2,v2) there: II' = J II Jᵀ.
+// T = double, or Lanes for two corners at once.
+template <class T>
+[[gnu::always_inline]] inline void MapTensor(T u1, T v1, T u2, T v2, T ku, T kuv, T kv, T& nu,
+                                             T& nuv, T& nv) {
+  nu = ku * u1 * u1 + 2.0 * kuv * u1 * v1 + kv * v1 * v1;
+  nuv = ku * u1 * u2 + kuv * (u1 * v2 + v1 * u2) + kv * v1 * v2;
+  nv = ku * u2 * u2 + 2.0 * kuv * u2 * v2 + kv * v2 * v2;
+}
 void MapTensor(const FrameMap& m, double ku, double kuv, double kv, double& nu, double& nuv,
                double& nv) {
-  nu = ku * m.u1 * m.u1 + 2 * kuv * m.u1 * m.v1 + kv * m.v1 * m.v1;
-  nuv = ku * m.u1 * m.u2 + kuv * (m.u1 * m.v2 + m.v1 * m.u2) + kv * m.v1 * m.v2;
-  nv = ku * m.u2 * m.u2 + 2 * kuv * m.u2 * m.v2 + kv * m.v2 * m.v2;
+  MapTensor<double>(m.u1, m.v1, m.u2, m.v2, ku, kuv, kv, nu, nuv, nv);
 }
 
 // The symmetric cubic form C (C_uuu, C_uuv, C_uvv, C_vvv) likewise: C'_ijk = C(e_i, e_j, e_k)
-// with e_1 = (u1, v1), e_2 = (u2, v2) (Rusinkiewicz §4).
-Eigen::Vector4d MapCubic(const FrameMap& m, const Eigen::Vector4d& c) {
-  const double a = c[0], b = c[1], cc = c[2], d = c[3];
-  const double u1 = m.u1, v1 = m.v1, u2 = m.u2, v2 = m.v2;
-  return {a * u1 * u1 * u1 + 3 * b * u1 * u1 * v1 + 3 * cc * u1 * v1 * v1 + d * v1 * v1 * v1,
-          a * u1 * u1 * u2 + b * (u1 * u1 * v2 + 2 * u1 * v1 * u2) +
-              cc * (v1 * v1 * u2 + 2 * u1 * v1 * v2) + d * v1 * v1 * v2,
-          a * u1 * u2 * u2 + b * (2 * u1 * u2 * v2 + v1 * u2 * u2) +
-              cc * (u1 * v2 * v2 + 2 * v1 * u2 * v2) + d * v1 * v2 * v2,
-          a * u2 * u2 * u2 + 3 * b * u2 * u2 * v2 + 3 * cc * u2 * v2 * v2 + d * v2 * v2 * v2};
+// with e_1 = (u1, v1), e_2 = (u2, v2) (Rusinkiewicz §4). T = double, or Lanes for two
+// corners at once.
+template <class T>
+[[gnu::always_inline]] inline void MapCubic(T u1, T v1, T u2, T v2, T a, T b, T cc, T d,
+                                            T (&out)[4]) {
+  out[0] = a * u1 * u1 * u1 + 3.0 * b * u1 * u1 * v1 + 3.0 * cc * u1 * v1 * v1 + d * v1 * v1 * v1;
+  out[1] = a * u1 * u1 * u2 + b * (u1 * u1 * v2 + 2.0 * u1 * v1 * u2) +
+           cc * (v1 * v1 * u2 + 2.0 * u1 * v1 * v2) + d * v1 * v1 * v2;
+  out[2] = a * u1 * u2 * u2 + b * (2.0 * u1 * u2 * v2 + v1 * u2 * u2) +
+           cc * (u1 * v2 * v2 + 2.0 * v1 * u2 * v2) + d * v1 * v2 * v2;
+  out[3] = a * u2 * u2 * u2 + 3.0 * b * u2 * u2 * v2 + 3.0 * cc * u2 * v2 * v2 + d * v2 * v2 * v2;
 }
 
 struct FaceFrame {
@@ -343,10 +416,36 @@ void VertexNormalsAndAreas(Work& w, CurvatureField& out) {
     for (std::uint32_t i = b; i < e; ++i) area += w.corner_area[w.Face(i)][w.Corner(i)];
     out.area[vi] = area;
     Vec3 nmax = Vec3::Zero(), narea = Vec3::Zero();
+    // Two corners at a time in Lanes (edges, cross product, |a|² |c|², x / l: the operations
+    // of Eigen's cross, squaredNorm and quotient per lane); the sums add them in order.
     auto computed = [&] {
-      for (std::uint32_t i = b; i < e; ++i) {
-        const std::uint32_t f = w.Face(i), k = w.Corner(i);
-        const Vec3 a = w.P[w.T[f][(k + 1) % 3]] - w.P[vi], c = w.P[w.T[f][(k + 2) % 3]] - w.P[vi];
+      const Vec3& o = w.P[vi];
+      auto edges = [&](std::uint32_t i, int j) -> const Vec3& {
+        return w.P[w.T[w.Face(i)][(w.Corner(i) + j) % 3]];
+      };
+      auto add = [&](const double(&x)[3], double l, const double(&q)[3]) {
+        narea += Vec3(x[0], x[1], x[2]);
+        if (l > 0) nmax += Vec3(q[0], q[1], q[2]);
+      };
+      std::uint32_t i = b;
+      for (; i + 1 < e; i += 2) {
+        const Vec3 &a0 = edges(i, 1), &c0 = edges(i, 2), &a1 = edges(i + 1, 1),
+                   &c1 = edges(i + 1, 2);
+        Lanes a[3], c[3];
+        for (int j = 0; j < 3; ++j) {
+          a[j] = Lanes{a0[j], a1[j]} - o[j];
+          c[j] = Lanes{c0[j], c1[j]} - o[j];
+        }
+        const Lanes x[3] = {a[1] * c[2] - a[2] * c[1], a[2] * c[0] - a[0] * c[2],
+                            a[0] * c[1] - a[1] * c[0]};
+        const Lanes l =
+            Dot3(a[0], a[1], a[2], a[0], a[1], a[2]) * Dot3(c[0], c[1], c[2], c[0], c[1], c[2]);
+        const Lanes q[3] = {x[0] / l, x[1] / l, x[2] / l};
+        for (int lane = 0; lane < 2; ++lane)
+          add({x[0][lane], x[1][lane], x[2][lane]}, l[lane], {q[0][lane], q[1][lane], q[2][lane]});
+      }
+      if (i < e) {
+        const Vec3 a = edges(i, 1) - o, c = edges(i, 2) - o;
         const Vec3 x = a.cross(c);
         const double l = a.squaredNorm() * c.squaredNorm();
         narea += x;
@@ -425,45 +524,119 @@ void FitBoundaryNormals(const Work& w, CurvatureField& out) {
   }
 }
 
+// Calls two(a, b) on the faces f with fit(f) two at a time (a < b) and one(f) on a face left
+// without a partner (at most one per thread), over a dynamic schedule: each face is fitted
+// exactly once, and which faces share a call decides nothing (each writes only its own slots).
+template <class Fit, class One, class Two>
+void ForFacesInPairs(std::size_t nf, const Fit& fit, const One& one, const Two& two) {
+#pragma omp parallel
+  {
+    constexpr std::size_t kNone = ~std::size_t{0};
+    std::size_t held = kNone;  // a face to fit, waiting for a second one (this thread's)
+#pragma omp for schedule(dynamic, kChunk) nowait
+    for (Index fi = 0; fi < static_cast<Index>(nf); ++fi) {
+      const auto f = static_cast<std::size_t>(fi);
+      if (!fit(f)) continue;
+      if (held == kNone) {
+        held = f;
+        continue;
+      }
+      two(held, f);
+      held = kNone;
+    }
+    if (held != kNone) one(held);
+  }
+}
+
 // Per face: least-squares second fundamental form from the normal differences along the
 // three edges (Rusinkiewicz §3, eq. 4): II · (e·t, e·b) = (Δn·t, Δn·b) for each edge e from
 // corner next(j) to prev(j) with Δn = n_prev − n_next; unknowns (e, f, g) of II = [e f; f g].
 // With outward normals Δn points along e on a sphere, hence k > 0 where convex
 // (interfaces.md). The 3×3 normal equations are solved in full (all entries set).
+//
+// Faces that pass the tests run two at a time in Lanes, as in FitFaceDerivatives.
+template <class T>
+[[gnu::always_inline]] inline void CurvatureSystem(const T (&ft)[3], const T (&fb)[3],
+                                                   const T (&p)[3][3], const T (&nr)[3][3],
+                                                   T (&diag)[3], T (&off)[2], T (&m)[3]) {
+  T a00 = T{} + 0.0, a01 = a00, a22 = a00;
+  m[0] = m[1] = m[2] = a00;
+  for (int j = 0; j < 3; ++j) {
+    const int nx = (j + 1) % 3, pv = (j + 2) % 3;
+    const T e0 = p[pv][0] - p[nx][0], e1 = p[pv][1] - p[nx][1], e2 = p[pv][2] - p[nx][2];
+    const T n0 = nr[pv][0] - nr[nx][0], n1 = nr[pv][1] - nr[nx][1], n2 = nr[pv][2] - nr[nx][2];
+    const T u = Dot3(e0, e1, e2, ft[0], ft[1], ft[2]), v = Dot3(e0, e1, e2, fb[0], fb[1], fb[2]);
+    const T dnu = Dot3(n0, n1, n2, ft[0], ft[1], ft[2]);
+    const T dnv = Dot3(n0, n1, n2, fb[0], fb[1], fb[2]);
+    a00 += u * u;
+    a01 += u * v;
+    a22 += v * v;
+    m[0] += dnu * u;
+    m[1] += dnu * v + dnv * u;
+    m[2] += dnv * v;
+  }
+  // A = [w00 w01 0; w01 w00+w22 w01; 0 w01 w22]: tridiagonal.
+  diag[0] = a00;
+  diag[1] = a00 + a22;
+  diag[2] = a22;
+  off[0] = a01;
+  off[1] = a01;
+}
+
 void FitFaceCurvature(Work& w, const CurvatureField& out) {
   w.ften = Uninit<Eigen::Vector4d>(w.nf);
   w.face_ok = Uninit<std::uint8_t>(w.nf);
-#pragma omp parallel for schedule(dynamic, kChunk)
-  for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
+  auto store = [&](std::size_t f, double x0, double x1, double x2) {
+    if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2)) return;
+    w.ften[f] = {x0, x1, x2, 0};
+    w.face_ok[f] = 1;
+  };
+  auto one = [&](std::size_t fi) {
     const Tri& t = w.T[fi];
     const FaceFrame& fr = w.frame[fi];
+    double ft[3], fb[3], p[3][3], nr[3][3];
+    for (int c = 0; c < 3; ++c) {
+      ft[c] = fr.t[c];
+      fb[c] = fr.b[c];
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        p[k][c] = w.P[t[k]][c];
+        nr[k][c] = out.normal[t[k]][c];
+      }
+    double diag[3], off[2], m[3], x[3];
+    CurvatureSystem<double>(ft, fb, p, nr, diag, off, m);
+    if (!SolveTridiagonalSpd<3>(diag, off, m, x, kPivotTol)) return;
+    store(fi, x[0], x[1], x[2]);
+  };
+  auto two = [&](std::size_t fa, std::size_t fb_) {
+    const Tri &ta = w.T[fa], &tb = w.T[fb_];
+    const FaceFrame &ra = w.frame[fa], &rb = w.frame[fb_];
+    Lanes ft[3], fb[3], p[3][3], nr[3][3];
+    for (int c = 0; c < 3; ++c) {
+      ft[c] = Lanes{ra.t[c], rb.t[c]};
+      fb[c] = Lanes{ra.b[c], rb.b[c]};
+    }
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) {
+        p[k][c] = Lanes{w.P[ta[k]][c], w.P[tb[k]][c]};
+        nr[k][c] = Lanes{out.normal[ta[k]][c], out.normal[tb[k]][c]};
+      }
+    Lanes diag[3], off[2], m[3], x[3];
+    CurvatureSystem<Lanes>(ft, fb, p, nr, diag, off, m);
+    bool ok[2];
+    SolveTridiagonalSpd2<3>(diag, off, m, x, kPivotTol, ok);
+    if (ok[0]) store(fa, x[0][0], x[1][0], x[2][0]);
+    if (ok[1]) store(fb_, x[0][1], x[1][1], x[2][1]);
+  };
+  auto fit = [&](std::size_t fi) {
+    const Tri& t = w.T[fi];
     w.ften[fi].setZero();
     w.face_ok[fi] = 0;
-    if (fr.n.isZero(0) || !w.referenced[t[0]] || !w.referenced[t[1]] || !w.referenced[t[2]])
-      continue;
-    const Vec3& fb = fr.b;
-    double A[3][3] = {}, m[3] = {}, x[3];
-    for (int j = 0; j < 3; ++j) {
-      const int nx = (j + 1) % 3, pv = (j + 2) % 3;
-      const Vec3 e = w.P[t[pv]] - w.P[t[nx]];
-      const Vec3 dn = out.normal[t[pv]] - out.normal[t[nx]];
-      const double u = e.dot(fr.t), v = e.dot(fb);
-      const double dnu = dn.dot(fr.t), dnv = dn.dot(fb);
-      A[0][0] += u * u;
-      A[0][1] += u * v;
-      A[2][2] += v * v;
-      m[0] += dnu * u;
-      m[1] += dnu * v + dnv * u;
-      m[2] += dnv * v;
-    }
-    // A = [w00 w01 0; w01 w00+w22 w01; 0 w01 w22]: tridiagonal.
-    const double diag[3] = {A[0][0], A[0][0] + A[2][2], A[2][2]};
-    const double off[2] = {A[0][1], A[0][1]};
-    if (!SolveTridiagonalSpd<3>(diag, off, m, x, kPivotTol)) continue;
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) continue;
-    w.ften[fi] = {x[0], x[1], x[2], 0};
-    w.face_ok[fi] = 1;
-  }
+    return !w.frame[fi].n.isZero(0) && w.referenced[t[0]] && w.referenced[t[1]] &&
+           w.referenced[t[2]];
+  };
+  ForFacesInPairs(w.nf, fit, one, two);
 }
 
 // Per vertex: rotate each face's tensor into the vertex frame, average with the corner area
@@ -502,21 +675,64 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
     }
     const Vec3 v = n.cross(u);
     double su = 0, suv = 0, sv = 0, wsum = 0;
-    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+    auto add = [&](double wt, double a, double b, double c) {
+      su += wt * a;
+      suv += wt * b;
+      sv += wt * c;
+      wsum += wt;
+    };
+    // One corner alone (MapFrame, MapTensor).
+    auto one = [&](std::uint32_t i) {
       const std::uint32_t f = w.Face(i), k = w.Corner(i);
-      if (!w.face_ok[f]) continue;
-      const double wt = w.corner_area[f][k];
       const FaceFrame& fr = w.frame[f];
       const FrameMap map = MapFrame(u, v, n, fr.t, fr.b, fr.n);
       w.cmap[i] = map;
       w.corner_slot[w.vc.corner[i]] = i;
       double a, b, c;
       MapTensor(map, w.ften[f][0], w.ften[f][1], w.ften[f][2], a, b, c);
-      su += wt * a;
-      suv += wt * b;
-      sv += wt * c;
-      wsum += wt;
+      add(w.corner_area[f][k], a, b, c);
+    };
+    // Corners with a fit two at a time (lane 0 the earlier; MapFrame2, MapTensor on Lanes);
+    // the sums add them in order.
+    auto L = [](double x) { return Lanes{x, x}; };
+    const FrameLanes tl = {L(u.x()), L(u.y()), L(u.z()), L(v.x()), L(v.y()),
+                           L(v.z()), L(n.x()), L(n.y()), L(n.z())};
+    constexpr std::uint32_t kNone = ~std::uint32_t{0};
+    std::uint32_t held = kNone;  // a corner with a fit waiting for a second one
+    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+      if (!w.face_ok[w.Face(i)]) continue;
+      if (held == kNone) {
+        held = i;
+        continue;
+      }
+      const std::uint32_t fp = w.Face(held), fq = w.Face(i);
+      const FaceFrame &p = w.frame[fp], &q = w.frame[fq];
+      FaceLanes fl;
+      for (int c = 0; c < 3; ++c) {
+        fl.fu[c] = Lanes{p.t[c], q.t[c]};
+        fl.fv[c] = Lanes{p.b[c], q.b[c]};
+        fl.fn[c] = Lanes{p.n[c], q.n[c]};
+      }
+      Lanes u1, v1, u2, v2;
+      if (!MapFrame2(tl, fl, u1, v1, u2, v2)) {
+        one(held);
+        one(i);
+        held = kNone;
+        continue;
+      }
+      w.cmap[held] = {u1[0], v1[0], u2[0], v2[0]};
+      w.cmap[i] = {u1[1], v1[1], u2[1], v2[1]};
+      w.corner_slot[w.vc.corner[held]] = held;
+      w.corner_slot[w.vc.corner[i]] = i;
+      const Eigen::Vector4d &tp = w.ften[fp], &tq = w.ften[fq];
+      Lanes a, b, c;
+      MapTensor<Lanes>(u1, v1, u2, v2, Lanes{tp[0], tq[0]}, Lanes{tp[1], tq[1]},
+                       Lanes{tp[2], tq[2]}, a, b, c);
+      add(w.corner_area[fp][w.Corner(held)], a[0], b[0], c[0]);
+      add(w.corner_area[fq][w.Corner(i)], a[1], b[1], c[1]);
+      held = kNone;
     }
+    if (held != kNone) one(held);
     if (!(wsum > 0)) {
       // Every face skipped: no curvature evidence; k = 0 with the initial frame.
       out.d1[vi] = u;
@@ -562,69 +778,147 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
 // C = (a, b, c, d) with dII(u, v) = [a u + b v, b u + c v; b u + c v, c u + d v]. The
 // off-diagonal equation is weighted 2 (it appears twice in the tensor: Frobenius norm of the
 // residual), giving the 4×4 normal equations below.
-void FitFaceDerivatives(Work& w, const CurvatureField& out) {
-  w.face_c_ok = Uninit<std::uint8_t>(w.nf);
-#pragma omp parallel for schedule(dynamic, kChunk)
-  for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
-    w.face_c_ok[fi] = 0;
-    if (!w.face_ok[fi]) continue;
-    const Tri& t = w.T[fi];
-    if (!w.vertex_ok[t[0]] || !w.vertex_ok[t[1]] || !w.vertex_ok[t[2]]) continue;
-    const FaceFrame& fr = w.frame[fi];
-    const Vec3& fb = fr.b;
-    double vt[3][3];  // each corner's vertex tensor in the face frame
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t v = t[k];
-      // The vertex tensor k1 d1⊗d1 + k2 d2⊗d2 seen from the face: the transpose of the
-      // corner's map (face frame rotated into the vertex plane, in (d1, d2) coordinates).
-      const FrameMap& c = w.cmap[w.corner_slot[3 * fi + k]];
-      const FrameMap map = {c.u1, c.u2, c.v1, c.v2};
-      MapTensor(map, out.k1[v], 0, out.k2[v], vt[k][0], vt[k][1], vt[k][2]);
-    }
-    double A[4][4] = {}, m[4] = {}, x[4];
-    for (int j = 0; j < 3; ++j) {
-      const int nx = (j + 1) % 3, pv = (j + 2) % 3;
-      const Vec3 e = w.P[t[pv]] - w.P[t[nx]];
-      const double u = e.dot(fr.t), v = e.dot(fb);
-      const double dk0 = vt[pv][0] - vt[nx][0], dk1 = vt[pv][1] - vt[nx][1],
-                   dk2 = vt[pv][2] - vt[nx][2];
-      A[0][0] += u * u;
-      A[0][1] += u * v;
-      A[3][3] += v * v;
-      m[0] += u * dk0;
-      m[1] += v * dk0 + 2 * u * dk1;
-      m[2] += 2 * v * dk1 + u * dk2;
-      m[3] += v * dk2;
-    }
-    // A = [w00 w01 0 0; w01 2w00+w33 2w01 0; 0 2w01 w00+2w33 w01; 0 0 w01 w33].
-    const double diag[4] = {A[0][0], 2 * A[0][0] + A[3][3], A[0][0] + 2 * A[3][3], A[3][3]};
-    const double off[3] = {A[0][1], 2 * A[0][1], A[0][1]};
-    if (!SolveTridiagonalSpd<4>(diag, off, m, x, kPivotTol)) continue;
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]) ||
-        !std::isfinite(x[3]))
-      continue;
-    w.ften[fi] = {x[0], x[1], x[2], x[3]};
-    w.face_c_ok[fi] = 1;
+//
+// Faces that pass the tests run two at a time in Lanes (DerivativeSystem and the Thomas solve
+// with the same operations per lane as on doubles); a lane whose pivot test fails is dropped,
+// as the one-face solve would have returned.
+template <class T>
+[[gnu::always_inline]] inline void DerivativeSystem(const T (&ft)[3], const T (&fb)[3],
+                                                    const T (&p)[3][3], const T (&vt)[3][3],
+                                                    T (&diag)[4], T (&off)[3], T (&m)[4]) {
+  T a00 = T{} + 0.0, a01 = a00, a33 = a00;
+  m[0] = m[1] = m[2] = m[3] = a00;
+  for (int j = 0; j < 3; ++j) {
+    const int nx = (j + 1) % 3, pv = (j + 2) % 3;
+    const T e0 = p[pv][0] - p[nx][0], e1 = p[pv][1] - p[nx][1], e2 = p[pv][2] - p[nx][2];
+    const T u = Dot3(e0, e1, e2, ft[0], ft[1], ft[2]), v = Dot3(e0, e1, e2, fb[0], fb[1], fb[2]);
+    const T dk0 = vt[pv][0] - vt[nx][0], dk1 = vt[pv][1] - vt[nx][1], dk2 = vt[pv][2] - vt[nx][2];
+    a00 += u * u;
+    a01 += u * v;
+    a33 += v * v;
+    m[0] += u * dk0;
+    m[1] += v * dk0 + 2.0 * u * dk1;
+    m[2] += 2.0 * v * dk1 + u * dk2;
+    m[3] += v * dk2;
   }
+  // A = [w00 w01 0 0; w01 2w00+w33 2w01 0; 0 2w01 w00+2w33 w01; 0 0 w01 w33].
+  diag[0] = a00;
+  diag[1] = 2.0 * a00 + a33;
+  diag[2] = a00 + 2.0 * a33;
+  diag[3] = a33;
+  off[0] = a01;
+  off[1] = 2.0 * a01;
+  off[2] = a01;
 }
 
-// Per vertex: each face's cubic into the (d1, d2) frame, corner-area-weighted average.
+void FitFaceDerivatives(Work& w, const CurvatureField& out) {
+  w.face_c_ok = Uninit<std::uint8_t>(w.nf);
+  // Writes the cubic of face f from its solution x, unless x has a non-finite entry.
+  auto store = [&](std::size_t f, double x0, double x1, double x2, double x3) {
+    if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2) || !std::isfinite(x3))
+      return;
+    w.ften[f] = {x0, x1, x2, x3};
+    w.face_c_ok[f] = 1;
+  };
+  // The vertex tensor k1 d1⊗d1 + k2 d2⊗d2 of corner k seen from face f: the transpose of the
+  // corner's map (face frame rotated into the vertex plane, in (d1, d2) coordinates).
+  auto corner_map = [&](std::size_t f, int k) -> const FrameMap& {
+    return w.cmap[w.corner_slot[3 * f + k]];
+  };
+  auto one = [&](std::size_t fi) {
+    const Tri& t = w.T[fi];
+    const FaceFrame& fr = w.frame[fi];
+    double ft[3], fb[3], p[3][3], vt[3][3];
+    for (int c = 0; c < 3; ++c) {
+      ft[c] = fr.t[c];
+      fb[c] = fr.b[c];
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = t[k];
+      for (int c = 0; c < 3; ++c) p[k][c] = w.P[v][c];
+      const FrameMap& c = corner_map(fi, k);
+      MapTensor<double>(c.u1, c.u2, c.v1, c.v2, out.k1[v], 0, out.k2[v], vt[k][0], vt[k][1],
+                        vt[k][2]);
+    }
+    double diag[4], off[3], m[4], x[4];
+    DerivativeSystem<double>(ft, fb, p, vt, diag, off, m);
+    if (!SolveTridiagonalSpd<4>(diag, off, m, x, kPivotTol)) return;
+    store(fi, x[0], x[1], x[2], x[3]);
+  };
+  auto two = [&](std::size_t fa, std::size_t fb_) {
+    const Tri &ta = w.T[fa], &tb = w.T[fb_];
+    const FaceFrame &ra = w.frame[fa], &rb = w.frame[fb_];
+    Lanes ft[3], fb[3], p[3][3], vt[3][3];
+    for (int c = 0; c < 3; ++c) {
+      ft[c] = Lanes{ra.t[c], rb.t[c]};
+      fb[c] = Lanes{ra.b[c], rb.b[c]};
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t va = ta[k], vb = tb[k];
+      for (int c = 0; c < 3; ++c) p[k][c] = Lanes{w.P[va][c], w.P[vb][c]};
+      const FrameMap &ca = corner_map(fa, k), &cb = corner_map(fb_, k);
+      MapTensor<Lanes>(Lanes{ca.u1, cb.u1}, Lanes{ca.u2, cb.u2}, Lanes{ca.v1, cb.v1},
+                       Lanes{ca.v2, cb.v2}, Lanes{out.k1[va], out.k1[vb]}, Lanes{0, 0},
+                       Lanes{out.k2[va], out.k2[vb]}, vt[k][0], vt[k][1], vt[k][2]);
+    }
+    Lanes diag[4], off[3], m[4], x[4];
+    DerivativeSystem<Lanes>(ft, fb, p, vt, diag, off, m);
+    bool ok[2];
+    SolveTridiagonalSpd2<4>(diag, off, m, x, kPivotTol, ok);
+    if (ok[0]) store(fa, x[0][0], x[1][0], x[2][0], x[3][0]);
+    if (ok[1]) store(fb_, x[0][1], x[1][1], x[2][1], x[3][1]);
+  };
+  auto fit = [&](std::size_t fi) {
+    const Tri& t = w.T[fi];
+    w.face_c_ok[fi] = 0;
+    return w.face_ok[fi] && w.vertex_ok[t[0]] && w.vertex_ok[t[1]] && w.vertex_ok[t[2]];
+  };
+  ForFacesInPairs(w.nf, fit, one, two);
+}
+
+// Per vertex: each face's cubic into the (d1, d2) frame, corner-area-weighted average. The
+// corners with a fit are mapped two at a time (Lanes); the sums still add them one by one in
+// corner order.
 void AverageVertexDerivatives(const Work& w, CurvatureField& out) {
   Prepare(out.dcurv, w.nv);
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.dcurv[vi].setZero();
     if (!w.vertex_ok[vi]) continue;
-    Eigen::Vector4d s = Eigen::Vector4d::Zero();
+    double s[4] = {0, 0, 0, 0};
     double wsum = 0;
-    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
-      const std::uint32_t f = w.Face(i), k = w.Corner(i);
-      if (!w.face_c_ok[f]) continue;
-      const double wt = w.corner_area[f][k];
-      s += wt * MapCubic(w.cmap[i], w.ften[f]);
+    auto add = [&](double wt, const double(&c)[4]) {
+      for (int j = 0; j < 4; ++j) s[j] += wt * c[j];
       wsum += wt;
+    };
+    constexpr std::uint32_t kNone = ~std::uint32_t{0};
+    std::uint32_t held = kNone;  // a corner with a fit waiting for a second one
+    for (std::uint32_t i = w.vc.begin(vi); i < w.vc.end(vi); ++i) {
+      if (!w.face_c_ok[w.Face(i)]) continue;
+      if (held == kNone) {
+        held = i;
+        continue;
+      }
+      const FrameMap &p = w.cmap[held], &q = w.cmap[i];
+      const Eigen::Vector4d &cp = w.ften[w.Face(held)], &cq = w.ften[w.Face(i)];
+      Lanes c[4];
+      MapCubic<Lanes>(Lanes{p.u1, q.u1}, Lanes{p.v1, q.v1}, Lanes{p.u2, q.u2}, Lanes{p.v2, q.v2},
+                      Lanes{cp[0], cq[0]}, Lanes{cp[1], cq[1]}, Lanes{cp[2], cq[2]},
+                      Lanes{cp[3], cq[3]}, c);
+      const Lanes wt = {w.corner_area[w.Face(held)][w.Corner(held)],
+                        w.corner_area[w.Face(i)][w.Corner(i)]};
+      add(wt[0], {c[0][0], c[1][0], c[2][0], c[3][0]});
+      add(wt[1], {c[0][1], c[1][1], c[2][1], c[3][1]});
+      held = kNone;
     }
-    if (wsum > 0) out.dcurv[vi] = s / wsum;
+    if (held != kNone) {
+      const FrameMap& p = w.cmap[held];
+      const Eigen::Vector4d& cp = w.ften[w.Face(held)];
+      double c[4];
+      MapCubic<double>(p.u1, p.v1, p.u2, p.v2, cp[0], cp[1], cp[2], cp[3], c);
+      add(w.corner_area[w.Face(held)][w.Corner(held)], c);
+    }
+    if (wsum > 0) out.dcurv[vi] = Eigen::Vector4d(s[0], s[1], s[2], s[3]) / wsum;
   }
 }
 
