@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "core/huge_page_scratch.h"
 #include "core/huge_pages.h"
 #include "mesh/mesh_adjacency.h"
 
@@ -240,23 +241,14 @@ constexpr int kFit = 5;
 constexpr std::size_t kMinFitPoints = 9;
 constexpr int kMaxRings = 4;
 
-// Storage that is fully written by a parallel pass before it is read: no value
-// initialisation, so pages are first touched by the worker threads, not by a serial memset
-// (a first-touched 4 KiB page costs 2.7-22 µs on the benchmark VM: a measurable share of the
-// run time). Buffers of 4 MiB or more also ask for transparent huge pages over their whole
-// 2 MiB pages (core/huge_pages.h; the VM's THP mode is "madvise"): one fault per 2 MB instead
-// of 512. Advisory only; a no-op where unsupported. Measured in docs/benchmarks.md
-// ("## Curvature", "Curvature faults, session 13": aligned, wholly advised blocks halved the
-// stage's faults but raised the bake's peak RSS by ~20 MB, and were not kept).
+// Output arrays (they live on after the stage, as ordinary std::vector blocks): no value
+// initialisation where the type allows it, so pages are first touched by the worker threads,
+// not by a serial memset (a first-touched 4 KiB page costs 2.7-22 µs on the benchmark VM).
+// Those of 4 MiB or more also ask for transparent huge pages over their whole 2 MiB pages
+// (core/huge_pages.h; the VM's THP mode is "madvise"). Advisory only. Measured in
+// docs/benchmarks.md ("Curvature faults, session 13" and "session 14").
 void AdviseLarge(void* p, std::size_t bytes) {
   if (bytes >= 2 * kHugePageBytes) AdviseHugePages(p, bytes);
-}
-
-template <class T>
-std::unique_ptr<T[]> Uninit(std::size_t n) {
-  std::unique_ptr<T[]> p(new T[n]);
-  AdviseLarge(p.get(), n * sizeof(T));
-  return p;
 }
 
 // Output vectors: reserve, advise, then size (Eigen types: no initialisation; doubles are
@@ -271,6 +263,32 @@ void Prepare(std::vector<T>& v, std::size_t n) {
 // ---- The stage as named steps over one set of scratch arrays. Each step is one parallel
 // pass: per face (writes only that face's slots) or per vertex (gathers that vertex's
 // corners in increasing face order).
+//
+// The scratch arrays (~98 MB on Spot ×2, 265 B per face) are the regions of one
+// HugePageScratch (core/huge_page_scratch.h): two 2 MiB-aligned heap blocks of whole huge
+// pages, advised before the steps first write them. Per-array advice after malloc covered only
+// each array's whole huge pages, and the arrays' 4 KiB heads and tails were most of the stage's
+// page faults (docs/benchmarks.md "Curvature faults, session 13" and "Curvature stage, session
+// 14"). On free the advice is withdrawn except over the whole huge pages inside regions of 4 MiB
+// or more (kKeepAdviceInside), which is what per-array advice left in the heap for the later
+// stages. Every region is fully written by a parallel pass before it is read.
+constexpr std::size_t kKeepAdviceInside = 2 * kHugePageBytes;
+enum Region {
+  kBoundary,
+  kRing,
+  kRingLen,
+  kFrame,
+  kCornerArea,
+  kReferenced,
+  kFten,
+  kFaceOk,
+  kVertexOk,
+  kCmap,
+  kCornerSlot,
+  kFaceCOk,
+  kSpare,
+};
+
 struct Work {
   const Mesh& mesh;
   const std::vector<Vec3>& P;
@@ -278,29 +296,56 @@ struct Work {
   std::size_t nv, nf;
   VertexCorners vc;
   std::size_t ring_cap = 0;  // room for any vertex's one-ring in GatherOneRing
+  HugePageScratch scratch;
   // One-rings, gathered once (FindBoundaryVertices) for the smoothing: vertex v's at
   // ring[2·vc.offset[v] ...] (room for 2 entries per corner), ring_len[v] of them.
-  std::unique_ptr<std::uint32_t[]> ring, ring_len;
-  std::unique_ptr<std::uint8_t[]> boundary, referenced, vertex_ok, face_ok, face_c_ok;
-  std::unique_ptr<FaceFrame[]> frame;
-  std::unique_ptr<std::array<double, 3>[]> corner_area;
+  std::uint32_t* ring;
+  std::uint32_t* ring_len;
+  std::uint8_t *boundary, *referenced, *vertex_ok, *face_ok, *face_c_ok;
+  FaceFrame* frame;
+  std::array<double, 3>* corner_area;
   // Per-face tensor: II (first three entries) until the derivative step overwrites it with
   // the cubic C (which needs only the vertex tensors): one array instead of two.
-  std::unique_ptr<Eigen::Vector4d[]> ften;
+  Eigen::Vector4d* ften;
   // Per corner: the vertex↔face frame map (AverageVertexCurvature), in vertex order (slot i
   // of vc.corner, so that both per-vertex passes stream it); corner_slot[3·f + k] is the
   // slot of corner k of face f (for the per-face pass; set for faces with a fit only).
-  std::unique_ptr<FrameMap[]> cmap;
-  std::unique_ptr<std::uint32_t[]> corner_slot;
+  FrameMap* cmap;
+  std::uint32_t* corner_slot;
+  double* spare;  // the smoothing's second buffer (nv entries when it runs 2+ passes)
 
-  Work(const Mesh& m)
+  Work(const Mesh& m, int smooth_iterations)
       : mesh(m),
         P(m.positions),
         T(m.triangles),
         nv(m.positions.size()),
         nf(m.triangles.size()),
-        vc(BuildVertexCorners(m)) {
-    ring_cap = 2 * static_cast<std::size_t>(vc.max_valence);
+        vc(BuildVertexCorners(m)),
+        ring_cap(2 * static_cast<std::size_t>(vc.max_valence)),
+        scratch({nv, 2 * std::size_t{vc.offset[nv]} * 4, nv * 4, nf * sizeof(FaceFrame),
+                 nf * sizeof(std::array<double, 3>), nv, nf * sizeof(Eigen::Vector4d), nf, nv,
+                 3 * nf * sizeof(FrameMap), 3 * nf * 4, nf,
+                 smooth_iterations > 1 ? nv * sizeof(double) : 0},
+                kKeepAdviceInside) {
+    boundary = Take<std::uint8_t>(kBoundary, nv);
+    ring = Take<std::uint32_t>(kRing, 2 * std::size_t{vc.offset[nv]});
+    ring_len = Take<std::uint32_t>(kRingLen, nv);
+    frame = Take<FaceFrame>(kFrame, nf);
+    corner_area = Take<std::array<double, 3>>(kCornerArea, nf);
+    referenced = Take<std::uint8_t>(kReferenced, nv);
+    ften = Take<Eigen::Vector4d>(kFten, nf);
+    face_ok = Take<std::uint8_t>(kFaceOk, nf);
+    vertex_ok = Take<std::uint8_t>(kVertexOk, nv);
+    cmap = Take<FrameMap>(kCmap, 3 * nf);
+    corner_slot = Take<std::uint32_t>(kCornerSlot, 3 * nf);
+    face_c_ok = Take<std::uint8_t>(kFaceCOk, nf);
+    spare = smooth_iterations > 1 ? Take<double>(kSpare, nv) : nullptr;
+  }
+  template <class T>
+  T* Take(Region r, std::size_t n) {
+    T* p = scratch.region_as<T>(r);
+    std::uninitialized_default_construct_n(p, n);  // trivial types: no writes
+    return p;
   }
   std::uint32_t Face(std::uint32_t i) const { return vc.corner[i] / 3; }
   std::uint32_t Corner(std::uint32_t i) const { return vc.corner[i] % 3; }
@@ -309,14 +354,10 @@ struct Work {
 // Boundary flags: a vertex with a neighbour across an edge of a single triangle; and the
 // one-rings, kept for the smoothing.
 void FindBoundaryVertices(Work& w) {
-  w.boundary = Uninit<std::uint8_t>(w.nv);
-  w.ring = Uninit<std::uint32_t>(2 * std::size_t{w.vc.offset[w.nv]});
-  w.ring_len = Uninit<std::uint32_t>(w.nv);
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     bool b = false;
-    w.ring_len[vi] =
-        GatherOneRing(w.vc, w.T, vi, w.ring.get() + 2 * std::size_t{w.vc.offset[vi]}, &b);
+    w.ring_len[vi] = GatherOneRing(w.vc, w.T, vi, w.ring + 2 * std::size_t{w.vc.offset[vi]}, &b);
     w.boundary[vi] = b;
   }
 }
@@ -371,8 +412,6 @@ std::array<double, 3> SplitArea(const Vec3 (&e)[3], double area, CornerAreas rul
 // Per face: the frame (t along edge 0, unit normal) and the corner areas. Zero-area faces get
 // a zero frame and zero areas.
 void FaceFramesAndCornerAreas(Work& w, CornerAreas rule) {
-  w.frame = Uninit<FaceFrame>(w.nf);
-  w.corner_area = Uninit<std::array<double, 3>>(w.nf);
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index fi = 0; fi < static_cast<Index>(w.nf); ++fi) {
     const Tri& t = w.T[fi];
@@ -403,7 +442,6 @@ void FaceFramesAndCornerAreas(Work& w, CornerAreas rule) {
 void VertexNormalsAndAreas(Work& w, CurvatureField& out) {
   Prepare(out.normal, w.nv);  // Eigen vectors: no initialisation, written below
   Prepare(out.area, w.nv);
-  w.referenced = Uninit<std::uint8_t>(w.nv);
   const bool from_mesh = out.report.normals_from_mesh = w.mesh.has_normals();
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
@@ -584,8 +622,6 @@ template <class T>
 }
 
 void FitFaceCurvature(Work& w, const CurvatureField& out) {
-  w.ften = Uninit<Eigen::Vector4d>(w.nf);
-  w.face_ok = Uninit<std::uint8_t>(w.nf);
   auto store = [&](std::size_t f, double x0, double x1, double x2) {
     if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2)) return;
     w.ften[f] = {x0, x1, x2, 0};
@@ -653,9 +689,6 @@ void AverageVertexCurvature(Work& w, CurvatureField& out) {
   Prepare(out.k2, w.nv);
   Prepare(out.d1, w.nv);
   Prepare(out.d2, w.nv);
-  w.vertex_ok = Uninit<std::uint8_t>(w.nv);
-  w.cmap = Uninit<FrameMap>(3 * w.nf);
-  w.corner_slot = Uninit<std::uint32_t>(3 * w.nf);
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
     out.k1[vi] = out.k2[vi] = 0;
@@ -812,7 +845,6 @@ template <class T>
 }
 
 void FitFaceDerivatives(Work& w, const CurvatureField& out) {
-  w.face_c_ok = Uninit<std::uint8_t>(w.nf);
   // Writes the cubic of face f from its solution x, unless x has a non-finite entry.
   auto store = [&](std::size_t f, double x0, double x1, double x2, double x3) {
     if (!std::isfinite(x0) || !std::isfinite(x1) || !std::isfinite(x2) || !std::isfinite(x3))
@@ -936,14 +968,13 @@ void SmoothGaussianCurvature(const Work& w, int iterations, CurvatureField& out)
   // Pass `it` reads the previous pass's values (the first reads K itself) and writes K_smooth
   // or a scratch array, chosen so that the last pass writes K_smooth: no copy of K, no
   // second output-sized vector.
-  const std::unique_ptr<double[]> spare = iterations > 1 ? Uninit<double>(w.nv) : nullptr;
   const double* src = out.K.data();
   for (int it = 0; it < iterations; ++it) {
-    double* const dst = (iterations - 1 - it) % 2 == 0 ? out.K_smooth.data() : spare.get();
+    double* const dst = (iterations - 1 - it) % 2 == 0 ? out.K_smooth.data() : w.spare;
 #pragma omp parallel for schedule(dynamic, kChunk)
     for (Index vi = 0; vi < static_cast<Index>(w.nv); ++vi) {
       double s = out.area[vi] * src[vi], sw = out.area[vi];
-      const std::uint32_t* ring = w.ring.get() + 2 * std::size_t{w.vc.offset[vi]};
+      const std::uint32_t* ring = w.ring + 2 * std::size_t{w.vc.offset[vi]};
       for (std::uint32_t i = 0; i < w.ring_len[vi]; ++i) {
         s += out.area[ring[i]] * src[ring[i]];
         sw += out.area[ring[i]];
@@ -1013,7 +1044,7 @@ bool ParseCornerAreas(const std::string& text, CornerAreas& out) {
 
 CurvatureField ComputeCurvature(const Mesh& mesh, const CurvatureOptions& options) {
   CurvatureField out;
-  Work w(mesh);
+  Work w(mesh, options.smooth_iterations);
   FindBoundaryVertices(w);
   FaceFramesAndCornerAreas(w, options.areas);
   VertexNormalsAndAreas(w, out);

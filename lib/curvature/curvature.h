@@ -16,7 +16,7 @@
 // trimesh2's TriMesh_pointareas.cc, docs/curvature.md), or Meyer et al. 2003 mixed areas.
 // Never NaN/inf: unreferenced vertices are
 // all zeros; needle faces whose fit is ill-conditioned cast no vote; see `report`.
-// Cost: ~0.5 µs per face single-threaded, ~215 B per face of scratch (docs/benchmarks.md).
+// Cost: ~0.5 µs per face single-threaded, ~270 B per face of scratch (docs/benchmarks.md).
 
 #include <Eigen/Core>
 #include <string>
