@@ -20,9 +20,10 @@
 // transparent_hugepage mode "madvise", NOHUGEPAGE is what unadvised heap memory does anyway).
 // `keep_inside` then gives the advice back over the whole huge pages inside each region of at
 // least that size: what advising each array after malloc (AdviseHugePages) used to leave in the
-// heap. Withdrawing all of it cost the 4-keyframe budget bake ≈ 23k more page faults (mean of 9
-// runs against 12 of main), keeping that part ≈ 11k (6 runs; not attributed to a stage), while
-// the 1-keyframe bake makes ≈ 6k fewer (docs/benchmarks.md "Curvature stage, session 14").
+// heap. Withdrawing all of it cost the 4-keyframe budget bake ≈ 23k more page faults on average
+// (9 runs against 12 of main), keeping that part ≈ 11k (6 runs; within that bake's run-to-run
+// spread of ±25k), while the 1-keyframe bake makes ≈ 6k fewer (docs/benchmarks.md "Curvature
+// stage, session 14").
 //
 // Only advice: where the kernel declines (transparent_hugepage "never", no free huge page) the
 // pages are 4 KiB ones. The bytes are uninitialised, as from malloc. Outputs never depend on it.
