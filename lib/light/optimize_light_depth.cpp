@@ -710,6 +710,27 @@ struct Acceptance {
     return "";
   }
 
+  // Whether candidates[k]'s full-resolution matcher RMSE without lines (the bake's own images,
+  // the report's `depth_matcher_offsets`) is at most the start's × (1 + full_matcher_tolerance),
+  // or within the matcher's sub-pixel step (at its resolution: no loss; as the front light's
+  // bound); records the change (header "The full-resolution matcher"). Both are the grid
+  // matches' first score (Match), so the test matches nothing more.
+  // `against`: another shading it would replace (an aggressiveness variant against its
+  // light, ChooseAggressiveness); the change recorded is the one against the start only.
+  bool FullResolutionPasses(int k, int against = -1) {
+    DepthCandidate& c = R.candidates[k];
+    if (against < 0) against = R.start;
+    DepthCandidate& s = R.candidates[against];
+    if (std::isinf(S.o.full_matcher_tolerance) || !R.matcher_checked) return true;
+    Match({against, k}, /*full_only=*/true);
+    const double value = c.matcher.rmse_px, reference = s.matcher.rmse_px;
+    if (against == R.start) {
+      s.matcher_full_change = 0;
+      c.matcher_full_change = reference > 0 ? value / reference - 1 : 0.0;
+    }
+    return value <= reference * (1 + S.o.full_matcher_tolerance) || value <= S.o.offsets_floor_px;
+  }
+
   // Whether candidates[k] (not the start) is no worse than the start on every model beyond
   // the noise (header); sets its verdict and pooled changes. `matcher_only` (the start's
   // offsets against none, header): the harmonic and nearest changes are measured, not tested,
@@ -749,6 +770,10 @@ struct Acceptance {
       if (!MatcherPasses(c.matcher_change, S.o.matcher_tolerance, !matcher_only, c.matcher_grids,
                          s.matcher_grids)) {
         c.verdict = "rejected: matcher";
+        return false;
+      }
+      if (!matcher_only && !FullResolutionPasses(k)) {
+        c.verdict = "rejected: matcher at full resolution";
         return false;
       }
     }
@@ -947,9 +972,13 @@ void AcceptCandidate(Acceptance& A) {
       const double change = k == R.start ? 0.0 : c.matcher_change;
       const DepthCandidate& best = R.candidates[R.chosen];
       const double best_change = R.chosen == R.start ? 0.0 : best.matcher_change;
-      // Lower beyond the matcher verdict's own noise (matcher_tolerance): within it the two
-      // are tied on the matcher too, and J's order stands.
-      if ((1 + change) * (1 + A.S.o.matcher_tolerance) < 1 + best_change) {
+      // Lower beyond the matcher verdict's own noise (matcher_tolerance), or at full
+      // resolution by more than full_matcher_tolerance (the image a viewer sees; header "The
+      // full-resolution matcher"): otherwise the two are tied on the matcher too, and J's order
+      // stands.
+      const bool lower_full =
+          c.matcher.rmse_px * (1 + A.S.o.full_matcher_tolerance) < best.matcher.rmse_px;
+      if ((1 + change) * (1 + A.S.o.matcher_tolerance) < 1 + best_change || lower_full) {
         R.candidates[R.chosen].verdict =
             R.chosen == R.start ? "start" : "accepted: tie on J, higher matcher";
         R.chosen = k;
@@ -1012,6 +1041,14 @@ void ChooseAggressiveness(Acceptance& A, const ToonEvaluator& reduced,
       R.candidates[k].verdict = WorseThanFront(v);
       return;
     }
+  // It replaces the accepted light, not the start (header "The full-resolution matcher"): no
+  // worse than that light on the full-resolution matcher either (J lower by less than the
+  // harmonic verdict's noise chose spot's oracle view's refined_a0.55, 0.613 px, over its
+  // refined light's 0.602 px at 512²). (Against the start, Passes tested it.)
+  if (R.chosen != R.start && !A.FullResolutionPasses(k, R.chosen)) {
+    R.candidates[k].verdict = "rejected: matcher at full resolution against its light";
+    return;
+  }
   R.chosen = k;
 }
 
@@ -1093,6 +1130,8 @@ std::string ValidateDepthObjectiveOptions(const DepthObjectiveOptions& o) {
     m << "depth objective: verify's bound's tolerance must be > -1 (infinity: off)";
   else if (!(o.offsets_floor_px >= 0 && o.offsets_floor_px <= 100))
     m << "depth objective: the offsets' matcher floor must be in [0, 100] px";
+  else if (!(o.full_matcher_tolerance > -1))
+    m << "depth objective: the full-resolution matcher's tolerance must be > -1 (infinity: off)";
   else if (!(o.front_matcher_tolerance >= 0 && o.front_matcher_tolerance < 1))
     m << "depth objective: the front light bound's matcher tolerance must be in [0, 1)";
   else if (!(o.harmonic_tolerance >= 0 && o.harmonic_tolerance < 1) ||

@@ -157,6 +157,26 @@
 // within it the two are tied on the matcher too, and J's order stands: "accepted: tie on J,
 // lower matcher" (chosen), the others "accepted: tie on J, higher matcher". No constant is
 // added (the two ties are the verdicts' tolerances).
+// The full-resolution matcher (issue 23, session 14; `full_matcher_tolerance`, docs/depth.md
+// "Session 14: the full-resolution matcher"): the pooled verdicts ask whether a candidate is
+// measurably worse than the start over five grids, four of them at half size; the bake shows,
+// and the report's `depth_matcher_offsets` scores, the full-resolution images alone, where a
+// pooled pass can still be a loss (held-out at 512², against the start: homer† k1's refined
+// light pooled +1.1 %, full resolution +3.1 %; steins-asteroid† k0's pooled −3.9 %, full
+// resolution +3.7 %; session 13's follow-the-targets candidate on WusonOBJ† k1 pooled +0.3 %,
+// full resolution +11.7 %). So a candidate other than the start is accepted only
+// when, besides the pooled tests, its full-resolution RMSE without lines is at most the start's ×
+// (1 + full_matcher_tolerance) (or within the matcher's sub-pixel step, offsets_floor_px):
+// "rejected: matcher at full resolution". The tolerance is the issue's own "worse by > 2 %" (the
+// front light's bound's): a single grid moves by ≈ 6–8 % between pixel phases ("Noise of a
+// verdict"), and a strict test (0) traded fandisk's oracle view's harmonic gain at 1024² (−60 %
+// → −5 % against front) and its in-range share (0.96 → 0.74 gained) for 0.003 px. Where a
+// shading replaces an accepted light rather than the start, the same comparison is made against
+// that light: an aggressiveness variant ("rejected: matcher at full resolution against its
+// light"), and a tie on J, which now also wins when its full-resolution RMSE is lower than the
+// chosen one's by more than the tolerance (besides the pooled test above). The full-resolution
+// scores are the first of the grids Passes matches anyway: no match is added, only a candidate
+// rejected here lets the walk test the next one.
 // `both` keeps the plain argmin of J (its purpose is the ratio/depth trade-off).
 //
 // Aggressiveness per keyframe (`depth` with offsets): the offsets are solved for a₀ (the toon
@@ -242,6 +262,13 @@ struct DepthObjectiveOptions {
   // and one with a pooled matcher change lower by more than matcher_tolerance wins; false: the
   // first passing one (session 11's rule).
   bool matcher_ties = true;
+  // The full-resolution matcher before a candidate other than the start is accepted (issue 23,
+  // session 14; header "The full-resolution matcher"): its RMSE without lines at the bake's size
+  // must be at most the start's × (1 + this) (or within the matcher's sub-pixel step,
+  // offsets_floor_px), besides the pooled verdicts; an aggressiveness variant the same against
+  // the light it would replace; a tie on J lower by more than this at full resolution wins the
+  // tie. 0.02: the issue's "worse by > 2 %"; infinity: off (session 13's rule). > -1.
+  double full_matcher_tolerance = 0.02;
   // Per-keyframe aggressiveness (`depth` with offsets; docs/depth.md "Aggressiveness per
   // keyframe"): the chosen light's offsets are also tried at a₀·f (clipped to [0, 1]), a₀ =
   // the toon params' aggressiveness the offsets were solved for; empty: a₀ only.
@@ -337,6 +364,9 @@ struct DepthCandidate {
   double nearest_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_change = std::numeric_limits<double>::quiet_NaN();
   double matcher_lines_change = std::numeric_limits<double>::quiet_NaN();
+  // The full-resolution matcher against the start (header "The full-resolution matcher"):
+  // RMSE(c) / RMSE(s) − 1 without lines at the bake's size (0 for the start; NaN: not tested).
+  double matcher_full_change = std::numeric_limits<double>::quiet_NaN();
   // verify's bound: E_h without lines at full size over the initial light's without offsets,
   // − 1 (NaN: not tested).
   double front_harmonic_change = std::numeric_limits<double>::quiet_NaN();
@@ -345,7 +375,9 @@ struct DepthCandidate {
   double harmonic_unlined_change = std::numeric_limits<double>::quiet_NaN();
   double nearest_unlined_change = std::numeric_limits<double>::quiet_NaN();
   // "start" | "accepted" | "rejected: harmonic" | "rejected: nearest" | "rejected: matcher" |
-  // "rejected: matcher with lines" | "rejected: harmonic without lines" |
+  // "rejected: matcher with lines" | "rejected: matcher at full resolution" |
+  // "rejected: matcher at full resolution against its light" (an aggressiveness variant) |
+  // "rejected: harmonic without lines" |
   // "rejected: nearest without lines" | "rejected: harmonic against front" (verify's bound) |
   // "rejected: objective"
   // (an aggressiveness variant with no lower J) | "accepted: tie on J, lower matcher" (chosen)

@@ -34,6 +34,7 @@ void AddAcceptanceValues(const DepthCandidate& c, nlohmann::json* v) {
   for (const StereoMatchScore& g : c.matcher_grids) grids.push_back(g.rmse_px);
   (*v)["depth_matcher_offsets_grids"] = std::move(grids);
   if (std::isfinite(c.matcher_change)) (*v)["matcher_change"] = c.matcher_change;
+  if (std::isfinite(c.matcher_full_change)) (*v)["matcher_full_change"] = c.matcher_full_change;
   if (!c.matched_lines) return;
   // With the candidate's own drawn lines (issue 23).
   (*v)["depth_matcher_lines_offsets"] = c.matcher_lines.rmse_px;
@@ -88,6 +89,9 @@ nlohmann::json AcceptanceJson(const DepthLightSolution& r, const DepthObjectiveO
   }
   if (r.matcher_checked) {
     j["matcher_tolerance"] = o.matcher_tolerance;
+    // (optimize_light_depth.h "The full-resolution matcher"; absent: off)
+    if (std::isfinite(o.full_matcher_tolerance))
+      j["full_matcher_tolerance"] = o.full_matcher_tolerance;
     if (r.matcher_lines_checked) j["matcher_lines_tolerance"] = o.matcher_lines_tolerance;
     j["matcher_size"] = {r.matcher_width, r.matcher_height};
     j["coarse_size"] = {r.matcher_coarse_width, r.matcher_coarse_height};

@@ -7,12 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 
 #include "core/parallel.h"
 #include "curvature/curvature.h"
-#include "gbuffer/render_gbuffer.h"
 #include "depth/depth_error.h"
+#include "gbuffer/render_gbuffer.h"
 #include "light/match_toon_stereo.h"
 #include "light/optimize_light_depth.h"
 #include "segment/segment_gbuffer.h"
@@ -659,6 +660,64 @@ TEST(OptimizeLightForDepth, TiesOnJAreBrokenByTheMatcher) {
     EXPECT_LE(chosen_change, k == r.start ? 0.0 : pooled(c)) << c.name;
   }
   EXPECT_GE(chosen_j, r.candidates[first].objective);
+}
+
+// The full-resolution matcher before a candidate other than the start is accepted (issue 23,
+// session 14): the pooled five-grid verdict can pass a candidate that the bake's own images
+// show worse than the start. Each shading's full-resolution RMSE is re-measured here
+// (MatchToonStereo on its own offsets, recomputed by ComputeOffsets). With the default
+// tolerance the chosen one is no worse than the start; with a tolerance just below the chosen
+// one's own change (negative: it must be better by more) the same solve rejects it on that
+// test alone and chooses a shading within the new bound; off (infinity), the pooled verdicts
+// alone choose as with the default here.
+TEST(OptimizeLightForDepth, AcceptanceComparesTheFullResolutionMatcher) {
+  DentedStereo s3;
+  s3.o.offsets_against_none = false;  // the default
+  auto full = [&](const DepthCandidate& c) {
+    const std::vector<double> offsets =
+        c.aggressiveness > 0
+            ? ComputeOffsets(s3.d.mesh, *s3.toon, s3.p.center, c.light, s3.p.offset).offset
+            : std::vector<double>{};
+    const MatcherShading sh{c.light, offsets, c.aggressiveness, nullptr};
+    return MatchToonStereo(s3.eyes, std::span(&sh, 1))[0].rmse_px;
+  };
+  const DepthLightSolution a = OptimizeLightForDepth(s3.p, s3.ratio, {}, s3.o);
+  ASSERT_NE(a.chosen, a.start) << "the scene must leave the start";
+  const double start_px = full(a.candidates[a.start]);
+  const double chosen_px = full(a.best());
+  std::printf("default: %s %.4f px against the start's %.4f px (pooled %+.1f%%)\n",
+              a.best().name.c_str(), chosen_px, start_px, 100 * a.best().matcher_change);
+  EXPECT_LE(chosen_px, start_px * (1 + s3.o.full_matcher_tolerance));
+  EXPECT_DOUBLE_EQ(a.best().matcher_full_change,
+                   a.best().matcher.rmse_px / a.candidates[a.start].matcher.rmse_px - 1);
+  ASSERT_GT(chosen_px, s3.o.offsets_floor_px);  // (the step would pass it)
+
+  DepthObjectiveOptions tight = s3.o;
+  tight.full_matcher_tolerance = chosen_px / start_px - 1 - 1e-3;
+  ASSERT_EQ(ValidateDepthObjectiveOptions(tight), "");
+  const DepthLightSolution b = OptimizeLightForDepth(s3.p, s3.ratio, {}, tight);
+  for (const DepthCandidate& c : b.candidates)
+    std::printf("tight: %s %s (full %+.2f%%, pooled %+.1f%%)\n", c.name.c_str(), c.verdict.c_str(),
+                100 * c.matcher_full_change, 100 * c.matcher_change);
+  int rejected = 0;
+  for (const DepthCandidate& c : b.candidates)
+    if (c.name == a.best().name) {
+      EXPECT_EQ(c.verdict, "rejected: matcher at full resolution");
+      EXPECT_LE(c.matcher_change, tight.matcher_tolerance);  // the pooled verdict passed it
+      ++rejected;
+    }
+  EXPECT_EQ(rejected, 1);
+  if (b.chosen != b.start) {
+    EXPECT_LE(full(b.best()), start_px * (1 + tight.full_matcher_tolerance)) << b.best().name;
+  }
+
+  DepthObjectiveOptions off = s3.o;
+  off.full_matcher_tolerance = std::numeric_limits<double>::infinity();
+  const DepthLightSolution c = OptimizeLightForDepth(s3.p, s3.ratio, {}, off);
+  EXPECT_EQ(c.best().name, a.best().name);
+  for (const DepthCandidate& k : c.candidates) EXPECT_TRUE(std::isnan(k.matcher_full_change));
+  off.full_matcher_tolerance = -1;
+  EXPECT_NE(ValidateDepthObjectiveOptions(off).find("full-resolution"), std::string::npos);
 }
 
 TEST(OptimizeLightForDepth, ValidatesOptions) {
