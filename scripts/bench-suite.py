@@ -642,11 +642,12 @@ BUDGET_STAGES = [
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions; session 13: the one-ring gather "
-     "129 → 93 M, the stage 1,157 → 1,115 M instructions, callgrind, 1 thread); what is left is scalar double "
-     "arithmetic (AverageVertexCurvature 24%, FitFaceDerivatives 16%, AverageVertexDerivatives 15%: SIMD across "
-     "faces, same operations per lane, is the lever) and the first touch of ≈ 106 MB (6.3–7.0k faults, the 4 KiB "
-     "heads and tails of its arrays; on this VM a page fault's cost varies ×10 between runs) "
-     "(docs/benchmarks.md \"Curvature stage time\", \"Curvature faults, session 13\")"),
+     "129 → 93 M, the stage 1,157 → 1,115 M instructions, callgrind, 1 thread; session 14: five passes run two "
+     "corners or faces per SSE2 register, same operations per lane, 1,112 → 936 M, and the scratch is on whole "
+     "huge pages whose advice is withdrawn on free, 7.1–7.5k → 3.2–4.0k faults on 2 threads); what is left is "
+     "scalar arithmetic the lanes do not reach (AverageVertexCurvature's per-vertex rotation and spills, "
+     "GatherOneRing 93 M, FaceFramesAndCornerAreas 75 M) and the output vectors' first touch "
+     "(docs/benchmarks.md \"Curvature stage time\", \"Curvature stage, session 14\")"),
     ("gbuffer", "G-buffer (context + shaders included)", 0.62, 0.30, "",
      "the first render of the mesh, not the set-up: context creation and shader JIT (≈ 0.36 s of CPU) run "
      "beside load and curvature since session 9 and are done before the stage starts (its wait measured "
