@@ -205,7 +205,8 @@ void InspectFile(benchmark::State& state, const std::string& path) {
       break;
     }
     st::MeshStats stats = st::ComputeMeshStats(*mesh);
-    const st::WeldResult weld = st::WeldVertices(*mesh, st::WeldOptions{});
+    const st::WeldResult weld =
+        st::WeldVertices(*mesh, st::WeldOptions{}, info.positions_distinct);
     if (weld.copies_joined) stats = st::ComputeMeshStats(*mesh);
     benchmark::DoNotOptimize(stats);
   }

@@ -118,7 +118,7 @@ int RunInspect(const InspectSettings& s, const Io& io) {
   const MeshStats st = ComputeMeshStats(*mesh);
   nlohmann::ordered_json j = StatsJson(st, info);
   // After welding coinciding positions (weld_vertices.h), as the analysis sees the surface.
-  const WeldResult weld = WeldVertices(*mesh, WeldOptions{});
+  const WeldResult weld = WeldVertices(*mesh, WeldOptions{}, info.positions_distinct);
   const MeshStats ws = weld.copies_joined ? ComputeMeshStats(*mesh) : st;
   j["welded"] = {{"copies_joined", weld.copies_joined},
                  {"components", ws.components},

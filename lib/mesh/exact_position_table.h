@@ -132,4 +132,70 @@ class ExactPositionTableOf {
 
 using ExactPositionTable = ExactPositionTableOf<Eigen::Vector3d>;
 
+// The binary STL reader's table (issue 20 session 14): ExactPositionTableOf<Float3>'s lookup
+// with each slot holding the position's bits beside its index (16 bytes), so that a probe
+// compares the slot it has read instead of reading the corner from the file (a second random
+// access per corner, and the corner's address from its number). Equality is of the bits
+// (with -0.0 already taken as 0.0 by the caller): the same as `==` for finite coordinates,
+// the only ones whose weld is used (the reader refuses a file with any other).
+class ExactFloat3Table {
+ public:
+  explicit ExactFloat3Table(std::size_t expected_vertices) {
+    std::size_t cap = 64;
+    while (cap < 2 * expected_vertices) cap *= 2;
+    slots_.reserve(cap);
+    AdviseHugePages(slots_.data(), cap * sizeof(Slot));  // before the first write, as above
+    slots_.assign(cap, Slot{});
+  }
+
+  // ExactPositionTableOf::FindOrAdd without the positions: hash = Hash(p).
+  std::uint32_t FindOrAdd(const Float3& p, std::uint32_t index, std::size_t hash) {
+    if (2 * (count_ + 1) > slots_.size()) Grow();
+    const Slot key = Key(p, index);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t h = hash & mask;; h = (h + 1) & mask) {
+      Slot& s = slots_[h];
+      if (s.index == kEmpty) {
+        s = key;
+        ++count_;
+        return index;
+      }
+      if (s.xy == key.xy && s.z == key.z) return s.index;
+    }
+  }
+
+  static std::size_t Hash(const Float3& p) { return ExactPositionTableOf<Float3>::Hash(p); }
+
+ private:
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t{0};  // no index is (as above)
+  struct Slot {
+    std::uint64_t xy = 0;
+    std::uint32_t z = 0;
+    std::uint32_t index = kEmpty;
+  };
+  static Slot Key(const Float3& p, std::uint32_t index) {
+    return {std::uint64_t{std::bit_cast<std::uint32_t>(p[0])} |
+                std::uint64_t{std::bit_cast<std::uint32_t>(p[1])} << 32,
+            std::bit_cast<std::uint32_t>(p[2]), index};
+  }
+  static Float3 Position(const Slot& s) {
+    return {std::bit_cast<float>(static_cast<std::uint32_t>(s.xy)),
+            std::bit_cast<float>(static_cast<std::uint32_t>(s.xy >> 32)),
+            std::bit_cast<float>(s.z)};
+  }
+  void Grow() {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    const std::size_t mask = slots_.size() - 1;
+    for (const Slot& s : old) {
+      if (s.index == kEmpty) continue;
+      std::size_t h = Hash(Position(s)) & mask;
+      while (slots_[h].index != kEmpty) h = (h + 1) & mask;
+      slots_[h] = s;
+    }
+  }
+  std::vector<Slot> slots_;
+  std::size_t count_ = 0;
+};
+
 }  // namespace st::detail

@@ -13,10 +13,8 @@ Result<LoadedMesh> PrepareLoadedMesh(Mesh mesh, ReadInfo read_info, const std::s
   out.input_vertices = out.mesh.positions.size();
   out.input_stats = ComputeMeshStats(out.mesh);
   // An exact weld of a mesh whose reader made its vertices by that weld (STL) joins none: the
-  // identity, as WeldVertices would find it (read_mesh.h ReadInfo::positions_distinct).
-  const bool exact = options.weld.tolerance == 0;
-  out.weld = exact && out.read_info.positions_distinct ? IdentityWeld(out.mesh.positions.size())
-                                                       : WeldVertices(out.mesh, options.weld);
+  // identity without looking (read_mesh.h ReadInfo::positions_distinct).
+  out.weld = WeldVertices(out.mesh, options.weld, out.read_info.positions_distinct);
   for (const std::string& n : out.weld.notes) out.read_info.notes.push_back(n);
   out.welded_stats = out.weld.copies_joined ? ComputeMeshStats(out.mesh) : out.input_stats;
   // The stats of the mesh as repaired: a clean closed mesh skips to the outward check.

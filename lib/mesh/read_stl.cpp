@@ -159,9 +159,9 @@ Result<Mesh> ReadBinaryStl(std::string_view bytes, const std::string& name,
     const auto parts = static_cast<std::size_t>(omp_get_num_threads());
     const auto part = static_cast<std::size_t>(omp_get_thread_num());
     {
-      Table table(corners / 6 / parts + 16);  // closed meshes: V ~ F/2 = corners/6
+      detail::ExactFloat3Table table(corners / 6 / parts + 16);  // closed: V ~ F/2 = corners/6
       Table::ForEachOfPart(corners, hash.get(), parts, part, [&](std::uint32_t c) {
-        first[c] = table.FindOrAdd(file[c], c, file, hash[c]);
+        first[c] = table.FindOrAdd(file[c], c, hash[c]);
       });
     }
 #pragma omp single

@@ -84,11 +84,11 @@ WeldResult IdentityWeld(std::size_t n) {
   return r;
 }
 
-WeldResult WeldVertices(Mesh& mesh, const WeldOptions& o) {
+WeldResult WeldVertices(Mesh& mesh, const WeldOptions& o, bool positions_distinct) {
   const LargeBlocksOnHugePages huge_pages;  // hashes, tables (core/large_blocks_on_huge_pages.h)
   const std::size_t n = mesh.positions.size();
   WeldResult r = IdentityWeld(n);
-  if (!o.enabled || n == 0) return r;
+  if (!o.enabled || n == 0 || (positions_distinct && o.tolerance == 0)) return r;
   if (o.tolerance > 0) {
     const Bounds b = ComputeBounds(mesh);
     const double eps = o.tolerance * (b.max - b.min).norm();

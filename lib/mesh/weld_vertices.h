@@ -44,7 +44,11 @@ struct WeldResult {
 };
 
 // Welds `mesh` in place (triangles redirected, normals merged as above).
-WeldResult WeldVertices(Mesh& mesh, const WeldOptions& options);
+// `positions_distinct`: the caller knows that no two positions are equal (ReadInfo of
+// read_mesh.h: the STL reader makes its vertices by the exact weld); an exact weld is then
+// the identity, given without looking (`inspect` and LoadMesh of a binary STL: the hashes and
+// tables of every vertex, ~10 M instructions a thread at 184k vertices).
+WeldResult WeldVertices(Mesh& mesh, const WeldOptions& options, bool positions_distinct = false);
 
 // The identity map of a mesh of n vertices (nothing welded).
 WeldResult IdentityWeld(std::size_t n);

@@ -3,7 +3,6 @@
 // sorting on the coordinates), for one and two threads, on a mesh large enough to run in
 // parallel, with -0.0 joining 0.0.
 #include <gtest/gtest.h>
-
 #include <omp.h>
 
 #include <algorithm>
@@ -49,10 +48,9 @@ TEST(WeldVertices, ExactGroupsMatchTheReferenceForAnyThreadCount) {
   const std::size_t n = m.positions.size();
   for (std::uint32_t i = 0; i + 2 < n; i += 3) m.triangles.push_back({i, i + 1, i + 2});
   const std::vector<std::uint32_t> want = ReferenceRepresentatives(m.positions);
-  const std::size_t joined = n - static_cast<std::size_t>(std::count_if(
-                                     want.begin(), want.end(), [i = 0u](std::uint32_t r) mutable {
-                                       return r == i++;
-                                     }));
+  const std::size_t joined =
+      n - static_cast<std::size_t>(std::count_if(
+              want.begin(), want.end(), [i = 0u](std::uint32_t r) mutable { return r == i++; }));
   ASSERT_GT(joined, n / 2);
   // Groups of two or more: the representatives that some other vertex points to.
   std::vector<char> has_copy(n, 0);
@@ -86,6 +84,23 @@ TEST(WeldVertices, DistinctPositionsWeldNothing) {
   ASSERT_EQ(r.representative.size(), 60000u);
   for (std::uint32_t i = 0; i < 60000; ++i) ASSERT_EQ(r.representative[i], i);
   EXPECT_EQ(m.triangles, before);
+}
+
+// positions_distinct (the STL reader's word) skips only the exact weld's look: a weld within a
+// tolerance still joins the two vertices 1e-9 apart.
+TEST(WeldVertices, DistinctPositionsSkipOnlyTheExactLook) {
+  Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1e-9, 0, 0}};
+  m.triangles = {{0, 1, 2}, {3, 2, 1}};
+  Mesh exact = m;
+  const WeldResult e = WeldVertices(exact, {}, true);
+  EXPECT_EQ(e.copies_joined, 0u);
+  EXPECT_EQ(e.representative, (std::vector<std::uint32_t>{0, 1, 2, 3}));
+  EXPECT_EQ(exact.triangles, m.triangles);
+  const WeldResult t = WeldVertices(m, {true, 1e-6}, true);
+  EXPECT_EQ(t.copies_joined, 1u);
+  EXPECT_EQ(t.representative, (std::vector<std::uint32_t>{0, 1, 2, 0}));
+  EXPECT_EQ(m.triangles[1], (Tri{0, 2, 1}));
 }
 
 }  // namespace
