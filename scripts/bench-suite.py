@@ -637,8 +637,10 @@ BUDGET_STAGES = [
      "without a zero fill, the outward sum is parallel and the corners are not zero-filled (main thread of "
      "LoadMesh 251.8 -> 221.0 M instructions); session 12's vertex-sized scratch on whole huge pages "
      "(fresh-process faults 1340 -> 590-941) was taken out of the mesh stage in session 13: it fragmented glibc's heap, so "
-     "repeated loads first-touched fresh memory (docs/benchmarks.md \"Session 13 (issue 20, io)\"); in the "
-     "bake the G-buffer warm-up thread takes one of the two cores beside the stage"),
+     "repeated loads first-touched fresh memory (docs/benchmarks.md \"Session 13 (issue 20, io)\"); since "
+     "session 14 the checks and welds have no data-dependent branches (OBJ LoadMesh main thread 226.1 -> "
+     "212.8 M instructions, 1.48 -> 0.63 M mispredicted branches, callgrind; docs/benchmarks.md \"Session 14 "
+     "(issue 20, io)\"); in the bake the G-buffer warm-up thread takes one of the two cores beside the stage"),
     ("curvature", "curvature + derivatives", 0.39, 0.13, "≤ 0.5× trimesh2's 0.26 s",
      "trimesh2's exact method in 10 memory-bound passes over 369k faces (lib/curvature; session 5: "
      "one-rings gathered once, frame maps streamed, −10% instructions; session 13: the one-ring gather "
@@ -834,8 +836,14 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "session 12's scratch scopes (vertex-sized blocks rounded up to whole huge pages) were taken out of the mesh stage in "
                    "session 13: they broke glibc's heap into pieces the next iteration's blocks did not fit, so "
                    "the first ~10 iterations each first-touched ~12 MB of fresh memory (OBJ inspect 313 -> 250 MB/s; "
-                   "docs/benchmarks.md \"Session 13 (issue 20, io)\"); left: the corner weld and decode, the fan "
-                   "walk, the long-lived identity maps' faults")
+                   "docs/benchmarks.md \"Session 13 (issue 20, io)\"); since session 14 the checks and welds have no "
+                   "data-dependent branches (fans of up to 8 corners walked with SSE2 compares, each welding thread's "
+                   "share listed without a branch) and the STL weld table keeps each position in its slot: "
+                   "main-thread instructions / mispredicted branches (callgrind) PLY load 111.4 -> 97.7 M / "
+                   "0.98 -> 0.13 M, STL 194.3 -> 162.4 M / 1.70 -> 0.46 M, STL inspect 196.1 -> 154.4 M "
+                   "(docs/benchmarks.md \"Session 14 (issue 20, io)\"); left: the STL decode, hash and table probe "
+                   "(~90 M), the fan walk's dependent steps, the counting sort's scatter, the union-find, the "
+                   "long-lived identity maps' faults")
 
 
 def budget_reader_rows(suite, rows, data):
