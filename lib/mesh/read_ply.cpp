@@ -21,6 +21,7 @@
 #include <bit>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "core/huge_pages.h"
@@ -368,8 +369,8 @@ std::uint64_t FirstRefused(std::uint64_t b, std::uint64_t e, Take take) {
 // a face that is not a triangle, an index out of range, the budget, the end of the bytes);
 // the general loop then reads that element on, so every message stays the general code's.
 // Both split their elements over the threads (FirstRefused): the same result for any count.
-std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q,
-                            std::uint64_t i, Plan& plan) {
+std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q, std::uint64_t i,
+                            Plan& plan) {
   std::size_t off[6] = {0, 0, 0, 0, 0, 0};
   bool all_float = true;
   std::size_t at = 0;
@@ -381,27 +382,35 @@ std::uint64_t FloatVertices(const Element& el, std::size_t stride, const char* q
     at += static_cast<std::size_t>(TypeSize(p.type));
   }
   if (!all_float) return i;
-  const int n = plan.has_normals ? 6 : 3;
   Eigen::Vector3d* pos = plan.mesh->positions.data();
   Eigen::Vector3d* nrm = plan.has_normals ? plan.normals->data() : nullptr;
-  return FirstRefused(i, el.count, [=](std::uint64_t v) {
-    const char* r = q + v * stride;
-    float f[6];
-    for (int k = 0; k < n; ++k) std::memcpy(&f[k], r + off[k], 4);
-    bool finite = true;
-    for (int k = 0; k < n; ++k) finite = finite && std::isfinite(f[k]);
-    if (!finite) return false;
-    pos[v] = Eigen::Vector3d(f[0], f[1], f[2]);
-    if (nrm) nrm[v] = Eigen::Vector3d(f[3], f[4], f[5]);
-    return true;
-  });
+  // The value count as a constant (3, or 6 with normals): the loops below unrolled, the
+  // finite test one mask of the exponent bits (session 14: ~57 instructions a vertex before).
+  auto take = [&](auto count) {
+    constexpr int n = decltype(count)::value;
+    return FirstRefused(i, el.count, [=](std::uint64_t v) {
+      const char* r = q + v * stride;
+      std::uint32_t u[n];
+      for (int k = 0; k < n; ++k) std::memcpy(&u[k], r + off[k], 4);
+      bool finite = true;  // exponent not all ones: neither inf nor nan
+      for (int k = 0; k < n; ++k) finite &= (u[k] & 0x7f800000u) != 0x7f800000u;
+      if (!finite) return false;
+      pos[v] = Eigen::Vector3d(std::bit_cast<float>(u[0]), std::bit_cast<float>(u[1]),
+                               std::bit_cast<float>(u[2]));
+      if constexpr (n == 6)
+        nrm[v] = Eigen::Vector3d(std::bit_cast<float>(u[3]), std::bit_cast<float>(u[4]),
+                                 std::bit_cast<float>(u[5]));
+      return true;
+    });
+  };
+  return nrm ? take(std::integral_constant<int, 6>{}) : take(std::integral_constant<int, 3>{});
 }
 
 // Triangles as 13-byte records (count 3, three indices) from face i on: the records that fit
 // in the bytes left and in the triangle budget are decoded in parallel into triangles sized
 // for them, then the arrays are cut back to the ones taken (FirstRefused).
-std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
-                            std::uint64_t i, Plan& plan) {
+std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end, std::uint64_t i,
+                            Plan& plan) {
   if (el.props.size() != 1) return i;
   const Property& p = el.props[0];
   if (!p.is_list || p.slot != kFaceList || p.count_type != PType::kU8 ||
@@ -411,8 +420,8 @@ std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
   const std::uint32_t sign = p.type == PType::kI32 ? 0x80000000u : 0u;  // negative: not taken
   const std::uint64_t nv = plan.vertex_count;
   const std::size_t base = m.triangles.size();
-  const std::uint64_t room = plan.options->max_faces - std::min<std::uint64_t>(
-                                                          plan.options->max_faces, base);
+  const std::uint64_t room =
+      plan.options->max_faces - std::min<std::uint64_t>(plan.options->max_faces, base);
   const std::uint64_t fit = static_cast<std::uint64_t>(end - q) / 13;
   const std::uint64_t last = i + std::min({el.count - i, room, fit});
   // A file of polygons (a quad first) goes to the general loop without sizing the arrays.
@@ -422,13 +431,16 @@ std::uint64_t TriangleFaces(const Element& el, const char*& q, const char* end,
   Tri* tri = m.triangles.data() + base;
   std::uint32_t* src = m.triangle_source.data() + base;
   const char* r0 = q;
-  const std::uint64_t stop = FirstRefused(i, last, [&](std::uint64_t f) {
+  // One test per record, of copies (session 14): nv < 2^32 (the header's budget check).
+  const auto nv32 = static_cast<std::uint32_t>(nv);
+  const std::uint64_t stop = FirstRefused(i, last, [=](std::uint64_t f) {
     const char* r = r0 + (f - i) * 13;
     std::uint32_t c[3];
     std::memcpy(c, r + 1, 12);
-    if (static_cast<std::uint8_t>(*r) != 3 || ((c[0] | c[1] | c[2]) & sign) || c[0] >= nv ||
-        c[1] >= nv || c[2] >= nv)
-      return false;
+    const bool refused = (static_cast<std::uint8_t>(*r) != 3) |
+                         (((c[0] | c[1] | c[2]) & sign) != 0) |
+                         (std::max({c[0], c[1], c[2]}) >= nv32);
+    if (refused) return false;
     tri[f - i] = {c[0], c[1], c[2]};
     src[f - i] = static_cast<std::uint32_t>(f);
     return true;
