@@ -839,7 +839,7 @@ BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked
                    "docs/benchmarks.md \"Session 13 (issue 20, io)\"); since session 14 the checks and welds have no "
                    "data-dependent branches (fans of up to 8 corners walked with SSE2 compares, each welding thread's "
                    "share listed without a branch) and the STL weld table keeps each position in its slot: "
-                   "main-thread instructions / mispredicted branches (callgrind) PLY load 111.4 -> 97.7 M / "
+                   "main-thread instructions / mispredicted branches (callgrind) PLY load 111.4 -> 94.9 M / "
                    "0.98 -> 0.13 M, STL 194.3 -> 162.4 M / 1.70 -> 0.46 M, STL inspect 196.1 -> 154.4 M "
                    "(docs/benchmarks.md \"Session 14 (issue 20, io)\"); left: the STL decode, hash and table probe "
                    "(~90 M), the fan walk's dependent steps, the counting sort's scatter, the union-find, the "
