@@ -815,6 +815,12 @@ BUDGET_READ_PROGRAM = "bench_read_mesh"
 BUDGET_READ_FORMATS = [("obj", "OBJ", 300, "0.770 s (17 MB/s)", "0.67 s (20 MB/s)"),
                        ("ply", "binary PLY", 1000, "—", "—"),
                        ("stl", "binary STL", 1000, "—", "—")]
+# The reader rows' paragraph: why they miss while one does, what they rest on once all are met.
+def reader_why_title(rows):
+    missed = any("see \"Why the reader rows miss\"" in r for r in rows)
+    return "Why the reader rows miss: " if missed else "What the reader rows rest on (all met): "
+
+
 BUDGET_READ_WHY = ("since session 7 a closed, oriented, manifold mesh is checked in one parallel pass over the "
                    "vertices' corner rings (ComputeMeshStats 329 M -> 133 M instructions at 369k triangles) and the "
                    "binary STL corners are decoded, hashed and welded in parallel; since session 9 the components' "
@@ -1761,7 +1767,7 @@ def write_outputs(suite, st):
            "default thread count against `--threads 1`; the first-use row is `scripts/first-use.sh` (run last;",
            "`--no-first-use` skips it). With `--baseline-bench-dir`, the kernel and reader rows' \"before: this",
            "run\" is the baseline build's `bench/` programs, each repetition alternating with the current one's.",
-           ""] + tb_rows + ["", "Why the reader rows miss: " + BUDGET_READ_WHY + ".", ""]
+           ""] + tb_rows + ["", reader_why_title(tb_rows) + BUDGET_READ_WHY + ".", ""]
     md += ["### Table 1: the thesis' Table 5.1 next to ours", "",
            "The thesis' figures: its Table 5.1 (GPU, its own renderer, 64 solver iterations with a re-render",
            "each). Ours: 2-core CPU, OSMesa llvmpipe, the pixels rendered once and re-evaluated on the CPU.",
