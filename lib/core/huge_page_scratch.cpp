@@ -1,7 +1,5 @@
 #include "core/huge_page_scratch.h"
 
-#include <sys/mman.h>
-
 #include <cstdlib>
 #include <new>
 
@@ -51,9 +49,7 @@ HugePageScratch::HugePageScratch(std::initializer_list<std::size_t> bytes, std::
 }
 
 HugePageScratch::~HugePageScratch() {
-  for (const Block& b : blocks_) {
-    ::madvise(b.p, b.bytes, MADV_NOHUGEPAGE);
-  }
+  for (const Block& b : blocks_) WithdrawHugePages(b.p, b.bytes);  // whole huge pages
   for (std::size_t i = 0; i < regions_.size(); ++i)
     if (bytes_[i] >= keep_inside_) AdviseHugePages(regions_[i], bytes_[i]);
   for (const Block& b : blocks_) std::free(b.p);

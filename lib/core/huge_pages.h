@@ -29,4 +29,11 @@ inline void AdviseHugePages(void* p, std::size_t n) {
   if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
 }
 
+// The advice taken back over the same whole huge pages (core/huge_page_scratch.h: memory that
+// returns to the heap as 4 KiB pages).
+inline void WithdrawHugePages(void* p, std::size_t n) {
+  const auto [b, e] = HugePageRange(p, n);
+  if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_NOHUGEPAGE);
+}
+
 }  // namespace st

@@ -228,6 +228,16 @@ struct FaceFrame {
   Vec3 t, n, b;  // t along edge 0 (p2 - p1), n the unit face normal, b = n × t (stored: 5 uses)
 };
 
+// Two faces' frame axes side by side for the paired face fits (ForFacesInPairs): face `a` in
+// lane 0, face `b` in lane 1.
+[[gnu::always_inline]] inline void FrameAxesInLanes(const FaceFrame& a, const FaceFrame& b,
+                                                    Lanes (&t)[3], Lanes (&bn)[3]) {
+  for (int c = 0; c < 3; ++c) {
+    t[c] = Lanes{a.t[c], b.t[c]};
+    bn[c] = Lanes{a.b[c], b.b[c]};
+  }
+}
+
 // Pivot threshold for the per-face fits, relative to the largest diagonal entry. The
 // systems scale with edge length²; a triangle whose height is ~1e-5 of its longest edge
 // reaches it (docs/curvature.md, "Degenerate input").
@@ -649,10 +659,7 @@ void FitFaceCurvature(Work& w, const CurvatureField& out) {
     const Tri &ta = w.T[fa], &tb = w.T[fb_];
     const FaceFrame &ra = w.frame[fa], &rb = w.frame[fb_];
     Lanes ft[3], fb[3], p[3][3], nr[3][3];
-    for (int c = 0; c < 3; ++c) {
-      ft[c] = Lanes{ra.t[c], rb.t[c]};
-      fb[c] = Lanes{ra.b[c], rb.b[c]};
-    }
+    FrameAxesInLanes(ra, rb, ft, fb);
     for (int k = 0; k < 3; ++k)
       for (int c = 0; c < 3; ++c) {
         p[k][c] = Lanes{w.P[ta[k]][c], w.P[tb[k]][c]};
@@ -881,10 +888,7 @@ void FitFaceDerivatives(Work& w, const CurvatureField& out) {
     const Tri &ta = w.T[fa], &tb = w.T[fb_];
     const FaceFrame &ra = w.frame[fa], &rb = w.frame[fb_];
     Lanes ft[3], fb[3], p[3][3], vt[3][3];
-    for (int c = 0; c < 3; ++c) {
-      ft[c] = Lanes{ra.t[c], rb.t[c]};
-      fb[c] = Lanes{ra.b[c], rb.b[c]};
-    }
+    FrameAxesInLanes(ra, rb, ft, fb);
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t va = ta[k], vb = tb[k];
       for (int c = 0; c < 3; ++c) p[k][c] = Lanes{w.P[va][c], w.P[vb][c]};
